@@ -1,0 +1,145 @@
+//! Planar polygons given as vertex lists.
+//!
+//! A polygon is a slice of vertices in order; the edge from the last vertex
+//! back to the first is implied. Normals follow the right-hand rule:
+//! counter-clockwise seen from the front.
+//!
+//! All sums are taken relative to the first vertex, so that polygons far from
+//! the origin (coordinates of 1e5 m) keep their accuracy: Newell's sum of
+//! products of absolute coordinates would cancel catastrophically there.
+
+use glam::DVec3;
+
+/// Newell's normal: a vector perpendicular to the polygon's plane whose
+/// length is twice its area (m²), pointing to the counter-clockwise side.
+///
+/// Robust for non-convex and slightly non-planar polygons; zero for fewer
+/// than three vertices or collinear ones.
+pub fn newell_normal(vertices: &[DVec3]) -> DVec3 {
+    let Some(&origin) = vertices.first() else {
+        return DVec3::ZERO;
+    };
+    let mut sum = DVec3::ZERO;
+    for w in vertices.windows(2).skip(1) {
+        sum += (w[0] - origin).cross(w[1] - origin);
+    }
+    sum
+}
+
+/// The unit normal of the polygon, or `None` when its area is zero.
+pub fn unit_normal(vertices: &[DVec3]) -> Option<DVec3> {
+    newell_normal(vertices).try_normalize()
+}
+
+/// The area of a planar polygon in m².
+pub fn area(vertices: &[DVec3]) -> f64 {
+    0.5 * newell_normal(vertices).length()
+}
+
+/// The vertex average (not the area centroid) in metres: a point inside any
+/// convex polygon, used as a plane anchor. Zero for no vertices.
+pub fn centroid(vertices: &[DVec3]) -> DVec3 {
+    let Some(&origin) = vertices.first() else {
+        return DVec3::ZERO;
+    };
+    let sum: DVec3 = vertices.iter().map(|&v| v - origin).sum();
+    origin + sum / vertices.len() as f64
+}
+
+/// Sutherland–Hodgman: the part of a convex polygon where
+/// `normal·(x − origin) ≥ 0` (the front half-space of the plane through
+/// `origin`; `normal` need not be unit).
+///
+/// Vertices exactly on the plane are kept; new vertices are placed where an
+/// edge crosses the plane, interpolated from the signed distances (exact at
+/// both ends, so a polygon touching the plane gains no sliver). The result
+/// may have fewer than three vertices, which means nothing is in front.
+pub fn clip_to_front(vertices: &[DVec3], origin: DVec3, normal: DVec3) -> Vec<DVec3> {
+    let distances: Vec<f64> = vertices.iter().map(|&v| normal.dot(v - origin)).collect();
+    clip_by_distances(vertices, &distances)
+}
+
+/// Sutherland–Hodgman with precomputed signed distances: keeps the part of
+/// the convex polygon where the (affine) distance is ≥ 0.
+///
+/// `distances[i]` belongs to `vertices[i]`; the two slices must have equal
+/// length (extra entries of the longer one are ignored).
+pub fn clip_by_distances(vertices: &[DVec3], distances: &[f64]) -> Vec<DVec3> {
+    let n = vertices.len().min(distances.len());
+    if distances[..n].iter().all(|&d| d >= 0.0) {
+        return vertices[..n].to_vec();
+    }
+    let mut out = Vec::with_capacity(n + 1);
+    for i in 0..n {
+        let j = (i + 1) % n;
+        let (a, b) = (vertices[i], vertices[j]);
+        let (da, db) = (distances[i], distances[j]);
+        if da >= 0.0 {
+            out.push(a);
+        }
+        // A strict sign change: the edge crosses the plane between a and b.
+        if (da > 0.0 && db < 0.0) || (da < 0.0 && db > 0.0) {
+            let t = da / (da - db);
+            out.push(a + (b - a) * t);
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn square() -> Vec<DVec3> {
+        vec![
+            DVec3::new(0.0, 0.0, 0.0),
+            DVec3::new(1.0, 0.0, 0.0),
+            DVec3::new(1.0, 1.0, 0.0),
+            DVec3::new(0.0, 1.0, 0.0),
+        ]
+    }
+
+    #[test]
+    fn polygon_normal_is_ccw_and_area_is_exact() {
+        let s = square();
+        assert_eq!(unit_normal(&s), Some(DVec3::Z));
+        assert_eq!(area(&s), 1.0);
+        assert_eq!(centroid(&s), DVec3::new(0.5, 0.5, 0.0));
+        assert_eq!(unit_normal(&s[..2]), None);
+        assert_eq!(area(&[]), 0.0);
+    }
+
+    #[test]
+    fn polygon_area_survives_large_offsets() {
+        let offset = DVec3::splat(1e5);
+        let s: Vec<DVec3> = square().into_iter().map(|v| v + offset).collect();
+        assert!((area(&s) - 1.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn clip_keeps_front_half() {
+        let s = square();
+        let c = clip_to_front(&s, DVec3::new(0.25, 0.0, 0.0), DVec3::X);
+        assert_eq!(c.len(), 4);
+        assert!((area(&c) - 0.75).abs() < 1e-15);
+        // Wholly behind: nothing left.
+        assert!(clip_to_front(&s, DVec3::new(2.0, 0.0, 0.0), DVec3::X).len() < 3);
+        // Touching the plane along an edge: the polygon is kept unchanged.
+        assert_eq!(clip_to_front(&s, DVec3::ZERO, DVec3::X), s);
+    }
+
+    proptest! {
+        #[test]
+        fn clip_front_and_back_areas_sum_to_whole(
+            ox in -1.0f64..2.0, oy in -1.0f64..2.0, angle in 0.0f64..std::f64::consts::TAU,
+        ) {
+            let s = square();
+            let origin = DVec3::new(ox, oy, 0.0);
+            let normal = DVec3::new(angle.cos(), angle.sin(), 0.0);
+            let front = clip_to_front(&s, origin, normal);
+            let back = clip_to_front(&s, origin, -normal);
+            prop_assert!((area(&front) + area(&back) - 1.0).abs() < 1e-12);
+        }
+    }
+}
