@@ -1,0 +1,185 @@
+//! Exact visible region of an area source: convex subtraction.
+//!
+//! The shadow that a convex occluder O casts on the source, seen from P, is
+//! the set of source points Y whose segment P→Y crosses O: the source
+//! clipped by the planes through P and each edge of O (the cone from P over
+//! O) and by O's own plane (Y beyond O). All of these are half-spaces, so
+//! every step is Sutherland–Hodgman clipping of a convex polygon — no
+//! projection to infinity when O passes near P, and shadows of occluders that
+//! share an edge split the source along exactly the same plane (the two
+//! cross products are exact negations), leaving no cracks.
+//!
+//! Subtraction keeps a list of disjoint convex pieces (initially the
+//! horizon-clipped source). Removing a convex shadow H = ∩ h_k from a piece
+//! emits, for each half-space in turn, the part of the remainder outside it
+//! and continues with the part inside; what is left at the end lies in H
+//! and is dropped. The pieces stay disjoint and convex, keep the source's
+//! orientation, and all have sign +1, so Lambert's signed formula summed
+//! over them is the illuminance from the visible part.
+//!
+//! Why not a polygon-boolean crate: `i_overlay` (the best-kept one) snaps
+//! f64 input to an integer grid and, in its current release, needs Rust 1.88
+//! (the workspace is 1.85); exact half-space clipping in the source's own 3-D
+//! plane needs neither a 2-D projection nor a grid.
+
+use scanlux_geom::{Bounds3, DVec3, polygon};
+
+use crate::primitive::Primitive;
+use crate::tolerance::SLIVER_AREA_REL;
+
+/// The visible pieces and how they were found.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct AreaVisibility {
+    /// Disjoint convex pieces, counter-clockwise like the source.
+    pub pieces: Vec<Vec<DVec3>>,
+    /// True when one occluder alone hid the whole source (umbra).
+    pub umbra: bool,
+}
+
+/// The part of the source in front of the receiver plane, or None when `p`
+/// is not strictly on the lit side of the source or nothing is in front.
+pub(crate) fn front_part(p: DVec3, n: DVec3, source: &[DVec3], tol: f64) -> Option<Vec<DVec3>> {
+    let ns = polygon::unit_normal(source)?;
+    if ns.dot(p - source[0]) <= tol {
+        return None;
+    }
+    let front = polygon::clip_to_front(source, p, n);
+    (front.len() >= 3 && polygon::area(&front) > 0.0).then_some(front)
+}
+
+/// Half-space `m·(y − q) ≥ 0`.
+type HalfSpace = (DVec3, DVec3);
+
+/// The source minus the shadows of the candidate primitives.
+pub(crate) fn visible_pieces(
+    prims: &[Primitive],
+    candidates: &[u32],
+    p: DVec3,
+    front: &[DVec3],
+    tol: f64,
+) -> AreaVisibility {
+    let source_normal = polygon::newell_normal(front);
+    let min_area = SLIVER_AREA_REL * polygon::area(front);
+    let mut pieces = vec![front.to_vec()];
+    let mut spaces: Vec<HalfSpace> = Vec::new();
+    for &i in candidates {
+        let prim = &prims[i as usize];
+        if !shadow_half_spaces(prim, p, front, source_normal, tol, &mut spaces) {
+            continue;
+        }
+        // The shadow on the whole source; skip occluders that cast none.
+        let mut shadow = front.to_vec();
+        for &(m, q) in &spaces {
+            shadow = clip(&shadow, m, q);
+            if shadow.len() < 3 {
+                break;
+            }
+        }
+        if shadow.len() < 3 || polygon::area(&shadow) <= min_area {
+            continue;
+        }
+        if spaces
+            .iter()
+            .all(|&(m, q)| front.iter().all(|&v| m.dot(v - q) >= 0.0))
+        {
+            return AreaVisibility {
+                pieces: Vec::new(),
+                umbra: true,
+            };
+        }
+        let sb = padded_bounds(&shadow, tol);
+        let mut next = Vec::with_capacity(pieces.len() + spaces.len());
+        for piece in pieces {
+            if !sb.overlaps(&Bounds3::from_points(piece.iter().copied())) {
+                next.push(piece);
+                continue;
+            }
+            subtract(piece, &spaces, min_area, &mut next);
+        }
+        pieces = next;
+        if pieces.is_empty() {
+            break;
+        }
+    }
+    AreaVisibility {
+        pieces,
+        umbra: false,
+    }
+}
+
+/// Fills `out` with the half-spaces whose intersection, within the source's
+/// plane, is the shadow of `prim`; false when it casts none (P in its plane,
+/// or the primitive not between P and the source plane).
+fn shadow_half_spaces(
+    prim: &Primitive,
+    p: DVec3,
+    front: &[DVec3],
+    source_normal: DVec3,
+    tol: f64,
+    out: &mut Vec<HalfSpace>,
+) -> bool {
+    out.clear();
+    let dp = prim.distance(p);
+    if dp.abs() <= tol {
+        return false; // receiver in the occluder's plane: seen edge-on
+    }
+    // Nothing of the primitive strictly on P's side of the source plane.
+    let ns = source_normal.normalize();
+    if prim.vertices.iter().all(|&v| ns.dot(v - front[0]) <= tol) {
+        return false;
+    }
+    let v = &prim.vertices;
+    let k = v.len();
+    let inside = polygon::centroid(v) - p;
+    for i in 0..k {
+        let m = (v[i] - p).cross(v[(i + 1) % k] - p);
+        let s = m.dot(inside);
+        if s == 0.0 {
+            return false; // degenerate cone (P on an edge's line within the plane)
+        }
+        out.push((if s > 0.0 { m } else { -m }, p));
+    }
+    // Beyond the occluder: the side of its plane away from P.
+    let away = if dp > 0.0 { -prim.normal } else { prim.normal };
+    out.push((away, v[0]));
+    true
+}
+
+/// Sutherland–Hodgman: the part of the convex polygon with `m·(y − q) ≥ 0`.
+fn clip(poly: &[DVec3], m: DVec3, q: DVec3) -> Vec<DVec3> {
+    let d: Vec<f64> = poly.iter().map(|&v| m.dot(v - q)).collect();
+    polygon::clip_by_distances(poly, &d)
+}
+
+/// Appends `piece` minus the convex region `∩ spaces` to `out` as convex
+/// pieces (dropping slivers below `min_area` m²).
+fn subtract(piece: Vec<DVec3>, spaces: &[HalfSpace], min_area: f64, out: &mut Vec<Vec<DVec3>>) {
+    let mut rest = piece;
+    for &(m, q) in spaces {
+        let d: Vec<f64> = rest.iter().map(|&v| m.dot(v - q)).collect();
+        if d.iter().all(|&x| x >= 0.0) {
+            continue; // wholly inside this half-space
+        }
+        if d.iter().all(|&x| x <= 0.0) {
+            out.push(rest); // wholly outside: untouched by the shadow
+            return;
+        }
+        let neg: Vec<f64> = d.iter().map(|&x| -x).collect();
+        let outside = polygon::clip_by_distances(&rest, &neg);
+        if outside.len() >= 3 && polygon::area(&outside) > min_area {
+            out.push(outside);
+        }
+        rest = polygon::clip_by_distances(&rest, &d);
+        if rest.len() < 3 {
+            return;
+        }
+    }
+}
+
+fn padded_bounds(poly: &[DVec3], pad: f64) -> Bounds3 {
+    let b = Bounds3::from_points(poly.iter().copied());
+    Bounds3 {
+        min: b.min - DVec3::splat(pad),
+        max: b.max + DVec3::splat(pad),
+    }
+}

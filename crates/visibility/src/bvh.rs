@@ -1,0 +1,311 @@
+//! A bounding volume hierarchy over the convex primitives.
+//!
+//! Written here rather than taken from a crate: the `bvh` crate (svenstaro)
+//! is built on nalgebra points and answers ray queries, while scanlux needs
+//! f64 glam geometry and three queries: segment any-hit, and "every primitive
+//! that may overlap a convex volume" (the light triangle P–A–B, the pyramid
+//! from P to an area source, the hull of a face and a source). A hundred
+//! lines of traversal do all three.
+//!
+//! Build: binned surface-area heuristic (SAH) over primitive centroids,
+//! [`BINS`] bins per axis, leaves of at most [`MAX_LEAF`] primitives, cost
+//! model `C_trav = 1`, `C_isect = 1`. Nodes are compact and stored depth-first
+//! in one array: a node is its box and two `u32`s; an inner node's left child
+//! directly follows it and `first` names the right child; a leaf's `first`
+//! and `count` index the reordered primitive list. Traversal is iterative
+//! with a fixed stack.
+
+use scanlux_geom::{Bounds3, DVec3};
+
+use crate::volume::ConvexVolume;
+
+/// SAH bins per axis.
+const BINS: usize = 16;
+/// Largest leaf.
+const MAX_LEAF: usize = 4;
+/// Traversal stack depth; the SAH build with binning stays far below it
+/// (depth ≈ 2·log2(n) for scenes of millions of primitives).
+const STACK: usize = 96;
+
+/// One node: box, and either (right child, 0) or (first primitive, count).
+#[derive(Clone, Copy, Debug)]
+struct Node {
+    bounds: Bounds3,
+    first: u32,
+    count: u32,
+}
+
+/// The hierarchy: nodes plus primitive indices in leaf order.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Bvh {
+    nodes: Vec<Node>,
+    order: Vec<u32>,
+}
+
+struct BuildItem {
+    bounds: Bounds3,
+    centroid: DVec3,
+    index: u32,
+}
+
+impl Bvh {
+    /// Builds over the boxes `bounds[i]` of primitives `i`, each grown by `pad`
+    /// metres so that coincidence-tolerant primitive tests are not cut off.
+    pub fn build(bounds: &[Bounds3], pad: f64) -> Self {
+        let mut items: Vec<BuildItem> = bounds
+            .iter()
+            .enumerate()
+            .map(|(i, b)| {
+                let b = Bounds3 {
+                    min: b.min - DVec3::splat(pad),
+                    max: b.max + DVec3::splat(pad),
+                };
+                BuildItem {
+                    bounds: b,
+                    centroid: b.center(),
+                    index: i as u32,
+                }
+            })
+            .collect();
+        let mut bvh = Self {
+            nodes: Vec::with_capacity(2 * items.len().max(1)),
+            order: Vec::with_capacity(items.len()),
+        };
+        if !items.is_empty() {
+            bvh.build_node(&mut items);
+        }
+        bvh
+    }
+
+    fn build_node(&mut self, items: &mut [BuildItem]) -> usize {
+        let bounds = items
+            .iter()
+            .fold(Bounds3::EMPTY, |b, it| b.union(it.bounds));
+        let node = self.nodes.len();
+        self.nodes.push(Node {
+            bounds,
+            first: 0,
+            count: 0,
+        });
+        let split = if items.len() > MAX_LEAF {
+            sah_split(items, &bounds)
+        } else {
+            None
+        };
+        match split {
+            None => {
+                self.nodes[node].first = self.order.len() as u32;
+                self.nodes[node].count = items.len() as u32;
+                self.order.extend(items.iter().map(|it| it.index));
+            }
+            Some(mid) => {
+                let (left, right) = items.split_at_mut(mid);
+                self.build_node(left);
+                let r = self.build_node(right);
+                self.nodes[node].first = r as u32;
+            }
+        }
+        node
+    }
+
+    /// True when `hit(i)` is true for some primitive `i` whose box meets the
+    /// segment `p + t·d`, `t ∈ [0, 1]`; stops at the first such primitive.
+    pub fn any_on_segment(&self, p: DVec3, d: DVec3, mut hit: impl FnMut(u32) -> bool) -> bool {
+        if self.nodes.is_empty() {
+            return false;
+        }
+        let inv = d.recip();
+        let mut stack = [0u32; STACK];
+        let mut top = 1;
+        while top > 0 {
+            top -= 1;
+            let index = stack[top] as usize;
+            let node = &self.nodes[index];
+            if !segment_meets_box(p, inv, &node.bounds) {
+                continue;
+            }
+            if node.count > 0 {
+                let (a, n) = (node.first as usize, node.count as usize);
+                if self.order[a..a + n].iter().any(|&i| hit(i)) {
+                    return true;
+                }
+            } else {
+                stack[top] = node.first;
+                stack[top + 1] = (index + 1) as u32;
+                top += 2;
+            }
+        }
+        false
+    }
+
+    /// Calls `f(i)` for every primitive `i` whose box may meet `volume`, in
+    /// depth-first order (deterministic).
+    pub fn for_each_in_volume(&self, volume: &ConvexVolume, mut f: impl FnMut(u32)) {
+        if self.nodes.is_empty() {
+            return;
+        }
+        let mut stack = [0u32; STACK];
+        let mut top = 1;
+        while top > 0 {
+            top -= 1;
+            let index = stack[top] as usize;
+            let node = &self.nodes[index];
+            if !volume.may_overlap_box(&node.bounds) {
+                continue;
+            }
+            if node.count > 0 {
+                let (a, n) = (node.first as usize, node.count as usize);
+                self.order[a..a + n].iter().for_each(|&i| f(i));
+            } else {
+                stack[top] = node.first;
+                stack[top + 1] = (index + 1) as u32;
+                top += 2;
+            }
+        }
+    }
+
+    /// Number of nodes.
+    #[cfg(test)]
+    pub fn node_count(&self) -> usize {
+        self.nodes.len()
+    }
+}
+
+/// Slab test of the segment `p + t·d`, `t ∈ [0, 1]`, given `inv = 1/d`
+/// (infinite components for axis-parallel segments are handled by IEEE rules;
+/// a zero-times-infinity NaN is treated as "inside the slab").
+#[inline]
+fn segment_meets_box(p: DVec3, inv: DVec3, b: &Bounds3) -> bool {
+    let t1 = (b.min - p) * inv;
+    let t2 = (b.max - p) * inv;
+    let lo = t1.min(t2);
+    let hi = t1.max(t2);
+    let mut t0 = 0.0f64;
+    let mut t_end = 1.0f64;
+    for k in 0..3 {
+        let (l, h) = (lo[k], hi[k]);
+        if l.is_nan() || h.is_nan() {
+            // d[k] == 0 and p[k] on a slab boundary: inside iff within slab.
+            if p[k] < b.min[k] || p[k] > b.max[k] {
+                return false;
+            }
+            continue;
+        }
+        t0 = t0.max(l);
+        t_end = t_end.min(h);
+    }
+    t0 <= t_end
+}
+
+/// Binned SAH split of `items` (reorders them); `None` when a leaf is cheaper.
+fn sah_split(items: &mut [BuildItem], bounds: &Bounds3) -> Option<usize> {
+    let cb = items
+        .iter()
+        .fold(Bounds3::EMPTY, |b, it| b.include(it.centroid));
+    let extent = cb.extent();
+    let parent_area = bounds.surface_area();
+    let n = items.len();
+    let mut best: Option<(f64, usize, usize)> = None; // (cost, axis, bin boundary)
+    for axis in 0..3 {
+        if extent[axis] <= 0.0 {
+            continue;
+        }
+        let scale = BINS as f64 / extent[axis];
+        let bin_of = |c: DVec3| (((c[axis] - cb.min[axis]) * scale) as usize).min(BINS - 1);
+        let mut counts = [0usize; BINS];
+        let mut boxes = [Bounds3::EMPTY; BINS];
+        for it in items.iter() {
+            let b = bin_of(it.centroid);
+            counts[b] += 1;
+            boxes[b] = boxes[b].union(it.bounds);
+        }
+        // Sweep from the right to get suffix areas and counts.
+        let mut right_area = [0.0; BINS];
+        let mut right_count = [0usize; BINS];
+        let mut acc = Bounds3::EMPTY;
+        let mut cnt = 0;
+        for b in (1..BINS).rev() {
+            acc = acc.union(boxes[b]);
+            cnt += counts[b];
+            right_area[b] = acc.surface_area();
+            right_count[b] = cnt;
+        }
+        let mut acc = Bounds3::EMPTY;
+        let mut cnt = 0;
+        for b in 0..BINS - 1 {
+            acc = acc.union(boxes[b]);
+            cnt += counts[b];
+            if cnt == 0 || right_count[b + 1] == 0 {
+                continue;
+            }
+            let cost = 1.0
+                + (acc.surface_area() * cnt as f64 + right_area[b + 1] * right_count[b + 1] as f64)
+                    / parent_area.max(f64::MIN_POSITIVE);
+            if best.is_none_or(|(c, _, _)| cost < c) {
+                best = Some((cost, axis, b + 1));
+            }
+        }
+    }
+    let leaf_cost = n as f64;
+    match best {
+        Some((cost, axis, boundary)) if cost < leaf_cost || n > 4 * MAX_LEAF => {
+            let scale = BINS as f64 / extent[axis];
+            let mut mid = 0;
+            for i in 0..n {
+                let b = (((items[i].centroid[axis] - cb.min[axis]) * scale) as usize).min(BINS - 1);
+                if b < boundary {
+                    items.swap(i, mid);
+                    mid += 1;
+                }
+            }
+            (mid > 0 && mid < n).then_some(mid)
+        }
+        Some(_) => None,
+        None if n > 4 * MAX_LEAF => {
+            // Every centroid coincides: split the list in halves anyway so
+            // leaves stay small and traversal depth bounded.
+            Some(n / 2)
+        }
+        None => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn segment_box_slab_test() {
+        let b = Bounds3::from_points([DVec3::ZERO, DVec3::ONE]);
+        let p = DVec3::new(-1.0, 0.5, 0.5);
+        assert!(segment_meets_box(p, DVec3::new(3.0, 0.0, 0.0).recip(), &b));
+        assert!(!segment_meets_box(p, DVec3::new(0.5, 0.0, 0.0).recip(), &b));
+        let q = DVec3::new(-1.0, 2.0, 0.5);
+        assert!(!segment_meets_box(q, DVec3::new(3.0, 0.0, 0.0).recip(), &b));
+    }
+
+    #[test]
+    fn every_box_on_a_segment_is_visited() {
+        // 1000 unit boxes on a line; a segment through all of them must be
+        // able to reach each one.
+        let boxes: Vec<Bounds3> = (0..1000)
+            .map(|i| {
+                let x = i as f64 * 2.0;
+                Bounds3::from_points([DVec3::new(x, 0.0, 0.0), DVec3::new(x + 1.0, 1.0, 1.0)])
+            })
+            .collect();
+        let bvh = Bvh::build(&boxes, 0.0);
+        assert!(bvh.node_count() > 1);
+        let mut seen = vec![false; boxes.len()];
+        let found = bvh.any_on_segment(
+            DVec3::new(-1.0, 0.5, 0.5),
+            DVec3::new(2002.0, 0.0, 0.0),
+            |i| {
+                seen[i as usize] = true;
+                false
+            },
+        );
+        assert!(!found);
+        assert!(seen.iter().all(|&s| s));
+    }
+}

@@ -1,0 +1,45 @@
+//! Exact shadows and per-source culling for scanlux.
+//!
+//! For a receiver point P with normal n and a source, this crate answers
+//! which part of the source P sees, exactly (up to f64 rounding):
+//!
+//! - **Point source S**: is the open segment P→S blocked?
+//!   ([`Occluders::point_visible`]).
+//! - **Linear source A→B**: the visible parameter intervals of
+//!   `A + t·(B − A)`, from the light triangle (P, A, B): every convex
+//!   occluder meets its plane in a chord, the part of the chord inside the
+//!   triangle maps through P to a hidden interval `[t0, t1]`
+//!   (`t = β/(α+β)` for `X − P = α(A−P) + β(B−P)`), the intervals are merged,
+//!   and the complement within the receiver's front interval is returned
+//!   ([`Occluders::linear_visible_intervals`]).
+//! - **Area source**: the horizon-clipped source minus the occluders' shadows
+//!   from P, as disjoint convex pieces with sign +1
+//!   ([`Occluders::area_visible_pieces`]).
+//!
+//! Conventions: metres, f64; polygon index = face id; polygons may be concave
+//! (split into convex pieces at build time). Coincidences (receiver on a
+//! surface, source touching an occluder, coplanar faces) are decided with
+//! [`tolerance::COINCIDENCE_REL`] times the coordinate scale, never a fixed
+//! offset: a face through the receiver or containing the ray does not block
+//! it; a ray through an edge shared by two faces is blocked.
+//!
+//! Acceleration: an SAH bounding volume hierarchy ([`Acceleration::Bvh`]) with
+//! segment any-hit and convex-volume overlap queries; a brute-force mode
+//! ([`Acceleration::BruteForce`]) exists as the reference for benches.
+
+mod area;
+mod bvh;
+mod linear;
+mod occluders;
+mod plan;
+mod primitive;
+mod segment;
+mod source;
+mod stats;
+pub mod tolerance;
+mod volume;
+
+pub use occluders::{Acceleration, Occluders};
+pub use plan::SourcePlan;
+pub use source::{LitCone, SourceGeometry, VisiblePart};
+pub use stats::PlanStats;

@@ -1,0 +1,208 @@
+//! Exact hidden intervals of a linear source seen from a point.
+//!
+//! Light triangle T = (P, A, B), a = A − P, b = B − P, N = a × b. A point X of
+//! T's plane has coordinates X − P = α·a + β·b; it is inside T when α, β ≥ 0
+//! and α + β ≤ 1, and the ray from P through it meets the source at
+//! t = β / (α + β). Each convex occluder meets T's plane in one chord (the
+//! two points where its edges cross the plane); the part of the chord inside
+//! T is clipped in (α, β) (Liang–Barsky), and since t is monotonic along any
+//! line not through P, it hides exactly `[min t, max t]` of its two ends.
+//! Concave faces were split into convex pieces when the occluders were
+//! built, so every crossing is handled. The hidden intervals are merged and
+//! the complement within the receiver's front interval is what P sees.
+
+use scanlux_geom::DVec3;
+
+use crate::primitive::Primitive;
+
+/// The visible intervals and how they were found.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct LinearVisibility {
+    /// Sorted disjoint visible parameter intervals.
+    pub intervals: Vec<(f64, f64)>,
+    /// True when one occluder alone hid the whole front interval (umbra).
+    pub umbra: bool,
+}
+
+/// The parameter interval of `a + t(b − a)` strictly in front of the plane
+/// through `p` with normal `n`, or None when no part is.
+pub(crate) fn front_interval(p: DVec3, n: DVec3, a: DVec3, b: DVec3) -> Option<(f64, f64)> {
+    let fa = n.dot(a - p);
+    let fb = n.dot(b - p);
+    match (fa > 0.0, fb > 0.0) {
+        (true, true) => Some((0.0, 1.0)),
+        (false, false) => None,
+        (true, false) => Some((0.0, fa / (fa - fb))),
+        (false, true) => Some((fa / (fa - fb), 1.0)),
+    }
+}
+
+/// The visible sub-intervals of `front` given the candidate primitives
+/// `candidates` (indices into `prims`).
+pub(crate) fn visible_intervals(
+    prims: &[Primitive],
+    candidates: &[u32],
+    p: DVec3,
+    a: DVec3,
+    b: DVec3,
+    front: (f64, f64),
+    tol: f64,
+) -> LinearVisibility {
+    let va = a - p;
+    let vb = b - p;
+    let normal = va.cross(vb);
+    let nn = normal.length_squared();
+    let h = normal.length() / (b - a).length().max(f64::MIN_POSITIVE);
+    if h <= tol || nn == 0.0 {
+        // P on the source's line: the light triangle is degenerate and the
+        // kernel gives E = 0 there; report the front interval as seen when
+        // the ray to its middle is free.
+        let mid = a + (b - a) * (0.5 * (front.0 + front.1));
+        let blocked = candidates
+            .iter()
+            .any(|&i| crate::segment::blocks(&prims[i as usize], p, mid, tol));
+        return LinearVisibility {
+            intervals: if blocked { Vec::new() } else { vec![front] },
+            umbra: blocked,
+        };
+    }
+    let unit = normal / nn.sqrt();
+    // Chord points within this depth (α + β) of P belong to surfaces through
+    // the receiver, whose rays are along the chord (zero measure in t).
+    let s_min = tol / h;
+    let coords = |x: DVec3| {
+        let x = x - p;
+        (x.cross(vb).dot(normal) / nn, va.cross(x).dot(normal) / nn)
+    };
+    let mut hidden: Vec<(f64, f64)> = Vec::new();
+    for &i in candidates {
+        let prim = &prims[i as usize];
+        let Some((x1, x2)) = chord(prim, p, unit, tol) else {
+            continue;
+        };
+        let Some((t0, t1)) = clip_chord(coords(x1), coords(x2), s_min) else {
+            continue;
+        };
+        let (lo, hi) = (t0.max(front.0), t1.min(front.1));
+        if lo < hi {
+            if lo <= front.0 && hi >= front.1 {
+                return LinearVisibility {
+                    intervals: Vec::new(),
+                    umbra: true,
+                };
+            }
+            hidden.push((lo, hi));
+        }
+    }
+    LinearVisibility {
+        intervals: complement(hidden, front),
+        umbra: false,
+    }
+}
+
+/// The chord where the convex primitive crosses the plane through `p` with
+/// unit normal `unit`, or None when it does not cross (or lies in it).
+fn chord(prim: &Primitive, p: DVec3, unit: DVec3, tol: f64) -> Option<(DVec3, DVec3)> {
+    let v = &prim.vertices;
+    let d: Vec<f64> = v.iter().map(|&x| unit.dot(x - p)).collect();
+    let max = d.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let min = d.iter().copied().fold(f64::INFINITY, f64::min);
+    if max <= tol && min >= -tol {
+        return None; // coplanar with the light triangle: seen edge-on
+    }
+    if min >= 0.0 || max < 0.0 {
+        return None;
+    }
+    // Sign rule d ≥ 0 ⇒ "above": a convex polygon changes sign exactly twice.
+    let k = v.len();
+    let mut ends = [DVec3::ZERO; 2];
+    let mut found = 0;
+    for i in 0..k {
+        let j = (i + 1) % k;
+        if (d[i] >= 0.0) != (d[j] >= 0.0) {
+            if found < 2 {
+                let lambda = d[i] / (d[i] - d[j]);
+                ends[found] = v[i] + (v[j] - v[i]) * lambda;
+            }
+            found += 1;
+        }
+    }
+    (found == 2).then_some((ends[0], ends[1]))
+}
+
+/// Clips the chord (α, β)₁ → (α, β)₂ to the light triangle (α ≥ 0, β ≥ 0,
+/// α + β ≤ 1, α + β ≥ `s_min`) and returns the source parameters it hides.
+fn clip_chord(c1: (f64, f64), c2: (f64, f64), s_min: f64) -> Option<(f64, f64)> {
+    let (da, db) = (c2.0 - c1.0, c2.1 - c1.1);
+    // Constraints g(μ) = g0 + μ·g1 ≥ 0 along the chord, μ ∈ [0, 1].
+    let constraints = [
+        (c1.0, da),
+        (c1.1, db),
+        (1.0 - c1.0 - c1.1, -(da + db)),
+        (c1.0 + c1.1 - s_min, da + db),
+    ];
+    let (mut lo, mut hi) = (0.0f64, 1.0f64);
+    for (g0, g1) in constraints {
+        if g1 == 0.0 {
+            if g0 < 0.0 {
+                return None;
+            }
+        } else {
+            let mu = -g0 / g1;
+            if g1 > 0.0 {
+                lo = lo.max(mu);
+            } else {
+                hi = hi.min(mu);
+            }
+        }
+    }
+    if lo > hi {
+        return None;
+    }
+    let t_at = |mu: f64| {
+        let (al, be) = (c1.0 + mu * da, c1.1 + mu * db);
+        (be / (al + be)).clamp(0.0, 1.0)
+    };
+    let (t0, t1) = (t_at(lo), t_at(hi));
+    Some((t0.min(t1), t0.max(t1)))
+}
+
+/// The parts of `front` not covered by the union of `hidden`.
+pub(crate) fn complement(mut hidden: Vec<(f64, f64)>, front: (f64, f64)) -> Vec<(f64, f64)> {
+    hidden.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.total_cmp(&y.1)));
+    let mut out = Vec::new();
+    let mut cursor = front.0;
+    for (lo, hi) in hidden {
+        if lo > cursor {
+            out.push((cursor, lo));
+        }
+        cursor = cursor.max(hi);
+    }
+    if cursor < front.1 {
+        out.push((cursor, front.1));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn complement_merges_overlaps_and_keeps_gaps() {
+        let v = complement(vec![(0.5, 0.6), (0.1, 0.2), (0.15, 0.3)], (0.0, 1.0));
+        assert_eq!(v, vec![(0.0, 0.1), (0.3, 0.5), (0.6, 1.0)]);
+        assert!(complement(vec![(0.0, 1.0)], (0.2, 0.8)).is_empty());
+    }
+
+    #[test]
+    fn front_interval_splits_at_the_receiver_plane() {
+        let p = DVec3::ZERO;
+        let n = DVec3::Y;
+        let a = DVec3::new(0.0, -1.0, 1.0);
+        let b = DVec3::new(0.0, 3.0, 1.0);
+        assert_eq!(front_interval(p, n, a, b), Some((0.25, 1.0)));
+        assert_eq!(front_interval(p, -n, a, b), Some((0.0, 0.25)));
+        assert_eq!(front_interval(p, n, a, a), None);
+    }
+}

@@ -1,0 +1,298 @@
+//! The occluder set: convex primitives, their BVH, and the public queries.
+
+use scanlux_geom::{Bounds3, DVec3};
+
+use crate::bvh::Bvh;
+use crate::primitive::{Primitive, primitives_of_face};
+use crate::source::{SourceGeometry, VisiblePart};
+use crate::tolerance::{COINCIDENCE_REL, scale_of};
+use crate::volume::ConvexVolume;
+use crate::{area, linear, segment};
+
+/// How queries find the polygons to test.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Acceleration {
+    /// Through the bounding volume hierarchy (the normal mode).
+    Bvh,
+    /// Every query tests every polygon: the reference path for benchmarks
+    /// and for tests that check the BVH changes nothing.
+    BruteForce,
+}
+
+/// The scene's opaque polygons, ready for shadow queries.
+///
+/// Polygon index = face id. Faces may be concave or slightly non-planar
+/// (they are split into triangles); degenerate faces block nothing.
+#[derive(Clone, Debug)]
+pub struct Occluders {
+    pub(crate) prims: Vec<Primitive>,
+    /// For each face, the indices of its primitives.
+    pub(crate) face_prims: Vec<Vec<u32>>,
+    /// The faces as given (for plans).
+    pub(crate) faces: Vec<Vec<DVec3>>,
+    bvh: Option<Bvh>,
+    bounds: Bounds3,
+    /// Coordinate scale of the scene in metres (largest |coordinate| or extent).
+    scale: f64,
+}
+
+impl Occluders {
+    /// Builds the occluder set and its BVH from `polygons` (index = face id),
+    /// vertices in metres.
+    pub fn new(polygons: Vec<Vec<DVec3>>) -> Self {
+        Self::with_acceleration(polygons, Acceleration::Bvh)
+    }
+
+    /// As [`Occluders::new`], choosing how queries find candidate polygons.
+    pub fn with_acceleration(polygons: Vec<Vec<DVec3>>, acceleration: Acceleration) -> Self {
+        let bounds =
+            Bounds3::from_points(polygons.iter().flatten().copied().filter(|v| v.is_finite()));
+        let scale = bounds.magnitude().max(bounds.extent().max_element());
+        let tol = COINCIDENCE_REL * scale;
+        let mut prims = Vec::new();
+        let mut face_prims = Vec::with_capacity(polygons.len());
+        for (face, poly) in polygons.iter().enumerate() {
+            let pieces = primitives_of_face(poly, face as u32, tol);
+            let first = prims.len() as u32;
+            face_prims.push((first..first + pieces.len() as u32).collect());
+            prims.extend(pieces);
+        }
+        let bvh = (acceleration == Acceleration::Bvh).then(|| {
+            let boxes: Vec<Bounds3> = prims.iter().map(|p| p.bounds).collect();
+            Bvh::build(&boxes, tol)
+        });
+        Self {
+            prims,
+            face_prims,
+            faces: polygons,
+            bvh,
+            bounds,
+            scale,
+        }
+    }
+
+    /// Number of faces (polygons given to [`Occluders::new`]).
+    pub fn face_count(&self) -> usize {
+        self.faces.len()
+    }
+
+    /// Number of convex primitives after splitting concave faces.
+    pub fn primitive_count(&self) -> usize {
+        self.prims.len()
+    }
+
+    /// Bounding box of all finite vertices (metres).
+    pub fn bounds(&self) -> Bounds3 {
+        self.bounds
+    }
+
+    /// The coincidence tolerance (metres) for a query involving `points`.
+    pub(crate) fn tolerance(&self, points: &[DVec3]) -> f64 {
+        COINCIDENCE_REL * scale_of(points.iter().copied(), self.scale)
+    }
+
+    /// Primitive indices (ascending) that may meet the convex hull of
+    /// `points`, never those of face `ignore`. Brute force: all of them.
+    pub(crate) fn candidates(&self, points: &[DVec3], ignore: Option<u32>, tol: f64) -> Vec<u32> {
+        let keep = |i: u32| Some(self.prims[i as usize].face) != ignore;
+        let Some(bvh) = &self.bvh else {
+            return (0..self.prims.len() as u32).filter(|&i| keep(i)).collect();
+        };
+        let volume = ConvexVolume::from_points(points, tol);
+        let mut out = Vec::new();
+        bvh.for_each_in_volume(&volume, |i| {
+            let prim = &self.prims[i as usize];
+            if keep(i) && volume.may_overlap_polygon(&prim.vertices, prim.normal, points) {
+                out.push(i);
+            }
+        });
+        out.sort_unstable();
+        out
+    }
+
+    /// Is the open segment from receiver `p` (normal `n`) to the point `s`
+    /// free of every face except `ignore`?
+    ///
+    /// False when `s` is not strictly in front of the receiver plane. Hits
+    /// within the coincidence tolerance of either end do not count (a
+    /// receiver lying on a surface is not shadowed by it; a source touching
+    /// a face is not hidden by it), nor do faces containing the segment
+    /// (coplanar). Hits on a polygon's edge count, so light does not leak
+    /// through the shared edges of a closed mesh.
+    pub fn point_visible(&self, p: DVec3, n: DVec3, s: DVec3, ignore: Option<u32>) -> bool {
+        if n.dot(s - p) <= 0.0 {
+            return false;
+        }
+        !self.segment_blocked(p, s, ignore)
+    }
+
+    /// Is the ray from `p` toward `toward` (a direction to a light at
+    /// infinity, any length) free of faces? False when `toward` is not in
+    /// front of the receiver plane.
+    pub fn direction_visible(
+        &self,
+        p: DVec3,
+        n: DVec3,
+        toward: DVec3,
+        ignore: Option<u32>,
+    ) -> bool {
+        if n.dot(toward) <= 0.0 {
+            return false;
+        }
+        let Some(far) = self.far_point(p, toward) else {
+            return true;
+        };
+        !self.segment_blocked(p, far, ignore)
+    }
+
+    /// A point along `p + λ·dir` beyond every face (None for an empty scene).
+    pub(crate) fn far_point(&self, p: DVec3, dir: DVec3) -> Option<DVec3> {
+        if self.prims.is_empty() {
+            return None;
+        }
+        let dir = dir.try_normalize()?;
+        let reach = (self.bounds.union(Bounds3::from_points([p])))
+            .extent()
+            .length();
+        Some(p + dir * (2.0 * reach + 1.0))
+    }
+
+    /// Any primitive (not of face `ignore`) blocking the open segment p→s.
+    pub(crate) fn segment_blocked(&self, p: DVec3, s: DVec3, ignore: Option<u32>) -> bool {
+        let tol = self.tolerance(&[p, s]);
+        let test = |i: u32| {
+            let prim = &self.prims[i as usize];
+            Some(prim.face) != ignore && segment::blocks(prim, p, s, tol)
+        };
+        match &self.bvh {
+            Some(bvh) => bvh.any_on_segment(p, s - p, test),
+            None => (0..self.prims.len() as u32).any(test),
+        }
+    }
+
+    /// The parameter intervals `[t0, t1] ⊆ [0, 1]` of the linear source
+    /// `a + t·(b − a)` that receiver `p` (normal `n`) sees: in front of its
+    /// plane and not hidden by any face except `ignore`. Sorted, disjoint.
+    pub fn linear_visible_intervals(
+        &self,
+        p: DVec3,
+        n: DVec3,
+        a: DVec3,
+        b: DVec3,
+        ignore: Option<u32>,
+    ) -> Vec<(f64, f64)> {
+        match self.visible_part(p, n, &SourceGeometry::Linear { a, b }, ignore) {
+            VisiblePart::Intervals(v) => v,
+            _ => Vec::new(),
+        }
+    }
+
+    /// The visible part of the area source `source` (planar convex polygon,
+    /// counter-clockwise seen from its lit side) from receiver `p` (normal
+    /// `n`): the source clipped to the receiver's front half-space minus the
+    /// shadows of every face except `ignore`, as disjoint convex pieces in
+    /// the source's plane, each with sign `+1.0` and the source's
+    /// orientation, ready for a signed Lambert sum. Empty when `p` is behind
+    /// or in the source's plane.
+    pub fn area_visible_pieces(
+        &self,
+        p: DVec3,
+        n: DVec3,
+        source: &[DVec3],
+        ignore: Option<u32>,
+    ) -> Vec<(Vec<DVec3>, f64)> {
+        match self.visible_part(p, n, &SourceGeometry::Area(source.to_vec()), ignore) {
+            VisiblePart::Pieces(v) => v.into_iter().map(|piece| (piece, 1.0)).collect(),
+            _ => Vec::new(),
+        }
+    }
+
+    /// The part of `source` that receiver `p` (normal `n`) sees past every
+    /// face except `ignore` (see [`VisiblePart`]).
+    pub fn visible_part(
+        &self,
+        p: DVec3,
+        n: DVec3,
+        source: &SourceGeometry,
+        ignore: Option<u32>,
+    ) -> VisiblePart {
+        self.visible_part_from(p, n, source, ignore, None).0
+    }
+
+    /// As [`Occluders::visible_part`], testing only the primitives in
+    /// `list` when given (they must include every primitive that can hide
+    /// the source from `p`, and exclude face `ignore`); also says whether one
+    /// occluder alone hid everything (umbra).
+    pub(crate) fn visible_part_from(
+        &self,
+        p: DVec3,
+        n: DVec3,
+        source: &SourceGeometry,
+        ignore: Option<u32>,
+        list: Option<&[u32]>,
+    ) -> (VisiblePart, bool) {
+        match source {
+            SourceGeometry::Point(s) => {
+                let seen = n.dot(*s - p) > 0.0 && !self.blocked_by(p, *s, ignore, list);
+                (VisiblePart::Whole(seen), false)
+            }
+            SourceGeometry::Directional(toward) => {
+                let seen = n.dot(*toward) > 0.0
+                    && self
+                        .far_point(p, *toward)
+                        .is_none_or(|far| !self.blocked_by(p, far, ignore, list));
+                (VisiblePart::Whole(seen), false)
+            }
+            SourceGeometry::Linear { a, b } => {
+                let (a, b) = (*a, *b);
+                let Some(front) = linear::front_interval(p, n, a, b) else {
+                    return (VisiblePart::Intervals(Vec::new()), false);
+                };
+                let tol = self.tolerance(&[p, a, b]);
+                let owned;
+                let candidates = match list {
+                    Some(l) => l,
+                    None => {
+                        let (fa, fb) = (a + (b - a) * front.0, a + (b - a) * front.1);
+                        owned = self.candidates(&[p, fa, fb], ignore, tol);
+                        &owned
+                    }
+                };
+                let v = linear::visible_intervals(&self.prims, candidates, p, a, b, front, tol);
+                (VisiblePart::Intervals(v.intervals), v.umbra)
+            }
+            SourceGeometry::Area(vertices) => {
+                let mut points = vec![p];
+                points.extend_from_slice(vertices);
+                let tol = self.tolerance(&points);
+                let Some(front) = area::front_part(p, n, vertices, tol) else {
+                    return (VisiblePart::Pieces(Vec::new()), false);
+                };
+                let owned;
+                let candidates = match list {
+                    Some(l) => l,
+                    None => {
+                        let mut hull = vec![p];
+                        hull.extend_from_slice(&front);
+                        owned = self.candidates(&hull, ignore, tol);
+                        &owned
+                    }
+                };
+                let v = area::visible_pieces(&self.prims, candidates, p, &front, tol);
+                (VisiblePart::Pieces(v.pieces), v.umbra)
+            }
+        }
+    }
+
+    /// Is the open segment p→s blocked, testing `list` when given?
+    fn blocked_by(&self, p: DVec3, s: DVec3, ignore: Option<u32>, list: Option<&[u32]>) -> bool {
+        match list {
+            None => self.segment_blocked(p, s, ignore),
+            Some(list) => {
+                let tol = self.tolerance(&[p, s]);
+                list.iter()
+                    .any(|&i| segment::blocks(&self.prims[i as usize], p, s, tol))
+            }
+        }
+    }
+}

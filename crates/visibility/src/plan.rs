@@ -1,0 +1,333 @@
+//! Per-source plans: which faces a source can light, and which occluders
+//! can shadow each of them.
+//!
+//! Built once per source (design §4 step 2), used for every receiver point
+//! on a face:
+//!
+//! - a face no part of the source can light is *unlit*: outside a point
+//!   source's lit cone (I(θ) = 0; tested with the face's bounding sphere),
+//!   the whole source behind or in the face's plane (for a linear source:
+//!   both endpoints), or the face wholly behind an area source's plane;
+//! - a source crossed by the face's plane keeps only its front part for
+//!   that face (the linear source's front parameter interval, the area
+//!   source clipped to the face's front half-space);
+//! - the candidate occluders of a lit face are the primitives that may meet
+//!   the convex hull of the face and the (front part of the) source — every
+//!   ray from a point of the face to a point of the source lies in that
+//!   hull — minus the face's own, those on or behind the face's plane and
+//!   (area sources) those on or behind the source's plane. A face with none
+//!   never runs a shadow test.
+//!
+//! A query whose receiver is not on its face's plan (normal on the other
+//! side, point outside the face's box) falls back to the unplanned path, so
+//! a plan can never change an answer, only skip work.
+
+use scanlux_geom::{Bounds3, DVec3, polygon};
+
+use crate::area;
+use crate::linear;
+use crate::occluders::Occluders;
+use crate::source::{LitCone, SourceGeometry, VisiblePart};
+use crate::stats::{PlanStats, QueryCounters};
+
+/// Candidate lists longer than this are not scanned per query; the query
+/// asks the BVH for the primitives near its own light triangle or pyramid
+/// instead (same answer, fewer primitives for big faces under clutter).
+const LIST_SCAN_MAX: usize = 48;
+
+/// What the plan knows about one face.
+#[derive(Clone, Debug)]
+enum FacePlan {
+    /// No part of the source can light the face.
+    Unlit,
+    /// Lit; `candidates` may shadow it (empty: never shadowed).
+    Lit {
+        normal: DVec3,
+        bounds: Bounds3,
+        candidates: Vec<u32>,
+    },
+    /// Degenerate face: every query takes the unplanned path.
+    Unplanned,
+}
+
+/// The culling plan of one source over every face of an [`Occluders`] set.
+#[derive(Debug)]
+pub struct SourcePlan<'a> {
+    occluders: &'a Occluders,
+    source: SourceGeometry,
+    faces: Vec<FacePlan>,
+    built: PlanStats,
+    counters: QueryCounters,
+}
+
+impl<'a> SourcePlan<'a> {
+    /// Plans `source` for every face of `occluders`. `face_normals[i]` is
+    /// the unit normal of the side of face `i` to be lit (the render turns it
+    /// toward the camera); faces without an entry use their own (Newell)
+    /// normal. `lit_cone`, for point sources, bounds where I(θ) > 0.
+    pub fn new(
+        occluders: &'a Occluders,
+        source: SourceGeometry,
+        face_normals: &[DVec3],
+        lit_cone: Option<LitCone>,
+    ) -> Self {
+        let mut built = PlanStats::default();
+        let faces = (0..occluders.face_count())
+            .map(|i| {
+                let normal = face_normals
+                    .get(i)
+                    .copied()
+                    .or_else(|| polygon::unit_normal(&occluders.faces[i]));
+                plan_face(occluders, i as u32, normal, &source, lit_cone, &mut built)
+            })
+            .collect();
+        Self {
+            occluders,
+            source,
+            faces,
+            built,
+            counters: QueryCounters::default(),
+        }
+    }
+
+    /// The source this plan is for.
+    pub fn source(&self) -> &SourceGeometry {
+        &self.source
+    }
+
+    /// True when the plan found that no part of the source can light `face`.
+    pub fn face_unlit(&self, face: u32) -> bool {
+        matches!(self.faces.get(face as usize), Some(FacePlan::Unlit))
+    }
+
+    /// The candidate occluders (convex primitives) of `face`, if it is lit.
+    pub fn candidate_count(&self, face: u32) -> Option<usize> {
+        match self.faces.get(face as usize) {
+            Some(FacePlan::Lit { candidates, .. }) => Some(candidates.len()),
+            _ => None,
+        }
+    }
+
+    /// The part of the source seen from `p` on face `face` with normal `n`
+    /// (the face's planned side). Same answer as
+    /// [`Occluders::visible_part`] with `ignore = Some(face)`.
+    pub fn visible_part(&self, face: u32, p: DVec3, n: DVec3) -> VisiblePart {
+        QueryCounters::bump(&self.counters.queries);
+        let occ = self.occluders;
+        let fallback = || {
+            QueryCounters::bump(&self.counters.fallback);
+            occ.visible_part(p, n, &self.source, Some(face))
+        };
+        let Some(plan) = self.faces.get(face as usize) else {
+            return fallback();
+        };
+        match plan {
+            FacePlan::Unplanned => fallback(),
+            FacePlan::Unlit => {
+                QueryCounters::bump(&self.counters.unlit);
+                dark(&self.source)
+            }
+            FacePlan::Lit {
+                normal,
+                bounds,
+                candidates,
+            } => {
+                if normal.dot(n) <= 0.0 || !bounds.overlaps(&Bounds3::from_points([p])) {
+                    return fallback();
+                }
+                if candidates.is_empty() {
+                    QueryCounters::bump(&self.counters.unoccluded);
+                    return unoccluded(occ, p, n, &self.source);
+                }
+                let list = (candidates.len() <= LIST_SCAN_MAX).then_some(candidates.as_slice());
+                let (part, umbra) = occ.visible_part_from(p, n, &self.source, Some(face), list);
+                if umbra {
+                    QueryCounters::bump(&self.counters.umbra);
+                } else {
+                    QueryCounters::bump(&self.counters.exact);
+                }
+                part
+            }
+        }
+    }
+
+    /// The counts so far (face decisions and queries).
+    pub fn stats(&self) -> PlanStats {
+        let c = &self.counters;
+        PlanStats {
+            queries: QueryCounters::read(&c.queries),
+            queries_unlit: QueryCounters::read(&c.unlit),
+            queries_unoccluded: QueryCounters::read(&c.unoccluded),
+            queries_umbra: QueryCounters::read(&c.umbra),
+            queries_exact: QueryCounters::read(&c.exact),
+            queries_fallback: QueryCounters::read(&c.fallback),
+            ..self.built
+        }
+    }
+}
+
+/// "Nothing seen", in the source's shape.
+fn dark(source: &SourceGeometry) -> VisiblePart {
+    match source {
+        SourceGeometry::Point(_) | SourceGeometry::Directional(_) => VisiblePart::Whole(false),
+        SourceGeometry::Linear { .. } => VisiblePart::Intervals(Vec::new()),
+        SourceGeometry::Area(_) => VisiblePart::Pieces(Vec::new()),
+    }
+}
+
+/// What `p` sees with no occluder at all (the receiver plane still clips).
+fn unoccluded(occ: &Occluders, p: DVec3, n: DVec3, source: &SourceGeometry) -> VisiblePart {
+    match source {
+        SourceGeometry::Point(s) => VisiblePart::Whole(n.dot(*s - p) > 0.0),
+        SourceGeometry::Directional(d) => VisiblePart::Whole(n.dot(*d) > 0.0),
+        SourceGeometry::Linear { a, b } => {
+            VisiblePart::Intervals(linear::front_interval(p, n, *a, *b).into_iter().collect())
+        }
+        SourceGeometry::Area(v) => {
+            let mut pts = vec![p];
+            pts.extend_from_slice(v);
+            let tol = occ.tolerance(&pts);
+            VisiblePart::Pieces(area::front_part(p, n, v, tol).into_iter().collect())
+        }
+    }
+}
+
+fn plan_face(
+    occ: &Occluders,
+    face: u32,
+    normal: Option<DVec3>,
+    source: &SourceGeometry,
+    lit_cone: Option<LitCone>,
+    stats: &mut PlanStats,
+) -> FacePlan {
+    stats.faces += 1;
+    let verts = &occ.faces[face as usize];
+    let Some(normal) = normal.and_then(|n| n.try_normalize()) else {
+        return FacePlan::Unplanned;
+    };
+    if occ.face_prims[face as usize].is_empty() {
+        return FacePlan::Unplanned;
+    }
+    let f0 = verts[0];
+    let mut points: Vec<DVec3> = verts.clone();
+    let source_points: Vec<DVec3> = match source {
+        SourceGeometry::Point(s) => vec![*s],
+        SourceGeometry::Linear { a, b } => vec![*a, *b],
+        SourceGeometry::Area(v) => v.clone(),
+        SourceGeometry::Directional(_) => Vec::new(),
+    };
+    points.extend_from_slice(&source_points);
+    let tol = occ.tolerance(&points);
+    let face_dist = |x: DVec3| normal.dot(x - f0);
+    // The face's extent from its own plane (non-planar faces within tol).
+    let face_box = Bounds3::from_points(verts.iter().copied());
+    let padded = Bounds3 {
+        min: face_box.min - DVec3::splat(tol),
+        max: face_box.max + DVec3::splat(tol),
+    };
+    let hull_source: Vec<DVec3> = match source {
+        SourceGeometry::Point(s) => {
+            if face_dist(*s) <= tol {
+                stats.faces_source_behind += 1;
+                return FacePlan::Unlit;
+            }
+            if let Some(cone) = lit_cone {
+                if outside_cone(verts, *s, cone) {
+                    stats.faces_outside_cone += 1;
+                    return FacePlan::Unlit;
+                }
+            }
+            vec![*s]
+        }
+        SourceGeometry::Linear { a, b } => {
+            let (da, db) = (face_dist(*a), face_dist(*b));
+            if da <= tol && db <= tol {
+                stats.faces_source_behind += 1;
+                return FacePlan::Unlit;
+            }
+            if (da > tol) != (db > tol) {
+                stats.faces_source_split += 1;
+            }
+            // The front part, widened to the tolerance so the hull holds it
+            // for every point of a face that is planar only within tol.
+            match linear::front_interval(f0 - normal * tol, normal, *a, *b) {
+                Some((t0, t1)) => vec![*a + (*b - *a) * t0, *a + (*b - *a) * t1],
+                None => vec![*a, *b],
+            }
+        }
+        SourceGeometry::Area(v) => {
+            let Some(ns) = polygon::unit_normal(v) else {
+                return FacePlan::Unplanned;
+            };
+            if verts.iter().all(|&x| ns.dot(x - v[0]) <= tol) {
+                stats.faces_behind_source += 1;
+                return FacePlan::Unlit;
+            }
+            if v.iter().all(|&x| face_dist(x) <= 0.0) {
+                stats.faces_source_behind += 1;
+                return FacePlan::Unlit;
+            }
+            let front = polygon::clip_to_front(v, f0 - normal * tol, normal);
+            if front.len() < v.len() || front != *v {
+                stats.faces_source_split += 1;
+            }
+            if front.len() >= 3 { front } else { v.clone() }
+        }
+        SourceGeometry::Directional(d) => {
+            let Some(dir) = d.try_normalize() else {
+                return FacePlan::Unplanned;
+            };
+            if normal.dot(dir) <= 0.0 {
+                stats.faces_source_behind += 1;
+                return FacePlan::Unlit;
+            }
+            match occ.far_point(f0, dir) {
+                Some(far) => verts.iter().map(|&x| x + (far - f0)).collect(),
+                None => Vec::new(),
+            }
+        }
+    };
+    let mut hull = verts.clone();
+    hull.extend_from_slice(&hull_source);
+    let area_plane = match source {
+        SourceGeometry::Area(v) => polygon::unit_normal(v).map(|ns| (ns, v[0])),
+        _ => None,
+    };
+    let candidates: Vec<u32> = occ
+        .candidates(&hull, Some(face), tol)
+        .into_iter()
+        .filter(|&i| {
+            let prim = &occ.prims[i as usize];
+            // On or behind the face's plane: cannot meet the open hull.
+            let in_front = prim.vertices.iter().any(|&x| face_dist(x) > tol);
+            // On or behind an area source's plane: beyond every ray.
+            let before_source = area_plane
+                .is_none_or(|(ns, s0)| prim.vertices.iter().any(|&x| ns.dot(x - s0) > tol));
+            in_front && before_source
+        })
+        .collect();
+    stats.candidate_occluders += candidates.len() as u64;
+    if candidates.is_empty() {
+        stats.faces_without_occluders += 1;
+    }
+    FacePlan::Lit {
+        normal,
+        bounds: padded,
+        candidates,
+    }
+}
+
+/// True when the face's bounding sphere lies wholly outside the lit cone
+/// of a point source at `s` (so I(θ) = 0 toward every point of the face).
+fn outside_cone(verts: &[DVec3], s: DVec3, cone: LitCone) -> bool {
+    let c = polygon::centroid(verts);
+    let r = verts.iter().map(|&v| (v - c).length()).fold(0.0, f64::max);
+    let d = c - s;
+    let dist = d.length();
+    if dist <= r {
+        return false; // the source is inside the sphere
+    }
+    let angle = scanlux_geom::angle_between(cone.axis, d);
+    let spread = (r / dist).asin();
+    angle - spread >= cone.half_angle
+}

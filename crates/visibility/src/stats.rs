@@ -1,0 +1,116 @@
+//! Counters of the work culling saved, for a `--stats` report.
+
+use std::fmt;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// What a [`SourcePlan`](crate::SourcePlan) decided and how its queries went.
+///
+/// Face counts are fixed when the plan is built; query counts grow as the
+/// plan is used (from any thread; totals do not depend on the thread count).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct PlanStats {
+    /// Faces planned.
+    pub faces: u64,
+    /// Faces outside a point source's lit cone (I(θ) = 0 toward all of it).
+    pub faces_outside_cone: u64,
+    /// Faces with the whole source behind (or in) their plane.
+    pub faces_source_behind: u64,
+    /// Faces wholly behind (or in) an area source's plane.
+    pub faces_behind_source: u64,
+    /// Faces whose plane splits a linear (or area) source: only the front
+    /// part is kept for them.
+    pub faces_source_split: u64,
+    /// Lit faces with no candidate occluder: they never run a shadow query.
+    pub faces_without_occluders: u64,
+    /// Sum over lit faces of their candidate occluders (convex primitives).
+    pub candidate_occluders: u64,
+    /// Visibility queries asked of the plan.
+    pub queries: u64,
+    /// Queries answered "dark" because their face is unlit.
+    pub queries_unlit: u64,
+    /// Queries answered "fully visible" because their face has no candidate.
+    pub queries_unoccluded: u64,
+    /// Queries found dark by one occluder hiding the whole source (umbra).
+    pub queries_umbra: u64,
+    /// Queries that ran the exact interval or polygon computation.
+    pub queries_exact: u64,
+    /// Queries not on their face's plan (other side, outside the face's
+    /// box) and answered by the unplanned path.
+    pub queries_fallback: u64,
+}
+
+impl PlanStats {
+    /// Fraction of queries that needed no shadow computation at all
+    /// (unlit or unoccluded face), in [0, 1] (0 with no queries).
+    pub fn fraction_culled(&self) -> f64 {
+        if self.queries == 0 {
+            0.0
+        } else {
+            (self.queries_unlit + self.queries_unoccluded) as f64 / self.queries as f64
+        }
+    }
+
+    /// Adds another plan's counts (for totals over sources).
+    #[must_use]
+    pub fn merged(self, o: Self) -> Self {
+        Self {
+            faces: self.faces + o.faces,
+            faces_outside_cone: self.faces_outside_cone + o.faces_outside_cone,
+            faces_source_behind: self.faces_source_behind + o.faces_source_behind,
+            faces_behind_source: self.faces_behind_source + o.faces_behind_source,
+            faces_source_split: self.faces_source_split + o.faces_source_split,
+            faces_without_occluders: self.faces_without_occluders + o.faces_without_occluders,
+            candidate_occluders: self.candidate_occluders + o.candidate_occluders,
+            queries: self.queries + o.queries,
+            queries_unlit: self.queries_unlit + o.queries_unlit,
+            queries_unoccluded: self.queries_unoccluded + o.queries_unoccluded,
+            queries_umbra: self.queries_umbra + o.queries_umbra,
+            queries_exact: self.queries_exact + o.queries_exact,
+            queries_fallback: self.queries_fallback + o.queries_fallback,
+        }
+    }
+}
+
+impl fmt::Display for PlanStats {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(f, "faces planned            {}", self.faces)?;
+        writeln!(f, "  outside lit cone       {}", self.faces_outside_cone)?;
+        writeln!(f, "  source behind face     {}", self.faces_source_behind)?;
+        writeln!(f, "  face behind source     {}", self.faces_behind_source)?;
+        writeln!(f, "  source split by plane  {}", self.faces_source_split)?;
+        writeln!(
+            f,
+            "  no candidate occluder  {}",
+            self.faces_without_occluders
+        )?;
+        writeln!(f, "  candidate occluders    {}", self.candidate_occluders)?;
+        writeln!(f, "queries                  {}", self.queries)?;
+        writeln!(f, "  unlit face             {}", self.queries_unlit)?;
+        writeln!(f, "  unoccluded face        {}", self.queries_unoccluded)?;
+        writeln!(f, "  umbra (one occluder)   {}", self.queries_umbra)?;
+        writeln!(f, "  exact computation      {}", self.queries_exact)?;
+        writeln!(f, "  off-plan fallback      {}", self.queries_fallback)?;
+        write!(f, "culled fraction          {:.4}", self.fraction_culled())
+    }
+}
+
+/// Thread-safe query counters inside a plan.
+#[derive(Debug, Default)]
+pub(crate) struct QueryCounters {
+    pub queries: AtomicU64,
+    pub unlit: AtomicU64,
+    pub unoccluded: AtomicU64,
+    pub umbra: AtomicU64,
+    pub exact: AtomicU64,
+    pub fallback: AtomicU64,
+}
+
+impl QueryCounters {
+    pub fn bump(counter: &AtomicU64) {
+        counter.fetch_add(1, Ordering::Relaxed);
+    }
+
+    pub fn read(counter: &AtomicU64) -> u64 {
+        counter.load(Ordering::Relaxed)
+    }
+}

@@ -1,0 +1,184 @@
+//! Convex query volumes: the light triangle, the pyramid from a receiver to an
+//! area source, the convex hull of a face and a source.
+//!
+//! A volume is kept as its bounding box plus a set of *supporting planes*
+//! (planes with every point of the set on their inner side). Any set of
+//! supporting planes bounds a convex region containing the hull, so the
+//! rejection tests below are conservative: they never drop a polygon that
+//! meets the hull, and may keep a few that do not (the exact visibility code
+//! then finds they hide nothing).
+//!
+//! The planes are found by brute force: every plane through three of the
+//! points, plus for flat sets the planes through two points perpendicular to
+//! a three-point plane, kept when they support the set. That is cubic in the
+//! point count, which is why sets above [`MAX_HULL_POINTS`] keep only
+//! their box.
+
+use crate::tolerance::MAX_HULL_POINTS;
+use scanlux_geom::{Bounds3, DVec3};
+
+/// A convex region given by its box and outward supporting planes.
+#[derive(Clone, Debug)]
+pub(crate) struct ConvexVolume {
+    /// Bounding box, grown by `tol`.
+    pub bounds: Bounds3,
+    /// (outward unit normal, point on plane).
+    planes: Vec<(DVec3, DVec3)>,
+    /// Coincidence tolerance in metres.
+    tol: f64,
+}
+
+impl ConvexVolume {
+    /// The convex hull of `points` (conservatively), with coincidence
+    /// tolerance `tol` metres.
+    pub fn from_points(points: &[DVec3], tol: f64) -> Self {
+        let b = Bounds3::from_points(points.iter().copied());
+        let bounds = Bounds3 {
+            min: b.min - DVec3::splat(tol),
+            max: b.max + DVec3::splat(tol),
+        };
+        let mut planes = Vec::new();
+        let n = points.len();
+        if n <= MAX_HULL_POINTS {
+            let mut consider = |normal: DVec3, at: DVec3| {
+                let Some(normal) = normal.try_normalize() else {
+                    return;
+                };
+                let mut max = f64::NEG_INFINITY;
+                let mut min = f64::INFINITY;
+                for &q in points {
+                    let d = normal.dot(q - at);
+                    max = max.max(d);
+                    min = min.min(d);
+                }
+                if max <= tol {
+                    planes.push((normal, at));
+                }
+                if min >= -tol {
+                    planes.push((-normal, at));
+                }
+            };
+            for i in 0..n {
+                for j in i + 1..n {
+                    for k in j + 1..n {
+                        let (a, b, c) = (points[i], points[j], points[k]);
+                        let normal = (b - a).cross(c - a);
+                        if normal.length_squared() == 0.0 {
+                            continue;
+                        }
+                        consider(normal, a);
+                        // Side planes of a flat set: through an edge,
+                        // perpendicular to the three-point plane.
+                        consider((b - a).cross(normal), a);
+                        consider((c - b).cross(normal), b);
+                        consider((a - c).cross(normal), c);
+                    }
+                }
+            }
+            dedup_planes(&mut planes);
+        }
+        Self {
+            bounds,
+            planes,
+            tol,
+        }
+    }
+
+    /// False when the box `b` certainly does not meet the volume.
+    pub fn may_overlap_box(&self, b: &Bounds3) -> bool {
+        if !self.bounds.overlaps(b) {
+            return false;
+        }
+        self.planes.iter().all(|&(n, at)| {
+            // The box corner furthest inside (against the outward normal).
+            let corner = DVec3::new(
+                if n.x > 0.0 { b.min.x } else { b.max.x },
+                if n.y > 0.0 { b.min.y } else { b.max.y },
+                if n.z > 0.0 { b.min.z } else { b.max.z },
+            );
+            n.dot(corner - at) <= self.tol
+        })
+    }
+
+    /// False when the convex polygon (with unit `normal`) certainly does not
+    /// meet the volume; `points` are the volume's own defining points, used
+    /// for the polygon-plane separating test.
+    pub fn may_overlap_polygon(&self, vertices: &[DVec3], normal: DVec3, points: &[DVec3]) -> bool {
+        let b = Bounds3::from_points(vertices.iter().copied());
+        if !self.bounds.overlaps(&b) {
+            return false;
+        }
+        for &(n, at) in &self.planes {
+            if vertices.iter().all(|&v| n.dot(v - at) > self.tol) {
+                return false;
+            }
+        }
+        // The polygon's own plane separates when every point of the set is
+        // strictly on one side of it.
+        let o = vertices[0];
+        let above = points.iter().all(|&q| normal.dot(q - o) > self.tol);
+        let below = points.iter().all(|&q| normal.dot(q - o) < -self.tol);
+        !(above || below)
+    }
+}
+
+/// Removes planes that repeat an earlier one (same normal, same offset).
+fn dedup_planes(planes: &mut Vec<(DVec3, DVec3)>) {
+    let mut kept: Vec<(DVec3, DVec3)> = Vec::with_capacity(planes.len());
+    for &(n, at) in planes.iter() {
+        let dup = kept.iter().any(|&(m, bt)| {
+            n.dot(m) > 1.0 - 1e-15 && m.dot(at - bt).abs() <= f64::EPSILON * at.abs().max_element()
+        });
+        if !dup {
+            kept.push((n, at));
+        }
+    }
+    *planes = kept;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tri(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> Vec<DVec3> {
+        vec![DVec3::from(a), DVec3::from(b), DVec3::from(c)]
+    }
+
+    #[test]
+    fn flat_triangle_volume_rejects_polygons_beside_it() {
+        let t = tri([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]);
+        let v = ConvexVolume::from_points(&t, 1e-12);
+        // A vertical square crossing the triangle.
+        let crossing = vec![
+            DVec3::new(0.2, -1.0, -1.0),
+            DVec3::new(0.2, 2.0, -1.0),
+            DVec3::new(0.2, 2.0, 1.0),
+            DVec3::new(0.2, -1.0, 1.0),
+        ];
+        assert!(v.may_overlap_polygon(&crossing, DVec3::X, &t));
+        // Same square moved beyond the hypotenuse (x + y > 1 everywhere
+        // inside the box of the triangle's region is not enough: shift it).
+        let beside: Vec<DVec3> = crossing
+            .iter()
+            .map(|&p| p + DVec3::new(0.0, 3.0, 0.0))
+            .collect();
+        assert!(!v.may_overlap_polygon(&beside, DVec3::X, &t));
+        // A polygon above the plane.
+        let above: Vec<DVec3> = t.iter().map(|&p| p + DVec3::new(0.0, 0.0, 0.5)).collect();
+        assert!(!v.may_overlap_polygon(&above, DVec3::Z, &t));
+        // A small triangle just past the hypotenuse, inside the bounding box.
+        let past = tri([0.9, 0.9, -0.1], [0.95, 0.9, 0.1], [0.9, 0.95, 0.1]);
+        let n = scanlux_geom::polygon::unit_normal(&past).unwrap();
+        assert!(!v.may_overlap_polygon(&past, n, &t));
+    }
+
+    #[test]
+    fn box_test_rejects_boxes_outside_a_tetrahedron_face() {
+        let pts = vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z];
+        let v = ConvexVolume::from_points(&pts, 1e-12);
+        let inside = Bounds3::from_points([DVec3::splat(0.1), DVec3::splat(0.2)]);
+        let outside = Bounds3::from_points([DVec3::splat(0.8), DVec3::splat(0.9)]);
+        assert!(v.may_overlap_box(&inside));
+        assert!(!v.may_overlap_box(&outside));
+    }
+}

@@ -1,0 +1,249 @@
+//! Brute-force oracles and random scenes, written independently of the
+//! crate: they share no code with it (their own ray–polygon test with an
+//! even-odd point-in-polygon rule, their own sampling).
+
+#![allow(dead_code)]
+
+use scanlux_geom::{DVec2, DVec3};
+
+/// SplitMix64: a tiny deterministic generator, so tests need no dependency.
+pub struct Rng(u64);
+
+impl Rng {
+    pub fn new(seed: u64) -> Self {
+        Self(seed)
+    }
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    /// Uniform in [0, 1).
+    pub fn f(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.f()
+    }
+    pub fn vec_in(&mut self, lo: DVec3, hi: DVec3) -> DVec3 {
+        DVec3::new(
+            self.range(lo.x, hi.x),
+            self.range(lo.y, hi.y),
+            self.range(lo.z, hi.z),
+        )
+    }
+    pub fn unit(&mut self) -> DVec3 {
+        loop {
+            let v = self.vec_in(DVec3::splat(-1.0), DVec3::splat(1.0));
+            let l = v.length();
+            if l > 0.1 && l <= 1.0 {
+                return v / l;
+            }
+        }
+    }
+}
+
+/// Does the ray `p + u·(q − p)`, `u ∈ (U_EPS, 1 − U_EPS)`, cross the planar
+/// polygon (concave allowed)? Plane intersection, then even-odd crossing
+/// count in the plane's dominant-axis projection.
+pub fn ray_hits_polygon(p: DVec3, q: DVec3, poly: &[DVec3]) -> bool {
+    /// Ends of the oracle's open segment, as a fraction of its length.
+    const U_EPS: f64 = 1e-13;
+    let mut normal = DVec3::ZERO;
+    for i in 1..poly.len() - 1 {
+        normal += (poly[i] - poly[0]).cross(poly[i + 1] - poly[0]);
+    }
+    let d = q - p;
+    let denom = normal.dot(d);
+    if denom == 0.0 {
+        return false;
+    }
+    let u = normal.dot(poly[0] - p) / denom;
+    if u <= U_EPS || u >= 1.0 - U_EPS {
+        return false;
+    }
+    let x = p + d * u;
+    let axis = normal.abs().max_position();
+    let proj = |v: DVec3| match axis {
+        0 => DVec2::new(v.y, v.z),
+        1 => DVec2::new(v.z, v.x),
+        _ => DVec2::new(v.x, v.y),
+    };
+    let xp = proj(x);
+    let mut inside = false;
+    let k = poly.len();
+    for i in 0..k {
+        let a = proj(poly[i]);
+        let b = proj(poly[(i + 1) % k]);
+        if (a.y > xp.y) != (b.y > xp.y) {
+            let xi = a.x + (xp.y - a.y) / (b.y - a.y) * (b.x - a.x);
+            if xp.x < xi {
+                inside = !inside;
+            }
+        }
+    }
+    inside
+}
+
+/// Brute-force visibility of point `q` from receiver `p` with normal `n`.
+pub fn sees(p: DVec3, n: DVec3, q: DVec3, polys: &[Vec<DVec3>], ignore: Option<usize>) -> bool {
+    if n.dot(q - p) <= 0.0 {
+        return false;
+    }
+    !polys
+        .iter()
+        .enumerate()
+        .any(|(i, poly)| Some(i) != ignore && ray_hits_polygon(p, q, poly))
+}
+
+/// The oracle's visible intervals of `a + t(b − a)`: `samples + 1` equally
+/// spaced samples, every change of visibility between neighbours located by
+/// bisection to 1e-14.
+pub fn oracle_intervals(
+    p: DVec3,
+    n: DVec3,
+    a: DVec3,
+    b: DVec3,
+    polys: &[Vec<DVec3>],
+    samples: usize,
+) -> Vec<(f64, f64)> {
+    let vis = |t: f64| sees(p, n, a + (b - a) * t, polys, None);
+    let mut out = Vec::new();
+    let mut prev = vis(0.0);
+    let mut start = if prev { Some(0.0) } else { None };
+    for k in 1..=samples {
+        let t = k as f64 / samples as f64;
+        let now = vis(t);
+        if now != prev {
+            let (mut lo, mut hi) = ((k - 1) as f64 / samples as f64, t);
+            while hi - lo > 1e-14 {
+                let mid = 0.5 * (lo + hi);
+                if vis(mid) == prev {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            let edge = 0.5 * (lo + hi);
+            if now {
+                start = Some(edge);
+            } else if let Some(s) = start.take() {
+                out.push((s, edge));
+            }
+            prev = now;
+        }
+    }
+    if let Some(s) = start {
+        out.push((s, 1.0));
+    }
+    out
+}
+
+pub fn total_length(iv: &[(f64, f64)]) -> f64 {
+    iv.iter().map(|(a, b)| b - a).sum()
+}
+
+/// Shortest interval or gap of a sorted interval list within [0, 1].
+pub fn shortest_feature(iv: &[(f64, f64)]) -> f64 {
+    let mut m = f64::INFINITY;
+    for (i, &(a, b)) in iv.iter().enumerate() {
+        m = m.min(b - a);
+        if i > 0 {
+            m = m.min(a - iv[i - 1].1);
+        }
+    }
+    m
+}
+
+/// A random triangle with centre in the box and size in [smin, smax].
+pub fn random_triangle(rng: &mut Rng, lo: DVec3, hi: DVec3, smin: f64, smax: f64) -> Vec<DVec3> {
+    let c = rng.vec_in(lo, hi);
+    let s = rng.range(smin, smax);
+    (0..3).map(|_| c + rng.unit() * s).collect()
+}
+
+/// The parallelogram `o + u·e1 + v·e2`, u, v ∈ [0, 1].
+#[derive(Clone, Copy, Debug)]
+pub struct Parallelogram {
+    pub o: DVec3,
+    pub e1: DVec3,
+    pub e2: DVec3,
+}
+
+impl Parallelogram {
+    /// Its vertices in the order o, o+e1, o+e1+e2, o+e2.
+    pub fn vertices(&self) -> Vec<DVec3> {
+        vec![
+            self.o,
+            self.o + self.e1,
+            self.o + self.e1 + self.e2,
+            self.o + self.e2,
+        ]
+    }
+}
+
+/// The oracle's visible area of the parallelogram `o + u·e1 + v·e2`
+/// (u, v ∈ [0, 1]) seen from `p` (normal `n`), by adaptive 2-D sampling:
+/// a `base`×`base` grid, cells split while their five samples (corners and
+/// centre) disagree, to `depth` levels. Returns (area, bound): cells still
+/// mixed at the last level count their sampled fraction and add their area
+/// to the error bound. `weight(cell)` turns a cell (4 corners) into the
+/// quantity integrated (its area for geometry, its exact kernel for light).
+pub fn oracle_area(
+    p: DVec3,
+    n: DVec3,
+    source: &Parallelogram,
+    polys: &[Vec<DVec3>],
+    base: usize,
+    depth: u32,
+    weight: &dyn Fn(&[DVec3; 4]) -> f64,
+) -> (f64, f64) {
+    let Parallelogram { o, e1, e2 } = *source;
+    let at = |u: f64, v: f64| o + e1 * u + e2 * v;
+    let vis = |u: f64, v: f64| sees(p, n, at(u, v), polys, None);
+    let mut total = 0.0;
+    let mut bound = 0.0;
+    let h = 1.0 / base as f64;
+    let mut stack: Vec<(f64, f64, f64, u32)> = Vec::new();
+    for i in 0..base {
+        for j in 0..base {
+            stack.push((i as f64 * h, j as f64 * h, h, 0));
+        }
+    }
+    while let Some((u, v, s, d)) = stack.pop() {
+        let samples = [
+            vis(u, v),
+            vis(u + s, v),
+            vis(u + s, v + s),
+            vis(u, v + s),
+            vis(u + 0.5 * s, v + 0.5 * s),
+        ];
+        let seen = samples.iter().filter(|&&x| x).count();
+        let cell = [at(u, v), at(u + s, v), at(u + s, v + s), at(u, v + s)];
+        if seen == 5 {
+            total += weight(&cell);
+        } else if seen == 0 {
+        } else if d < depth {
+            let hs = 0.5 * s;
+            stack.push((u, v, hs, d + 1));
+            stack.push((u + hs, v, hs, d + 1));
+            stack.push((u, v + hs, hs, d + 1));
+            stack.push((u + hs, v + hs, hs, d + 1));
+        } else {
+            let w = weight(&cell);
+            total += w * seen as f64 / 5.0;
+            bound += w.abs();
+        }
+    }
+    (total, bound)
+}
+
+pub fn poly_area(poly: &[DVec3]) -> f64 {
+    let mut s = DVec3::ZERO;
+    for i in 1..poly.len().saturating_sub(1) {
+        s += (poly[i] - poly[0]).cross(poly[i + 1] - poly[0]);
+    }
+    0.5 * s.length()
+}
