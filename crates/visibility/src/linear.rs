@@ -77,6 +77,14 @@ pub(crate) fn visible_intervals(
     let mut hidden: Vec<(f64, f64)> = Vec::new();
     for &i in candidates {
         let prim = &prims[i as usize];
+        // A plane through the receiver only holds rays, never crosses them
+        // (the receiver-on-a-surface rule); a plane holding the whole source
+        // only holds the rays' ends.
+        if prim.distance(p).abs() <= tol
+            || (prim.distance(a).abs() <= tol && prim.distance(b).abs() <= tol)
+        {
+            continue;
+        }
         let Some((x1, x2)) = chord(prim, p, unit, tol) else {
             continue;
         };

@@ -110,7 +110,9 @@ impl<'a> SourcePlan<'a> {
 
     /// The part of the source seen from `p` on face `face` with normal `n`
     /// (the face's planned side). Same answer as
-    /// [`Occluders::visible_part`] with `ignore = Some(face)`.
+    /// [`Occluders::visible_part`] with `ignore = Some(face)`, except that
+    /// a face outside a point source's lit cone is reported dark (no light
+    /// arrives there, whatever the geometry).
     pub fn visible_part(&self, face: u32, p: DVec3, n: DVec3) -> VisiblePart {
         QueryCounters::bump(&self.counters.queries);
         let occ = self.occluders;

@@ -247,3 +247,98 @@ pub fn poly_area(poly: &[DVec3]) -> f64 {
     }
     0.5 * s.length()
 }
+
+/// The six faces of the box [lo, hi], outward counter-clockwise.
+pub fn box_faces(lo: DVec3, hi: DVec3) -> Vec<Vec<DVec3>> {
+    let c = |i: usize| {
+        DVec3::new(
+            if i & 1 == 0 { lo.x } else { hi.x },
+            if i & 2 == 0 { lo.y } else { hi.y },
+            if i & 4 == 0 { lo.z } else { hi.z },
+        )
+    };
+    [
+        [0, 4, 6, 2],
+        [1, 3, 7, 5],
+        [0, 1, 5, 4],
+        [2, 6, 7, 3],
+        [0, 2, 3, 1],
+        [4, 5, 7, 6],
+    ]
+    .iter()
+    .map(|f| f.iter().map(|&i| c(i)).collect())
+    .collect()
+}
+
+/// A room `size` (x, y up, z) with inward-facing walls, floor and ceiling
+/// tiled in `tile`-metre quads, and `clutter` random boxes (tables, cabinets,
+/// shelves) standing on the floor or hanging on walls.
+pub fn room(rng: &mut Rng, size: DVec3, tile: f64, clutter: usize) -> Vec<Vec<DVec3>> {
+    let mut faces = Vec::new();
+    // A tiled rectangle: origin, two edge vectors (the normal is e1 × e2).
+    let mut tiled = |o: DVec3, e1: DVec3, e2: DVec3| {
+        let n1 = (e1.length() / tile).ceil().max(1.0) as usize;
+        let n2 = (e2.length() / tile).ceil().max(1.0) as usize;
+        for i in 0..n1 {
+            for j in 0..n2 {
+                let (u0, u1) = (i as f64 / n1 as f64, (i + 1) as f64 / n1 as f64);
+                let (v0, v1) = (j as f64 / n2 as f64, (j + 1) as f64 / n2 as f64);
+                faces.push(vec![
+                    o + e1 * u0 + e2 * v0,
+                    o + e1 * u1 + e2 * v0,
+                    o + e1 * u1 + e2 * v1,
+                    o + e1 * u0 + e2 * v1,
+                ]);
+            }
+        }
+    };
+    let (x, y, z) = (size.x, size.y, size.z);
+    let ex = DVec3::new(x, 0.0, 0.0);
+    let ey = DVec3::new(0.0, y, 0.0);
+    let ez = DVec3::new(0.0, 0.0, z);
+    tiled(DVec3::ZERO, ez, ex); // floor, normal +y
+    tiled(ey, ex, ez); // ceiling, normal −y
+    tiled(DVec3::ZERO, ex, ey); // wall z = 0, normal +z
+    tiled(ez, ey, ex); // wall z = z, normal −z
+    tiled(DVec3::ZERO, ey, ez); // wall x = 0, normal +x
+    tiled(ex, ez, ey); // wall x = x, normal −x
+    for _ in 0..clutter {
+        let w = rng.range(0.2, 1.2);
+        let d = rng.range(0.2, 1.0);
+        let h = rng.range(0.3, 1.8);
+        let cx = rng.range(0.2, x - 0.2 - w);
+        let cz = rng.range(0.2, z - 0.2 - d);
+        let base = if rng.f() < 0.3 {
+            rng.range(0.5, 1.5)
+        } else {
+            0.0
+        };
+        faces.extend(box_faces(
+            DVec3::new(cx, base, cz),
+            DVec3::new(cx + w, (base + h).min(y - 0.3), cz + d),
+        ));
+    }
+    faces
+}
+
+/// A point strictly inside face `poly` (convex), from random barycentrics.
+pub fn point_on(rng: &mut Rng, poly: &[DVec3]) -> DVec3 {
+    let k = 1 + (rng.next_u64() as usize) % (poly.len() - 2);
+    let (a, b, c) = (poly[0], poly[k], poly[k + 1]);
+    let (mut u, mut v) = (rng.range(0.01, 0.99), rng.range(0.01, 0.99));
+    if u + v > 0.98 {
+        u = 0.98 - u * 0.5;
+        v = 0.98 - u - 0.005;
+        v = v.max(0.005);
+    }
+    a + (b - a) * u + (c - a) * v
+}
+
+/// Newell unit normal of a polygon.
+pub fn normal_of(poly: &[DVec3]) -> DVec3 {
+    let mut s = DVec3::ZERO;
+    for i in 1..poly.len() - 1 {
+        s += (poly[i] - poly[0]).cross(poly[i + 1] - poly[0]);
+    }
+    s.normalize()
+}

@@ -1,0 +1,147 @@
+//! Culling never changes the answer: plans against the unplanned path,
+//! BVH against brute force, in rooms with clutter.
+
+mod common;
+
+use common::*;
+use scanlux_geom::{DVec3, polygon};
+use scanlux_visibility::{
+    Acceleration, LitCone, Occluders, SourceGeometry, SourcePlan, VisiblePart,
+};
+
+/// Answers must agree to rounding.
+const SAME: f64 = 1e-12;
+
+fn assert_same(a: &VisiblePart, b: &VisiblePart, what: &str) {
+    match (a, b) {
+        (VisiblePart::Whole(x), VisiblePart::Whole(y)) => assert_eq!(x, y, "{what}"),
+        (VisiblePart::Intervals(x), VisiblePart::Intervals(y)) => {
+            assert_eq!(x.len(), y.len(), "{what}: {x:?} vs {y:?}");
+            for (p, q) in x.iter().zip(y) {
+                assert!(
+                    (p.0 - q.0).abs() <= SAME && (p.1 - q.1).abs() <= SAME,
+                    "{what}: {x:?} vs {y:?}"
+                );
+            }
+        }
+        (VisiblePart::Pieces(x), VisiblePart::Pieces(y)) => {
+            let ax: f64 = x.iter().map(|p| polygon::area(p)).sum();
+            let ay: f64 = y.iter().map(|p| polygon::area(p)).sum();
+            assert!(
+                (ax - ay).abs() <= SAME * ax.max(1.0),
+                "{what}: area {ax} vs {ay}"
+            );
+        }
+        _ => panic!("{what}: different kinds {a:?} vs {b:?}"),
+    }
+}
+
+fn sources() -> Vec<(SourceGeometry, Option<LitCone>)> {
+    vec![
+        (
+            SourceGeometry::Linear {
+                a: DVec3::new(2.0, 2.85, 3.0),
+                b: DVec3::new(7.0, 2.85, 3.5),
+            },
+            None,
+        ),
+        (
+            SourceGeometry::Area(vec![
+                DVec3::new(4.0, 2.9, 5.0),
+                DVec3::new(5.2, 2.9, 5.0),
+                DVec3::new(5.2, 2.9, 6.0),
+                DVec3::new(4.0, 2.9, 6.0),
+            ]),
+            None,
+        ),
+        (
+            SourceGeometry::Point(DVec3::new(6.0, 2.8, 2.0)),
+            Some(LitCone {
+                axis: DVec3::NEG_Y,
+                half_angle: 50f64.to_radians(),
+            }),
+        ),
+        // A wall-washer: a linear source crossing the planes of the clutter.
+        (
+            SourceGeometry::Linear {
+                a: DVec3::new(0.3, 0.5, 1.0),
+                b: DVec3::new(0.3, 2.5, 7.0),
+            },
+            None,
+        ),
+    ]
+}
+
+#[test]
+fn plans_give_the_same_answers_as_the_unplanned_and_brute_force_paths() {
+    let mut rng = Rng::new(2024);
+    let faces = room(&mut rng, DVec3::new(10.0, 3.0, 8.0), 1.0, 25);
+    let occ = Occluders::new(faces.clone());
+    let brute = Occluders::with_acceleration(faces.clone(), Acceleration::BruteForce);
+    let normals: Vec<DVec3> = faces.iter().map(|f| normal_of(f)).collect();
+    let mut total = scanlux_visibility::PlanStats::default();
+    for (k, (source, cone)) in sources().into_iter().enumerate() {
+        let plan = SourcePlan::new(&occ, source.clone(), &normals, cone);
+        for q in 0..600 {
+            let face = (rng.next_u64() as usize % faces.len()) as u32;
+            let p = point_on(&mut rng, &faces[face as usize]);
+            let n = normals[face as usize];
+            let planned = plan.visible_part(face, p, n);
+            let unplanned = occ.visible_part(p, n, &source, Some(face));
+            let reference = brute.visible_part(p, n, &source, Some(face));
+            let what = format!("source {k} query {q} face {face}");
+            // Outside a lit cone the plan says "dark": no light arrives
+            // (I(θ) = 0) whatever the geometry says.
+            if let (Some(c), SourceGeometry::Point(s)) = (cone, &source) {
+                if planned == VisiblePart::Whole(false) && unplanned == VisiblePart::Whole(true) {
+                    let angle = scanlux_geom::angle_between(c.axis, p - *s);
+                    assert!(angle >= c.half_angle, "{what}: culled inside the cone");
+                    continue;
+                }
+            }
+            assert_same(&planned, &unplanned, &what);
+            assert_same(&planned, &reference, &what);
+        }
+        let s = plan.stats();
+        assert_eq!(s.queries, 600);
+        assert_eq!(
+            s.queries_fallback, 0,
+            "receivers on their faces stay on plan"
+        );
+        assert_eq!(
+            s.queries_unlit + s.queries_unoccluded + s.queries_umbra + s.queries_exact,
+            s.queries
+        );
+        total = total.merged(s);
+    }
+    eprintln!("room with clutter, 4 sources:\n{total}");
+    assert!(total.faces_source_behind > 0 && total.faces_outside_cone > 0);
+    assert!(total.faces_without_occluders > 0 && total.faces_source_split > 0);
+}
+
+#[test]
+fn off_plan_receivers_fall_back_to_the_exact_path() {
+    let mut rng = Rng::new(9);
+    let faces = room(&mut rng, DVec3::new(6.0, 3.0, 5.0), 1.5, 6);
+    let occ = Occluders::new(faces.clone());
+    let source = SourceGeometry::Linear {
+        a: DVec3::new(1.0, 2.8, 2.0),
+        b: DVec3::new(5.0, 2.8, 2.5),
+    };
+    let plan = SourcePlan::new(&occ, source.clone(), &[], None);
+    // The floor tile 0 seen from below (wrong side) and a point off the face.
+    let p = point_on(&mut rng, &faces[0]);
+    let n = normal_of(&faces[0]);
+    assert_same(
+        &plan.visible_part(0, p, -n),
+        &occ.visible_part(p, -n, &source, Some(0)),
+        "flipped",
+    );
+    let off = p + DVec3::new(0.0, 1.0, 0.0);
+    assert_same(
+        &plan.visible_part(0, off, n),
+        &occ.visible_part(off, n, &source, Some(0)),
+        "off",
+    );
+    assert_eq!(plan.stats().queries_fallback, 2);
+}
