@@ -24,7 +24,7 @@
 
 use scanlux_geom::{Bounds3, DVec3, polygon};
 
-use crate::primitive::Primitive;
+use crate::primitive::{Primitive, Primitives};
 use crate::tolerance::SLIVER_AREA_REL;
 
 /// The visible pieces and how they were found.
@@ -52,7 +52,7 @@ type HalfSpace = (DVec3, DVec3);
 
 /// The source minus the shadows of the candidate primitives.
 pub(crate) fn visible_pieces(
-    prims: &[Primitive],
+    prims: &Primitives,
     candidates: &[u32],
     p: DVec3,
     front: &[DVec3],
@@ -63,7 +63,7 @@ pub(crate) fn visible_pieces(
     let mut pieces = vec![front.to_vec()];
     let mut spaces: Vec<HalfSpace> = Vec::new();
     for &i in candidates {
-        let prim = &prims[i as usize];
+        let prim = &prims.get(i);
         if !shadow_half_spaces(prim, p, front, source_normal, tol, &mut spaces) {
             continue;
         }
@@ -111,7 +111,7 @@ pub(crate) fn visible_pieces(
 /// plane, is the shadow of `prim`; false when it casts none (P in its plane,
 /// or the primitive not between P and the source plane).
 fn shadow_half_spaces(
-    prim: &Primitive,
+    prim: &Primitive<'_>,
     p: DVec3,
     front: &[DVec3],
     source_normal: DVec3,

@@ -35,11 +35,11 @@ struct Node {
     count: u32,
 }
 
-/// The hierarchy: nodes plus primitive indices in leaf order.
+/// The hierarchy. Leaves index the primitives in the order returned by
+/// [`Bvh::build`] (the caller stores them in that order).
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Bvh {
     nodes: Vec<Node>,
-    order: Vec<u32>,
 }
 
 struct BuildItem {
@@ -51,7 +51,9 @@ struct BuildItem {
 impl Bvh {
     /// Builds over the boxes `bounds[i]` of primitives `i`, each grown by `pad`
     /// metres so that coincidence-tolerant primitive tests are not cut off.
-    pub fn build(bounds: &[Bounds3], pad: f64) -> Self {
+    /// Returns the hierarchy and the leaf order: leaf entries `k` refer to
+    /// primitive `order[k]`, so the caller must store primitives reordered.
+    pub fn build(bounds: &[Bounds3], pad: f64) -> (Self, Vec<u32>) {
         let mut items: Vec<BuildItem> = bounds
             .iter()
             .enumerate()
@@ -69,15 +71,15 @@ impl Bvh {
             .collect();
         let mut bvh = Self {
             nodes: Vec::with_capacity(2 * items.len().max(1)),
-            order: Vec::with_capacity(items.len()),
         };
+        let mut order = Vec::with_capacity(items.len());
         if !items.is_empty() {
-            bvh.build_node(&mut items);
+            bvh.build_node(&mut items, &mut order);
         }
-        bvh
+        (bvh, order)
     }
 
-    fn build_node(&mut self, items: &mut [BuildItem]) -> usize {
+    fn build_node(&mut self, items: &mut [BuildItem], order: &mut Vec<u32>) -> usize {
         let bounds = items
             .iter()
             .fold(Bounds3::EMPTY, |b, it| b.union(it.bounds));
@@ -94,14 +96,14 @@ impl Bvh {
         };
         match split {
             None => {
-                self.nodes[node].first = self.order.len() as u32;
+                self.nodes[node].first = order.len() as u32;
                 self.nodes[node].count = items.len() as u32;
-                self.order.extend(items.iter().map(|it| it.index));
+                order.extend(items.iter().map(|it| it.index));
             }
             Some(mid) => {
                 let (left, right) = items.split_at_mut(mid);
-                self.build_node(left);
-                let r = self.build_node(right);
+                self.build_node(left, order);
+                let r = self.build_node(right, order);
                 self.nodes[node].first = r as u32;
             }
         }
@@ -125,8 +127,7 @@ impl Bvh {
                 continue;
             }
             if node.count > 0 {
-                let (a, n) = (node.first as usize, node.count as usize);
-                if self.order[a..a + n].iter().any(|&i| hit(i)) {
+                if (node.first..node.first + node.count).any(&mut hit) {
                     return true;
                 }
             } else {
@@ -154,8 +155,7 @@ impl Bvh {
                 continue;
             }
             if node.count > 0 {
-                let (a, n) = (node.first as usize, node.count as usize);
-                self.order[a..a + n].iter().for_each(|&i| f(i));
+                (node.first..node.first + node.count).for_each(&mut f);
             } else {
                 stack[top] = node.first;
                 stack[top + 1] = (index + 1) as u32;
@@ -294,14 +294,14 @@ mod tests {
                 Bounds3::from_points([DVec3::new(x, 0.0, 0.0), DVec3::new(x + 1.0, 1.0, 1.0)])
             })
             .collect();
-        let bvh = Bvh::build(&boxes, 0.0);
+        let (bvh, order) = Bvh::build(&boxes, 0.0);
         assert!(bvh.node_count() > 1);
         let mut seen = vec![false; boxes.len()];
         let found = bvh.any_on_segment(
             DVec3::new(-1.0, 0.5, 0.5),
             DVec3::new(2002.0, 0.0, 0.0),
-            |i| {
-                seen[i as usize] = true;
+            |k| {
+                seen[order[k as usize] as usize] = true;
                 false
             },
         );

@@ -13,7 +13,7 @@
 
 use scanlux_geom::DVec3;
 
-use crate::primitive::Primitive;
+use crate::primitive::{Primitive, Primitives};
 
 /// The visible intervals and how they were found.
 #[derive(Clone, Debug, Default)]
@@ -40,7 +40,7 @@ pub(crate) fn front_interval(p: DVec3, n: DVec3, a: DVec3, b: DVec3) -> Option<(
 /// The visible sub-intervals of `front` given the candidate primitives
 /// `candidates` (indices into `prims`).
 pub(crate) fn visible_intervals(
-    prims: &[Primitive],
+    prims: &Primitives,
     candidates: &[u32],
     p: DVec3,
     a: DVec3,
@@ -60,7 +60,7 @@ pub(crate) fn visible_intervals(
         let mid = a + (b - a) * (0.5 * (front.0 + front.1));
         let blocked = candidates
             .iter()
-            .any(|&i| crate::segment::blocks(&prims[i as usize], p, mid, tol));
+            .any(|&i| crate::segment::blocks(&prims.get(i), p, mid, tol));
         return LinearVisibility {
             intervals: if blocked { Vec::new() } else { vec![front] },
             umbra: blocked,
@@ -76,7 +76,7 @@ pub(crate) fn visible_intervals(
     };
     let mut hidden: Vec<(f64, f64)> = Vec::new();
     for &i in candidates {
-        let prim = &prims[i as usize];
+        let prim = &prims.get(i);
         // A plane through the receiver only holds rays, never crosses them
         // (the receiver-on-a-surface rule); a plane holding the whole source
         // only holds the rays' ends.
@@ -110,7 +110,7 @@ pub(crate) fn visible_intervals(
 
 /// The chord where the convex primitive crosses the plane through `p` with
 /// unit normal `unit`, or None when it does not cross (or lies in it).
-fn chord(prim: &Primitive, p: DVec3, unit: DVec3, tol: f64) -> Option<(DVec3, DVec3)> {
+fn chord(prim: &Primitive<'_>, p: DVec3, unit: DVec3, tol: f64) -> Option<(DVec3, DVec3)> {
     let v = &prim.vertices;
     let d: Vec<f64> = v.iter().map(|&x| unit.dot(x - p)).collect();
     let max = d.iter().copied().fold(f64::NEG_INFINITY, f64::max);

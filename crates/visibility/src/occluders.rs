@@ -3,7 +3,7 @@
 use scanlux_geom::{Bounds3, DVec3};
 
 use crate::bvh::Bvh;
-use crate::primitive::{Primitive, primitives_of_face};
+use crate::primitive::{Primitives, convex_pieces};
 use crate::source::{SourceGeometry, VisiblePart};
 use crate::tolerance::{COINCIDENCE_REL, scale_of};
 use crate::volume::ConvexVolume;
@@ -25,7 +25,7 @@ pub enum Acceleration {
 /// (they are split into triangles); degenerate faces block nothing.
 #[derive(Clone, Debug)]
 pub struct Occluders {
-    pub(crate) prims: Vec<Primitive>,
+    pub(crate) prims: Primitives,
     /// For each face, the indices of its primitives.
     pub(crate) face_prims: Vec<Vec<u32>>,
     /// The faces as given (for plans).
@@ -49,18 +49,25 @@ impl Occluders {
             Bounds3::from_points(polygons.iter().flatten().copied().filter(|v| v.is_finite()));
         let scale = bounds.magnitude().max(bounds.extent().max_element());
         let tol = COINCIDENCE_REL * scale;
-        let mut prims = Vec::new();
-        let mut face_prims = Vec::with_capacity(polygons.len());
+        let mut built = Primitives::default();
         for (face, poly) in polygons.iter().enumerate() {
-            let pieces = primitives_of_face(poly, face as u32, tol);
-            let first = prims.len() as u32;
-            face_prims.push((first..first + pieces.len() as u32).collect());
-            prims.extend(pieces);
+            for piece in convex_pieces(poly, tol) {
+                built.push(&piece, face as u32);
+            }
         }
-        let bvh = (acceleration == Acceleration::Bvh).then(|| {
-            let boxes: Vec<Bounds3> = prims.iter().map(|p| p.bounds).collect();
-            Bvh::build(&boxes, tol)
-        });
+        let (prims, bvh) = match acceleration {
+            Acceleration::Bvh => {
+                let boxes: Vec<Bounds3> =
+                    (0..built.len() as u32).map(|i| built.bounds(i)).collect();
+                let (bvh, order) = Bvh::build(&boxes, tol);
+                (built.reordered(&order), Some(bvh))
+            }
+            Acceleration::BruteForce => (built, None),
+        };
+        let mut face_prims = vec![Vec::new(); polygons.len()];
+        for i in 0..prims.len() as u32 {
+            face_prims[prims.get(i).face as usize].push(i);
+        }
         Self {
             prims,
             face_prims,
@@ -94,15 +101,15 @@ impl Occluders {
     /// Primitive indices (ascending) that may meet the convex hull of
     /// `points`, never those of face `ignore`. Brute force: all of them.
     pub(crate) fn candidates(&self, points: &[DVec3], ignore: Option<u32>, tol: f64) -> Vec<u32> {
-        let keep = |i: u32| Some(self.prims[i as usize].face) != ignore;
+        let keep = |i: u32| Some(self.prims.get(i).face) != ignore;
         let Some(bvh) = &self.bvh else {
             return (0..self.prims.len() as u32).filter(|&i| keep(i)).collect();
         };
         let volume = ConvexVolume::from_points(points, tol);
         let mut out = Vec::new();
         bvh.for_each_in_volume(&volume, |i| {
-            let prim = &self.prims[i as usize];
-            if keep(i) && volume.may_overlap_polygon(&prim.vertices, prim.normal, points) {
+            let prim = self.prims.get(i);
+            if keep(i) && volume.may_overlap_polygon(prim.vertices, prim.normal, points) {
                 out.push(i);
             }
         });
@@ -161,8 +168,8 @@ impl Occluders {
     pub(crate) fn segment_blocked(&self, p: DVec3, s: DVec3, ignore: Option<u32>) -> bool {
         let tol = self.tolerance(&[p, s]);
         let test = |i: u32| {
-            let prim = &self.prims[i as usize];
-            Some(prim.face) != ignore && segment::blocks(prim, p, s, tol)
+            let prim = self.prims.get(i);
+            Some(prim.face) != ignore && segment::blocks(&prim, p, s, tol)
         };
         match &self.bvh {
             Some(bvh) => bvh.any_on_segment(p, s - p, test),
@@ -291,7 +298,7 @@ impl Occluders {
             Some(list) => {
                 let tol = self.tolerance(&[p, s]);
                 list.iter()
-                    .any(|&i| segment::blocks(&self.prims[i as usize], p, s, tol))
+                    .any(|&i| segment::blocks(&self.prims.get(i), p, s, tol))
             }
         }
     }

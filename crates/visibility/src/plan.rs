@@ -299,7 +299,7 @@ fn plan_face(
         .candidates(&hull, Some(face), tol)
         .into_iter()
         .filter(|&i| {
-            let prim = &occ.prims[i as usize];
+            let prim = occ.prims.get(i);
             // On or behind the face's plane: cannot meet the open hull.
             let in_front = prim.vertices.iter().any(|&x| face_dist(x) > tol);
             // On or behind an area source's plane: beyond every ray.

@@ -10,31 +10,19 @@
 
 use scanlux_geom::{Bounds3, DVec2, DVec3, polygon};
 
-/// One convex planar polygon of the occluder set.
-#[derive(Clone, Debug)]
-pub(crate) struct Primitive {
+/// One convex planar polygon of the occluder set: a view into
+/// [`Primitives`].
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Primitive<'a> {
     /// Vertices, counter-clockwise about `normal`.
-    pub vertices: Vec<DVec3>,
+    pub vertices: &'a [DVec3],
     /// Unit normal (Newell).
     pub normal: DVec3,
     /// Index of the face this piece came from.
     pub face: u32,
-    /// Bounding box of the vertices.
-    pub bounds: Bounds3,
 }
 
-impl Primitive {
-    fn new(vertices: Vec<DVec3>, face: u32) -> Option<Self> {
-        let normal = polygon::unit_normal(&vertices)?;
-        let bounds = Bounds3::from_points(vertices.iter().copied());
-        Some(Self {
-            vertices,
-            normal,
-            face,
-            bounds,
-        })
-    }
-
+impl Primitive<'_> {
     /// Signed distance of `p` from the primitive's plane (metres).
     #[inline]
     pub fn distance(&self, p: DVec3) -> f64 {
@@ -42,9 +30,78 @@ impl Primitive {
     }
 }
 
-/// Splits face `face` into convex primitives (itself when already convex and
-/// planar within `tol` metres).
-pub(crate) fn primitives_of_face(vertices: &[DVec3], face: u32, tol: f64) -> Vec<Primitive> {
+/// Where one primitive's data lives.
+#[derive(Clone, Copy, Debug)]
+struct Record {
+    normal: DVec3,
+    start: u32,
+    len: u32,
+    face: u32,
+}
+
+/// All primitives, stored flat: one vertex array, records in BVH leaf order
+/// so that a leaf's primitives and their vertices are contiguous in memory.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Primitives {
+    records: Vec<Record>,
+    vertices: Vec<DVec3>,
+}
+
+impl Primitives {
+    /// Primitive `i`.
+    #[inline]
+    pub fn get(&self, i: u32) -> Primitive<'_> {
+        let r = &self.records[i as usize];
+        Primitive {
+            vertices: &self.vertices[r.start as usize..(r.start + r.len) as usize],
+            normal: r.normal,
+            face: r.face,
+        }
+    }
+
+    /// Number of primitives.
+    pub fn len(&self) -> usize {
+        self.records.len()
+    }
+
+    /// True when there is no primitive.
+    pub fn is_empty(&self) -> bool {
+        self.records.is_empty()
+    }
+
+    /// Adds a convex planar piece of face `face` (ignored when degenerate).
+    pub fn push(&mut self, vertices: &[DVec3], face: u32) {
+        let Some(normal) = polygon::unit_normal(vertices) else {
+            return;
+        };
+        self.records.push(Record {
+            normal,
+            start: self.vertices.len() as u32,
+            len: vertices.len() as u32,
+            face,
+        });
+        self.vertices.extend_from_slice(vertices);
+    }
+
+    /// Bounding box of primitive `i`.
+    pub fn bounds(&self, i: u32) -> Bounds3 {
+        Bounds3::from_points(self.get(i).vertices.iter().copied())
+    }
+
+    /// The same primitives in the order `order` (a permutation).
+    pub fn reordered(&self, order: &[u32]) -> Self {
+        let mut out = Self::default();
+        for &i in order {
+            let p = self.get(i);
+            out.push(p.vertices, p.face);
+        }
+        out
+    }
+}
+
+/// Splits a face into convex planar pieces (itself when already convex and
+/// planar within `tol` metres); none when degenerate.
+pub(crate) fn convex_pieces(vertices: &[DVec3], tol: f64) -> Vec<Vec<DVec3>> {
     let vertices = without_repeats(vertices);
     if vertices.len() < 3 || vertices.iter().any(|v| !v.is_finite()) {
         return Vec::new();
@@ -53,11 +110,12 @@ pub(crate) fn primitives_of_face(vertices: &[DVec3], face: u32, tol: f64) -> Vec
         return Vec::new();
     };
     if is_convex_and_planar(&vertices, normal, tol) {
-        return Primitive::new(vertices, face).into_iter().collect();
+        return vec![vertices];
     }
     ear_clip(&vertices, normal)
         .into_iter()
-        .filter_map(|tri| Primitive::new(tri.to_vec(), face))
+        .filter(|tri| polygon::unit_normal(tri).is_some())
+        .map(|tri| tri.to_vec())
         .collect()
 }
 
@@ -162,11 +220,15 @@ mod tests {
             DVec3::new(1.0, 2.0, 0.0),
             DVec3::new(0.0, 2.0, 0.0),
         ];
-        let prims = primitives_of_face(&l, 7, 1e-12);
-        assert_eq!(prims.len(), 4);
-        let total: f64 = prims.iter().map(|p| polygon::area(&p.vertices)).sum();
+        let pieces = convex_pieces(&l, 1e-12);
+        assert_eq!(pieces.len(), 4);
+        let total: f64 = pieces.iter().map(|p| polygon::area(p)).sum();
         assert!((total - 3.0).abs() < 1e-12);
-        assert!(prims.iter().all(|p| p.face == 7 && p.normal == DVec3::Z));
+        assert!(
+            pieces
+                .iter()
+                .all(|p| polygon::unit_normal(p) == Some(DVec3::Z))
+        );
     }
 
     #[test]
@@ -177,9 +239,9 @@ mod tests {
             DVec3::new(1.0, 1.0, 0.0),
             DVec3::new(0.0, 1.0, 0.0),
         ];
-        assert_eq!(primitives_of_face(&sq, 0, 1e-12).len(), 1);
+        assert_eq!(convex_pieces(&sq, 1e-12).len(), 1);
         let line = [DVec3::ZERO, DVec3::X, 2.0 * DVec3::X];
-        assert!(primitives_of_face(&line, 0, 1e-12).is_empty());
-        assert!(primitives_of_face(&sq[..2], 0, 1e-12).is_empty());
+        assert!(convex_pieces(&line, 1e-12).is_empty());
+        assert!(convex_pieces(&sq[..2], 1e-12).is_empty());
     }
 }

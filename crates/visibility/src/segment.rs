@@ -10,7 +10,7 @@ use crate::primitive::Primitive;
 /// of the primitive's plane: a receiver on the surface, a source touching
 /// it, or a segment lying in its plane is not blocked. The crossing point is
 /// inside when it is within `tol` of the polygon (edges and vertices count).
-pub(crate) fn blocks(prim: &Primitive, p: DVec3, s: DVec3, tol: f64) -> bool {
+pub(crate) fn blocks(prim: &Primitive<'_>, p: DVec3, s: DVec3, tol: f64) -> bool {
     let dp = prim.distance(p);
     let ds = prim.distance(s);
     if !((dp > tol && ds < -tol) || (dp < -tol && ds > tol)) {
@@ -22,7 +22,7 @@ pub(crate) fn blocks(prim: &Primitive, p: DVec3, s: DVec3, tol: f64) -> bool {
 
 /// Is `x` (on the primitive's plane) inside the convex primitive, within
 /// `tol` metres of its boundary counting as inside?
-pub(crate) fn contains(prim: &Primitive, x: DVec3, tol: f64) -> bool {
+pub(crate) fn contains(prim: &Primitive<'_>, x: DVec3, tol: f64) -> bool {
     let v = &prim.vertices;
     let k = v.len();
     (0..k).all(|i| {
