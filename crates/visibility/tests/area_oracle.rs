@@ -92,3 +92,60 @@ fn random_triangle_scenes_match_adaptive_sampling() {
     }
     eprintln!("area oracle: worst |visible area − oracle| / source area = {worst:e}");
 }
+
+/// Distance from `x` to the segment `a`–`b`.
+fn distance_to_segment(x: DVec3, a: DVec3, b: DVec3) -> f64 {
+    let e = b - a;
+    let t = ((x - a).dot(e) / e.length_squared()).clamp(0.0, 1.0);
+    (a + e * t - x).length()
+}
+
+/// Is `x` (in the plane of the convex `poly`) inside it?
+fn inside_convex(x: DVec3, poly: &[DVec3]) -> bool {
+    let n = normal_of(poly);
+    let k = poly.len();
+    (0..k).all(|i| (poly[(i + 1) % k] - poly[i]).cross(x - poly[i]).dot(n) >= 0.0)
+}
+
+#[test]
+fn pieces_classify_random_source_points_like_ray_casts() {
+    // Every source point inside a returned piece must be visible and every
+    // point outside all pieces hidden, except within 1e-9 m of a piece edge
+    // (where a ray grazes a shadow boundary).
+    const BOUNDARY: f64 = 1e-9;
+    let mut rng = Rng::new(4242);
+    let mut checked = 0;
+    let mut near_edge = 0;
+    for &count in &[15usize, 60, 150] {
+        let case = random_case(&mut rng, count);
+        let source = case.src.vertices();
+        let occ = Occluders::new(case.polys.clone());
+        let pieces = occ.area_visible_pieces(case.p, case.n, &source, None);
+        assert!(
+            pieces.len() > 1,
+            "scene with {count} triangles casts no shadow"
+        );
+        for _ in 0..20_000 {
+            let (u, v) = (rng.f(), rng.f());
+            let x = case.src.o + case.src.e1 * u + case.src.e2 * v;
+            let seen = sees(case.p, case.n, x, &case.polys, None);
+            let inside = pieces.iter().any(|(poly, _)| inside_convex(x, poly));
+            checked += 1;
+            if seen != inside {
+                let d = pieces
+                    .iter()
+                    .flat_map(|(poly, _)| {
+                        (0..poly.len()).map(move |i| (poly[i], poly[(i + 1) % poly.len()]))
+                    })
+                    .map(|(a, b)| distance_to_segment(x, a, b))
+                    .fold(f64::INFINITY, f64::min);
+                assert!(
+                    d <= BOUNDARY,
+                    "point {x} seen={seen} inside={inside}, {d:e} m from any edge"
+                );
+                near_edge += 1;
+            }
+        }
+    }
+    eprintln!("area classification: {checked} points, {near_edge} disagreements (all on edges)");
+}
