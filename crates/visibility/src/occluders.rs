@@ -164,6 +164,17 @@ impl Occluders {
         Some(p + dir * (2.0 * reach + 1.0))
     }
 
+    /// Is `p` on face `face` (within `tol` metres of one of its convex
+    /// pieces, in its plane and inside its edges)?
+    pub(crate) fn face_contains(&self, face: u32, p: DVec3, tol: f64) -> bool {
+        self.face_prims.get(face as usize).is_some_and(|list| {
+            list.iter().any(|&i| {
+                let prim = self.prims.get(i);
+                prim.distance(p).abs() <= tol && segment::contains(&prim, p, tol)
+            })
+        })
+    }
+
     /// Any primitive (not of face `ignore`) blocking the open segment p→s.
     pub(crate) fn segment_blocked(&self, p: DVec3, s: DVec3, ignore: Option<u32>) -> bool {
         let tol = self.tolerance(&[p, s]);

@@ -19,10 +19,10 @@
 //!   never runs a shadow test.
 //!
 //! A query whose receiver is not on its face's plan (normal on the other
-//! side, point outside the face's box) falls back to the unplanned path, so
+//! side, point not on the face within the tolerance) falls back to the unplanned path, so
 //! a plan can never change an answer, only skip work.
 
-use scanlux_geom::{Bounds3, DVec3, polygon};
+use scanlux_geom::{DVec3, polygon};
 
 use crate::area;
 use crate::linear;
@@ -43,7 +43,8 @@ enum FacePlan {
     /// Lit; `candidates` may shadow it (empty: never shadowed).
     Lit {
         normal: DVec3,
-        bounds: Bounds3,
+        /// Coincidence tolerance of the face's plan (metres).
+        tol: f64,
         candidates: Vec<u32>,
     },
     /// Degenerate face: every query takes the unplanned path.
@@ -131,10 +132,10 @@ impl<'a> SourcePlan<'a> {
             }
             FacePlan::Lit {
                 normal,
-                bounds,
+                tol,
                 candidates,
             } => {
-                if normal.dot(n) <= 0.0 || !bounds.overlaps(&Bounds3::from_points([p])) {
+                if normal.dot(n) <= 0.0 || !occ.face_contains(face, p, *tol) {
                     return fallback();
                 }
                 if candidates.is_empty() {
@@ -221,12 +222,6 @@ fn plan_face(
     points.extend_from_slice(&source_points);
     let tol = occ.tolerance(&points);
     let face_dist = |x: DVec3| normal.dot(x - f0);
-    // The face's extent from its own plane (non-planar faces within tol).
-    let face_box = Bounds3::from_points(verts.iter().copied());
-    let padded = Bounds3 {
-        min: face_box.min - DVec3::splat(tol),
-        max: face_box.max + DVec3::splat(tol),
-    };
     let hull_source: Vec<DVec3> = match source {
         SourceGeometry::Point(s) => {
             if face_dist(*s) <= tol {
@@ -314,7 +309,7 @@ fn plan_face(
     }
     FacePlan::Lit {
         normal,
-        bounds: padded,
+        tol,
         candidates,
     }
 }

@@ -34,8 +34,8 @@ pub struct PlanStats {
     pub queries_umbra: u64,
     /// Queries that ran the exact interval or polygon computation.
     pub queries_exact: u64,
-    /// Queries not on their face's plan (other side, outside the face's
-    /// box) and answered by the unplanned path.
+    /// Queries not on their face's plan (other side, point not on the
+    /// face) and answered by the unplanned path.
     pub queries_fallback: u64,
 }
 
