@@ -121,21 +121,37 @@ fn chord(prim: &Primitive<'_>, p: DVec3, unit: DVec3, tol: f64) -> Option<(DVec3
     if min >= 0.0 || max < 0.0 {
         return None;
     }
-    // Sign rule d ≥ 0 ⇒ "above": a convex polygon changes sign exactly twice.
+    // Sign rule d ≥ 0 ⇒ "above": a convex polygon changes sign exactly
+    // twice. A polygon convex only within the tolerance may change sign more
+    // often; then the crossings, sorted along the line where the two planes
+    // meet, pair up into chords and the outermost pair bounds them all (the
+    // polygon is convex within tol, so the gaps between pairs are slivers).
     let k = v.len();
-    let mut ends = [DVec3::ZERO; 2];
-    let mut found = 0;
+    let mut ends: Vec<DVec3> = Vec::with_capacity(2);
     for i in 0..k {
         let j = (i + 1) % k;
         if (d[i] >= 0.0) != (d[j] >= 0.0) {
-            if found < 2 {
-                let lambda = d[i] / (d[i] - d[j]);
-                ends[found] = v[i] + (v[j] - v[i]) * lambda;
-            }
-            found += 1;
+            let lambda = d[i] / (d[i] - d[j]);
+            ends.push(v[i] + (v[j] - v[i]) * lambda);
         }
     }
-    (found == 2).then_some((ends[0], ends[1]))
+    match ends.len() {
+        2 => Some((ends[0], ends[1])),
+        0 | 1 => None,
+        _ => {
+            let along = unit.cross(prim.normal);
+            let key = |x: &DVec3| along.dot(*x - p);
+            let lo = ends
+                .iter()
+                .copied()
+                .min_by(|x, y| key(x).total_cmp(&key(y)))?;
+            let hi = ends
+                .iter()
+                .copied()
+                .max_by(|x, y| key(x).total_cmp(&key(y)))?;
+            Some((lo, hi))
+        }
+    }
 }
 
 /// Clips the chord (α, β)₁ → (α, β)₂ to the light triangle (α ≥ 0, β ≥ 0,

@@ -268,3 +268,42 @@ fn occluder_fusion_two_boxes_hide_a_tube_neither_hides_alone() {
     let area = visible_area(&both, P, N);
     assert!(area > 0.0 && area < 4.0);
 }
+
+#[test]
+fn receiver_on_the_source_line_and_in_the_source_plane() {
+    let plate = vec![
+        v(0.5, 1.0, -1.0),
+        v(0.5, 2.0, -1.0),
+        v(0.5, 2.0, 1.0),
+        v(0.5, 1.0, 1.0),
+    ];
+    let occ = Occluders::new(vec![plate]);
+    // On the tube's axis beyond B: degenerate light triangle; the answer is
+    // well formed (the kernel gives E = 0 there anyway).
+    let p = v(3.0, 2.0, 0.0);
+    for n in [DVec3::NEG_X, DVec3::Y, v(-1.0, 1.0, 0.3).normalize()] {
+        let iv = occ.linear_visible_intervals(p, n, A, B, None);
+        assert!(
+            iv.iter()
+                .all(|&(a, b)| (0.0..=1.0).contains(&a) && a <= b && b <= 1.0)
+        );
+    }
+    // In the area source's plane, and behind it: nothing is seen.
+    assert!(
+        occ.area_visible_pieces(v(3.0, 2.0, 0.0), DVec3::NEG_X, &area_source(), None)
+            .is_empty()
+    );
+    assert!(
+        occ.area_visible_pieces(v(0.0, 3.0, 0.0), DVec3::NEG_Y, &area_source(), None)
+            .is_empty()
+    );
+    // Receiver plane cutting the source: only the front part is seen.
+    let iv = occ.linear_visible_intervals(v(0.0, 0.0, 0.0), v(1.0, 0.0, 0.0), A, B, None);
+    assert_intervals(&iv, &[(0.5, 0.75)]);
+    let half: f64 = occ
+        .area_visible_pieces(P, DVec3::X, &area_source(), None)
+        .iter()
+        .map(|(piece, s)| s * polygon::area(piece))
+        .sum();
+    assert!((half - 1.0).abs() <= EXACT, "{half}");
+}

@@ -92,3 +92,22 @@ fn answers_survive_coordinates_offset_by_1e5_metres() {
         );
     }
 }
+
+#[test]
+fn directional_visibility_matches_a_far_ray() {
+    let mut rng = Rng::new(8);
+    let polys: Vec<Vec<DVec3>> = (0..100)
+        .map(|_| random_triangle(&mut rng, DVec3::splat(-1.0), DVec3::splat(1.0), 0.05, 0.4))
+        .collect();
+    let occ = Occluders::new(polys.clone());
+    let mut blocked = 0;
+    for _ in 0..1000 {
+        let p = rng.vec_in(DVec3::splat(-1.0), DVec3::splat(1.0));
+        let dir = rng.unit();
+        let n = (dir + rng.unit() * 0.3).normalize();
+        let oracle = sees(p, n, p + dir * 100.0, &polys, None);
+        assert_eq!(occ.direction_visible(p, n, dir, None), oracle);
+        blocked += usize::from(!oracle);
+    }
+    assert!(blocked > 100 && blocked < 900, "{blocked}");
+}
