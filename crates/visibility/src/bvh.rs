@@ -9,8 +9,9 @@
 //!
 //! Build: binned surface-area heuristic (SAH) over primitive centroids,
 //! [`BINS`] bins per axis, leaves of at most [`MAX_LEAF`] primitives, cost
-//! model `C_trav = 1`, `C_isect = 1`. Nodes are compact and stored depth-first
-//! in one array: a node is its box and two `u32`s; an inner node's left child
+//! model `C_trav = 1`, `C_isect = 1`. Nodes are compact (32 bytes: an f32 box
+//! rounded outward, and two `u32`s) and stored depth-first in one array; an
+//! inner node's left child
 //! directly follows it and `first` names the right child; a leaf's `first`
 //! and `count` index the reordered primitive list. Traversal is iterative
 //! with a fixed stack.
@@ -27,12 +28,63 @@ const MAX_LEAF: usize = 4;
 /// (depth ≈ 2·log2(n) for scenes of millions of primitives).
 const STACK: usize = 96;
 
-/// One node: box, and either (right child, 0) or (first primitive, count).
+/// One node, 32 bytes: its box in f32 rounded outward (so it still holds
+/// everything the f64 box holds), and either (right child, 0) or (first
+/// primitive, count).
 #[derive(Clone, Copy, Debug)]
 struct Node {
-    bounds: Bounds3,
+    min: [f32; 3],
+    max: [f32; 3],
     first: u32,
     count: u32,
+}
+
+impl Node {
+    fn new(b: &Bounds3) -> Self {
+        Self {
+            min: [down(b.min.x), down(b.min.y), down(b.min.z)],
+            max: [up(b.max.x), up(b.max.y), up(b.max.z)],
+            first: 0,
+            count: 0,
+        }
+    }
+
+    #[inline]
+    fn bounds(&self) -> Bounds3 {
+        Bounds3 {
+            min: DVec3::new(self.min[0].into(), self.min[1].into(), self.min[2].into()),
+            max: DVec3::new(self.max[0].into(), self.max[1].into(), self.max[2].into()),
+        }
+    }
+}
+
+/// The largest f32 not above `x` (−∞ stays −∞).
+fn down(x: f64) -> f32 {
+    let f = x as f32;
+    if f64::from(f) <= x {
+        f
+    } else {
+        next_toward_neg_inf(f)
+    }
+}
+
+/// The smallest f32 not below `x`.
+fn up(x: f64) -> f32 {
+    -down(-x)
+}
+
+/// The f32 just below `f` (finite `f`; rounding to f32 of a finite f64 that
+/// overflows gives ±∞, which needs no adjustment in the outward direction).
+fn next_toward_neg_inf(f: f32) -> f32 {
+    if f.is_nan() || f == f32::NEG_INFINITY {
+        f
+    } else if f == 0.0 {
+        -f32::from_bits(1)
+    } else if f > 0.0 {
+        f32::from_bits(f.to_bits() - 1)
+    } else {
+        f32::from_bits(f.to_bits() + 1)
+    }
 }
 
 /// The hierarchy. Leaves index the primitives in the order returned by
@@ -84,11 +136,7 @@ impl Bvh {
             .iter()
             .fold(Bounds3::EMPTY, |b, it| b.union(it.bounds));
         let node = self.nodes.len();
-        self.nodes.push(Node {
-            bounds,
-            first: 0,
-            count: 0,
-        });
+        self.nodes.push(Node::new(&bounds));
         let split = if items.len() > MAX_LEAF {
             sah_split(items, &bounds)
         } else {
@@ -123,7 +171,7 @@ impl Bvh {
             top -= 1;
             let index = stack[top] as usize;
             let node = &self.nodes[index];
-            if !segment_meets_box(p, inv, &node.bounds) {
+            if !segment_meets_box(p, inv, &node.bounds()) {
                 continue;
             }
             if node.count > 0 {
@@ -151,7 +199,7 @@ impl Bvh {
             top -= 1;
             let index = stack[top] as usize;
             let node = &self.nodes[index];
-            if !volume.may_overlap_box(&node.bounds) {
+            if !volume.may_overlap_box(&node.bounds()) {
                 continue;
             }
             if node.count > 0 {
@@ -273,6 +321,16 @@ fn sah_split(items: &mut [BuildItem], bounds: &Bounds3) -> Option<usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn f32_boxes_round_outward() {
+        for x in [0.1f64, -0.1, 1e5 + 1e-9, -3.3e-30, 0.0, 7.0] {
+            assert!(f64::from(down(x)) <= x && f64::from(up(x)) >= x, "{x}");
+        }
+        assert_eq!(down(f64::NEG_INFINITY), f32::NEG_INFINITY);
+        assert_eq!(up(f64::INFINITY), f32::INFINITY);
+        assert_eq!(std::mem::size_of::<Node>(), 32);
+    }
 
     #[test]
     fn segment_box_slab_test() {
