@@ -20,6 +20,8 @@ use scanlux_visibility::{Acceleration, Occluders, SourceGeometry, SourcePlan};
 
 /// Queries per measured iteration.
 const QUERIES: usize = 64;
+/// Receivers (uniform over faces) for the room's culling statistics.
+const STATS_RECEIVERS: usize = 4096;
 
 fn soup(n: usize, seed: u64) -> Vec<Vec<DVec3>> {
     let mut rng = Rng::new(seed);
@@ -125,11 +127,17 @@ fn room_with_clutter(c: &mut Criterion) {
     let mut group = c.benchmark_group(format!("room_{}_faces", faces.len()));
     group.throughput(Throughput::Elements(QUERIES as u64));
     for (name, source) in sources {
-        let plan = SourcePlan::new(&bvh, source.clone(), &normals, None);
-        for &(f, p) in &receivers {
-            black_box(plan.visible_part(f, p, normals[f as usize]));
+        // Culling statistics over many receivers (a fresh plan, so the
+        // measured plan below starts its counters at zero).
+        let counting = SourcePlan::new(&bvh, source.clone(), &normals, None);
+        let mut srng = Rng::new(99);
+        for _ in 0..STATS_RECEIVERS {
+            let f = (srng.next_u64() as usize % faces.len()) as u32;
+            let p = point_on(&mut srng, &faces[f as usize]);
+            black_box(counting.visible_part(f, p, normals[f as usize]));
         }
-        let stats = plan.stats();
+        let stats = counting.stats();
+        let plan = SourcePlan::new(&bvh, source.clone(), &normals, None);
         eprintln!(
             "room, {name} source: culling answered {:.1} % of {} queries without a shadow test \
              ({} unlit, {} unoccluded), {} umbra; {} of {} faces unlit, {} without occluders",
@@ -151,6 +159,9 @@ fn room_with_clutter(c: &mut Criterion) {
                 })
             });
         }
+        group.bench_function(BenchmarkId::new(name, "plan_build_all_faces"), |b| {
+            b.iter(|| SourcePlan::new(&bvh, source.clone(), &normals, None).stats())
+        });
         group.bench_function(BenchmarkId::new(name, "bvh_planned"), |b| {
             b.iter(|| {
                 for &(f, p) in &receivers {
