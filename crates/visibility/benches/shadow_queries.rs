@@ -1,10 +1,12 @@
 //! Shadow queries per second against scene size, BVH vs brute force, and a
 //! room with clutter (point, linear and area sources; unplanned vs planned).
 //!
-//! Scenes of N random triangles fill the unit cube with edge length
+//! Point queries: N random triangles fill the unit cube with edge length
 //! ∝ 1/√N, so the total occluder area — and the chance that a segment is
-//! blocked (about one half) — stays the same while N grows: the queries get
-//! no easier with size. Run with
+//! blocked — stays the same while N grows. Linear and area queries: a world
+//! that grows with N at fixed occluder density (see [`world`]), since the
+//! exact interval and polygon work is proportional to the occluders that
+//! really cross the light triangle or pyramid. Run with
 //! `cargo bench -p scanlux-visibility --bench shadow_queries`.
 
 #[path = "../tests/common/mod.rs"]
@@ -66,31 +68,79 @@ fn scene_size(c: &mut Criterion) {
         }
     }
     group.finish();
+}
 
-    let mut group = c.benchmark_group("linear_shadow_vs_size");
-    group.throughput(Throughput::Elements(QUERIES as u64));
-    let (a, b) = (DVec3::new(0.1, 1.0, 0.5), DVec3::new(0.9, 1.0, 0.6));
-    for n in [100usize, 1_000, 10_000, 100_000] {
-        let polys = soup(n, n as u64);
-        for accel in [Acceleration::Bvh, Acceleration::BruteForce] {
-            let occ = Occluders::with_acceleration(polys.clone(), accel);
-            group.bench_with_input(
-                BenchmarkId::new(format!("{accel:?}"), n),
-                &occ,
-                |bench, occ| {
-                    bench.iter(|| {
-                        queries
-                            .iter()
-                            .map(|(p, _)| {
-                                occ.linear_visible_intervals(*p, DVec3::Y, a, b, None).len()
-                            })
-                            .sum::<usize>()
-                    })
-                },
-            );
+/// N triangles of fixed size (0.05–0.3 m) at heights 0.2–1.8 m over a floor
+/// that grows with N (25 per m²), like a building with more rooms: a query
+/// near P meets the same number of occluders whatever N is.
+fn world(n: usize, seed: u64) -> (Vec<Vec<DVec3>>, f64) {
+    let mut rng = Rng::new(seed);
+    let side = (n as f64 / 25.0).sqrt();
+    let polys = (0..n)
+        .map(|_| {
+            random_triangle(
+                &mut rng,
+                DVec3::new(0.0, 0.2, 0.0),
+                DVec3::new(side, 1.8, side),
+                0.05,
+                0.3,
+            )
+        })
+        .collect();
+    (polys, side)
+}
+
+fn growing_world(c: &mut Criterion) {
+    for kind in ["linear", "area"] {
+        let mut group = c.benchmark_group(format!("{kind}_shadow_vs_size"));
+        group.throughput(Throughput::Elements(QUERIES as u64));
+        for n in [100usize, 1_000, 10_000, 100_000] {
+            let (polys, side) = world(n, n as u64 + 1);
+            let mut rng = Rng::new(3);
+            let receivers: Vec<DVec3> = (0..QUERIES)
+                .map(|_| {
+                    let m = 0.5f64.min(side / 4.0);
+                    rng.vec_in(DVec3::new(m, 0.0, m), DVec3::new(side - m, 0.0, side - m))
+                })
+                .collect();
+            for accel in [Acceleration::Bvh, Acceleration::BruteForce] {
+                let occ = Occluders::with_acceleration(polys.clone(), accel);
+                let source = |p: DVec3| match kind {
+                    "linear" => SourceGeometry::Linear {
+                        a: p + DVec3::new(-0.8, 2.0, -0.2),
+                        b: p + DVec3::new(0.8, 2.0, 0.2),
+                    },
+                    _ => SourceGeometry::Area(vec![
+                        p + DVec3::new(-0.5, 2.0, -0.5),
+                        p + DVec3::new(0.5, 2.0, -0.5),
+                        p + DVec3::new(0.5, 2.0, 0.5),
+                        p + DVec3::new(-0.5, 2.0, 0.5),
+                    ]),
+                };
+                let sources: Vec<SourceGeometry> = receivers.iter().map(|&p| source(p)).collect();
+                if accel == Acceleration::Bvh {
+                    let dark = receivers
+                        .iter()
+                        .zip(&sources)
+                        .filter(|(p, s)| occ.visible_part(**p, DVec3::Y, s, None).is_dark())
+                        .count();
+                    eprintln!("{kind}, N = {n}: {dark}/{QUERIES} receivers in umbra");
+                }
+                group.bench_with_input(
+                    BenchmarkId::new(format!("{accel:?}"), n),
+                    &occ,
+                    |bench, occ| {
+                        bench.iter(|| {
+                            for (p, s) in receivers.iter().zip(&sources) {
+                                black_box(occ.visible_part(*p, DVec3::Y, s, None));
+                            }
+                        })
+                    },
+                );
+            }
         }
+        group.finish();
     }
-    group.finish();
 }
 
 fn room_with_clutter(c: &mut Criterion) {
@@ -183,6 +233,6 @@ fn config() -> Criterion {
 criterion_group! {
     name = benches;
     config = config();
-    targets = scene_size, room_with_clutter
+    targets = scene_size, growing_world, room_with_clutter
 }
 criterion_main!(benches);

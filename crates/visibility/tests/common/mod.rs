@@ -342,3 +342,74 @@ pub fn normal_of(poly: &[DVec3]) -> DVec3 {
     }
     s.normalize()
 }
+
+/// Gauss–Legendre nodes and weights on [−1, 1], 8 points.
+const GL8: [(f64, f64); 8] = [
+    (-0.960_289_856_497_536_2, 0.101_228_536_290_376_26),
+    (-0.796_666_477_413_626_7, 0.222_381_034_453_374_47),
+    (-0.525_532_409_916_329, 0.313_706_645_877_887_3),
+    (-0.183_434_642_495_649_8, 0.362_683_783_378_362),
+    (0.183_434_642_495_649_8, 0.362_683_783_378_362),
+    (0.525_532_409_916_329, 0.313_706_645_877_887_3),
+    (0.796_666_477_413_626_7, 0.222_381_034_453_374_47),
+    (0.960_289_856_497_536_2, 0.101_228_536_290_376_26),
+];
+
+/// Illuminance (lux) at `p` (normal `n`) from the parts `intervals` of the
+/// linear source a→b of intensity `i_cd_per_m` (cd/m, perpendicular to the
+/// axis), by composite Gauss–Legendre quadrature of the defining integral
+/// dE = I·sin θ·max(0, n·(Q − P))/r³ dl: independent of the kernels.
+pub fn linear_quadrature(
+    p: DVec3,
+    n: DVec3,
+    a: DVec3,
+    b: DVec3,
+    i_cd_per_m: f64,
+    intervals: &[(f64, f64)],
+) -> f64 {
+    const PANELS: usize = 64;
+    let len = (b - a).length();
+    let u = (b - a) / len;
+    let f = |t: f64| {
+        let q = a + (b - a) * t;
+        let d = q - p;
+        let r = d.length();
+        let sin_theta = u.cross(d).length() / r;
+        i_cd_per_m * sin_theta * n.dot(d).max(0.0) / (r * r * r)
+    };
+    let mut total = 0.0;
+    for &(t0, t1) in intervals {
+        let h = (t1 - t0) / PANELS as f64;
+        for k in 0..PANELS {
+            let c = t0 + (k as f64 + 0.5) * h;
+            for (x, w) in GL8 {
+                total += w * 0.5 * h * f(c + 0.5 * h * x);
+            }
+        }
+    }
+    total * len
+}
+
+/// Illuminance (lux) at `p` (normal `n`) from the planar cell `cell` (four
+/// corners of a parallelogram) of luminance `ls` (cd/m²) with lit-side
+/// normal `ns`, by 8×8 Gauss–Legendre quadrature of
+/// Ls·cos θ·cos θ'/r² dA: independent of the kernels.
+pub fn cell_quadrature(p: DVec3, n: DVec3, cell: &[DVec3; 4], ns: DVec3, ls: f64) -> f64 {
+    let o = cell[0];
+    let e1 = cell[1] - cell[0];
+    let e2 = cell[3] - cell[0];
+    let jac = e1.cross(e2).length();
+    let mut total = 0.0;
+    for (x, wx) in GL8 {
+        for (y, wy) in GL8 {
+            let q = o + e1 * (0.5 + 0.5 * x) + e2 * (0.5 + 0.5 * y);
+            let d = q - p;
+            let r2 = d.length_squared();
+            let r = r2.sqrt();
+            let cos_r = n.dot(d).max(0.0) / r;
+            let cos_s = (-ns.dot(d)).max(0.0) / r;
+            total += 0.25 * wx * wy * ls * cos_r * cos_s / r2;
+        }
+    }
+    total * jac
+}
