@@ -26,6 +26,14 @@
 //! Acceleration: an SAH bounding volume hierarchy ([`Acceleration::Bvh`]) with
 //! segment any-hit and convex-volume overlap queries; a brute-force mode
 //! ([`Acceleration::BruteForce`]) exists as the reference for benches.
+//!
+//! Culling: a [`SourcePlan`] per source decides once which faces the source
+//! cannot light at all and which occluders can shadow each face (those
+//! meeting the convex hull of the face and the source); a face without
+//! candidates never runs a shadow test, and [`PlanStats`] counts every
+//! saving for a `--stats` report. Plans are `Sync`: query them from many
+//! threads; results do not depend on the thread count (candidates are
+//! processed in ascending primitive order).
 
 mod area;
 mod bvh;

@@ -145,3 +145,10 @@ fn off_plan_receivers_fall_back_to_the_exact_path() {
     );
     assert_eq!(plan.stats().queries_fallback, 2);
 }
+
+#[test]
+fn occluders_and_plans_can_be_shared_between_threads() {
+    fn shared<T: Send + Sync>() {}
+    shared::<Occluders>();
+    shared::<SourcePlan<'static>>();
+}
