@@ -40,6 +40,8 @@ const LIST_SCAN_MAX: usize = 48;
 enum FacePlan {
     /// No part of the source can light the face.
     Unlit,
+    /// One convex occluder hides the whole source from the whole face.
+    Umbra,
     /// Lit; `candidates` may shadow it (empty: never shadowed).
     Lit {
         normal: DVec3,
@@ -130,6 +132,14 @@ impl<'a> SourcePlan<'a> {
                 QueryCounters::bump(&self.counters.unlit);
                 dark(&self.source)
             }
+            FacePlan::Umbra => {
+                if occ.face_contains(face, p, self.face_tol(face)) {
+                    QueryCounters::bump(&self.counters.umbra_face);
+                    dark(&self.source)
+                } else {
+                    fallback()
+                }
+            }
             FacePlan::Lit {
                 normal,
                 tol,
@@ -154,6 +164,13 @@ impl<'a> SourcePlan<'a> {
         }
     }
 
+    /// The coincidence tolerance used for face `face`'s plan.
+    fn face_tol(&self, face: u32) -> f64 {
+        let mut points = self.occluders.faces[face as usize].clone();
+        points.extend(source_points(&self.source));
+        self.occluders.tolerance(&points)
+    }
+
     /// The counts so far (face decisions and queries).
     pub fn stats(&self) -> PlanStats {
         let c = &self.counters;
@@ -164,6 +181,7 @@ impl<'a> SourcePlan<'a> {
             queries_umbra: QueryCounters::read(&c.umbra),
             queries_exact: QueryCounters::read(&c.exact),
             queries_fallback: QueryCounters::read(&c.fallback),
+            queries_umbra_face: QueryCounters::read(&c.umbra_face),
             ..self.built
         }
     }
@@ -213,13 +231,7 @@ fn plan_face(
     }
     let f0 = verts[0];
     let mut points: Vec<DVec3> = verts.clone();
-    let source_points: Vec<DVec3> = match source {
-        SourceGeometry::Point(s) => vec![*s],
-        SourceGeometry::Linear { a, b } => vec![*a, *b],
-        SourceGeometry::Area(v) => v.clone(),
-        SourceGeometry::Directional(_) => Vec::new(),
-    };
-    points.extend_from_slice(&source_points);
+    points.extend(source_points(source));
     let tol = occ.tolerance(&points);
     let face_dist = |x: DVec3| normal.dot(x - f0);
     let hull_source: Vec<DVec3> = match source {
@@ -307,11 +319,59 @@ fn plan_face(
     if candidates.is_empty() {
         stats.faces_without_occluders += 1;
     }
+    if !matches!(source, SourceGeometry::Directional(_))
+        && candidates
+            .iter()
+            .any(|&i| hides_all(&occ.prims.get(i), verts, &hull_source, tol))
+    {
+        stats.faces_in_umbra += 1;
+        return FacePlan::Umbra;
+    }
     FacePlan::Lit {
         normal,
         tol,
         candidates,
     }
+}
+
+/// The points that define a source's extent (none for a directional one).
+fn source_points(source: &SourceGeometry) -> Vec<DVec3> {
+    match source {
+        SourceGeometry::Point(s) => vec![*s],
+        SourceGeometry::Linear { a, b } => vec![*a, *b],
+        SourceGeometry::Area(v) => v.clone(),
+        SourceGeometry::Directional(_) => Vec::new(),
+    }
+}
+
+/// Does the convex primitive hide every point of `source` (vertices of a
+/// point, segment or convex polygon) from every point of the face?
+///
+/// Every segment from the face's convex hull to the source's lies in the
+/// convex hull of both vertex sets. When the two sets are strictly on
+/// opposite sides of the primitive's plane, that hull meets the plane in the
+/// convex hull of the crossings of the vertex-to-vertex segments; so if all
+/// of those crossings are strictly inside the convex primitive, so is every
+/// crossing, and the face is in the primitive's umbra.
+fn hides_all(
+    prim: &crate::primitive::Primitive<'_>,
+    face: &[DVec3],
+    source: &[DVec3],
+    tol: f64,
+) -> bool {
+    let df: Vec<f64> = face.iter().map(|&v| prim.distance(v)).collect();
+    let ds: Vec<f64> = source.iter().map(|&v| prim.distance(v)).collect();
+    let opposite = (df.iter().all(|&d| d > tol) && ds.iter().all(|&d| d < -tol))
+        || (df.iter().all(|&d| d < -tol) && ds.iter().all(|&d| d > tol));
+    if !opposite || source.is_empty() {
+        return false;
+    }
+    face.iter().zip(&df).all(|(&f, &d_f)| {
+        source.iter().zip(&ds).all(|(&s, &d_s)| {
+            let x = f + (s - f) * (d_f / (d_f - d_s));
+            crate::segment::contains(prim, x, -tol)
+        })
+    })
 }
 
 /// True when the face's bounding sphere lies wholly outside the lit cone

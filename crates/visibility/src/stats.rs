@@ -22,6 +22,8 @@ pub struct PlanStats {
     pub faces_source_split: u64,
     /// Lit faces with no candidate occluder: they never run a shadow query.
     pub faces_without_occluders: u64,
+    /// Faces from which one convex occluder hides the whole source.
+    pub faces_in_umbra: u64,
     /// Sum over lit faces of their candidate occluders (convex primitives).
     pub candidate_occluders: u64,
     /// Visibility queries asked of the plan.
@@ -30,6 +32,8 @@ pub struct PlanStats {
     pub queries_unlit: u64,
     /// Queries answered "fully visible" because their face has no candidate.
     pub queries_unoccluded: u64,
+    /// Queries answered "dark" because their face is in one occluder's umbra.
+    pub queries_umbra_face: u64,
     /// Queries found dark by one occluder hiding the whole source (umbra).
     pub queries_umbra: u64,
     /// Queries that ran the exact interval or polygon computation.
@@ -41,12 +45,13 @@ pub struct PlanStats {
 
 impl PlanStats {
     /// Fraction of queries that needed no shadow computation at all
-    /// (unlit or unoccluded face), in [0, 1] (0 with no queries).
+    /// (unlit, unoccluded or umbra face), in [0, 1] (0 with no queries).
     pub fn fraction_culled(&self) -> f64 {
         if self.queries == 0 {
             0.0
         } else {
-            (self.queries_unlit + self.queries_unoccluded) as f64 / self.queries as f64
+            (self.queries_unlit + self.queries_unoccluded + self.queries_umbra_face) as f64
+                / self.queries as f64
         }
     }
 
@@ -60,10 +65,12 @@ impl PlanStats {
             faces_behind_source: self.faces_behind_source + o.faces_behind_source,
             faces_source_split: self.faces_source_split + o.faces_source_split,
             faces_without_occluders: self.faces_without_occluders + o.faces_without_occluders,
+            faces_in_umbra: self.faces_in_umbra + o.faces_in_umbra,
             candidate_occluders: self.candidate_occluders + o.candidate_occluders,
             queries: self.queries + o.queries,
             queries_unlit: self.queries_unlit + o.queries_unlit,
             queries_unoccluded: self.queries_unoccluded + o.queries_unoccluded,
+            queries_umbra_face: self.queries_umbra_face + o.queries_umbra_face,
             queries_umbra: self.queries_umbra + o.queries_umbra,
             queries_exact: self.queries_exact + o.queries_exact,
             queries_fallback: self.queries_fallback + o.queries_fallback,
@@ -83,10 +90,12 @@ impl fmt::Display for PlanStats {
             "  no candidate occluder  {}",
             self.faces_without_occluders
         )?;
+        writeln!(f, "  in one occluder's umbra {}", self.faces_in_umbra)?;
         writeln!(f, "  candidate occluders    {}", self.candidate_occluders)?;
         writeln!(f, "queries                  {}", self.queries)?;
         writeln!(f, "  unlit face             {}", self.queries_unlit)?;
         writeln!(f, "  unoccluded face        {}", self.queries_unoccluded)?;
+        writeln!(f, "  umbra face             {}", self.queries_umbra_face)?;
         writeln!(f, "  umbra (one occluder)   {}", self.queries_umbra)?;
         writeln!(f, "  exact computation      {}", self.queries_exact)?;
         writeln!(f, "  off-plan fallback      {}", self.queries_fallback)?;
@@ -103,6 +112,7 @@ pub(crate) struct QueryCounters {
     pub umbra: AtomicU64,
     pub exact: AtomicU64,
     pub fallback: AtomicU64,
+    pub umbra_face: AtomicU64,
 }
 
 impl QueryCounters {

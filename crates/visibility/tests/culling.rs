@@ -109,7 +109,11 @@ fn plans_give_the_same_answers_as_the_unplanned_and_brute_force_paths() {
             "receivers on their faces stay on plan"
         );
         assert_eq!(
-            s.queries_unlit + s.queries_unoccluded + s.queries_umbra + s.queries_exact,
+            s.queries_unlit
+                + s.queries_unoccluded
+                + s.queries_umbra_face
+                + s.queries_umbra
+                + s.queries_exact,
             s.queries
         );
         total = total.merged(s);
@@ -117,6 +121,7 @@ fn plans_give_the_same_answers_as_the_unplanned_and_brute_force_paths() {
     eprintln!("room with clutter, 4 sources:\n{total}");
     assert!(total.faces_source_behind > 0 && total.faces_outside_cone > 0);
     assert!(total.faces_without_occluders > 0 && total.faces_source_split > 0);
+    assert!(total.faces_in_umbra > 0 && total.queries_umbra_face > 0);
 }
 
 #[test]
