@@ -67,10 +67,13 @@ mod tests {
 
     #[test]
     fn plane_signed_distance_sign_follows_normal() {
-        let p = Plane::from_point_normal(DVec3::new(0.0, 2.0, 0.0), DVec3::new(0.0, 3.0, 0.0))
-            .unwrap();
+        let p =
+            Plane::from_point_normal(DVec3::new(0.0, 2.0, 0.0), DVec3::new(0.0, 3.0, 0.0)).unwrap();
         assert_eq!(p.signed_distance(DVec3::new(5.0, 3.0, -1.0)), 1.0);
-        assert_eq!(p.flipped().signed_distance(DVec3::new(5.0, 3.0, -1.0)), -1.0);
+        assert_eq!(
+            p.flipped().signed_distance(DVec3::new(5.0, 3.0, -1.0)),
+            -1.0
+        );
         assert!(Plane::from_point_normal(DVec3::ZERO, DVec3::ZERO).is_none());
     }
 }
