@@ -1,0 +1,185 @@
+//! Lambertian planar polygon (area) sources: Lambert's formula after
+//! horizon clipping.
+//!
+//! For a polygon of uniform luminance Ls (cd/m²) and a receiver at P with
+//! unit normal n, with qᵢ = Vᵢ − P of the polygon clipped to the receiver's
+//! front half-space n·(X − P) ≥ 0:
+//!
+//! ```text
+//! E = −(Ls/2) · Σᵢ γᵢ·(n·ĉᵢ),  γᵢ = atan2(|qᵢ × qᵢ₊₁|, qᵢ·qᵢ₊₁),  ĉᵢ = unit(qᵢ × qᵢ₊₁)
+//! ```
+//!
+//! The sign convention: a polygon wound counter-clockwise as seen from P
+//! gives a positive E (the raw sum is negative for it). The clipping is done
+//! on the fly edge by edge (no allocation): an edge leaving the half-space
+//! ends at its crossing point, and the horizon edge from each exit point to
+//! the next entry point is added, exactly as Sutherland–Hodgman would emit
+//! it, so the formula also holds for non-convex pieces.
+
+use scanlux_geom::{DVec3, Plane, polygon};
+
+use crate::error::{PhotometryError, check_finite_vec, check_non_negative};
+
+/// Planarity tolerance of an area source, relative to its size (the
+/// largest distance between the first vertex and any other): vertices read
+/// from text files in single precision are planar to about 1e-7.
+pub const PLANARITY_TOLERANCE: f64 = 1e-6;
+
+/// Convexity tolerance: a turn whose cross product along the polygon normal
+/// is below −this × (size²) counts as concave; collinear vertices (within
+/// rounding) are allowed.
+pub const CONVEXITY_TOLERANCE: f64 = 1e-9;
+
+/// A uniform Lambertian planar convex polygon, emitting on its front side
+/// (vertices counter-clockwise seen from the lit side).
+#[derive(Debug, Clone, PartialEq)]
+pub struct AreaSource {
+    vertices: Vec<DVec3>,
+    plane: Plane,
+    luminance: f64,
+    area: f64,
+}
+
+impl AreaSource {
+    /// A polygon source from `vertices` (m; at least three, planar, convex,
+    /// counter-clockwise seen from the lit side) with luminance
+    /// `luminance_cd_m2` (cd/m²).
+    pub fn new(vertices: Vec<DVec3>, luminance_cd_m2: f64) -> Result<Self, PhotometryError> {
+        let luminance = check_non_negative("area source luminance (cd/m²)", luminance_cd_m2)?;
+        if vertices.len() < 3 {
+            return Err(PhotometryError::TooFewVertices {
+                count: vertices.len(),
+            });
+        }
+        for (i, &v) in vertices.iter().enumerate() {
+            check_finite_vec(&format!("area source vertex {i}"), v)?;
+        }
+        let plane = Plane::from_polygon(&vertices).ok_or(PhotometryError::ZeroArea)?;
+        let v0 = vertices[0];
+        let size = vertices
+            .iter()
+            .map(|&v| (v - v0).length())
+            .fold(0.0, f64::max);
+        let tolerance = PLANARITY_TOLERANCE * size;
+        let centre = polygon::centroid(&vertices);
+        for (i, &v) in vertices.iter().enumerate() {
+            let distance = plane.normal.dot(v - centre).abs();
+            if distance > tolerance {
+                return Err(PhotometryError::NonPlanar {
+                    index: i,
+                    distance,
+                    tolerance,
+                });
+            }
+        }
+        let m = vertices.len();
+        for i in 0..m {
+            let (a, b, c) = (vertices[i], vertices[(i + 1) % m], vertices[(i + 2) % m]);
+            let turn = plane.normal.dot((b - a).cross(c - b));
+            if turn < -CONVEXITY_TOLERANCE * size * size {
+                return Err(PhotometryError::NonConvex { index: (i + 1) % m });
+            }
+        }
+        let area = polygon::area(&vertices);
+        Ok(Self {
+            vertices,
+            plane,
+            luminance,
+            area,
+        })
+    }
+
+    /// The vertices (m), as given.
+    pub fn vertices(&self) -> &[DVec3] {
+        &self.vertices
+    }
+
+    /// The polygon's plane; its normal points to the lit side.
+    pub fn plane(&self) -> Plane {
+        self.plane
+    }
+
+    /// Luminance, cd/m².
+    pub fn luminance(&self) -> f64 {
+        self.luminance
+    }
+
+    /// Area, m².
+    pub fn area(&self) -> f64 {
+        self.area
+    }
+
+    /// Flux in lm: π·Ls·A (one-sided Lambertian emitter).
+    pub fn flux(&self) -> f64 {
+        std::f64::consts::PI * self.luminance * self.area
+    }
+
+    /// Illuminance in lux at `p` (unit normal `n`), unoccluded. Zero when P
+    /// is in the source's plane or behind it (the source emits on its front
+    /// side only).
+    #[inline]
+    pub fn illuminance(&self, p: DVec3, n: DVec3) -> f64 {
+        let height = self.plane.signed_distance_from(self.vertices[0], p);
+        if height.is_nan() || height <= 0.0 {
+            return 0.0;
+        }
+        polygon_illuminance_signed(&self.vertices, p, n, self.luminance).max(0.0)
+    }
+}
+
+/// Lambert's formula over `vertices` after horizon clipping, WITHOUT the
+/// absolute value: positive (lux) when the polygon runs counter-clockwise
+/// as seen from `p`, negative when clockwise. Signed pieces (a source minus
+/// the shadows of its occluders, each piece wound accordingly) can be
+/// summed. `n` is the receiver's unit normal; fewer than three vertices give
+/// 0. Degenerate edges (coincident points, or P on an edge's line) add 0.
+pub fn polygon_illuminance_signed(vertices: &[DVec3], p: DVec3, n: DVec3, luminance: f64) -> f64 {
+    let m = vertices.len();
+    if m < 3 {
+        return 0.0;
+    }
+    let mut sum = 0.0;
+    let mut prev_q = vertices[m - 1] - p;
+    let mut prev_d = n.dot(prev_q);
+    let mut exit: Option<DVec3> = None;
+    let mut first_entry: Option<DVec3> = None;
+    for &v in vertices {
+        let q = v - p;
+        let d = n.dot(q);
+        match (prev_d >= 0.0, d >= 0.0) {
+            (true, true) => sum += edge_term(prev_q, q, n),
+            (true, false) => {
+                let x = prev_q + (q - prev_q) * (prev_d / (prev_d - d));
+                sum += edge_term(prev_q, x, n);
+                exit = Some(x);
+            }
+            (false, true) => {
+                let y = prev_q + (q - prev_q) * (prev_d / (prev_d - d));
+                sum += edge_term(y, q, n);
+                match exit.take() {
+                    Some(x) => sum += edge_term(x, y, n),
+                    None => first_entry = Some(y),
+                }
+            }
+            (false, false) => {}
+        }
+        prev_q = q;
+        prev_d = d;
+    }
+    if let (Some(x), Some(y)) = (exit, first_entry) {
+        sum += edge_term(x, y, n);
+    }
+    -0.5 * luminance * sum
+}
+
+/// γ·(n·ĉ) for the edge a→b seen from the origin.
+#[inline]
+fn edge_term(a: DVec3, b: DVec3, n: DVec3) -> f64 {
+    let c = a.cross(b);
+    let len = c.length();
+    if len > 0.0 {
+        len.atan2(a.dot(b)) * n.dot(c) / len
+    } else {
+        0.0
+    }
+}

@@ -1,0 +1,60 @@
+//! Shared test helpers: error measures, the worst-error recorder and the
+//! deterministic proptest runner.
+
+use std::cell::Cell;
+
+use proptest::strategy::Strategy;
+use proptest::test_runner::{Config, RngAlgorithm, TestCaseResult, TestRng, TestRunner};
+
+/// The accuracy target: closed form vs reference quadrature.
+pub const REL_TOL: f64 = 1e-10;
+
+/// Values below this fraction of the configuration's local illuminance
+/// scale are compared absolutely (the floor).
+pub const FLOOR: f64 = 1e-12;
+
+/// Tolerance requested from the reference quadrature: two orders below the
+/// accuracy asserted, so the oracle's own error cannot matter.
+pub const QUAD_REL: f64 = 1e-12;
+
+/// |a − b| / max(|b|, floor): the relative error above the floor.
+pub fn rel_err(a: f64, b: f64, floor: f64) -> f64 {
+    (a - b).abs() / b.abs().max(floor)
+}
+
+/// Runs `test` on `cases` deterministic samples of `strategy` (same cases
+/// on every run and machine), returning the worst value `test` reported.
+pub fn run_cases<S: Strategy>(
+    cases: u32,
+    strategy: S,
+    test: impl Fn(S::Value, &Cell<f64>) -> TestCaseResult,
+) -> f64
+where
+    S::Value: std::fmt::Debug,
+{
+    let config = Config {
+        cases,
+        failure_persistence: None,
+        ..Config::default()
+    };
+    let mut runner =
+        TestRunner::new_with_rng(config, TestRng::deterministic_rng(RngAlgorithm::ChaCha));
+    let worst = Cell::new(0.0f64);
+    if let Err(e) = runner.run(&strategy, |v| test(v, &worst)) {
+        panic!("{e}");
+    }
+    worst.get()
+}
+
+/// Records `e` into `worst` if larger.
+pub fn record(worst: &Cell<f64>, e: f64) {
+    if e > worst.get() {
+        worst.set(e);
+    }
+}
+
+/// Spherical angles (θ, φ) of a random direction (not uniform on the
+/// sphere; the tests want the poles too).
+pub fn angles() -> (std::ops::Range<f64>, std::ops::Range<f64>) {
+    (0.0..std::f64::consts::PI, 0.0..std::f64::consts::TAU)
+}
