@@ -1,0 +1,368 @@
+//! The scan converter: clip, snap, build the edge table, walk the scanlines.
+
+use scanlux_geom::DVec4;
+
+use crate::active::ActiveEdges;
+use crate::clip::{ClipOutcome, ClipVolume};
+use crate::edge::Edge;
+use crate::edge_table::EdgeTable;
+use crate::error::RasterError;
+use crate::fixed::Sub8;
+use crate::hsr::DepthRow;
+use crate::plane::{PlaneScratch, PolygonPlanes, planes};
+use crate::polygon::Polygon;
+use crate::sink::SpanSink;
+use crate::span::Span;
+use crate::stats::RasterStats;
+
+/// Largest image side in pixels. With the guard band it keeps every snapped
+/// coordinate inside the fixed-point range (2²⁰ px).
+pub const MAX_DIMENSION: u32 = 1 << 19;
+
+/// How overlapping polygons are resolved.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum HiddenSurface {
+    /// Per-scanline depth buffer: the nearest polygon (smallest NDC `z/w`)
+    /// wins each pixel; each pixel reaches the sink at most once per call.
+    #[default]
+    DepthRow,
+    /// No removal: every polygon's spans reach the sink, in submission order
+    /// within each row (overdraw; used to test coverage itself).
+    Disabled,
+}
+
+/// One polygon that reached the scan converter.
+#[derive(Clone, Copy, Debug)]
+struct Record<const N: usize> {
+    planes: PolygonPlanes<N>,
+    face_id: u32,
+}
+
+/// A reusable polygon scanline rasterizer for one image size.
+///
+/// ```
+/// use scanlux_geom::DVec4;
+/// use scanlux_raster::{CountSink, Polygon, Rasterizer, Vertex};
+///
+/// // A square covering the middle of an 8×8 image, at w = 1.
+/// let v = |x, y| Vertex::new(DVec4::new(x, y, 0.0, 1.0), []);
+/// let square = [v(-0.5, -0.5), v(0.5, -0.5), v(0.5, 0.5), v(-0.5, 0.5)];
+/// let mut sink = CountSink::new(8, 8);
+/// let stats = Rasterizer::new(8, 8).rasterize(&[Polygon::new(&square, 7)], &mut sink);
+/// assert_eq!(sink.covered(), 16); // columns 2..6 × rows 2..6
+/// assert_eq!(stats.rasterized, 1);
+/// ```
+#[derive(Debug)]
+pub struct Rasterizer {
+    width: u32,
+    height: u32,
+    hidden_surface: HiddenSurface,
+    clip: ClipVolume,
+    unclipped: Vec<DVec4>,
+    clipped: Vec<DVec4>,
+    clip_scratch: Vec<DVec4>,
+    snapped: Vec<(Sub8, Sub8)>,
+    table: EdgeTable,
+    active: ActiveEdges,
+    depth_row: DepthRow,
+    plane_scratch: PlaneScratch,
+}
+
+impl Rasterizer {
+    /// A rasterizer for a `width`×`height` image.
+    ///
+    /// # Panics
+    /// If a side exceeds [`MAX_DIMENSION`]; use [`Rasterizer::try_new`] for
+    /// sizes that come from user input.
+    pub fn new(width: u32, height: u32) -> Self {
+        match Self::try_new(width, height) {
+            Ok(r) => r,
+            Err(e) => panic!("{e}"),
+        }
+    }
+
+    /// A rasterizer for a `width`×`height` image, or an error when a side
+    /// exceeds [`MAX_DIMENSION`]. A zero side is allowed and draws nothing.
+    pub fn try_new(width: u32, height: u32) -> Result<Self, RasterError> {
+        if width > MAX_DIMENSION || height > MAX_DIMENSION {
+            return Err(RasterError::ImageTooLarge {
+                width,
+                height,
+                max: MAX_DIMENSION,
+            });
+        }
+        Ok(Self {
+            width,
+            height,
+            hidden_surface: HiddenSurface::default(),
+            clip: ClipVolume::new(width, height),
+            unclipped: Vec::new(),
+            clipped: Vec::new(),
+            clip_scratch: Vec::new(),
+            snapped: Vec::new(),
+            table: EdgeTable::default(),
+            active: ActiveEdges::default(),
+            depth_row: DepthRow::default(),
+            plane_scratch: PlaneScratch::default(),
+        })
+    }
+
+    /// The same rasterizer with hidden-surface mode `mode`.
+    pub fn with_hidden_surface(mut self, mode: HiddenSurface) -> Self {
+        self.hidden_surface = mode;
+        self
+    }
+
+    /// Sets the hidden-surface mode.
+    pub fn set_hidden_surface(&mut self, mode: HiddenSurface) {
+        self.hidden_surface = mode;
+    }
+
+    /// The hidden-surface mode.
+    pub fn hidden_surface(&self) -> HiddenSurface {
+        self.hidden_surface
+    }
+
+    /// Image width in pixels.
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    /// Image height in pixels.
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// Rasterizes `polygons` into `sink` and reports what happened.
+    ///
+    /// Hidden surfaces are removed among the polygons of this call; the
+    /// output depends only on the input (same bytes on every run).
+    pub fn rasterize<const N: usize, S: SpanSink<N> + ?Sized>(
+        &mut self,
+        polygons: &[Polygon<'_, N>],
+        sink: &mut S,
+    ) -> RasterStats {
+        self.rasterize_iter(polygons.iter().copied(), sink)
+    }
+
+    /// [`Rasterizer::rasterize`] for polygons produced by an iterator (no
+    /// intermediate `Vec` of polygons needed).
+    pub fn rasterize_iter<'a, const N: usize, I, S>(
+        &mut self,
+        polygons: I,
+        sink: &mut S,
+    ) -> RasterStats
+    where
+        I: IntoIterator<Item = Polygon<'a, N>>,
+        S: SpanSink<N> + ?Sized,
+    {
+        let mut stats = RasterStats::default();
+        let mut records = Vec::new();
+        self.table.clear();
+        for polygon in polygons {
+            stats.polygons += 1;
+            self.set_up(polygon, &mut records, &mut stats);
+        }
+        if self.width > 0 && self.height > 0 {
+            self.table.build(self.height);
+            self.scan(&records, sink, &mut stats);
+        }
+        stats
+    }
+
+    /// Clips, snaps and enters one polygon's edges, or counts why not.
+    fn set_up<const N: usize>(
+        &mut self,
+        polygon: Polygon<'_, N>,
+        records: &mut Vec<Record<N>>,
+        stats: &mut RasterStats,
+    ) {
+        let vertices = polygon.vertices;
+        if vertices.len() < 3 {
+            stats.dropped_too_few_vertices += 1;
+            return;
+        }
+        if !vertices.iter().all(|v| v.clip.is_finite()) {
+            stats.dropped_non_finite += 1;
+            return;
+        }
+        let Ok(index) = u32::try_from(records.len()) else {
+            stats.dropped_capacity += 1;
+            return;
+        };
+        if index == u32::MAX {
+            stats.dropped_capacity += 1;
+            return;
+        }
+        self.unclipped.clear();
+        self.unclipped.extend(vertices.iter().map(|v| v.clip));
+        match self
+            .clip
+            .clip(&self.unclipped, &mut self.clipped, &mut self.clip_scratch)
+        {
+            ClipOutcome::Outside => {
+                stats.culled += 1;
+                return;
+            }
+            ClipOutcome::Clipped => {
+                stats.clipped += 1;
+                if self.clipped.len() < 3 {
+                    stats.culled += 1;
+                    return;
+                }
+            }
+            ClipOutcome::Inside => {}
+        }
+        if !self.snap() {
+            stats.dropped_non_finite += 1;
+            return;
+        }
+        if twice_area(&self.snapped) == 0 {
+            stats.dropped_zero_area += 1;
+            return;
+        }
+        let before = self.table.len();
+        let n = self.snapped.len();
+        for i in 0..n {
+            let (p, q) = (self.snapped[i], self.snapped[(i + 1) % n]);
+            if let Some(edge) = Edge::new(p, q, index, self.height) {
+                self.table.push(edge);
+            }
+        }
+        let added = self.table.len() - before;
+        if added == 0 {
+            stats.no_pixel_centres += 1;
+            return;
+        }
+        let planes = planes(
+            vertices.iter().map(|v| v.clip),
+            |i| vertices[i].attributes,
+            self.width,
+            self.height,
+            &mut self.plane_scratch,
+        );
+        let Some(planes) = planes else {
+            self.table.truncate(before);
+            stats.dropped_singular += 1;
+            return;
+        };
+        records.push(Record {
+            planes,
+            face_id: polygon.face_id,
+        });
+        stats.rasterized += 1;
+        stats.edges += added as u64;
+    }
+
+    /// Projects the clipped outline to fixed-point pixel coordinates; false
+    /// when a vertex is at `w ≤ 0` or out of range.
+    fn snap(&mut self) -> bool {
+        let (hw, hh) = (0.5 * f64::from(self.width), 0.5 * f64::from(self.height));
+        self.snapped.clear();
+        for v in &self.clipped {
+            if v.w.is_nan() || v.w <= 0.0 {
+                return false;
+            }
+            let px = (v.x / v.w + 1.0) * hw;
+            let py = (1.0 - v.y / v.w) * hh;
+            match (Sub8::from_px(px), Sub8::from_px(py)) {
+                (Some(x), Some(y)) => self.snapped.push((x, y)),
+                _ => return false,
+            }
+        }
+        true
+    }
+
+    /// Walks the scanlines top to bottom.
+    fn scan<const N: usize, S: SpanSink<N> + ?Sized>(
+        &mut self,
+        records: &[Record<N>],
+        sink: &mut S,
+        stats: &mut RasterStats,
+    ) {
+        let width = i64::from(self.width);
+        self.active.clear();
+        self.depth_row.reset(self.width);
+        let mut row = 0;
+        while row < self.height {
+            if self.active.is_empty() {
+                match self.table.next_start_at_or_after(row) {
+                    Some(next) => row = next,
+                    None => break,
+                }
+            }
+            self.active.enter(self.table.starting_on(row));
+            let edges = self.active.edges();
+            let mut emit = |poly: u32, start: i64, end: i64| {
+                let (x0, x1) = (start.clamp(0, width), end.clamp(0, width));
+                if x0 >= x1 {
+                    return;
+                }
+                // Clamped to 0..=width, itself a u32.
+                let (x0, x1) = (x0 as u32, x1 as u32);
+                let record = &records[poly as usize];
+                match self.hidden_surface {
+                    HiddenSurface::Disabled => {
+                        stats.spans += 1;
+                        stats.pixels += u64::from(x1 - x0);
+                        sink.span(&Span::new(row, x0, x1, record.face_id, &record.planes));
+                    }
+                    HiddenSurface::DepthRow => {
+                        let d = &record.planes.depth;
+                        let at_origin = d.b * (f64::from(row) + 0.5) + d.c;
+                        self.depth_row
+                            .test(poly, x0 as usize, x1 as usize, d.a, at_origin);
+                    }
+                }
+            };
+            walk_spans(edges, &mut emit);
+            if self.hidden_surface == HiddenSurface::DepthRow {
+                self.depth_row.resolve(|poly, x0, x1| {
+                    let record = &records[poly as usize];
+                    stats.spans += 1;
+                    stats.pixels += u64::from(x1 - x0);
+                    sink.span(&Span::new(row, x0, x1, record.face_id, &record.planes));
+                });
+            }
+            self.active.advance(row);
+            row += 1;
+        }
+    }
+}
+
+/// Pairs the active edges of each polygon into spans by the non-zero winding
+/// rule: a pixel is inside when the windings of the polygon's edges at or left
+/// of its centre do not sum to zero. Calls `emit(poly, start, end)` with
+/// unclamped column ranges.
+fn walk_spans(edges: &[Edge], emit: &mut impl FnMut(u32, i64, i64)) {
+    let mut k = 0;
+    while k < edges.len() {
+        let poly = edges[k].poly;
+        let mut winding = 0;
+        let mut start = 0;
+        while k < edges.len() && edges[k].poly == poly {
+            let e = &edges[k];
+            let before = winding;
+            winding += e.winding;
+            if before == 0 {
+                start = e.col;
+            } else if winding == 0 {
+                emit(poly, start, e.col);
+            }
+            k += 1;
+        }
+    }
+}
+
+/// Twice the signed area of a snapped outline, in (1/256 px)², exact.
+fn twice_area(points: &[(Sub8, Sub8)]) -> i128 {
+    let n = points.len();
+    (0..n)
+        .map(|i| {
+            let (p, q) = (points[i], points[(i + 1) % n]);
+            i128::from(p.0.raw()) * i128::from(q.1.raw())
+                - i128::from(q.0.raw()) * i128::from(p.1.raw())
+        })
+        .sum()
+}

@@ -1,0 +1,6 @@
+//! Integration tests of scanlux-raster (one binary, one module per area).
+
+mod clipping;
+mod common;
+mod coverage;
+mod depth;
