@@ -183,7 +183,10 @@ impl Rasterizer {
             stats.dropped_too_few_vertices += 1;
             return;
         }
-        if !vertices.iter().all(|v| v.clip.is_finite()) {
+        if !vertices
+            .iter()
+            .all(|v| v.clip.is_finite() && v.attributes.iter().all(|a| a.is_finite()))
+        {
             stats.dropped_non_finite += 1;
             return;
         }

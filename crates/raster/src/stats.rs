@@ -17,8 +17,8 @@ pub struct RasterStats {
     pub clipped: u64,
     /// Fewer than 3 vertices.
     pub dropped_too_few_vertices: u64,
-    /// A coordinate was NaN or infinite, or overflowed while clipping or
-    /// projecting.
+    /// A coordinate or attribute was NaN or infinite, or a coordinate
+    /// overflowed while clipping or projecting.
     pub dropped_non_finite: u64,
     /// Zero area after snapping to the sub-pixel grid (collinear or
     /// coincident vertices).
@@ -28,8 +28,9 @@ pub struct RasterStats {
     pub dropped_singular: u64,
     /// More polygons in one call than face indices (2³² − 1).
     pub dropped_capacity: u64,
-    /// Valid, but covering no pixel centre of the image (sub-pixel, or in the
-    /// guard band off-screen).
+    /// Valid, but crossing no row centre of the image (sub-pixel, or in the
+    /// guard band off-screen). Slivers crossing a row centre between two
+    /// pixel centres reach the scan converter and emit no span.
     pub no_pixel_centres: u64,
     /// Polygons that reached the scan converter.
     pub rasterized: u64,

@@ -4,3 +4,7 @@ mod clipping;
 mod common;
 mod coverage;
 mod depth;
+mod interpolation;
+mod oracle;
+mod properties;
+mod robustness;

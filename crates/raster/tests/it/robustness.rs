@@ -1,0 +1,88 @@
+//! Degenerate and hostile input: dropped or clipped, counted, never a panic
+//! and never a non-finite output.
+
+use proptest::prelude::*;
+use scanlux_geom::DVec4;
+use scanlux_raster::{FaceDepthBuffer, HiddenSurface, Polygon, Rasterizer, Vertex};
+
+use crate::common::px_vertex;
+
+/// Coordinates from everywhere: ordinary, tiny, huge, zero, NaN, infinite.
+fn wild() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        4 => -2.0f64..2.0,
+        1 => -1.0e-300f64..1.0e-300,
+        1 => prop_oneof![Just(1.0e300), Just(-1.0e300), Just(1.0e150), Just(-3.0e10)],
+        1 => Just(0.0),
+        1 => prop_oneof![Just(f64::NAN), Just(f64::INFINITY), Just(f64::NEG_INFINITY), Just(f64::MAX), Just(f64::MIN_POSITIVE)],
+    ]
+}
+
+fn wild_vertex() -> impl Strategy<Value = Vertex<2>> {
+    (wild(), wild(), wild(), wild(), wild())
+        .prop_map(|(x, y, z, w, a)| Vertex::new(DVec4::new(x, y, z, w), [a, 1.0]))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+
+    #[test]
+    fn hostile_input_never_panics_and_output_is_finite(
+        polys in prop::collection::vec(prop::collection::vec(wild_vertex(), 0..7), 1..6),
+        disabled in any::<bool>(),
+    ) {
+        let list: Vec<_> = polys.iter().enumerate().map(|(k, v)| Polygon::new(v, k as u32)).collect();
+        let mode = if disabled { HiddenSurface::Disabled } else { HiddenSurface::DepthRow };
+        let mut buf = FaceDepthBuffer::<2>::new(24, 16);
+        let stats = Rasterizer::new(24, 16).with_hidden_surface(mode).rasterize(&list, &mut buf);
+        prop_assert!(stats.accounted(), "{:?}", stats);
+        for s in buf.samples().iter().flatten() {
+            prop_assert!(s.depth.is_finite() && s.inv_w.is_finite());
+            // Attribute 1 is constant 1 and finite input attributes stay finite.
+            prop_assert!(s.attributes[1].is_finite());
+        }
+    }
+}
+
+#[test]
+fn degenerate_polygons_are_dropped_and_counted() {
+    let (w, h) = (16, 16);
+    let v = |x, y| px_vertex(x, y, w, h, []);
+    let collinear = [v(1.0, 1.0), v(5.0, 5.0), v(9.0, 9.0)];
+    let two = [v(1.0, 1.0), v(5.0, 5.0)];
+    let coincident = [v(3.0, 3.0), v(3.0, 3.0), v(3.0, 3.0)];
+    let sub_pixel = [v(3.6, 3.6), v(3.9, 3.6), v(3.6, 3.9)];
+    let nan = [v(1.0, 1.0), v(f64::NAN, 5.0), v(9.0, 1.0)];
+    // Edge-on: every vertex on the plane x = 0 through the eye (w varies).
+    let edge_on = [
+        Vertex::new(DVec4::new(0.0, -0.5, 0.0, 1.0), []),
+        Vertex::new(DVec4::new(0.0, 0.5, 0.0, 2.0), []),
+        Vertex::new(DVec4::new(0.0, 0.2, 0.0, 3.0), []),
+    ];
+    let good = [v(2.0, 2.0), v(12.0, 2.0), v(2.0, 12.0)];
+    let polys = [
+        Polygon::new(&collinear, 0),
+        Polygon::new(&two, 1),
+        Polygon::new(&coincident, 2),
+        Polygon::new(&sub_pixel, 3),
+        Polygon::new(&nan, 4),
+        Polygon::new(&edge_on, 5),
+        Polygon::new(&good, 6),
+    ];
+    let mut buf = FaceDepthBuffer::<0>::new(w, h);
+    let stats = Rasterizer::new(w, h).rasterize(&polys, &mut buf);
+    assert_eq!(stats.polygons, 7);
+    assert_eq!(stats.dropped_zero_area, 3, "{stats:?}"); // collinear, coincident, edge-on
+    assert_eq!(stats.dropped_too_few_vertices, 1);
+    assert_eq!(stats.no_pixel_centres, 1);
+    assert_eq!(stats.dropped_non_finite, 1);
+    assert_eq!(stats.rasterized, 1);
+    assert!(stats.accounted());
+    assert!(buf.samples().iter().flatten().all(|s| s.face_id == 6));
+}
+
+#[test]
+fn oversized_image_is_an_error_not_a_panic() {
+    assert!(Rasterizer::try_new(scanlux_raster::MAX_DIMENSION + 1, 4).is_err());
+    assert!(Rasterizer::try_new(0, 0).is_ok());
+}
