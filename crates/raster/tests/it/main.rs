@@ -4,6 +4,7 @@ mod clipping;
 mod common;
 mod coverage;
 mod depth;
+mod golden;
 mod interpolation;
 mod oracle;
 mod properties;
