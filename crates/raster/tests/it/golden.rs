@@ -14,7 +14,7 @@
 use std::path::PathBuf;
 
 use image::{Rgb, RgbImage};
-use scanlux_geom::{DVec3, DVec4};
+use scanlux_geom::DVec3;
 use scanlux_raster::{AttributeBuffer, Polygon, Rasterizer, Vertex};
 
 use crate::common::{Camera, px_vertex};
@@ -212,7 +212,7 @@ fn golden_overlapping_and_interpenetrating() {
     let back = quad(DVec3::new(0.0, 0.0, -6.0), 2.0, 1.4, 0.0, 0.0);
     let cross_a = quad(DVec3::new(-0.2, 0.1, -4.0), 1.2, 0.7, 1.0, 0.0);
     let cross_b = quad(DVec3::new(0.2, -0.1, -4.0), 1.2, 0.8, -1.0, 0.5);
-    let front = vec![
+    let front = [
         DVec3::new(-1.5, -1.2, -3.0),
         DVec3::new(0.2, -1.0, -3.2),
         DVec3::new(-0.9, 0.4, -2.8),
@@ -225,10 +225,7 @@ fn golden_overlapping_and_interpenetrating() {
         vec![
             Vertex::new(cam.clip_from_eye() * front[0].extend(1.0), [1.0, 0.0, 0.0]),
             Vertex::new(cam.clip_from_eye() * front[1].extend(1.0), [0.0, 1.0, 0.0]),
-            Vertex::new(
-                cam.clip_from_eye() * DVec4::from((front[2], 1.0)),
-                [0.0, 0.0, 1.0],
-            ),
+            Vertex::new(cam.clip_from_eye() * front[2].extend(1.0), [0.0, 0.0, 1.0]),
         ],
     ];
     assert_golden("overlapping_and_interpenetrating", &render(&cam, &lists));
