@@ -38,9 +38,10 @@ pub(crate) struct AreaVisibility {
 
 /// The part of the source in front of the receiver plane, or None when `p`
 /// is not strictly on the lit side of the source or nothing is in front.
-pub(crate) fn front_part(p: DVec3, n: DVec3, source: &[DVec3], tol: f64) -> Option<Vec<DVec3>> {
+pub(crate) fn front_part(p: DVec3, n: DVec3, source: &[DVec3]) -> Option<Vec<DVec3>> {
     let ns = polygon::unit_normal(source)?;
-    if ns.dot(p - source[0]) <= tol {
+    // The kernel's own convention: no light in or behind the source plane.
+    if ns.dot(p - source[0]) <= 0.0 {
         return None;
     }
     let front = polygon::clip_to_front(source, p, n);

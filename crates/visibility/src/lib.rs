@@ -37,6 +37,7 @@
 
 mod area;
 mod bvh;
+mod illuminance;
 mod linear;
 mod occluders;
 mod plan;
@@ -47,6 +48,7 @@ mod stats;
 pub mod tolerance;
 mod volume;
 
+pub use illuminance::{CONE_MARGIN_RAD, LightPlan, lit_cone, source_geometry};
 pub use occluders::{Acceleration, Occluders};
 pub use plan::SourcePlan;
 pub use source::{LitCone, SourceGeometry, VisiblePart};

@@ -283,7 +283,7 @@ impl Occluders {
                 let mut points = vec![p];
                 points.extend_from_slice(vertices);
                 let tol = self.tolerance(&points);
-                let Some(front) = area::front_part(p, n, vertices, tol) else {
+                let Some(front) = area::front_part(p, n, vertices) else {
                     return (VisiblePart::Pieces(Vec::new()), false);
                 };
                 let owned;

@@ -150,7 +150,7 @@ impl<'a> SourcePlan<'a> {
                 }
                 if candidates.is_empty() {
                     QueryCounters::bump(&self.counters.unoccluded);
-                    return unoccluded(occ, p, n, &self.source);
+                    return unoccluded(p, n, &self.source);
                 }
                 let list = (candidates.len() <= LIST_SCAN_MAX).then_some(candidates.as_slice());
                 let (part, umbra) = occ.visible_part_from(p, n, &self.source, Some(face), list);
@@ -197,7 +197,7 @@ fn dark(source: &SourceGeometry) -> VisiblePart {
 }
 
 /// What `p` sees with no occluder at all (the receiver plane still clips).
-fn unoccluded(occ: &Occluders, p: DVec3, n: DVec3, source: &SourceGeometry) -> VisiblePart {
+fn unoccluded(p: DVec3, n: DVec3, source: &SourceGeometry) -> VisiblePart {
     match source {
         SourceGeometry::Point(s) => VisiblePart::Whole(n.dot(*s - p) > 0.0),
         SourceGeometry::Directional(d) => VisiblePart::Whole(n.dot(*d) > 0.0),
@@ -205,10 +205,7 @@ fn unoccluded(occ: &Occluders, p: DVec3, n: DVec3, source: &SourceGeometry) -> V
             VisiblePart::Intervals(linear::front_interval(p, n, *a, *b).into_iter().collect())
         }
         SourceGeometry::Area(v) => {
-            let mut pts = vec![p];
-            pts.extend_from_slice(v);
-            let tol = occ.tolerance(&pts);
-            VisiblePart::Pieces(area::front_part(p, n, v, tol).into_iter().collect())
+            VisiblePart::Pieces(area::front_part(p, n, v).into_iter().collect())
         }
     }
 }
