@@ -371,9 +371,21 @@ fn hides_all(
     })
 }
 
-/// True when the face's bounding sphere lies wholly outside the lit cone
-/// of a point source at `s` (so I(θ) = 0 toward every point of the face).
+/// True when no point of the face (convex hull of `verts`) lies inside the
+/// lit cone of a point source at `s`, so I(θ) = 0 toward all of it.
+///
+/// For cones of 90° or more the dark region {θ ≥ θc} is itself a convex
+/// cone, so the face is dark exactly when its vertices are. Narrower cones
+/// have a non-convex dark region: the face is dark when it lies behind the
+/// source's plane, or when its bounding sphere misses the cone.
 fn outside_cone(verts: &[DVec3], s: DVec3, cone: LitCone) -> bool {
+    let angle_to = |v: DVec3| scanlux_geom::angle_between(cone.axis, v - s);
+    if cone.half_angle >= std::f64::consts::FRAC_PI_2 {
+        return verts.iter().all(|&v| angle_to(v) >= cone.half_angle);
+    }
+    if verts.iter().all(|&v| cone.axis.dot(v - s) <= 0.0) {
+        return true;
+    }
     let c = polygon::centroid(verts);
     let r = verts.iter().map(|&v| (v - c).length()).fold(0.0, f64::max);
     let d = c - s;
@@ -381,7 +393,5 @@ fn outside_cone(verts: &[DVec3], s: DVec3, cone: LitCone) -> bool {
     if dist <= r {
         return false; // the source is inside the sphere
     }
-    let angle = scanlux_geom::angle_between(cone.axis, d);
-    let spread = (r / dist).asin();
-    angle - spread >= cone.half_angle
+    angle_to(c) - (r / dist).asin() >= cone.half_angle
 }
