@@ -6,6 +6,7 @@
 //! test's comment.
 
 use scanlux_geom::{DVec3, polygon};
+use scanlux_photometry::{Light, LinearSource};
 use scanlux_visibility::{Occluders, SourceGeometry, SourcePlan};
 
 const P: DVec3 = DVec3::ZERO;
@@ -246,6 +247,11 @@ fn occluder_fusion_two_boxes_hide_a_tube_neither_hides_alone() {
     );
     let both = Occluders::new(left.into_iter().chain(right).collect());
     assert!(both.linear_visible_intervals(P, N, A, B, None).is_empty());
+    // And in lux: each box alone lets light through, together none.
+    let tube = Light::Linear(LinearSource::new(A, B, 100.0).unwrap());
+    assert!(only_left.visible_illuminance(P, N, &tube, None) > 0.0);
+    assert!(only_right.visible_illuminance(P, N, &tube, None) > 0.0);
+    assert_eq!(both.visible_illuminance(P, N, &tube, None), 0.0);
     // With a plan (the receiver is a floor face, id 12).
     let mut faces: Vec<Vec<DVec3>> = box_faces(v(-0.62, 1.0, -0.2), v(0.06, 1.2, 0.2));
     faces.extend(box_faces(v(-0.06, 1.0, -0.2), v(0.62, 1.2, 0.2)));

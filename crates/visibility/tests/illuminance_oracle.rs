@@ -246,3 +246,80 @@ fn light_plans_give_the_unplanned_illuminance_in_a_room() {
     }
     assert!(culled > 0);
 }
+
+/// Sutherland–Hodgman in 2-D: the part of `poly` left of the directed line
+/// a→b (written here, independently of the crate's 3-D clipping).
+fn clip_left(poly: &[(f64, f64)], a: (f64, f64), b: (f64, f64)) -> Vec<(f64, f64)> {
+    let side = |p: (f64, f64)| (b.0 - a.0) * (p.1 - a.1) - (b.1 - a.1) * (p.0 - a.0);
+    let mut out = Vec::new();
+    for i in 0..poly.len() {
+        let (p, q) = (poly[i], poly[(i + 1) % poly.len()]);
+        let (sp, sq) = (side(p), side(q));
+        if sp >= 0.0 {
+            out.push(p);
+        }
+        if (sp > 0.0 && sq < 0.0) || (sp < 0.0 && sq > 0.0) {
+            let t = sp / (sp - sq);
+            out.push((p.0 + t * (q.0 - p.0), p.1 + t * (q.1 - p.1)));
+        }
+    }
+    out
+}
+
+#[test]
+fn single_triangle_shadow_matches_its_central_projection_exactly() {
+    // One triangle strictly between P and the source plane y = 2: its
+    // shadow is its central projection from P, clipped to the source, so
+    // E = E(source) − E(source ∩ projection) with no sampling at all.
+    let mut rng = Rng::new(606);
+    let ls = 800.0;
+    let square = vec![
+        DVec3::new(-1.0, 2.0, -1.0),
+        DVec3::new(1.0, 2.0, -1.0),
+        DVec3::new(1.0, 2.0, 1.0),
+        DVec3::new(-1.0, 2.0, 1.0),
+    ];
+    let light = Light::Area(AreaSource::new(square.clone(), ls).unwrap());
+    let mut worst = 0.0f64;
+    let mut shadowed = 0;
+    for _ in 0..200 {
+        let p = rng.vec_in(DVec3::new(-0.5, 0.0, -0.5), DVec3::new(0.5, 0.2, 0.5));
+        let n = (DVec3::Y + rng.unit() * 0.7).normalize();
+        let tri = random_triangle(
+            &mut rng,
+            DVec3::new(-0.8, 0.6, -0.8),
+            DVec3::new(0.8, 1.4, 0.8),
+            0.1,
+            0.5,
+        );
+        let project = |v: DVec3| {
+            let x = p + (v - p) * ((2.0 - p.y) / (v.y - p.y));
+            (x.x, x.z)
+        };
+        let mut t2: Vec<(f64, f64)> = tri.iter().map(|&v| project(v)).collect();
+        let orient =
+            (t2[1].0 - t2[0].0) * (t2[2].1 - t2[0].1) - (t2[1].1 - t2[0].1) * (t2[2].0 - t2[0].0);
+        if orient < 0.0 {
+            t2.swap(1, 2);
+        }
+        let mut shadow: Vec<(f64, f64)> = square.iter().map(|v| (v.x, v.z)).collect();
+        for i in 0..3 {
+            shadow = clip_left(&shadow, t2[i], t2[(i + 1) % 3]);
+        }
+        let shadow3: Vec<DVec3> = shadow.iter().map(|&(x, z)| DVec3::new(x, 2.0, z)).collect();
+        let e_shadow = scanlux_photometry::polygon_illuminance_signed(&shadow3, p, n, ls);
+        let oracle = light.illuminance(p, n) - e_shadow;
+        let occ = Occluders::new(vec![tri]);
+        let mine = occ.visible_illuminance(p, n, &light, None);
+        let scale = std::f64::consts::PI * ls;
+        let err = (mine - oracle).abs() / scale;
+        assert!(
+            err <= 1e-12,
+            "E {mine} vs exact {oracle} (rel to πLs {err:e})"
+        );
+        worst = worst.max(err);
+        shadowed += usize::from(shadow.len() >= 3);
+    }
+    assert!(shadowed > 100, "{shadowed}");
+    eprintln!("single-triangle shadows: worst |E − exact| / (π·Ls) = {worst:e}");
+}
