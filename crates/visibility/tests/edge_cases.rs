@@ -313,3 +313,41 @@ fn receiver_on_the_source_line_and_in_the_source_plane() {
         .sum();
     assert!((half - 1.0).abs() <= EXACT, "{half}");
 }
+
+#[test]
+fn degenerate_receivers_never_give_nan() {
+    use scanlux_photometry::AreaSource;
+    let plate = vec![
+        v(0.5, 1.0, -1.0),
+        v(0.5, 2.0, -1.0),
+        v(0.5, 2.0, 1.0),
+        v(0.5, 1.0, 1.0),
+    ];
+    let occ = Occluders::new(vec![
+        plate.clone(),
+        box_faces(v(-0.3, 0.5, -0.3), v(0.0, 0.8, 0.3))[3].clone(),
+    ]);
+    let tube = Light::Linear(LinearSource::new(A, B, 100.0).unwrap());
+    let panel = Light::Area(AreaSource::new(area_source(), 500.0).unwrap());
+    let mut receivers = vec![A, B, (A + B) * 0.5, v(3.0, 2.0, 0.0), P];
+    receivers.extend(area_source());
+    receivers.extend(plate.iter().copied());
+    receivers.push(v(0.0, 2.0, 1.0));
+    receivers.push(v(0.0, 2.0 - 1e-300, 0.0));
+    for p in receivers {
+        for n in [
+            DVec3::Y,
+            DVec3::NEG_Y,
+            DVec3::X,
+            v(1.0, 1.0, 1.0).normalize(),
+        ] {
+            for light in [&tube, &panel] {
+                let e = occ.visible_illuminance(p, n, light, None);
+                assert!(e.is_finite() && e >= 0.0, "{p} {n}: {e}");
+            }
+            for iv in occ.linear_visible_intervals(p, n, A, B, None) {
+                assert!(iv.0.is_finite() && iv.1.is_finite() && iv.0 <= iv.1);
+            }
+        }
+    }
+}
