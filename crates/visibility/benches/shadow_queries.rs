@@ -190,15 +190,18 @@ fn room_with_clutter(c: &mut Criterion) {
         let plan = SourcePlan::new(&bvh, source.clone(), &normals, None);
         eprintln!(
             "room, {name} source: culling answered {:.1} % of {} queries without a shadow test \
-             ({} unlit, {} unoccluded), {} umbra; {} of {} faces unlit, {} without occluders",
+             ({} unlit, {} unoccluded, {} in a face's umbra), {} more dark by one occluder; \
+             {} of {} faces unlit, {} without occluders, {} in umbra",
             100.0 * stats.fraction_culled(),
             stats.queries,
             stats.queries_unlit,
             stats.queries_unoccluded,
+            stats.queries_umbra_face,
             stats.queries_umbra,
             stats.faces_source_behind + stats.faces_behind_source + stats.faces_outside_cone,
             stats.faces,
             stats.faces_without_occluders,
+            stats.faces_in_umbra,
         );
         for (label, occ) in [("bvh", &bvh), ("brute_force", &brute)] {
             group.bench_function(BenchmarkId::new(name, label), |b| {
