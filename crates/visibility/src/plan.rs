@@ -22,6 +22,7 @@
 //! side, point not on the face within the tolerance) falls back to the unplanned path, so
 //! a plan can never change an answer, only skip work.
 
+use rayon::prelude::*;
 use scanlux_geom::{DVec3, polygon};
 
 use crate::area;
@@ -74,16 +75,27 @@ impl<'a> SourcePlan<'a> {
         face_normals: &[DVec3],
         lit_cone: Option<LitCone>,
     ) -> Self {
-        let mut built = PlanStats::default();
-        let faces = (0..occluders.face_count())
+        // Faces are planned in parallel; results are collected in face
+        // order and the counts summed in that order, so the plan does not
+        // depend on the thread count.
+        let planned: Vec<(FacePlan, PlanStats)> = (0..occluders.face_count())
+            .into_par_iter()
             .map(|i| {
                 let normal = face_normals
                     .get(i)
                     .copied()
                     .or_else(|| polygon::unit_normal(&occluders.faces[i]));
-                plan_face(occluders, i as u32, normal, &source, lit_cone, &mut built)
+                let mut stats = PlanStats::default();
+                let plan = plan_face(occluders, i as u32, normal, &source, lit_cone, &mut stats);
+                (plan, stats)
             })
             .collect();
+        let mut built = PlanStats::default();
+        let mut faces = Vec::with_capacity(planned.len());
+        for (plan, stats) in planned {
+            built = built.merged(stats);
+            faces.push(plan);
+        }
         Self {
             occluders,
             source,

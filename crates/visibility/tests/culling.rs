@@ -157,3 +157,38 @@ fn occluders_and_plans_can_be_shared_between_threads() {
     shared::<Occluders>();
     shared::<SourcePlan<'static>>();
 }
+
+#[test]
+fn plans_do_not_depend_on_the_thread_count() {
+    let mut rng = Rng::new(123);
+    let faces = room(&mut rng, DVec3::new(8.0, 3.0, 6.0), 1.0, 15);
+    let occ = Occluders::new(faces.clone());
+    let normals: Vec<DVec3> = faces.iter().map(|f| normal_of(f)).collect();
+    let receivers: Vec<(u32, DVec3)> = (0..300)
+        .map(|_| {
+            let f = (rng.next_u64() as usize % faces.len()) as u32;
+            (f, point_on(&mut rng, &faces[f as usize]))
+        })
+        .collect();
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let mut out = Vec::new();
+            for (source, cone) in sources() {
+                let plan = SourcePlan::new(&occ, source, &normals, cone);
+                for &(f, p) in &receivers {
+                    out.push(format!(
+                        "{:?}",
+                        plan.visible_part(f, p, normals[f as usize])
+                    ));
+                }
+                out.push(format!("{:?}", plan.stats()));
+            }
+            out
+        })
+    };
+    assert_eq!(run(1), run(2));
+}
