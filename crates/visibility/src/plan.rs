@@ -36,22 +36,32 @@ use crate::stats::{PlanStats, QueryCounters};
 /// instead (same answer, fewer primitives for big faces under clutter).
 const LIST_SCAN_MAX: usize = 48;
 
-/// What the plan knows about one face.
+/// What the plan knows about one face, for receivers on it whose normal is
+/// on the planned side.
 #[derive(Clone, Debug)]
 enum FacePlan {
+    /// Degenerate face: every query takes the unplanned path.
+    Unplanned,
+    /// A planned face.
+    Planned {
+        /// The lit side's unit normal the plan assumed.
+        normal: DVec3,
+        /// Coincidence tolerance of the face's plan (metres).
+        tol: f64,
+        /// What was decided.
+        status: Status,
+    },
+}
+
+/// The decision for a planned face.
+#[derive(Clone, Debug)]
+enum Status {
     /// No part of the source can light the face.
     Unlit,
     /// One convex occluder hides the whole source from the whole face.
     Umbra,
     /// Lit; `candidates` may shadow it (empty: never shadowed).
-    Lit {
-        normal: DVec3,
-        /// Coincidence tolerance of the face's plan (metres).
-        tol: f64,
-        candidates: Vec<u32>,
-    },
-    /// Degenerate face: every query takes the unplanned path.
-    Unplanned,
+    Lit { candidates: Vec<u32> },
 }
 
 /// The culling plan of one source over every face of an [`Occluders`] set.
@@ -110,15 +120,25 @@ impl<'a> SourcePlan<'a> {
         &self.source
     }
 
-    /// True when the plan found that no part of the source can light `face`.
+    /// True when the plan found that no part of the source can light `face`
+    /// (on its planned side).
     pub fn face_unlit(&self, face: u32) -> bool {
-        matches!(self.faces.get(face as usize), Some(FacePlan::Unlit))
+        matches!(
+            self.faces.get(face as usize),
+            Some(FacePlan::Planned {
+                status: Status::Unlit,
+                ..
+            })
+        )
     }
 
     /// The candidate occluders (convex primitives) of `face`, if it is lit.
     pub fn candidate_count(&self, face: u32) -> Option<usize> {
         match self.faces.get(face as usize) {
-            Some(FacePlan::Lit { candidates, .. }) => Some(candidates.len()),
+            Some(FacePlan::Planned {
+                status: Status::Lit { candidates },
+                ..
+            }) => Some(candidates.len()),
             _ => None,
         }
     }
@@ -138,28 +158,27 @@ impl<'a> SourcePlan<'a> {
         let Some(plan) = self.faces.get(face as usize) else {
             return fallback();
         };
-        match plan {
-            FacePlan::Unplanned => fallback(),
-            FacePlan::Unlit => {
+        let FacePlan::Planned {
+            normal,
+            tol,
+            status,
+        } = plan
+        else {
+            return fallback();
+        };
+        if normal.dot(n) <= 0.0 || !occ.face_contains(face, p, *tol) {
+            return fallback();
+        }
+        match status {
+            Status::Unlit => {
                 QueryCounters::bump(&self.counters.unlit);
                 dark(&self.source)
             }
-            FacePlan::Umbra => {
-                if occ.face_contains(face, p, self.face_tol(face)) {
-                    QueryCounters::bump(&self.counters.umbra_face);
-                    dark(&self.source)
-                } else {
-                    fallback()
-                }
+            Status::Umbra => {
+                QueryCounters::bump(&self.counters.umbra_face);
+                dark(&self.source)
             }
-            FacePlan::Lit {
-                normal,
-                tol,
-                candidates,
-            } => {
-                if normal.dot(n) <= 0.0 || !occ.face_contains(face, p, *tol) {
-                    return fallback();
-                }
+            Status::Lit { candidates } => {
                 if candidates.is_empty() {
                     QueryCounters::bump(&self.counters.unoccluded);
                     return unoccluded(p, n, &self.source);
@@ -174,13 +193,6 @@ impl<'a> SourcePlan<'a> {
                 part
             }
         }
-    }
-
-    /// The coincidence tolerance used for face `face`'s plan.
-    fn face_tol(&self, face: u32) -> f64 {
-        let mut points = self.occluders.faces[face as usize].clone();
-        points.extend(source_points(&self.source));
-        self.occluders.tolerance(&points)
     }
 
     /// The counts so far (face decisions and queries).
@@ -242,28 +254,34 @@ fn plan_face(
     let mut points: Vec<DVec3> = verts.clone();
     points.extend(source_points(source));
     let tol = occ.tolerance(&points);
+    let planned = |status| FacePlan::Planned {
+        normal,
+        tol,
+        status,
+    };
     let face_dist = |x: DVec3| normal.dot(x - f0);
     let hull_source: Vec<DVec3> = match source {
         SourceGeometry::Point(s) => {
-            if face_dist(*s) <= tol {
+            // Strict, like the kernel: a source a hair in front still lights.
+            if face_dist(*s) <= 0.0 {
                 stats.faces_source_behind += 1;
-                return FacePlan::Unlit;
+                return planned(Status::Unlit);
             }
             if let Some(cone) = lit_cone {
                 if outside_cone(verts, *s, cone) {
                     stats.faces_outside_cone += 1;
-                    return FacePlan::Unlit;
+                    return planned(Status::Unlit);
                 }
             }
             vec![*s]
         }
         SourceGeometry::Linear { a, b } => {
             let (da, db) = (face_dist(*a), face_dist(*b));
-            if da <= tol && db <= tol {
+            if da <= 0.0 && db <= 0.0 {
                 stats.faces_source_behind += 1;
-                return FacePlan::Unlit;
+                return planned(Status::Unlit);
             }
-            if (da > tol) != (db > tol) {
+            if (da > 0.0) != (db > 0.0) {
                 stats.faces_source_split += 1;
             }
             // The front part, widened to the tolerance so the hull holds it
@@ -277,13 +295,13 @@ fn plan_face(
             let Some(ns) = polygon::unit_normal(v) else {
                 return FacePlan::Unplanned;
             };
-            if verts.iter().all(|&x| ns.dot(x - v[0]) <= tol) {
+            if verts.iter().all(|&x| ns.dot(x - v[0]) <= 0.0) {
                 stats.faces_behind_source += 1;
-                return FacePlan::Unlit;
+                return planned(Status::Unlit);
             }
             if v.iter().all(|&x| face_dist(x) <= 0.0) {
                 stats.faces_source_behind += 1;
-                return FacePlan::Unlit;
+                return planned(Status::Unlit);
             }
             let front = polygon::clip_to_front(v, f0 - normal * tol, normal);
             if front.len() < v.len() || front != *v {
@@ -297,7 +315,7 @@ fn plan_face(
             };
             if normal.dot(dir) <= 0.0 {
                 stats.faces_source_behind += 1;
-                return FacePlan::Unlit;
+                return planned(Status::Unlit);
             }
             match occ.far_point(f0, dir) {
                 Some(far) => verts.iter().map(|&x| x + (far - f0)).collect(),
@@ -334,13 +352,9 @@ fn plan_face(
             .any(|&i| hides_all(&occ.prims.get(i), verts, &hull_source, tol))
     {
         stats.faces_in_umbra += 1;
-        return FacePlan::Umbra;
+        return planned(Status::Umbra);
     }
-    FacePlan::Lit {
-        normal,
-        tol,
-        candidates,
-    }
+    planned(Status::Lit { candidates })
 }
 
 /// The points that define a source's extent (none for a directional one).

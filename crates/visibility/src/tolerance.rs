@@ -30,7 +30,7 @@ pub const MAX_HULL_POINTS: usize = 16;
 
 /// The coordinate scale of a set of points: the largest absolute coordinate,
 /// at least `floor`.
-pub fn scale_of(points: impl IntoIterator<Item = scanlux_geom::DVec3>, floor: f64) -> f64 {
+pub(crate) fn scale_of(points: impl IntoIterator<Item = scanlux_geom::DVec3>, floor: f64) -> f64 {
     points
         .into_iter()
         .fold(floor, |s, p| s.max(p.abs().max_element()))

@@ -149,6 +149,19 @@ fn off_plan_receivers_fall_back_to_the_exact_path() {
         "off",
     );
     assert_eq!(plan.stats().queries_fallback, 2);
+    // Planned from below, every floor tile is unlit; asked from above, the
+    // plan must not answer "dark".
+    let down: Vec<DVec3> = faces.iter().map(|f| -normal_of(f)).collect();
+    let below = SourcePlan::new(&occ, source.clone(), &down, None);
+    assert!(below.face_unlit(0));
+    let part = below.visible_part(0, p, n);
+    assert_same(
+        &part,
+        &occ.visible_part(p, n, &source, Some(0)),
+        "planned other side",
+    );
+    assert!(!part.is_dark());
+    assert_eq!(below.stats().queries_fallback, 1);
 }
 
 #[test]
