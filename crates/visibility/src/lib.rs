@@ -23,6 +23,13 @@
 //! offset: a face through the receiver or containing the ray does not block
 //! it; a ray through an edge shared by two faces is blocked.
 //!
+//! Illuminance: [`Occluders::visible_illuminance`] and [`LightPlan`] multiply
+//! this visibility with the exact kernels of `scanlux-photometry` — the point
+//! kernel when P→S is free, `LinearSource::illuminance_interval` summed over
+//! the visible intervals, `polygon_illuminance_signed` summed over the
+//! visible pieces (wound like the source, so each term is positive), and
+//! `E⊥·cos α` for a directional light whose ray is free.
+//!
 //! Acceleration: an SAH bounding volume hierarchy ([`Acceleration::Bvh`]) with
 //! segment any-hit and convex-volume overlap queries; a brute-force mode
 //! ([`Acceleration::BruteForce`]) exists as the reference for benches.
