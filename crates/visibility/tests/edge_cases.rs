@@ -351,3 +351,53 @@ fn degenerate_receivers_never_give_nan() {
         }
     }
 }
+
+/// The plate y = 1, x ∈ [x0, x1], z ∈ [−3, 3], as `k`×`k` quads each split
+/// into two triangles (a mesh with many shared edges).
+fn tessellated_plate(x0: f64, x1: f64, k: usize) -> Vec<Vec<DVec3>> {
+    let mut out = Vec::new();
+    for i in 0..k {
+        for j in 0..k {
+            let (xa, xb) = (
+                x0 + (x1 - x0) * i as f64 / k as f64,
+                x0 + (x1 - x0) * (i + 1) as f64 / k as f64,
+            );
+            let (za, zb) = (
+                -3.0 + 6.0 * j as f64 / k as f64,
+                -3.0 + 6.0 * (j + 1) as f64 / k as f64,
+            );
+            out.push(vec![v(xa, 1.0, za), v(xb, 1.0, za), v(xb, 1.0, zb)]);
+            out.push(vec![v(xa, 1.0, za), v(xb, 1.0, zb), v(xa, 1.0, zb)]);
+        }
+    }
+    out
+}
+
+#[test]
+fn tessellated_occluders_leave_no_cracks() {
+    // Whole plate: every ray to the tube and the panel passes through the
+    // mesh, many of them near its 288 shared edges.
+    let occ = Occluders::new(tessellated_plate(-3.0, 3.0, 12));
+    assert!(occ.linear_visible_intervals(P, N, A, B, None).is_empty());
+    assert!(visible_area(&occ, P, N).abs() <= EXACT);
+    for x in [-0.9, -0.5, 0.0, 0.5, 0.9] {
+        // Points whose rays cross the mesh exactly on shared edges or
+        // vertices (x/2 on the 0.5 grid).
+        assert!(
+            !occ.point_visible(P, N, v(x, 2.0, 0.0), None),
+            "leak at x = {x}"
+        );
+        assert!(
+            !occ.point_visible(P, N, v(x, 2.0, x), None),
+            "leak at x = z = {x}"
+        );
+    }
+    // Half plate up to x = 0.25: rays to (x, 2, z) cross y = 1 at x/2, so
+    // the tube is seen for x ≥ 0.5 (t ≥ 0.75) and the panel for x ≥ 0.5.
+    let occ = Occluders::new(tessellated_plate(-3.0, 0.25, 12));
+    assert_intervals(
+        &occ.linear_visible_intervals(P, N, A, B, None),
+        &[(0.75, 1.0)],
+    );
+    assert!((visible_area(&occ, P, N) - 1.0).abs() <= EXACT);
+}
