@@ -7,7 +7,8 @@ use std::sync::atomic::{AtomicU64, Ordering};
 ///
 /// Face counts are fixed when the plan is built; query counts grow as the
 /// plan is used (from any thread; totals do not depend on the thread count).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+/// `Display` prints the `--stats` table; `Serialize` feeds JSON reports.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
 pub struct PlanStats {
     /// Faces planned.
     pub faces: u64,
