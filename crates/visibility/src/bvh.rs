@@ -179,8 +179,17 @@ impl Bvh {
                     return true;
                 }
             } else {
-                stack[top] = node.first;
-                stack[top + 1] = (index + 1) as u32;
+                // Near child on top: a blocking hit, if any, is found sooner.
+                let (left, right) = ((index + 1) as u32, node.first);
+                let lc = self.nodes[left as usize].bounds().center();
+                let rc = self.nodes[right as usize].bounds().center();
+                let (near, far) = if (rc - lc).dot(d) >= 0.0 {
+                    (left, right)
+                } else {
+                    (right, left)
+                };
+                stack[top] = far;
+                stack[top + 1] = near;
                 top += 2;
             }
         }
