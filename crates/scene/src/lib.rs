@@ -1,0 +1,91 @@
+//! scanlux scenes: the TOML scene file, OBJ and glTF rooms, IES LM-63 and
+//! EULUMDAT photometry, validated once at load into one model.
+//!
+//! # Loading
+//! [`Scene::load`] reads a scene file and everything it names and returns
+//! [`Loaded<Scene>`]: the scene plus the [`LoadWarning`]s (data, not log
+//! lines). Errors are one [`SceneError`] enum; each names the file and line,
+//! column or element, and says what to write instead.
+//!
+//! # Units and frames
+//! Metres, right-handed, y up; cd, cd/m (linear sources), cd/m² (area
+//! sources), lux (directional), lm. `[scene] scale` (metres per model unit)
+//! applies to the geometry file (and glTF light positions); scene-file light
+//! positions are in metres.
+//!
+//! # Geometry
+//! [`Scene::meshes`] hold world-space positions (node transforms and scale
+//! applied) and planar convex [`Polygon`]s (counter-clockwise about their
+//! Newell normal), each with a [`MaterialId`] into [`Scene::materials`]
+//! (diffuse ρ, linear RGB). Faces from files are checked once: non-finite
+//! coordinates and out-of-range indices are errors; repeated vertices are
+//! removed, zero-area faces dropped, non-planar and non-convex faces split
+//! into triangles by ear clipping, each counted in a warning.
+//! [`Scene::faces`] iterates the faces in world space with a face id (their
+//! position in that order), vertices and material.
+//!
+//! # Lights
+//! [`Scene::lights`] are [`SceneLight`]s: a `scanlux_photometry::Light` plus
+//! colour (images only), name, origin, and for photometric files the header
+//! and table flux. Lights of the scene file come first, then glTF
+//! KHR_lights_punctual lights (point: isotropic cd; spot: the extension's
+//! smooth falloff about the node's −Z, I(θ) = I0·clamp((cos θ − cos θo) /
+//! (cos θi − cos θo), 0, 1)²; directional: lux along −Z).
+//!
+//! # Photometric files
+//! [`ies::parse_ies`] and [`ldt::parse_ldt`] parse into a
+//! [`photometric::PhotometricFile`]: absolute candela on the file's own
+//! C–γ grid with the symmetry unfolded. A rotationally symmetric type C file
+//! becomes a `Tabulated` distribution on its γ grid (no resampling); any
+//! other a `CGammaTable` (bilinear in C, γ). The scene's `axis` is γ = 0 and
+//! `up` the C0 direction. File C angles run counter-clockwise seen from above
+//! a downward luminaire, photometry's from C0 toward `axis × C0`, so a file
+//! angle C becomes 360° − C ([`to_distribution`]). The table's flux is
+//! compared with the header: EULUMDAT lamp flux × LOR must agree within
+//! 3 %; an IES table may not exceed its lamp lumens.
+//!
+//! # Camera
+//! [`Camera`]: eye, look-at, up, vertical fov, image size, clip range.
+//! `clip_from_world()` is the OpenGL-style view-projection for the
+//! rasterizer; the pixel → NDC mapping of design §2 (x = 2(i+½)/W − 1,
+//! y = 1 − 2(j+½)/H, j = 0 the top row) is written once, in
+//! [`Camera::ndc_from_pixel`]; [`Camera::pixel_ray`] uses it. Without a
+//! `[camera]` the view frames the geometry's bounds from +z.
+//!
+//! Hand-written parts and why: the IES and EULUMDAT parsers (the crates found
+//! either skip IES records by line counts, which breaks real files, or are
+//! AGPL) and the ear-clipping of the few non-convex faces (a dependency for
+//! 60 lines is not worth it).
+
+// `!(x > 0.0)` is used on purpose throughout: it rejects NaN together with
+// the out-of-range values, which `x <= 0.0` would let through.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+mod camera;
+mod error;
+mod file;
+mod geometry;
+mod gltf_file;
+pub mod ies;
+pub mod ldt;
+mod light;
+mod mesh;
+mod obj;
+pub mod photometric;
+mod report;
+mod scene;
+mod tessellate;
+
+pub use camera::{
+    Camera, DEFAULT_FOV_Y_DEG, DEFAULT_HEIGHT, DEFAULT_WIDTH, MAX_IMAGE_SIDE, MIN_UP_SINE,
+    NEAR_FAR_RATIO, Ray,
+};
+pub use error::{LoadWarning, Loaded, SceneError, WarningKind};
+pub use light::{
+    DEFAULT_AXIS, FLUX_MISMATCH_TOLERANCE, LightOrigin, PhotometricSummary, SceneLight,
+    to_distribution,
+};
+pub use mesh::{DEFAULT_REFLECTANCE, Face, Material, MaterialId, Mesh, Polygon};
+pub use report::{CameraReport, GeometryReport, LightReport, MaterialReport, SceneReport};
+pub use scene::{DEFAULT_TOLERANCE, Exposure, RenderSettings, Scene, Shading};
+pub use tessellate::{AREA_TOLERANCE, CONVEXITY_TOLERANCE, PLANARITY_TOLERANCE};

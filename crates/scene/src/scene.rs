@@ -1,0 +1,370 @@
+//! The validated scene model and its loader.
+
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+use scanlux_geom::{Bounds3, DVec3};
+use scanlux_photometry::Light;
+
+use crate::camera::{Camera, DEFAULT_FOV_Y_DEG, DEFAULT_HEIGHT, DEFAULT_WIDTH};
+use crate::error::{LoadWarning, Loaded, SceneError, WarningKind};
+use crate::file::{ExposureEntry, SceneFile, Source};
+use crate::geometry::Geometry;
+use crate::gltf_file::parse_gltf;
+use crate::light::{SceneLight, lights_from_file, lights_from_gltf};
+use crate::mesh::{Face, Material, Mesh};
+use crate::obj::parse_obj;
+
+/// Default relative tolerance of adaptive Gouraud refinement.
+pub const DEFAULT_TOLERANCE: f64 = 0.01;
+
+/// How images are shaded.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Shading {
+    /// Exact vertex illuminance, adaptive subdivision, Gouraud interpolation.
+    Gouraud,
+    /// Exact illuminance at the surface point behind every pixel centre.
+    Exact,
+}
+
+/// How luminance maps to white.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Exposure {
+    /// Chosen from the image.
+    Auto,
+    /// This luminance (cd/m²) maps to white.
+    Luminance(f64),
+}
+
+/// The `[render]` section, validated.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RenderSettings {
+    /// `gouraud` (default) or `exact`.
+    pub shading: Shading,
+    /// Relative illuminance error adaptive refinement aims for, in (0, 1].
+    pub tolerance: f64,
+    /// `auto` (default) or a luminance in cd/m².
+    pub exposure: Exposure,
+    /// Constant ambient illuminance added everywhere, lux (≥ 0; default 0).
+    pub ambient_lux: f64,
+}
+
+impl Default for RenderSettings {
+    fn default() -> Self {
+        Self {
+            shading: Shading::Gouraud,
+            tolerance: DEFAULT_TOLERANCE,
+            exposure: Exposure::Auto,
+            ambient_lux: 0.0,
+        }
+    }
+}
+
+/// A validated scene: geometry in world metres, materials, lights, camera and
+/// render settings. Nothing downstream needs to re-check it.
+#[derive(Debug, Clone)]
+pub struct Scene {
+    /// The scene file.
+    pub path: PathBuf,
+    /// The geometry file (resolved).
+    pub geometry_path: PathBuf,
+    /// Metres per model unit applied to the geometry.
+    pub scale: f64,
+    /// Meshes of planar convex polygons, world metres.
+    pub meshes: Vec<Mesh>,
+    /// Materials; polygons index them.
+    pub materials: Vec<Material>,
+    /// Lights of the scene file, then those of the glTF.
+    pub lights: Vec<SceneLight>,
+    /// The camera.
+    pub camera: Camera,
+    /// Render settings.
+    pub render: RenderSettings,
+}
+
+impl Scene {
+    /// Loads and validates a scene file and everything it refers to.
+    pub fn load(path: impl AsRef<Path>) -> Result<Loaded<Scene>, SceneError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_toml_str(&text, path)
+    }
+
+    /// Loads a scene from scene-file text; `path` names the file for
+    /// messages and is the base for relative paths.
+    pub fn from_toml_str(text: &str, path: &Path) -> Result<Loaded<Scene>, SceneError> {
+        let src = Source { path, text };
+        let file: SceneFile = src.parse()?;
+        let mut warnings = Vec::new();
+        let scale = match &file.scene.scale {
+            None => 1.0,
+            Some(s) => {
+                let v = *s.get_ref();
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(src.invalid(
+                        s.span(),
+                        format!("scale = {v} must be a positive finite number"),
+                        "write metres per model unit, e.g. scale = 0.01 for centimetres",
+                    ));
+                }
+                v
+            }
+        };
+        let geometry_path = src.resolve(file.scene.geometry.get_ref());
+        let geometry = load_geometry(&geometry_path, scale, &mut warnings)?;
+        let mut lights = lights_from_file(&src, &file.light, &mut warnings)?;
+        lights.extend(lights_from_gltf(
+            &geometry_path,
+            &geometry.lights,
+            &mut warnings,
+        )?);
+        if lights.is_empty() {
+            return Err(SceneError::NoLights {
+                path: path.to_path_buf(),
+            });
+        }
+        let Geometry {
+            meshes, materials, ..
+        } = geometry;
+        if meshes.iter().all(|m| m.polygons.is_empty()) {
+            warnings.push(LoadWarning::new(
+                WarningKind::EmptyGeometry,
+                geometry_path.display().to_string(),
+                "the geometry has no usable face; images will show only area lights",
+            ));
+        }
+        let render = render_settings(&src, &file)?;
+        let mut scene = Scene {
+            path: path.to_path_buf(),
+            geometry_path,
+            scale,
+            meshes,
+            materials,
+            lights,
+            camera: Camera::new(
+                DVec3::Z,
+                DVec3::ZERO,
+                DVec3::Y,
+                DEFAULT_FOV_Y_DEG,
+                (DEFAULT_WIDTH, DEFAULT_HEIGHT),
+                (0.1, 1.0),
+            )?,
+            render,
+        };
+        scene.camera = camera(&src, &file, &scene)?;
+        Ok(Loaded {
+            value: scene,
+            warnings,
+        })
+    }
+
+    /// World-space bounds of all faces, metres (empty when there are none).
+    pub fn bounds(&self) -> Bounds3 {
+        self.meshes
+            .iter()
+            .fold(Bounds3::EMPTY, |b, m| b.union(m.bounds()))
+    }
+
+    /// Bounds of the faces and of every light with a position (area light
+    /// vertices, segment ends, points): what the camera must see.
+    pub fn bounds_with_lights(&self) -> Bounds3 {
+        let mut b = self.bounds();
+        for l in &self.lights {
+            match &l.light {
+                Light::Point(p) => b = b.include(p.position()),
+                Light::Linear(s) => b = b.include(s.a()).include(s.b()),
+                Light::Area(a) => {
+                    for &v in a.vertices() {
+                        b = b.include(v);
+                    }
+                }
+                Light::Directional(_) => {}
+            }
+        }
+        b
+    }
+
+    /// Every face in world space with its id, material and vertices: meshes
+    /// in order, polygons in order; the id is the position in this sequence.
+    pub fn faces(&self) -> impl Iterator<Item = Face<'_>> + '_ {
+        self.meshes
+            .iter()
+            .enumerate()
+            .flat_map(move |(mi, m)| m.polygons.iter().map(move |p| (mi, m, p)))
+            .enumerate()
+            .map(move |(id, (mi, m, p))| Face {
+                id: id as u32,
+                mesh: mi,
+                polygon: p,
+                positions: &m.positions,
+                material: &self.materials[p.material as usize],
+            })
+    }
+
+    /// Number of faces (= one past the largest face id).
+    pub fn face_count(&self) -> usize {
+        self.meshes.iter().map(|m| m.polygons.len()).sum()
+    }
+
+    /// The face polygons as vertex lists, index = face id (the input of the
+    /// visibility crate's occluder set).
+    pub fn face_polygons(&self) -> Vec<Vec<DVec3>> {
+        self.faces().map(|f| f.vertex_vec()).collect()
+    }
+
+    /// Number of vertices over all meshes.
+    pub fn vertex_count(&self) -> usize {
+        self.meshes.iter().map(|m| m.positions.len()).sum()
+    }
+}
+
+fn load_geometry(
+    path: &Path,
+    scale: f64,
+    warnings: &mut Vec<LoadWarning>,
+) -> Result<Geometry, SceneError> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .unwrap_or_default();
+    if !matches!(ext.as_str(), "obj" | "gltf" | "glb") {
+        return Err(SceneError::UnknownGeometryFormat {
+            path: path.to_path_buf(),
+        });
+    }
+    let bytes = std::fs::read(path).map_err(|source| SceneError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let base = path.parent().unwrap_or(Path::new(""));
+    if ext == "obj" {
+        parse_obj(
+            path,
+            &bytes,
+            scale,
+            &|m: &Path| std::fs::read(base.join(m)).ok(),
+            warnings,
+        )
+    } else {
+        parse_gltf(path, &bytes, Some(base), scale, warnings)
+    }
+}
+
+fn render_settings(src: &Source<'_>, file: &SceneFile) -> Result<RenderSettings, SceneError> {
+    let mut r = RenderSettings::default();
+    let Some(sec) = &file.render else {
+        return Ok(r);
+    };
+    if let Some(s) = &sec.shading {
+        r.shading = match s.get_ref().as_str() {
+            "gouraud" => Shading::Gouraud,
+            "exact" => Shading::Exact,
+            other => {
+                return Err(src.invalid(
+                    s.span(),
+                    format!("shading \"{other}\" is unknown"),
+                    "write shading = \"gouraud\" or \"exact\"",
+                ));
+            }
+        };
+    }
+    if let Some(t) = &sec.tolerance {
+        let v = *t.get_ref();
+        if !(v > 0.0 && v <= 1.0) {
+            return Err(src.invalid(
+                t.span(),
+                format!("tolerance = {v} must lie in (0, 1]"),
+                "write a relative error such as tolerance = 0.01",
+            ));
+        }
+        r.tolerance = v;
+    }
+    if let Some(e) = &sec.exposure {
+        r.exposure = match e.get_ref() {
+            ExposureEntry::Word(w) if w == "auto" => Exposure::Auto,
+            ExposureEntry::Luminance(l) if l.is_finite() && *l > 0.0 => Exposure::Luminance(*l),
+            other => {
+                return Err(src.invalid(
+                    e.span(),
+                    format!("exposure {other:?} is neither \"auto\" nor a positive luminance"),
+                    "write exposure = \"auto\" or a luminance in cd/m², e.g. exposure = 100.0",
+                ));
+            }
+        };
+    }
+    if let Some(a) = &sec.ambient {
+        let v = *a.get_ref();
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(src.invalid(
+                a.span(),
+                format!("ambient = {v} must be a finite number ≥ 0"),
+                "write an illuminance in lux, e.g. ambient = 5.0",
+            ));
+        }
+        r.ambient_lux = v;
+    }
+    Ok(r)
+}
+
+fn camera(src: &Source<'_>, file: &SceneFile, scene: &Scene) -> Result<Camera, SceneError> {
+    let sec = file.camera.as_ref();
+    let get3 =
+        |f: fn(&crate::file::CameraSection) -> Option<&toml::Spanned<[f64; 3]>>| sec.and_then(f);
+    let fov = sec.and_then(|c| c.fov_y_deg.as_ref());
+    let fov_y_deg = fov.map_or(DEFAULT_FOV_Y_DEG, |f| *f.get_ref());
+    let width = sec
+        .and_then(|c| c.width.as_ref())
+        .map_or(DEFAULT_WIDTH, |w| *w.get_ref());
+    let height = sec
+        .and_then(|c| c.height.as_ref())
+        .map_or(DEFAULT_HEIGHT, |h| *h.get_ref());
+    let bounds = scene.bounds_with_lights();
+    let aspect = f64::from(width.max(1)) / f64::from(height.max(1));
+    let (frame_eye, frame_at) = Camera::framing(
+        if scene.bounds().is_empty() {
+            bounds
+        } else {
+            scene.bounds()
+        },
+        if fov_y_deg > 0.0 && fov_y_deg < 180.0 {
+            fov_y_deg
+        } else {
+            DEFAULT_FOV_Y_DEG
+        },
+        aspect,
+    );
+    let eye_e = get3(|c| c.eye.as_ref());
+    let at_e = get3(|c| c.look_at.as_ref());
+    let look_at = at_e.map_or(frame_at, |v| DVec3::from_array(*v.get_ref()));
+    let eye = eye_e.map_or(look_at + (frame_eye - frame_at), |v| {
+        DVec3::from_array(*v.get_ref())
+    });
+    let up = get3(|c| c.up.as_ref()).map_or(DVec3::Y, |v| DVec3::from_array(*v.get_ref()));
+    let (near, far) = Camera::clip_range(eye, bounds);
+    Camera::new(eye, look_at, up, fov_y_deg, (width, height), (near, far)).map_err(|e| {
+        let SceneError::Camera { field, message } = e else {
+            return e;
+        };
+        let span = sec.and_then(|c| match field {
+            "eye" => c.eye.as_ref().map(|s| s.span()),
+            "look_at" => c.look_at.as_ref().or(c.eye.as_ref()).map(|s| s.span()),
+            "up" => c.up.as_ref().or(c.eye.as_ref()).map(|s| s.span()),
+            "fov_y_deg" => c.fov_y_deg.as_ref().map(|s| s.span()),
+            "width" => c.width.as_ref().map(|s| s.span()),
+            "height" => c.height.as_ref().map(|s| s.span()),
+            _ => None,
+        });
+        src.invalid(
+            span.unwrap_or(0..0),
+            format!("camera {field}: {message}"),
+            "fix the [camera] section",
+        )
+    })
+}

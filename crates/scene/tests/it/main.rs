@@ -1,0 +1,12 @@
+//! Integration tests of scanlux-scene: fixtures, photometric files, geometry
+//! loaders, the scene file, bad inputs and robustness.
+
+mod generate;
+
+mod bad_inputs;
+mod fixtures;
+mod geometry;
+mod photometry_files;
+mod report;
+mod robustness;
+mod scene_file;
