@@ -23,7 +23,10 @@
 use std::path::Path;
 
 use crate::error::SceneError;
-use crate::photometric::{PhotometricFile, PhotometricFormat, PhotometricType, TiltTable, unfold};
+use crate::photometric::{
+    PhotometricFile, PhotometricFormat, PhotometricType, TiltTable, collapse_identical_planes,
+    unfold,
+};
 
 /// Largest number of angles accepted in one list: real files have at most a
 /// few hundred; the cap stops a corrupted count from allocating gigabytes.
@@ -302,6 +305,7 @@ pub fn parse_ies(path: &Path, bytes: &[u8]) -> Result<PhotometricFile, SceneErro
                 ));
             }
             let (c, rows) = unfold_type_c(&p, horizontal, rows, hl)?;
+            let (c, rows) = collapse_identical_planes(c, rows);
             (c, vertical, rows)
         }
         PhotometricType::B => {

@@ -18,7 +18,9 @@
 use std::path::Path;
 
 use crate::error::SceneError;
-use crate::photometric::{PhotometricFile, PhotometricFormat, PhotometricType, unfold};
+use crate::photometric::{
+    PhotometricFile, PhotometricFormat, PhotometricType, collapse_identical_planes, unfold,
+};
 
 /// Largest Mc or Ng accepted (real files have at most 72 C planes and 181 γ
 /// angles); stops a corrupted count from allocating gigabytes.
@@ -208,6 +210,7 @@ pub fn parse_ldt(path: &Path, bytes: &[u8]) -> Result<PhotometricFile, SceneErro
         4 => unfold(planes, &[|c| 180.0 - c, |c| 180.0 + c, |c| 360.0 - c]),
         _ => unfold(planes, &[]),
     };
+    let (c_deg, candela) = collapse_identical_planes(c_deg, candela);
     let mut notes = Vec::new();
     if conversion != 1.0 {
         notes.push(format!(

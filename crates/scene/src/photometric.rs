@@ -136,6 +136,20 @@ pub(crate) fn unfold(
     all.into_iter().unzip()
 }
 
+/// A table whose C planes are all identical is rotationally symmetric:
+/// collapse it to the single plane C = 0 (a `Tabulated` distribution is
+/// exact for it and cheaper to evaluate). Planes must agree exactly.
+pub(crate) fn collapse_identical_planes(
+    c: Vec<f64>,
+    rows: Vec<Vec<f64>>,
+) -> (Vec<f64>, Vec<Vec<f64>>) {
+    if rows.len() > 1 && rows.iter().all(|r| *r == rows[0]) {
+        (vec![0.0], vec![rows.into_iter().next().unwrap_or_default()])
+    } else {
+        (c, rows)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

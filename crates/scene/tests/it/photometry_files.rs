@@ -82,6 +82,9 @@ fn each_asset_flux_matches_its_header_and_design() {
     ] {
         let f = parse_ldt(p, &asset(name)).unwrap();
         assert_eq!(f.header_lumens, Some(lamp), "{name}");
+        // The downlight is stored with quadrant symmetry (Isym 4) but all its
+        // planes are equal: it collapses to one plane.
+        assert_eq!(f.is_symmetric(), name != "wallwasher.ldt", "{name}");
         let lum = f.header_luminaire_lumens.unwrap();
         assert!(
             rel(lum, flux) < 1e-12,
