@@ -200,3 +200,51 @@ pub(crate) fn build_mesh(
         polygons,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    fn raw(indices: &[u32]) -> RawFace {
+        RawFace {
+            indices: indices.to_vec(),
+            material: 0,
+        }
+    }
+
+    #[test]
+    fn out_of_range_index_and_nan_vertex_are_errors_naming_the_element() {
+        let pts = vec![DVec3::ZERO, DVec3::X, DVec3::Y];
+        let mut w = Vec::new();
+        let e = build_mesh(
+            Path::new("m.gltf"),
+            "walls".into(),
+            pts.clone(),
+            vec![raw(&[0, 1, 2]), raw(&[0, 1, 7])],
+            &mut w,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("face 2") && e.contains("index 8") && e.contains("3 vertices"),
+            "{e}"
+        );
+        let mut bad = pts;
+        bad[1].y = f64::INFINITY;
+        let e = build_mesh(
+            Path::new("m.gltf"),
+            "walls".into(),
+            bad,
+            vec![raw(&[0, 1, 2])],
+            &mut w,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("vertex 2") && e.contains("not a finite number"),
+            "{e}"
+        );
+        assert!(w.is_empty());
+    }
+}

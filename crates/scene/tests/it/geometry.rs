@@ -322,3 +322,25 @@ fn generated_fixtures_describe_the_expected_objects() {
     assert_eq!(room.faces.len(), 6);
     assert_eq!(table.faces.len(), 30);
 }
+
+#[test]
+fn gltf_non_triangle_primitives_and_light_range_are_warned() {
+    let (json, bin) = generate::gltf(Some("t.bin"));
+    let json = json.replacen("\"mode\":4", "\"mode\":1", 1).replacen(
+        "\"type\":\"point\"",
+        "\"type\":\"point\",\"range\":10.0",
+        1,
+    );
+    let d = tempfile::tempdir().unwrap();
+    std::fs::write(d.path().join("t.gltf"), json).unwrap();
+    std::fs::write(d.path().join("t.bin"), bin).unwrap();
+    let s = load_geometry(d.path(), "t.gltf");
+    let kinds: Vec<WarningKind> = s.warnings.iter().map(|w| w.kind).collect();
+    assert!(
+        kinds.contains(&WarningKind::UnsupportedPrimitive),
+        "{kinds:?}"
+    );
+    assert!(kinds.contains(&WarningKind::LightRangeIgnored), "{kinds:?}");
+    // The first primitive (the room's walls, 8 triangles) is gone.
+    assert_eq!(s.value.face_count(), 72 - 8);
+}
