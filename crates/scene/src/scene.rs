@@ -140,24 +140,25 @@ impl Scene {
             ));
         }
         let render = render_settings(&src, &file)?;
-        let mut scene = Scene {
+        let geometry_bounds = meshes
+            .iter()
+            .fold(Bounds3::EMPTY, |b, m| b.union(m.bounds()));
+        let camera = camera(
+            &src,
+            &file,
+            geometry_bounds,
+            lights_bounds(geometry_bounds, &lights),
+        )?;
+        let scene = Scene {
             path: path.to_path_buf(),
             geometry_path,
             scale,
             meshes,
             materials,
             lights,
-            camera: Camera::new(
-                DVec3::Z,
-                DVec3::ZERO,
-                DVec3::Y,
-                DEFAULT_FOV_Y_DEG,
-                (DEFAULT_WIDTH, DEFAULT_HEIGHT),
-                (0.1, 1.0),
-            )?,
+            camera,
             render,
         };
-        scene.camera = camera(&src, &file, &scene)?;
         Ok(Loaded {
             value: scene,
             warnings,
@@ -174,20 +175,7 @@ impl Scene {
     /// Bounds of the faces and of every light with a position (area light
     /// vertices, segment ends, points): what the camera must see.
     pub fn bounds_with_lights(&self) -> Bounds3 {
-        let mut b = self.bounds();
-        for l in &self.lights {
-            match &l.light {
-                Light::Point(p) => b = b.include(p.position()),
-                Light::Linear(s) => b = b.include(s.a()).include(s.b()),
-                Light::Area(a) => {
-                    for &v in a.vertices() {
-                        b = b.include(v);
-                    }
-                }
-                Light::Directional(_) => {}
-            }
-        }
-        b
+        lights_bounds(self.bounds(), &self.lights)
     }
 
     /// Every face in world space with its id, material and vertices: meshes
@@ -313,7 +301,32 @@ fn render_settings(src: &Source<'_>, file: &SceneFile) -> Result<RenderSettings,
     Ok(r)
 }
 
-fn camera(src: &Source<'_>, file: &SceneFile, scene: &Scene) -> Result<Camera, SceneError> {
+/// `b` grown by every light with a position (points, segment ends, polygon
+/// vertices).
+fn lights_bounds(mut b: Bounds3, lights: &[SceneLight]) -> Bounds3 {
+    for l in lights {
+        match &l.light {
+            Light::Point(p) => b = b.include(p.position()),
+            Light::Linear(s) => b = b.include(s.a()).include(s.b()),
+            Light::Area(a) => {
+                for &v in a.vertices() {
+                    b = b.include(v);
+                }
+            }
+            Light::Directional(_) => {}
+        }
+    }
+    b
+}
+
+/// The camera: given values, the rest framing the geometry (or, without
+/// geometry, the lights); the clip range encloses geometry and lights.
+fn camera(
+    src: &Source<'_>,
+    file: &SceneFile,
+    geometry_bounds: Bounds3,
+    bounds: Bounds3,
+) -> Result<Camera, SceneError> {
     let sec = file.camera.as_ref();
     let get3 =
         |f: fn(&crate::file::CameraSection) -> Option<&toml::Spanned<[f64; 3]>>| sec.and_then(f);
@@ -325,13 +338,12 @@ fn camera(src: &Source<'_>, file: &SceneFile, scene: &Scene) -> Result<Camera, S
     let height = sec
         .and_then(|c| c.height.as_ref())
         .map_or(DEFAULT_HEIGHT, |h| *h.get_ref());
-    let bounds = scene.bounds_with_lights();
     let aspect = f64::from(width.max(1)) / f64::from(height.max(1));
     let (frame_eye, frame_at) = Camera::framing(
-        if scene.bounds().is_empty() {
+        if geometry_bounds.is_empty() {
             bounds
         } else {
-            scene.bounds()
+            geometry_bounds
         },
         if fov_y_deg > 0.0 && fov_y_deg < 180.0 {
             fov_y_deg
