@@ -451,6 +451,24 @@ mod tests {
             old.candela[0][0], 100.0,
             "1986 ballast-lamp factor multiplies"
         );
+        let v91 = parse(
+            &SYM.replace("IESNA:LM-63-2002", "IESNA91")
+                .replace("0.5 1 10", "1 0.5 10"),
+        )
+        .unwrap();
+        assert_eq!(
+            v91.candela[0][0], 100.0,
+            "1991 ballast-lamp factor multiplies"
+        );
+        let v95 = parse(
+            &SYM.replace("IESNA:LM-63-2002", "IESNA:LM-63-1995")
+                .replace("0.5 1 10", "1 0.5 10"),
+        )
+        .unwrap();
+        assert_eq!(
+            v95.candela[0][0], 200.0,
+            "1995: the slot is 'future use', not a multiplier"
+        );
     }
 
     #[test]

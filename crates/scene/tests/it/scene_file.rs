@@ -273,3 +273,35 @@ fn gltf_and_toml_lights_add_up() {
     let obj = load("table_room_obj.toml");
     assert_eq!(obj.lights.len(), 1);
 }
+
+#[test]
+fn bad_values_of_right_type_point_at_their_key() {
+    let d = fixtures_dir();
+    let cases = [
+        ("color = [1.0, -0.5, 1.0]\nintensity = 10.0", 6, "negative"),
+        ("intensity = -10.0", 3, "intensity"),
+        (
+            "intensity = 10.0\ndistribution = \"lambert\"",
+            7,
+            "\"lambert\"",
+        ),
+        (
+            "intensity = 10.0\ndistribution = { step_deg = 10.0 }",
+            7,
+            "mixes or lacks",
+        ),
+        ("intensity = 10.0\nup = [1, 0, 0]", 7, "`up`"),
+    ];
+    for (extra, line, part) in cases {
+        let text = format!(
+            "[scene]\ngeometry = \"box_room.obj\"\n[[light]]\nkind = \"point\"\nposition = [1, 2, 3]\n{extra}\n"
+        );
+        let e = Scene::from_toml_str(&text, &d.join("x.toml")).unwrap_err();
+        let msg = e.to_string();
+        assert!(
+            matches!(e, scanlux_scene::SceneError::Invalid { line: l, .. } if l == line),
+            "{extra}: {msg}"
+        );
+        assert!(msg.contains(part), "{extra}: {msg}");
+    }
+}
