@@ -1,0 +1,281 @@
+//! Error against time, log–log: the time-against-error report as a chart.
+//!
+//! Each point is one run (a gouraud tolerance of the ladder): its time in
+//! seconds and its max and RMS relative error against the exact reference.
+//! Both errors are drawn per run (circle = max, triangle = RMS), joined in
+//! order of time, with the run's label beside its max-error marker; the
+//! exact reference's time can be drawn as a vertical dashed line.
+
+use std::path::Path;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::bitmap::{Bitmap, write_atomic};
+use crate::error::{PlotError, draw_error};
+use crate::font::{FAMILY, ensure_font};
+use crate::palette::colour;
+use crate::polar::check_size;
+
+/// Factor by which the log axes extend beyond the data on each side, so
+/// markers and labels at the extremes stay inside the chart.
+pub const AXIS_PAD_FACTOR: f64 = 1.6;
+
+/// Marker radius in pixels.
+const MARKER_PX: i32 = 4;
+
+/// One run of the report.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ErrorPoint {
+    /// Label drawn beside the point (e.g. `tol 0.01`).
+    pub label: String,
+    /// Wall-clock time of the run in seconds (> 0).
+    pub seconds: f64,
+    /// Largest relative error against the reference (> 0).
+    pub max_rel_error: f64,
+    /// RMS relative error against the reference (> 0).
+    pub rms_rel_error: f64,
+}
+
+/// Size, title and reference line of an error plot.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ErrorPlotOptions {
+    /// Image width in pixels (≥ [`crate::MIN_SIZE`].0).
+    pub width: u32,
+    /// Image height in pixels (≥ [`crate::MIN_SIZE`].1).
+    pub height: u32,
+    /// Title drawn above the chart.
+    pub title: String,
+    /// Time of the exact reference run in seconds, drawn as a vertical
+    /// dashed line (must be > 0 when given).
+    pub reference_seconds: Option<f64>,
+}
+
+impl Default for ErrorPlotOptions {
+    fn default() -> Self {
+        Self {
+            width: 800,
+            height: 600,
+            title: "Relative error against time (gouraud vs exact)".to_owned(),
+            reference_seconds: None,
+        }
+    }
+}
+
+/// Checks a log-axis value.
+fn positive(index: usize, label: &str, field: &'static str, value: f64) -> Result<f64, PlotError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(PlotError::NotPositive {
+            index,
+            label: label.to_owned(),
+            field,
+            value,
+        })
+    }
+}
+
+/// Checks every point: finite values > 0 on both axes.
+pub fn validate(points: &[ErrorPoint], opts: &ErrorPlotOptions) -> Result<(), PlotError> {
+    check_size(opts.width, opts.height)?;
+    if points.is_empty() {
+        return Err(PlotError::NoPoints);
+    }
+    for (i, p) in points.iter().enumerate() {
+        positive(i, &p.label, "seconds", p.seconds)?;
+        positive(i, &p.label, "max_rel_error", p.max_rel_error)?;
+        positive(i, &p.label, "rms_rel_error", p.rms_rel_error)?;
+    }
+    if let Some(t) = opts.reference_seconds {
+        positive(usize::MAX, "exact reference", "reference_seconds", t)?;
+    }
+    Ok(())
+}
+
+/// The log axis range covering `values`, padded by [`AXIS_PAD_FACTOR`].
+fn log_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = values.fold((f64::INFINITY, 0.0_f64), |(lo, hi), v| {
+        (lo.min(v), hi.max(v))
+    });
+    (lo / AXIS_PAD_FACTOR, hi * AXIS_PAD_FACTOR)
+}
+
+/// Draws the error-against-time chart into an RGB image.
+pub fn render_error_time(
+    points: &[ErrorPoint],
+    opts: &ErrorPlotOptions,
+) -> Result<Bitmap, PlotError> {
+    validate(points, opts)?;
+    ensure_font()?;
+    let mut bitmap = Bitmap::white(opts.width, opts.height);
+    {
+        let root = BitMapBackend::with_buffer(&mut bitmap.rgb, (opts.width, opts.height))
+            .into_drawing_area();
+        draw_error_time(&root, points, opts)?;
+        root.present().map_err(draw_error)?;
+    }
+    Ok(bitmap)
+}
+
+/// [`render_error_time`] encoded as PNG bytes.
+pub fn error_time_png(
+    points: &[ErrorPoint],
+    opts: &ErrorPlotOptions,
+) -> Result<Vec<u8>, PlotError> {
+    render_error_time(points, opts)?.to_png()
+}
+
+/// [`error_time_png`] written to `path` (temporary file + rename: no
+/// partial file on failure).
+pub fn write_error_time_png(
+    path: &Path,
+    points: &[ErrorPoint],
+    opts: &ErrorPlotOptions,
+) -> Result<(), PlotError> {
+    write_atomic(path, &error_time_png(points, opts)?)
+}
+
+/// Tick label for a log axis: plain decimals in [0.001, 10⁴), else
+/// scientific.
+fn tick(v: f64) -> String {
+    if (1e-3..1e4).contains(&v.abs()) {
+        let s = format!("{v:.4}");
+        s.trim_end_matches('0').trim_end_matches('.').to_owned()
+    } else {
+        format!("{v:.0e}")
+    }
+}
+
+fn draw_error_time(
+    root: &DrawingArea<BitMapBackend<'_>, Shift>,
+    points: &[ErrorPoint],
+    opts: &ErrorPlotOptions,
+) -> Result<(), PlotError> {
+    root.fill(&WHITE).map_err(draw_error)?;
+    let (x_lo, x_hi) = log_range(
+        points
+            .iter()
+            .map(|p| p.seconds)
+            .chain(opts.reference_seconds),
+    );
+    let (y_lo, y_hi) = log_range(
+        points
+            .iter()
+            .flat_map(|p| [p.max_rel_error, p.rms_rel_error]),
+    );
+    let mut chart = ChartBuilder::on(root)
+        .caption(opts.title.as_str(), (FAMILY, 20))
+        .margin(12)
+        .x_label_area_size(44)
+        .y_label_area_size(64)
+        .build_cartesian_2d((x_lo..x_hi).log_scale(), (y_lo..y_hi).log_scale())
+        .map_err(draw_error)?;
+    chart
+        .configure_mesh()
+        .x_desc("time (s)")
+        .y_desc("relative error")
+        .x_label_formatter(&|v| tick(*v))
+        .y_label_formatter(&|v| tick(*v))
+        .label_style((FAMILY, 13))
+        .axis_desc_style((FAMILY, 15))
+        .light_line_style(RGBColor(235, 235, 235))
+        .bold_line_style(RGBColor(200, 200, 200))
+        .draw()
+        .map_err(draw_error)?;
+
+    let mut order: Vec<usize> = (0..points.len()).collect();
+    order.sort_by(|&a, &b| points[a].seconds.total_cmp(&points[b].seconds));
+    let max_colour = colour(0);
+    let rms_colour = colour(1);
+    let max_pts: Vec<(f64, f64)> = order
+        .iter()
+        .map(|&i| (points[i].seconds, points[i].max_rel_error))
+        .collect();
+    let rms_pts: Vec<(f64, f64)> = order
+        .iter()
+        .map(|&i| (points[i].seconds, points[i].rms_rel_error))
+        .collect();
+
+    chart
+        .draw_series(LineSeries::new(max_pts.clone(), max_colour.stroke_width(2)))
+        .map_err(draw_error)?
+        .label("max relative error")
+        .legend(move |(x, y)| {
+            EmptyElement::at((x + 10, y))
+                + PathElement::new(vec![(-10, 0), (10, 0)], max_colour.stroke_width(2))
+                + Circle::new((0, 0), MARKER_PX, max_colour.filled())
+        });
+    chart
+        .draw_series(
+            max_pts
+                .iter()
+                .map(|&p| Circle::new(p, MARKER_PX, max_colour.filled())),
+        )
+        .map_err(draw_error)?;
+    chart
+        .draw_series(LineSeries::new(rms_pts.clone(), rms_colour.stroke_width(2)))
+        .map_err(draw_error)?
+        .label("RMS relative error")
+        .legend(move |(x, y)| {
+            EmptyElement::at((x + 10, y))
+                + PathElement::new(vec![(-10, 0), (10, 0)], rms_colour.stroke_width(2))
+                + TriangleMarker::new((0, 0), MARKER_PX + 1, rms_colour.filled())
+        });
+    chart
+        .draw_series(
+            rms_pts
+                .iter()
+                .map(|&p| TriangleMarker::new(p, MARKER_PX + 1, rms_colour.filled())),
+        )
+        .map_err(draw_error)?;
+    chart
+        .draw_series(order.iter().map(|&i| {
+            let p = &points[i];
+            EmptyElement::at((p.seconds, p.max_rel_error))
+                + Text::new(
+                    p.label.clone(),
+                    (6, -16),
+                    (FAMILY, 13).into_font().color(&BLACK),
+                )
+        }))
+        .map_err(draw_error)?;
+    if let Some(t) = opts.reference_seconds {
+        let grey = RGBColor(90, 90, 90);
+        chart
+            .draw_series(DashedLineSeries::new(
+                [(t, y_lo), (t, y_hi)],
+                6,
+                4,
+                grey.stroke_width(1),
+            ))
+            .map_err(draw_error)?
+            .label("exact reference time")
+            .legend(move |(x, y)| {
+                EmptyElement::at((x, y))
+                    + PathElement::new(vec![(0, 0), (7, 0)], grey.stroke_width(1))
+                    + PathElement::new(vec![(12, 0), (19, 0)], grey.stroke_width(1))
+            });
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE)
+        .border_style(BLACK)
+        .label_font((FAMILY, 14))
+        .draw()
+        .map_err(draw_error)?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_read_naturally() {
+        assert_eq!(tick(0.01), "0.01");
+        assert_eq!(tick(2.0), "2");
+        assert_eq!(tick(1e-5), "1e-5");
+    }
+}
