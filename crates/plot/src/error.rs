@@ -62,6 +62,45 @@ pub enum PlotError {
         /// The offending value.
         value: f64,
     },
+    /// A scene light without an intensity distribution was asked for.
+    #[error("light `{name}` is a {kind} light; only point lights have an intensity curve")]
+    NotAPointLight {
+        /// The light's name.
+        name: String,
+        /// `linear`, `area` or `directional`.
+        kind: &'static str,
+    },
+    /// A light index beyond the scene's lights.
+    #[error(
+        "the scene has {count} light(s), numbered from 0; there is no light {index} (see `scanlux info`)"
+    )]
+    LightIndex {
+        /// The index asked for.
+        index: usize,
+        /// How many lights the scene has.
+        count: usize,
+    },
+    /// A file that is neither `.ies` nor `.ldt`.
+    #[error("{}: not a photometric file; give an IES (.ies) or EULUMDAT (.ldt) file", path.display())]
+    UnknownExtension {
+        /// The file.
+        path: PathBuf,
+    },
+    /// A photometric file could not be read.
+    #[error("cannot read {}: {source}", path.display())]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// The underlying error.
+        source: std::io::Error,
+    },
+    /// A photometric file did not parse or gave an invalid table (the
+    /// scene crate's message names the file and line).
+    #[error("{message}")]
+    Photometric {
+        /// The scene or photometry crate's message.
+        message: String,
+    },
     /// The plotting library failed to draw (including font problems).
     #[error("drawing the chart failed: {message}")]
     Draw {

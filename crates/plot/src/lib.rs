@@ -43,6 +43,7 @@ mod error_time;
 mod font;
 mod palette;
 mod polar;
+mod source;
 
 pub use bitmap::{Bitmap, write_atomic};
 pub use error::PlotError;
@@ -55,3 +56,4 @@ pub use polar::{
     CConvention, Curve, MIN_SIZE, PolarLayout, PolarOptions, SAME_PLANE_TOLERANCE, THETA_STEP_DEG,
     Trace, polar_png, render_polar, ring_scale, traces, write_polar_png,
 };
+pub use source::{curve_from_photometric_file, curve_from_scene, curve_from_scene_light};
