@@ -3,7 +3,8 @@
 
 use scanlux_photometry::{CGammaTable, Distribution, Nishita, Spot, Tabulated};
 use scanlux_plot::{
-    Curve, ErrorPlotOptions, ErrorPoint, PolarOptions, write_error_time_png, write_polar_png,
+    Curve, ErrorPlotOptions, ErrorPoint, PolarOptions, curve_from_photometric_file,
+    write_error_time_png, write_polar_png,
 };
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -47,6 +48,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ..PolarOptions::default()
     };
     write_polar_png(&dir.join("polar_example.png"), &curves, &polar)?;
+
+    // The repository's shipped photometric files, as `scanlux curve a.ies b.ldt` draws them.
+    let assets = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/photometry");
+    let files = ["downlight.ies", "wallwasher.ies", "batwing.ldt"]
+        .iter()
+        .map(|f| curve_from_photometric_file(&assets.join(f)))
+        .collect::<Result<Vec<_>, _>>()?;
+    let polar_files = PolarOptions {
+        title: "assets/photometry (cd)".to_owned(),
+        ..polar
+    };
+    write_polar_png(&dir.join("files_example.png"), &files, &polar_files)?;
 
     let points = [
         ("tol 0.1", 0.021, 0.12, 0.031),
