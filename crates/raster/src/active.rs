@@ -30,8 +30,9 @@ impl ActiveEdges {
     /// Adds the edges that start on this row and restores the order.
     ///
     /// Edges already active barely change order from one row to the next,
-    /// so they are re-sorted by insertion; the new edges are sorted on their
-    /// own and merged in, which keeps a row with many polygons linear.
+    /// and new edges arrive grouped by polygon, so both are sorted by
+    /// insertion (linear for nearly sorted input) and then merged, which
+    /// keeps a row with many polygons linear.
     pub(crate) fn enter(&mut self, new: &[Edge]) {
         insertion_sort(&mut self.edges);
         if new.is_empty() {
@@ -39,7 +40,10 @@ impl ActiveEdges {
         }
         self.incoming.clear();
         self.incoming.extend_from_slice(new);
-        self.incoming.sort_unstable_by_key(key);
+        // A bucket lists its edges in submission order, so they are already
+        // grouped by polygon in increasing index; only the few edges of each
+        // polygon need ordering by column.
+        insertion_sort(&mut self.incoming);
         self.merged.clear();
         self.merged.reserve(self.edges.len() + self.incoming.len());
         let (mut i, mut k) = (0, 0);
@@ -70,7 +74,7 @@ impl ActiveEdges {
     }
 }
 
-fn key(e: &Edge) -> (u32, i64) {
+fn key(e: &Edge) -> (u32, i32) {
     (e.poly, e.col)
 }
 

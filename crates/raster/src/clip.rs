@@ -76,6 +76,14 @@ impl ClipVolume {
         }
     }
 
+    /// Whether `v` is inside all six planes; the same test as
+    /// [`ClipVolume::outcode`]` == 0` (IEEE addition keeps the sign of a
+    /// non-zero exact sum), written as three magnitude comparisons. False
+    /// for NaN.
+    pub(crate) fn contains(&self, v: DVec4) -> bool {
+        v.z.abs() <= v.w && v.x.abs() <= self.guard_x * v.w && v.y.abs() <= self.guard_y * v.w
+    }
+
     /// Bit `p` set when `v` is outside plane `p`. NaN counts as outside.
     fn outcode(&self, v: DVec4) -> u8 {
         let mut code = 0;
@@ -131,7 +139,7 @@ impl ClipVolume {
         let n = input.len();
         for i in 0..n {
             let a = input[i];
-            let b = input[(i + 1) % n];
+            let b = input[if i + 1 == n { 0 } else { i + 1 }];
             let da = self.distance(p, a);
             let db = self.distance(p, b);
             let a_in = da >= 0.0;

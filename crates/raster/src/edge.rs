@@ -15,7 +15,7 @@
 //! a Bresenham-style exact DDA with no rounding and no drift. Every product
 //! stays below 2⁶⁰ (see [`crate::fixed::MAX_ABS`]).
 
-use crate::fixed::{HALF, ONE, Sub8, ceil_div, first_centre_at_or_after};
+use crate::fixed::{HALF, ONE, Sub8, first_centre_at_or_after, floor_div_rem};
 
 /// One edge, active on rows `row_start..row_end`.
 #[derive(Clone, Copy, Debug)]
@@ -28,12 +28,13 @@ pub(crate) struct Edge {
     pub(crate) row_start: u32,
     /// One past the last row (clamped to the image).
     pub(crate) row_end: u32,
-    /// First column at or right of the crossing on the current row.
-    pub(crate) col: i64,
+    /// First column at or right of the crossing on the current row (within
+    /// ±2²¹: the crossing lies inside the guard band).
+    pub(crate) col: i32,
     /// `col·denom − N ∈ [0, denom)`.
     rem: i64,
-    /// `⌊Δx·ONE / denom⌋ = ⌊Δx/Δy⌋`: whole columns per row.
-    step_col: i64,
+    /// `⌊Δx·ONE / denom⌋ = ⌊Δx/Δy⌋`: whole columns per row (|Δx| < 2²⁹).
+    step_col: i32,
     /// `(Δx·ONE) mod denom`.
     step_rem: i64,
     /// `Δy·ONE` (> 0).
@@ -41,19 +42,6 @@ pub(crate) struct Edge {
 }
 
 impl Edge {
-    /// An inert edge used only to size buffers before they are overwritten.
-    pub(crate) const PLACEHOLDER: Edge = Edge {
-        poly: 0,
-        winding: 0,
-        row_start: 0,
-        row_end: 0,
-        col: 0,
-        rem: 0,
-        step_col: 0,
-        step_rem: 0,
-        denom: 1,
-    };
-
     /// The edge from `p` to `q` clipped to rows `0..height`, or `None` when it
     /// crosses no row centre there (horizontal, or between two centres).
     pub(crate) fn new(p: (Sub8, Sub8), q: (Sub8, Sub8), poly: u32, height: u32) -> Option<Edge> {
@@ -73,8 +61,17 @@ impl Edge {
         let yc = first * ONE + HALF;
         let n = xa * dy + dx * (yc - ya) - HALF * dy;
         let denom = dy * ONE;
-        let col = ceil_div(n, denom);
-        let step = dx * ONE;
+        let (q, r) = floor_div_rem(n, denom);
+        // ⌈n/denom⌉ and the remainder col·denom − n ∈ [0, denom).
+        let (col, rem) = if r == 0 { (q, 0) } else { (q + 1, denom - r) };
+        // An edge active on one row only is never stepped.
+        let (step_col, step_rem) = if end - first > 1 {
+            floor_div_rem(dx * ONE, denom)
+        } else {
+            (0, 0)
+        };
+        // Both are bounded by the fixed-point range (see the field docs).
+        let (col, step_col) = (col as i32, step_col as i32);
         Some(Edge {
             poly,
             winding,
@@ -82,9 +79,9 @@ impl Edge {
             row_start: first as u32,
             row_end: end as u32,
             col,
-            rem: col * denom - n,
-            step_col: step.div_euclid(denom),
-            step_rem: step.rem_euclid(denom),
+            rem,
+            step_col,
+            step_rem,
             denom,
         })
     }
@@ -129,7 +126,11 @@ mod tests {
         for (p, q) in cases {
             let mut e = Edge::new((s(p.0), s(p.1)), (s(q.0), s(q.1)), 0, 64).unwrap();
             for row in e.row_start..e.row_end {
-                assert_eq!(e.col, expected_col(p, q, row), "{p:?}-{q:?} row {row}");
+                assert_eq!(
+                    i64::from(e.col),
+                    expected_col(p, q, row),
+                    "{p:?}-{q:?} row {row}"
+                );
                 e.step();
             }
         }

@@ -25,13 +25,25 @@ impl Sub8 {
     /// Rounds a pixel coordinate to the nearest 1/256 px (ties away from
     /// zero); `None` when it is not finite or beyond ±[`MAX_ABS`].
     pub(crate) fn from_px(px: f64) -> Option<Sub8> {
-        let v = (px * ONE as f64).round();
-        if v.is_finite() && v.abs() <= MAX_ABS as f64 {
-            // In range by the test above, so the cast is exact.
-            Some(Sub8(v as i32))
-        } else {
-            None
+        let v = px * ONE as f64;
+        // `contains` is false for NaN.
+        if !(-(MAX_ABS as f64)..=MAX_ABS as f64).contains(&v) {
+            return None;
         }
+        // Round half away from zero without a libm call: truncate (exact
+        // cast in range), then the fraction `v − t` is exact in f64.
+        let t = v as i64;
+        let frac = v - t as f64;
+        let r = if frac >= 0.5 {
+            t + 1
+        } else if frac <= -0.5 {
+            t - 1
+        } else {
+            t
+        };
+        let r = r.clamp(-MAX_ABS, MAX_ABS);
+        // |r| ≤ 2²⁸, so it fits in i32.
+        Some(Sub8(r as i32))
     }
 
     /// The raw value in 1/256 px, widened for exact products.
@@ -45,6 +57,28 @@ pub(crate) fn ceil_div(n: i64, d: i64) -> i64 {
     debug_assert!(d > 0, "invariant: positive denominator");
     let q = n.div_euclid(d);
     if n.rem_euclid(d) == 0 { q } else { q + 1 }
+}
+
+/// `(⌊n / d⌋, n mod d)` for `d > 0`, exact, with the remainder in `[0, d)`.
+///
+/// The quotient is estimated in f64 (one division, much cheaper than a
+/// 64-bit integer division) and corrected with exact integer arithmetic; for
+/// the magnitudes used here (`|n| < 2⁶⁰`, quotients below 2³⁰) the estimate
+/// is off by at most one, so each loop runs at most once.
+pub(crate) fn floor_div_rem(n: i64, d: i64) -> (i64, i64) {
+    debug_assert!(d > 0, "invariant: positive denominator");
+    // Truncation (a plain cast, no libm call) is within one of the floor.
+    let mut q = (n as f64 / d as f64) as i64;
+    let mut r = n - q * d;
+    while r < 0 {
+        q -= 1;
+        r += d;
+    }
+    while r >= d {
+        q += 1;
+        r -= d;
+    }
+    (q, r)
 }
 
 /// The first pixel (row or column) index whose centre is at or after the
@@ -65,6 +99,9 @@ mod tests {
         assert_eq!(Sub8::from_px(f64::NAN), None);
         assert_eq!(Sub8::from_px(f64::INFINITY), None);
         assert_eq!(Sub8::from_px(2.0e6), None);
+        assert_eq!(Sub8::from_px(-1.5 / 256.0).map(Sub8::raw), Some(-2));
+        assert_eq!(Sub8::from_px(2.5 / 256.0).map(Sub8::raw), Some(3));
+        assert_eq!(Sub8::from_px(-0.49 / 256.0).map(Sub8::raw), Some(0));
     }
 
     #[test]
@@ -77,6 +114,22 @@ mod tests {
                     "{n}/{d}"
                 );
             }
+        }
+    }
+
+    #[test]
+    fn floor_div_rem_is_exact_at_extreme_magnitudes() {
+        let cases = [
+            (0, 7),
+            (-1, 7),
+            (i64::from(i32::MAX) * 977, 3),
+            ((1 << 59) + 12345, (1 << 37) - 1),
+            (-(1 << 59) + 1, 256),
+            ((1 << 58) - 1, 1 << 30),
+        ];
+        for (n, d) in cases {
+            let (q, r) = floor_div_rem(n, d);
+            assert_eq!((q, r), (n.div_euclid(d), n.rem_euclid(d)), "{n}/{d}");
         }
     }
 

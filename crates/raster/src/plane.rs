@@ -29,7 +29,9 @@
 //! evaluated directly at each pixel centre: nothing is accumulated along
 //! spans or rows, so values do not drift.
 
-use scanlux_geom::{DVec3, DVec4};
+use scanlux_geom::DVec3;
+
+use crate::polygon::Vertex;
 
 /// An affine function of continuous pixel coordinates: `a·p_x + b·p_y + c`.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -50,16 +52,21 @@ impl ScreenPlane {
     }
 }
 
-/// The planes of everything interpolated over one polygon.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct PolygonPlanes<const N: usize> {
-    /// NDC depth `z/w`.
-    pub(crate) depth: ScreenPlane,
-    /// `1/w`.
-    pub(crate) inv_w: ScreenPlane,
-    /// `attribute_k / w` for each attribute.
-    pub(crate) attr_w: [ScreenPlane; N],
-}
+/// Planes stored per polygon in a flat buffer: depth `z/w`, then `1/w`,
+/// then `attribute_k / w` for each attribute.
+pub(crate) const DEPTH: usize = 0;
+/// Index of the `1/w` plane within a polygon's planes.
+pub(crate) const INV_W: usize = 1;
+/// Index of the first attribute plane within a polygon's planes.
+pub(crate) const FIRST_ATTRIBUTE: usize = 2;
+
+/// Clip coordinates whose largest magnitude lies outside
+/// `EXTREME_LOW..=EXTREME_HIGH` are rescaled before solving: the 3×3
+/// determinant is a product of three coordinates, which overflows f64 beyond
+/// about 1e102 and underflows below about 1e-102.
+const EXTREME_HIGH: f64 = 1.0e100;
+/// See [`EXTREME_HIGH`].
+const EXTREME_LOW: f64 = 1.0e-100;
 
 /// Solves `f_i = k·r_i` for the vertices of one polygon, in NDC, and converts
 /// the solution to pixel coordinates.
@@ -74,9 +81,28 @@ struct Solver {
 impl Solver {
     /// `None` when the system is singular (the polygon's plane passes through
     /// the eye: it is seen edge-on) or not finite.
-    fn new(rows: &[DVec3], width: u32, height: u32, weights: Vec<DVec3>) -> Option<Self> {
+    fn new(rows: &mut [DVec3], width: u32, height: u32, weights: Vec<DVec3>) -> Option<Self> {
         let mut weights = weights;
         weights.clear();
+        // `f_i = k·r_i` is unchanged when row i and f_i are scaled alike, so
+        // extreme coordinates are brought near 1 by a power of two (exact),
+        // folded back into the weights below: no overflow in the cross
+        // products for clip coordinates up to f64::MAX.
+        let largest = rows
+            .iter()
+            .fold(0.0f64, |m, r| m.max(r.abs().max_element()));
+        let scale = if (EXTREME_LOW..=EXTREME_HIGH).contains(&largest) {
+            1.0
+        } else if largest > 0.0 && largest.is_finite() {
+            (2.0f64).powi(-(largest.log2().floor() as i32))
+        } else {
+            return None;
+        };
+        if scale != 1.0 {
+            for r in &mut *rows {
+                *r *= scale;
+            }
+        }
         if rows.len() == 3 {
             let (r0, r1, r2) = (rows[0], rows[1], rows[2]);
             let c0 = r1.cross(r2);
@@ -90,7 +116,7 @@ impl Solver {
             // Normal equations G k = Σ r_i f_i with G = Σ r_i r_iᵀ; the weight
             // of vertex i is G⁻¹ r_i.
             let mut g = [DVec3::ZERO; 3];
-            for r in rows {
+            for r in &*rows {
                 g[0] += *r * r.x;
                 g[1] += *r * r.y;
                 g[2] += *r * r.z;
@@ -107,6 +133,11 @@ impl Solver {
                 rows.iter()
                     .map(|r| ginv[0] * r.x + ginv[1] * r.y + ginv[2] * r.z),
             );
+        }
+        if scale != 1.0 {
+            for w in &mut weights {
+                *w *= scale;
+            }
         }
         if !weights.iter().all(|w| w.is_finite()) {
             return None;
@@ -145,41 +176,107 @@ pub(crate) struct PlaneScratch {
     weights: Vec<DVec3>,
 }
 
-/// The planes of a polygon given its unclipped clip-space positions and
-/// per-vertex attributes; `None` when the polygon is seen edge-on or its
-/// numbers overflow.
-pub(crate) fn planes<const N: usize>(
-    positions: impl ExactSizeIterator<Item = DVec4> + Clone,
-    attributes: impl Fn(usize) -> [f64; N],
+/// Appends the planes of a polygon (see [`DEPTH`], [`INV_W`],
+/// [`FIRST_ATTRIBUTE`]) given its unclipped clip-space positions and
+/// per-vertex attributes to `out`; false (and `out` unchanged) when the
+/// polygon is seen edge-on or its numbers overflow.
+pub(crate) fn push_planes<const N: usize>(
+    vertices: &[Vertex<N>],
     width: u32,
     height: u32,
     scratch: &mut PlaneScratch,
-) -> Option<PolygonPlanes<N>> {
+    out: &mut Vec<ScreenPlane>,
+) -> bool {
+    if let [v0, v1, v2] = vertices
+        && push_triangle_planes([v0, v1, v2], width, height, out)
+    {
+        return true;
+    }
+    // Larger polygons, and triangles whose direct solve failed (extreme
+    // magnitudes get rescaled there; truly singular ones fail again).
     scratch.rows.clear();
-    scratch
-        .rows
-        .extend(positions.clone().map(|p| DVec3::new(p.x, p.y, p.w)));
+    scratch.rows.extend(
+        vertices
+            .iter()
+            .map(|v| DVec3::new(v.clip.x, v.clip.y, v.clip.w)),
+    );
     let weights = std::mem::take(&mut scratch.weights);
-    let solver = Solver::new(&scratch.rows, width, height, weights)?;
-    let n = scratch.rows.len();
-    let depth = solver.plane(positions.map(|p| p.z));
-    let inv_w = solver.plane(std::iter::repeat_n(1.0, n));
-    let attr_w = std::array::from_fn(|k| solver.plane((0..n).map(|i| attributes(i)[k])));
-    let all_finite = [depth, inv_w]
+    let Some(solver) = Solver::new(&mut scratch.rows, width, height, weights) else {
+        return false;
+    };
+    let before = out.len();
+    out.push(solver.plane(vertices.iter().map(|v| v.clip.z)));
+    out.push(solver.plane(std::iter::repeat_n(1.0, vertices.len())));
+    for k in 0..N {
+        out.push(solver.plane(vertices.iter().map(|v| v.attributes[k])));
+    }
+    let all_finite = out[before..]
         .iter()
-        .chain(attr_w.iter())
         .all(|p| p.a.is_finite() && p.b.is_finite() && p.c.is_finite());
     scratch.weights = solver.into_buffer();
-    all_finite.then_some(PolygonPlanes {
-        depth,
-        inv_w,
-        attr_w,
-    })
+    if !all_finite {
+        out.truncate(before);
+    }
+    all_finite
+}
+
+/// The triangle case of [`push_planes`] without scratch buffers: Cramer's
+/// rule with the pixel-space conversion folded into the three vertex
+/// weights, so each plane is `Σ_i f_i·W_i`. False (and `out` unchanged)
+/// when the determinant or a plane is not finite or is zero.
+fn push_triangle_planes<const N: usize>(
+    v: [&Vertex<N>; 3],
+    width: u32,
+    height: u32,
+    out: &mut Vec<ScreenPlane>,
+) -> bool {
+    let row = |v: &Vertex<N>| DVec3::new(v.clip.x, v.clip.y, v.clip.w);
+    let (r0, r1, r2) = (row(v[0]), row(v[1]), row(v[2]));
+    let c0 = r1.cross(r2);
+    let det = r0.dot(c0);
+    if det == 0.0 || !det.is_finite() {
+        return false;
+    }
+    let inv = 1.0 / det;
+    let (sx, sy) = (2.0 / f64::from(width), -2.0 / f64::from(height));
+    // k = Σ f_i·w_i; a = k.x·sx, b = k.y·sy, c = k.z − k.x + k.y.
+    let fold = |w: DVec3| {
+        let w = w * inv;
+        DVec3::new(w.x * sx, w.y * sy, w.z - w.x + w.y)
+    };
+    let weights = [fold(c0), fold(r2.cross(r0)), fold(r0.cross(r1))];
+    let plane = |f: [f64; 3]| {
+        let k = weights[0] * f[0] + weights[1] * f[1] + weights[2] * f[2];
+        ScreenPlane {
+            a: k.x,
+            b: k.y,
+            c: k.z,
+        }
+    };
+    let before = out.len();
+    out.push(plane([v[0].clip.z, v[1].clip.z, v[2].clip.z]));
+    out.push(plane([1.0; 3]));
+    for k in 0..N {
+        out.push(plane([
+            v[0].attributes[k],
+            v[1].attributes[k],
+            v[2].attributes[k],
+        ]));
+    }
+    // NaN and infinities propagate through the sum.
+    let total: f64 = out[before..].iter().map(|p| p.a + p.b + p.c).sum();
+    if total.is_finite() {
+        true
+    } else {
+        out.truncate(before);
+        false
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use scanlux_geom::DVec4;
 
     /// A triangle at depth w = 2 filling part of a 100×50 image; its planes
     /// must reproduce an attribute linear in NDC exactly.
@@ -187,31 +284,44 @@ mod tests {
     fn triangle_planes_reproduce_vertex_values() {
         let w = 2.0;
         let ndc = [(-0.5, -0.5), (0.5, -0.25), (0.0, 0.75)];
-        let pos: Vec<DVec4> = ndc
+        let attr = [1.0, 2.0, 4.0];
+        let verts: Vec<Vertex<1>> = ndc
             .iter()
-            .map(|&(x, y)| DVec4::new(x * w, y * w, 0.3 * w, w))
+            .zip(attr)
+            .map(|(&(x, y), a)| Vertex::new(DVec4::new(x * w, y * w, 0.3 * w, w), [a]))
             .collect();
-        let attr = [[1.0], [2.0], [4.0]];
-        let mut s = PlaneScratch::default();
-        let p = planes::<1>(pos.iter().copied(), |i| attr[i], 100, 50, &mut s).unwrap();
-        for (i, &(x, y)) in ndc.iter().enumerate() {
-            let (px, py) = ((x + 1.0) * 50.0, (1.0 - y) * 25.0);
-            let inv_w = p.inv_w.at(px, py);
-            assert!((inv_w - 0.5).abs() < 1e-14);
-            assert!((p.depth.at(px, py) - 0.3).abs() < 1e-14);
-            assert!((p.attr_w[0].at(px, py) / inv_w - attr[i][0]).abs() < 1e-13);
+        for scale in [1.0, 1.0e300, 1.0e-300] {
+            let scaled: Vec<Vertex<1>> = verts
+                .iter()
+                .map(|v| Vertex::new(v.clip * scale, v.attributes))
+                .collect();
+            let mut s = PlaneScratch::default();
+            let mut p = Vec::new();
+            assert!(push_planes(&scaled, 100, 50, &mut s, &mut p));
+            for (i, &(x, y)) in ndc.iter().enumerate() {
+                let (px, py) = ((x + 1.0) * 50.0, (1.0 - y) * 25.0);
+                let inv_w = p[INV_W].at(px, py) * scale;
+                assert!((inv_w - 0.5).abs() < 1e-14, "scale {scale}");
+                assert!((p[DEPTH].at(px, py) - 0.3).abs() < 1e-14, "scale {scale}");
+                let a = p[FIRST_ATTRIBUTE].at(px, py) * scale / inv_w;
+                assert!((a - attr[i]).abs() < 1e-13, "scale {scale}");
+            }
         }
     }
 
     #[test]
     fn edge_on_polygon_has_no_planes() {
         // All three vertices on the plane x = 0 through the eye.
-        let pos = [
+        let pos: Vec<Vertex<0>> = [
             DVec4::new(0.0, 0.0, 0.0, 1.0),
             DVec4::new(0.0, 1.0, 0.0, 2.0),
             DVec4::new(0.0, -1.0, 0.0, 3.0),
-        ];
+        ]
+        .map(|c| Vertex::new(c, []))
+        .to_vec();
         let mut s = PlaneScratch::default();
-        assert!(planes::<0>(pos.iter().copied(), |_| [], 10, 10, &mut s).is_none());
+        let mut out = Vec::new();
+        assert!(!push_planes(&pos, 10, 10, &mut s, &mut out));
+        assert!(out.is_empty());
     }
 }

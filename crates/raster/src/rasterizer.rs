@@ -8,8 +8,9 @@ use crate::edge::Edge;
 use crate::edge_table::EdgeTable;
 use crate::error::RasterError;
 use crate::fixed::Sub8;
+use crate::fixed::first_centre_at_or_after;
 use crate::hsr::DepthRow;
-use crate::plane::{PlaneScratch, PolygonPlanes, planes};
+use crate::plane::{DEPTH, FIRST_ATTRIBUTE, PlaneScratch, ScreenPlane, push_planes};
 use crate::polygon::Polygon;
 use crate::sink::SpanSink;
 use crate::span::Span;
@@ -30,13 +31,6 @@ pub enum HiddenSurface {
     /// No removal: every polygon's spans reach the sink, in submission order
     /// within each row (overdraw; used to test coverage itself).
     Disabled,
-}
-
-/// One polygon that reached the scan converter.
-#[derive(Clone, Copy, Debug)]
-struct Record<const N: usize> {
-    planes: PolygonPlanes<N>,
-    face_id: u32,
 }
 
 /// A reusable polygon scanline rasterizer for one image size.
@@ -63,10 +57,17 @@ pub struct Rasterizer {
     clipped: Vec<DVec4>,
     clip_scratch: Vec<DVec4>,
     snapped: Vec<(Sub8, Sub8)>,
+    /// Edges of the polygon being set up, before it is accepted.
+    new_edges: Vec<Edge>,
     table: EdgeTable,
     active: ActiveEdges,
     depth_row: DepthRow,
     plane_scratch: PlaneScratch,
+    /// Planes of the polygons that reached the scan converter, `N + 2` per
+    /// polygon (kept between calls so large frames do not re-fault memory).
+    planes: Vec<ScreenPlane>,
+    /// Their face ids.
+    face_ids: Vec<u32>,
 }
 
 impl Rasterizer {
@@ -101,10 +102,13 @@ impl Rasterizer {
             clipped: Vec::new(),
             clip_scratch: Vec::new(),
             snapped: Vec::new(),
+            new_edges: Vec::new(),
             table: EdgeTable::default(),
             active: ActiveEdges::default(),
             depth_row: DepthRow::default(),
             plane_scratch: PlaneScratch::default(),
+            planes: Vec::new(),
+            face_ids: Vec::new(),
         })
     }
 
@@ -158,26 +162,21 @@ impl Rasterizer {
         S: SpanSink<N> + ?Sized,
     {
         let mut stats = RasterStats::default();
-        let mut records = Vec::new();
-        self.table.clear();
+        self.table.reset(self.height);
+        self.planes.clear();
+        self.face_ids.clear();
         for polygon in polygons {
             stats.polygons += 1;
-            self.set_up(polygon, &mut records, &mut stats);
+            self.set_up(polygon, &mut stats);
         }
         if self.width > 0 && self.height > 0 {
-            self.table.build(self.height);
-            self.scan(&records, sink, &mut stats);
+            self.scan::<N, S>(sink, &mut stats);
         }
         stats
     }
 
     /// Clips, snaps and enters one polygon's edges, or counts why not.
-    fn set_up<const N: usize>(
-        &mut self,
-        polygon: Polygon<'_, N>,
-        records: &mut Vec<Record<N>>,
-        stats: &mut RasterStats,
-    ) {
+    fn set_up<const N: usize>(&mut self, polygon: Polygon<'_, N>, stats: &mut RasterStats) {
         let vertices = polygon.vertices;
         if vertices.len() < 3 {
             stats.dropped_too_few_vertices += 1;
@@ -190,7 +189,7 @@ impl Rasterizer {
             stats.dropped_non_finite += 1;
             return;
         }
-        let Ok(index) = u32::try_from(records.len()) else {
+        let Ok(index) = u32::try_from(self.face_ids.len()) else {
             stats.dropped_capacity += 1;
             return;
         };
@@ -198,26 +197,32 @@ impl Rasterizer {
             stats.dropped_capacity += 1;
             return;
         }
-        self.unclipped.clear();
-        self.unclipped.extend(vertices.iter().map(|v| v.clip));
-        match self
-            .clip
-            .clip(&self.unclipped, &mut self.clipped, &mut self.clip_scratch)
-        {
-            ClipOutcome::Outside => {
-                stats.culled += 1;
-                return;
-            }
-            ClipOutcome::Clipped => {
-                stats.clipped += 1;
-                if self.clipped.len() < 3 {
+        let (hw, hh) = (0.5 * f64::from(self.width), 0.5 * f64::from(self.height));
+        let snapped_ok = if vertices.iter().all(|v| self.clip.contains(v.clip)) {
+            snap(vertices.iter().map(|v| v.clip), hw, hh, &mut self.snapped)
+        } else {
+            self.unclipped.clear();
+            self.unclipped.extend(vertices.iter().map(|v| v.clip));
+            match self
+                .clip
+                .clip(&self.unclipped, &mut self.clipped, &mut self.clip_scratch)
+            {
+                ClipOutcome::Outside => {
                     stats.culled += 1;
                     return;
                 }
+                ClipOutcome::Clipped => {
+                    stats.clipped += 1;
+                    if self.clipped.len() < 3 {
+                        stats.culled += 1;
+                        return;
+                    }
+                }
+                ClipOutcome::Inside => {}
             }
-            ClipOutcome::Inside => {}
-        }
-        if !self.snap() {
+            snap(self.clipped.iter().copied(), hw, hh, &mut self.snapped)
+        };
+        if !snapped_ok {
             stats.dropped_non_finite += 1;
             return;
         }
@@ -225,65 +230,67 @@ impl Rasterizer {
             stats.dropped_zero_area += 1;
             return;
         }
-        let before = self.table.len();
-        let n = self.snapped.len();
-        for i in 0..n {
-            let (p, q) = (self.snapped[i], self.snapped[(i + 1) % n]);
-            if let Some(edge) = Edge::new(p, q, index, self.height) {
-                self.table.push(edge);
-            }
-        }
-        let added = self.table.len() - before;
-        if added == 0 {
+        if !self.bounds_hold_a_pixel_centre() {
             stats.no_pixel_centres += 1;
             return;
         }
-        let planes = planes(
-            vertices.iter().map(|v| v.clip),
-            |i| vertices[i].attributes,
+        self.new_edges.clear();
+        let n = self.snapped.len();
+        for i in 0..n {
+            let q = self.snapped[if i + 1 == n { 0 } else { i + 1 }];
+            if let Some(edge) = Edge::new(self.snapped[i], q, index, self.height) {
+                self.new_edges.push(edge);
+            }
+        }
+        if self.new_edges.is_empty() {
+            stats.no_pixel_centres += 1;
+            return;
+        }
+        if !push_planes(
+            vertices,
             self.width,
             self.height,
             &mut self.plane_scratch,
-        );
-        let Some(planes) = planes else {
-            self.table.truncate(before);
+            &mut self.planes,
+        ) {
             stats.dropped_singular += 1;
             return;
-        };
-        records.push(Record {
-            planes,
-            face_id: polygon.face_id,
-        });
+        }
+        for e in &self.new_edges {
+            self.table.push(*e);
+        }
+        self.face_ids.push(polygon.face_id);
         stats.rasterized += 1;
-        stats.edges += added as u64;
+        stats.edges += self.new_edges.len() as u64;
     }
 
-    /// Projects the clipped outline to fixed-point pixel coordinates; false
-    /// when a vertex is at `w ≤ 0` or out of range.
-    fn snap(&mut self) -> bool {
-        let (hw, hh) = (0.5 * f64::from(self.width), 0.5 * f64::from(self.height));
-        self.snapped.clear();
-        for v in &self.clipped {
-            if v.w.is_nan() || v.w <= 0.0 {
-                return false;
-            }
-            let px = (v.x / v.w + 1.0) * hw;
-            let py = (1.0 - v.y / v.w) * hh;
-            match (Sub8::from_px(px), Sub8::from_px(py)) {
-                (Some(x), Some(y)) => self.snapped.push((x, y)),
-                _ => return false,
-            }
+    /// Whether the snapped outline's bounding box `[min, max)` holds a
+    /// pixel centre of the image; if not, no span can be produced.
+    fn bounds_hold_a_pixel_centre(&self) -> bool {
+        let (mut x0, mut y0) = (i64::MAX, i64::MAX);
+        let (mut x1, mut y1) = (i64::MIN, i64::MIN);
+        for (x, y) in &self.snapped {
+            x0 = x0.min(x.raw());
+            x1 = x1.max(x.raw());
+            y0 = y0.min(y.raw());
+            y1 = y1.max(y.raw());
         }
-        true
+        let cols = first_centre_at_or_after(x0).max(0)
+            ..first_centre_at_or_after(x1).min(i64::from(self.width));
+        let rows = first_centre_at_or_after(y0).max(0)
+            ..first_centre_at_or_after(y1).min(i64::from(self.height));
+        !cols.is_empty() && !rows.is_empty()
     }
 
     /// Walks the scanlines top to bottom.
     fn scan<const N: usize, S: SpanSink<N> + ?Sized>(
         &mut self,
-        records: &[Record<N>],
         sink: &mut S,
         stats: &mut RasterStats,
     ) {
+        let stride = N + FIRST_ATTRIBUTE;
+        let planes = &self.planes;
+        let face_ids = &self.face_ids;
         let width = i64::from(self.width);
         self.active.clear();
         self.depth_row.reset(self.width);
@@ -304,15 +311,16 @@ impl Rasterizer {
                 }
                 // Clamped to 0..=width, itself a u32.
                 let (x0, x1) = (x0 as u32, x1 as u32);
-                let record = &records[poly as usize];
+                let p = poly as usize;
                 match self.hidden_surface {
                     HiddenSurface::Disabled => {
                         stats.spans += 1;
                         stats.pixels += u64::from(x1 - x0);
-                        sink.span(&Span::new(row, x0, x1, record.face_id, &record.planes));
+                        let own = &planes[p * stride..(p + 1) * stride];
+                        sink.span(&Span::new(row, x0, x1, face_ids[p], own));
                     }
                     HiddenSurface::DepthRow => {
-                        let d = &record.planes.depth;
+                        let d = &planes[p * stride + DEPTH];
                         let at_origin = d.b * (f64::from(row) + 0.5) + d.c;
                         self.depth_row
                             .test(poly, x0 as usize, x1 as usize, d.a, at_origin);
@@ -322,16 +330,42 @@ impl Rasterizer {
             walk_spans(edges, &mut emit);
             if self.hidden_surface == HiddenSurface::DepthRow {
                 self.depth_row.resolve(|poly, x0, x1| {
-                    let record = &records[poly as usize];
+                    let p = poly as usize;
                     stats.spans += 1;
                     stats.pixels += u64::from(x1 - x0);
-                    sink.span(&Span::new(row, x0, x1, record.face_id, &record.planes));
+                    let own = &planes[p * stride..(p + 1) * stride];
+                    sink.span(&Span::new(row, x0, x1, face_ids[p], own));
                 });
             }
             self.active.advance(row);
             row += 1;
         }
     }
+}
+
+/// Projects clip-space points (inside the clip volume) to fixed-point pixel
+/// coordinates in `out`; false when a point is at `w ≤ 0` or out of range.
+/// `hw`, `hh`: half the image width and height in pixels.
+fn snap(
+    points: impl Iterator<Item = DVec4>,
+    hw: f64,
+    hh: f64,
+    out: &mut Vec<(Sub8, Sub8)>,
+) -> bool {
+    out.clear();
+    for v in points {
+        if v.w.is_nan() || v.w <= 0.0 {
+            return false;
+        }
+        let inv_w = 1.0 / v.w;
+        let px = (v.x * inv_w + 1.0) * hw;
+        let py = (1.0 - v.y * inv_w) * hh;
+        match (Sub8::from_px(px), Sub8::from_px(py)) {
+            (Some(x), Some(y)) => out.push((x, y)),
+            _ => return false,
+        }
+    }
+    true
 }
 
 /// Pairs the active edges of each polygon into spans by the non-zero winding
@@ -349,9 +383,9 @@ fn walk_spans(edges: &[Edge], emit: &mut impl FnMut(u32, i64, i64)) {
             let before = winding;
             winding += e.winding;
             if before == 0 {
-                start = e.col;
+                start = i64::from(e.col);
             } else if winding == 0 {
-                emit(poly, start, e.col);
+                emit(poly, start, i64::from(e.col));
             }
             k += 1;
         }
@@ -363,7 +397,7 @@ fn twice_area(points: &[(Sub8, Sub8)]) -> i128 {
     let n = points.len();
     (0..n)
         .map(|i| {
-            let (p, q) = (points[i], points[(i + 1) % n]);
+            let (p, q) = (points[i], points[if i + 1 == n { 0 } else { i + 1 }]);
             i128::from(p.0.raw()) * i128::from(q.1.raw())
                 - i128::from(q.0.raw()) * i128::from(p.1.raw())
         })

@@ -1,6 +1,6 @@
 //! Spans: the rasterizer's only output.
 
-use crate::plane::{PolygonPlanes, ScreenPlane};
+use crate::plane::{DEPTH, FIRST_ATTRIBUTE, INV_W, ScreenPlane};
 
 /// A quantity along one row: `value(x) = at_origin + per_pixel·(x + ½)` at the
 /// centre of pixel column `x`, evaluated directly (never accumulated).
@@ -50,12 +50,14 @@ pub struct Span<const N: usize> {
 const MIN_INV_W: f64 = f64::MIN_POSITIVE;
 
 impl<const N: usize> Span<N> {
+    /// `planes` holds depth, `1/w` and the `N` attribute planes (see
+    /// `crate::plane::DEPTH`).
     pub(crate) fn new(
         y: u32,
         x_start: u32,
         x_end: u32,
         face_id: u32,
-        p: &PolygonPlanes<N>,
+        planes: &[ScreenPlane],
     ) -> Self {
         let yc = f64::from(y) + 0.5;
         Self {
@@ -63,9 +65,9 @@ impl<const N: usize> Span<N> {
             x_start,
             x_end,
             face_id,
-            depth: RowFunction::new(&p.depth, yc),
-            inv_w: RowFunction::new(&p.inv_w, yc),
-            attr_w: std::array::from_fn(|k| RowFunction::new(&p.attr_w[k], yc)),
+            depth: RowFunction::new(&planes[DEPTH], yc),
+            inv_w: RowFunction::new(&planes[INV_W], yc),
+            attr_w: std::array::from_fn(|k| RowFunction::new(&planes[FIRST_ATTRIBUTE + k], yc)),
         }
     }
 
@@ -96,11 +98,11 @@ impl<const N: usize> Span<N> {
     /// `(attr/w)(x) / (1/w)(x)`, both evaluated from the polygon's plane
     /// equations.
     pub fn attributes(&self, x: u32) -> [f64; N] {
-        let inv_w = self.inv_w.at(x).max(MIN_INV_W);
+        let w = 1.0 / self.inv_w.at(x).max(MIN_INV_W);
         let xc = f64::from(x) + 0.5;
         std::array::from_fn(|k| {
             let f = &self.attr_w[k];
-            (f.per_pixel * xc + f.at_origin) / inv_w
+            (f.per_pixel * xc + f.at_origin) * w
         })
     }
 }

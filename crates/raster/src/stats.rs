@@ -28,9 +28,9 @@ pub struct RasterStats {
     pub dropped_singular: u64,
     /// More polygons in one call than face indices (2³² − 1).
     pub dropped_capacity: u64,
-    /// Valid, but crossing no row centre of the image (sub-pixel, or in the
-    /// guard band off-screen). Slivers crossing a row centre between two
-    /// pixel centres reach the scan converter and emit no span.
+    /// Valid, but its bounding box holds no pixel centre of the image
+    /// (sub-pixel, or in the guard band off-screen). Slivers whose box holds
+    /// a centre they do not cover reach the scan converter and emit no span.
     pub no_pixel_centres: u64,
     /// Polygons that reached the scan converter.
     pub rasterized: u64,
