@@ -4,6 +4,10 @@
 //! pushed straight into the bucket of its first row, so building the table
 //! is a single pass and edges of one row stay in submission order
 //! (deterministic output, and grouped by polygon).
+//!
+//! Polygons that cross a single row centre (most of them when triangles are
+//! about a pixel in size) skip the active edge list: their spans on that row
+//! are computed at set-up and bucketed here directly.
 
 use crate::edge::Edge;
 
@@ -11,6 +15,9 @@ use crate::edge::Edge;
 #[derive(Debug, Default)]
 pub(crate) struct EdgeTable {
     buckets: Vec<Vec<Edge>>,
+    /// Per row: `(poly, start column, end column)` of single-row polygons,
+    /// columns not yet clamped to the image.
+    spans: Vec<Vec<(u32, i32, i32)>>,
     /// Lowest row whose bucket may be non-empty.
     first: usize,
 }
@@ -24,6 +31,11 @@ impl EdgeTable {
         for b in &mut self.buckets {
             b.clear();
         }
+        self.spans.resize_with(rows, Vec::new);
+        self.spans.truncate(rows);
+        for b in &mut self.spans {
+            b.clear();
+        }
         self.first = rows;
     }
 
@@ -35,18 +47,33 @@ impl EdgeTable {
         self.buckets[row].push(edge);
     }
 
+    /// Adds the span `start..end` of polygon `poly` on row `row` (below the
+    /// height given to [`EdgeTable::reset`]).
+    pub(crate) fn push_span(&mut self, row: u32, poly: u32, start: i32, end: i32) {
+        let row = row as usize;
+        self.first = self.first.min(row);
+        self.spans[row].push((poly, start, end));
+    }
+
+    /// The single-row spans of row `row`.
+    pub(crate) fn spans_on(&self, row: u32) -> &[(u32, i32, i32)] {
+        &self.spans[row as usize]
+    }
+
     /// The edges starting on row `row`.
     pub(crate) fn starting_on(&self, row: u32) -> &[Edge] {
         &self.buckets[row as usize]
     }
 
-    /// The first row at or after `row` where some edge starts, if any.
+    /// The first row at or after `row` where some edge starts or some
+    /// single-row span lies, if any.
     pub(crate) fn next_start_at_or_after(&self, row: u32) -> Option<u32> {
         let from = (row as usize).max(self.first);
         self.buckets
             .get(from..)?
             .iter()
-            .position(|b| !b.is_empty())
+            .zip(&self.spans[from..])
+            .position(|(b, s)| !b.is_empty() || !s.is_empty())
             // Rows are below the height, a u32.
             .map(|k| (from + k) as u32)
     }

@@ -34,8 +34,9 @@ impl DepthRow {
     }
 
     /// Depth-tests columns `x0..x1` of polygon `poly`, whose depth at the
-    /// centre of column `x` is `per_pixel·(x + ½) + at_origin`. Strictly
-    /// nearer wins, so on exact ties the earlier polygon keeps the pixel.
+    /// centre of column `x` is `per_pixel·(x + ½) + at_origin`. Nearer wins;
+    /// on exact ties the lower polygon index (the earlier submitted) wins,
+    /// whatever order the spans of a row are tested in.
     pub(crate) fn test(&mut self, poly: u32, x0: usize, x1: usize, per_pixel: f64, at_origin: f64) {
         debug_assert!(
             poly != NONE,
@@ -47,7 +48,7 @@ impl DepthRow {
             .zip(x0..)
         {
             let z = per_pixel * (x as f64 + 0.5) + at_origin;
-            if z < *d {
+            if z < *d || (z == *d && poly < *o) {
                 *d = z;
                 *o = poly;
             }

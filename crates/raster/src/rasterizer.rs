@@ -28,8 +28,9 @@ pub enum HiddenSurface {
     /// wins each pixel; each pixel reaches the sink at most once per call.
     #[default]
     DepthRow,
-    /// No removal: every polygon's spans reach the sink, in submission order
-    /// within each row (overdraw; used to test coverage itself).
+    /// No removal: every polygon's spans reach the sink (overdraw; used to
+    /// test coverage itself). Rows arrive top to bottom; the order of spans
+    /// within a row is deterministic but unspecified.
     Disabled,
 }
 
@@ -256,8 +257,24 @@ impl Rasterizer {
             stats.dropped_singular += 1;
             return;
         }
-        for e in &self.new_edges {
-            self.table.push(*e);
+        let first_row = self.new_edges[0].row_start;
+        if self
+            .new_edges
+            .iter()
+            .all(|e| e.row_start == first_row && e.row_end == first_row + 1)
+        {
+            // One row only: pair the crossings now (they all belong to this
+            // polygon, so ordering by column is all the walk needs).
+            self.new_edges.sort_unstable_by_key(|e| e.col);
+            let table = &mut self.table;
+            walk_spans(&self.new_edges, &mut |poly, start, end| {
+                // Both come from i32 columns.
+                table.push_span(first_row, poly, start as i32, end as i32);
+            });
+        } else {
+            for e in &self.new_edges {
+                self.table.push(*e);
+            }
         }
         self.face_ids.push(polygon.face_id);
         stats.rasterized += 1;
@@ -327,6 +344,9 @@ impl Rasterizer {
                     }
                 }
             };
+            for &(poly, start, end) in self.table.spans_on(row) {
+                emit(poly, i64::from(start), i64::from(end));
+            }
             walk_spans(edges, &mut emit);
             if self.hidden_surface == HiddenSurface::DepthRow {
                 self.depth_row.resolve(|poly, x0, x1| {

@@ -19,7 +19,7 @@ use crate::span::Span;
 /// With [`HiddenSurface::DepthRow`](crate::HiddenSurface::DepthRow) the spans
 /// of one [`rasterize`](crate::Rasterizer::rasterize) call never overlap:
 /// each pixel is handed over at most once, already resolved to the nearest
-/// polygon. Rows arrive top to bottom, spans within a row left to right.
+/// polygon, rows top to bottom and spans within a row left to right.
 pub trait SpanSink<const N: usize> {
     /// Pixels `span.x_start..span.x_end` of row `span.y`.
     fn span(&mut self, span: &Span<N>);

@@ -234,6 +234,31 @@ proptest! {
         }
     }
 
+    /// Pixel-sized triangles (most cross one row centre only, which takes
+    /// the rasterizer's single-row path) against the brute-force oracle.
+    #[test]
+    fn tiny_triangles_cover_exactly_the_brute_force_centres(
+        tris in prop::collection::vec((coord(0, 48), coord(0, 40), -600i64..600, -600i64..600, -600i64..600, -600i64..600), 1..40),
+    ) {
+        let outlines: Vec<Outline> = tris.iter()
+            .map(|&(x, y, a, b, c, d)| vec![(x, y), (x + a, y + b), (x + c, y + d)])
+            .collect();
+        let verts: Vec<_> = outlines.iter().map(|o| to_vertices(o)).collect();
+        let polys: Vec<_> = verts.iter().enumerate().map(|(k, v)| Polygon::new(v, k as u32)).collect();
+        let mut sink = CountSink::new(W, H);
+        let stats = Rasterizer::new(W, H)
+            .with_hidden_surface(HiddenSurface::Disabled)
+            .rasterize(&polys, &mut sink);
+        prop_assert!(stats.accounted());
+        let mut expected = vec![0u32; (W * H) as usize];
+        for o in &outlines {
+            for (k, c) in oracle::coverage(o, W, H).into_iter().enumerate() {
+                expected[k] += u32::from(c);
+            }
+        }
+        prop_assert_eq!(sink.hit_counts(), &expected[..]);
+    }
+
     #[test]
     fn shifting_by_whole_pixels_shifts_output_exactly(
         outline in star_polygon(), dx in -8i64..8, dy in -8i64..8, tilt in -0.02f64..0.02,
