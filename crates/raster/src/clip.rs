@@ -30,7 +30,7 @@ use scanlux_geom::DVec4;
 ///
 /// Large enough that ordinary geometry is never side-clipped (side clipping
 /// costs time and adds vertices), small enough that a clipped vertex stays
-/// far inside the fixed-point range ([`crate::fixed`]) for any image up to
+/// far inside the 24.8 fixed-point range for any image up to
 /// [`crate::MAX_DIMENSION`] px.
 pub const GUARD_BAND_PX: f64 = 16384.0;
 

@@ -67,6 +67,9 @@ pub struct Rasterizer {
     /// Planes of the polygons that reached the scan converter, `N + 2` per
     /// polygon (kept between calls so large frames do not re-fault memory).
     planes: Vec<ScreenPlane>,
+    /// Their depth planes again, packed: the depth test of every span reads
+    /// one, and a compact array stays in cache where the full planes do not.
+    depth_planes: Vec<ScreenPlane>,
     /// Their face ids.
     face_ids: Vec<u32>,
 }
@@ -109,6 +112,7 @@ impl Rasterizer {
             depth_row: DepthRow::default(),
             plane_scratch: PlaneScratch::default(),
             planes: Vec::new(),
+            depth_planes: Vec::new(),
             face_ids: Vec::new(),
         })
     }
@@ -165,6 +169,7 @@ impl Rasterizer {
         let mut stats = RasterStats::default();
         self.table.reset(self.height);
         self.planes.clear();
+        self.depth_planes.clear();
         self.face_ids.clear();
         for polygon in polygons {
             stats.polygons += 1;
@@ -276,6 +281,8 @@ impl Rasterizer {
                 self.table.push(*e);
             }
         }
+        let own = self.planes.len() - (N + FIRST_ATTRIBUTE);
+        self.depth_planes.push(self.planes[own + DEPTH]);
         self.face_ids.push(polygon.face_id);
         stats.rasterized += 1;
         stats.edges += self.new_edges.len() as u64;
@@ -307,6 +314,7 @@ impl Rasterizer {
     ) {
         let stride = N + FIRST_ATTRIBUTE;
         let planes = &self.planes;
+        let depth_planes = &self.depth_planes;
         let face_ids = &self.face_ids;
         let width = i64::from(self.width);
         self.active.clear();
@@ -337,7 +345,7 @@ impl Rasterizer {
                         sink.span(&Span::new(row, x0, x1, face_ids[p], own));
                     }
                     HiddenSurface::DepthRow => {
-                        let d = &planes[p * stride + DEPTH];
+                        let d = &depth_planes[p];
                         let at_origin = d.b * (f64::from(row) + 0.5) + d.c;
                         self.depth_row
                             .test(poly, x0 as usize, x1 as usize, d.a, at_origin);
