@@ -30,9 +30,10 @@ impl ActiveEdges {
     /// Adds the edges that start on this row and restores the order.
     ///
     /// Edges already active barely change order from one row to the next,
-    /// and new edges arrive grouped by polygon, so both are sorted by
-    /// insertion (linear for nearly sorted input) and then merged, which
-    /// keeps a row with many polygons linear.
+    /// and new edges arrive sorted, so both are sorted by insertion (linear
+    /// for nearly sorted input) and then merged, which keeps a row with many
+    /// polygons linear; with polygons numbered by first row, most new edges
+    /// land at the end.
     pub(crate) fn enter(&mut self, new: &[Edge]) {
         insertion_sort(&mut self.edges);
         if new.is_empty() {
@@ -40,9 +41,8 @@ impl ActiveEdges {
         }
         self.incoming.clear();
         self.incoming.extend_from_slice(new);
-        // A bucket lists its edges in submission order, so they are already
-        // grouped by polygon in increasing index; only the few edges of each
-        // polygon need ordering by column.
+        // Buckets are sorted when the table is renumbered; this is a linear
+        // check then.
         insertion_sort(&mut self.incoming);
         self.merged.clear();
         self.merged.reserve(self.edges.len() + self.incoming.len());

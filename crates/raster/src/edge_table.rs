@@ -55,6 +55,22 @@ impl EdgeTable {
         self.spans[row].push((poly, start, end));
     }
 
+    /// Renames polygon `p` to `map[p]` in every edge and span, then sorts
+    /// each bucket by `(poly, col)` so the active list can take it as is.
+    pub(crate) fn renumber(&mut self, map: &[u32]) {
+        for b in &mut self.buckets {
+            for e in b.iter_mut() {
+                e.poly = map[e.poly as usize];
+            }
+            b.sort_unstable_by_key(|e| (e.poly, e.col));
+        }
+        for b in &mut self.spans {
+            for s in b.iter_mut() {
+                s.0 = map[s.0 as usize];
+            }
+        }
+    }
+
     /// The single-row spans of row `row`.
     pub(crate) fn spans_on(&self, row: u32) -> &[(u32, i32, i32)] {
         &self.spans[row as usize]

@@ -35,9 +35,18 @@ impl DepthRow {
 
     /// Depth-tests columns `x0..x1` of polygon `poly`, whose depth at the
     /// centre of column `x` is `per_pixel·(x + ½) + at_origin`. Nearer wins;
-    /// on exact ties the lower polygon index (the earlier submitted) wins,
-    /// whatever order the spans of a row are tested in.
-    pub(crate) fn test(&mut self, poly: u32, x0: usize, x1: usize, per_pixel: f64, at_origin: f64) {
+    /// on exact ties the earlier submitted polygon wins (`submitted[poly]` is
+    /// a polygon's submission rank), whatever order a row's spans are tested
+    /// in.
+    pub(crate) fn test(
+        &mut self,
+        poly: u32,
+        x0: usize,
+        x1: usize,
+        per_pixel: f64,
+        at_origin: f64,
+        submitted: &[u32],
+    ) {
         debug_assert!(
             poly != NONE,
             "invariant: polygon indices stay below u32::MAX"
@@ -48,7 +57,8 @@ impl DepthRow {
             .zip(x0..)
         {
             let z = per_pixel * (x as f64 + 0.5) + at_origin;
-            if z < *d || (z == *d && poly < *o) {
+            // An untouched pixel has depth +∞, so `*o` is a polygon on a tie.
+            if z < *d || (z == *d && submitted[poly as usize] < submitted[*o as usize]) {
                 *d = z;
                 *o = poly;
             }

@@ -59,3 +59,40 @@ fn interpenetrating_quads_resolve_per_pixel() {
     }
     assert!(checked > 2000);
 }
+
+#[test]
+fn exact_depth_ties_go_to_the_earlier_polygon() {
+    use crate::common::px_vertex;
+    use scanlux_raster::Polygon;
+    let (w, h) = (40, 40);
+    // Coplanar at z = 0 (depth exactly 0 for both); the second polygon starts
+    // on an earlier row, so it is scanned first.
+    let first = [
+        px_vertex(5.0, 10.0, w, h, []),
+        px_vertex(30.0, 10.0, w, h, []),
+        px_vertex(30.0, 30.0, w, h, []),
+        px_vertex(5.0, 30.0, w, h, []),
+    ];
+    let second = [
+        px_vertex(10.0, 5.0, w, h, []),
+        px_vertex(35.0, 5.0, w, h, []),
+        px_vertex(35.0, 25.0, w, h, []),
+        px_vertex(10.0, 25.0, w, h, []),
+    ];
+    let mut buf = FaceDepthBuffer::<0>::new(w, h);
+    Rasterizer::new(w, h).rasterize(
+        &[Polygon::new(&first, 7), Polygon::new(&second, 9)],
+        &mut buf,
+    );
+    for (x, y, face) in [
+        (15, 15, 7),
+        (25, 20, 7),
+        (12, 7, 9),
+        (32, 27, 0),
+        (7, 27, 7),
+        (33, 7, 9),
+    ] {
+        let got = buf.get(x, y).map(|s| s.face_id).unwrap_or(0);
+        assert_eq!(got, face, "pixel ({x}, {y})");
+    }
+}
