@@ -71,10 +71,13 @@
 //! vertex's value.
 //!
 //! # Degenerate input
-//! Fewer than 3 vertices, NaN/infinite coordinates, zero area after snapping,
-//! polygons seen edge-on and polygons covering no row centre are dropped and
-//! counted in [`RasterStats`]; nothing panics or overflows for any finite or
-//! non-finite input.
+//! Fewer than 3 vertices, NaN/infinite coordinates or attributes, zero area
+//! after snapping, polygons seen edge-on (singular planes) and polygons whose
+//! bounding box holds no pixel centre are dropped and counted in
+//! [`RasterStats`]; nothing panics or overflows for any finite or non-finite
+//! input. Clip coordinates of extreme magnitude (up to ±f64::MAX) are
+//! rescaled by a power of two before the plane solve, so they rasterize like
+//! their scaled-down equivalents.
 //!
 //! # Sinks
 //! [`AttributeBuffer`] (attributes per pixel, e.g. a colour buffer),

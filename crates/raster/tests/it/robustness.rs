@@ -86,3 +86,50 @@ fn oversized_image_is_an_error_not_a_panic() {
     assert!(Rasterizer::try_new(scanlux_raster::MAX_DIMENSION + 1, 4).is_err());
     assert!(Rasterizer::try_new(0, 0).is_ok());
 }
+
+#[test]
+fn extreme_homogeneous_scale_rasterizes_like_unit_scale() {
+    use scanlux_raster::FaceSample;
+    // Scaling all four clip coordinates by a positive factor leaves the
+    // projected polygon unchanged; at 1e±300 the plane solve would overflow
+    // or underflow without rescaling.
+    let base = [
+        DVec4::new(-0.7, -0.6, 0.1, 1.0),
+        DVec4::new(0.8, -0.4, 0.5, 2.0),
+        DVec4::new(0.1, 1.2, -0.2, 1.5),
+        DVec4::new(-0.9, 0.9, 0.0, 1.2),
+    ];
+    let render = |scale: f64| {
+        let verts: Vec<Vertex<2>> = base
+            .iter()
+            .enumerate()
+            .map(|(k, &c)| Vertex::new(c * scale, [k as f64, 1.0]))
+            .collect();
+        let mut buf = FaceDepthBuffer::<2>::new(32, 24);
+        let stats = Rasterizer::new(32, 24).rasterize(&[Polygon::new(&verts, 1)], &mut buf);
+        assert_eq!(stats.rasterized, 1, "scale {scale}: {stats:?}");
+        buf
+    };
+    let unit = render(1.0);
+    for scale in [1.0e300, 1.0e-300, 1.0e200] {
+        let other = render(scale);
+        for (a, b) in unit.samples().iter().zip(other.samples()) {
+            match (a, b) {
+                (None, None) => {}
+                (Some(a), Some(b)) => {
+                    let FaceSample {
+                        depth, attributes, ..
+                    } = *b;
+                    assert!((a.depth - depth).abs() < 1e-12, "scale {scale}");
+                    for k in 0..2 {
+                        assert!(
+                            (a.attributes[k] - attributes[k]).abs() < 1e-9,
+                            "scale {scale}"
+                        );
+                    }
+                }
+                _ => panic!("coverage differs at scale {scale}"),
+            }
+        }
+    }
+}
