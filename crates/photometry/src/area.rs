@@ -133,52 +133,97 @@ impl AreaSource {
 /// the shadows of its occluders, each piece wound accordingly) can be
 /// summed. `n` is the receiver's unit normal; fewer than three vertices give
 /// 0. Degenerate edges (coincident points, or P on an edge's line) add 0.
+///
+/// Each edge's cross product is formed as qᵢ × eᵢ with the edge vector
+/// eᵢ = Vᵢ₊₁ − Vᵢ taken from the vertices themselves, not as qᵢ × qᵢ₊₁: the
+/// latter cancels when the edge subtends a small angle (a far or small
+/// source, a sliver left by the horizon clip), and Lambert's sum then
+/// cancels again.
 pub fn polygon_illuminance_signed(vertices: &[DVec3], p: DVec3, n: DVec3, luminance: f64) -> f64 {
     let m = vertices.len();
     if m < 3 {
         return 0.0;
     }
     let mut sum = 0.0;
-    let mut prev_q = vertices[m - 1] - p;
+    let mut prev_v = vertices[m - 1];
+    let mut prev_q = prev_v - p;
     let mut prev_d = n.dot(prev_q);
-    let mut exit: Option<DVec3> = None;
-    let mut first_entry: Option<DVec3> = None;
+    // The pending exit point of the horizon clip, and the first entry if it
+    // came before any exit.
+    let mut exit: Option<Crossing> = None;
+    let mut first_entry: Option<Crossing> = None;
     for &v in vertices {
         let q = v - p;
         let d = n.dot(q);
+        let e = v - prev_v;
         match (prev_d >= 0.0, d >= 0.0) {
-            (true, true) => sum += edge_term(prev_q, q, n),
+            (true, true) => sum += edge_term(prev_q.cross(e), prev_q.dot(q), n),
             (true, false) => {
-                let x = prev_q + (q - prev_q) * (prev_d / (prev_d - d));
-                sum += edge_term(prev_q, x, n);
-                exit = Some(x);
+                // Leaving: x = a + t·e, t measured from the vertex in front.
+                let t = prev_d / (prev_d - d);
+                let offset = e * t;
+                let x = prev_q + offset;
+                sum += edge_term(prev_q.cross(e) * t, prev_q.dot(x), n);
+                exit = Some(Crossing {
+                    point: x,
+                    base: prev_v,
+                    offset,
+                });
             }
             (false, true) => {
-                let y = prev_q + (q - prev_q) * (prev_d / (prev_d - d));
-                sum += edge_term(y, q, n);
+                // Entering: y = b − s·e, s measured from the vertex in front.
+                let s = d / (d - prev_d);
+                let offset = e * -s;
+                let y = q + offset;
+                sum += edge_term(q.cross(e) * s, y.dot(q), n);
+                let entry = Crossing {
+                    point: y,
+                    base: v,
+                    offset,
+                };
                 match exit.take() {
-                    Some(x) => sum += edge_term(x, y, n),
-                    None => first_entry = Some(y),
+                    Some(x) => sum += horizon_term(&x, &entry, n),
+                    None => first_entry = Some(entry),
                 }
             }
             (false, false) => {}
         }
+        prev_v = v;
         prev_q = q;
         prev_d = d;
     }
     if let (Some(x), Some(y)) = (exit, first_entry) {
-        sum += edge_term(x, y, n);
+        sum += horizon_term(&x, &y, n);
     }
     -0.5 * luminance * sum
 }
 
-/// γ·(n·ĉ) for the edge a→b seen from the origin.
+/// Where an edge crosses the receiver's horizon: `point` (relative to P)
+/// is `base` (the edge's vertex in front, absolute) plus `offset` along
+/// the edge.
+struct Crossing {
+    point: DVec3,
+    base: DVec3,
+    offset: DVec3,
+}
+
+/// The edge along the horizon from exit `x` to entry `y`, its direction
+/// taken from vertex differences and offsets measured from the vertices in
+/// front: y − x = (y.base − x.base) + y.offset − x.offset, which cancels
+/// nothing when a single vertex is in front (a sliver).
 #[inline]
-fn edge_term(a: DVec3, b: DVec3, n: DVec3) -> f64 {
-    let c = a.cross(b);
+fn horizon_term(x: &Crossing, y: &Crossing, n: DVec3) -> f64 {
+    let chord = (y.base - x.base) + y.offset - x.offset;
+    edge_term(x.point.cross(chord), x.point.dot(y.point), n)
+}
+
+/// γ·(n·ĉ) for an edge with cross product `c` = a × b and dot product
+/// `dot` = a·b of its end points seen from the receiver.
+#[inline]
+fn edge_term(c: DVec3, dot: f64, n: DVec3) -> f64 {
     let len = c.length();
     if len > 0.0 {
-        len.atan2(a.dot(b)) * n.dot(c) / len
+        len.atan2(dot) * n.dot(c) / len
     } else {
         0.0
     }

@@ -8,7 +8,7 @@ use scanlux_geom::DVec3;
 use scanlux_photometry::{LinearSource, PhotometryError};
 
 use crate::reference::segment_illuminance;
-use crate::support::{FLOOR, QUAD_REL, REL_TOL, record, rel_err, run_cases};
+use crate::support::{QUAD_REL, accept, record, run_cases};
 
 fn unit(theta: f64, phi: f64) -> DVec3 {
     DVec3::new(
@@ -62,13 +62,10 @@ fn check(
     let q = segment_illuminance((a, b, i), p, n, (t0, t1), QUAD_REL);
     prop_assert!(q.converged, "reference did not converge: {q:?}");
     let dist = distance_to_segment(a, b, p);
-    let err = rel_err(e, q.value, FLOOR * i / dist);
+    // Local scale: I/d, the order of E at distance d from a line.
+    let (err, ok) = accept(e, q.value, i / dist);
     record(worst, err);
-    prop_assert!(
-        err <= REL_TOL,
-        "E {e} vs reference {} (rel {err:e})",
-        q.value
-    );
+    prop_assert!(ok, "E {e} vs reference {} (rel {err:e})", q.value);
     let (fa, fb) = (n.dot(a + (b - a) * t0 - p), n.dot(a + (b - a) * t1 - p));
     Ok((fa > 0.0) != (fb > 0.0))
 }

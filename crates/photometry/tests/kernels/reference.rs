@@ -292,7 +292,29 @@ pub fn segment_illuminance(
 /// `p` with unit normal `n`: E = Ls ∬ cos θₛ · max(0, cos β) / r² dA.
 /// Triangle fan from vertex 0; each triangle Q = V0 + u·e1 + v·e2,
 /// v ∈ [0, 1 − u], split where the receiver's horizon crosses it.
-pub fn polygon_illuminance(vertices: &[DVec3], ls: f64, p: DVec3, n: DVec3, rel: f64) -> Quad {
+pub fn polygon_illuminance(
+    vertices: &[DVec3],
+    ls: f64,
+    p: DVec3,
+    n: DVec3,
+    rel: f64,
+    abs: f64,
+) -> Quad {
+    // One error budget for the whole polygon: a rough pass sizes it, so that
+    // a triangle contributing little is not refined to its own relative
+    // tolerance.
+    let rough = polygon_fan(vertices, ls, p, n, 1e-6, abs);
+    let budget = abs.max(rel * rough.value.abs());
+    let q = polygon_fan(vertices, ls, p, n, rel, budget);
+    Quad {
+        converged: q.error <= budget,
+        ..q
+    }
+}
+
+/// The fan quadrature behind [`polygon_illuminance`]: each triangle to
+/// max(abs/triangles, rel·|its value|).
+fn polygon_fan(vertices: &[DVec3], ls: f64, p: DVec3, n: DVec3, rel: f64, abs: f64) -> Quad {
     // The emitting side: the right-hand normal of the winding.
     let mut normal = DVec3::ZERO;
     for k in 1..vertices.len() - 1 {
@@ -348,18 +370,23 @@ pub fn polygon_illuminance(vertices: &[DVec3], ls: f64, p: DVec3, n: DVec3, rel:
                         vb.push(vc);
                     }
                 }
-                let inner = integrate(|v| f(u, v), &vb, rel * INNER_TOLERANCE_FACTOR, 0.0);
+                let inner = integrate(
+                    |v| f(u, v),
+                    &vb,
+                    rel * INNER_TOLERANCE_FACTOR,
+                    abs * INNER_TOLERANCE_FACTOR,
+                );
                 all &= inner.converged;
                 evals += inner.evaluations;
                 inner.value
             },
             &u_breaks,
             rel,
-            0.0,
+            abs / (vertices.len() - 2) as f64,
         );
         total.value += q.value;
         total.error += q.error;
-        total.converged &= q.converged && all;
+        total.converged &= all;
         total.evaluations += evals;
     }
     total

@@ -17,9 +17,29 @@ pub const FLOOR: f64 = 1e-12;
 /// accuracy asserted, so the oracle's own error cannot matter.
 pub const QUAD_REL: f64 = 1e-12;
 
+/// Below the floor, the absolute error allowed, as a fraction of the local
+/// scale: a few ulp of the scale (2.2e-16 each), which is what any f64
+/// evaluation of a sum of scale-sized terms can promise for a tiny result.
+pub const BELOW_FLOOR_ABS: f64 = 1e-15;
+
 /// |a − b| / max(|b|, floor): the relative error above the floor.
 pub fn rel_err(a: f64, b: f64, floor: f64) -> f64 {
     (a - b).abs() / b.abs().max(floor)
+}
+
+/// The acceptance rule for a closed form `e` against its oracle
+/// `reference`, at a configuration whose illuminance scale is `scale`:
+/// relative error ≤ REL_TOL where |reference| ≥ FLOOR·scale, absolute
+/// error ≤ BELOW_FLOOR_ABS·scale below. Returns (the relative error if
+/// above the floor, else 0; whether the rule holds).
+pub fn accept(e: f64, reference: f64, scale: f64) -> (f64, bool) {
+    let diff = (e - reference).abs();
+    if reference.abs() >= FLOOR * scale {
+        let rel = diff / reference.abs();
+        (rel, rel <= REL_TOL)
+    } else {
+        (0.0, diff <= BELOW_FLOOR_ABS * scale)
+    }
 }
 
 /// Runs `test` on `cases` deterministic samples of `strategy` (same cases
