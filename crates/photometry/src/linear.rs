@@ -49,6 +49,7 @@ pub struct LinearSource {
     /// Unit direction A→B.
     u: DVec3,
     length: f64,
+    inv_length: f64,
     intensity: f64,
 }
 
@@ -74,6 +75,7 @@ impl LinearSource {
             d,
             u: d / length,
             length,
+            inv_length: 1.0 / length,
             intensity,
         })
     }
@@ -123,11 +125,11 @@ impl LinearSource {
         // The tube: a receiver closer than TUBE_RADIUS to the axis, with its
         // foot of the perpendicular on [t0, t1], is moved out radially to
         // the tube's surface, on the side its normal faces.
-        let t_foot = -qa.dot(self.u) / self.length;
+        let t_foot = -qa.dot(self.u) * self.inv_length;
         if t_foot >= t0 && t_foot <= t1 {
             let to_foot = qa + self.d * t_foot;
-            let h = to_foot.length();
-            if h < TUBE_RADIUS {
+            if to_foot.length_squared() < TUBE_RADIUS * TUBE_RADIUS {
+                let h = to_foot.length();
                 let w_hat = if h > 0.0 {
                     to_foot / h
                 } else {
@@ -210,16 +212,17 @@ fn segment_factor(h: f64, s1: f64, s2: f64, n_w: f64, n_u: f64) -> f64 {
     let h2 = h * h;
     let s12 = s1 * s2;
     let r1r2 = ((h2 + s1 * s1) * (h2 + s2 * s2)).sqrt();
+    let inv_r1r2 = 1.0 / r1r2;
     let gamma = (h * ls).atan2(h2 + s12);
     // sin γ / h and sin S / h, kept as ratios so that h cancels exactly.
-    let sin_g_over_h = ls / r1r2;
-    let sin_s_over_h = (s1 + s2) / r1r2;
+    let sin_g_over_h = ls * inv_r1r2;
+    let sin_s_over_h = (s1 + s2) * inv_r1r2;
     // D∥ / h and D⊥ / h.
     let d_par_over_h = if s12 > 0.0 {
-        let one_plus_cos_s = h2 * (1.0 + (s1 * s1 + s2 * s2 + h2) / (r1r2 + s12)) / r1r2;
+        let one_plus_cos_s = h2 * (1.0 + (s1 * s1 + s2 * s2 + h2) / (r1r2 + s12)) * inv_r1r2;
         gamma_minus_sin(gamma) / h + sin_g_over_h * one_plus_cos_s
     } else {
-        let cos_s = (h2 - s12) / r1r2;
+        let cos_s = (h2 - s12) * inv_r1r2;
         gamma / h + sin_g_over_h * cos_s
     };
     let d_perp_over_h = sin_g_over_h * sin_s_over_h * h;
