@@ -329,3 +329,80 @@ fn area_constructor_validates() {
         Err(E::NonFinite { .. })
     ));
 }
+
+#[test]
+fn polyhedron_source_is_its_front_faces() {
+    // A unit cube luminaire, each face a source lighting its outside only.
+    let c = |x: f64, y: f64, z: f64| DVec3::new(x, y, z) - DVec3::splat(0.5);
+    let faces = [
+        [
+            c(1.0, 0.0, 0.0),
+            c(1.0, 1.0, 0.0),
+            c(1.0, 1.0, 1.0),
+            c(1.0, 0.0, 1.0),
+        ], // +x
+        [
+            c(0.0, 0.0, 0.0),
+            c(0.0, 0.0, 1.0),
+            c(0.0, 1.0, 1.0),
+            c(0.0, 1.0, 0.0),
+        ], // −x
+        [
+            c(0.0, 1.0, 0.0),
+            c(0.0, 1.0, 1.0),
+            c(1.0, 1.0, 1.0),
+            c(1.0, 1.0, 0.0),
+        ], // +y
+        [
+            c(0.0, 0.0, 0.0),
+            c(1.0, 0.0, 0.0),
+            c(1.0, 0.0, 1.0),
+            c(0.0, 0.0, 1.0),
+        ], // −y
+        [
+            c(0.0, 0.0, 1.0),
+            c(1.0, 0.0, 1.0),
+            c(1.0, 1.0, 1.0),
+            c(0.0, 1.0, 1.0),
+        ], // +z
+        [
+            c(0.0, 0.0, 0.0),
+            c(0.0, 1.0, 0.0),
+            c(1.0, 1.0, 0.0),
+            c(1.0, 0.0, 0.0),
+        ], // −z
+    ];
+    let sources: Vec<AreaSource> = faces
+        .iter()
+        .map(|f| AreaSource::new(f.to_vec(), 100.0).unwrap())
+        .collect();
+    for (s, want) in sources.iter().zip([
+        DVec3::X,
+        DVec3::NEG_X,
+        DVec3::Y,
+        DVec3::NEG_Y,
+        DVec3::Z,
+        DVec3::NEG_Z,
+    ]) {
+        assert!(
+            (s.plane().normal - want).length() < 1e-15,
+            "faces wind outward"
+        );
+    }
+    // On the +x axis only the +x face is in front of the receiver's point.
+    let p = DVec3::new(3.0, 0.0, 0.0);
+    let total: f64 = sources.iter().map(|s| s.illuminance(p, DVec3::NEG_X)).sum();
+    assert!((total - sources[0].illuminance(p, DVec3::NEG_X)).abs() == 0.0);
+    // Off-axis the receiver sees three faces; the sum matches quadrature of each front face.
+    let p = DVec3::new(2.0, 1.5, 1.2);
+    let n = (-p).normalize();
+    let total: f64 = sources.iter().map(|s| s.illuminance(p, n)).sum();
+    let want: f64 = faces[..]
+        .iter()
+        .filter(|f| scanlux_geom::unit_normal(&f[..]).unwrap().dot(p - f[0]) > 0.0)
+        .map(|f| polygon_illuminance(&f[..], 100.0, p, n, 1e-12, 0.0).value)
+        .sum();
+    assert!((total - want).abs() < 1e-10 * want, "{total} vs {want}");
+    let flux: f64 = sources.iter().map(AreaSource::flux).sum();
+    assert!((flux - 6.0 * std::f64::consts::PI * 100.0).abs() < 1e-10);
+}
