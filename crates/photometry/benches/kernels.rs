@@ -5,10 +5,17 @@
 //! Each closed-form benchmark evaluates a batch of 1024 receivers (fixed
 //! pseudo-random positions and normals) per iteration; criterion's
 //! throughput line gives evaluations per second. Run with
-//! `cargo bench -p scanlux-photometry --bench kernels -- --warm-up-time 1 --measurement-time 3`.
+//! `cargo bench -p scanlux-photometry --bench kernels`.
+//!
+//! Time is the benchmark thread's CPU time ([`ThreadCpu`]), not wall time:
+//! the 2-core machine is shared with other builds (load averages of 8–9
+//! were seen), and wall time would charge their time slices to us.
 
 use std::hint::black_box;
+use std::time::Duration;
 
+use cpu_time::ThreadTime;
+use criterion::measurement::{Measurement, ValueFormatter};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use scanlux_geom::DVec3;
 use scanlux_photometry::{
@@ -22,6 +29,82 @@ use scanlux_photometry::{
 mod reference;
 
 const BATCH: usize = 1024;
+
+/// Criterion measurement by the current thread's CPU time.
+struct ThreadCpu;
+
+impl Measurement for ThreadCpu {
+    type Intermediate = ThreadTime;
+    type Value = Duration;
+
+    fn start(&self) -> ThreadTime {
+        ThreadTime::now()
+    }
+
+    fn end(&self, i: ThreadTime) -> Duration {
+        i.elapsed()
+    }
+
+    fn add(&self, a: &Duration, b: &Duration) -> Duration {
+        *a + *b
+    }
+
+    fn zero(&self) -> Duration {
+        Duration::ZERO
+    }
+
+    fn to_f64(&self, v: &Duration) -> f64 {
+        v.as_nanos() as f64
+    }
+
+    fn formatter(&self) -> &dyn ValueFormatter {
+        &NanosFormatter
+    }
+}
+
+/// Formats CPU nanoseconds (ns/µs/ms) and element throughput.
+struct NanosFormatter;
+
+impl ValueFormatter for NanosFormatter {
+    fn scale_values(&self, typical: f64, values: &mut [f64]) -> &'static str {
+        let (div, unit) = if typical < 1e3 {
+            (1.0, "ns")
+        } else if typical < 1e6 {
+            (1e3, "µs")
+        } else {
+            (1e6, "ms")
+        };
+        values.iter_mut().for_each(|v| *v /= div);
+        unit
+    }
+
+    fn scale_throughputs(
+        &self,
+        typical: f64,
+        throughput: &Throughput,
+        values: &mut [f64],
+    ) -> &'static str {
+        let elements = match *throughput {
+            Throughput::Elements(e) | Throughput::ElementsAndBytes { elements: e, .. } => e as f64,
+            Throughput::Bytes(b) | Throughput::BytesDecimal(b) => b as f64,
+            Throughput::Bits(b) => b as f64,
+        };
+        let per_second = elements * 1e9 / typical;
+        let (div, unit) = if per_second < 1e6 {
+            (1e3, "Kelem/s")
+        } else {
+            (1e6, "Melem/s")
+        };
+        values
+            .iter_mut()
+            .for_each(|v| *v = elements * 1e9 / *v / div);
+        unit
+    }
+
+    fn scale_for_machines(&self, _values: &mut [f64]) -> &'static str {
+        "ns"
+    }
+}
 
 /// Accuracy asked of the reference quadrature: the closed forms' tested accuracy.
 const REFERENCE_REL: f64 = 1e-10;
@@ -60,14 +143,24 @@ fn receivers(tilt: f64) -> Vec<(DVec3, DVec3)> {
         .collect()
 }
 
-fn bench_batch(c: &mut Criterion, group: &str, name: &str, light: &Light, rx: &[(DVec3, DVec3)]) {
+/// Benchmarks `kernel` over the receivers, one batch per iteration.
+fn bench_batch(
+    c: &mut Criterion<ThreadCpu>,
+    group: &str,
+    name: &str,
+    kernel: impl Fn(DVec3, DVec3) -> f64,
+    rx: &[(DVec3, DVec3)],
+) {
     let mut g = c.benchmark_group(group);
     g.throughput(Throughput::Elements(rx.len() as u64));
     g.bench_function(name, |b| {
         b.iter(|| {
+            // The receivers are opaque to the optimiser through the slice;
+            // black-boxing each vector would add a memory round trip per call.
+            let rx = black_box(rx);
             let mut sum = 0.0;
             for &(p, n) in rx {
-                sum += light.illuminance(black_box(p), black_box(n));
+                sum += kernel(p, n);
             }
             sum
         })
@@ -75,10 +168,8 @@ fn bench_batch(c: &mut Criterion, group: &str, name: &str, light: &Light, rx: &[
     g.finish();
 }
 
-fn point_lamp(d: Distribution) -> Light {
-    PointSource::new(DVec3::new(0.1, 2.5, -0.2), DVec3::NEG_Y, Some(DVec3::X), d)
-        .unwrap()
-        .into()
+fn point_lamp(d: Distribution) -> PointSource {
+    PointSource::new(DVec3::new(0.1, 2.5, -0.2), DVec3::NEG_Y, Some(DVec3::X), d).unwrap()
 }
 
 fn ten_degree_table() -> Tabulated {
@@ -100,7 +191,7 @@ fn cgamma_table() -> CGammaTable {
     CGammaTable::new(c, g, cd).unwrap()
 }
 
-fn point_kernels(c: &mut Criterion) {
+fn point_kernels(c: &mut Criterion<ThreadCpu>) {
     let rx = receivers(0.6);
     let cases = [
         (
@@ -126,12 +217,36 @@ fn point_kernels(c: &mut Criterion) {
         ("cgamma_24x37", Distribution::CGamma(cgamma_table())),
     ];
     for (name, d) in cases {
-        bench_batch(c, "point", name, &point_lamp(d), &rx);
+        // Opaque to the optimiser, so the distribution is dispatched at run time.
+        let lamp = black_box(point_lamp(d));
+        bench_batch(c, "point", name, |p, n| lamp.illuminance(p, n), &rx);
     }
+    // The same through the `Light` enum (the dispatch a renderer pays when
+    // it matches per call instead of once per light).
+    let iso: Light = point_lamp(Distribution::Isotropic(Isotropic::new(1000.0).unwrap())).into();
+    let iso = black_box(iso);
+    bench_batch(
+        c,
+        "light_enum",
+        "point_isotropic",
+        |p, n| iso.illuminance(p, n),
+        &rx,
+    );
+    let sun: Light = DirectionalSource::new(DVec3::new(0.3, -1.0, 0.2), 1e5)
+        .unwrap()
+        .into();
+    let sun = black_box(sun);
+    bench_batch(
+        c,
+        "light_enum",
+        "directional",
+        |p, n| sun.illuminance(p, n),
+        &rx,
+    );
 }
 
 /// The distributions alone: intensity toward 1024 unit directions.
-fn distributions(c: &mut Criterion) {
+fn distributions(c: &mut Criterion<ThreadCpu>) {
     let mut rng = Rng(11);
     let dirs: Vec<DVec3> = (0..BATCH)
         .map(|_| {
@@ -205,30 +320,59 @@ fn panel() -> AreaSource {
     .unwrap()
 }
 
-fn extended_kernels(c: &mut Criterion) {
+fn extended_kernels(c: &mut Criterion<ThreadCpu>) {
     // Upward normals (few clipped), and strongly tilted ones (most clipped).
     for (label, tilt) in [("", 0.3), ("_tilted", 3.0)] {
         let rx = receivers(tilt);
+        let (t, a) = (black_box(tube()), black_box(panel()));
         bench_batch(
             c,
             "linear",
             &format!("closed_form{label}"),
-            &tube().into(),
+            |p, n| t.illuminance(p, n),
             &rx,
         );
         bench_batch(
             c,
             "area",
             &format!("quad_closed_form{label}"),
-            &panel().into(),
+            |p, n| a.illuminance(p, n),
             &rx,
         );
     }
     let rx = receivers(0.3);
-    let sun: Light = DirectionalSource::new(DVec3::new(0.3, -1.0, 0.2), 1e5)
-        .unwrap()
-        .into();
-    bench_batch(c, "directional", "closed_form", &sun, &rx);
+    {
+        let tube_src = tube();
+        let mut rng = Rng(3);
+        let near: Vec<(DVec3, DVec3)> = (0..BATCH)
+            .map(|_| {
+                let t = rng.range(0.05, 0.95);
+                let on = tube_src.a() + (tube_src.b() - tube_src.a()) * t;
+                let off = DVec3::new(rng.range(-1.0, 1.0), -1.0, rng.range(-1.0, 1.0)).normalize()
+                    * rng.range(1e-3, 1e-2);
+                (
+                    on + off,
+                    DVec3::new(rng.range(-0.3, 0.3), 1.0, rng.range(-0.3, 0.3)).normalize(),
+                )
+            })
+            .collect();
+        let t = black_box(tube_src);
+        bench_batch(
+            c,
+            "linear",
+            "closed_form_within_1cm",
+            |p, n| t.illuminance(p, n),
+            &near,
+        );
+    }
+    let sun = black_box(DirectionalSource::new(DVec3::new(0.3, -1.0, 0.2), 1e5).unwrap());
+    bench_batch(
+        c,
+        "directional",
+        "closed_form",
+        |_, n| sun.illuminance(n),
+        &rx,
+    );
 
     // The reference quadrature at 1e-10 on the first 16 receivers.
     let few = &rx[..16];
@@ -239,6 +383,38 @@ fn extended_kernels(c: &mut Criterion) {
     g.bench_function("linear", |b| {
         b.iter(|| {
             few.iter()
+                .map(|&(p, n)| {
+                    reference::segment_illuminance(
+                        (src.a(), src.b(), 250.0),
+                        black_box(p),
+                        n,
+                        (0.0, 1.0),
+                        REFERENCE_REL,
+                    )
+                    .value
+                })
+                .sum::<f64>()
+        })
+    });
+    // Receivers 1–10 mm from the tube: the integrand peaks sharply and
+    // the quadrature must refine, while the closed form costs the same.
+    let tube_src = tube();
+    let mut rng = Rng(3);
+    let near: Vec<(DVec3, DVec3)> = (0..16)
+        .map(|_| {
+            let t = rng.range(0.05, 0.95);
+            let on = tube_src.a() + (tube_src.b() - tube_src.a()) * t;
+            let off = DVec3::new(rng.range(-1.0, 1.0), -1.0, rng.range(-1.0, 1.0)).normalize()
+                * rng.range(1e-3, 1e-2);
+            (
+                on + off,
+                DVec3::new(rng.range(-0.3, 0.3), 1.0, rng.range(-0.3, 0.3)).normalize(),
+            )
+        })
+        .collect();
+    g.bench_function("linear_within_1cm", |b| {
+        b.iter(|| {
+            near.iter()
                 .map(|&(p, n)| {
                     reference::segment_illuminance(
                         (src.a(), src.b(), 250.0),
@@ -272,10 +448,11 @@ fn extended_kernels(c: &mut Criterion) {
     g.finish();
 }
 
-fn config() -> Criterion {
+fn config() -> Criterion<ThreadCpu> {
     Criterion::default()
-        .warm_up_time(std::time::Duration::from_secs(1))
-        .measurement_time(std::time::Duration::from_secs(3))
+        .with_measurement(ThreadCpu)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(3))
 }
 
 criterion_group! {

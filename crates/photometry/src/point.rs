@@ -80,11 +80,22 @@ impl PointSource {
     /// from the source outward).
     #[inline]
     pub fn intensity_toward(&self, dir: DVec3) -> f64 {
-        self.distribution.intensity(DVec3::new(
-            self.c0.dot(dir),
-            self.c90.dot(dir),
-            self.axis.dot(dir),
-        ))
+        // Only what each distribution needs: θ-only curves take cos θ, the
+        // table also sin θ, the C–γ table the whole local direction.
+        match &self.distribution {
+            Distribution::Isotropic(d) => d.intensity(),
+            Distribution::Nishita(d) => d.intensity_cos(self.axis.dot(dir)),
+            Distribution::CosinePower(d) => d.intensity_cos(self.axis.dot(dir)),
+            Distribution::Spot(d) => d.intensity_cos(self.axis.dot(dir)),
+            Distribution::Tabulated(d) => {
+                d.intensity_cos_sin(self.axis.dot(dir), self.axis.cross(dir).length())
+            }
+            Distribution::CGamma(d) => d.intensity_dir(DVec3::new(
+                self.c0.dot(dir),
+                self.c90.dot(dir),
+                self.axis.dot(dir),
+            )),
+        }
     }
 
     /// Illuminance in lux at `p` on a surface with unit normal `n`:
@@ -100,7 +111,7 @@ impl PointSource {
         let r2 = d.length_squared();
         if r2 >= POINT_MIN_DISTANCE * POINT_MIN_DISTANCE {
             let inv_r = 1.0 / r2.sqrt();
-            self.intensity_toward(-d * inv_r) * nd * inv_r / r2
+            self.intensity_toward(-d * inv_r) * nd * (inv_r * inv_r * inv_r)
         } else {
             // Scale before normalising: d may be so small that |d|² underflows.
             let dir = (d / d.abs().max_element()).normalize();
