@@ -163,17 +163,15 @@ impl LinearSource {
         // The visible length and the end points' axial coordinates sᵢ = qᵢ·u,
         // measured from the end that stays, so that a sliver cut off near
         // an end keeps its relative accuracy.
-        let (s1, s2) = if f0 < 0.0 {
-            let s2 = q2.dot(self.u);
-            (s2 - whole * (f1 / (f1 - f0)), s2)
+        let (s1, ls) = if f0 < 0.0 {
+            let ls = whole * (f1 / (f1 - f0));
+            (q2.dot(self.u) - ls, ls)
         } else if f1 < 0.0 {
-            let s1 = q1.dot(self.u);
-            (s1, s1 + whole * (f0 / (f0 - f1)))
+            (q1.dot(self.u), whole * (f0 / (f0 - f1)))
         } else {
-            let s1 = q1.dot(self.u);
-            (s1, s1 + whole)
+            (q1.dot(self.u), whole)
         };
-        if (s2 - s1).is_nan() || s2 <= s1 {
+        if ls.is_nan() || s1.is_nan() || ls <= 0.0 {
             return 0.0;
         }
         // The distance to the line from the nearer end point: c = q × u has
@@ -191,24 +189,26 @@ impl LinearSource {
         }
         let n_w = n.dot(self.u.cross(c)) / h;
         let n_u = n.dot(self.u);
-        (self.intensity * segment_factor(h, s1, s2, n_w, n_u)).max(0.0)
+        (self.intensity * segment_factor(h, s1, ls, n_w, n_u)).max(0.0)
     }
 }
 
-/// (1/(2h))·[(n·ŵ)·D∥ + (n·u)·D⊥] for the visible part s ∈ [s1, s2] at
+/// (1/(2h))·[(n·ŵ)·D∥ + (n·u)·D⊥] for the visible part s ∈ [s1, s1 + ls] at
 /// distance h > 0 from the line (m⁻¹); see the module docs for the forms.
 #[inline]
-fn segment_factor(h: f64, s1: f64, s2: f64, n_w: f64, n_u: f64) -> f64 {
+fn segment_factor(h: f64, s1: f64, ls: f64, n_w: f64, n_u: f64) -> f64 {
+    // The visible length comes in separately: s₂ − s₁ would lose it for a
+    // short piece far from the foot of the perpendicular.
+    let s2 = s1 + ls;
     // Scale lengths to at most 1 so no square overflows; the factor scales
     // as 1/length.
     let k = h.max(s1.abs()).max(s2.abs());
     let inv_k = 1.0 / k;
-    let (h, s1, s2) = (h * inv_k, s1 * inv_k, s2 * inv_k);
+    let (h, s1, s2, ls) = (h * inv_k, s1 * inv_k, s2 * inv_k, ls * inv_k);
     if h == 0.0 {
         // h/k underflowed: P is on the axis as far as f64 can tell.
         return 0.0;
     }
-    let ls = s2 - s1;
     let h2 = h * h;
     let s12 = s1 * s2;
     let r1r2 = ((h2 + s1 * s1) * (h2 + s2 * s2)).sqrt();
