@@ -78,7 +78,10 @@ impl PointSource {
 
     /// Luminous intensity in cd toward the world direction `dir` (unit,
     /// from the source outward).
-    #[inline]
+    // Forced inline (also `illuminance`): as an out-of-line call, passing
+    // the direction through memory cost ~10 ns per evaluation on the
+    // benchmark machine, more than the rest of the Nishita kernel.
+    #[inline(always)]
     pub fn intensity_toward(&self, dir: DVec3) -> f64 {
         // Only what each distribution needs: θ-only curves take cos θ, the
         // table also sin θ, the C–γ table the whole local direction.
@@ -101,7 +104,7 @@ impl PointSource {
     /// Illuminance in lux at `p` on a surface with unit normal `n`:
     /// E = I(θ)·cos α / r², zero when the source is behind the surface
     /// (cos α ≤ 0). Unoccluded.
-    #[inline]
+    #[inline(always)]
     pub fn illuminance(&self, p: DVec3, n: DVec3) -> f64 {
         let d = self.position - p;
         let nd = n.dot(d);
