@@ -23,7 +23,7 @@ pub enum Light {
 impl Light {
     /// Unoccluded illuminance in lux at `p` (m) on a surface with unit
     /// normal `n`; only light arriving from the side `n` points to counts.
-    #[inline(always)]
+    #[inline]
     pub fn illuminance(&self, p: DVec3, n: DVec3) -> f64 {
         match self {
             Self::Point(s) => s.illuminance(p, n),
