@@ -9,4 +9,5 @@ mod geometry;
 mod photometry_files;
 mod report;
 mod robustness;
+mod room_asset;
 mod scene_file;
