@@ -58,9 +58,9 @@ SPOT_INNER_DEG, SPOT_OUTER_DEG = 30.0, 45.0
 
 CAMERA = {
     "eye": (2.6, 1.7, 5.8),
-    "look_at": (2.4, 0.8, 1.0),
+    "look_at": (2.4, 1.0, 1.0),
     "up": (0.0, 1.0, 0.0),
-    "fov_y_deg": 62.0,
+    "fov_y_deg": 64.0,
     "width": 640,
     "height": 480,
 }
