@@ -1,0 +1,74 @@
+//! The rendered frame: linear luminance and illuminance per pixel.
+
+/// A rendered frame in linear photometric units. Pixels are stored row-major,
+/// row 0 at the top; pixel (i, j) is sampled at its centre (design §2).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Frame {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// Reflected (or emitted) luminance per pixel, linear RGB, cd/m².
+    /// Background pixels (no surface) are 0.
+    pub luminance: Vec<[f64; 3]>,
+    /// Illuminance on the surface seen through the pixel, lux (lights plus the
+    /// scene's ambient term, without light colours). 0 for background and for
+    /// pixels showing an area source.
+    pub illuminance: Vec<f64>,
+    /// Whether the pixel shows a surface (true) or the background (false).
+    pub covered: Vec<bool>,
+}
+
+impl Frame {
+    /// A black, uncovered frame.
+    pub fn new(width: u32, height: u32) -> Self {
+        let n = width as usize * height as usize;
+        Frame {
+            width,
+            height,
+            luminance: vec![[0.0; 3]; n],
+            illuminance: vec![0.0; n],
+            covered: vec![false; n],
+        }
+    }
+
+    /// Box-filters `factor × factor` blocks into one pixel (supersampling).
+    /// A pixel counts as covered when any of its samples is.
+    pub fn downsample(&self, factor: u32) -> Frame {
+        if factor <= 1 {
+            return self.clone();
+        }
+        let w = self.width / factor;
+        let h = self.height / factor;
+        let mut out = Frame::new(w, h);
+        let inv = 1.0 / f64::from(factor * factor);
+        for j in 0..h {
+            for i in 0..w {
+                let mut l = [0.0; 3];
+                let mut e = 0.0;
+                let mut c = false;
+                // Fixed summation order: rows then columns of the block.
+                for sj in 0..factor {
+                    for si in 0..factor {
+                        let k = ((j * factor + sj) * self.width + i * factor + si) as usize;
+                        for ch in 0..3 {
+                            l[ch] += self.luminance[k][ch];
+                        }
+                        e += self.illuminance[k];
+                        c |= self.covered[k];
+                    }
+                }
+                let o = (j * w + i) as usize;
+                out.luminance[o] = l.map(|v| v * inv);
+                out.illuminance[o] = e * inv;
+                out.covered[o] = c;
+            }
+        }
+        out
+    }
+}
+
+/// Photometric luminance Y of a linear Rec. 709 / sRGB triple.
+pub fn luma(rgb: [f64; 3]) -> f64 {
+    0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2]
+}

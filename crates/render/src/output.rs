@@ -1,0 +1,169 @@
+//! Writing images: 8-bit sRGB PNG, linear EXR and PFM.
+//!
+//! Every writer goes through [`write_atomic`]: the bytes go to a temporary
+//! file in the destination's directory, which is renamed over the destination
+//! only once it is complete, so an error never leaves a partial or truncated
+//! file behind (the temporary is removed when dropped).
+
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+use crate::error::RenderError;
+use crate::frame::Frame;
+
+/// Image file formats scanlux writes and reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ImageFormat {
+    /// 8-bit sRGB PNG.
+    Png,
+    /// OpenEXR, 32-bit float linear channels.
+    Exr,
+    /// Portable float map (linear RGB, little-endian).
+    Pfm,
+}
+
+impl ImageFormat {
+    /// The format named by a path's extension (case-insensitive).
+    pub fn from_path(path: &Path) -> Result<Self, RenderError> {
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        match ext.as_deref() {
+            Some("png") => Ok(ImageFormat::Png),
+            Some("exr") => Ok(ImageFormat::Exr),
+            Some("pfm") => Ok(ImageFormat::Pfm),
+            _ => Err(RenderError::UnknownImageFormat {
+                path: path.to_path_buf(),
+            }),
+        }
+    }
+}
+
+/// Writes `path` through a temporary file in the same directory and renames
+/// it into place when `write` succeeded. On error nothing is left behind.
+pub fn write_atomic(
+    path: &Path,
+    write: impl FnOnce(&mut BufWriter<&File>) -> Result<(), String>,
+) -> Result<(), RenderError> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let tmp = tempfile::Builder::new()
+        .prefix(".scanlux-")
+        .suffix(".partial")
+        .tempfile_in(&dir)
+        .map_err(|e| RenderError::io(path, e))?;
+    {
+        let mut w = BufWriter::new(tmp.as_file());
+        write(&mut w).map_err(|m| RenderError::image(path, m))?;
+        w.flush().map_err(|e| RenderError::io(path, e))?;
+    }
+    tmp.as_file()
+        .sync_all()
+        .map_err(|e| RenderError::io(path, e))?;
+    tmp.persist(path)
+        .map_err(|e| RenderError::io(path, e.error))?;
+    Ok(())
+}
+
+/// Writes 8-bit RGB bytes (row 0 at the top) as a PNG.
+pub fn write_png(path: &Path, width: u32, height: u32, rgb8: &[u8]) -> Result<(), RenderError> {
+    use image::ImageEncoder;
+    write_atomic(path, |w| {
+        image::codecs::png::PngEncoder::new(w)
+            .write_image(rgb8, width, height, image::ExtendedColorType::Rgb8)
+            .map_err(|e| e.to_string())
+    })
+}
+
+/// Writes the frame's linear luminance (cd/m², channels R, G, B) and
+/// illuminance (lux, channel `illuminance`) as EXR or, for a `.pfm` path,
+/// its luminance as a PFM (which holds RGB only).
+pub fn write_hdr(path: &Path, frame: &Frame) -> Result<(), RenderError> {
+    match ImageFormat::from_path(path)? {
+        ImageFormat::Exr => write_exr(path, frame),
+        ImageFormat::Pfm => write_pfm(path, frame),
+        ImageFormat::Png => Err(RenderError::Option {
+            option: "--hdr",
+            message: format!(
+                "{} is a PNG; the linear output needs a .exr or .pfm file name",
+                path.display()
+            ),
+        }),
+    }
+}
+
+fn write_exr(path: &Path, frame: &Frame) -> Result<(), RenderError> {
+    use exr::prelude::*;
+    let w = frame.width as usize;
+    let pixels = SpecificChannels::build()
+        .with_channel("R")
+        .with_channel("G")
+        .with_channel("B")
+        .with_channel("illuminance")
+        .with_pixel_fn(|pos: Vec2<usize>| {
+            let k = pos.y() * w + pos.x();
+            let l = frame.luminance[k];
+            (
+                l[0] as f32,
+                l[1] as f32,
+                l[2] as f32,
+                frame.illuminance[k] as f32,
+            )
+        });
+    let image = Image::from_channels((w, frame.height as usize), pixels);
+    write_atomic(path, |out| {
+        image.write().to_buffered(out).map_err(|e| e.to_string())
+    })
+}
+
+fn write_pfm(path: &Path, frame: &Frame) -> Result<(), RenderError> {
+    write_atomic(path, |out| {
+        let io = |e: std::io::Error| e.to_string();
+        // Negative scale = little-endian; rows run bottom to top.
+        write!(out, "PF\n{} {}\n-1.0\n", frame.width, frame.height).map_err(io)?;
+        let w = frame.width as usize;
+        for j in (0..frame.height as usize).rev() {
+            for l in &frame.luminance[j * w..(j + 1) * w] {
+                for v in l {
+                    out.write_all(&(*v as f32).to_le_bytes()).map_err(io)?;
+                }
+            }
+        }
+        Ok(())
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn failed_write_leaves_no_file_and_keeps_an_existing_one() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("out.png");
+        let r = write_atomic(&p, |w| {
+            w.write_all(b"half").unwrap();
+            Err("codec failed".into())
+        });
+        assert!(r.is_err());
+        assert!(!p.exists());
+        std::fs::write(&p, b"old").unwrap();
+        assert!(write_atomic(&p, |_| Err("again".into())).is_err());
+        assert_eq!(std::fs::read(&p).unwrap(), b"old");
+        // Only the destination remains in the directory: no temporaries.
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn unknown_extension_is_an_error() {
+        assert!(ImageFormat::from_path(Path::new("a.jpg")).is_err());
+        assert_eq!(
+            ImageFormat::from_path(Path::new("a.EXR")).unwrap(),
+            ImageFormat::Exr
+        );
+    }
+}
