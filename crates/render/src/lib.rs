@@ -11,10 +11,12 @@
 //! - [`output`]: PNG, EXR and PFM writers that never leave partial files.
 //! - [`diff`]: RMSE, PSNR, max difference, pixels over a threshold, FLIP.
 
+pub mod camera;
 pub mod diff;
 mod error;
 pub mod frame;
 pub mod output;
+pub mod subdivide;
 pub mod tonemap;
 
 pub use error::RenderError;

@@ -1,0 +1,421 @@
+//! Adaptive subdivision for Gouraud shading (design §7).
+//!
+//! Every face (a planar convex polygon) is fanned into triangles, which are
+//! split 1→4 at their edge midpoints until
+//! 1. the longest edge is at most `min_edge` (a floor on sampling density, so
+//!    a light feature smaller than a whole face is not missed), and
+//! 2. at the three edge midpoints and the centroid, the exact value differs
+//!    from the linearly interpolated one by at most
+//!    `REFINE_SAFETY × tolerance × max(|exact|, floor)` in every channel,
+//!
+//! or until `max_depth` splits. The values are exact at every vertex; the
+//! rasteriser interpolates them.
+//!
+//! **No T-junctions.** Split points are midpoints `(a + b) / 2`, which are
+//! bit-for-bit the same whichever face or direction computes them. After
+//! refinement, every leaf triangle edge looks up whether its midpoint is a
+//! vertex anywhere in the mesh (recursively, for deeper splits); a triangle
+//! whose edges carry such vertices is re-triangulated as a fan about its
+//! centroid through all of them. Every edge is then matched vertex for vertex
+//! on both sides, for neighbouring triangles of one face and for faces that
+//! share an edge alike (given an input mesh that is itself conforming).
+//!
+//! Determinism: faces are refined in parallel but each face's work is
+//! sequential and results are collected in face order, so the output does not
+//! depend on the thread count.
+
+use std::collections::{HashMap, HashSet};
+
+use rayon::prelude::*;
+use scanlux_geom::DVec3;
+
+/// The refinement test asks for this fraction of the tolerance at its sample
+/// points, because linear interpolation's error peaks between them (for a
+/// locally quadratic field, up to 4/3 of the largest midpoint error).
+pub const REFINE_SAFETY: f64 = 0.5;
+
+/// Extra levels allowed when walking an edge for the vertices of a finer
+/// neighbour; a neighbour is at most `max_depth` levels finer, so this only
+/// guards against malformed input.
+const EDGE_WALK_SLACK: u32 = 4;
+
+/// What the subdivision aims for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SubdivParams {
+    /// Relative error aimed for (e.g. 0.01).
+    pub tolerance: f64,
+    /// Absolute floor of the relative measure, in the values' units (lux):
+    /// errors are relative to `max(|exact|, floor)`.
+    pub floor: f64,
+    /// Triangles are split until their longest edge is at most this (metres).
+    pub min_edge: f64,
+    /// Most 1→4 splits of a fan triangle.
+    pub max_depth: u32,
+}
+
+/// One output triangle of face `face`, with exact values at its vertices.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tri<const N: usize> {
+    /// Index of the face it belongs to.
+    pub face: u32,
+    /// World positions (metres), in the winding of the face.
+    pub p: [DVec3; 3],
+    /// Exact values at the vertices.
+    pub v: [[f64; N]; 3],
+}
+
+/// Counters of a subdivision.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
+pub struct SubdivStats {
+    /// Faces in.
+    pub faces: usize,
+    /// Triangles out.
+    pub triangles: usize,
+    /// Distinct vertex positions out.
+    pub vertices: usize,
+    /// Calls of the evaluation function.
+    pub evaluations: usize,
+    /// Triangles re-fanned to close T-junctions.
+    pub conformed: usize,
+}
+
+type Key = [u64; 3];
+
+fn key(p: DVec3) -> Key {
+    // +0.0 and -0.0 are one point.
+    let k = |x: f64| (x + 0.0).to_bits();
+    [k(p.x), k(p.y), k(p.z)]
+}
+
+fn mid(a: DVec3, b: DVec3) -> DVec3 {
+    (a + b) * 0.5
+}
+
+struct FaceWork<const N: usize> {
+    leaves: Vec<[DVec3; 3]>,
+    cache: HashMap<Key, [f64; N]>,
+    evaluations: usize,
+}
+
+struct Refiner<'a, const N: usize, F> {
+    face: usize,
+    params: &'a SubdivParams,
+    eval: &'a F,
+    work: FaceWork<N>,
+}
+
+impl<const N: usize, F: Fn(usize, DVec3) -> [f64; N]> Refiner<'_, N, F> {
+    fn value(&mut self, p: DVec3) -> [f64; N] {
+        if let Some(v) = self.work.cache.get(&key(p)) {
+            return *v;
+        }
+        let v = (self.eval)(self.face, p);
+        self.work.evaluations += 1;
+        self.work.cache.insert(key(p), v);
+        v
+    }
+
+    fn error_exceeds(&self, exact: &[f64; N], interp: &[f64; N]) -> bool {
+        let limit = REFINE_SAFETY * self.params.tolerance;
+        (0..N).any(|c| {
+            let scale = exact[c].abs().max(self.params.floor);
+            (exact[c] - interp[c]).abs() > limit * scale
+        })
+    }
+
+    fn refine(&mut self, t: [DVec3; 3], depth: u32) {
+        let [a, b, c] = t;
+        let longest = (b - a).length().max((c - b).length()).max((a - c).length());
+        let split = depth < self.params.max_depth
+            && (longest > self.params.min_edge || {
+                let (va, vb, vc) = (self.value(a), self.value(b), self.value(c));
+                let mut bad = false;
+                for (p, q, vp, vq) in [(a, b, va, vb), (b, c, vb, vc), (c, a, vc, va)] {
+                    let exact = self.value(mid(p, q));
+                    let interp = std::array::from_fn(|k| 0.5 * (vp[k] + vq[k]));
+                    bad |= self.error_exceeds(&exact, &interp);
+                }
+                if !bad {
+                    // The centroid is only a test point: evaluate without caching.
+                    let g = (a + b + c) / 3.0;
+                    let exact = (self.eval)(self.face, g);
+                    self.work.evaluations += 1;
+                    let interp = std::array::from_fn(|k| (va[k] + vb[k] + vc[k]) / 3.0);
+                    bad = self.error_exceeds(&exact, &interp);
+                }
+                bad
+            });
+        if split {
+            let (ab, bc, ca) = (mid(a, b), mid(b, c), mid(c, a));
+            self.refine([a, ab, ca], depth + 1);
+            self.refine([ab, b, bc], depth + 1);
+            self.refine([ca, bc, c], depth + 1);
+            self.refine([ab, bc, ca], depth + 1);
+        } else {
+            self.work.leaves.push(t);
+        }
+    }
+}
+
+/// Fans a convex polygon from its first vertex, dropping zero-area triangles.
+fn fan(poly: &[DVec3]) -> Vec<[DVec3; 3]> {
+    (1..poly.len().saturating_sub(1))
+        .map(|i| [poly[0], poly[i], poly[i + 1]])
+        .filter(|t| (t[1] - t[0]).cross(t[2] - t[0]).length_squared() > 0.0)
+        .collect()
+}
+
+/// Points strictly between `a` and `b` that are vertices of the mesh (found
+/// by recursive midpoints), in order from `a` to `b`.
+fn edge_vertices(a: DVec3, b: DVec3, all: &HashSet<Key>, budget: u32, out: &mut Vec<DVec3>) {
+    if budget == 0 {
+        return;
+    }
+    let m = mid(a, b);
+    if m != a && m != b && all.contains(&key(m)) {
+        edge_vertices(a, m, all, budget - 1, out);
+        out.push(m);
+        edge_vertices(m, b, all, budget - 1, out);
+    }
+}
+
+/// Subdivides `faces` (planar convex polygons, metres) adaptively, with
+/// `eval(face index, point)` giving the exact values there.
+pub fn subdivide<const N: usize, F>(
+    faces: &[Vec<DVec3>],
+    params: &SubdivParams,
+    eval: &F,
+) -> (Vec<Tri<N>>, SubdivStats)
+where
+    F: Fn(usize, DVec3) -> [f64; N] + Sync,
+{
+    let works: Vec<FaceWork<N>> = faces
+        .par_iter()
+        .enumerate()
+        .map(|(face, poly)| {
+            let mut r = Refiner {
+                face,
+                params,
+                eval,
+                work: FaceWork {
+                    leaves: Vec::new(),
+                    cache: HashMap::new(),
+                    evaluations: 0,
+                },
+            };
+            for t in fan(poly) {
+                r.refine(t, 0);
+            }
+            r.work
+        })
+        .collect();
+
+    let all: HashSet<Key> = works
+        .iter()
+        .flat_map(|w| w.leaves.iter().flatten().map(|p| key(*p)))
+        .collect();
+    let budget = params.max_depth + EDGE_WALK_SLACK;
+
+    let per_face: Vec<(Vec<Tri<N>>, usize, usize)> = works
+        .into_par_iter()
+        .enumerate()
+        .map(|(face, mut w)| {
+            let mut tris = Vec::with_capacity(w.leaves.len());
+            let mut conformed = 0;
+            let value = |w: &mut FaceWork<N>, p: DVec3| -> [f64; N] {
+                if let Some(v) = w.cache.get(&key(p)) {
+                    return *v;
+                }
+                w.evaluations += 1;
+                let v = eval(face, p);
+                w.cache.insert(key(p), v);
+                v
+            };
+            let leaves = std::mem::take(&mut w.leaves);
+            for [a, b, c] in leaves {
+                let mut ring = Vec::with_capacity(6);
+                for (p, q) in [(a, b), (b, c), (c, a)] {
+                    ring.push(p);
+                    edge_vertices(p, q, &all, budget, &mut ring);
+                }
+                if ring.len() == 3 {
+                    let v = [value(&mut w, a), value(&mut w, b), value(&mut w, c)];
+                    tris.push(Tri {
+                        face: face as u32,
+                        p: [a, b, c],
+                        v,
+                    });
+                } else {
+                    conformed += 1;
+                    let g = (a + b + c) / 3.0;
+                    let vg = value(&mut w, g);
+                    for i in 0..ring.len() {
+                        let (p, q) = (ring[i], ring[(i + 1) % ring.len()]);
+                        tris.push(Tri {
+                            face: face as u32,
+                            p: [g, p, q],
+                            v: [vg, value(&mut w, p), value(&mut w, q)],
+                        });
+                    }
+                }
+            }
+            (tris, w.evaluations, conformed)
+        })
+        .collect();
+
+    let mut stats = SubdivStats {
+        faces: faces.len(),
+        ..SubdivStats::default()
+    };
+    let mut out = Vec::new();
+    let mut positions = HashSet::new();
+    for (tris, evals, conformed) in per_face {
+        stats.evaluations += evals;
+        stats.conformed += conformed;
+        for t in &tris {
+            for p in t.p {
+                positions.insert(key(p));
+            }
+        }
+        out.extend(tris);
+    }
+    stats.triangles = out.len();
+    stats.vertices = positions.len();
+    (out, stats)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn params(tolerance: f64) -> SubdivParams {
+        SubdivParams {
+            tolerance,
+            floor: 1e-3,
+            min_edge: 10.0,
+            max_depth: 10,
+        }
+    }
+
+    fn square(x0: f64, x1: f64) -> Vec<DVec3> {
+        vec![
+            DVec3::new(x0, 0.0, 0.0),
+            DVec3::new(x1, 0.0, 0.0),
+            DVec3::new(x1, 1.0, 0.0),
+            DVec3::new(x0, 1.0, 0.0),
+        ]
+    }
+
+    /// Barycentric interpolation of a triangle's values at `p` (in its plane).
+    fn interp(t: &Tri<1>, p: DVec3) -> Option<f64> {
+        let [a, b, c] = t.p;
+        let n = (b - a).cross(c - a);
+        let area = n.length_squared();
+        let l0 = (b - p).cross(c - p).dot(n) / area;
+        let l1 = (c - p).cross(a - p).dot(n) / area;
+        let l2 = 1.0 - l0 - l1;
+        let eps = -1e-12;
+        (l0 >= eps && l1 >= eps && l2 >= eps)
+            .then(|| l0 * t.v[0][0] + l1 * t.v[1][0] + l2 * t.v[2][0])
+    }
+
+    #[test]
+    fn linear_fields_need_no_refinement() {
+        let f = |_: usize, p: DVec3| [1.0 + 2.0 * p.x + 3.0 * p.y];
+        let (tris, stats) = subdivide(&[square(0.0, 1.0)], &params(1e-6), &f);
+        assert_eq!(tris.len(), 2);
+        assert_eq!(stats.vertices, 4);
+    }
+
+    #[test]
+    fn interpolation_error_meets_the_tolerance_on_a_smooth_peak() {
+        // A point-source-like field: E = 1 / (d² + r²)^(3/2) with d = 0.3.
+        let f = |_: usize, p: DVec3| {
+            let r2 = (p.x - 0.4).powi(2) + (p.y - 0.6).powi(2);
+            [0.3 / (0.09 + r2).powf(1.5)]
+        };
+        for tol in [0.05, 0.01, 0.002] {
+            let (tris, _) = subdivide(&[square(0.0, 1.0)], &params(tol), &f);
+            let mut worst: f64 = 0.0;
+            for i in 0..=100 {
+                for j in 0..=100 {
+                    let p = DVec3::new(f64::from(i) / 100.0, f64::from(j) / 100.0, 0.0);
+                    let exact = f(0, p)[0];
+                    let g = tris.iter().find_map(|t| interp(t, p)).expect("covered");
+                    worst = worst.max((g - exact).abs() / exact.max(1e-3));
+                }
+            }
+            assert!(
+                worst <= tol,
+                "tolerance {tol}: worst relative error {worst}"
+            );
+        }
+    }
+
+    #[test]
+    fn shared_edges_match_vertex_for_vertex() {
+        // Two faces sharing the edge x = 1; only the left one has a sharp feature.
+        let f = |face: usize, p: DVec3| {
+            if face == 0 {
+                [1.0 / (0.01 + (p.x - 0.9).powi(2) + (p.y - 0.5).powi(2))]
+            } else {
+                [1.0]
+            }
+        };
+        let faces = [square(0.0, 1.0), square(1.0, 2.0)];
+        let (tris, stats) = subdivide(&faces, &params(0.01), &f);
+        assert!(stats.conformed > 0);
+        // Every triangle edge on x = 1, collected per side, gives the same set of
+        // segments: no vertex of one side lies inside an edge of the other.
+        let mut sides: [Vec<(u64, u64)>; 2] = [Vec::new(), Vec::new()];
+        for t in &tris {
+            for k in 0..3 {
+                let (p, q) = (t.p[k], t.p[(k + 1) % 3]);
+                if p.x == 1.0 && q.x == 1.0 {
+                    let (lo, hi) = if p.y < q.y { (p.y, q.y) } else { (q.y, p.y) };
+                    sides[t.face as usize].push((lo.to_bits(), hi.to_bits()));
+                }
+            }
+        }
+        for s in &mut sides {
+            s.sort_unstable();
+        }
+        assert!(sides[0].len() > 2);
+        assert_eq!(sides[0], sides[1]);
+        // And inside one face: every interior edge is used by exactly two triangles.
+        let mut count: HashMap<(Key, Key), usize> = HashMap::new();
+        for t in tris.iter().filter(|t| t.face == 0) {
+            for k in 0..3 {
+                let (p, q) = (key(t.p[k]), key(t.p[(k + 1) % 3]));
+                *count
+                    .entry(if p < q { (p, q) } else { (q, p) })
+                    .or_default() += 1;
+            }
+        }
+        for ((p, q), n) in count {
+            let on_boundary = |k: Key| {
+                let x = f64::from_bits(k[0]);
+                let y = f64::from_bits(k[1]);
+                (x, y)
+            };
+            let (p, q) = (on_boundary(p), on_boundary(q));
+            let boundary = (p.0 == q.0 && (p.0 == 0.0 || p.0 == 1.0))
+                || (p.1 == q.1 && (p.1 == 0.0 || p.1 == 1.0));
+            assert_eq!(n, if boundary { 1 } else { 2 }, "edge {p:?}–{q:?}");
+        }
+    }
+
+    #[test]
+    fn same_output_for_one_and_two_threads() {
+        let f = |face: usize, p: DVec3| [(face as f64 + 1.0) / (0.05 + p.length_squared())];
+        let faces = [square(0.0, 1.0), square(1.0, 2.0), square(-1.0, 0.0)];
+        let run = |threads| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| subdivide(&faces, &params(0.01), &f))
+        };
+        assert_eq!(run(1), run(2));
+    }
+}
