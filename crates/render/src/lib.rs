@@ -16,6 +16,7 @@ pub mod diff;
 mod error;
 pub mod frame;
 pub mod output;
+pub mod probes;
 pub mod subdivide;
 pub mod tonemap;
 
