@@ -237,7 +237,7 @@ fn as_frame(img: &LoadedImage) -> Frame {
     let mut f = Frame::new(img.width, img.height);
     for (k, px) in img.rgb.chunks_exact(3).enumerate() {
         f.luminance[k] = [px[0], px[1], px[2]];
-        f.covered[k] = luma(f.luminance[k]) > 0.0;
+        f.face[k] = (luma(f.luminance[k]) > 0.0).then_some(0);
     }
     f
 }

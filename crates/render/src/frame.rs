@@ -15,8 +15,10 @@ pub struct Frame {
     /// scene's ambient term, without light colours). 0 for background and for
     /// pixels showing an area source.
     pub illuminance: Vec<f64>,
-    /// Whether the pixel shows a surface (true) or the background (false).
-    pub covered: Vec<bool>,
+    /// What the pixel shows: `Some(id)` a surface (ids below the scene's
+    /// surface count) or an area source (ids from there on), `None` the
+    /// background. Supersampled frames keep the first covered sample's id.
+    pub face: Vec<Option<u32>>,
 }
 
 impl Frame {
@@ -28,8 +30,13 @@ impl Frame {
             height,
             luminance: vec![[0.0; 3]; n],
             illuminance: vec![0.0; n],
-            covered: vec![false; n],
+            face: vec![None; n],
         }
+    }
+
+    /// Whether pixel `k` shows anything.
+    pub fn covered(&self, k: usize) -> bool {
+        self.face[k].is_some()
     }
 
     /// Box-filters `factor × factor` blocks into one pixel (supersampling).
@@ -46,7 +53,7 @@ impl Frame {
             for i in 0..w {
                 let mut l = [0.0; 3];
                 let mut e = 0.0;
-                let mut c = false;
+                let mut c = None;
                 // Fixed summation order: rows then columns of the block.
                 for sj in 0..factor {
                     for si in 0..factor {
@@ -55,13 +62,13 @@ impl Frame {
                             l[ch] += self.luminance[k][ch];
                         }
                         e += self.illuminance[k];
-                        c |= self.covered[k];
+                        c = c.or(self.face[k]);
                     }
                 }
                 let o = (j * w + i) as usize;
                 out.luminance[o] = l.map(|v| v * inv);
                 out.illuminance[o] = e * inv;
-                out.covered[o] = c;
+                out.face[o] = c;
             }
         }
         out

@@ -14,9 +14,11 @@
 pub mod camera;
 pub mod diff;
 mod error;
+pub mod falsecolor;
 pub mod frame;
 pub mod output;
 pub mod probes;
+pub mod shading;
 pub mod subdivide;
 pub mod tonemap;
 

@@ -30,8 +30,8 @@ pub fn white_level(frame: &Frame, exposure: Exposure) -> f64 {
             let mut ys: Vec<f64> = frame
                 .luminance
                 .iter()
-                .zip(&frame.covered)
-                .filter(|(_, c)| **c)
+                .zip(&frame.face)
+                .filter(|(_, f)| f.is_some())
                 .map(|(l, _)| luma(*l))
                 .collect();
             if ys.is_empty() {
@@ -104,7 +104,7 @@ mod tests {
         let mut f = Frame::new(202, 1);
         for i in 0..201 {
             f.luminance[i] = [i as f64; 3];
-            f.covered[i] = true;
+            f.face[i] = Some(0);
         }
         f.luminance[201] = [1e9; 3];
         let w = white_level(&f, Exposure::Auto);

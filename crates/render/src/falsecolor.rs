@@ -1,0 +1,278 @@
+//! `--false-color`: the illuminance seen through each pixel as a colour map
+//! with a legend (lux, linear or logarithmic) and isolux contour lines, the
+//! way the 1985 paper displayed illuminance on its images.
+//!
+//! Scale: from 0 (linear) or `max / 10^LOG_DECADES` (log) to `max`, where
+//! `max` is given or else the largest illuminance of a surface pixel rounded
+//! up to 1, 2, 2.5 or 5 × 10^k. Background pixels are dark grey, pixels
+//! showing an area source white. Contours are drawn in black on the pixels
+//! whose value reaches a level while a 4-neighbour on the same face does
+//! not (the brighter side of each crossing).
+
+use font8x8::legacy::BASIC_LEGACY;
+
+use crate::frame::Frame;
+
+/// Decades a logarithmic scale spans below its maximum.
+pub const LOG_DECADES: f64 = 3.0;
+/// Width of the legend strip, pixels.
+const LEGEND_WIDTH: u32 = 96;
+/// Colour-map stops (8-bit sRGB), from low to high: navy, blue, cyan, green,
+/// yellow, orange, red.
+const STOPS: [[f64; 3]; 7] = [
+    [0.0, 0.0, 100.0],
+    [0.0, 70.0, 255.0],
+    [0.0, 210.0, 210.0],
+    [40.0, 200.0, 30.0],
+    [255.0, 230.0, 0.0],
+    [255.0, 110.0, 0.0],
+    [200.0, 0.0, 0.0],
+];
+const BACKGROUND: [u8; 3] = [40, 40, 40];
+const EMITTER: [u8; 3] = [255, 255, 255];
+const CONTOUR: [u8; 3] = [0, 0, 0];
+
+/// The colour of `t` ∈ [0, 1] on the map.
+pub fn ramp(t: f64) -> [u8; 3] {
+    let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) };
+    let x = t * (STOPS.len() - 1) as f64;
+    let k = (x.floor() as usize).min(STOPS.len() - 2);
+    let f = x - k as f64;
+    std::array::from_fn(|c| (STOPS[k][c] * (1.0 - f) + STOPS[k + 1][c] * f).round() as u8)
+}
+
+/// The scale of a false-colour image.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Scale {
+    /// Top of the scale, lux.
+    pub max: f64,
+    /// Logarithmic (true) or linear.
+    pub log: bool,
+}
+
+impl Scale {
+    /// Position of `lux` on the scale, in [0, 1].
+    pub fn position(&self, lux: f64) -> f64 {
+        if self.log {
+            let min = self.max / 10f64.powf(LOG_DECADES);
+            ((lux.max(min) / min).log10() / LOG_DECADES).clamp(0.0, 1.0)
+        } else {
+            (lux / self.max).clamp(0.0, 1.0)
+        }
+    }
+    /// The illuminance at position `t` ∈ [0, 1].
+    pub fn value(&self, t: f64) -> f64 {
+        if self.log {
+            self.max * 10f64.powf(LOG_DECADES * (t - 1.0))
+        } else {
+            self.max * t
+        }
+    }
+}
+
+/// 1, 2, 2.5 or 5 × 10^k at or above `x` (> 0).
+pub fn nice_ceiling(x: f64) -> f64 {
+    if !(x > 0.0 && x.is_finite()) {
+        return 1.0;
+    }
+    let p = 10f64.powf(x.log10().floor());
+    for m in [1.0, 2.0, 2.5, 5.0, 10.0] {
+        if m * p >= x * (1.0 - 1e-12) {
+            return m * p;
+        }
+    }
+    10.0 * p
+}
+
+/// The default scale top for a frame: its largest surface illuminance, nice.
+pub fn default_max(frame: &Frame, surfaces: u32) -> f64 {
+    let m = frame
+        .illuminance
+        .iter()
+        .zip(&frame.face)
+        .filter(|(_, f)| f.is_some_and(|id| id < surfaces))
+        .map(|(e, _)| *e)
+        .fold(0.0, f64::max);
+    nice_ceiling(m)
+}
+
+/// `count` contour levels spread evenly over the scale (in position).
+pub fn even_levels(scale: &Scale, count: u32) -> Vec<f64> {
+    (1..=count)
+        .map(|k| scale.value(f64::from(k) / f64::from(count + 1)))
+        .collect()
+}
+
+fn label(v: f64) -> String {
+    if v >= 100.0 {
+        format!("{v:.0}")
+    } else if v >= 10.0 {
+        format!("{v:.1}")
+    } else {
+        format!("{v:.2}")
+    }
+}
+
+fn draw_text(img: &mut [u8], width: u32, x0: u32, y0: u32, text: &str, color: [u8; 3]) {
+    for (k, ch) in text.chars().enumerate() {
+        let glyph = BASIC_LEGACY[(ch as usize).min(127)];
+        for (row, bits) in glyph.iter().enumerate() {
+            for col in 0..8 {
+                if bits >> col & 1 == 1 {
+                    let x = x0 + k as u32 * 8 + col;
+                    let y = y0 + row as u32;
+                    let o = ((y * width + x) * 3) as usize;
+                    if o + 2 < img.len() && x < width {
+                        img[o..o + 3].copy_from_slice(&color);
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Draws the false-colour image: the frame (`surfaces` = number of surface
+/// ids; ids from there on are area sources) with contours at `levels`, and
+/// the legend on the right. Returns (width, height, 8-bit RGB).
+pub fn render_false_color(
+    frame: &Frame,
+    surfaces: u32,
+    scale: &Scale,
+    levels: &[f64],
+) -> (u32, u32, Vec<u8>) {
+    let (w, h) = (frame.width, frame.height);
+    let out_w = w + LEGEND_WIDTH;
+    let mut img = vec![0u8; (out_w * h * 3) as usize];
+    let at = |i: u32, j: u32| (j * w + i) as usize;
+    for j in 0..h {
+        for i in 0..w {
+            let k = at(i, j);
+            let c = match frame.face[k] {
+                None => BACKGROUND,
+                Some(id) if id >= surfaces => EMITTER,
+                Some(id) => {
+                    let e = frame.illuminance[k];
+                    let contour = levels.iter().any(|&lv| {
+                        let mut hit = false;
+                        for k2 in [
+                            (i + 1 < w).then(|| at(i + 1, j)),
+                            (j + 1 < h).then(|| at(i, j + 1)),
+                            (i > 0).then(|| at(i - 1, j)),
+                            (j > 0).then(|| at(i, j - 1)),
+                        ]
+                        .into_iter()
+                        .flatten()
+                        {
+                            let e2 = frame.illuminance[k2];
+                            // Mark the brighter side of the crossing only.
+                            hit |= frame.face[k2] == Some(id) && e >= lv && e2 < lv;
+                        }
+                        hit
+                    });
+                    if contour {
+                        CONTOUR
+                    } else {
+                        ramp(scale.position(e))
+                    }
+                }
+            };
+            let o = ((j * out_w + i) * 3) as usize;
+            img[o..o + 3].copy_from_slice(&c);
+        }
+    }
+    // Legend: background, colour bar, ticks and labels.
+    let bar_x = w + 8;
+    let (top, bottom) = (16u32.min(h / 4), h.saturating_sub(8u32.min(h / 8)));
+    for j in 0..h {
+        for i in w..out_w {
+            let o = ((j * out_w + i) * 3) as usize;
+            img[o..o + 3].copy_from_slice(&[20, 20, 20]);
+        }
+    }
+    if bottom > top + 1 {
+        for j in top..bottom {
+            let t = 1.0 - f64::from(j - top) / f64::from(bottom - top - 1);
+            let c = ramp(t);
+            for i in bar_x..bar_x + 16 {
+                let o = ((j * out_w + i) * 3) as usize;
+                img[o..o + 3].copy_from_slice(&c);
+            }
+        }
+        let ticks = 5u32;
+        for k in 0..=ticks {
+            let t = f64::from(k) / f64::from(ticks);
+            let y = bottom - 1 - ((f64::from(bottom - top - 1)) * t).round() as u32;
+            let text = label(scale.value(t));
+            draw_text(
+                &mut img,
+                out_w,
+                bar_x + 20,
+                y.saturating_sub(3),
+                &text,
+                [230; 3],
+            );
+        }
+        draw_text(
+            &mut img,
+            out_w,
+            bar_x,
+            top.saturating_sub(12),
+            "lux",
+            [230; 3],
+        );
+    }
+    (out_w, h, img)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scale_and_nice_numbers() {
+        assert_eq!(nice_ceiling(370.0), 500.0);
+        assert_eq!(nice_ceiling(200.0), 200.0);
+        assert_eq!(nice_ceiling(2.1), 2.5);
+        assert_eq!(nice_ceiling(0.0), 1.0);
+        let lin = Scale {
+            max: 500.0,
+            log: false,
+        };
+        assert_eq!(lin.position(250.0), 0.5);
+        let log = Scale {
+            max: 1000.0,
+            log: true,
+        };
+        assert!((log.position(10.0) - 1.0 / 3.0).abs() < 1e-12);
+        assert!((log.value(log.position(31.6)) - 31.6).abs() < 1e-9);
+        assert_eq!(ramp(0.0), [0, 0, 100]);
+        assert_eq!(ramp(1.0), [200, 0, 0]);
+    }
+
+    #[test]
+    fn contours_follow_the_level_on_a_gradient() {
+        // A horizontal gradient 0..99 lux on one face: the 50 lux line is the
+        // column whose value first reaches 50, and nothing else is black.
+        let mut f = Frame::new(100, 4);
+        for j in 0..4 {
+            for i in 0..100 {
+                let k = j * 100 + i;
+                f.illuminance[k] = i as f64;
+                f.face[k] = Some(0);
+            }
+        }
+        let scale = Scale {
+            max: 100.0,
+            log: false,
+        };
+        let (w, h, img) = render_false_color(&f, 1, &scale, &[50.0]);
+        assert_eq!((w, h), (100 + LEGEND_WIDTH, 4));
+        for j in 0..4 {
+            for i in 0..100 {
+                let o = ((j * w + i) * 3) as usize;
+                let black = img[o..o + 3] == CONTOUR;
+                assert_eq!(black, i == 50, "pixel ({i}, {j})");
+            }
+        }
+    }
+}

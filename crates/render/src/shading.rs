@@ -1,0 +1,124 @@
+//! Turning what the rasteriser saw into luminance and illuminance.
+//!
+//! Surfaces are opaque, Lambertian and two-sided: a face's normal is turned
+//! toward the camera, and light counts only on that side. The reflected
+//! luminance per RGB channel is L = ρ·(Σ_l colour_l·E_l + ambient)/π (cd/m²),
+//! and the illuminance channel is Σ_l E_l + ambient (lux, colours ignored).
+//! Area sources are drawn at their own luminance (colour × Ls) and have no
+//! illuminance.
+
+use std::f64::consts::PI;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use scanlux_geom::{DVec3, Plane};
+
+/// Values carried per vertex in Gouraud mode and computed per pixel in exact
+/// mode: the colour-weighted illuminance (R, G, B) and the photometric
+/// illuminance, all in lux, without the ambient term.
+pub type Irradiance = [f64; 4];
+
+/// The lights of a scene as the pipeline sees them.
+pub trait LightField: Sync {
+    /// Number of lights.
+    fn len(&self) -> usize;
+    /// Whether there are no lights.
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    /// Linear RGB tint of light `light` (images only).
+    fn color(&self, light: usize) -> [f64; 3];
+    /// Illuminance (lux) of light `light` at `p` on the front side of unit
+    /// normal `n`, with shadows unless they are turned off; `face` is the
+    /// surface `p` lies on (which cannot shadow it), if any.
+    fn illuminance(&self, light: usize, p: DVec3, n: DVec3, face: Option<u32>) -> f64;
+}
+
+/// A surface of the scene: a planar convex polygon and its reflectance.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Surface {
+    /// World vertices, metres.
+    pub vertices: Vec<DVec3>,
+    /// Its plane (normal from the vertex winding).
+    pub plane: Plane,
+    /// Diffuse reflectance ρ, linear RGB in [0, 1].
+    pub rho: [f64; 3],
+}
+
+/// An area source as drawn: its polygon and the luminance it shows.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Emitter {
+    /// World vertices, metres, counter-clockwise seen from the lit side.
+    pub vertices: Vec<DVec3>,
+    /// Colour × luminance, cd/m² per channel.
+    pub luminance: [f64; 3],
+}
+
+/// Counts illuminance evaluations (points × lights), thread-safe.
+#[derive(Debug, Default)]
+pub struct EvalCounter(AtomicU64);
+
+impl EvalCounter {
+    /// Adds `n`.
+    pub fn add(&self, n: u64) {
+        self.0.fetch_add(n, Ordering::Relaxed);
+    }
+    /// The count so far.
+    pub fn get(&self) -> u64 {
+        self.0.load(Ordering::Relaxed)
+    }
+}
+
+/// The unit normal of `surface` turned toward `eye`.
+pub fn normal_toward(surface: &Surface, eye: DVec3) -> DVec3 {
+    if surface.plane.signed_distance_from(surface.vertices[0], eye) >= 0.0 {
+        surface.plane.normal
+    } else {
+        -surface.plane.normal
+    }
+}
+
+/// The irradiance vector at `p` (on face `face`, normal `n`), lights summed
+/// in their order.
+pub fn irradiance(
+    lights: &dyn LightField,
+    p: DVec3,
+    n: DVec3,
+    face: Option<u32>,
+    counter: &EvalCounter,
+) -> Irradiance {
+    let mut out = [0.0; 4];
+    for l in 0..lights.len() {
+        let e = lights.illuminance(l, p, n, face);
+        let c = lights.color(l);
+        out[0] += c[0] * e;
+        out[1] += c[1] * e;
+        out[2] += c[2] * e;
+        out[3] += e;
+    }
+    counter.add(lights.len() as u64);
+    out
+}
+
+/// Luminance (cd/m², RGB) and illuminance (lux) of a surface point.
+pub fn surface_pixel(rho: [f64; 3], e: &Irradiance, ambient: f64) -> ([f64; 3], f64) {
+    (
+        [
+            rho[0] * (e[0] + ambient) / PI,
+            rho[1] * (e[1] + ambient) / PI,
+            rho[2] * (e[2] + ambient) / PI,
+        ],
+        e[3] + ambient,
+    )
+}
+
+/// Where the ray `eye + t·dir` meets the plane of `surface`, if in front of
+/// the eye (distances taken from a vertex, for accuracy far from the origin).
+pub fn ray_surface(eye: DVec3, dir: DVec3, surface: &Surface) -> Option<DVec3> {
+    let plane = &surface.plane;
+    let denom = plane.normal.dot(dir);
+    if denom == 0.0 {
+        return None;
+    }
+    let t = -plane.signed_distance_from(surface.vertices[0], eye) / denom;
+    (t > 0.0 && t.is_finite()).then(|| eye + t * dir)
+}
