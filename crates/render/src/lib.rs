@@ -5,21 +5,57 @@
 //! throughout, with exposure and the sRGB transfer applied once, on output
 //! ([`tonemap`]).
 //!
-//! - [`frame::Frame`]: per-pixel linear luminance (cd/m², RGB) and
-//!   illuminance (lux).
+//! # The frame
+//! [`pipeline::render`] runs design §4: in `exact` mode the rasteriser
+//! ([`scanlux_raster`]) finds the face seen through each pixel centre, the
+//! point is the pixel ray's intersection with the face's plane, and the
+//! illuminance there is evaluated in closed form; in `gouraud` mode exact
+//! values at the vertices of an adaptive, crack-free subdivision
+//! ([`subdivide`]) are interpolated by the rasteriser. Surfaces are
+//! two-sided Lambertian: the normal is turned toward the camera and
+//! L = ρ·(E + ambient)/π per RGB channel ([`shading`]). Area sources are drawn
+//! at their own luminance.
+//!
+//! # Modules
+//! - [`frame::Frame`]: per-pixel linear luminance (cd/m², RGB), illuminance
+//!   (lux) and what the pixel shows.
 //! - [`tonemap`]: `auto` or fixed exposure, the sRGB transfer.
 //! - [`output`]: PNG, EXR and PFM writers that never leave partial files.
+//! - [`falsecolor`]: illuminance maps with a legend and isolux lines.
+//! - [`probes`]: probe CSVs and work-plane grids.
 //! - [`diff`]: RMSE, PSNR, max difference, pixels over a threshold, FLIP.
+//!
+//! Determinism: all parallel work (rayon) is collected in a fixed order and
+//! every sum runs in a fixed order, so outputs are the same bytes for any
+//! thread count.
+
+use std::path::Path;
 
 pub mod camera;
 pub mod diff;
 mod error;
 pub mod falsecolor;
 pub mod frame;
+pub mod input;
 pub mod output;
+pub mod pipeline;
 pub mod probes;
+mod raster_pass;
 pub mod shading;
+mod stopgap;
 pub mod subdivide;
 pub mod tonemap;
 
 pub use error::RenderError;
+use input::{SceneInput, SceneLights};
+
+/// Loads and validates a scene file.
+pub fn load_scene(path: &Path) -> Result<SceneInput, RenderError> {
+    stopgap::load(path).map_err(RenderError::Scene)
+}
+
+/// The light field probes are evaluated with (unoccluded until the
+/// visibility crate is wired in).
+pub fn probe_lights(scene: &SceneInput) -> &SceneLights {
+    &scene.lights
+}

@@ -7,7 +7,16 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
-use clap::{Args, Parser, Subcommand};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use indicatif::{ProgressBar, ProgressStyle};
+use scanlux::falsecolor::{Scale, default_max, even_levels, render_false_color};
+use scanlux::input::SceneInput;
+use scanlux::output::{ImageFormat, write_hdr, write_png};
+use scanlux::pipeline::{Job, Settings, Shading, render};
+use scanlux::probes::{Grid, evaluate, read_probes, summarize, write_csv};
+use scanlux::shading::LightField;
+use scanlux::tonemap::{Exposure, to_srgb8, white_level};
+use scanlux_geom::DVec3;
 
 /// Exit status for "the comparison found differences beyond the thresholds".
 const EXIT_DIFFERENT: u8 = 1;
@@ -27,8 +36,108 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Render a scene to an 8-bit sRGB PNG (and optionally linear/false-colour images).
+    Render(RenderArgs),
+    /// Exact illuminance (lux) at probe points or on a grid, as CSV.
+    Illuminance(IlluminanceArgs),
     /// Compare two images (PNG with PNG, EXR/PFM with EXR/PFM).
     Diff(DiffArgs),
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ShadingArg {
+    Gouraud,
+    Exact,
+}
+
+#[derive(Args)]
+struct RenderArgs {
+    /// Scene file (TOML).
+    scene: PathBuf,
+    /// Output PNG (8-bit sRGB).
+    #[arg(short, long, value_name = "OUT.png")]
+    output: PathBuf,
+    /// Shading mode (default: the scene's).
+    #[arg(long)]
+    shading: Option<ShadingArg>,
+    /// Relative illuminance error Gouraud refinement aims for (default: the scene's).
+    #[arg(long)]
+    tolerance: Option<f64>,
+    /// `auto`, or the luminance in cd/m² that maps to white (default: the scene's).
+    #[arg(long)]
+    exposure: Option<String>,
+    /// Ambient illuminance in lux added everywhere (default: the scene's).
+    #[arg(long)]
+    ambient: Option<f64>,
+    /// Image width in pixels (default: the scene camera's).
+    #[arg(long)]
+    width: Option<u32>,
+    /// Image height in pixels (default: the scene camera's).
+    #[arg(long)]
+    height: Option<u32>,
+    /// Anti-aliasing: N×N samples per pixel, box filter (1 = off).
+    #[arg(long, default_value_t = 1)]
+    samples: u32,
+    /// Also write linear luminance (cd/m²) and illuminance (lux) as EXR (or PFM by extension).
+    #[arg(long, value_name = "OUT.exr")]
+    hdr: Option<PathBuf>,
+    /// Also write the illuminance as a false-colour map with a legend.
+    #[arg(long, value_name = "OUT.png")]
+    false_color: Option<PathBuf>,
+    /// False colour on a logarithmic scale (3 decades).
+    #[arg(long)]
+    log: bool,
+    /// Top of the false-colour scale in lux (default: the image's maximum, rounded up).
+    #[arg(long, value_name = "LUX")]
+    scale_max: Option<f64>,
+    /// Isolux contours on the false-colour map: levels in lux (`50,100,200`) or a count (`5`).
+    #[arg(long, value_name = "LEVELS|COUNT")]
+    isolux: Option<String>,
+    /// Print what the render did (faces, vertices, evaluations, times) to stderr.
+    #[arg(long)]
+    stats: bool,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+}
+
+#[derive(Args)]
+struct IlluminanceArgs {
+    /// Scene file (TOML).
+    scene: PathBuf,
+    /// Probe CSV with the header `x,y,z,nx,ny,nz`.
+    #[arg(long, value_name = "PROBES.csv", conflicts_with = "grid")]
+    points: Option<PathBuf>,
+    /// Probe a rectangular grid instead (see --origin, --edge-u, --edge-v, --counts/--spacing).
+    #[arg(long, requires_all = ["origin", "edge_u", "edge_v"])]
+    grid: bool,
+    /// Grid corner `X,Y,Z` (metres).
+    #[arg(long, value_name = "X,Y,Z")]
+    origin: Option<String>,
+    /// First grid edge vector `X,Y,Z` (metres).
+    #[arg(long, value_name = "X,Y,Z")]
+    edge_u: Option<String>,
+    /// Second grid edge vector `X,Y,Z` (metres).
+    #[arg(long, value_name = "X,Y,Z")]
+    edge_v: Option<String>,
+    /// Grid cells along each edge `NU,NV`.
+    #[arg(long, value_name = "NU,NV")]
+    counts: Option<String>,
+    /// Grid spacing in metres (instead of --counts).
+    #[arg(long, value_name = "METRES")]
+    spacing: Option<f64>,
+    /// Probe normal `X,Y,Z` (default: edge-u × edge-v).
+    #[arg(long, value_name = "X,Y,Z")]
+    normal: Option<String>,
+    /// Add one column per light (`light0`, `light1`, … in definition order).
+    #[arg(long)]
+    per_light: bool,
+    /// With --grid: print only the summary, as JSON.
+    #[arg(long)]
+    json: bool,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
 }
 
 #[derive(Args)]
@@ -65,6 +174,8 @@ fn main() -> ExitCode {
         }
     };
     let result = match cli.command {
+        Command::Render(a) => run_render(a),
+        Command::Illuminance(a) => run_illuminance(a),
         Command::Diff(a) => run_diff(a),
     };
     match result {
@@ -118,4 +229,264 @@ fn run_diff(args: DiffArgs) -> Result<ExitCode> {
         eprintln!("images differ: {}", failed.join("; "));
         Ok(ExitCode::from(EXIT_DIFFERENT))
     }
+}
+
+fn set_threads(threads: Option<usize>) -> Result<()> {
+    if let Some(n) = threads {
+        if n == 0 {
+            anyhow::bail!("--threads must be at least 1");
+        }
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+            .context("setting up worker threads")?;
+    }
+    Ok(())
+}
+
+fn load_scene(path: &std::path::Path) -> Result<SceneInput> {
+    let scene = scanlux::load_scene(path)?;
+    for w in &scene.warnings {
+        eprintln!("warning: {w}");
+    }
+    Ok(scene)
+}
+
+fn parse_exposure(s: &str) -> Result<Exposure> {
+    if s == "auto" {
+        return Ok(Exposure::Auto);
+    }
+    match s.parse::<f64>() {
+        Ok(l) if l > 0.0 && l.is_finite() => Ok(Exposure::Fixed(l)),
+        _ => anyhow::bail!("--exposure {s:?}: write `auto` or a luminance in cd/m² > 0"),
+    }
+}
+
+fn check_png_path(path: &std::path::Path, option: &str) -> Result<()> {
+    if ImageFormat::from_path(path)? != ImageFormat::Png {
+        anyhow::bail!(
+            "{option} {}: the file name must end in .png",
+            path.display()
+        );
+    }
+    Ok(())
+}
+
+fn run_render(args: RenderArgs) -> Result<ExitCode> {
+    set_threads(args.threads)?;
+    // Check every option before the (possibly long) render.
+    check_png_path(&args.output, "-o")?;
+    if let Some(p) = &args.false_color {
+        check_png_path(p, "--false-color")?;
+    }
+    if let Some(p) = &args.hdr {
+        if ImageFormat::from_path(p)? == ImageFormat::Png {
+            anyhow::bail!("--hdr {}: use a .exr or .pfm file name", p.display());
+        }
+    }
+    if args.samples == 0 || args.samples > 16 {
+        anyhow::bail!("--samples must be between 1 and 16, not {}", args.samples);
+    }
+    let levels_arg = args.isolux.as_deref().map(parse_isolux).transpose()?;
+    let mut scene = load_scene(&args.scene)?;
+    let exposure = match &args.exposure {
+        Some(s) => parse_exposure(s)?,
+        None => scene.exposure,
+    };
+    let tolerance = args.tolerance.unwrap_or(scene.tolerance);
+    if !(tolerance > 0.0 && tolerance < 1.0) {
+        anyhow::bail!("--tolerance must be in (0, 1), not {tolerance}");
+    }
+    let ambient = args.ambient.unwrap_or(scene.ambient);
+    if !(ambient >= 0.0 && ambient.is_finite()) {
+        anyhow::bail!("--ambient must be a finite number >= 0, not {ambient}");
+    }
+    if let Some(w) = args.width {
+        scene.view.width = w;
+    }
+    if let Some(h) = args.height {
+        scene.view.height = h;
+    }
+    if scene.view.width == 0 || scene.view.height == 0 {
+        anyhow::bail!("the image size must be at least 1x1");
+    }
+    let shading = match args.shading {
+        Some(ShadingArg::Gouraud) => Shading::Gouraud,
+        Some(ShadingArg::Exact) => Shading::Exact,
+        None => scene.shading,
+    };
+    let settings = Settings {
+        shading,
+        tolerance,
+        ambient,
+        samples: args.samples,
+    };
+    let progress = ProgressBar::new(0);
+    progress.set_style(
+        ProgressStyle::with_template("{spinner} {msg} {bar:30} {pos}/{len} rows [{elapsed}]")
+            .expect("static template"),
+    );
+    let job = Job {
+        surfaces: &scene.surfaces,
+        emitters: &scene.emitters,
+        lights: &scene.lights,
+        view: scene.view,
+        settings,
+    };
+    let t0 = std::time::Instant::now();
+    let (frame, stats) = render(&job, &progress);
+    progress.finish_and_clear();
+    let t_render = t0.elapsed();
+
+    let white = white_level(&frame, exposure);
+    let bytes = to_srgb8(&frame.luminance, white);
+    write_png(&args.output, frame.width, frame.height, &bytes)?;
+    if let Some(p) = &args.hdr {
+        write_hdr(p, &frame)?;
+    }
+    if let Some(p) = &args.false_color {
+        let n_surf = scene.surfaces.len() as u32;
+        let scale = Scale {
+            max: args
+                .scale_max
+                .unwrap_or_else(|| default_max(&frame, n_surf)),
+            log: args.log,
+        };
+        if !(scale.max > 0.0 && scale.max.is_finite()) {
+            anyhow::bail!("--scale-max must be > 0");
+        }
+        let levels = match levels_arg {
+            Some(Isolux::Levels(l)) => l,
+            Some(Isolux::Count(c)) => even_levels(&scale, c),
+            None => Vec::new(),
+        };
+        let (w, h, img) = render_false_color(&frame, n_surf, &scale, &levels);
+        write_png(p, w, h, &img)?;
+    }
+    if args.stats {
+        eprintln!(
+            "render      {:.3} s total ({:?} shading, tolerance {tolerance})",
+            t_render.as_secs_f64(),
+            shading
+        );
+        eprintln!("faces       {}", stats.faces);
+        if let Some(s) = &stats.subdivision {
+            eprintln!(
+                "subdivided  {} triangles, {} vertices, {} re-fanned for T-junctions",
+                s.triangles, s.vertices, s.conformed
+            );
+            eprintln!("error floor {} lux", stats.error_floor_lux);
+        }
+        eprintln!("evaluations {} (points x lights)", stats.evaluations);
+        eprintln!(
+            "raster      {} polygons, {} dropped, {} span pixels; {} pixels covered",
+            stats.raster_polygons, stats.raster_dropped, stats.raster_pixels, stats.covered_pixels
+        );
+        eprintln!(
+            "time        subdivide {:.3} s, raster {:.3} s, shade {:.3} s",
+            stats.time_subdivide_s, stats.time_raster_s, stats.time_shade_s
+        );
+        eprintln!("exposure    white = {white} cd/m²");
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+enum Isolux {
+    Levels(Vec<f64>),
+    Count(u32),
+}
+
+fn parse_isolux(s: &str) -> Result<Isolux> {
+    if !s.contains(',') {
+        if let Ok(c) = s.parse::<u32>() {
+            if c == 0 || c > 64 {
+                anyhow::bail!("--isolux count must be between 1 and 64");
+            }
+            return Ok(Isolux::Count(c));
+        }
+    }
+    let levels: Result<Vec<f64>, _> = s.split(',').map(|t| t.trim().parse::<f64>()).collect();
+    match levels {
+        Ok(l) if l.iter().all(|x| *x > 0.0 && x.is_finite()) => Ok(Isolux::Levels(l)),
+        _ => anyhow::bail!("--isolux {s:?}: write levels in lux (`50,100,200`) or a count (`5`)"),
+    }
+}
+
+fn parse_vec3(s: &str, option: &str) -> Result<DVec3> {
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|t| t.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| anyhow::anyhow!("{option} {s:?}: write three numbers `X,Y,Z`"))?;
+    if v.len() != 3 || v.iter().any(|x| !x.is_finite()) {
+        anyhow::bail!("{option} {s:?}: write three finite numbers `X,Y,Z`");
+    }
+    Ok(DVec3::new(v[0], v[1], v[2]))
+}
+
+fn run_illuminance(args: IlluminanceArgs) -> Result<ExitCode> {
+    set_threads(args.threads)?;
+    let (probes, grid) = if args.grid {
+        let counts = match &args.counts {
+            Some(c) => {
+                let v: Vec<u32> = c
+                    .split(',')
+                    .map(|t| t.trim().parse::<u32>())
+                    .collect::<Result<_, _>>()
+                    .map_err(|_| anyhow::anyhow!("--counts {c:?}: write `NU,NV`"))?;
+                if v.len() != 2 {
+                    anyhow::bail!("--counts {c:?}: write `NU,NV`");
+                }
+                Some((v[0], v[1]))
+            }
+            None => None,
+        };
+        let normal = args
+            .normal
+            .as_deref()
+            .map(|s| parse_vec3(s, "--normal"))
+            .transpose()?;
+        let grid = Grid::new(
+            parse_vec3(args.origin.as_deref().unwrap_or_default(), "--origin")?,
+            parse_vec3(args.edge_u.as_deref().unwrap_or_default(), "--edge-u")?,
+            parse_vec3(args.edge_v.as_deref().unwrap_or_default(), "--edge-v")?,
+            counts,
+            args.spacing,
+            normal,
+        )?;
+        (grid.probes(), true)
+    } else {
+        let Some(path) = &args.points else {
+            anyhow::bail!("give --points PROBES.csv or --grid");
+        };
+        (read_probes(path)?, false)
+    };
+    let scene = load_scene(&args.scene)?;
+    let lights = scanlux::probe_lights(&scene);
+    let values = evaluate(&probes, |pr| {
+        (0..lights.len())
+            .map(|l| lights.illuminance(l, pr.p, pr.n, None))
+            .collect()
+    });
+    let stdout = std::io::stdout();
+    let mut out = std::io::BufWriter::new(stdout.lock());
+    use std::io::Write;
+    if grid {
+        let lux: Vec<f64> = values.iter().map(|v| scanlux::probes::total(v)).collect();
+        let s = summarize(&lux);
+        if args.json {
+            writeln!(out, "{}", serde_json::to_string_pretty(&s)?)?;
+        } else {
+            write_csv(&mut out, &probes, &values, args.per_light)?;
+            writeln!(
+                out,
+                "# points={} Emin={} Eavg={} Emax={} U0={}",
+                s.points, s.e_min, s.e_avg, s.e_max, s.u0
+            )?;
+        }
+    } else {
+        write_csv(&mut out, &probes, &values, args.per_light)?;
+    }
+    out.flush()?;
+    Ok(ExitCode::SUCCESS)
 }

@@ -27,6 +27,8 @@ pub struct Probe {
     pub p: DVec3,
     /// Unit normal; only light arriving on its side counts.
     pub n: DVec3,
+    /// The normal as given (echoed in the output).
+    pub n_given: DVec3,
 }
 
 /// Reads probes from a CSV file (see the module docs). Malformed rows are
@@ -107,6 +109,7 @@ pub fn read_probes_from(
         probes.push(Probe {
             p: DVec3::new(v[0], v[1], v[2]),
             n: n / len,
+            n_given: n,
         });
     }
     Ok(probes)
@@ -132,7 +135,6 @@ pub fn write_csv(
     out: &mut impl Write,
     probes: &[Probe],
     values: &[Vec<f64>],
-    original_normals: Option<&[DVec3]>,
     per_light: bool,
 ) -> std::io::Result<()> {
     let lights = values.first().map_or(0, Vec::len);
@@ -143,8 +145,8 @@ pub fn write_csv(
         }
     }
     writeln!(out)?;
-    for (k, (pr, v)) in probes.iter().zip(values).enumerate() {
-        let n = original_normals.map_or(pr.n, |ns| ns[k]);
+    for (pr, v) in probes.iter().zip(values) {
+        let n = pr.n_given;
         write!(
             out,
             "{},{},{},{},{},{},{}",
@@ -243,6 +245,7 @@ impl Grid {
                 out.push(Probe {
                     p: self.origin + s * self.edge_u + t * self.edge_v,
                     n: self.normal,
+                    n_given: self.normal,
                 });
             }
         }
@@ -312,10 +315,11 @@ mod tests {
         let probes = [Probe {
             p: DVec3::new(0.1, 0.0, -2.5),
             n: DVec3::Y,
+            n_given: DVec3::Y,
         }];
         let v = vec![vec![1.0 / 3.0, 2.0]];
         let mut out = Vec::new();
-        write_csv(&mut out, &probes, &v, None, true).unwrap();
+        write_csv(&mut out, &probes, &v, true).unwrap();
         let s = String::from_utf8(out).unwrap();
         let lines: Vec<&str> = s.lines().collect();
         assert_eq!(lines[0], "x,y,z,nx,ny,nz,lux,light0,light1");

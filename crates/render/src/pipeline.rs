@@ -1,0 +1,295 @@
+//! The frame pipeline (design §4): subdivide or not, rasterise, shade.
+//!
+//! - `exact`: the rasteriser finds the face seen through every pixel centre;
+//!   the point is recovered exactly as the intersection of the pixel's ray
+//!   (design §2) with the face's plane, and the illuminance is evaluated
+//!   there in closed form.
+//! - `gouraud`: exact illuminance at the vertices of an adaptive subdivision
+//!   ([`crate::subdivide`]); the rasteriser interpolates it
+//!   (perspective-correct, i.e. linearly on the surface).
+//!
+//! Pixels are shaded in parallel rows collected in order, and every sum runs
+//! in a fixed order, so the frame is the same bytes for any thread count.
+
+use std::time::{Duration, Instant};
+
+use indicatif::ProgressBar;
+use rayon::prelude::*;
+use scanlux_geom::{Bounds3, DVec3};
+use serde::Serialize;
+
+use crate::camera::View;
+use crate::frame::Frame;
+use crate::raster_pass::{RasterPoly, raster_pass};
+use crate::shading::{
+    Emitter, EvalCounter, Irradiance, LightField, Surface, irradiance, normal_toward, ray_surface,
+    surface_pixel,
+};
+use crate::subdivide::{SubdivParams, SubdivStats, subdivide};
+
+/// Fraction of the scene's illuminance scale below which Gouraud refinement
+/// measures error absolutely: errors are relative to
+/// max(E, `ERROR_FLOOR_FRACTION` × E_scale), where E_scale is the largest
+/// exact illuminance at the input faces' vertices and centroids. 1 % keeps
+/// dark regions (beyond a beam's cut-off) from demanding endless refinement
+/// for errors far below what any exposure shows.
+pub const ERROR_FLOOR_FRACTION: f64 = 0.01;
+
+/// The subdivision's density floor: triangles are split until their longest
+/// edge is at most the scene's bounding-box diagonal over this, so a light
+/// feature smaller than a whole face still gets sample points.
+pub const MIN_EDGE_DIVISIONS: f64 = 16.0;
+
+/// Most 1→4 splits of a face's fan triangle (with [`MIN_EDGE_DIVISIONS`], a
+/// 10 m face bottoms out near a millimetre).
+pub const MAX_SUBDIVISION_DEPTH: u32 = 14;
+
+/// Near clipping distance as a fraction of the scene's diagonal.
+const NEAR_FRACTION: f64 = 1e-4;
+
+/// One shaded pixel: luminance (cd/m², RGB), illuminance (lux), what it shows.
+type ShadedPixel = ([f64; 3], f64, Option<u32>);
+
+/// How the frame is shaded.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Shading {
+    /// Exact values at adaptively subdivided vertices, interpolated.
+    Gouraud,
+    /// Exact values at every pixel centre.
+    Exact,
+}
+
+/// Render settings (after the command line has overridden the scene's).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Settings {
+    /// Shading mode.
+    pub shading: Shading,
+    /// Relative illuminance error Gouraud refinement aims for.
+    pub tolerance: f64,
+    /// Lux added everywhere (Nishita-style constant ambient).
+    pub ambient: f64,
+    /// Supersampling: `samples × samples` per pixel, box filter (1 = off).
+    pub samples: u32,
+}
+
+/// What a render did, for `--stats`.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct RenderStats {
+    /// Surfaces (faces) in the scene.
+    pub faces: usize,
+    /// Subdivision counters (Gouraud only).
+    pub subdivision: Option<SubdivStats>,
+    /// The absolute error floor used by Gouraud refinement, lux.
+    pub error_floor_lux: f64,
+    /// Illuminance evaluations (points × lights).
+    pub evaluations: u64,
+    /// Polygons handed to the rasteriser.
+    pub raster_polygons: usize,
+    /// Pixels the rasteriser wrote (before hidden-surface removal between
+    /// rows of polygons is final, i.e. span pixels).
+    pub raster_pixels: u64,
+    /// Polygons the rasteriser dropped (degenerate, edge-on, off screen).
+    pub raster_dropped: u64,
+    /// Pixels that show a surface or source.
+    pub covered_pixels: usize,
+    /// Time subdividing (Gouraud), seconds.
+    pub time_subdivide_s: f64,
+    /// Time rasterising, seconds.
+    pub time_raster_s: f64,
+    /// Time shading pixels, seconds.
+    pub time_shade_s: f64,
+}
+
+/// A frame to render.
+pub struct Job<'a> {
+    /// The scene's surfaces; index = face id.
+    pub surfaces: &'a [Surface],
+    /// Area sources as drawn.
+    pub emitters: &'a [Emitter],
+    /// The lights.
+    pub lights: &'a dyn LightField,
+    /// The camera.
+    pub view: View,
+    /// Settings.
+    pub settings: Settings,
+}
+
+fn secs(d: Duration) -> f64 {
+    d.as_secs_f64()
+}
+
+fn scene_bounds(job: &Job) -> Bounds3 {
+    let pts = job
+        .surfaces
+        .iter()
+        .flat_map(|s| s.vertices.iter().copied())
+        .chain(job.emitters.iter().flat_map(|e| e.vertices.iter().copied()));
+    let mut b = Bounds3::EMPTY;
+    for p in pts {
+        b = b.include(p);
+    }
+    b
+}
+
+/// The illuminance scale E_scale of [`ERROR_FLOOR_FRACTION`].
+fn illuminance_scale(job: &Job, counter: &EvalCounter) -> f64 {
+    let eye = job.view.eye;
+    let per_face: Vec<f64> = job
+        .surfaces
+        .par_iter()
+        .enumerate()
+        .map(|(f, s)| {
+            let n = normal_toward(s, eye);
+            let centroid = scanlux_geom::centroid(&s.vertices);
+            s.vertices
+                .iter()
+                .copied()
+                .chain(std::iter::once(centroid))
+                .map(|p| irradiance(job.lights, p, n, Some(f as u32), counter)[3])
+                .fold(0.0, f64::max)
+        })
+        .collect();
+    let m = per_face.into_iter().fold(0.0, f64::max);
+    if m > 0.0 { m } else { 1.0 }
+}
+
+/// Renders a frame.
+pub fn render(job: &Job, progress: &ProgressBar) -> (Frame, RenderStats) {
+    let samples = job.settings.samples.max(1);
+    let view = job.view.scaled(samples);
+    let counter = EvalCounter::default();
+    let mut stats = RenderStats {
+        faces: job.surfaces.len(),
+        ..RenderStats::default()
+    };
+    let bounds = scene_bounds(job);
+    let diag = if bounds.is_empty() {
+        1.0
+    } else {
+        bounds.extent().length().max(1e-9)
+    };
+    let far = (job.view.eye - bounds.center()).length() + 2.0 * diag;
+    let near = NEAR_FRACTION * diag;
+    let n_surf = job.surfaces.len() as u32;
+    let eye = job.view.eye;
+
+    // 1. Polygons with per-vertex values.
+    let t0 = Instant::now();
+    let mut polys: Vec<RasterPoly> = match job.settings.shading {
+        Shading::Exact => job
+            .surfaces
+            .iter()
+            .enumerate()
+            .map(|(f, s)| RasterPoly {
+                world: s.vertices.clone(),
+                id: f as u32,
+                attrs: vec![[0.0; 4]; s.vertices.len()],
+            })
+            .collect(),
+        Shading::Gouraud => {
+            let e_scale = illuminance_scale(job, &counter);
+            let params = SubdivParams {
+                tolerance: job.settings.tolerance,
+                floor: ERROR_FLOOR_FRACTION * e_scale,
+                min_edge: diag / MIN_EDGE_DIVISIONS,
+                max_depth: MAX_SUBDIVISION_DEPTH,
+            };
+            stats.error_floor_lux = params.floor;
+            let normals: Vec<DVec3> = job.surfaces.iter().map(|s| normal_toward(s, eye)).collect();
+            let faces: Vec<Vec<DVec3>> = job.surfaces.iter().map(|s| s.vertices.clone()).collect();
+            progress.set_message("subdividing");
+            let eval = |f: usize, p: DVec3| -> Irradiance {
+                irradiance(job.lights, p, normals[f], Some(f as u32), &counter)
+            };
+            let (tris, sub) = subdivide(&faces, &params, &eval);
+            stats.subdivision = Some(sub);
+            tris.into_iter()
+                .map(|t| RasterPoly {
+                    world: t.p.to_vec(),
+                    id: t.face,
+                    attrs: t.v.to_vec(),
+                })
+                .collect()
+        }
+    };
+    for (k, e) in job.emitters.iter().enumerate() {
+        // Drawn only from its lit side; from behind it is not there (sources
+        // are not geometry).
+        if let Some(plane) = scanlux_geom::Plane::from_polygon(&e.vertices) {
+            if plane.signed_distance_from(e.vertices[0], eye) > 0.0 {
+                let l = e.luminance;
+                polys.push(RasterPoly {
+                    world: e.vertices.clone(),
+                    id: n_surf + k as u32,
+                    attrs: vec![[l[0], l[1], l[2], 0.0]; e.vertices.len()],
+                });
+            }
+        }
+    }
+    stats.time_subdivide_s = secs(t0.elapsed());
+    stats.raster_polygons = polys.len();
+
+    // 2. Rasterise.
+    let t1 = Instant::now();
+    progress.set_message("rasterising");
+    let (hits, raster_stats) = raster_pass(&view, near, far, &polys);
+    stats.raster_pixels = raster_stats.pixels;
+    stats.raster_dropped = raster_stats.dropped();
+    stats.time_raster_s = secs(t1.elapsed());
+
+    // 3. Shade, row by row.
+    let t2 = Instant::now();
+    progress.set_message("shading");
+    progress.set_length(u64::from(view.height));
+    let (w, h) = (view.width as usize, view.height as usize);
+    let ambient = job.settings.ambient;
+    let rows: Vec<Vec<ShadedPixel>> = (0..h)
+        .into_par_iter()
+        .map(|j| {
+            let row = (0..w)
+                .map(|i| {
+                    let Some((id, attrs)) = hits[j * w + i] else {
+                        return ([0.0; 3], 0.0, None);
+                    };
+                    if id >= n_surf {
+                        return ([attrs[0], attrs[1], attrs[2]], 0.0, Some(id));
+                    }
+                    let s = &job.surfaces[id as usize];
+                    let e = match job.settings.shading {
+                        Shading::Gouraud => attrs,
+                        Shading::Exact => {
+                            let dir = view.pixel_ray(i as u32, j as u32);
+                            match ray_surface(eye, dir, s) {
+                                Some(p) => irradiance(
+                                    job.lights,
+                                    p,
+                                    normal_toward(s, eye),
+                                    Some(id),
+                                    &counter,
+                                ),
+                                // Edge-on face: the rasteriser drew a sliver.
+                                None => [0.0; 4],
+                            }
+                        }
+                    };
+                    let (l, lux) = surface_pixel(s.rho, &e, ambient);
+                    (l, lux, Some(id))
+                })
+                .collect();
+            progress.inc(1);
+            row
+        })
+        .collect();
+    let mut frame = Frame::new(view.width, view.height);
+    for (k, (l, lux, id)) in rows.into_iter().flatten().enumerate() {
+        frame.luminance[k] = l;
+        frame.illuminance[k] = lux;
+        frame.face[k] = id;
+    }
+    stats.time_shade_s = secs(t2.elapsed());
+    let frame = frame.downsample(samples);
+    stats.covered_pixels = frame.face.iter().filter(|f| f.is_some()).count();
+    stats.evaluations = counter.get();
+    (frame, stats)
+}

@@ -1,0 +1,95 @@
+//! Gouraud against exact on the shipped Fig 7.6 scene: the measured relative
+//! illuminance error, away from silhouette edges, is at most the requested
+//! tolerance (relative to max(E, floor), the floor reported by the render).
+//! Also: the same bytes for one and two threads.
+
+use std::path::Path;
+
+use indicatif::ProgressBar;
+use scanlux::frame::Frame;
+use scanlux::pipeline::{Job, RenderStats, Settings, Shading, render};
+
+const SCENE: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../assets/fig7_6/scene.toml"
+);
+const W: u32 = 160;
+const H: u32 = 120;
+
+fn frame(shading: Shading, tolerance: f64, threads: usize) -> (Frame, RenderStats) {
+    let mut scene = scanlux::load_scene(Path::new(SCENE)).unwrap();
+    scene.view.width = W;
+    scene.view.height = H;
+    let job = Job {
+        surfaces: &scene.surfaces,
+        emitters: &scene.emitters,
+        lights: &scene.lights,
+        view: scene.view,
+        settings: Settings {
+            shading,
+            tolerance,
+            ambient: 0.0,
+            samples: 1,
+        },
+    };
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(|| render(&job, &ProgressBar::hidden()))
+}
+
+/// Pixels whose 3×3 neighbourhood shows one face in both frames.
+fn interior(a: &Frame, b: &Frame, k: usize) -> bool {
+    let (w, h) = (a.width as i64, a.height as i64);
+    let (i, j) = ((k as i64) % w, (k as i64) / w);
+    let Some(f) = a.face[k] else { return false };
+    for dj in -1..=1 {
+        for di in -1..=1 {
+            let (x, y) = (i + di, j + dj);
+            if x < 0 || y < 0 || x >= w || y >= h {
+                return false;
+            }
+            let q = (y * w + x) as usize;
+            if a.face[q] != Some(f) || b.face[q] != Some(f) {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+#[test]
+fn gouraud_error_is_within_tolerance_at_three_tolerances() {
+    let (exact, _) = frame(Shading::Exact, 0.01, 2);
+    for tol in [0.05, 0.01, 0.002] {
+        let (g, stats) = frame(Shading::Gouraud, tol, 2);
+        let floor = stats.error_floor_lux;
+        assert!(floor > 0.0);
+        let mut worst: f64 = 0.0;
+        let mut n = 0;
+        for k in 0..exact.illuminance.len() {
+            if !interior(&exact, &g, k) {
+                continue;
+            }
+            let e = exact.illuminance[k];
+            let err = (g.illuminance[k] - e).abs() / e.max(floor);
+            worst = worst.max(err);
+            n += 1;
+        }
+        assert!(n > (W * H) as usize / 2, "{n} interior pixels");
+        assert!(
+            worst <= tol,
+            "tolerance {tol}: worst relative error {worst} over {n} pixels"
+        );
+    }
+}
+
+#[test]
+fn one_and_two_threads_give_the_same_frame() {
+    for shading in [Shading::Gouraud, Shading::Exact] {
+        let (a, _) = frame(shading, 0.01, 1);
+        let (b, _) = frame(shading, 0.01, 2);
+        assert!(a == b, "{shading:?} differs between 1 and 2 threads");
+    }
+}
