@@ -77,6 +77,7 @@ fn gouraud_error_is_within_tolerance_at_three_tolerances() {
             worst = worst.max(err);
             n += 1;
         }
+        eprintln!("tolerance {tol}: worst relative error {worst:.3e} over {n} pixels, {stats:?}");
         assert!(n > (W * H) as usize / 2, "{n} interior pixels");
         assert!(
             worst <= tol,
