@@ -1,0 +1,96 @@
+//! Golden images of the Fig 7.6 scene (160×120, both shading modes),
+//! compared with `scanlux diff`'s metrics, so any change to what users see
+//! is deliberate.
+//!
+//! Regenerate deliberately with `BLESS=1 cargo test -p scanlux --test golden`.
+//! On failure the new image and FLIP heat map are written next to the test
+//! binary's scratch directory (the path is printed).
+
+use std::path::{Path, PathBuf};
+
+use indicatif::ProgressBar;
+use scanlux::diff::{LoadedImage, diff_images, load_image};
+use scanlux::pipeline::{Job, Settings, Shading, render};
+use scanlux::tonemap::{to_srgb8, white_level};
+
+const SCENE: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../assets/fig7_6/scene.toml"
+);
+const W: u32 = 160;
+const H: u32 = 120;
+
+/// Largest RMSE (in [0, 1] sRGB code units) a golden may drift by: about one
+/// 8-bit code value, which covers libm differences between platforms in
+/// powf/atan2 moving a few pixels across a rounding boundary, and nothing
+/// a person could see.
+const GOLDEN_MAX_RMSE: f64 = 1.0 / 255.0;
+
+/// Largest mean FLIP error: 0.005 is far below a visible change (a changed
+/// exposure or a moved lamp scores above 0.05 here).
+const GOLDEN_MAX_FLIP: f64 = 0.005;
+
+fn render_png(shading: Shading) -> Vec<u8> {
+    let mut scene = scanlux::load_scene(Path::new(SCENE)).unwrap();
+    scene.view.width = W;
+    scene.view.height = H;
+    let job = Job {
+        surfaces: &scene.surfaces,
+        emitters: &scene.emitters,
+        lights: &scene.lights,
+        view: scene.view,
+        settings: Settings {
+            shading,
+            tolerance: scene.tolerance,
+            ambient: scene.ambient,
+            samples: 1,
+        },
+    };
+    let (frame, _) = render(&job, &ProgressBar::hidden());
+    to_srgb8(&frame.luminance, white_level(&frame, scene.exposure))
+}
+
+fn check(name: &str, shading: Shading) {
+    let golden = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("tests/golden/{name}.png"));
+    let rgb = render_png(shading);
+    if std::env::var_os("BLESS").is_some() {
+        scanlux::output::write_png(&golden, W, H, &rgb).unwrap();
+        return;
+    }
+    let want = load_image(&golden).unwrap_or_else(|e| panic!("{e}; run with BLESS=1 to create it"));
+    let got = LoadedImage {
+        width: W,
+        height: H,
+        linear: false,
+        rgb: rgb.iter().map(|&b| f64::from(b) / 255.0).collect(),
+    };
+    let (report, heat) = diff_images(&want, &got, 2.0 / 255.0).unwrap();
+    if report.rmse > GOLDEN_MAX_RMSE || report.flip_mean > GOLDEN_MAX_FLIP {
+        let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("golden");
+        std::fs::create_dir_all(&dir).unwrap();
+        let (actual, diff) = (
+            dir.join(format!("{name}.png")),
+            dir.join(format!("{name}.diff.png")),
+        );
+        scanlux::output::write_png(&actual, W, H, &rgb).unwrap();
+        scanlux::output::write_png(&diff, W, H, &heat).unwrap();
+        panic!(
+            "{name}: rmse {} (max {GOLDEN_MAX_RMSE}), flip {} (max {GOLDEN_MAX_FLIP}); \
+             new image {}, heat map {}; BLESS=1 regenerates if the change is intended",
+            report.rmse,
+            report.flip_mean,
+            actual.display(),
+            diff.display()
+        );
+    }
+}
+
+#[test]
+fn fig7_6_gouraud_matches_its_golden() {
+    check("fig7_6_gouraud_160x120", Shading::Gouraud);
+}
+
+#[test]
+fn fig7_6_exact_matches_its_golden() {
+    check("fig7_6_exact_160x120", Shading::Exact);
+}
