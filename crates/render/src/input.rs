@@ -1,6 +1,6 @@
 //! The scene as the render pipeline takes it, built from a loaded scene.
 
-use scanlux_geom::DVec3;
+use scanlux_geom::{DVec3, Plane};
 use scanlux_photometry::Light;
 
 use crate::camera::View;
@@ -58,5 +58,14 @@ impl LightField for SceneLights {
     }
     fn illuminance(&self, light: usize, p: DVec3, n: DVec3, _face: Option<u32>) -> f64 {
         self.lights[light].illuminance(p, n)
+    }
+    fn kink_planes(&self) -> Vec<Plane> {
+        self.lights
+            .iter()
+            .filter_map(|l| match l {
+                Light::Area(a) => Some(a.plane()),
+                _ => None,
+            })
+            .collect()
     }
 }

@@ -202,7 +202,8 @@ pub fn render(job: &Job, progress: &ProgressBar) -> (Frame, RenderStats) {
             let eval = |f: usize, p: DVec3| -> Irradiance {
                 irradiance(job.lights, p, normals[f], Some(f as u32), &counter)
             };
-            let (tris, sub) = subdivide(&faces, &params, &eval);
+            let planes = job.lights.kink_planes();
+            let (tris, sub) = subdivide(&faces, &params, &planes, &eval);
             stats.subdivision = Some(sub);
             tris.into_iter()
                 .map(|t| RasterPoly {

@@ -31,6 +31,11 @@ pub trait LightField: Sync {
     /// normal `n`, with shadows unless they are turned off; `face` is the
     /// surface `p` lies on (which cannot shadow it), if any.
     fn illuminance(&self, light: usize, p: DVec3, n: DVec3, face: Option<u32>) -> f64;
+    /// Planes across which some light's illuminance has a kink (area
+    /// sources' planes); Gouraud refinement splits hard along them.
+    fn kink_planes(&self) -> Vec<Plane> {
+        Vec::new()
+    }
 }
 
 /// A surface of the scene: a planar convex polygon and its reflectance.

@@ -8,8 +8,12 @@
 //!    from the linearly interpolated one by at most
 //!    `REFINE_SAFETY × tolerance × max(|exact|, floor)` in every channel,
 //!
-//! or until `max_depth` splits. The values are exact at every vertex; the
-//! rasteriser interpolates them.
+//! or until `max_depth` splits. Where a kink plane crosses a triangle (an
+//! area source's plane: E has a kink there, where the source sets below the
+//! receiver's horizon, which four sample points can straddle unseen), the
+//! points where it crosses the edges and the midpoint between them are test
+//! points too. The values are exact at every vertex; the rasteriser
+//! interpolates them.
 //!
 //! **No T-junctions.** Split points are midpoints `(a + b) / 2`, which are
 //! bit-for-bit the same whichever face or direction computes them. After
@@ -27,12 +31,16 @@
 use std::collections::{HashMap, HashSet};
 
 use rayon::prelude::*;
-use scanlux_geom::DVec3;
+use scanlux_geom::{DVec3, Plane};
 
 /// The refinement test asks for this fraction of the tolerance at its sample
 /// points, because linear interpolation's error peaks between them (for a
 /// locally quadratic field, up to 4/3 of the largest midpoint error).
 pub const REFINE_SAFETY: f64 = 0.5;
+
+/// A triangle straddles a plane when its vertices lie farther than this
+/// (relative to the triangle's longest edge) on both sides.
+pub const STRADDLE_REL: f64 = 1e-9;
 
 /// Extra levels allowed when walking an edge for the vertices of a finer
 /// neighbour; a neighbour is at most `max_depth` levels finer, so this only
@@ -100,6 +108,7 @@ struct FaceWork<const N: usize> {
 struct Refiner<'a, const N: usize, F> {
     face: usize,
     params: &'a SubdivParams,
+    planes: &'a [Plane],
     eval: &'a F,
     work: FaceWork<N>,
 }
@@ -123,6 +132,45 @@ impl<const N: usize, F: Fn(usize, DVec3) -> [f64; N]> Refiner<'_, N, F> {
         })
     }
 
+    /// An uncached evaluation at a test point.
+    fn probe(&mut self, p: DVec3) -> [f64; N] {
+        self.work.evaluations += 1;
+        (self.eval)(self.face, p)
+    }
+
+    /// Whether interpolation misses the exact value where a kink plane
+    /// crosses the triangle: at the two edge crossings and between them.
+    fn kink_error(&mut self, t: [DVec3; 3], v: [[f64; N]; 3], eps: f64) -> bool {
+        for k in 0..self.planes.len() {
+            let pl = self.planes[k];
+            let d = t.map(|p| pl.signed_distance(p));
+            if !(d.iter().any(|&x| x > eps) && d.iter().any(|&x| x < -eps)) {
+                continue;
+            }
+            let mut crossings: Vec<(DVec3, [f64; N])> = Vec::with_capacity(2);
+            for (i, j) in [(0, 1), (1, 2), (2, 0)] {
+                if (d[i] > eps && d[j] < -eps) || (d[i] < -eps && d[j] > eps) {
+                    let s = d[i] / (d[i] - d[j]);
+                    let x = t[i] + s * (t[j] - t[i]);
+                    let vx = std::array::from_fn(|c| v[i][c] + s * (v[j][c] - v[i][c]));
+                    crossings.push((x, vx));
+                }
+            }
+            if crossings.len() == 2 {
+                let (x0, v0) = crossings[0];
+                let (x1, v1) = crossings[1];
+                crossings.push((mid(x0, x1), std::array::from_fn(|c| 0.5 * (v0[c] + v1[c]))));
+            }
+            for (x, vx) in crossings {
+                let exact = self.probe(x);
+                if self.error_exceeds(&exact, &vx) {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+
     fn refine(&mut self, t: [DVec3; 3], depth: u32) {
         let [a, b, c] = t;
         let longest = (b - a).length().max((c - b).length()).max((a - c).length());
@@ -138,10 +186,12 @@ impl<const N: usize, F: Fn(usize, DVec3) -> [f64; N]> Refiner<'_, N, F> {
                 if !bad {
                     // The centroid is only a test point: evaluate without caching.
                     let g = (a + b + c) / 3.0;
-                    let exact = (self.eval)(self.face, g);
-                    self.work.evaluations += 1;
+                    let exact = self.probe(g);
                     let interp = std::array::from_fn(|k| (va[k] + vb[k] + vc[k]) / 3.0);
                     bad = self.error_exceeds(&exact, &interp);
+                }
+                if !bad {
+                    bad = self.kink_error(t, [va, vb, vc], STRADDLE_REL * longest);
                 }
                 bad
             });
@@ -180,10 +230,12 @@ fn edge_vertices(a: DVec3, b: DVec3, all: &HashSet<Key>, budget: u32, out: &mut 
 }
 
 /// Subdivides `faces` (planar convex polygons, metres) adaptively, with
-/// `eval(face index, point)` giving the exact values there.
+/// `eval(face index, point)` giving the exact values there; triangles that
+/// `planes` cross are refined to the depth limit.
 pub fn subdivide<const N: usize, F>(
     faces: &[Vec<DVec3>],
     params: &SubdivParams,
+    planes: &[Plane],
     eval: &F,
 ) -> (Vec<Tri<N>>, SubdivStats)
 where
@@ -196,6 +248,7 @@ where
             let mut r = Refiner {
                 face,
                 params,
+                planes,
                 eval,
                 work: FaceWork {
                     leaves: Vec::new(),
@@ -322,7 +375,7 @@ mod tests {
     #[test]
     fn linear_fields_need_no_refinement() {
         let f = |_: usize, p: DVec3| [1.0 + 2.0 * p.x + 3.0 * p.y];
-        let (tris, stats) = subdivide(&[square(0.0, 1.0)], &params(1e-6), &f);
+        let (tris, stats) = subdivide(&[square(0.0, 1.0)], &params(1e-6), &[], &f);
         assert_eq!(tris.len(), 2);
         assert_eq!(stats.vertices, 4);
     }
@@ -335,7 +388,7 @@ mod tests {
             [0.3 / (0.09 + r2).powf(1.5)]
         };
         for tol in [0.05, 0.01, 0.002] {
-            let (tris, _) = subdivide(&[square(0.0, 1.0)], &params(tol), &f);
+            let (tris, _) = subdivide(&[square(0.0, 1.0)], &params(tol), &[], &f);
             let mut worst: f64 = 0.0;
             for i in 0..=100 {
                 for j in 0..=100 {
@@ -353,6 +406,32 @@ mod tests {
     }
 
     #[test]
+    fn kinks_on_a_given_plane_are_found_and_refined() {
+        // E = 1 + 10·max(x − 0.3, 0): linear on both sides of the plane
+        // x = 0.3, with a kink on it. Refinement concentrates on the kink and
+        // the error meets the tolerance.
+        let f = |_: usize, p: DVec3| [1.0 + 10.0 * (p.x - 0.3).max(0.0)];
+        let plane = Plane::from_point_normal(DVec3::new(0.3, 0.0, 0.0), DVec3::X).unwrap();
+        let tol = 0.01;
+        let (tris, _) = subdivide(&[square(0.0, 1.0)], &params(tol), &[plane], &f);
+        let mut worst: f64 = 0.0;
+        for i in 0..=200 {
+            for j in 0..=20 {
+                let p = DVec3::new(f64::from(i) / 200.0, f64::from(j) / 20.0, 0.0);
+                let g = tris.iter().find_map(|t| interp(t, p)).expect("covered");
+                worst = worst.max((g - f(0, p)[0]).abs() / f(0, p)[0]);
+            }
+        }
+        assert!(worst <= tol, "worst {worst}");
+        // Away from the kink nothing is refined: the field is linear there.
+        let far = tris
+            .iter()
+            .filter(|t| t.p.iter().all(|q| q.x > 0.6))
+            .count();
+        assert!(far < 40, "{far} triangles right of x = 0.6");
+    }
+
+    #[test]
     fn shared_edges_match_vertex_for_vertex() {
         // Two faces sharing the edge x = 1; only the left one has a sharp feature.
         let f = |face: usize, p: DVec3| {
@@ -363,7 +442,7 @@ mod tests {
             }
         };
         let faces = [square(0.0, 1.0), square(1.0, 2.0)];
-        let (tris, stats) = subdivide(&faces, &params(0.01), &f);
+        let (tris, stats) = subdivide(&faces, &params(0.01), &[], &f);
         assert!(stats.conformed > 0);
         // Every triangle edge on x = 1, collected per side, gives the same set of
         // segments: no vertex of one side lies inside an edge of the other.
@@ -414,7 +493,7 @@ mod tests {
                 .num_threads(threads)
                 .build()
                 .unwrap()
-                .install(|| subdivide(&faces, &params(0.01), &f))
+                .install(|| subdivide(&faces, &params(0.01), &[], &f))
         };
         assert_eq!(run(1), run(2));
     }

@@ -1,4 +1,5 @@
-//! Gouraud against exact on the shipped Fig 7.6 scene: the measured relative
+//! Gouraud against exact on the shipped Fig 7.6 scene and on the bench room
+//! (tube, three point sources, ceiling panel, blocks): the measured relative
 //! illuminance error, away from silhouette edges, is at most the requested
 //! tolerance (relative to max(E, floor), the floor reported by the render).
 //! Also: the same bytes for one and two threads.
@@ -6,6 +7,10 @@
 use std::path::Path;
 
 use indicatif::ProgressBar;
+use scanlux::camera::View;
+use scanlux_geom::DVec3;
+
+mod common;
 use scanlux::frame::Frame;
 use scanlux::pipeline::{Job, RenderStats, Settings, Shading, render};
 
@@ -59,11 +64,44 @@ fn interior(a: &Frame, b: &Frame, k: usize) -> bool {
     true
 }
 
+fn room_frame(shading: Shading, tolerance: f64) -> (Frame, RenderStats) {
+    let (s, e, l) = common::room::room();
+    let job = Job {
+        surfaces: &s,
+        emitters: &e,
+        lights: &l,
+        view: View::new(
+            DVec3::new(3.0, 1.6, 4.9),
+            DVec3::new(3.0, 1.0, 0.0),
+            DVec3::Y,
+            65.0,
+            W,
+            H,
+        ),
+        settings: Settings {
+            shading,
+            tolerance,
+            ambient: 0.0,
+            samples: 1,
+        },
+    };
+    render(&job, &ProgressBar::hidden())
+}
+
 #[test]
 fn gouraud_error_is_within_tolerance_at_three_tolerances() {
-    let (exact, _) = frame(Shading::Exact, 0.01, 2);
+    check_tolerances(|s, t| frame(s, t, 2));
+}
+
+#[test]
+fn gouraud_error_is_within_tolerance_in_the_room() {
+    check_tolerances(room_frame);
+}
+
+fn check_tolerances(frame: impl Fn(Shading, f64) -> (Frame, RenderStats)) {
+    let (exact, _) = frame(Shading::Exact, 0.01);
     for tol in [0.05, 0.01, 0.002] {
-        let (g, stats) = frame(Shading::Gouraud, tol, 2);
+        let (g, stats) = frame(Shading::Gouraud, tol);
         let floor = stats.error_floor_lux;
         assert!(floor > 0.0);
         let mut worst: f64 = 0.0;
@@ -77,7 +115,7 @@ fn gouraud_error_is_within_tolerance_at_three_tolerances() {
             worst = worst.max(err);
             n += 1;
         }
-        eprintln!("tolerance {tol}: worst relative error {worst:.3e} over {n} pixels, {stats:?}");
+        eprintln!("tolerance {tol}: worst relative error {worst:.3e} over {n} pixels");
         assert!(n > (W * H) as usize / 2, "{n} interior pixels");
         assert!(
             worst <= tol,
