@@ -4,7 +4,7 @@
 //!
 //! Scale: from 0 (linear) or `max / 10^LOG_DECADES` (log) to `max`, where
 //! `max` is given or else the largest illuminance of a surface pixel rounded
-//! up to 1, 2, 2.5 or 5 × 10^k. Background pixels are dark grey, pixels
+//! up to 1, 1.5, 2, 2.5, 3, 4, 5, 6 or 8 × 10^k. Background pixels are dark grey, pixels
 //! showing an area source white. Contours are drawn in black on the pixels
 //! whose value reaches a level while a 4-neighbour on the same face does
 //! not (the brighter side of each crossing).
@@ -60,6 +60,32 @@ impl Scale {
             (lux / self.max).clamp(0.0, 1.0)
         }
     }
+    /// Legend tick values, from the top of the scale down: the maximum and
+    /// five even steps (linear), or the maximum and every 1, 2, 5 × 10^k
+    /// inside the scale (log).
+    pub fn ticks(&self) -> Vec<f64> {
+        if self.log {
+            let min = self.max / 10f64.powf(LOG_DECADES);
+            let mut out = vec![self.max];
+            let mut decade = 10f64.powf(self.max.log10().floor());
+            while decade >= min * (1.0 - 1e-12) {
+                for m in [5.0, 2.0, 1.0] {
+                    let v = m * decade;
+                    if v < self.max * (1.0 - 1e-9) && v >= min * (1.0 - 1e-12) {
+                        out.push(v);
+                    }
+                }
+                decade /= 10.0;
+            }
+            out
+        } else {
+            (0..=5)
+                .rev()
+                .map(|k| self.max * f64::from(k) / 5.0)
+                .collect()
+        }
+    }
+
     /// The illuminance at position `t` ∈ [0, 1].
     pub fn value(&self, t: f64) -> f64 {
         if self.log {
@@ -70,13 +96,13 @@ impl Scale {
     }
 }
 
-/// 1, 2, 2.5 or 5 × 10^k at or above `x` (> 0).
+/// The smallest of 1, 1.5, 2, 2.5, 3, 4, 5, 6, 8 × 10^k at or above `x` (> 0).
 pub fn nice_ceiling(x: f64) -> f64 {
     if !(x > 0.0 && x.is_finite()) {
         return 1.0;
     }
     let p = 10f64.powf(x.log10().floor());
-    for m in [1.0, 2.0, 2.5, 5.0, 10.0] {
+    for m in [1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0] {
         if m * p >= x * (1.0 - 1e-12) {
             return m * p;
         }
@@ -104,13 +130,10 @@ pub fn even_levels(scale: &Scale, count: u32) -> Vec<f64> {
 }
 
 fn label(v: f64) -> String {
-    if v >= 100.0 {
-        format!("{v:.0}")
-    } else if v >= 10.0 {
-        format!("{v:.1}")
-    } else {
-        format!("{v:.2}")
-    }
+    // Tick values are round numbers: print them without trailing zeros.
+    let s = format!("{v:.3}");
+    let t = s.trim_end_matches('0').trim_end_matches('.');
+    if t.is_empty() { "0".into() } else { t.into() }
 }
 
 fn draw_text(img: &mut [u8], width: u32, x0: u32, y0: u32, text: &str, color: [u8; 3]) {
@@ -198,17 +221,25 @@ pub fn render_false_color(
                 img[o..o + 3].copy_from_slice(&c);
             }
         }
-        let ticks = 5u32;
-        for k in 0..=ticks {
-            let t = f64::from(k) / f64::from(ticks);
-            let y = bottom - 1 - ((f64::from(bottom - top - 1)) * t).round() as u32;
-            let text = label(scale.value(t));
+        let span = f64::from(bottom - top - 1);
+        let mut last_y: Option<u32> = None;
+        for v in scale.ticks() {
+            let y = bottom - 1 - (span * scale.position(v)).round() as u32;
+            // Keep labels at least one glyph height apart.
+            if last_y.is_some_and(|l| l.abs_diff(y) < 10) {
+                continue;
+            }
+            last_y = Some(y);
+            for i in bar_x + 16..bar_x + 19 {
+                let o = ((y * out_w + i) * 3) as usize;
+                img[o..o + 3].copy_from_slice(&[230; 3]);
+            }
             draw_text(
                 &mut img,
                 out_w,
                 bar_x + 20,
                 y.saturating_sub(3),
-                &text,
+                &label(v),
                 [230; 3],
             );
         }
@@ -230,7 +261,8 @@ mod tests {
 
     #[test]
     fn scale_and_nice_numbers() {
-        assert_eq!(nice_ceiling(370.0), 500.0);
+        assert_eq!(nice_ceiling(370.0), 400.0);
+        assert_eq!(nice_ceiling(590.0), 600.0);
         assert_eq!(nice_ceiling(200.0), 200.0);
         assert_eq!(nice_ceiling(2.1), 2.5);
         assert_eq!(nice_ceiling(0.0), 1.0);
@@ -245,6 +277,18 @@ mod tests {
         };
         assert!((log.position(10.0) - 1.0 / 3.0).abs() < 1e-12);
         assert!((log.value(log.position(31.6)) - 31.6).abs() < 1e-9);
+        assert_eq!(lin.ticks(), vec![500.0, 400.0, 300.0, 200.0, 100.0, 0.0]);
+        assert_eq!(
+            Scale {
+                max: 800.0,
+                log: true
+            }
+            .ticks(),
+            vec![800.0, 500.0, 200.0, 100.0, 50.0, 20.0, 10.0, 5.0, 2.0, 1.0]
+        );
+        assert_eq!(label(0.5), "0.5");
+        assert_eq!(label(200.0), "200");
+        assert_eq!(label(0.0), "0");
         assert_eq!(ramp(0.0), [0, 0, 100]);
         assert_eq!(ramp(1.0), [200, 0, 0]);
     }
