@@ -134,7 +134,11 @@ fn write_exr(path: &Path, frame: &Frame) -> Result<(), RenderError> {
                 frame.illuminance[k] as f32,
             )
         });
-    let image = Image::from_channels((w, frame.height as usize), pixels);
+    // ZIP over scan lines in increasing order: blocks are written in a fixed
+    // order, so the file is the same bytes for any thread count (the
+    // default encoding's "unspecified" line order is not).
+    let image =
+        Image::from_encoded_channels((w, frame.height as usize), Encoding::SMALL_LOSSLESS, pixels);
     write_atomic(path, |out| {
         image.write().to_buffered(out).map_err(|e| e.to_string())
     })
@@ -191,6 +195,32 @@ mod tests {
         write_atomic(&p, |w| w.write_all(b"y").map_err(|e| e.to_string())).unwrap();
         assert_eq!(mode(&p), 0o600);
         assert_eq!(std::fs::read(&p).unwrap(), b"y");
+    }
+
+    #[test]
+    fn exr_and_pfm_round_trip_the_linear_values() {
+        let mut f = Frame::new(3, 2);
+        for k in 0..6 {
+            f.luminance[k] = [k as f64 * 0.5, 1e3 + k as f64, 1.0 / (k as f64 + 1.0)];
+            f.illuminance[k] = 7.0 * k as f64;
+        }
+        let dir = tempfile::tempdir().unwrap();
+        for name in ["a.exr", "a.pfm"] {
+            let p = dir.path().join(name);
+            write_hdr(&p, &f).unwrap();
+            let img = crate::diff::load_image(&p).unwrap();
+            assert_eq!((img.width, img.height, img.linear), (3, 2, true));
+            for k in 0..6 {
+                for c in 0..3 {
+                    assert_eq!(
+                        img.rgb[3 * k + c],
+                        f64::from(f.luminance[k][c] as f32),
+                        "{name}"
+                    );
+                }
+            }
+        }
+        assert!(write_hdr(&dir.path().join("a.png"), &f).is_err());
     }
 
     #[test]

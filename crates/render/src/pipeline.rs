@@ -6,7 +6,10 @@
 //!   there in closed form.
 //! - `gouraud`: exact illuminance at the vertices of an adaptive subdivision
 //!   ([`crate::subdivide`]); the rasteriser interpolates it
-//!   (perspective-correct, i.e. linearly on the surface).
+//!   (perspective-correct, i.e. linearly on the surface). Triangles the
+//!   subdivision could not bring within tolerance by its depth limit (hard
+//!   shadow edges of point sources, where E jumps) are shaded exactly per
+//!   pixel instead.
 //!
 //! Pixels are shaded in parallel rows collected in order, and every sum runs
 //! in a fixed order, so the frame is the same bytes for any thread count.
@@ -40,9 +43,14 @@ pub const ERROR_FLOOR_FRACTION: f64 = 0.01;
 /// feature smaller than a whole face still gets sample points.
 pub const MIN_EDGE_DIVISIONS: f64 = 16.0;
 
-/// Most 1→4 splits of a face's fan triangle (with [`MIN_EDGE_DIVISIONS`], a
-/// 10 m face bottoms out near a millimetre).
-pub const MAX_SUBDIVISION_DEPTH: u32 = 14;
+/// Most 1→4 splits of a face's fan triangle (a 6 m face bottoms out near
+/// 6 mm). Triangles still off at this depth (hard shadow edges) are shaded
+/// exactly per pixel, so the limit trades time, not accuracy.
+pub const MAX_SUBDIVISION_DEPTH: u32 = 10;
+
+/// Marks a raster polygon id as an unresolved Gouraud triangle, whose
+/// pixels are shaded exactly (face ids stay below this bit).
+const EXACT_FLAG: u32 = 1 << 31;
 
 /// Near clipping distance as a fraction of the scene's diagonal.
 const NEAR_FRACTION: f64 = 1e-4;
@@ -91,6 +99,8 @@ pub struct RenderStats {
     pub raster_pixels: u64,
     /// Polygons the rasteriser dropped (degenerate, edge-on, off screen).
     pub raster_dropped: u64,
+    /// Gouraud pixels on unresolved triangles, shaded exactly.
+    pub exact_fallback_pixels: u64,
     /// Pixels that show a surface or source.
     pub covered_pixels: usize,
     /// Time subdividing (Gouraud), seconds.
@@ -208,7 +218,7 @@ pub fn render(job: &Job, progress: &ProgressBar) -> (Frame, RenderStats) {
             tris.into_iter()
                 .map(|t| RasterPoly {
                     world: t.p.to_vec(),
-                    id: t.face,
+                    id: if t.exact { t.face | EXACT_FLAG } else { t.face },
                     attrs: t.v.to_vec(),
                 })
                 .collect()
@@ -245,21 +255,26 @@ pub fn render(job: &Job, progress: &ProgressBar) -> (Frame, RenderStats) {
     progress.set_length(u64::from(view.height));
     let (w, h) = (view.width as usize, view.height as usize);
     let ambient = job.settings.ambient;
+    let exact_pixels = std::sync::atomic::AtomicU64::new(0);
     let rows: Vec<Vec<ShadedPixel>> = (0..h)
         .into_par_iter()
         .map(|j| {
             let row = (0..w)
                 .map(|i| {
-                    let Some((id, attrs)) = hits[j * w + i] else {
+                    let Some((raw, attrs)) = hits[j * w + i] else {
                         return ([0.0; 3], 0.0, None);
                     };
+                    let (id, flagged) = (raw & !EXACT_FLAG, raw & EXACT_FLAG != 0);
                     if id >= n_surf {
                         return ([attrs[0], attrs[1], attrs[2]], 0.0, Some(id));
                     }
                     let s = &job.surfaces[id as usize];
                     let e = match job.settings.shading {
-                        Shading::Gouraud => attrs,
-                        Shading::Exact => {
+                        Shading::Gouraud if !flagged => attrs,
+                        _ => {
+                            if flagged {
+                                exact_pixels.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                            }
                             let dir = view.pixel_ray(i as u32, j as u32);
                             match ray_surface(eye, dir, s) {
                                 Some(p) => irradiance(
@@ -292,5 +307,6 @@ pub fn render(job: &Job, progress: &ProgressBar) -> (Frame, RenderStats) {
     let frame = frame.downsample(samples);
     stats.covered_pixels = frame.face.iter().filter(|f| f.is_some()).count();
     stats.evaluations = counter.get();
+    stats.exact_fallback_pixels = exact_pixels.into_inner();
     (frame, stats)
 }

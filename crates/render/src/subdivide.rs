@@ -8,7 +8,8 @@
 //!    from the linearly interpolated one by at most
 //!    `REFINE_SAFETY × tolerance × max(|exact|, floor)` in every channel,
 //!
-//! or until `max_depth` splits. Where a kink plane crosses a triangle (an
+//! or until `max_depth` splits. A leaf still off at the depth limit is
+//! marked [`Tri::exact`] (unresolved) so the caller can shade it exactly. Where a kink plane crosses a triangle (an
 //! area source's plane: E has a kink there, where the source sets below the
 //! receiver's horizon, which four sample points can straddle unseen), the
 //! points where it crosses the edges and the midpoint between them are test
@@ -70,6 +71,10 @@ pub struct Tri<const N: usize> {
     pub p: [DVec3; 3],
     /// Exact values at the vertices.
     pub v: [[f64; N]; 3],
+    /// Unresolved: refinement reached the depth limit with the error still
+    /// above the tolerance (a discontinuity such as a point source's shadow
+    /// edge). The caller should evaluate exactly inside it.
+    pub exact: bool,
 }
 
 /// Counters of a subdivision.
@@ -85,6 +90,8 @@ pub struct SubdivStats {
     pub evaluations: usize,
     /// Triangles re-fanned to close T-junctions.
     pub conformed: usize,
+    /// Output triangles marked [`Tri::exact`].
+    pub unresolved: usize,
 }
 
 type Key = [u64; 3];
@@ -100,7 +107,8 @@ fn mid(a: DVec3, b: DVec3) -> DVec3 {
 }
 
 struct FaceWork<const N: usize> {
-    leaves: Vec<[DVec3; 3]>,
+    /// Leaf triangles and whether they are unresolved (see [`Tri::exact`]).
+    leaves: Vec<([DVec3; 3], bool)>,
     cache: HashMap<Key, [f64; N]>,
     evaluations: usize,
 }
@@ -174,35 +182,36 @@ impl<const N: usize, F: Fn(usize, DVec3) -> [f64; N]> Refiner<'_, N, F> {
     fn refine(&mut self, t: [DVec3; 3], depth: u32) {
         let [a, b, c] = t;
         let longest = (b - a).length().max((c - b).length()).max((a - c).length());
-        let split = depth < self.params.max_depth
-            && (longest > self.params.min_edge || {
-                let (va, vb, vc) = (self.value(a), self.value(b), self.value(c));
-                let mut bad = false;
-                for (p, q, vp, vq) in [(a, b, va, vb), (b, c, vb, vc), (c, a, vc, va)] {
-                    let exact = self.value(mid(p, q));
-                    let interp = std::array::from_fn(|k| 0.5 * (vp[k] + vq[k]));
-                    bad |= self.error_exceeds(&exact, &interp);
-                }
-                if !bad {
-                    // The centroid is only a test point: evaluate without caching.
-                    let g = (a + b + c) / 3.0;
-                    let exact = self.probe(g);
-                    let interp = std::array::from_fn(|k| (va[k] + vb[k] + vc[k]) / 3.0);
-                    bad = self.error_exceeds(&exact, &interp);
-                }
-                if !bad {
-                    bad = self.kink_error(t, [va, vb, vc], STRADDLE_REL * longest);
-                }
-                bad
-            });
-        if split {
+        let needs = longest > self.params.min_edge || {
+            let (va, vb, vc) = (self.value(a), self.value(b), self.value(c));
+            let mut bad = false;
+            for (p, q, vp, vq) in [(a, b, va, vb), (b, c, vb, vc), (c, a, vc, va)] {
+                let exact = self.value(mid(p, q));
+                let interp = std::array::from_fn(|k| 0.5 * (vp[k] + vq[k]));
+                bad |= self.error_exceeds(&exact, &interp);
+            }
+            if !bad {
+                // The centroid is only a test point: evaluate without caching.
+                let g = (a + b + c) / 3.0;
+                let exact = self.probe(g);
+                let interp = std::array::from_fn(|k| (va[k] + vb[k] + vc[k]) / 3.0);
+                bad = self.error_exceeds(&exact, &interp);
+            }
+            if !bad {
+                bad = self.kink_error(t, [va, vb, vc], STRADDLE_REL * longest);
+            }
+            bad
+        };
+        if needs && depth < self.params.max_depth {
             let (ab, bc, ca) = (mid(a, b), mid(b, c), mid(c, a));
             self.refine([a, ab, ca], depth + 1);
             self.refine([ab, b, bc], depth + 1);
             self.refine([ca, bc, c], depth + 1);
             self.refine([ab, bc, ca], depth + 1);
         } else {
-            self.work.leaves.push(t);
+            // At the depth limit and still off: the field is discontinuous
+            // here (a hard shadow edge) or too steep to follow.
+            self.work.leaves.push((t, needs));
         }
     }
 }
@@ -265,7 +274,7 @@ where
 
     let all: HashSet<Key> = works
         .iter()
-        .flat_map(|w| w.leaves.iter().flatten().map(|p| key(*p)))
+        .flat_map(|w| w.leaves.iter().flat_map(|(t, _)| t).map(|p| key(*p)))
         .collect();
     let budget = params.max_depth + EDGE_WALK_SLACK;
 
@@ -285,7 +294,7 @@ where
                 v
             };
             let leaves = std::mem::take(&mut w.leaves);
-            for [a, b, c] in leaves {
+            for ([a, b, c], exact) in leaves {
                 let mut ring = Vec::with_capacity(6);
                 for (p, q) in [(a, b), (b, c), (c, a)] {
                     ring.push(p);
@@ -297,6 +306,7 @@ where
                         face: face as u32,
                         p: [a, b, c],
                         v,
+                        exact,
                     });
                 } else {
                     conformed += 1;
@@ -308,6 +318,7 @@ where
                             face: face as u32,
                             p: [g, p, q],
                             v: [vg, value(&mut w, p), value(&mut w, q)],
+                            exact,
                         });
                     }
                 }
@@ -333,6 +344,7 @@ where
         out.extend(tris);
     }
     stats.triangles = out.len();
+    stats.unresolved = out.iter().filter(|t| t.exact).count();
     stats.vertices = positions.len();
     (out, stats)
 }
@@ -370,6 +382,27 @@ mod tests {
         let eps = -1e-12;
         (l0 >= eps && l1 >= eps && l2 >= eps)
             .then(|| l0 * t.v[0][0] + l1 * t.v[1][0] + l2 * t.v[2][0])
+    }
+
+    #[test]
+    fn steps_are_refined_to_the_limit_and_marked_unresolved() {
+        // A hard step (like a point source's shadow edge) at y = 0.37.
+        let f = |_: usize, p: DVec3| [if p.y < 0.37 { 1.0 } else { 2.0 }];
+        let mut p = params(0.01);
+        p.max_depth = 6;
+        let (tris, stats) = subdivide(&[square(0.0, 1.0)], &p, &[], &f);
+        assert!(stats.unresolved > 0);
+        for t in &tris {
+            let lo = t.p.iter().map(|q| q.y).fold(f64::INFINITY, f64::min);
+            let hi = t.p.iter().map(|q| q.y).fold(f64::NEG_INFINITY, f64::max);
+            if t.exact {
+                // Only triangles at the step are unresolved, and they are small.
+                assert!(hi - lo <= 1.0 / 64.0 + 1e-12 && lo <= 0.37 && hi >= 0.37 - 1.0 / 64.0);
+            }
+            if lo > 0.37 + 1.0 / 32.0 || hi < 0.37 - 1.0 / 32.0 {
+                assert!(!t.exact);
+            }
+        }
     }
 
     #[test]
