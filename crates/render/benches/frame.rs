@@ -1,6 +1,6 @@
 //! Time per frame against error: a room (6 × 3 × 5 m, box and table-top
 //! blocks; `tests/common/room.rs`) lit by a tube, three point sources and a
-//! ceiling panel, at 640×480, rendered `exact` and `gouraud` at tolerances 0.05, 0.01 and
+//! ceiling panel, with exact shadows, at 640×480, rendered `exact` and `gouraud` at tolerances 0.05, 0.01 and
 //! 0.002. Before timing, one run of each mode prints its measured error
 //! against exact (max and RMS relative illuminance error on pixels away
 //! from silhouettes, relative to max(E, floor)).
@@ -14,7 +14,10 @@ use indicatif::ProgressBar;
 use scanlux::camera::View;
 use scanlux::frame::Frame;
 use scanlux::pipeline::{Job, RenderStats, Settings, Shading, render};
+use scanlux::shading::normal_toward;
+use scanlux::shadows::ShadowedLights;
 use scanlux_geom::DVec3;
+use scanlux_visibility::Occluders;
 
 #[path = "../tests/common/room.rs"]
 mod room;
@@ -25,10 +28,15 @@ const H: u32 = 480;
 
 fn run(shading: Shading, tolerance: f64) -> (Frame, RenderStats) {
     let (s, e, l) = room();
+    // Exact shadows: every surface occludes; one culling plan per light.
+    let occluders = Occluders::new(s.iter().map(|f| f.vertices.clone()).collect());
+    let eye = DVec3::new(3.0, 1.6, 4.9);
+    let normals: Vec<DVec3> = s.iter().map(|f| normal_toward(f, eye)).collect();
+    let lights = ShadowedLights::planned(&l, &occluders, &normals);
     let job = Job {
         surfaces: &s,
         emitters: &e,
-        lights: &l,
+        lights: &lights,
         view: View::new(
             DVec3::new(3.0, 1.6, 4.9),
             DVec3::new(3.0, 1.0, 0.0),

@@ -14,7 +14,8 @@
 //! ([`subdivide`]) are interpolated by the rasteriser. Surfaces are
 //! two-sided Lambertian: the normal is turned toward the camera and
 //! L = ρ·(E + ambient)/π per RGB channel ([`shading`]). Area sources are drawn
-//! at their own luminance.
+//! at their own luminance. Shadows are exact ([`shadows`], on the
+//! visibility crate): every surface occludes, sources do not.
 //!
 //! # Modules
 //! - [`frame::Frame`]: per-pixel linear luminance (cd/m², RGB), illuminance
@@ -42,20 +43,20 @@ pub mod pipeline;
 pub mod probes;
 mod raster_pass;
 pub mod shading;
+pub mod shadows;
 mod stopgap;
 pub mod subdivide;
 pub mod tonemap;
 
 pub use error::RenderError;
-use input::{SceneInput, SceneLights};
+use input::SceneInput;
 
 /// Loads and validates a scene file.
 pub fn load_scene(path: &Path) -> Result<SceneInput, RenderError> {
     stopgap::load(path).map_err(RenderError::Scene)
 }
 
-/// The light field probes are evaluated with (unoccluded until the
-/// visibility crate is wired in).
-pub fn probe_lights(scene: &SceneInput) -> &SceneLights {
-    &scene.lights
+/// The scene's surfaces as occluders (face id = surface index).
+pub fn occluders(scene: &SceneInput) -> scanlux_visibility::Occluders {
+    scanlux_visibility::Occluders::new(scene.surfaces.iter().map(|s| s.vertices.clone()).collect())
 }

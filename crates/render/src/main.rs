@@ -14,7 +14,8 @@ use scanlux::input::SceneInput;
 use scanlux::output::{ImageFormat, write_hdr, write_png};
 use scanlux::pipeline::{Job, Settings, Shading, render};
 use scanlux::probes::{Grid, evaluate, read_probes, summarize, write_csv};
-use scanlux::shading::LightField;
+use scanlux::shading::{LightField, normal_toward};
+use scanlux::shadows::ShadowedLights;
 use scanlux::tonemap::{Exposure, to_srgb8, white_level};
 use scanlux_geom::DVec3;
 
@@ -93,6 +94,9 @@ struct RenderArgs {
     /// Isolux contours on the false-colour map: levels in lux (`50,100,200`) or a count (`5`).
     #[arg(long, value_name = "LEVELS|COUNT")]
     isolux: Option<String>,
+    /// Ignore occlusion (no shadows).
+    #[arg(long)]
+    no_shadows: bool,
     /// Print what the render did (faces, vertices, evaluations, times) to stderr.
     #[arg(long)]
     stats: bool,
@@ -132,6 +136,9 @@ struct IlluminanceArgs {
     /// Add one column per light (`light0`, `light1`, … in definition order).
     #[arg(long)]
     per_light: bool,
+    /// Ignore occlusion.
+    #[arg(long)]
+    no_shadows: bool,
     /// With --grid: print only the summary, as JSON.
     #[arg(long)]
     json: bool,
@@ -326,14 +333,28 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
         ProgressStyle::with_template("{spinner} {msg} {bar:30} {pos}/{len} rows [{elapsed}]")
             .expect("static template"),
     );
+    let t0 = std::time::Instant::now();
+    let occluders = (!args.no_shadows).then(|| scanlux::occluders(&scene));
+    let normals: Vec<DVec3> = scene
+        .surfaces
+        .iter()
+        .map(|s| normal_toward(s, scene.view.eye))
+        .collect();
+    let shadowed = occluders
+        .as_ref()
+        .map(|o| ShadowedLights::planned(&scene.lights, o, &normals));
+    let lights: &dyn LightField = match &shadowed {
+        Some(s) => s,
+        None => &scene.lights,
+    };
+    let t_plan = t0.elapsed();
     let job = Job {
         surfaces: &scene.surfaces,
         emitters: &scene.emitters,
-        lights: &scene.lights,
+        lights,
         view: scene.view,
         settings,
     };
-    let t0 = std::time::Instant::now();
     let (frame, stats) = render(&job, &progress);
     progress.finish_and_clear();
     let t_render = t0.elapsed();
@@ -387,6 +408,16 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
             stats.time_subdivide_s, stats.time_raster_s, stats.time_shade_s
         );
         eprintln!("exposure    white = {white} cd/m²");
+        match shadowed.as_ref().and_then(ShadowedLights::stats) {
+            Some(p) => {
+                eprintln!(
+                    "shadows     planned in {:.3} s, over all lights:",
+                    t_plan.as_secs_f64()
+                );
+                eprintln!("{p}");
+            }
+            None => eprintln!("shadows     off"),
+        }
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -462,7 +493,14 @@ fn run_illuminance(args: IlluminanceArgs) -> Result<ExitCode> {
         (read_probes(path)?, false)
     };
     let scene = load_scene(&args.scene)?;
-    let lights = scanlux::probe_lights(&scene);
+    let occluders = (!args.no_shadows).then(|| scanlux::occluders(&scene));
+    let shadowed = occluders
+        .as_ref()
+        .map(|o| ShadowedLights::unplanned(&scene.lights, o));
+    let lights: &dyn LightField = match &shadowed {
+        Some(s) => s,
+        None => &scene.lights,
+    };
     let values = evaluate(&probes, |pr| {
         (0..lights.len())
             .map(|l| lights.illuminance(l, pr.p, pr.n, None))

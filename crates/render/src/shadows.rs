@@ -1,0 +1,80 @@
+//! Exact shadows: the scene's lights seen through the visibility crate.
+//!
+//! Every surface is an occluder (sources are not geometry). For frames, each
+//! light gets a culling plan over all faces with the normals the render
+//! uses (turned toward the camera), so unlit faces, faces without candidate
+//! occluders and faces in one occluder's umbra skip the shadow computation;
+//! probes, which lie on no particular face, use the unplanned queries.
+
+use scanlux_geom::{DVec3, Plane};
+use scanlux_visibility::{LightPlan, Occluders, PlanStats};
+
+use crate::input::SceneLights;
+use crate::shading::LightField;
+
+/// The scene's lights with exact occlusion by its surfaces.
+pub struct ShadowedLights<'a> {
+    base: &'a SceneLights,
+    occluders: &'a Occluders,
+    plans: Vec<LightPlan<'a>>,
+}
+
+impl<'a> ShadowedLights<'a> {
+    /// Lights with a culling plan per light; `face_normals[i]` is the lit
+    /// side of face `i` (index = occluder face id = surface index).
+    pub fn planned(
+        base: &'a SceneLights,
+        occluders: &'a Occluders,
+        face_normals: &[DVec3],
+    ) -> Self {
+        let plans = base
+            .lights()
+            .iter()
+            .map(|l| LightPlan::new(occluders, l, face_normals))
+            .collect();
+        ShadowedLights {
+            base,
+            occluders,
+            plans,
+        }
+    }
+
+    /// Lights with unplanned shadow queries (for probes).
+    pub fn unplanned(base: &'a SceneLights, occluders: &'a Occluders) -> Self {
+        ShadowedLights {
+            base,
+            occluders,
+            plans: Vec::new(),
+        }
+    }
+
+    /// What the plans decided and how their queries went, summed over
+    /// lights in their order (empty for unplanned lights).
+    pub fn stats(&self) -> Option<PlanStats> {
+        (!self.plans.is_empty()).then(|| {
+            self.plans
+                .iter()
+                .fold(PlanStats::default(), |acc, p| acc.merged(p.stats()))
+        })
+    }
+}
+
+impl LightField for ShadowedLights<'_> {
+    fn len(&self) -> usize {
+        self.base.len()
+    }
+    fn color(&self, light: usize) -> [f64; 3] {
+        self.base.color(light)
+    }
+    fn illuminance(&self, light: usize, p: DVec3, n: DVec3, face: Option<u32>) -> f64 {
+        match (face, self.plans.get(light)) {
+            (Some(f), Some(plan)) => plan.illuminance(f, p, n),
+            _ => self
+                .occluders
+                .visible_illuminance(p, n, &self.base.lights()[light], face),
+        }
+    }
+    fn kink_planes(&self) -> Vec<Plane> {
+        self.base.kink_planes()
+    }
+}
