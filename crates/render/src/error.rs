@@ -68,9 +68,9 @@ pub enum RenderError {
         /// What is wrong and what to write instead.
         message: String,
     },
-    /// The scene could not be loaded (the message names file and element).
-    #[error("{0}")]
-    Scene(String),
+    /// The scene could not be loaded (the error names file and element).
+    #[error(transparent)]
+    Scene(#[from] scanlux_scene::SceneError),
     /// A render option is out of range.
     #[error("{option}: {message}")]
     Option {

@@ -3,6 +3,8 @@
 use scanlux_geom::{DVec3, Plane};
 use scanlux_photometry::Light;
 
+use scanlux_scene::{Loaded, Scene};
+
 use crate::camera::View;
 use crate::pipeline::Shading;
 use crate::shading::{Emitter, LightField, Surface};
@@ -28,6 +30,63 @@ pub struct SceneInput {
     pub ambient: f64,
     /// Load warnings, to print.
     pub warnings: Vec<String>,
+}
+
+impl SceneInput {
+    /// The render's view of a loaded scene: faces in the scene's face-id
+    /// order (so surface index = face id = occluder id), area lights also
+    /// as emitters, the camera, the `[render]` settings and the warnings.
+    pub fn from_scene(loaded: &Loaded<Scene>) -> Self {
+        let scene = &loaded.value;
+        let mut warnings: Vec<String> = loaded.warnings.iter().map(|w| w.to_string()).collect();
+        let mut surfaces = Vec::with_capacity(scene.face_count());
+        for face in scene.faces() {
+            let vertices = face.vertex_vec();
+            // The loader has dropped degenerate faces; a plane always exists.
+            match Plane::from_polygon(&vertices) {
+                Some(plane) => surfaces.push(Surface {
+                    vertices,
+                    plane,
+                    rho: face.material.rho,
+                }),
+                None => warnings.push(format!("face {}: no plane, not drawn", face.id)),
+            }
+        }
+        let emitters = scene
+            .lights
+            .iter()
+            .filter_map(|l| match &l.light {
+                Light::Area(a) => Some(Emitter {
+                    vertices: a.vertices().to_vec(),
+                    luminance: l.color.map(|c| c * a.luminance()),
+                }),
+                _ => None,
+            })
+            .collect();
+        let lights = SceneLights::new(
+            scene.lights.iter().map(|l| l.light.clone()).collect(),
+            scene.lights.iter().map(|l| l.color).collect(),
+        );
+        let c = &scene.camera;
+        let r = &scene.render;
+        SceneInput {
+            surfaces,
+            emitters,
+            lights,
+            view: View::new(c.eye, c.look_at, c.up, c.fov_y_deg, c.width, c.height),
+            shading: match r.shading {
+                scanlux_scene::Shading::Exact => Shading::Exact,
+                _ => Shading::Gouraud,
+            },
+            tolerance: r.tolerance,
+            exposure: match r.exposure {
+                scanlux_scene::Exposure::Luminance(l) => Exposure::Fixed(l),
+                _ => Exposure::Auto,
+            },
+            ambient: r.ambient_lux,
+            warnings,
+        }
+    }
 }
 
 /// Photometric lights with their image tints.

@@ -44,16 +44,17 @@ pub mod probes;
 mod raster_pass;
 pub mod shading;
 pub mod shadows;
-mod stopgap;
 pub mod subdivide;
 pub mod tonemap;
 
 pub use error::RenderError;
 use input::SceneInput;
 
-/// Loads and validates a scene file.
+/// Loads and validates a scene file (`scanlux-scene`) and prepares it for
+/// rendering.
 pub fn load_scene(path: &Path) -> Result<SceneInput, RenderError> {
-    stopgap::load(path).map_err(RenderError::Scene)
+    let loaded = scanlux_scene::Scene::load(path)?;
+    Ok(SceneInput::from_scene(&loaded))
 }
 
 /// The scene's surfaces as occluders (face id = surface index).

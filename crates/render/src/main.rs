@@ -43,6 +43,17 @@ enum Command {
     Illuminance(IlluminanceArgs),
     /// Compare two images (PNG with PNG, EXR/PFM with EXR/PFM).
     Diff(DiffArgs),
+    /// Print what a scene holds: geometry, materials, lights with flux, camera, warnings.
+    Info(InfoArgs),
+}
+
+#[derive(Args)]
+struct InfoArgs {
+    /// Scene file (TOML).
+    scene: PathBuf,
+    /// Print the report as JSON.
+    #[arg(long)]
+    json: bool,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -184,14 +195,42 @@ fn main() -> ExitCode {
         Command::Render(a) => run_render(a),
         Command::Illuminance(a) => run_illuminance(a),
         Command::Diff(a) => run_diff(a),
+        Command::Info(a) => run_info(a),
     };
     match result {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", one_line(&e));
             ExitCode::from(EXIT_ERROR)
         }
     }
+}
+
+/// The error and its causes on one line, leaving out causes whose text the
+/// message before already contains (library errors quote their source).
+fn one_line(e: &anyhow::Error) -> String {
+    let mut out = String::new();
+    for cause in e.chain() {
+        let msg = cause.to_string();
+        if !out.contains(&msg) {
+            if !out.is_empty() {
+                out.push_str(": ");
+            }
+            out.push_str(&msg);
+        }
+    }
+    out
+}
+
+fn run_info(args: InfoArgs) -> Result<ExitCode> {
+    let loaded = scanlux_scene::Scene::load(&args.scene)?;
+    let report = scanlux_scene::SceneReport::from_loaded(&loaded);
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+    } else {
+        print!("{report}");
+    }
+    Ok(ExitCode::SUCCESS)
 }
 
 fn run_diff(args: DiffArgs) -> Result<ExitCode> {

@@ -306,3 +306,20 @@ fn bad_csv_row_is_an_error_with_its_row_number() {
     );
     assert!(o.stdout.is_empty(), "no partial CSV on stdout");
 }
+
+#[test]
+fn info_reports_the_lamps_with_their_flux() {
+    let o = scanlux(&["info", FIG, "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(r["geometry"]["faces"].as_u64(), Some(5));
+    let text = String::from_utf8(scanlux(&["info", FIG]).stdout).unwrap();
+    // Closed-form fluxes: 2π·200 (eq. 7.6 curve) and the spot's
+    // 2π·900·[(1 − cos 20°) + (cos 20° − cos 35°)/3].
+    assert!(text.contains("1256.6 lm"), "{text}");
+    assert!(text.contains("568.2 lm"), "{text}");
+    let o = scanlux(&["info", "missing.toml"]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(e.contains("missing.toml") && e.lines().count() == 1, "{e}");
+}
