@@ -30,6 +30,7 @@ pub(crate) fn parse_gltf(
         path: path.to_path_buf(),
         message,
     };
+    check_glb_header(bytes).map_err(&err)?;
     let gltf = gltf::Gltf::from_slice_without_validation(bytes).map_err(|e| err(e.to_string()))?;
     let gltf::Gltf { document, blob } = gltf;
     check_accessor_indices(document.as_json()).map_err(&err)?;
@@ -219,9 +220,37 @@ fn check_accessor_indices(root: &gltf::json::Root) -> Result<(), String> {
     Ok(())
 }
 
+/// Size of the GLB file header (magic, version, length), bytes.
+const GLB_HEADER_BYTES: usize = 12;
+
+/// The gltf crate subtracts the header size from a GLB's length field
+/// without checking it (an overflow panic in debug builds): reject a length
+/// field shorter than the header first.
+fn check_glb_header(bytes: &[u8]) -> Result<(), String> {
+    if !bytes.starts_with(b"glTF") {
+        return Ok(());
+    }
+    let Some(field) = bytes.get(8..GLB_HEADER_BYTES) else {
+        return Err(format!(
+            "the GLB header is cut short ({} of {GLB_HEADER_BYTES} bytes); the file is truncated, re-export it",
+            bytes.len()
+        ));
+    };
+    let length = u32::from_le_bytes([field[0], field[1], field[2], field[3]]);
+    if (length as usize) < GLB_HEADER_BYTES {
+        return Err(format!(
+            "the GLB header's length field is {length}, less than the {GLB_HEADER_BYTES}-byte header itself; the file is corrupt, re-export it"
+        ));
+    }
+    Ok(())
+}
+
 /// Positions must be VEC3 of f32 and indices scalars of u8/u16/u32, dense
-/// (not sparse), with a byte stride no smaller than one element: the gltf
-/// crate's readers assume all of this.
+/// (not sparse), with a byte stride no smaller than one element, at least one
+/// element, and every byte they read inside their buffer view and the view
+/// inside its buffer: the gltf crate's readers assume all of this (they
+/// compute `offset + stride × (count − 1) + size` unchecked, which overflows
+/// and panics in debug builds on a count of 0 or a huge offset).
 fn check_primitive_accessors(primitive: &gltf::Primitive<'_>) -> Result<(), String> {
     use gltf::accessor::{DataType, Dimensions};
     let dense = |a: &gltf::Accessor<'_>, what: &str| -> Result<(), String> {
@@ -239,6 +268,9 @@ fn check_primitive_accessors(primitive: &gltf::Primitive<'_>) -> Result<(), Stri
                 a.index(),
                 a.size()
             ));
+        }
+        if let Some(view) = a.view() {
+            check_ranges(a, &view, what)?;
         }
         Ok(())
     };
@@ -260,7 +292,61 @@ fn check_primitive_accessors(primitive: &gltf::Primitive<'_>) -> Result<(), Stri
                 a.index()
             ));
         }
+        if a.view().is_none() {
+            return Err(format!(
+                "index accessor {} has no bufferView (all indices 0); give it one or drop `indices`",
+                a.index()
+            ));
+        }
         dense(&a, "index")?;
+    }
+    Ok(())
+}
+
+/// The accessor `a` reads `offset + stride × (count − 1) + size` bytes of
+/// `view`, which must hold them, and `view` must lie inside its buffer (the
+/// declared `byteLength`; loading the buffers checked the data is that long).
+fn check_ranges(
+    a: &gltf::Accessor<'_>,
+    view: &gltf::buffer::View<'_>,
+    what: &str,
+) -> Result<(), String> {
+    let (count, size, offset) = (a.count(), a.size(), a.offset());
+    if count == 0 {
+        return Err(format!(
+            "{what} accessor {}: count is 0; an accessor needs at least one element",
+            a.index()
+        ));
+    }
+    let stride = view.stride().unwrap_or(size);
+    let end = stride
+        .checked_mul(count - 1)
+        .and_then(|x| x.checked_add(size))
+        .and_then(|x| x.checked_add(offset));
+    if end.is_none_or(|e| e > view.length()) {
+        return Err(format!(
+            "{what} accessor {}: {count} elements of {size} bytes (stride {stride}) from byte {offset} \
+             run past the {} bytes of buffer view {}; fix the accessor's count or byteOffset",
+            a.index(),
+            view.length(),
+            view.index()
+        ));
+    }
+    let buffer = view.buffer();
+    if view
+        .offset()
+        .checked_add(view.length())
+        .is_none_or(|e| e > buffer.length())
+    {
+        return Err(format!(
+            "buffer view {}: {} bytes from byte {} run past the {} bytes of buffer {}; \
+             fix the view's byteOffset or byteLength",
+            view.index(),
+            view.length(),
+            view.offset(),
+            buffer.length(),
+            buffer.index()
+        ));
     }
     Ok(())
 }

@@ -189,3 +189,90 @@ fn bad_table_step_and_negative_scale_are_invalid() {
     );
     has(&t, &["scale"]);
 }
+
+/// A one-triangle glTF whose accessor and buffer-view fields are replaced:
+/// `accessor` and `view` are JSON objects, the 36-byte buffer `tri.bin` is
+/// written next to it.
+fn gltf_case(accessor: &str, view: &str) -> Result<(), SceneError> {
+    let d = tempfile::tempdir().unwrap();
+    let mut bin = Vec::new();
+    for c in [0.0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0] {
+        bin.extend_from_slice(&c.to_le_bytes());
+    }
+    std::fs::write(d.path().join("tri.bin"), &bin).unwrap();
+    let json = format!(
+        r#"{{"asset":{{"version":"2.0"}},"scene":0,"scenes":[{{"nodes":[0]}}],"nodes":[{{"mesh":0}}],"meshes":[{{"primitives":[{{"attributes":{{"POSITION":0}}}}]}}],"accessors":[{accessor}],"bufferViews":[{view}],"buffers":[{{"byteLength":36,"uri":"tri.bin"}}]}}"#
+    );
+    std::fs::write(d.path().join("m.gltf"), json).unwrap();
+    gltf_scene(d.path(), "m.gltf")
+}
+
+fn gltf_scene(dir: &std::path::Path, name: &str) -> Result<(), SceneError> {
+    let toml = format!(
+        "[scene]\ngeometry = \"{name}\"\n[[light]]\nkind = \"point\"\nposition = [1, 2, 1]\nintensity = 1.0\n"
+    );
+    Scene::from_toml_str(&toml, &dir.join("s.toml")).map(|_| ())
+}
+
+const GOOD_ACCESSOR: &str =
+    r#"{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}"#;
+const GOOD_VIEW: &str = r#"{"buffer":0,"byteLength":36}"#;
+
+#[test]
+fn hand_made_triangle_gltf_loads() {
+    gltf_case(GOOD_ACCESSOR, GOOD_VIEW).unwrap();
+}
+
+#[test]
+fn gltf_accessor_and_view_ranges_are_checked_before_reading() {
+    // Each of these made the gltf crate's reader overflow `usize` (a panic
+    // in debug builds) or slice past its data.
+    let cases = [
+        (
+            r#"{"bufferView":0,"componentType":5126,"count":0,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}"#,
+            GOOD_VIEW,
+            "count",
+        ),
+        (
+            r#"{"bufferView":0,"componentType":5126,"count":18446744073709551615,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}"#,
+            GOOD_VIEW,
+            "accessor 0",
+        ),
+        (
+            r#"{"bufferView":0,"byteOffset":18446744073709551600,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}"#,
+            GOOD_VIEW,
+            "accessor 0",
+        ),
+        (
+            GOOD_ACCESSOR,
+            r#"{"buffer":0,"byteOffset":18446744073709551600,"byteLength":36}"#,
+            "buffer view 0",
+        ),
+        (
+            r#"{"bufferView":0,"componentType":5126,"count":4,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}"#,
+            GOOD_VIEW,
+            "accessor 0",
+        ),
+    ];
+    for (accessor, view, part) in cases {
+        let e = gltf_case(accessor, view).expect_err(accessor);
+        let t = e.to_string();
+        assert!(matches!(e, SceneError::Gltf { .. }), "{t}");
+        has(&t, &["m.gltf", part]);
+    }
+}
+
+#[test]
+fn glb_with_a_short_length_field_is_an_error() {
+    // The gltf crate subtracts the 12-byte header from the length field
+    // without checking it (a panic in debug builds).
+    let d = tempfile::tempdir().unwrap();
+    let mut glb = b"glTF".to_vec();
+    glb.extend_from_slice(&2u32.to_le_bytes());
+    glb.extend_from_slice(&4u32.to_le_bytes());
+    std::fs::write(d.path().join("m.glb"), &glb).unwrap();
+    let e = gltf_scene(d.path(), "m.glb").unwrap_err();
+    let t = e.to_string();
+    assert!(matches!(e, SceneError::Gltf { .. }), "{t}");
+    has(&t, &["m.glb", "length"]);
+}

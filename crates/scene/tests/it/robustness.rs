@@ -150,17 +150,23 @@ proptest! {
     }
 
     #[test]
-    fn mutated_obj_and_gltf_never_panic(edits in prop::collection::vec(edit(), 1..6), which in 0usize..2) {
-        let (name, base) = [
-            ("m.obj", read(fixtures_dir().join("table_room.obj"))),
-            ("m.gltf", read(fixtures_dir().join("table_room.gltf"))),
-        ][which].clone();
-        let bytes = apply(&base, &edits);
+    fn mutated_obj_and_gltf_never_panic(edits in prop::collection::vec(edit(), 1..6), which in 0usize..4) {
+        // (geometry file, the file that is mutated): OBJ, glTF JSON, GLB
+        // (header, chunk headers, JSON and BIN), and the glTF's .bin buffer.
+        let (name, mutated) = [
+            ("m.obj", "table_room.obj"),
+            ("table_room.gltf", "table_room.gltf"),
+            ("m.glb", "table_room.glb"),
+            ("table_room.gltf", "table_room.bin"),
+        ][which];
+        let bytes = apply(&read(fixtures_dir().join(mutated)), &edits);
         guarded("geometry", move || {
             let d = tempfile::tempdir().unwrap();
-            std::fs::write(d.path().join(name), &bytes).unwrap();
-            std::fs::copy(fixtures_dir().join("rooms.mtl"), d.path().join("rooms.mtl")).unwrap();
-            std::fs::copy(fixtures_dir().join("table_room.bin"), d.path().join("table_room.bin")).unwrap();
+            for f in ["rooms.mtl", "table_room.gltf", "table_room.bin"] {
+                std::fs::copy(fixtures_dir().join(f), d.path().join(f)).unwrap();
+            }
+            let target = if mutated == "table_room.bin" { mutated } else { name };
+            std::fs::write(d.path().join(target), &bytes).unwrap();
             let toml = format!("[scene]\ngeometry = \"{name}\"\n[[light]]\nkind = \"point\"\nposition = [1, 2, 1]\nintensity = 1.0\n");
             let _ = Scene::from_toml_str(&toml, &d.path().join("s.toml"));
         })?;
