@@ -24,9 +24,14 @@ use crate::volume::ConvexVolume;
 const BINS: usize = 16;
 /// Largest leaf.
 const MAX_LEAF: usize = 4;
-/// Traversal stack depth; the SAH build with binning stays far below it
-/// (depth ≈ 2·log2(n) for scenes of millions of primitives).
+/// Traversal stack depth (an inner node pushes one entry beyond its depth).
 const STACK: usize = 96;
+/// Below this depth the build stops using SAH and splits at the centroid
+/// median, so the tree is at most `SAH_MAX_DEPTH + log2(n)` deep whatever
+/// the geometry: at most 48 + 32 < [`STACK`] for up to 2³² primitives.
+/// (Binned SAH alone peels a few primitives per level off geometrically
+/// spaced clutter and grew 131 levels deep on 2000 boxes at 1.2^i.)
+const SAH_MAX_DEPTH: usize = 48;
 
 /// One node, 32 bytes: its box in f32 rounded outward (so it still holds
 /// everything the f64 box holds), and either (right child, 0) or (first
@@ -126,21 +131,23 @@ impl Bvh {
         };
         let mut order = Vec::with_capacity(items.len());
         if !items.is_empty() {
-            bvh.build_node(&mut items, &mut order);
+            bvh.build_node(&mut items, &mut order, 0);
         }
         (bvh, order)
     }
 
-    fn build_node(&mut self, items: &mut [BuildItem], order: &mut Vec<u32>) -> usize {
+    fn build_node(&mut self, items: &mut [BuildItem], order: &mut Vec<u32>, depth: usize) -> usize {
         let bounds = items
             .iter()
             .fold(Bounds3::EMPTY, |b, it| b.union(it.bounds));
         let node = self.nodes.len();
         self.nodes.push(Node::new(&bounds));
-        let split = if items.len() > MAX_LEAF {
-            sah_split(items, &bounds)
-        } else {
+        let split = if items.len() <= MAX_LEAF {
             None
+        } else if depth >= SAH_MAX_DEPTH {
+            Some(median_split(items))
+        } else {
+            sah_split(items, &bounds)
         };
         match split {
             None => {
@@ -150,8 +157,8 @@ impl Bvh {
             }
             Some(mid) => {
                 let (left, right) = items.split_at_mut(mid);
-                self.build_node(left, order);
-                let r = self.build_node(right, order);
+                self.build_node(left, order, depth + 1);
+                let r = self.build_node(right, order, depth + 1);
                 self.nodes[node].first = r as u32;
             }
         }
@@ -226,6 +233,24 @@ impl Bvh {
     pub fn node_count(&self) -> usize {
         self.nodes.len()
     }
+
+    /// Depth of the tree (1 for a lone leaf).
+    #[cfg(test)]
+    pub fn depth(&self) -> usize {
+        fn walk(nodes: &[Node], i: usize) -> usize {
+            let n = &nodes[i];
+            if n.count > 0 {
+                1
+            } else {
+                1 + walk(nodes, i + 1).max(walk(nodes, n.first as usize))
+            }
+        }
+        if self.nodes.is_empty() {
+            0
+        } else {
+            walk(&self.nodes, 0)
+        }
+    }
 }
 
 /// Slab test of the segment `p + t·d`, `t ∈ [0, 1]`, given `inv = 1/d`
@@ -252,6 +277,18 @@ fn segment_meets_box(p: DVec3, inv: DVec3, b: &Bounds3) -> bool {
         t_end = t_end.min(h);
     }
     t0 <= t_end
+}
+
+/// Splits `items` in halves at the centroid median along the centroids'
+/// widest axis (reorders them); returns the size of the first half.
+fn median_split(items: &mut [BuildItem]) -> usize {
+    let cb = items
+        .iter()
+        .fold(Bounds3::EMPTY, |b, it| b.include(it.centroid));
+    let axis = cb.extent().max_position();
+    let mid = items.len() / 2;
+    items.select_nth_unstable_by(mid, |a, b| a.centroid[axis].total_cmp(&b.centroid[axis]));
+    mid
 }
 
 /// Binned SAH split of `items` (reorders them); `None` when a leaf is cheaper.
@@ -349,6 +386,38 @@ mod tests {
         assert!(!segment_meets_box(p, DVec3::new(0.5, 0.0, 0.0).recip(), &b));
         let q = DVec3::new(-1.0, 2.0, 0.5);
         assert!(!segment_meets_box(q, DVec3::new(3.0, 0.0, 0.0).recip(), &b));
+    }
+
+    #[test]
+    fn geometric_spacing_keeps_the_tree_within_the_traversal_stack() {
+        // Centroids at 1.2^i: every binned SAH split peels off only the few
+        // largest, so without a depth bound the tree is ~n/3 deep and
+        // traversal overran its fixed stack (an index panic).
+        let boxes: Vec<Bounds3> = (0..2000)
+            .map(|i| {
+                let x = 1.2f64.powi(i);
+                Bounds3::from_points([DVec3::new(x, 0.0, 0.0), DVec3::new(x, 1.0, 1.0)])
+            })
+            .collect();
+        let (bvh, order) = Bvh::build(&boxes, 0.0);
+        assert!(bvh.depth() < STACK, "depth {}", bvh.depth());
+        let mut seen = vec![false; boxes.len()];
+        let end = 1.2f64.powi(2000);
+        bvh.any_on_segment(DVec3::new(-1.0, 0.5, 0.5), DVec3::new(end, 0.0, 0.0), |k| {
+            seen[order[k as usize] as usize] = true;
+            false
+        });
+        assert!(seen.iter().all(|&s| s));
+        let volume = ConvexVolume::from_points(
+            &[
+                DVec3::new(-1.0, -1.0, -1.0),
+                DVec3::new(2.0 * end, 2.0, 2.0),
+            ],
+            0.0,
+        );
+        let mut count = 0;
+        bvh.for_each_in_volume(&volume, |_| count += 1);
+        assert_eq!(count, boxes.len());
     }
 
     #[test]
