@@ -18,9 +18,9 @@
 //!   (area sources) those on or behind the source's plane. A face with none
 //!   never runs a shadow test.
 //!
-//! A query whose receiver is not on its face's plan (normal on the other
-//! side, point not on the face within the tolerance) falls back to the unplanned path, so
-//! a plan can never change an answer, only skip work.
+//! A query whose receiver is not on its face's plan (a normal other than the
+//! planned one, point not on the face within the tolerance) falls back to
+//! the unplanned path, so a plan can never change an answer, only skip work.
 
 use rayon::prelude::*;
 use scanlux_geom::{DVec3, polygon};
@@ -30,6 +30,18 @@ use crate::linear;
 use crate::occluders::Occluders;
 use crate::source::{LitCone, SourceGeometry, VisiblePart};
 use crate::stats::{PlanStats, QueryCounters};
+
+/// Largest distance between a query's unit normal and the face's planned
+/// unit normal for the plan to answer it.
+///
+/// Reason: the plan's decisions (source behind the face, the front part of a
+/// crossed source, the hull that bounds the candidates) hold for the planned
+/// receiver plane only; a receiver normal tilted by θ moves that plane by
+/// θ·r at distance r, and lights sources the plan found unlit. 1e-12 admits
+/// the same normal renormalized or recomputed (a few ulps) and keeps the
+/// tilt's effect (1e-12·r) below the plan's coincidence tolerance (1e-9 of
+/// the coordinate scale); any other normal takes the unplanned path.
+const NORMAL_MATCH: f64 = 1e-12;
 
 /// Candidate lists longer than this are not scanned per query; the query
 /// asks the BVH for the primitives near its own light triangle or pyramid
@@ -143,8 +155,9 @@ impl<'a> SourcePlan<'a> {
         }
     }
 
-    /// The part of the source seen from `p` on face `face` with normal `n`
-    /// (the face's planned side). Same answer as
+    /// The part of the source seen from `p` on face `face` with unit normal
+    /// `n` (the face's planned normal; any other normal, e.g. the other side
+    /// or a tilted probe, is answered by the unplanned path). Same answer as
     /// [`Occluders::visible_part`] with `ignore = Some(face)`, except that
     /// a face outside a point source's lit cone is reported dark (no light
     /// arrives there, whatever the geometry).
@@ -166,7 +179,7 @@ impl<'a> SourcePlan<'a> {
         else {
             return fallback();
         };
-        if normal.dot(n) <= 0.0 || !occ.face_contains(face, p, *tol) {
+        if (*normal - n).length() > NORMAL_MATCH || !occ.face_contains(face, p, *tol) {
             return fallback();
         }
         match status {

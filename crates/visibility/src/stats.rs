@@ -39,7 +39,7 @@ pub struct PlanStats {
     pub queries_umbra: u64,
     /// Queries that ran the exact interval or polygon computation.
     pub queries_exact: u64,
-    /// Queries not on their face's plan (other side, point not on the
+    /// Queries not on their face's plan (another normal, point not on the
     /// face) and answered by the unplanned path.
     pub queries_fallback: u64,
 }

@@ -205,3 +205,35 @@ fn plans_do_not_depend_on_the_thread_count() {
     };
     assert_eq!(run(1), run(2));
 }
+
+#[test]
+fn a_tilted_receiver_normal_is_not_answered_from_the_face_plan() {
+    // A floor square (normal +y) and a point source just below the floor's
+    // plane, far to the side: the plan finds the face unlit. A receiver on
+    // the floor whose normal leans toward the source does see it (there is
+    // no occluder); the plan must not answer it as its face.
+    let floor = vec![
+        DVec3::new(0.0, 0.0, 0.0),
+        DVec3::new(0.0, 0.0, 1.0),
+        DVec3::new(1.0, 0.0, 1.0),
+        DVec3::new(1.0, 0.0, 0.0),
+    ];
+    let occ = Occluders::new(vec![floor]);
+    let sources = [
+        SourceGeometry::Point(DVec3::new(5.0, -0.1, 0.5)),
+        SourceGeometry::Linear {
+            a: DVec3::new(5.0, -0.1, 0.0),
+            b: DVec3::new(5.0, -0.1, 1.0),
+        },
+    ];
+    let p = DVec3::new(0.5, 0.0, 0.5);
+    let n = DVec3::new(0.5, 1.0, 0.0).normalize();
+    for source in sources {
+        let plan = SourcePlan::new(&occ, source.clone(), &[DVec3::Y], None);
+        assert!(plan.face_unlit(0));
+        let planned = plan.visible_part(0, p, n);
+        let direct = occ.visible_part(p, n, &source, Some(0));
+        assert!(!direct.is_dark(), "{source:?}");
+        assert_same(&planned, &direct, &format!("{source:?}"));
+    }
+}
