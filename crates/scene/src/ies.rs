@@ -137,10 +137,7 @@ pub fn parse_ies(path: &Path, bytes: &[u8]) -> Result<PhotometricFile, SceneErro
         line,
         message,
     };
-    let Some(tilt_at) = lines
-        .iter()
-        .position(|l| l.trim_start().to_ascii_uppercase().starts_with("TILT"))
-    else {
+    let Some(tilt_at) = lines.iter().position(|l| is_tilt_line(l)) else {
         return Err(err(
             lines.len(),
             "no TILT= line found; an IES file needs TILT=NONE (or TILT=INCLUDE) after its keyword lines"
@@ -327,6 +324,15 @@ pub fn parse_ies(path: &Path, bytes: &[u8]) -> Result<PhotometricFile, SceneErro
     })
 }
 
+/// Is this the `TILT=` line? `TILT`, optional blanks, then `=` (any case):
+/// a free-text label line of an untagged 1986 file such as "Tilted lamp"
+/// is not.
+fn is_tilt_line(line: &str) -> bool {
+    let t = line.trim_start();
+    t.get(..4).is_some_and(|w| w.eq_ignore_ascii_case("TILT"))
+        && t[4..].trim_start().starts_with('=')
+}
+
 type Planes = (Vec<f64>, Vec<Vec<f64>>);
 
 /// C angles, γ angles, `candela[c][g]`.
@@ -506,6 +512,14 @@ mod tests {
         assert_eq!(f.c_deg, vec![0.0, 90.0, 180.0, 270.0]);
         let v: Vec<f64> = f.candela.iter().map(|r| r[0]).collect();
         assert_eq!(v, vec![2.0, 1.0, 2.0, 3.0]);
+    }
+
+    #[test]
+    fn a_label_line_starting_with_tilt_is_not_the_tilt_line() {
+        let f = parse(&SYM.replace("IESNA:LM-63-2002\n[TEST] t\n", "Tilted track head\n")).unwrap();
+        assert_eq!(f.version, "LM-63-1986");
+        assert_eq!(f.candela, vec![vec![100.0, 50.0, 0.0]]);
+        assert!(is_tilt_line(" tilt = none") && !is_tilt_line("TILTED") && !is_tilt_line("TIL"));
     }
 
     #[test]
