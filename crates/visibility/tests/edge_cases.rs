@@ -165,7 +165,7 @@ fn receiver_on_the_occluders_edge_and_coplanar_with_its_base() {
             &occ.linear_visible_intervals(p, N, A, B, None),
             &[(0.0, 0.5)],
         );
-        assert!((visible_area(&occ, p, N) - 2.0).abs() <= 1e-9);
+        assert!((visible_area(&occ, p, N) - 2.0).abs() <= EXACT);
     }
     // A plate through P (its edge at P, tilted): a plane through the
     // receiver can only hold rays, never cross them, so it hides nothing.

@@ -15,6 +15,14 @@ use scanlux_visibility::{LightPlan, Occluders};
 const SAMPLES: usize = 100_000;
 /// Relative agreement where the oracle resolves every feature.
 const EXACT_REL: f64 = 1e-9;
+/// Largest relative error (to the unshadowed E) allowed where the oracle's
+/// samples missed a feature: a missed interval is shorter than 2/SAMPLES =
+/// 2e-5 of the source, and 1e-3 lets it carry 50× its length share of E
+/// (the integrand peaks where the source passes nearest P).
+const UNRESOLVED_REL: f64 = 1e-3;
+/// Two routes to the same closed forms (planned vs unplanned visibility, the
+/// exact analytic shadow vs the computed one): only rounding may differ.
+const SAME_REL: f64 = 1e-12;
 
 #[test]
 fn linear_illuminance_matches_quadrature_over_sampled_visibility() {
@@ -54,7 +62,7 @@ fn linear_illuminance_matches_quadrature_over_sampled_visibility() {
                 shortest_feature(&my_iv) < 2.0 / SAMPLES as f64,
                 "scene {k}: E {mine} vs oracle {oracle} (rel {rel:e})"
             );
-            assert!(rel < 1e-3, "scene {k}: rel {rel:e}");
+            assert!(rel < UNRESOLVED_REL, "scene {k}: rel {rel:e}");
             unresolved += 1;
         } else {
             worst = worst.max(rel);
@@ -228,7 +236,7 @@ fn light_plans_give_the_unplanned_illuminance_in_a_room() {
             let planned = plan.illuminance(face, p, n);
             let unplanned = occ.visible_illuminance(p, n, &light, Some(face));
             assert!(
-                (planned - unplanned).abs() <= 1e-12 * unplanned.max(1e-300),
+                (planned - unplanned).abs() <= SAME_REL * unplanned.max(f64::MIN_POSITIVE),
                 "{light:?} face {face}: planned {planned} vs {unplanned}"
             );
             assert!(planned.is_finite() && planned >= 0.0);
@@ -314,7 +322,7 @@ fn single_triangle_shadow_matches_its_central_projection_exactly() {
         let scale = std::f64::consts::PI * ls;
         let err = (mine - oracle).abs() / scale;
         assert!(
-            err <= 1e-12,
+            err <= SAME_REL,
             "E {mine} vs exact {oracle} (rel to πLs {err:e})"
         );
         worst = worst.max(err);

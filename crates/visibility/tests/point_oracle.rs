@@ -7,6 +7,15 @@ use common::*;
 use scanlux_geom::{DVec3, polygon};
 use scanlux_visibility::{Acceleration, Occluders};
 
+/// Visible length (fraction of the source) of the same scene at the origin
+/// and shifted by 1e5 m: coordinates of 1e5 m carry ≈ 1.5e-11 m of rounding,
+/// so parameters agree to about that over a 2 m source; 1e-8 leaves room for
+/// the rounding of the chord and clipping arithmetic.
+const OFFSET_LENGTH: f64 = 1e-8;
+/// Visible area (m²) of a 1 m² source in the same two scenes: the same
+/// rounding on every piece's vertices, times the pieces' perimeter.
+const OFFSET_AREA_M2: f64 = 1e-7;
+
 #[test]
 fn random_segments_match_brute_force_ray_casts() {
     let mut rng = Rng::new(31337);
@@ -79,12 +88,10 @@ fn answers_survive_coordinates_offset_by_1e5_metres() {
             b + offset,
             None,
         ));
-        // Coordinates of 1e5 m carry ≈ 1.5e-11 m of rounding: parameters
-        // agree to about that over a 2 m source.
-        assert!((l0 - l1).abs() < 1e-8, "{l0} vs {l1}");
+        assert!((l0 - l1).abs() < OFFSET_LENGTH, "{l0} vs {l1}");
         let a0 = area(&here.area_visible_pieces(p, n, &source, None));
         let a1 = area(&there.area_visible_pieces(p + offset, n, &source_there, None));
-        assert!((a0 - a1).abs() < 1e-7, "{a0} vs {a1}");
+        assert!((a0 - a1).abs() < OFFSET_AREA_M2, "{a0} vs {a1}");
         let s = DVec3::new(0.1, 2.0, 0.2);
         assert_eq!(
             here.point_visible(p, n, s, None),
