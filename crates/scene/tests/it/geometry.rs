@@ -18,6 +18,25 @@ use crate::generate::{
 /// any geometric feature of the fixtures (5 cm table legs).
 const F32_TOLERANCE_M: f64 = 1e-5;
 
+/// Per-material area (m²) of the same room from OBJ (f64) and glTF (f32):
+/// each face's area moves by about its perimeter × [`F32_TOLERANCE_M`];
+/// the walls total ≈ 60 m of edges, so 1e-4 m² bounds it with room to spare.
+const F32_AREA_TOLERANCE_M2: f64 = 1e-4;
+
+/// Intensities (cd) the glTF gives as exact f32 values, compared after the
+/// f64 kernels: only rounding of a few operations.
+const CD_ROUNDING: f64 = 1e-9;
+
+/// Spot intensities (cd) off the axis: the spot's axis comes from f32 node
+/// rotations (≈ 1e-7 rad of error), and the smooth falloff's slope at 25° is
+/// ≈ 3000 cd/rad for this 500 cd spot: ≈ 3e-4 cd, bounded by 1e-3 cd.
+const SPOT_FALLOFF_CD: f64 = 1e-3;
+
+/// Spot flux, relative: the cone angles are stored as f32 radians (relative
+/// rounding 6e-8), which the closed-form flux passes on scaled by at most
+/// a few.
+const SPOT_FLUX_REL: f64 = 1e-6;
+
 /// f32 reflectances (glTF baseColorFactor) carry ≤ 6e-8 rounding.
 const F32_RHO_TOLERANCE: f64 = 1e-6;
 
@@ -143,7 +162,10 @@ fn same_room_as_obj_and_gltf_gives_the_same_model() {
     };
     for ((na, aa), (nb, ab)) in per_material(&quads).iter().zip(per_material(&gltf).iter()) {
         assert_eq!(na, nb);
-        assert!((aa - ab).abs() < 1e-4, "{na}: {aa} vs {ab}");
+        assert!(
+            (aa - ab).abs() < F32_AREA_TOLERANCE_M2,
+            "{na}: {aa} vs {ab}"
+        );
     }
     assert!((quads.bounds().min - gltf.bounds().min).length() < F32_TOLERANCE_M);
     assert!((quads.bounds().max - gltf.bounds().max).length() < F32_TOLERANCE_M);
@@ -190,9 +212,9 @@ fn gltf_point_and_spot_lights_follow_their_nodes() {
         DVec3::NEG_Y,
         DVec3::new(1.0, 2.0, 3.0).normalize(),
     ] {
-        assert!((p.intensity_toward(d) - pi).abs() < 1e-9);
+        assert!((p.intensity_toward(d) - pi).abs() < CD_ROUNDING);
     }
-    assert!((p.flux() - 4.0 * PI * pi).abs() < 1e-9);
+    assert!((p.flux() - 4.0 * PI * pi).abs() < CD_ROUNDING);
     let Light::Point(s) = &spot.light else {
         panic!()
     };
@@ -203,21 +225,21 @@ fn gltf_point_and_spot_lights_follow_their_nodes() {
         "{}",
         s.axis()
     );
-    assert!((s.intensity_toward(DVec3::NEG_Y) - si).abs() < 1e-6);
+    assert!((s.intensity_toward(DVec3::NEG_Y) - si).abs() < CD_ROUNDING);
     let tilt = |deg: f64| {
         let t = deg.to_radians();
         DVec3::new(t.sin(), -t.cos(), 0.0)
     };
-    assert!((s.intensity_toward(tilt(inner - 1.0)) - si).abs() < 1e-6);
+    assert!((s.intensity_toward(tilt(inner - 1.0)) - si).abs() < CD_ROUNDING);
     assert_eq!(s.intensity_toward(tilt(outer + 1.0)), 0.0);
     let (ci, co) = (inner.to_radians().cos(), outer.to_radians().cos());
     let t = (tilt(25.0).dot(DVec3::NEG_Y) - co) / (ci - co);
     assert!(
-        (s.intensity_toward(tilt(25.0)) - si * t * t).abs() < 1e-3,
+        (s.intensity_toward(tilt(25.0)) - si * t * t).abs() < SPOT_FALLOFF_CD,
         "glTF smooth falloff"
     );
     let flux = 2.0 * PI * si * ((1.0 - ci) + (ci - co) / 3.0);
-    assert!((s.flux() - flux).abs() < 1e-3 * flux);
+    assert!((s.flux() - flux).abs() < SPOT_FLUX_REL * flux);
 }
 
 #[test]
