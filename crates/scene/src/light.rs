@@ -615,7 +615,10 @@ pub(crate) fn lights_from_gltf(
         let err = |e: scanlux_photometry::PhotometryError| SceneError::Light {
             path: file.to_path_buf(),
             name: l.name.clone(),
-            message: e.to_string(),
+            message: format!(
+                "{e}; fix this KHR_lights_punctual light (on node {}) or its node's transform",
+                l.node
+            ),
         };
         if l.range.is_some() {
             warnings.push(LoadWarning::new(
@@ -628,7 +631,10 @@ pub(crate) fn lights_from_gltf(
             return Err(SceneError::Light {
                 path: file.to_path_buf(),
                 name: l.name.clone(),
-                message: format!("color {:?} has a negative or non-finite channel", l.color),
+                message: format!(
+                    "color {:?} (node {}) has a negative or non-finite channel; give three numbers ≥ 0",
+                    l.color, l.node
+                ),
             });
         }
         let (light, label): (Light, Option<String>) = match l.kind {

@@ -276,3 +276,23 @@ fn glb_with_a_short_length_field_is_an_error() {
     assert!(matches!(e, SceneError::Gltf { .. }), "{t}");
     has(&t, &["m.glb", "length"]);
 }
+
+#[test]
+fn invalid_gltf_spot_names_light_node_and_remedy() {
+    // outerConeAngle below innerConeAngle: the spot cannot be built.
+    let d = tempfile::tempdir().unwrap();
+    let json = r#"{"asset":{"version":"2.0"},"extensionsUsed":["KHR_lights_punctual"],"extensions":{"KHR_lights_punctual":{"lights":[{"name":"bad spot","type":"spot","intensity":10,"spot":{"innerConeAngle":0.6,"outerConeAngle":0.3}}]}},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"extensions":{"KHR_lights_punctual":{"light":0}}}]}"#;
+    std::fs::write(d.path().join("m.gltf"), json).unwrap();
+    let e = gltf_scene(d.path(), "m.gltf").unwrap_err();
+    let t = e.to_string();
+    assert!(matches!(e, SceneError::Light { .. }), "{t}");
+    has(
+        &t,
+        &[
+            "m.gltf",
+            "bad spot",
+            "node 0",
+            "fix this KHR_lights_punctual light",
+        ],
+    );
+}
