@@ -296,3 +296,26 @@ fn invalid_gltf_spot_names_light_node_and_remedy() {
         ],
     );
 }
+
+#[test]
+fn gltf_node_with_a_missing_light_is_an_error() {
+    // The gltf crate's Node::light unwraps both the root's light list and
+    // the index; validation must reject these before it is called.
+    let d = tempfile::tempdir().unwrap();
+    for (json, what) in [
+        (
+            r#"{"asset":{"version":"2.0"},"extensionsUsed":["KHR_lights_punctual"],"extensions":{"KHR_lights_punctual":{"lights":[{"type":"point"}]}},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"extensions":{"KHR_lights_punctual":{"light":5}}}]}"#,
+            "index out of range",
+        ),
+        (
+            r#"{"asset":{"version":"2.0"},"extensionsUsed":["KHR_lights_punctual"],"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"extensions":{"KHR_lights_punctual":{"light":0}}}]}"#,
+            "no light list",
+        ),
+    ] {
+        std::fs::write(d.path().join("m.gltf"), json).unwrap();
+        let e = gltf_scene(d.path(), "m.gltf").expect_err(what);
+        let t = e.to_string();
+        assert!(matches!(e, SceneError::Gltf { .. }), "{what}: {t}");
+        has(&t, &["m.gltf"]);
+    }
+}
