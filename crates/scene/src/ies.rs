@@ -194,7 +194,9 @@ pub fn parse_ies(path: &Path, bytes: &[u8]) -> Result<PhotometricFile, SceneErro
     let (lamps, lamps_line) = p.number("the number of lamps")?;
     let (lumens, lumens_line) = p.number("the lumens per lamp")?;
     let (multiplier, ml) = p.number("the candela multiplier")?;
+    let nv_line = p.tokens.items.get(p.tokens.next).map_or(0, |t| t.1);
     let nv = p.count("the number of vertical angles")?;
+    let nh_line = p.tokens.items.get(p.tokens.next).map_or(0, |t| t.1);
     let nh = p.count("the number of horizontal angles")?;
     let (ptype, tl) = p.number("the photometric type")?;
     let (units, ul) = p.number("the units type")?;
@@ -227,6 +229,21 @@ pub fn parse_ies(path: &Path, bytes: &[u8]) -> Result<PhotometricFile, SceneErro
             ));
         }
     };
+    // The polar (γ) angles of the table: vertical for type C, horizontal
+    // for type B (γ = 90° − H); interpolation needs two of them.
+    let (polar_count, polar_what, polar_line) = match photometric_type {
+        PhotometricType::C => (nv, "vertical", nv_line),
+        PhotometricType::B => (nh, "horizontal", nh_line),
+    };
+    if polar_count < 2 {
+        return Err(p.err(
+            polar_line,
+            format!(
+                "{polar_count} {polar_what} angle: the intensity table needs at least 2 to interpolate between; \
+                 give the file's full angle list"
+            ),
+        ));
+    }
     if units != 1.0 && units != 2.0 {
         return Err(p.err(
             ul,
@@ -506,7 +523,7 @@ mod tests {
     #[test]
     fn ninety_to_270_symmetry_mirrors_across_that_plane() {
         let f = parse(
-            "IESNA:LM-63-2002\nTILT=NONE\n1 -1 1 1 3 1 2 0 0 0\n1 1 1\n0\n90 180 270\n1\n2\n3\n",
+            "IESNA:LM-63-2002\nTILT=NONE\n1 -1 1 2 3 1 2 0 0 0\n1 1 1\n0 90\n90 180 270\n1 0\n2 0\n3 0\n",
         )
         .unwrap();
         assert_eq!(f.c_deg, vec![0.0, 90.0, 180.0, 270.0]);
@@ -540,6 +557,13 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("increase"), "{e}");
+        let e = parse(
+            &SYM.replace("1 1000 2 3 1", "1 1000 2 1 1")
+                .replace("0 45 90\n", "0\n"),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("line 4") && e.contains("at least 2"), "{e}");
         let e = parse(&SYM.replace("1 1000 2 3 1", "1 1000 2 999999999 1"))
             .unwrap_err()
             .to_string();

@@ -89,7 +89,8 @@ pub fn parse_ldt(path: &Path, bytes: &[u8]) -> Result<PhotometricFile, SceneErro
     let isym = l.int(3, "Isym (symmetry indicator)", 0, 4)?;
     let mc = l.int(4, "Mc (number of C planes)", 1, MAX_LDT_ANGLES as i64)? as usize;
     let _dc = l.number(5, "Dc (C plane spacing)")?;
-    let ng = l.int(6, "Ng (intensities per C plane)", 1, MAX_LDT_ANGLES as i64)? as usize;
+    // Two γ angles at least: the table interpolates between them.
+    let ng = l.int(6, "Ng (intensities per C plane)", 2, MAX_LDT_ANGLES as i64)? as usize;
     let _dg = l.number(7, "Dg (γ spacing)")?;
     for (n, what) in [
         (8, "report number"),

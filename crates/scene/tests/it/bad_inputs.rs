@@ -319,3 +319,25 @@ fn gltf_node_with_a_missing_light_is_an_error() {
         has(&t, &["m.gltf"]);
     }
 }
+
+#[test]
+fn ies_with_one_vertical_angle_is_an_ies_error_not_a_scene_file_error() {
+    // One vertical angle: photometry's table refused it, and the error was
+    // placed at the scene file's light table ("fix the light's values").
+    let d = tempfile::tempdir().unwrap();
+    std::fs::write(
+        d.path().join("one.ies"),
+        "IESNA:LM-63-2002\nTILT=NONE\n1 -1 1 1 1 1 2 0 0 0\n1 1 10\n0\n0\n100\n",
+    )
+    .unwrap();
+    std::fs::write(
+        d.path().join("t.obj"),
+        "v 0 0 0\nv 1 0 0\nv 0 0 1\nf 1 3 2\n",
+    )
+    .unwrap();
+    let toml = "[scene]\ngeometry = \"t.obj\"\n[[light]]\nkind = \"point\"\nposition = [1, 2, 1]\ndistribution = { ies = \"one.ies\" }\n";
+    let e = Scene::from_toml_str(toml, &d.path().join("s.toml")).unwrap_err();
+    let t = e.to_string();
+    assert!(matches!(e, SceneError::Ies { line: 3, .. }), "{t}");
+    has(&t, &["one.ies", "1 vertical angle", "at least 2"]);
+}
