@@ -23,6 +23,15 @@ const TABLE_FLUX_TOLERANCE: f64 = 0.005;
 /// cd/klm → cd scaling (× 1.5 at most). 2e-3 cd covers that.
 const PRINTED_CD_TOLERANCE: f64 = 2e-3;
 
+/// Intensities (cd) of hand-written files with exact decimal values, after
+/// bilinear interpolation and the frame rotation in f64: rounding only.
+const EXACT_CD: f64 = 1e-9;
+
+/// Relations that are exact in the formulas (flux = table flux × the
+/// multiplier, header lumens × LOR, a tilt factor read off its table): f64
+/// rounding of a handful of operations.
+const EXACT_REL: f64 = 1e-12;
+
 fn asset(name: &str) -> Vec<u8> {
     std::fs::read(assets_dir().join(name)).unwrap()
 }
@@ -87,7 +96,7 @@ fn each_asset_flux_matches_its_header_and_design() {
         assert_eq!(f.is_symmetric(), name != "wallwasher.ldt", "{name}");
         let lum = f.header_luminaire_lumens.unwrap();
         assert!(
-            rel(lum, flux) < 1e-12,
+            rel(lum, flux) < EXACT_REL,
             "{name}: header lamp flux × LOR = {lum}"
         );
         assert!(
@@ -107,7 +116,7 @@ fn scene_reports_header_and_table_flux_of_each_file() {
         let p = l.photometric.as_ref().unwrap();
         let flux = l.light.flux().unwrap();
         assert!(
-            rel(flux, p.table_flux_lm * p.multiplier) < 1e-12,
+            rel(flux, p.table_flux_lm * p.multiplier) < EXACT_REL,
             "{}",
             l.name
         );
@@ -336,7 +345,10 @@ fn type_b_floodlight_aims_along_axis_with_h_to_the_right() {
     ] {
         let got = p.intensity_toward(dir(h, v));
         let want = 200.0 + h + 0.5 * v;
-        assert!((got - want).abs() < 1e-9, "H {h} V {v}: {got} vs {want}");
+        assert!(
+            (got - want).abs() < EXACT_CD,
+            "H {h} V {v}: {got} vs {want}"
+        );
     }
     assert_eq!(
         p.intensity_toward(DVec3::NEG_Z),
@@ -362,8 +374,11 @@ fn tilt_include_multiplies_by_the_installed_tilt() {
         let l = &scene.lights[0];
         let p = point(&scene, "l");
         let got = p.intensity_toward(p.axis());
-        assert!((got - 100.0 * factor).abs() < 1e-9, "axis {axis}: {got}");
-        assert!((l.photometric.as_ref().unwrap().tilt_factor.unwrap() - factor).abs() < 1e-12);
+        assert!(
+            (got - 100.0 * factor).abs() < EXACT_CD,
+            "axis {axis}: {got}"
+        );
+        assert!((l.photometric.as_ref().unwrap().tilt_factor.unwrap() - factor).abs() < EXACT_REL);
     }
 }
 
@@ -375,7 +390,7 @@ fn upward_only_ies_is_dark_below_the_horizon() {
     let p = point(&inline_scene(d.path(), text, ""), "l");
     assert_eq!(p.intensity_toward(DVec3::NEG_Y), 0.0);
     assert_eq!(p.intensity_toward(down_toward(60.0, DVec3::X)), 0.0);
-    assert!((p.intensity_toward(DVec3::Y) - 100.0).abs() < 1e-9);
+    assert!((p.intensity_toward(DVec3::Y) - 100.0).abs() < EXACT_CD);
     // Flux of the upper hemisphere only: 2π ∫ I sin γ over 90..180 > 0.
     assert!(p.flux() > 0.0 && p.flux() < 4.0 * PI * 100.0);
 }
