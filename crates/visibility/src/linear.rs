@@ -118,19 +118,24 @@ fn chord(prim: &Primitive<'_>, p: DVec3, unit: DVec3, tol: f64) -> Option<(DVec3
     if max <= tol && min >= -tol {
         return None; // coplanar with the light triangle: seen edge-on
     }
-    if min >= 0.0 || max < 0.0 {
+    if min > 0.0 || max < 0.0 {
         return None;
     }
-    // Sign rule d ≥ 0 ⇒ "above": a convex polygon changes sign exactly
-    // twice. A polygon convex only within the tolerance may change sign more
-    // often; then the crossings, sorted along the line where the two planes
-    // meet, pair up into chords and the outermost pair bounds them all (the
-    // polygon is convex within tol, so the gaps between pairs are slivers).
+    // Sign rule d ≥ 0 ⇒ "above" (d > 0 when nothing is strictly below): a
+    // convex polygon changes sign exactly twice. Vertices exactly in the
+    // plane count on the side the polygon is not, so a polygon touching the
+    // plane along an edge from either side yields that edge as its chord,
+    // as the point query counts a ray through an edge as blocked. A polygon
+    // convex only within the tolerance may change sign more often; then the
+    // crossings, sorted along the line where the two planes meet, pair up
+    // into chords and the outermost pair bounds them all (the polygon is
+    // convex within tol, so the gaps between pairs are slivers).
+    let above = |x: f64| if min < 0.0 { x >= 0.0 } else { x > 0.0 };
     let k = v.len();
     let mut ends: Vec<DVec3> = Vec::with_capacity(2);
     for i in 0..k {
         let j = (i + 1) % k;
-        if (d[i] >= 0.0) != (d[j] >= 0.0) {
+        if above(d[i]) != above(d[j]) {
             let lambda = d[i] / (d[i] - d[j]);
             ends.push(v[i] + (v[j] - v[i]) * lambda);
         }

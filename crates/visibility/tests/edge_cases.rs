@@ -401,3 +401,22 @@ fn tessellated_occluders_leave_no_cracks() {
     );
     assert!((visible_area(&occ, P, N) - 1.0).abs() <= EXACT);
 }
+
+#[test]
+fn occluder_touching_the_light_triangle_plane_hides_the_same_from_either_side() {
+    // The light triangle (P, A, B) lies in z = 0. A box standing on that
+    // plane (z ∈ [0, 1]) and its mirror image (z ∈ [−1, 0]) touch it along
+    // the edges of their faces; the rays through those edges are blocked
+    // (as point queries say), so both hide the same interval: the rays
+    // through the box's footprint x ∈ ±0.25, y ∈ [0.9, 1.1] reach the source
+    // (y = 2) at |x| ≤ 0.25·2/0.9, i.e. t = 0.5 ± 0.25/0.9.
+    let half = 0.25 / 0.9;
+    for (lo, hi) in [(0.0, 1.0), (-1.0, 0.0)] {
+        let occ = Occluders::new(box_faces(v(-0.25, 0.9, lo), v(0.25, 1.1, hi)));
+        assert_intervals(
+            &occ.linear_visible_intervals(P, N, A, B, None),
+            &[(0.0, 0.5 - half), (0.5 + half, 1.0)],
+        );
+        assert!(!occ.point_visible(P, N, v(0.0, 2.0, 0.0), None));
+    }
+}
