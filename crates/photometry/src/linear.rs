@@ -49,6 +49,7 @@ pub struct LinearSource {
     /// Unit direction A→B.
     u: DVec3,
     length: f64,
+    inv_length: f64,
     intensity: f64,
 }
 
@@ -74,6 +75,7 @@ impl LinearSource {
             d,
             u: d / length,
             length,
+            inv_length: 1.0 / length,
             intensity,
         })
     }
@@ -123,11 +125,11 @@ impl LinearSource {
         // The tube: a receiver closer than TUBE_RADIUS to the axis, with its
         // foot of the perpendicular on [t0, t1], is moved out radially to
         // the tube's surface, on the side its normal faces.
-        let t_foot = -qa.dot(self.u) / self.length;
+        let t_foot = -qa.dot(self.u) * self.inv_length;
         if t_foot >= t0 && t_foot <= t1 {
             let to_foot = qa + self.d * t_foot;
-            let h = to_foot.length();
-            if h < TUBE_RADIUS {
+            if to_foot.length_squared() < TUBE_RADIUS * TUBE_RADIUS {
+                let h = to_foot.length();
                 let w_hat = if h > 0.0 {
                     to_foot / h
                 } else {
@@ -161,17 +163,15 @@ impl LinearSource {
         // The visible length and the end points' axial coordinates sᵢ = qᵢ·u,
         // measured from the end that stays, so that a sliver cut off near
         // an end keeps its relative accuracy.
-        let (s1, s2) = if f0 < 0.0 {
-            let s2 = q2.dot(self.u);
-            (s2 - whole * (f1 / (f1 - f0)), s2)
+        let (s1, ls) = if f0 < 0.0 {
+            let ls = whole * (f1 / (f1 - f0));
+            (q2.dot(self.u) - ls, ls)
         } else if f1 < 0.0 {
-            let s1 = q1.dot(self.u);
-            (s1, s1 + whole * (f0 / (f0 - f1)))
+            (q1.dot(self.u), whole * (f0 / (f0 - f1)))
         } else {
-            let s1 = q1.dot(self.u);
-            (s1, s1 + whole)
+            (q1.dot(self.u), whole)
         };
-        if (s2 - s1).is_nan() || s2 <= s1 {
+        if ls.is_nan() || s1.is_nan() || ls <= 0.0 {
             return 0.0;
         }
         // The distance to the line from the nearer end point: c = q × u has
@@ -189,37 +189,40 @@ impl LinearSource {
         }
         let n_w = n.dot(self.u.cross(c)) / h;
         let n_u = n.dot(self.u);
-        (self.intensity * segment_factor(h, s1, s2, n_w, n_u)).max(0.0)
+        (self.intensity * segment_factor(h, s1, ls, n_w, n_u)).max(0.0)
     }
 }
 
-/// (1/(2h))·[(n·ŵ)·D∥ + (n·u)·D⊥] for the visible part s ∈ [s1, s2] at
+/// (1/(2h))·[(n·ŵ)·D∥ + (n·u)·D⊥] for the visible part s ∈ [s1, s1 + ls] at
 /// distance h > 0 from the line (m⁻¹); see the module docs for the forms.
 #[inline]
-fn segment_factor(h: f64, s1: f64, s2: f64, n_w: f64, n_u: f64) -> f64 {
+fn segment_factor(h: f64, s1: f64, ls: f64, n_w: f64, n_u: f64) -> f64 {
+    // The visible length comes in separately: s₂ − s₁ would lose it for a
+    // short piece far from the foot of the perpendicular.
+    let s2 = s1 + ls;
     // Scale lengths to at most 1 so no square overflows; the factor scales
     // as 1/length.
     let k = h.max(s1.abs()).max(s2.abs());
     let inv_k = 1.0 / k;
-    let (h, s1, s2) = (h * inv_k, s1 * inv_k, s2 * inv_k);
+    let (h, s1, s2, ls) = (h * inv_k, s1 * inv_k, s2 * inv_k, ls * inv_k);
     if h == 0.0 {
         // h/k underflowed: P is on the axis as far as f64 can tell.
         return 0.0;
     }
-    let ls = s2 - s1;
     let h2 = h * h;
     let s12 = s1 * s2;
     let r1r2 = ((h2 + s1 * s1) * (h2 + s2 * s2)).sqrt();
+    let inv_r1r2 = 1.0 / r1r2;
     let gamma = (h * ls).atan2(h2 + s12);
     // sin γ / h and sin S / h, kept as ratios so that h cancels exactly.
-    let sin_g_over_h = ls / r1r2;
-    let sin_s_over_h = (s1 + s2) / r1r2;
+    let sin_g_over_h = ls * inv_r1r2;
+    let sin_s_over_h = (s1 + s2) * inv_r1r2;
     // D∥ / h and D⊥ / h.
     let d_par_over_h = if s12 > 0.0 {
-        let one_plus_cos_s = h2 * (1.0 + (s1 * s1 + s2 * s2 + h2) / (r1r2 + s12)) / r1r2;
+        let one_plus_cos_s = h2 * (1.0 + (s1 * s1 + s2 * s2 + h2) / (r1r2 + s12)) * inv_r1r2;
         gamma_minus_sin(gamma) / h + sin_g_over_h * one_plus_cos_s
     } else {
-        let cos_s = (h2 - s12) / r1r2;
+        let cos_s = (h2 - s12) * inv_r1r2;
         gamma / h + sin_g_over_h * cos_s
     };
     let d_perp_over_h = sin_g_over_h * sin_s_over_h * h;
@@ -230,17 +233,24 @@ fn segment_factor(h: f64, s1: f64, s2: f64, n_w: f64, n_u: f64) -> f64 {
 #[inline]
 fn gamma_minus_sin(g: f64) -> f64 {
     if g < GAMMA_SERIES_BELOW {
-        // Σ (−1)^k γ^(2k+3)/(2k+3)!, k = 0..=7.
+        // Σ (−1)^k γ^(2k+3)/(2k+3)!, k = 0..=7, in x = γ², by Estrin's
+        // scheme (four dependent steps instead of Horner's eight).
+        const C: [f64; 8] = [
+            1.0 / 6.0,
+            -1.0 / 120.0,
+            1.0 / 5040.0,
+            -1.0 / 362880.0,
+            1.0 / 39916800.0,
+            -1.0 / 6227020800.0,
+            1.0 / 1307674368000.0,
+            -1.0 / 355687428096000.0,
+        ];
         let x = g * g;
-        g * x
-            * (1.0 / 6.0
-                + x * (-1.0 / 120.0
-                    + x * (1.0 / 5040.0
-                        + x * (-1.0 / 362880.0
-                            + x * (1.0 / 39916800.0
-                                + x * (-1.0 / 6227020800.0
-                                    + x * (1.0 / 1307674368000.0
-                                        + x * (-1.0 / 355687428096000.0))))))))
+        let x2 = x * x;
+        let x4 = x2 * x2;
+        let low = (C[0] + C[1] * x) + x2 * (C[2] + C[3] * x);
+        let high = (C[4] + C[5] * x) + x2 * (C[6] + C[7] * x);
+        g * x * (low + x4 * high)
     } else {
         g - g.sin()
     }

@@ -30,7 +30,7 @@ use scanlux_geom::DVec4;
 ///
 /// Large enough that ordinary geometry is never side-clipped (side clipping
 /// costs time and adds vertices), small enough that a clipped vertex stays
-/// far inside the fixed-point range ([`crate::fixed`]) for any image up to
+/// far inside the 24.8 fixed-point range for any image up to
 /// [`crate::MAX_DIMENSION`] px.
 pub const GUARD_BAND_PX: f64 = 16384.0;
 
@@ -74,6 +74,14 @@ impl ClipVolume {
             4 => self.guard_y * v.w + v.y,
             _ => self.guard_y * v.w - v.y,
         }
+    }
+
+    /// Whether `v` is inside all six planes; the same test as
+    /// [`ClipVolume::outcode`]` == 0` (IEEE addition keeps the sign of a
+    /// non-zero exact sum), written as three magnitude comparisons. False
+    /// for NaN.
+    pub(crate) fn contains(&self, v: DVec4) -> bool {
+        v.z.abs() <= v.w && v.x.abs() <= self.guard_x * v.w && v.y.abs() <= self.guard_y * v.w
     }
 
     /// Bit `p` set when `v` is outside plane `p`. NaN counts as outside.
@@ -131,7 +139,7 @@ impl ClipVolume {
         let n = input.len();
         for i in 0..n {
             let a = input[i];
-            let b = input[(i + 1) % n];
+            let b = input[if i + 1 == n { 0 } else { i + 1 }];
             let da = self.distance(p, a);
             let db = self.distance(p, b);
             let a_in = da >= 0.0;

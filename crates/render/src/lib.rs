@@ -1,0 +1,63 @@
+//! scanlux: the frame pipeline, probes, tone mapping and outputs behind the
+//! `scanlux` command-line tool.
+//!
+//! Units are those of design §2: metres, cd, lux, cd/m²; y up; linear light
+//! throughout, with exposure and the sRGB transfer applied once, on output
+//! ([`tonemap`]).
+//!
+//! # The frame
+//! [`pipeline::render`] runs design §4: in `exact` mode the rasteriser
+//! ([`scanlux_raster`]) finds the face seen through each pixel centre, the
+//! point is the pixel ray's intersection with the face's plane, and the
+//! illuminance there is evaluated in closed form; in `gouraud` mode exact
+//! values at the vertices of an adaptive, crack-free subdivision
+//! ([`subdivide`]) are interpolated by the rasteriser. Surfaces are
+//! two-sided Lambertian: the normal is turned toward the camera and
+//! L = ρ·(E + ambient)/π per RGB channel ([`shading`]). Area sources are drawn
+//! at their own luminance. Shadows are exact ([`shadows`], on the
+//! visibility crate): every surface occludes, sources do not.
+//!
+//! # Modules
+//! - [`frame::Frame`]: per-pixel linear luminance (cd/m², RGB), illuminance
+//!   (lux) and what the pixel shows.
+//! - [`tonemap`]: `auto` or fixed exposure, the sRGB transfer.
+//! - [`output`]: PNG, EXR and PFM writers that never leave partial files.
+//! - [`falsecolor`]: illuminance maps with a legend and isolux lines.
+//! - [`probes`]: probe CSVs and work-plane grids.
+//! - [`diff`]: RMSE, PSNR, max difference, pixels over a threshold, FLIP.
+//!
+//! Determinism: all parallel work (rayon) is collected in a fixed order and
+//! every sum runs in a fixed order, so outputs are the same bytes for any
+//! thread count.
+
+use std::path::Path;
+
+pub mod camera;
+pub mod diff;
+mod error;
+pub mod falsecolor;
+pub mod frame;
+pub mod input;
+pub mod output;
+pub mod pipeline;
+pub mod probes;
+mod raster_pass;
+pub mod shading;
+pub mod shadows;
+pub mod subdivide;
+pub mod tonemap;
+
+pub use error::RenderError;
+use input::SceneInput;
+
+/// Loads and validates a scene file (`scanlux-scene`) and prepares it for
+/// rendering.
+pub fn load_scene(path: &Path) -> Result<SceneInput, RenderError> {
+    let loaded = scanlux_scene::Scene::load(path)?;
+    Ok(SceneInput::from_scene(&loaded))
+}
+
+/// The scene's surfaces as occluders (face id = surface index).
+pub fn occluders(scene: &SceneInput) -> scanlux_visibility::Occluders {
+    scanlux_visibility::Occluders::new(scene.surfaces.iter().map(|s| s.vertices.clone()).collect())
+}
