@@ -63,7 +63,7 @@ pub enum PlotError {
         value: f64,
     },
     /// A scene light without an intensity distribution was asked for.
-    #[error("light `{name}` is a {kind} light; only point lights have an intensity curve")]
+    #[error("light `{name}` is of kind {kind}; only point lights have an intensity curve")]
     NotAPointLight {
         /// The light's name.
         name: String,
