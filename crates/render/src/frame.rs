@@ -79,3 +79,26 @@ impl Frame {
 pub fn luma(rgb: [f64; 3]) -> f64 {
     0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2]
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn downsampling_averages_blocks_in_a_fixed_order() {
+        let mut f = Frame::new(4, 2);
+        for k in 0..8 {
+            f.luminance[k] = [k as f64, 2.0 * k as f64, 1.0];
+            f.illuminance[k] = 10.0 * k as f64;
+        }
+        f.face[5] = Some(3);
+        let d = f.downsample(2);
+        assert_eq!((d.width, d.height), (2, 1));
+        // Left block: pixels 0, 1, 4, 5; right block: 2, 3, 6, 7.
+        assert_eq!(d.luminance[0], [2.5, 5.0, 1.0]);
+        assert_eq!(d.luminance[1], [4.5, 9.0, 1.0]);
+        assert_eq!(d.illuminance, vec![25.0, 45.0]);
+        assert_eq!(d.face, vec![Some(3), None]);
+        assert_eq!(f.downsample(1), f);
+    }
+}

@@ -36,8 +36,10 @@ use scanlux_geom::{DVec3, Plane};
 
 /// The refinement test asks for this fraction of the tolerance at its sample
 /// points, because linear interpolation's error peaks between them (for a
-/// locally quadratic field, up to 4/3 of the largest midpoint error).
-pub const REFINE_SAFETY: f64 = 0.5;
+/// locally quadratic field, up to 4/3 of the largest midpoint error; kinks
+/// such as penumbra boundaries can peak higher). 0.5 let the measured error
+/// reach 1.06 × tolerance on the bench room at 640×480; 0.4 keeps it below.
+pub const REFINE_SAFETY: f64 = 0.4;
 
 /// A triangle straddles a plane when its vertices lie farther than this
 /// (relative to the triangle's longest edge) on both sides.
