@@ -9,6 +9,12 @@
 //! - [`polygon`]: planar polygons as vertex lists — Newell's normal, area,
 //!   centroid, and Sutherland–Hodgman clipping of a convex polygon against a
 //!   half-space ([`clip_to_front`]).
+//! - [`triangulate`]: the one home of the face tolerances
+//!   ([`PLANARITY_TOLERANCE`] relative to the polygon's diameter, convexity,
+//!   area), the planar/convex tests and the ear clipper that splits a simple,
+//!   possibly concave polygon into triangles — shared by scene (what is drawn)
+//!   and visibility (what casts shadows) so both split the same faces the same
+//!   way.
 //! - [`Bounds3`]: axis-aligned boxes that know when they are empty.
 //! - [`angle`]: numerically stable angle forms (`atan2` of cross and dot, never
 //!   `acos` near ±1).
@@ -24,9 +30,14 @@ pub mod angle;
 mod bounds;
 mod plane;
 pub mod polygon;
+pub mod triangulate;
 
 pub use angle::angle_between;
 pub use bounds::Bounds3;
 pub use glam::{DMat3, DMat4, DVec2, DVec3, DVec4};
 pub use plane::Plane;
 pub use polygon::{area, centroid, clip_to_front, newell_normal, unit_normal};
+pub use triangulate::{
+    AREA_TOLERANCE, CONVEXITY_TOLERANCE, PLANARITY_TOLERANCE, TURNING_TOLERANCE, diameter,
+    ear_clip, is_convex, is_planar,
+};

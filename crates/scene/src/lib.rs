@@ -87,5 +87,5 @@ pub use light::{
 };
 pub use mesh::{DEFAULT_REFLECTANCE, Face, Material, MaterialId, Mesh, Polygon};
 pub use report::{CameraReport, GeometryReport, LightReport, MaterialReport, SceneReport};
+pub use scanlux_geom::{AREA_TOLERANCE, CONVEXITY_TOLERANCE, PLANARITY_TOLERANCE};
 pub use scene::{DEFAULT_TOLERANCE, Exposure, RenderSettings, Scene, Shading};
-pub use tessellate::{AREA_TOLERANCE, CONVEXITY_TOLERANCE, PLANARITY_TOLERANCE};

@@ -9,29 +9,14 @@
 //!    self-intersecting outlines) — is split into triangles by ear clipping
 //!    in the plane of Newell's normal. Triangles keep the face's winding.
 
-use scanlux_geom::{DVec2, DVec3, newell_normal};
+//!
+//! The tolerances, the planar/convex tests and the ear clipper are
+//! `scanlux_geom::triangulate`'s, shared with visibility so that shadows are
+//! cast by exactly the triangles drawn here.
 
-/// Relative planarity tolerance: a face is planar when every vertex lies
-/// within `PLANARITY_TOLERANCE × diameter` of the plane through its centroid
-/// with Newell's normal. 1e-6 is far above f64 round-off of coordinates up to
-/// 1e5 m (≈1e-11 relative) and far below anything visible in an image.
-pub const PLANARITY_TOLERANCE: f64 = 1e-6;
-
-/// Relative area tolerance: a face whose area is below
-/// `AREA_TOLERANCE × diameter²` is degenerate (a sliver or a line) and
-/// dropped. 1e-12 keeps any face a modeller can make on purpose.
-pub const AREA_TOLERANCE: f64 = 1e-12;
-
-/// Relative convexity tolerance: a turn at a vertex counts as clockwise
-/// (concave) only when `(e1 × e2)·n < −CONVEXITY_TOLERANCE·|e1||e2|`, i.e. the
-/// sine of the turning angle is below −1e-9. Collinear vertices (sine ≈ 0,
-/// from modelling tools or round-off) are kept.
-pub const CONVEXITY_TOLERANCE: f64 = 1e-9;
-
-/// Tolerance on the total turning of a convex outline, in radians: a simple
-/// convex polygon turns by exactly 2π; a star-shaped self-intersecting one by
-/// a multiple of it. 1e-6 rad absorbs round-off of the atan2 sum.
-const TURNING_TOLERANCE: f64 = 1e-6;
+use scanlux_geom::{
+    AREA_TOLERANCE, DVec3, diameter, ear_clip, is_convex, is_planar, newell_normal,
+};
 
 /// Why a face was split.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -88,23 +73,14 @@ fn classify(positions: &[DVec3], clean: Vec<u32>) -> Prepared {
         return Prepared::Degenerate;
     }
     let pts: Vec<DVec3> = clean.iter().map(|&i| positions[i as usize]).collect();
-    let lo = pts
-        .iter()
-        .fold(DVec3::splat(f64::INFINITY), |a, &p| a.min(p));
-    let hi = pts
-        .iter()
-        .fold(DVec3::splat(f64::NEG_INFINITY), |a, &p| a.max(p));
-    let diameter = (hi - lo).length();
+    let diameter = diameter(&pts);
     let newell = newell_normal(&pts);
     let area = 0.5 * newell.length();
     if !(area > AREA_TOLERANCE * diameter * diameter) {
         return Prepared::Degenerate;
     }
     let n = newell / newell.length();
-    let centroid = pts.iter().copied().sum::<DVec3>() / pts.len() as f64;
-    let planar = pts
-        .iter()
-        .all(|&p| (p - centroid).dot(n).abs() <= PLANARITY_TOLERANCE * diameter);
+    let planar = is_planar(&pts, n);
     if planar && is_convex(&pts, n) {
         return Prepared::Kept(clean);
     }
@@ -116,91 +92,12 @@ fn classify(positions: &[DVec3], clean: Vec<u32>) -> Prepared {
     let triangles = ear_clip(&pts, n)
         .into_iter()
         .map(|[a, b, c]| [clean[a], clean[b], clean[c]])
-        .filter(|t| {
-            let [a, b, c] = t.map(|i| positions[i as usize]);
-            let d = (b - a).length().max((c - a).length()).max((c - b).length());
-            0.5 * (b - a).cross(c - a).length() > AREA_TOLERANCE * d * d
-        })
         .collect::<Vec<_>>();
     if triangles.is_empty() {
         Prepared::Degenerate
     } else {
         Prepared::Split(reason, triangles)
     }
-}
-
-/// Convex and simple: no clockwise turn, total turning 2π.
-fn is_convex(pts: &[DVec3], n: DVec3) -> bool {
-    let k = pts.len();
-    let mut turning = 0.0;
-    for i in 0..k {
-        let e1 = pts[(i + 1) % k] - pts[i];
-        let e2 = pts[(i + 2) % k] - pts[(i + 1) % k];
-        let s = e1.cross(e2).dot(n);
-        if s < -CONVEXITY_TOLERANCE * e1.length() * e2.length() {
-            return false;
-        }
-        turning += s.atan2(e1.dot(e2));
-    }
-    (turning - std::f64::consts::TAU).abs() <= TURNING_TOLERANCE
-}
-
-/// Ear clipping of the outline projected onto the plane with normal `n`;
-/// returns triangles as positions in `pts`, counter-clockwise about `n`.
-/// Falls back to cutting the sharpest remaining vertex when no clean ear
-/// exists (self-intersecting outlines), so it always terminates with
-/// `pts.len() − 2` triangles.
-fn ear_clip(pts: &[DVec3], n: DVec3) -> Vec<[usize; 3]> {
-    let u = n.any_orthonormal_vector();
-    let v = n.cross(u);
-    let p2: Vec<DVec2> = pts
-        .iter()
-        .map(|&p| DVec2::new(p.dot(u), p.dot(v)))
-        .collect();
-    let mut ring: Vec<usize> = (0..pts.len()).collect();
-    let mut out = Vec::with_capacity(pts.len().saturating_sub(2));
-    let cross = |a: DVec2, b: DVec2, c: DVec2| (b - a).perp_dot(c - a);
-    while ring.len() > 3 {
-        let m = ring.len();
-        let mut best: Option<usize> = None;
-        for k in 0..m {
-            let (a, b, c) = (ring[(k + m - 1) % m], ring[k], ring[(k + 1) % m]);
-            if cross(p2[a], p2[b], p2[c]) <= 0.0 {
-                continue;
-            }
-            let blocked = ring.iter().any(|&q| {
-                q != a
-                    && q != b
-                    && q != c
-                    && cross(p2[a], p2[b], p2[q]) >= 0.0
-                    && cross(p2[b], p2[c], p2[q]) >= 0.0
-                    && cross(p2[c], p2[a], p2[q]) >= 0.0
-            });
-            if !blocked {
-                best = Some(k);
-                break;
-            }
-        }
-        let k = best.unwrap_or_else(|| {
-            // No clean ear: cut the vertex with the largest signed turn.
-            (0..m)
-                .max_by(|&i, &j| {
-                    let t = |k: usize| {
-                        cross(
-                            p2[ring[(k + m - 1) % m]],
-                            p2[ring[k]],
-                            p2[ring[(k + 1) % m]],
-                        )
-                    };
-                    t(i).total_cmp(&t(j))
-                })
-                .unwrap_or(0)
-        });
-        out.push([ring[(k + m - 1) % m], ring[k], ring[(k + 1) % m]]);
-        ring.remove(k);
-    }
-    out.push([ring[0], ring[1], ring[2]]);
-    out
 }
 
 #[cfg(test)]
