@@ -51,7 +51,7 @@ impl Occluders {
         let tol = COINCIDENCE_REL * scale;
         let mut built = Primitives::default();
         for (face, poly) in polygons.iter().enumerate() {
-            for piece in convex_pieces(poly, tol) {
+            for piece in convex_pieces(poly) {
                 built.push(&piece, face as u32);
             }
         }

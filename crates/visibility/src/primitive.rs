@@ -2,13 +2,16 @@
 //!
 //! Every query in the crate works on convex planar polygons, so a concave or
 //! non-planar face is split into triangles by ear clipping when the
-//! [`Occluders`](crate::Occluders) are built. The split is exact (the pieces
+//! [`Occluders`](crate::Occluders) are built. Planarity (within
+//! [`scanlux_geom::PLANARITY_TOLERANCE`] × the face's diameter), convexity
+//! and the triangulation are `scanlux_geom::triangulate`'s, shared with the
+//! scene, so every face the scene keeps whole is kept whole here too. The split is exact (the pieces
 //! tile the face), and pieces keep their face id, so "ignore the receiver's
 //! own face" ignores all of them. Degenerate faces (fewer than three
 //! vertices, zero area, non-finite coordinates) block nothing and get no
 //! primitive.
 
-use scanlux_geom::{Bounds3, DVec2, DVec3, polygon};
+use scanlux_geom::{Bounds3, DVec3, ear_clip, is_convex, is_planar, polygon};
 
 /// One convex planar polygon of the occluder set: a view into
 /// [`Primitives`].
@@ -99,9 +102,12 @@ impl Primitives {
     }
 }
 
-/// Splits a face into convex planar pieces (itself when already convex and
-/// planar within `tol` metres); none when degenerate.
-pub(crate) fn convex_pieces(vertices: &[DVec3], tol: f64) -> Vec<Vec<DVec3>> {
+/// Splits a face into convex planar pieces: itself when already planar and
+/// convex by [`scanlux_geom::is_planar`] and [`scanlux_geom::is_convex`], else
+/// the triangles of [`scanlux_geom::ear_clip`] — the same tests, tolerances
+/// and triangulation the scene uses, so a face casts its shadow from exactly
+/// the pieces that are drawn. None when degenerate.
+pub(crate) fn convex_pieces(vertices: &[DVec3]) -> Vec<Vec<DVec3>> {
     let vertices = without_repeats(vertices);
     if vertices.len() < 3 || vertices.iter().any(|v| !v.is_finite()) {
         return Vec::new();
@@ -109,11 +115,12 @@ pub(crate) fn convex_pieces(vertices: &[DVec3], tol: f64) -> Vec<Vec<DVec3>> {
     let Some(normal) = polygon::unit_normal(&vertices) else {
         return Vec::new();
     };
-    if is_convex_and_planar(&vertices, normal, tol) {
+    if is_planar(&vertices, normal) && is_convex(&vertices, normal) {
         return vec![vertices];
     }
     ear_clip(&vertices, normal)
         .into_iter()
+        .map(|t| t.map(|i| vertices[i]))
         .filter(|tri| polygon::unit_normal(tri).is_some())
         .map(|tri| tri.to_vec())
         .collect()
@@ -133,79 +140,6 @@ fn without_repeats(vertices: &[DVec3]) -> Vec<DVec3> {
     out
 }
 
-/// True when every vertex lies on the polygon's plane within `tol` and every
-/// corner turns the same way as `normal` (collinear corners allowed).
-fn is_convex_and_planar(vertices: &[DVec3], normal: DVec3, tol: f64) -> bool {
-    let n = vertices.len();
-    let origin = vertices[0];
-    if vertices.iter().any(|&v| normal.dot(v - origin).abs() > tol) {
-        return false;
-    }
-    for i in 0..n {
-        let (a, b, c) = (vertices[i], vertices[(i + 1) % n], vertices[(i + 2) % n]);
-        let e1 = b - a;
-        let e2 = c - b;
-        let turn = normal.dot(e1.cross(e2));
-        if turn < -tol * (e1.length() + e2.length()) {
-            return false;
-        }
-    }
-    true
-}
-
-/// Ear clipping of a simple polygon in the plane perpendicular to `normal`
-/// (vertices counter-clockwise about it). Returns triangles with the same
-/// orientation. O(n²), fine for the face sizes scenes have.
-fn ear_clip(vertices: &[DVec3], normal: DVec3) -> Vec<[DVec3; 3]> {
-    // 2-D frame in the plane; counter-clockwise about `normal` stays CCW.
-    let u = normal.any_orthonormal_vector();
-    let w = normal.cross(u);
-    let origin = vertices[0];
-    let pts: Vec<DVec2> = vertices
-        .iter()
-        .map(|&v| DVec2::new(u.dot(v - origin), w.dot(v - origin)))
-        .collect();
-    let cross = |a: DVec2, b: DVec2, c: DVec2| (b - a).perp_dot(c - a);
-    let mut idx: Vec<usize> = (0..vertices.len()).collect();
-    let mut out = Vec::with_capacity(vertices.len().saturating_sub(2));
-    let mut guard = 0;
-    while idx.len() > 3 && guard < 4 * vertices.len() * vertices.len() {
-        guard += 1;
-        let m = idx.len();
-        let mut clipped = false;
-        for k in 0..m {
-            let (ia, ib, ic) = (idx[(k + m - 1) % m], idx[k], idx[(k + 1) % m]);
-            let (a, b, c) = (pts[ia], pts[ib], pts[ic]);
-            if cross(a, b, c) <= 0.0 {
-                continue; // reflex or flat corner: not an ear
-            }
-            let contains_other = idx.iter().any(|&j| {
-                j != ia
-                    && j != ib
-                    && j != ic
-                    && cross(a, b, pts[j]) >= 0.0
-                    && cross(b, c, pts[j]) >= 0.0
-                    && cross(c, a, pts[j]) >= 0.0
-            });
-            if !contains_other {
-                out.push([vertices[ia], vertices[ib], vertices[ic]]);
-                idx.remove(k);
-                clipped = true;
-                break;
-            }
-        }
-        if !clipped {
-            // Self-intersecting or degenerate input: fall back to a fan of
-            // what is left (keeps every remaining vertex).
-            break;
-        }
-    }
-    for k in 1..idx.len().saturating_sub(1) {
-        out.push([vertices[idx[0]], vertices[idx[k]], vertices[idx[k + 1]]]);
-    }
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -220,7 +154,7 @@ mod tests {
             DVec3::new(1.0, 2.0, 0.0),
             DVec3::new(0.0, 2.0, 0.0),
         ];
-        let pieces = convex_pieces(&l, 1e-12);
+        let pieces = convex_pieces(&l);
         assert_eq!(pieces.len(), 4);
         let total: f64 = pieces.iter().map(|p| polygon::area(p)).sum();
         assert!((total - 3.0).abs() < 1e-12);
@@ -239,9 +173,28 @@ mod tests {
             DVec3::new(1.0, 1.0, 0.0),
             DVec3::new(0.0, 1.0, 0.0),
         ];
-        assert_eq!(convex_pieces(&sq, 1e-12).len(), 1);
+        assert_eq!(convex_pieces(&sq).len(), 1);
         let line = [DVec3::ZERO, DVec3::X, 2.0 * DVec3::X];
-        assert!(convex_pieces(&line, 1e-12).is_empty());
-        assert!(convex_pieces(&sq[..2], 1e-12).is_empty());
+        assert!(convex_pieces(&line).is_empty());
+        assert!(convex_pieces(&sq[..2]).is_empty());
+    }
+
+    #[test]
+    fn slightly_warped_face_kept_by_the_scene_is_kept_whole() {
+        // One corner lifted by 1e-7 of the diameter: planar for the scene
+        // (within 1e-6 × diameter), so it must not be re-split here; lifted by
+        // 1e-5 it is non-planar for both and split into two triangles.
+        let d = 2f64.sqrt();
+        let quad = |lift: f64| {
+            [
+                DVec3::new(0.0, 0.0, 0.0),
+                DVec3::new(1.0, 0.0, 0.0),
+                DVec3::new(1.0, 1.0, lift * d),
+                DVec3::new(0.0, 1.0, 0.0),
+            ]
+        };
+        assert!(scanlux_geom::is_planar(&quad(1e-7), DVec3::Z));
+        assert_eq!(convex_pieces(&quad(1e-7)).len(), 1);
+        assert_eq!(convex_pieces(&quad(1e-5)).len(), 2);
     }
 }
