@@ -14,6 +14,7 @@ use indicatif::ProgressBar;
 use scanlux::camera::View;
 use scanlux::frame::Frame;
 use scanlux::pipeline::{Job, RenderStats, Settings, Shading, render};
+use scanlux::report::relative_error;
 use scanlux::shading::normal_toward;
 use scanlux::shadows::ShadowedLights;
 use scanlux_geom::DVec3;
@@ -55,26 +56,6 @@ fn run(shading: Shading, tolerance: f64) -> (Frame, RenderStats) {
     render(&job, &ProgressBar::hidden())
 }
 
-fn interior(f: &Frame, k: usize) -> bool {
-    let (w, h) = (f.width as usize, f.height as usize);
-    let (i, j) = (k % w, k / w);
-    if i == 0 || j == 0 || i + 1 == w || j + 1 == h || f.face[k].is_none() {
-        return false;
-    }
-    [
-        k - 1,
-        k + 1,
-        k - w,
-        k + w,
-        k - w - 1,
-        k - w + 1,
-        k + w - 1,
-        k + w + 1,
-    ]
-    .iter()
-    .all(|&q| f.face[q] == f.face[k])
-}
-
 fn report() {
     let t = Instant::now();
     let (exact, xs) = run(Shading::Exact, 0.01);
@@ -89,23 +70,11 @@ fn report() {
         let t = Instant::now();
         let (g, st) = run(Shading::Gouraud, tol);
         let secs = t.elapsed().as_secs_f64();
-        let (mut worst, mut sq, mut n) = (0.0f64, 0.0, 0usize);
-        for k in 0..g.illuminance.len() {
-            if !interior(&exact, k) || g.face[k] != exact.face[k] {
-                continue;
-            }
-            let e = exact.illuminance[k];
-            let r = (g.illuminance[k] - e).abs() / e.max(st.error_floor_lux);
-            worst = worst.max(r);
-            sq += r * r;
-            n += 1;
-        }
+        let err = relative_error(&exact, &g, st.error_floor_lux);
         let sub = st.subdivision.unwrap_or_default();
         println!(
-            "gouraud {tol:<6} {secs:7.3} {:10}  {:11}  {worst:.2e}  {:.2e}",
-            sub.vertices,
-            st.evaluations,
-            (sq / n.max(1) as f64).sqrt()
+            "gouraud {tol:<6} {secs:7.3} {:10}  {:11}  {:.2e}  {:.2e}",
+            sub.vertices, st.evaluations, err.max_rel, err.rms_rel
         );
     }
 }

@@ -25,6 +25,7 @@
 //! - [`falsecolor`]: illuminance maps with a legend and isolux lines.
 //! - [`probes`]: probe CSVs and work-plane grids.
 //! - [`diff`]: RMSE, PSNR, max difference, pixels over a threshold, FLIP.
+//! - [`report`]: Gouraud-against-exact error on pixels away from silhouettes.
 //!
 //! Determinism: all parallel work (rayon) is collected in a fixed order and
 //! every sum runs in a fixed order, so outputs are the same bytes for any
@@ -42,6 +43,7 @@ pub mod output;
 pub mod pipeline;
 pub mod probes;
 mod raster_pass;
+pub mod report;
 pub mod shading;
 pub mod shadows;
 pub mod subdivide;

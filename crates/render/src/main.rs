@@ -47,6 +47,32 @@ enum Command {
     Info(InfoArgs),
     /// Draw luminous intensity curves (polar plot, cd against θ from the axis) as a PNG.
     Curve(CurveArgs),
+    /// Time against error: exact as reference, gouraud at a ladder of tolerances, one table.
+    Bench(BenchArgs),
+}
+
+#[derive(Args)]
+struct BenchArgs {
+    /// Scene file (TOML).
+    scene: PathBuf,
+    /// Gouraud tolerances to measure, comma-separated.
+    #[arg(long, default_value = "0.05,0.01,0.002", value_name = "T1,T2,...")]
+    tolerances: String,
+    /// Also draw error against time (log-log) as a PNG.
+    #[arg(long, value_name = "OUT.png")]
+    plot: Option<PathBuf>,
+    /// Image width in pixels (default: the scene camera's).
+    #[arg(long)]
+    width: Option<u32>,
+    /// Image height in pixels (default: the scene camera's).
+    #[arg(long)]
+    height: Option<u32>,
+    /// Renders per mode; the table shows the median time.
+    #[arg(long, default_value_t = 3)]
+    repeat: u32,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
 }
 
 #[derive(Args)]
@@ -222,6 +248,7 @@ fn main() -> ExitCode {
         Command::Diff(a) => run_diff(a),
         Command::Info(a) => run_info(a),
         Command::Curve(a) => run_curve(a),
+        Command::Bench(a) => run_bench(a),
     };
     match result {
         Ok(code) => code,
@@ -637,5 +664,144 @@ fn run_illuminance(args: IlluminanceArgs) -> Result<ExitCode> {
         write_csv(&mut out, &probes, &values, args.per_light)?;
     }
     out.flush()?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Median of a non-empty list of times.
+fn median(mut t: Vec<f64>) -> f64 {
+    t.sort_by(f64::total_cmp);
+    let n = t.len();
+    if n % 2 == 1 {
+        t[n / 2]
+    } else {
+        0.5 * (t[n / 2 - 1] + t[n / 2])
+    }
+}
+
+fn parse_tolerances(s: &str) -> Result<Vec<f64>> {
+    let t: Result<Vec<f64>, _> = s.split(',').map(|t| t.trim().parse::<f64>()).collect();
+    match t {
+        Ok(t) if !t.is_empty() && t.iter().all(|x| *x > 0.0 && x.is_finite()) => Ok(t),
+        _ => anyhow::bail!("--tolerances {s:?}: write relative tolerances > 0, e.g. `0.05,0.01`"),
+    }
+}
+
+fn run_bench(args: BenchArgs) -> Result<ExitCode> {
+    set_threads(args.threads)?;
+    let tolerances = parse_tolerances(&args.tolerances)?;
+    if args.repeat == 0 {
+        anyhow::bail!("--repeat must be at least 1");
+    }
+    if let Some(p) = &args.plot {
+        check_png_path(p, "--plot")?;
+    }
+    let mut scene = load_scene(&args.scene)?;
+    if let Some(w) = args.width {
+        scene.view.width = w;
+    }
+    if let Some(h) = args.height {
+        scene.view.height = h;
+    }
+    if scene.view.width == 0 || scene.view.height == 0 {
+        anyhow::bail!("the image size must be at least 1x1");
+    }
+    let t0 = std::time::Instant::now();
+    let occluders = scanlux::occluders(&scene);
+    let normals: Vec<DVec3> = scene
+        .surfaces
+        .iter()
+        .map(|s| normal_toward(s, scene.view.eye))
+        .collect();
+    let lights = ShadowedLights::planned(&scene.lights, &occluders, &normals);
+    let t_plan = t0.elapsed().as_secs_f64();
+    // Direct light only (ambient 0): the error is that of the illuminance
+    // the lights give, not diluted by a constant.
+    let run = |shading: Shading, tolerance: f64| {
+        let job = Job {
+            surfaces: &scene.surfaces,
+            emitters: &scene.emitters,
+            lights: &lights,
+            view: scene.view,
+            settings: Settings {
+                shading,
+                tolerance,
+                ambient: 0.0,
+                samples: 1,
+            },
+        };
+        let mut times = Vec::new();
+        let mut last = None;
+        for _ in 0..args.repeat {
+            let t = std::time::Instant::now();
+            let out = render(&job, &ProgressBar::hidden());
+            times.push(t.elapsed().as_secs_f64());
+            last = Some(out);
+        }
+        let (frame, stats) = last.expect("repeat >= 1");
+        (median(times), frame, stats)
+    };
+    let cores = std::thread::available_parallelism().map_or(1, usize::from);
+    println!(
+        "scene {}: {}x{}, {} faces, {} lights; median of {} renders per mode; shadow plan {:.3} s (not included)",
+        args.scene.display(),
+        scene.view.width,
+        scene.view.height,
+        scene.surfaces.len(),
+        scene.lights.len(),
+        args.repeat,
+        t_plan
+    );
+    println!(
+        "machine: {} {}, {cores} cores available, --threads {}",
+        std::env::consts::ARCH,
+        std::env::consts::OS,
+        args.threads.map_or_else(
+            || format!("default ({})", rayon::current_num_threads()),
+            |n| n.to_string()
+        )
+    );
+    let (t_exact, exact, xs) = run(Shading::Exact, 0.01);
+    println!(
+        "{:<16} {:>9} {:>9} {:>12} {:>10} {:>10} {:>8}",
+        "mode", "time_s", "vertices", "evaluations", "max_rel", "rms_rel", "speed"
+    );
+    println!(
+        "{:<16} {:>9.3} {:>9} {:>12} {:>10} {:>10} {:>7.2}x",
+        "exact", t_exact, "-", xs.evaluations, "reference", "reference", 1.0
+    );
+    let mut points = Vec::new();
+    for &tol in &tolerances {
+        let (t, g, st) = run(Shading::Gouraud, tol);
+        let err = scanlux::report::relative_error(&exact, &g, st.error_floor_lux);
+        let vertices = st.subdivision.map_or(0, |s| s.vertices);
+        let label = format!("gouraud {tol}");
+        println!(
+            "{:<16} {:>9.3} {:>9} {:>12} {:>10.2e} {:>10.2e} {:>7.2}x",
+            label,
+            t,
+            vertices,
+            st.evaluations,
+            err.max_rel,
+            err.rms_rel,
+            t_exact / t
+        );
+        points.push(scanlux_plot::ErrorPoint {
+            label: format!("tol {tol}"),
+            seconds: t,
+            max_rel_error: err.max_rel,
+            rms_rel_error: err.rms_rel,
+        });
+    }
+    println!(
+        "errors: |E - E_exact| / max(E_exact, floor) on pixels whose 3x3 neighbourhood shows one face; direct light only"
+    );
+    if let Some(p) = &args.plot {
+        let opts = scanlux_plot::ErrorPlotOptions {
+            reference_seconds: Some(t_exact),
+            ..Default::default()
+        };
+        scanlux_plot::write_error_time_png(p, &points, &opts)
+            .with_context(|| format!("writing {}", p.display()))?;
+    }
     Ok(ExitCode::SUCCESS)
 }

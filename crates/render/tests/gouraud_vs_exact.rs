@@ -16,6 +16,7 @@ use scanlux_visibility::Occluders;
 mod common;
 use scanlux::frame::Frame;
 use scanlux::pipeline::{Job, RenderStats, Settings, Shading, render};
+use scanlux::report::relative_error;
 
 const SCENE: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
@@ -45,26 +46,6 @@ fn frame(shading: Shading, tolerance: f64, threads: usize) -> (Frame, RenderStat
         .build()
         .unwrap()
         .install(|| render(&job, &ProgressBar::hidden()))
-}
-
-/// Pixels whose 3×3 neighbourhood shows one face in both frames.
-fn interior(a: &Frame, b: &Frame, k: usize) -> bool {
-    let (w, h) = (a.width as i64, a.height as i64);
-    let (i, j) = ((k as i64) % w, (k as i64) / w);
-    let Some(f) = a.face[k] else { return false };
-    for dj in -1..=1 {
-        for di in -1..=1 {
-            let (x, y) = (i + di, j + dj);
-            if x < 0 || y < 0 || x >= w || y >= h {
-                return false;
-            }
-            let q = (y * w + x) as usize;
-            if a.face[q] != Some(f) || b.face[q] != Some(f) {
-                return false;
-            }
-        }
-    }
-    true
 }
 
 fn room_frame(shading: Shading, tolerance: f64) -> (Frame, RenderStats) {
@@ -111,17 +92,8 @@ fn check_tolerances(frame: impl Fn(Shading, f64) -> (Frame, RenderStats)) {
         let (g, stats) = frame(Shading::Gouraud, tol);
         let floor = stats.error_floor_lux;
         assert!(floor > 0.0);
-        let mut worst: f64 = 0.0;
-        let mut n = 0;
-        for k in 0..exact.illuminance.len() {
-            if !interior(&exact, &g, k) {
-                continue;
-            }
-            let e = exact.illuminance[k];
-            let err = (g.illuminance[k] - e).abs() / e.max(floor);
-            worst = worst.max(err);
-            n += 1;
-        }
+        let err = relative_error(&exact, &g, floor);
+        let (worst, n) = (err.max_rel, err.pixels);
         eprintln!("tolerance {tol}: worst relative error {worst:.3e} over {n} pixels");
         assert!(n > (W * H) as usize / 2, "{n} interior pixels");
         assert!(
