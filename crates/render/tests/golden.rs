@@ -1,4 +1,4 @@
-//! Golden images of the Fig 7.6 scene (160×120, both shading modes),
+//! Golden images of the Fig 7.6 scene and the room (160×120, both shading modes),
 //! compared with `scanlux diff`'s metrics, so any change to what users see
 //! is deliberate.
 //!
@@ -13,10 +13,11 @@ use scanlux::diff::{LoadedImage, diff_images, load_image};
 use scanlux::pipeline::{Job, Settings, Shading, render};
 use scanlux::tonemap::{to_srgb8, white_level};
 
-const SCENE: &str = concat!(
+const FIG7_6: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
     "/../../assets/fig7_6/scene.toml"
 );
+const ROOM: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/room/scene.toml");
 const W: u32 = 160;
 const H: u32 = 120;
 
@@ -30,8 +31,8 @@ const GOLDEN_MAX_RMSE: f64 = 1.0 / 255.0;
 /// exposure or a moved lamp scores above 0.05 here).
 const GOLDEN_MAX_FLIP: f64 = 0.005;
 
-fn render_png(shading: Shading) -> Vec<u8> {
-    let mut scene = scanlux::load_scene(Path::new(SCENE)).unwrap();
+fn render_png(scene_path: &str, shading: Shading) -> Vec<u8> {
+    let mut scene = scanlux::load_scene(Path::new(scene_path)).unwrap();
     scene.view.width = W;
     scene.view.height = H;
     let job = Job {
@@ -50,9 +51,9 @@ fn render_png(shading: Shading) -> Vec<u8> {
     to_srgb8(&frame.luminance, white_level(&frame, scene.exposure))
 }
 
-fn check(name: &str, shading: Shading) {
+fn check(scene: &str, name: &str, shading: Shading) {
     let golden = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("tests/golden/{name}.png"));
-    let rgb = render_png(shading);
+    let rgb = render_png(scene, shading);
     if std::env::var_os("BLESS").is_some() {
         scanlux::output::write_png(&golden, W, H, &rgb).unwrap();
         return;
@@ -87,10 +88,20 @@ fn check(name: &str, shading: Shading) {
 
 #[test]
 fn fig7_6_gouraud_matches_its_golden() {
-    check("fig7_6_gouraud_160x120", Shading::Gouraud);
+    check(FIG7_6, "fig7_6_gouraud_160x120", Shading::Gouraud);
 }
 
 #[test]
 fn fig7_6_exact_matches_its_golden() {
-    check("fig7_6_exact_160x120", Shading::Exact);
+    check(FIG7_6, "fig7_6_exact_160x120", Shading::Exact);
+}
+
+#[test]
+fn room_gouraud_matches_its_golden() {
+    check(ROOM, "room_gouraud_160x120", Shading::Gouraud);
+}
+
+#[test]
+fn room_exact_matches_its_golden() {
+    check(ROOM, "room_exact_160x120", Shading::Exact);
 }
