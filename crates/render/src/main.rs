@@ -286,6 +286,20 @@ fn run_info(args: InfoArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// Applies `--width`/`--height` over the scene's camera size; 0×0 is refused.
+fn override_size(scene: &mut SceneInput, width: Option<u32>, height: Option<u32>) -> Result<()> {
+    if let Some(w) = width {
+        scene.view.width = w;
+    }
+    if let Some(h) = height {
+        scene.view.height = h;
+    }
+    if scene.view.width == 0 || scene.view.height == 0 {
+        anyhow::bail!("the image size must be at least 1x1");
+    }
+    Ok(())
+}
+
 fn run_curve(args: CurveArgs) -> Result<ExitCode> {
     let mut curves = Vec::new();
     for source in &args.sources {
@@ -446,15 +460,7 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
     if !(ambient >= 0.0 && ambient.is_finite()) {
         anyhow::bail!("--ambient must be a finite number >= 0, not {ambient}");
     }
-    if let Some(w) = args.width {
-        scene.view.width = w;
-    }
-    if let Some(h) = args.height {
-        scene.view.height = h;
-    }
-    if scene.view.width == 0 || scene.view.height == 0 {
-        anyhow::bail!("the image size must be at least 1x1");
-    }
+    override_size(&mut scene, args.width, args.height)?;
     let shading = match args.shading {
         Some(ShadingArg::Gouraud) => Shading::Gouraud,
         Some(ShadingArg::Exact) => Shading::Exact,
@@ -696,15 +702,7 @@ fn run_bench(args: BenchArgs) -> Result<ExitCode> {
         check_png_path(p, "--plot")?;
     }
     let mut scene = load_scene(&args.scene)?;
-    if let Some(w) = args.width {
-        scene.view.width = w;
-    }
-    if let Some(h) = args.height {
-        scene.view.height = h;
-    }
-    if scene.view.width == 0 || scene.view.height == 0 {
-        anyhow::bail!("the image size must be at least 1x1");
-    }
+    override_size(&mut scene, args.width, args.height)?;
     let t0 = std::time::Instant::now();
     let occluders = scanlux::occluders(&scene);
     let normals: Vec<DVec3> = scene
