@@ -10,50 +10,18 @@
 use std::time::Instant;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use indicatif::ProgressBar;
-use scanlux::camera::View;
 use scanlux::frame::Frame;
-use scanlux::pipeline::{Job, RenderStats, Settings, Shading, render};
+use scanlux::pipeline::{RenderStats, Shading};
 use scanlux::report::relative_error;
-use scanlux::shading::normal_toward;
-use scanlux::shadows::ShadowedLights;
-use scanlux_geom::DVec3;
-use scanlux_visibility::Occluders;
 
 #[path = "../tests/common/room.rs"]
 mod room;
-use room::room;
 
 const W: u32 = 640;
 const H: u32 = 480;
 
 fn run(shading: Shading, tolerance: f64) -> (Frame, RenderStats) {
-    let (s, e, l) = room();
-    // Exact shadows: every surface occludes; one culling plan per light.
-    let occluders = Occluders::new(s.iter().map(|f| f.vertices.clone()).collect());
-    let eye = DVec3::new(3.0, 1.6, 4.9);
-    let normals: Vec<DVec3> = s.iter().map(|f| normal_toward(f, eye)).collect();
-    let lights = ShadowedLights::planned(&l, &occluders, &normals);
-    let job = Job {
-        surfaces: &s,
-        emitters: &e,
-        lights: &lights,
-        view: View::new(
-            DVec3::new(3.0, 1.6, 4.9),
-            DVec3::new(3.0, 1.0, 0.0),
-            DVec3::Y,
-            65.0,
-            W,
-            H,
-        ),
-        settings: Settings {
-            shading,
-            tolerance,
-            ambient: 0.0,
-            samples: 1,
-        },
-    };
-    render(&job, &ProgressBar::hidden())
+    room::render_room(shading, tolerance, W, H)
 }
 
 fn report() {

@@ -7,11 +7,6 @@
 use std::path::Path;
 
 use indicatif::ProgressBar;
-use scanlux::camera::View;
-use scanlux::shading::normal_toward;
-use scanlux::shadows::ShadowedLights;
-use scanlux_geom::DVec3;
-use scanlux_visibility::Occluders;
 
 mod common;
 use scanlux::frame::Frame;
@@ -49,31 +44,7 @@ fn frame(shading: Shading, tolerance: f64, threads: usize) -> (Frame, RenderStat
 }
 
 fn room_frame(shading: Shading, tolerance: f64) -> (Frame, RenderStats) {
-    let (s, e, l) = common::room::room();
-    let occluders = Occluders::new(s.iter().map(|f| f.vertices.clone()).collect());
-    let eye = DVec3::new(3.0, 1.6, 4.9);
-    let normals: Vec<DVec3> = s.iter().map(|f| normal_toward(f, eye)).collect();
-    let lights = ShadowedLights::planned(&l, &occluders, &normals);
-    let job = Job {
-        surfaces: &s,
-        emitters: &e,
-        lights: &lights,
-        view: View::new(
-            DVec3::new(3.0, 1.6, 4.9),
-            DVec3::new(3.0, 1.0, 0.0),
-            DVec3::Y,
-            65.0,
-            W,
-            H,
-        ),
-        settings: Settings {
-            shading,
-            tolerance,
-            ambient: 0.0,
-            samples: 1,
-        },
-    };
-    render(&job, &ProgressBar::hidden())
+    common::room::render_room(shading, tolerance, W, H)
 }
 
 #[test]

@@ -2,10 +2,16 @@
 //! a tube, three point sources (Nishita, glTF spot, 10° table) and a ceiling
 //! panel. Built in code so the bench needs no scene file.
 
+use indicatif::ProgressBar;
+use scanlux::camera::View;
+use scanlux::frame::Frame;
 use scanlux::input::SceneLights;
-use scanlux::shading::{Emitter, Surface};
+use scanlux::pipeline::{Job, RenderStats, Settings, Shading, render};
+use scanlux::shading::{Emitter, Surface, normal_toward};
+use scanlux::shadows::ShadowedLights;
 use scanlux_geom::{DVec3, Plane};
 use scanlux_photometry as ph;
+use scanlux_visibility::Occluders;
 
 fn quad(a: DVec3, u: DVec3, v: DVec3, rho: [f64; 3]) -> Surface {
     let vertices = vec![a, a + u, a + u + v, a + v];
@@ -110,4 +116,40 @@ pub fn room() -> (Vec<Surface>, Vec<Emitter>, SceneLights) {
     }];
     let colors = vec![[1.0; 3]; lights.len()];
     (s, emitters, SceneLights::new(lights, colors))
+}
+
+/// Renders the room at `width`×`height` with exact shadows (every surface
+/// occludes; one culling plan per light) and no ambient, on the calling
+/// thread pool.
+pub fn render_room(
+    shading: Shading,
+    tolerance: f64,
+    width: u32,
+    height: u32,
+) -> (Frame, RenderStats) {
+    let (s, e, l) = room();
+    let occluders = Occluders::new(s.iter().map(|f| f.vertices.clone()).collect());
+    let eye = DVec3::new(3.0, 1.6, 4.9);
+    let normals: Vec<DVec3> = s.iter().map(|f| normal_toward(f, eye)).collect();
+    let lights = ShadowedLights::planned(&l, &occluders, &normals);
+    let job = Job {
+        surfaces: &s,
+        emitters: &e,
+        lights: &lights,
+        view: View::new(
+            eye,
+            DVec3::new(3.0, 1.0, 0.0),
+            DVec3::Y,
+            65.0,
+            width,
+            height,
+        ),
+        settings: Settings {
+            shading,
+            tolerance,
+            ambient: 0.0,
+            samples: 1,
+        },
+    };
+    render(&job, &ProgressBar::hidden())
 }
