@@ -760,12 +760,12 @@ fn run_bench(args: BenchArgs) -> Result<ExitCode> {
     );
     let (t_exact, exact, xs) = run(Shading::Exact, 0.01);
     println!(
-        "{:<16} {:>9} {:>9} {:>12} {:>10} {:>10} {:>8}",
-        "mode", "time_s", "vertices", "evaluations", "max_rel", "rms_rel", "speed"
+        "{:<16} {:>9} {:>9} {:>12} {:>10} {:>10} {:>8} {:>10}",
+        "mode", "time_s", "vertices", "evaluations", "max_rel", "rms_rel", "speed", "worst_at"
     );
     println!(
-        "{:<16} {:>9.3} {:>9} {:>12} {:>10} {:>10} {:>7.2}x",
-        "exact", t_exact, "-", xs.evaluations, "reference", "reference", 1.0
+        "{:<16} {:>9.3} {:>9} {:>12} {:>10} {:>10} {:>7.2}x {:>10}",
+        "exact", t_exact, "-", xs.evaluations, "reference", "reference", 1.0, "-"
     );
     let mut points = Vec::new();
     for &tol in &tolerances {
@@ -773,15 +773,19 @@ fn run_bench(args: BenchArgs) -> Result<ExitCode> {
         let err = scanlux::report::relative_error(&exact, &g, st.error_floor_lux);
         let vertices = st.subdivision.map_or(0, |s| s.vertices);
         let label = format!("gouraud {tol}");
+        let worst_at = err
+            .worst_pixel
+            .map_or_else(|| "-".to_owned(), |(x, y)| format!("{x},{y}"));
         println!(
-            "{:<16} {:>9.3} {:>9} {:>12} {:>10.2e} {:>10.2e} {:>7.2}x",
+            "{:<16} {:>9.3} {:>9} {:>12} {:>10.2e} {:>10.2e} {:>7.2}x {:>10}",
             label,
             t,
             vertices,
             st.evaluations,
             err.max_rel,
             err.rms_rel,
-            t_exact / t
+            t_exact / t,
+            worst_at
         );
         points.push(scanlux_plot::ErrorPoint {
             label: format!("tol {tol}"),
@@ -791,7 +795,7 @@ fn run_bench(args: BenchArgs) -> Result<ExitCode> {
         });
     }
     println!(
-        "errors: |E - E_exact| / max(E_exact, floor) on pixels whose 3x3 neighbourhood shows one face; direct light only"
+        "errors: |E - E_exact| / max(E_exact, floor) on pixels whose 3x3 neighbourhood shows one face; direct light only; worst_at = pixel (column,row) of max_rel"
     );
     if let Some(p) = &args.plot {
         let opts = scanlux_plot::ErrorPlotOptions {

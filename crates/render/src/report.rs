@@ -23,6 +23,9 @@ pub struct ErrorSummary {
     pub rms_rel: f64,
     /// Pixels compared (away from silhouettes in both frames).
     pub pixels: usize,
+    /// Where the largest error is, as (column, row) from the top left; `None`
+    /// when no pixel is compared or every compared pixel is exact.
+    pub worst_pixel: Option<(u32, u32)>,
 }
 
 /// Whether pixel `k`'s 3×3 neighbourhood lies inside the image and shows the
@@ -57,6 +60,7 @@ pub fn relative_error(reference: &Frame, frame: &Frame, floor_lux: f64) -> Error
         "frames of different sizes"
     );
     let (mut worst, mut sq, mut n) = (0.0f64, 0.0f64, 0usize);
+    let mut worst_k = None;
     for k in 0..reference.illuminance.len() {
         if !interior(reference, frame, k) {
             continue;
@@ -71,13 +75,17 @@ pub fn relative_error(reference: &Frame, frame: &Frame, floor_lux: f64) -> Error
             } else {
                 1.0
             };
-            worst = worst.max(r);
+            if r > worst {
+                (worst, worst_k) = (r, Some(k));
+            }
             sq += r * r;
             n += 1;
             continue;
         }
         let r = (frame.illuminance[k] - e).abs() / denom;
-        worst = worst.max(r);
+        if r > worst {
+            (worst, worst_k) = (r, Some(k));
+        }
         sq += r * r;
         n += 1;
     }
@@ -85,6 +93,10 @@ pub fn relative_error(reference: &Frame, frame: &Frame, floor_lux: f64) -> Error
         max_rel: worst,
         rms_rel: if n > 0 { (sq / n as f64).sqrt() } else { 0.0 },
         pixels: n,
+        worst_pixel: worst_k.map(|k| {
+            let w = reference.width as usize;
+            ((k % w) as u32, (k / w) as u32)
+        }),
     }
 }
 
@@ -123,6 +135,7 @@ mod tests {
         let s = relative_error(&reference, &f, 1.0);
         assert_eq!(s.pixels, 2);
         assert!((s.max_rel - 0.04).abs() < 1e-12);
+        assert_eq!(s.worst_pixel, Some((2, 1)));
         let rms = ((0.03f64 * 0.03 + 0.04 * 0.04) / 2.0).sqrt();
         assert!((s.rms_rel - rms).abs() < 1e-12);
         // The floor applies where the reference is darker than it.
