@@ -44,6 +44,7 @@ pub mod pipeline;
 pub mod probes;
 mod raster_pass;
 pub mod report;
+pub mod scaling;
 pub mod shading;
 pub mod shadows;
 pub mod subdivide;
