@@ -73,6 +73,11 @@ struct BenchArgs {
     /// Worker threads (default: all cores).
     #[arg(long)]
     threads: Option<usize>,
+    /// Also print the scaling table: time against pixels (4 image sizes) and
+    /// against polygon count (every face split ×1, ×4, ×16, ×64), exact and
+    /// gouraud at the scene's tolerance.
+    #[arg(long)]
+    scaling: bool,
 }
 
 #[derive(Args)]
@@ -692,6 +697,36 @@ fn parse_tolerances(s: &str) -> Result<Vec<f64>> {
     }
 }
 
+/// Render settings of every bench run. Direct light only (ambient 0): the
+/// error is that of the illuminance the lights give, not diluted by a
+/// constant.
+fn bench_settings(shading: Shading, tolerance: f64) -> Settings {
+    Settings {
+        shading,
+        tolerance,
+        ambient: 0.0,
+        samples: 1,
+    }
+}
+
+/// Renders `job` `repeat` times: the median time in seconds, and the last
+/// render's frame and stats.
+fn timed_render(
+    job: &Job,
+    repeat: u32,
+) -> (f64, scanlux::frame::Frame, scanlux::pipeline::RenderStats) {
+    let mut times = Vec::new();
+    let mut last = None;
+    for _ in 0..repeat {
+        let t = std::time::Instant::now();
+        let out = render(job, &ProgressBar::hidden());
+        times.push(t.elapsed().as_secs_f64());
+        last = Some(out);
+    }
+    let (frame, stats) = last.expect("repeat >= 1");
+    (median(times), frame, stats)
+}
+
 fn run_bench(args: BenchArgs) -> Result<ExitCode> {
     set_threads(args.threads)?;
     let tolerances = parse_tolerances(&args.tolerances)?;
@@ -712,31 +747,15 @@ fn run_bench(args: BenchArgs) -> Result<ExitCode> {
         .collect();
     let lights = ShadowedLights::planned(&scene.lights, &occluders, &normals);
     let t_plan = t0.elapsed().as_secs_f64();
-    // Direct light only (ambient 0): the error is that of the illuminance
-    // the lights give, not diluted by a constant.
     let run = |shading: Shading, tolerance: f64| {
         let job = Job {
             surfaces: &scene.surfaces,
             emitters: &scene.emitters,
             lights: &lights,
             view: scene.view,
-            settings: Settings {
-                shading,
-                tolerance,
-                ambient: 0.0,
-                samples: 1,
-            },
+            settings: bench_settings(shading, tolerance),
         };
-        let mut times = Vec::new();
-        let mut last = None;
-        for _ in 0..args.repeat {
-            let t = std::time::Instant::now();
-            let out = render(&job, &ProgressBar::hidden());
-            times.push(t.elapsed().as_secs_f64());
-            last = Some(out);
-        }
-        let (frame, stats) = last.expect("repeat >= 1");
-        (median(times), frame, stats)
+        timed_render(&job, args.repeat)
     };
     let cores = std::thread::available_parallelism().map_or(1, usize::from);
     println!(
@@ -805,5 +824,176 @@ fn run_bench(args: BenchArgs) -> Result<ExitCode> {
         scanlux_plot::write_error_time_png(p, &points, &opts)
             .with_context(|| format!("writing {}", p.display()))?;
     }
+    if args.scaling {
+        run_scaling(&scene, &lights, t_plan, args.repeat);
+    }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Image sizes of the pixel sweep, as fractions (numerator, denominator) of
+/// the bench's image size, both sides scaled (the camera's aspect kept):
+/// ×4 pixels per step.
+const SCALING_SIZES: [(u32, u32); 4] = [(1, 4), (1, 2), (1, 1), (2, 1)];
+
+/// Split levels of the polygon-count sweep: every face split into 4^k
+/// pieces (×1, ×4, ×16, ×64 for triangles and quadrilaterals).
+const SCALING_LEVELS: std::ops::RangeInclusive<u32> = 0..=3;
+
+/// One row of the scaling table.
+struct ScalingRow {
+    sweep: &'static str,
+    shading: Shading,
+    width: u32,
+    height: u32,
+    split: u32,
+    faces: usize,
+    plan_s: f64,
+    time_s: f64,
+    evaluations: u64,
+    vertices: Option<usize>,
+}
+
+/// `bench --scaling`: time against pixels at the scene's polygon count, and
+/// against polygon count at the bench's image size, each for exact and for
+/// gouraud at the scene's tolerance; `lights` are the unsplit scene's
+/// planned lights (planned in `t_plan` s).
+fn run_scaling(scene: &SceneInput, lights: &ShadowedLights, t_plan: f64, repeat: u32) {
+    let tolerance = scene.tolerance;
+    let modes = [Shading::Exact, Shading::Gouraud];
+    let mut rows = Vec::new();
+    let row = |sweep,
+               shading,
+               view: scanlux::camera::View,
+               split,
+               plan_s,
+               out: (f64, scanlux::frame::Frame, scanlux::pipeline::RenderStats)| {
+        let (time_s, _, stats) = out;
+        ScalingRow {
+            sweep,
+            shading,
+            width: view.width,
+            height: view.height,
+            split,
+            faces: stats.faces,
+            plan_s,
+            time_s,
+            evaluations: stats.evaluations,
+            vertices: stats.subdivision.map(|s| s.vertices),
+        }
+    };
+    for shading in modes {
+        for (num, den) in SCALING_SIZES {
+            let mut view = scene.view;
+            view.width = (scene.view.width * num).div_ceil(den).max(1);
+            view.height = (scene.view.height * num).div_ceil(den).max(1);
+            let job = Job {
+                surfaces: &scene.surfaces,
+                emitters: &scene.emitters,
+                lights,
+                view,
+                settings: bench_settings(shading, tolerance),
+            };
+            rows.push(row(
+                "pixels",
+                shading,
+                view,
+                1,
+                t_plan,
+                timed_render(&job, repeat),
+            ));
+        }
+    }
+    let mut face_rows = Vec::new();
+    for level in SCALING_LEVELS {
+        let split = scanlux::scaling::split_surfaces(&scene.surfaces, level);
+        let t0 = std::time::Instant::now();
+        let occluders = scanlux_visibility::Occluders::new(
+            split.surfaces.iter().map(|s| s.vertices.clone()).collect(),
+        );
+        let normals: Vec<DVec3> = split
+            .surfaces
+            .iter()
+            .map(|s| normal_toward(s, scene.view.eye))
+            .collect();
+        let split_lights = ShadowedLights::planned(&scene.lights, &occluders, &normals);
+        let plan_s = t0.elapsed().as_secs_f64();
+        for shading in modes {
+            let job = Job {
+                surfaces: &split.surfaces,
+                emitters: &scene.emitters,
+                lights: &split_lights,
+                view: scene.view,
+                settings: bench_settings(shading, tolerance),
+            };
+            let out = timed_render(&job, repeat);
+            face_rows.push(row(
+                "faces",
+                shading,
+                scene.view,
+                4u32.pow(level),
+                plan_s,
+                out,
+            ));
+        }
+    }
+    // Rows by mode, then by work.
+    face_rows.sort_by_key(|r| (r.shading == Shading::Gouraud, r.split));
+    rows.extend(face_rows);
+
+    println!();
+    println!(
+        "scaling: median of {repeat} renders per row; gouraud at the scene's tolerance {tolerance}; direct light only; plan_s = shadow plan of that scene, not in time_s; ratio = time_s / the first row of its sweep and mode"
+    );
+    println!(
+        "  pixels: the camera's aspect at 1/4, 1/2, 1, 2 x {}x{} ({} faces); faces: every face split into 4^k coplanar pieces (split x1, x4, x16, x64) at {}x{}",
+        scene.view.width,
+        scene.view.height,
+        scene.surfaces.len(),
+        scene.view.width,
+        scene.view.height
+    );
+    println!(
+        "{:<7} {:<8} {:>9} {:>6} {:>8} {:>7} {:>8} {:>9} {:>12} {:>9} {:>9} {:>7}",
+        "sweep",
+        "mode",
+        "size",
+        "split",
+        "pixels",
+        "faces",
+        "plan_s",
+        "time_s",
+        "evaluations",
+        "vertices",
+        "us_per_px",
+        "ratio"
+    );
+    let mut first: Option<(&str, Shading, f64)> = None;
+    for r in &rows {
+        let t_first = match first {
+            Some((sweep, shading, t)) if sweep == r.sweep && shading == r.shading => t,
+            _ => {
+                first = Some((r.sweep, r.shading, r.time_s));
+                r.time_s
+            }
+        };
+        let pixels = u64::from(r.width) * u64::from(r.height);
+        println!(
+            "{:<7} {:<8} {:>9} {:>6} {:>8} {:>7} {:>8.5} {:>9.5} {:>12} {:>9} {:>9.3} {:>6.2}x",
+            r.sweep,
+            match r.shading {
+                Shading::Exact => "exact",
+                Shading::Gouraud => "gouraud",
+            },
+            format!("{}x{}", r.width, r.height),
+            format!("x{}", r.split),
+            pixels,
+            r.faces,
+            r.plan_s,
+            r.time_s,
+            r.evaluations,
+            r.vertices.map_or_else(|| "-".to_owned(), |v| v.to_string()),
+            r.time_s * 1e6 / pixels as f64,
+            r.time_s / t_first
+        );
+    }
 }

@@ -1,5 +1,6 @@
 //! `scanlux bench`: one table from one run, a row per tolerance whose
-//! measured max error is within that tolerance, and the error-time plot.
+//! measured max error is within that tolerance, and the error-time plot;
+//! `--scaling`: time against pixels and against polygon count.
 
 use std::process::Command;
 
@@ -38,12 +39,158 @@ fn bench_prints_a_row_per_tolerance_within_it_and_plots() {
             .find(|l| l.starts_with(&format!("gouraud {tol} ")))
             .unwrap_or_else(|| panic!("no row for {tol}:\n{out}"));
         let cols: Vec<&str> = row.split_whitespace().collect();
-        // gouraud TOL time vertices evaluations max rms speed
-        assert_eq!(cols.len(), 8, "{row}");
+        // gouraud TOL time vertices evaluations max rms speed worst_at
+        assert_eq!(cols.len(), 9, "{row}");
         let max: f64 = cols[5].parse().unwrap();
         assert!(max <= tol && max > 0.0, "{row}");
         assert!(cols[3].parse::<u64>().unwrap() > 0, "{row}");
     }
     let png = std::fs::read(&plot).unwrap();
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+}
+
+/// Half a unit in the last printed place of the scaling table's times (it
+/// prints seconds with 5 decimals).
+const TIME_PRINT_HALF_UNIT_S: f64 = 5e-6;
+
+/// One parsed row of the scaling table.
+struct ScalingRow {
+    sweep: String,
+    mode: String,
+    size: (u64, u64),
+    split: u64,
+    pixels: u64,
+    faces: u64,
+    plan_s: f64,
+    time_s: f64,
+    evaluations: u64,
+    vertices: Option<u64>,
+    us_per_px: f64,
+    ratio: f64,
+}
+
+fn parse_scaling_row(line: &str) -> ScalingRow {
+    let c: Vec<&str> = line.split_whitespace().collect();
+    // sweep mode size split pixels faces plan_s time_s evaluations vertices us_per_px ratio
+    assert_eq!(c.len(), 12, "{line}");
+    let (w, h) = c[2].split_once('x').expect("size WxH");
+    let num = |s: &str| -> f64 { s.parse().unwrap_or_else(|_| panic!("{s:?} in {line}")) };
+    ScalingRow {
+        sweep: c[0].to_owned(),
+        mode: c[1].to_owned(),
+        size: (w.parse().unwrap(), h.parse().unwrap()),
+        split: c[3].strip_prefix('x').expect("split xN").parse().unwrap(),
+        pixels: c[4].parse().unwrap(),
+        faces: c[5].parse().unwrap(),
+        plan_s: num(c[6]),
+        time_s: num(c[7]),
+        evaluations: c[8].parse().unwrap(),
+        vertices: (c[9] != "-").then(|| c[9].parse().unwrap()),
+        us_per_px: num(c[10]),
+        ratio: num(c[11].strip_suffix('x').expect("ratio Nx")),
+    }
+}
+
+#[test]
+fn bench_scaling_table_grows_pixels_and_faces_by_four_per_step() {
+    let o = Command::new(env!("CARGO_BIN_EXE_scanlux"))
+        .args([
+            "bench",
+            FIG,
+            "--width",
+            "40",
+            "--height",
+            "32",
+            "--repeat",
+            "1",
+            "--tolerances",
+            "0.05",
+            "--scaling",
+        ])
+        .output()
+        .unwrap();
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        o.status.success(),
+        "{}\n{out}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    // The settings line, then the header.
+    assert!(
+        out.lines()
+            .any(|l| l.starts_with("scaling: median of 1 renders")),
+        "{out}"
+    );
+    let header = out
+        .lines()
+        .position(|l| l.starts_with("sweep "))
+        .unwrap_or_else(|| panic!("no scaling header:\n{out}"));
+    let rows: Vec<ScalingRow> = out
+        .lines()
+        .skip(header + 1)
+        .map(parse_scaling_row)
+        .collect();
+    assert_eq!(rows.len(), 16, "{out}");
+    // fig7_6's room: 5 quadrilaterals.
+    let base_faces = 5;
+    for (sweep, mode) in [
+        ("pixels", "exact"),
+        ("pixels", "gouraud"),
+        ("faces", "exact"),
+        ("faces", "gouraud"),
+    ] {
+        let group: Vec<&ScalingRow> = rows
+            .iter()
+            .filter(|r| r.sweep == sweep && r.mode == mode)
+            .collect();
+        assert_eq!(group.len(), 4, "{sweep} {mode}:\n{out}");
+        for (k, r) in group.iter().enumerate() {
+            assert_eq!(r.pixels, r.size.0 * r.size.1, "{out}");
+            assert!(r.time_s > 0.0 && r.time_s.is_finite(), "{out}");
+            assert!(r.plan_s >= 0.0 && r.plan_s.is_finite(), "{out}");
+            assert!(r.evaluations > 0, "{out}");
+            assert_eq!(r.vertices.is_some(), mode == "gouraud", "{out}");
+            // Time per pixel and ratio are what the printed times say, to
+            // the rounding of the print (half a unit in the last place).
+            let h = TIME_PRINT_HALF_UNIT_S;
+            let us = |t: f64| t * 1e6 / r.pixels as f64;
+            assert!(
+                r.us_per_px >= us(r.time_s - h) - 5e-4 && r.us_per_px <= us(r.time_s + h) + 5e-4,
+                "{out}"
+            );
+            let t0 = group[0].time_s;
+            let lo = (r.time_s - h) / (t0 + h);
+            let hi = (r.time_s + h) / (t0 - h).max(f64::MIN_POSITIVE);
+            assert!(r.ratio >= lo - 0.005 && r.ratio <= hi + 0.005, "{out}");
+            if sweep == "pixels" {
+                // 1/4, 1/2, 1, 2 × 40×32, all faces.
+                let s = [(10, 8), (20, 16), (40, 32), (80, 64)][k];
+                assert_eq!(r.size, s, "{out}");
+                assert_eq!((r.split, r.faces), (1, base_faces), "{out}");
+            } else {
+                assert_eq!(r.size, (40, 32), "{out}");
+                assert_eq!(r.split, 4u64.pow(k as u32), "{out}");
+                assert_eq!(r.faces, base_faces * r.split, "{out}");
+            }
+        }
+        for w in group.windows(2) {
+            if sweep == "pixels" {
+                assert_eq!(w[1].pixels, 4 * w[0].pixels, "{out}");
+                // Exact mode evaluates once per covered pixel and light.
+                if mode == "exact" {
+                    assert!(w[1].evaluations > 3 * w[0].evaluations, "{out}");
+                }
+            } else {
+                assert_eq!(w[1].faces, 4 * w[0].faces, "{out}");
+            }
+        }
+    }
+    // The split scene is the same image: exact mode evaluates at the same
+    // pixels whatever the polygon count.
+    let exact_faces: Vec<u64> = rows
+        .iter()
+        .filter(|r| r.sweep == "faces" && r.mode == "exact")
+        .map(|r| r.evaluations)
+        .collect();
+    assert!(exact_faces.iter().all(|&e| e == exact_faces[0]), "{out}");
 }
