@@ -25,6 +25,12 @@ pub const AXIS_PAD_FACTOR: f64 = 1.6;
 /// to every n-th decade so the labels do not collide.
 pub const MAX_LOG_TICKS: usize = 8;
 
+/// The share of the chart's width and height the legend is kept in (its
+/// box is about a quarter of the width and an eighth of the height at the
+/// default size; the margin keeps run labels, drawn right of and above
+/// their markers, clear of it too).
+pub const LEGEND_CORNER: (f64, f64) = (0.4, 0.3);
+
 /// Marker radius in pixels.
 const MARKER_PX: i32 = 4;
 
@@ -215,6 +221,39 @@ fn log_grid(lo: f64, hi: f64, ticks: &[f64]) -> Vec<f64> {
         .collect()
 }
 
+/// The chart corner for the legend: the first of upper right, lower left,
+/// upper left, lower right with the fewest markers in its
+/// [`LEGEND_CORNER`] box. `markers` are (u, v) in [0, 1]² across the plot
+/// area, v up (error usually falls with time, leaving the upper right
+/// free; a flat error curve at the top does not).
+fn legend_corner(markers: &[(f64, f64)]) -> SeriesLabelPosition {
+    let (bw, bh) = LEGEND_CORNER;
+    let corners = [
+        (SeriesLabelPosition::UpperRight, true, true),
+        (SeriesLabelPosition::LowerLeft, false, false),
+        (SeriesLabelPosition::UpperLeft, false, true),
+        (SeriesLabelPosition::LowerRight, true, false),
+    ];
+    let inside = |right: bool, upper: bool| {
+        markers
+            .iter()
+            .filter(|(u, v)| {
+                let in_u = if right { *u > 1.0 - bw } else { *u < bw };
+                let in_v = if upper { *v > 1.0 - bh } else { *v < bh };
+                in_u && in_v
+            })
+            .count()
+    };
+    let mut best = (usize::MAX, SeriesLabelPosition::UpperRight);
+    for (pos, right, upper) in corners {
+        let n = inside(right, upper);
+        if n < best.0 {
+            best = (n, pos);
+        }
+    }
+    best.1
+}
+
 fn draw_error_time(
     root: &DrawingArea<BitMapBackend<'_>, Shift>,
     points: &[ErrorPoint],
@@ -334,9 +373,15 @@ fn draw_error_time(
                     + PathElement::new(vec![(12, 0), (19, 0)], grey.stroke_width(1))
             });
     }
+    let across = |v: f64, lo: f64, hi: f64| (v / lo).ln() / (hi / lo).ln();
+    let markers: Vec<(f64, f64)> = max_pts
+        .iter()
+        .chain(&rms_pts)
+        .map(|&(t, e)| (across(t, x_lo, x_hi), across(e, y_lo, y_hi)))
+        .collect();
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
+        .position(legend_corner(&markers))
         .background_style(WHITE)
         .border_style(BLACK)
         .label_font((FAMILY, 14))
@@ -393,6 +438,28 @@ mod tests {
                 assert!(t.iter().all(|v| (lo..=lo * ratio).contains(v)), "{t:?}");
             }
         }
+    }
+
+    #[test]
+    fn the_legend_goes_to_the_emptiest_corner() {
+        let at = |m: &[(f64, f64)]| legend_corner(m);
+        // Error falling with time: the upper right is free.
+        let falling = [(0.1, 0.9), (0.5, 0.5), (0.9, 0.1), (0.1, 0.6), (0.9, 0.0)];
+        assert!(matches!(at(&falling), SeriesLabelPosition::UpperRight));
+        // A flat max error at the top (the room's shadow-edge maximum) and
+        // a falling RMS: lower left.
+        let flat = [
+            (0.1, 0.95),
+            (0.5, 0.95),
+            (0.9, 0.95),
+            (0.1, 0.3),
+            (0.9, 0.05),
+        ];
+        assert!(matches!(at(&flat), SeriesLabelPosition::LowerLeft));
+        // Everything in the top and lower-left regions: upper left is not
+        // free either; lower right is.
+        let busy = [(0.9, 0.9), (0.1, 0.1), (0.1, 0.9), (0.5, 0.5)];
+        assert!(matches!(at(&busy), SeriesLabelPosition::LowerRight));
     }
 
     #[test]
