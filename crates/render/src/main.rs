@@ -856,31 +856,45 @@ struct ScalingRow {
 /// `bench --scaling`: time against pixels at the scene's polygon count, and
 /// against polygon count at the bench's image size, each for exact and for
 /// gouraud at the scene's tolerance; `lights` are the unsplit scene's
-/// planned lights (planned in `t_plan` s).
+/// planned lights (planned in `t_plan` s). The repeats run round-robin over
+/// all rows (every row once, then again), so a slow spell of a shared
+/// machine slows every row alike instead of a few.
 fn run_scaling(scene: &SceneInput, lights: &ShadowedLights, t_plan: f64, repeat: u32) {
     let tolerance = scene.tolerance;
     let modes = [Shading::Exact, Shading::Gouraud];
-    let mut rows = Vec::new();
-    let row = |sweep,
-               shading,
-               view: scanlux::camera::View,
-               split,
-               plan_s,
-               out: (f64, scanlux::frame::Frame, scanlux::pipeline::RenderStats)| {
-        let (time_s, _, stats) = out;
-        ScalingRow {
-            sweep,
-            shading,
-            width: view.width,
-            height: view.height,
-            split,
-            faces: stats.faces,
-            plan_s,
-            time_s,
-            evaluations: stats.evaluations,
-            vertices: stats.subdivision.map(|s| s.vertices),
-        }
-    };
+    // The split scenes, their occluders, and the shadow plans (timed).
+    let splits: Vec<(u32, scanlux::scaling::Split)> = SCALING_LEVELS
+        .map(|level| {
+            let split = scanlux::scaling::split_surfaces(&scene.surfaces, level);
+            (4u32.pow(level), split)
+        })
+        .collect();
+    let occluders: Vec<(scanlux_visibility::Occluders, f64)> = splits
+        .iter()
+        .map(|(_, split)| {
+            let t0 = std::time::Instant::now();
+            let o = scanlux_visibility::Occluders::new(
+                split.surfaces.iter().map(|s| s.vertices.clone()).collect(),
+            );
+            (o, t0.elapsed().as_secs_f64())
+        })
+        .collect();
+    let planned: Vec<(ShadowedLights, f64)> = splits
+        .iter()
+        .zip(&occluders)
+        .map(|((_, split), (o, t_occluders))| {
+            let t0 = std::time::Instant::now();
+            let normals: Vec<DVec3> = split
+                .surfaces
+                .iter()
+                .map(|s| normal_toward(s, scene.view.eye))
+                .collect();
+            let l = ShadowedLights::planned(&scene.lights, o, &normals);
+            (l, t_occluders + t0.elapsed().as_secs_f64())
+        })
+        .collect();
+    // Every row's job: (sweep, split factor, plan time, job).
+    let mut jobs: Vec<(&'static str, u32, f64, Job)> = Vec::new();
     for shading in modes {
         for (num, den) in SCALING_SIZES {
             let mut view = scene.view;
@@ -893,56 +907,55 @@ fn run_scaling(scene: &SceneInput, lights: &ShadowedLights, t_plan: f64, repeat:
                 view,
                 settings: bench_settings(shading, tolerance),
             };
-            rows.push(row(
-                "pixels",
-                shading,
-                view,
-                1,
-                t_plan,
-                timed_render(&job, repeat),
-            ));
+            jobs.push(("pixels", 1, t_plan, job));
         }
     }
-    let mut face_rows = Vec::new();
-    for level in SCALING_LEVELS {
-        let split = scanlux::scaling::split_surfaces(&scene.surfaces, level);
-        let t0 = std::time::Instant::now();
-        let occluders = scanlux_visibility::Occluders::new(
-            split.surfaces.iter().map(|s| s.vertices.clone()).collect(),
-        );
-        let normals: Vec<DVec3> = split
-            .surfaces
-            .iter()
-            .map(|s| normal_toward(s, scene.view.eye))
-            .collect();
-        let split_lights = ShadowedLights::planned(&scene.lights, &occluders, &normals);
-        let plan_s = t0.elapsed().as_secs_f64();
-        for shading in modes {
+    for shading in modes {
+        for ((factor, split), (split_lights, plan_s)) in splits.iter().zip(&planned) {
             let job = Job {
                 surfaces: &split.surfaces,
                 emitters: &scene.emitters,
-                lights: &split_lights,
+                lights: split_lights,
                 view: scene.view,
                 settings: bench_settings(shading, tolerance),
             };
-            let out = timed_render(&job, repeat);
-            face_rows.push(row(
-                "faces",
-                shading,
-                scene.view,
-                4u32.pow(level),
-                plan_s,
-                out,
-            ));
+            jobs.push(("faces", *factor, *plan_s, job));
         }
     }
-    // Rows by mode, then by work.
-    face_rows.sort_by_key(|r| (r.shading == Shading::Gouraud, r.split));
-    rows.extend(face_rows);
+    let mut times: Vec<Vec<f64>> = vec![Vec::new(); jobs.len()];
+    let mut stats = vec![None; jobs.len()];
+    for _ in 0..repeat {
+        for (k, (_, _, _, job)) in jobs.iter().enumerate() {
+            let t = std::time::Instant::now();
+            let (_, st) = render(job, &ProgressBar::hidden());
+            times[k].push(t.elapsed().as_secs_f64());
+            stats[k] = Some(st);
+        }
+    }
+    let rows: Vec<ScalingRow> = jobs
+        .iter()
+        .zip(times)
+        .zip(stats)
+        .map(|(((sweep, split, plan_s, job), t), st)| {
+            let st = st.expect("repeat >= 1");
+            ScalingRow {
+                sweep,
+                shading: job.settings.shading,
+                width: job.view.width,
+                height: job.view.height,
+                split: *split,
+                faces: st.faces,
+                plan_s: *plan_s,
+                time_s: median(t),
+                evaluations: st.evaluations,
+                vertices: st.subdivision.map(|s| s.vertices),
+            }
+        })
+        .collect();
 
     println!();
     println!(
-        "scaling: median of {repeat} renders per row; gouraud at the scene's tolerance {tolerance}; direct light only; plan_s = shadow plan of that scene, not in time_s; ratio = time_s / the first row of its sweep and mode"
+        "scaling: median of {repeat} renders per row, repeats round-robin over the rows; gouraud at the scene's tolerance {tolerance}; direct light only; plan_s = shadow plan of that scene, not in time_s; ratio = time_s / the first row of its sweep and mode"
     );
     println!(
         "  pixels: the camera's aspect at 1/4, 1/2, 1, 2 x {}x{} ({} faces); faces: every face split into 4^k coplanar pieces (split x1, x4, x16, x64) at {}x{}",
