@@ -25,11 +25,19 @@ pub const AXIS_PAD_FACTOR: f64 = 1.6;
 /// to every n-th decade so the labels do not collide.
 pub const MAX_LOG_TICKS: usize = 8;
 
-/// The share of the chart's width and height the legend is kept in (its
-/// box is about a quarter of the width and an eighth of the height at the
-/// default size; the margin keeps run labels, drawn right of and above
-/// their markers, clear of it too).
-pub const LEGEND_CORNER: (f64, f64) = (0.4, 0.3);
+/// Room the legend takes in a corner of the plot area, pixels (its three
+/// entries at 14 px, the longest "exact reference time", plus its margin).
+pub const LEGEND_PX: (i32, i32) = (200, 80);
+
+/// Width per character of a run label (13 px DejaVu Sans, a little over
+/// its mean advance), pixels; with [`LABEL_H_PX`] the box a label covers.
+const LABEL_CHAR_PX: i32 = 8;
+
+/// Height of a run label's box, pixels.
+const LABEL_H_PX: i32 = 16;
+
+/// Gap between a marker and its label, pixels.
+const LABEL_GAP_PX: i32 = 6;
 
 /// Marker radius in pixels.
 const MARKER_PX: i32 = 4;
@@ -221,32 +229,76 @@ fn log_grid(lo: f64, hi: f64, ticks: &[f64]) -> Vec<f64> {
         .collect()
 }
 
-/// The chart corner for the legend: the first of upper right, lower left,
-/// upper left, lower right with the fewest markers in its
-/// [`LEGEND_CORNER`] box. `markers` are (u, v) in [0, 1]² across the plot
-/// area, v up (error usually falls with time, leaving the upper right
-/// free; a flat error curve at the top does not).
-fn legend_corner(markers: &[(f64, f64)]) -> SeriesLabelPosition {
-    let (bw, bh) = LEGEND_CORNER;
+/// An axis-aligned box in pixels, y down, `x0 <= x1`, `y0 <= y1`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Rect {
+    x0: i32,
+    y0: i32,
+    x1: i32,
+    y1: i32,
+}
+
+impl Rect {
+    fn overlaps(&self, o: &Rect) -> bool {
+        self.x0 < o.x1 && o.x0 < self.x1 && self.y0 < o.y1 && o.y0 < self.y1
+    }
+}
+
+/// Where each run label goes relative to its marker at `anchors[i]`
+/// (pixels, in the order drawn): above right, or below right when that
+/// would cover the label before it (runs close in time). Returns the
+/// offsets and the boxes the labels cover.
+fn place_labels(anchors: &[(i32, i32)], labels: &[&str]) -> (Vec<(i32, i32)>, Vec<Rect>) {
+    let above = (LABEL_GAP_PX, -LABEL_H_PX);
+    let below = (LABEL_GAP_PX, LABEL_GAP_PX);
+    let mut offsets = Vec::new();
+    let mut boxes: Vec<Rect> = Vec::new();
+    for (&(x, y), label) in anchors.iter().zip(labels) {
+        let w = LABEL_CHAR_PX * label.chars().count() as i32;
+        let at = |(dx, dy): (i32, i32)| Rect {
+            x0: x + dx,
+            y0: y + dy,
+            x1: x + dx + w,
+            y1: y + dy + LABEL_H_PX,
+        };
+        let clash = |r: &Rect| boxes.last().is_some_and(|b| b.overlaps(r));
+        let off = if clash(&at(above)) && !clash(&at(below)) {
+            below
+        } else {
+            above
+        };
+        offsets.push(off);
+        boxes.push(at(off));
+    }
+    (offsets, boxes)
+}
+
+/// The corner of the plot area `area` for the legend: of upper right, lower
+/// left, upper left and lower right (in that order of preference), the
+/// first whose [`LEGEND_PX`] box covers the fewest of `obstacles` (markers
+/// and labels). Error usually falls with time, leaving the upper right
+/// free; a flat error curve at the top does not.
+fn legend_corner(area: Rect, obstacles: &[Rect]) -> SeriesLabelPosition {
+    let (w, h) = LEGEND_PX;
     let corners = [
         (SeriesLabelPosition::UpperRight, true, true),
         (SeriesLabelPosition::LowerLeft, false, false),
         (SeriesLabelPosition::UpperLeft, false, true),
         (SeriesLabelPosition::LowerRight, true, false),
     ];
-    let inside = |right: bool, upper: bool| {
-        markers
-            .iter()
-            .filter(|(u, v)| {
-                let in_u = if right { *u > 1.0 - bw } else { *u < bw };
-                let in_v = if upper { *v > 1.0 - bh } else { *v < bh };
-                in_u && in_v
-            })
-            .count()
-    };
     let mut best = (usize::MAX, SeriesLabelPosition::UpperRight);
     for (pos, right, upper) in corners {
-        let n = inside(right, upper);
+        let (x0, y0) = (
+            if right { area.x1 - w } else { area.x0 },
+            if upper { area.y0 } else { area.y1 - h },
+        );
+        let legend = Rect {
+            x0,
+            y0,
+            x1: x0 + w,
+            y1: y0 + h,
+        };
+        let n = obstacles.iter().filter(|o| o.overlaps(&legend)).count();
         if n < best.0 {
             best = (n, pos);
         }
@@ -345,15 +397,18 @@ fn draw_error_time(
                 .map(|&p| TriangleMarker::new(p, MARKER_PX + 1, rms_colour.filled())),
         )
         .map_err(draw_error)?;
+    let marker_px: Vec<(i32, i32)> = max_pts
+        .iter()
+        .chain(&rms_pts)
+        .map(|p| chart.backend_coord(p))
+        .collect();
+    let labels: Vec<&str> = order.iter().map(|&i| points[i].label.as_str()).collect();
+    let (offsets, label_boxes) = place_labels(&marker_px[..max_pts.len()], &labels);
     chart
-        .draw_series(order.iter().map(|&i| {
+        .draw_series(order.iter().zip(&offsets).map(|(&i, &off)| {
             let p = &points[i];
             EmptyElement::at((p.seconds, p.max_rel_error))
-                + Text::new(
-                    p.label.clone(),
-                    (6, -16),
-                    (FAMILY, 13).into_font().color(&BLACK),
-                )
+                + Text::new(p.label.clone(), off, (FAMILY, 13).into_font().color(&BLACK))
         }))
         .map_err(draw_error)?;
     if let Some(t) = opts.reference_seconds {
@@ -373,15 +428,27 @@ fn draw_error_time(
                     + PathElement::new(vec![(12, 0), (19, 0)], grey.stroke_width(1))
             });
     }
-    let across = |v: f64, lo: f64, hi: f64| (v / lo).ln() / (hi / lo).ln();
-    let markers: Vec<(f64, f64)> = max_pts
+    let r = MARKER_PX + 1;
+    let obstacles: Vec<Rect> = marker_px
         .iter()
-        .chain(&rms_pts)
-        .map(|&(t, e)| (across(t, x_lo, x_hi), across(e, y_lo, y_hi)))
+        .map(|&(x, y)| Rect {
+            x0: x - r,
+            y0: y - r,
+            x1: x + r,
+            y1: y + r,
+        })
+        .chain(label_boxes)
         .collect();
+    let (xr, yr) = chart.plotting_area().get_pixel_range();
+    let area = Rect {
+        x0: xr.start,
+        y0: yr.start,
+        x1: xr.end,
+        y1: yr.end,
+    };
     chart
         .configure_series_labels()
-        .position(legend_corner(&markers))
+        .position(legend_corner(area, &obstacles))
         .background_style(WHITE)
         .border_style(BLACK)
         .label_font((FAMILY, 14))
@@ -442,24 +509,55 @@ mod tests {
 
     #[test]
     fn the_legend_goes_to_the_emptiest_corner() {
-        let at = |m: &[(f64, f64)]| legend_corner(m);
-        // Error falling with time: the upper right is free.
-        let falling = [(0.1, 0.9), (0.5, 0.5), (0.9, 0.1), (0.1, 0.6), (0.9, 0.0)];
-        assert!(matches!(at(&falling), SeriesLabelPosition::UpperRight));
+        let area = Rect {
+            x0: 0,
+            y0: 0,
+            x1: 700,
+            y1: 500,
+        };
+        let dot = |x: i32, y: i32| Rect {
+            x0: x - 5,
+            y0: y - 5,
+            x1: x + 5,
+            y1: y + 5,
+        };
+        // Error falling with time (y down): the upper right is free.
+        let falling = [dot(50, 50), dot(350, 250), dot(650, 450), dot(50, 200)];
+        assert!(matches!(
+            legend_corner(area, &falling),
+            SeriesLabelPosition::UpperRight
+        ));
         // A flat max error at the top (the room's shadow-edge maximum) and
         // a falling RMS: lower left.
         let flat = [
-            (0.1, 0.95),
-            (0.5, 0.95),
-            (0.9, 0.95),
-            (0.1, 0.3),
-            (0.9, 0.05),
+            dot(300, 30),
+            dot(450, 30),
+            dot(600, 30),
+            dot(300, 400),
+            dot(650, 480),
         ];
-        assert!(matches!(at(&flat), SeriesLabelPosition::LowerLeft));
-        // Everything in the top and lower-left regions: upper left is not
-        // free either; lower right is.
-        let busy = [(0.9, 0.9), (0.1, 0.1), (0.1, 0.9), (0.5, 0.5)];
-        assert!(matches!(at(&busy), SeriesLabelPosition::LowerRight));
+        assert!(matches!(
+            legend_corner(area, &flat),
+            SeriesLabelPosition::LowerLeft
+        ));
+        // Upper right, lower left and upper left taken: lower right.
+        let busy = [dot(650, 30), dot(50, 480), dot(50, 30)];
+        assert!(matches!(
+            legend_corner(area, &busy),
+            SeriesLabelPosition::LowerRight
+        ));
+    }
+
+    #[test]
+    fn close_runs_put_the_next_label_below() {
+        let labels = ["tol 0.05", "tol 0.01", "tol 0.002"];
+        // The first two markers 15 px apart, the third far off.
+        let (off, boxes) = place_labels(&[(100, 50), (115, 52), (400, 60)], &labels);
+        assert_eq!(off[0], (LABEL_GAP_PX, -LABEL_H_PX));
+        assert_eq!(off[1], (LABEL_GAP_PX, LABEL_GAP_PX));
+        assert_eq!(off[2], (LABEL_GAP_PX, -LABEL_H_PX));
+        assert!(!boxes[0].overlaps(&boxes[1]));
+        assert!(!boxes[1].overlaps(&boxes[2]));
     }
 
     #[test]
