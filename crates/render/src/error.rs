@@ -79,6 +79,18 @@ pub enum RenderError {
         /// What is wrong and what to write instead.
         message: String,
     },
+    /// A tile file is unreadable, truncated or garbled.
+    #[error("{path}: {message}")]
+    Tile {
+        /// The tile file.
+        path: PathBuf,
+        /// What is wrong with it.
+        message: String,
+    },
+    /// The tiles given to `assemble` do not make one image (missing,
+    /// doubled, from another scene or other settings).
+    #[error("{0}")]
+    Tiles(String),
 }
 
 impl RenderError {

@@ -26,13 +26,18 @@
 //! - [`probes`]: probe CSVs and work-plane grids.
 //! - [`diff`]: RMSE, PSNR, max difference, pixels over a threshold, FLIP.
 //! - [`report`]: Gouraud-against-exact error on pixels away from silhouettes.
+//! - [`tile`]: tile files (part of a frame, f64, with scene and settings
+//!   hashes) for render farms; [`assemble`] joins them into the whole frame.
+//! - [`progress`]: the progress bar, or `progress stage=… done=… total=…`
+//!   lines for farm managers.
 //!
 //! Determinism: all parallel work (rayon) is collected in a fixed order and
 //! every sum runs in a fixed order, so outputs are the same bytes for any
 //! thread count.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
+pub mod assemble;
 pub mod camera;
 pub mod diff;
 mod error;
@@ -42,11 +47,13 @@ pub mod input;
 pub mod output;
 pub mod pipeline;
 pub mod probes;
+pub mod progress;
 mod raster_pass;
 pub mod report;
 pub mod shading;
 pub mod shadows;
 pub mod subdivide;
+pub mod tile;
 pub mod tonemap;
 
 pub use error::RenderError;
@@ -57,6 +64,18 @@ use input::SceneInput;
 pub fn load_scene(path: &Path) -> Result<SceneInput, RenderError> {
     let loaded = scanlux_scene::Scene::load(path)?;
     Ok(SceneInput::from_scene(&loaded))
+}
+
+/// [`load_scene`], also giving the files whose bytes identify the scene for
+/// [`tile::scene_sha256`]: the scene file and its geometry file (what these
+/// refer to enters the hash through the loaded scene).
+pub fn load_scene_and_files(path: &Path) -> Result<(SceneInput, Vec<PathBuf>), RenderError> {
+    let loaded = scanlux_scene::Scene::load(path)?;
+    let files = vec![
+        loaded.value.path.clone(),
+        loaded.value.geometry_path.clone(),
+    ];
+    Ok((SceneInput::from_scene(&loaded), files))
 }
 
 /// The scene's surfaces as occluders (face id = surface index).

@@ -1,28 +1,44 @@
 //! The `scanlux` command-line tool.
 //!
-//! Exit status: 0 success; 1 a `diff` threshold was exceeded; 2 an error
-//! (bad input, unreadable file, bad option), with one message on stderr.
+//! Exit status (one message on stderr for every error):
+//! - 0 success;
+//! - 1 a `diff` threshold was exceeded;
+//! - 2 bad input: a scene, option, probe file or tile that is invalid or
+//!   unreadable, an output in a directory that does not exist, tiles that do
+//!   not make one image — found before any output is written;
+//! - 3 a failed render: the input was accepted but writing an output failed
+//!   (disk full, permissions, the path taken by a directory) or scanlux hit
+//!   an internal error (a panic; a bug to report). Nothing partial is left.
+//!
+//! Farm managers can retry 3 and should not retry 2. See docs/farm.md for
+//! tiles (`render --tile`, `assemble`) and `--progress=lines`.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
+use scanlux::assemble::assemble;
 use scanlux::falsecolor::{Scale, default_max, even_levels, render_false_color};
+use scanlux::frame::Frame;
 use scanlux::input::SceneInput;
 use scanlux::output::{ImageFormat, write_hdr, write_png};
-use scanlux::pipeline::{Job, Settings, Shading, render};
+use scanlux::pipeline::{Job, Settings, Shading, render, render_window};
 use scanlux::probes::{Grid, evaluate, read_probes, summarize, write_csv};
+use scanlux::progress::{Progress, ProgressLines};
 use scanlux::shading::{LightField, normal_toward};
 use scanlux::shadows::ShadowedLights;
+use scanlux::tile::{PixelBounds, Tile, TileCamera, TileIndex, TileSettings};
 use scanlux::tonemap::{Exposure, to_srgb8, white_level};
 use scanlux_geom::DVec3;
 
 /// Exit status for "the comparison found differences beyond the thresholds".
 const EXIT_DIFFERENT: u8 = 1;
-/// Exit status for errors (bad input, I/O, usage).
+/// Exit status for bad input (scene, options, tiles; usage).
 const EXIT_ERROR: u8 = 2;
+/// Exit status for a failed render (writing an output failed; internal error).
+const EXIT_FAILED: u8 = 3;
 
 #[derive(Parser)]
 #[command(
@@ -49,6 +65,44 @@ enum Command {
     Curve(CurveArgs),
     /// Time against error: exact as reference, gouraud at a ladder of tolerances, one table.
     Bench(BenchArgs),
+    /// Join tiles (`render --tile` / `--pixel-bounds`) into the whole render's images.
+    Assemble(AssembleArgs),
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ProgressArg {
+    /// A progress bar on a terminal (nothing when stderr is not one).
+    Bar,
+    /// `progress stage=… done=… total=…` lines on stderr, for farm managers.
+    Lines,
+}
+
+#[derive(Args)]
+struct AssembleArgs {
+    /// Tile files (`scanlux render --tile I/N` or `--pixel-bounds`), in any order.
+    #[arg(required = true, value_name = "TILE")]
+    tiles: Vec<PathBuf>,
+    /// Output PNG (8-bit sRGB), as `scanlux render -o` would write it.
+    #[arg(short, long, value_name = "OUT.png")]
+    output: PathBuf,
+    /// Also write linear luminance (cd/m²) and illuminance (lux) as EXR (or PFM by extension).
+    #[arg(long, value_name = "OUT.exr")]
+    hdr: Option<PathBuf>,
+    /// Also write the illuminance as a false-colour map with a legend.
+    #[arg(long, value_name = "OUT.png")]
+    false_color: Option<PathBuf>,
+    /// False colour on a logarithmic scale (3 decades).
+    #[arg(long)]
+    log: bool,
+    /// Top of the false-colour scale in lux (default: the image's maximum, rounded up).
+    #[arg(long, value_name = "LUX")]
+    scale_max: Option<f64>,
+    /// Isolux contours on the false-colour map: levels in lux (`50,100,200`) or a count (`5`).
+    #[arg(long, value_name = "LEVELS|COUNT")]
+    isolux: Option<String>,
+    /// Progress display.
+    #[arg(long, value_enum, default_value = "bar")]
+    progress: ProgressArg,
 }
 
 #[derive(Args)]
@@ -165,6 +219,36 @@ struct RenderArgs {
     /// Worker threads (default: all cores).
     #[arg(long)]
     threads: Option<usize>,
+    /// Render only band I (from 0) of N horizontal bands of rows into a tile
+    /// file (-o NAME.tile); join the tiles with `scanlux assemble`.
+    #[arg(long, value_name = "I/N", conflicts_with_all = ["tiles", "pixel_bounds"])]
+    tile: Option<String>,
+    /// Render one of N bands, its index taken from --tile-index-from-env.
+    #[arg(
+        long,
+        value_name = "N",
+        requires = "tile_index_from_env",
+        conflicts_with = "pixel_bounds"
+    )]
+    tiles: Option<u32>,
+    /// The environment variable holding the tile index, e.g.
+    /// SLURM_ARRAY_TASK_ID or JOB_COMPLETION_INDEX (needs --tiles N).
+    #[arg(long, value_name = "VAR", requires = "tiles")]
+    tile_index_from_env: Option<String>,
+    /// The variable's value for tile 0 (1 for a Slurm `--array=1-N`).
+    #[arg(
+        long,
+        value_name = "B",
+        default_value_t = 0,
+        requires = "tile_index_from_env"
+    )]
+    tile_index_base: u32,
+    /// Render only output pixels x0 <= x < x1, y0 <= y < y1 into a tile file.
+    #[arg(long, value_name = "x0,x1,y0,y1")]
+    pixel_bounds: Option<String>,
+    /// Progress display.
+    #[arg(long, value_enum, default_value = "bar")]
+    progress: ProgressArg,
 }
 
 #[derive(Args)]
@@ -242,19 +326,26 @@ fn main() -> ExitCode {
             return ExitCode::from(code);
         }
     };
-    let result = match cli.command {
+    let run = std::panic::AssertUnwindSafe(|| match cli.command {
         Command::Render(a) => run_render(a),
         Command::Illuminance(a) => run_illuminance(a),
         Command::Diff(a) => run_diff(a),
         Command::Info(a) => run_info(a),
         Command::Curve(a) => run_curve(a),
         Command::Bench(a) => run_bench(a),
-    };
-    match result {
-        Ok(code) => code,
-        Err(e) => {
+        Command::Assemble(a) => run_assemble(a),
+    });
+    match std::panic::catch_unwind(run) {
+        Ok(Ok(code)) => code,
+        Ok(Err(e)) => {
             eprintln!("error: {}", one_line(&e));
-            ExitCode::from(EXIT_ERROR)
+            let failed = e.chain().any(|c| c.is::<Failed>());
+            ExitCode::from(if failed { EXIT_FAILED } else { EXIT_ERROR })
+        }
+        Err(_) => {
+            // The panic hook has printed the message and location.
+            eprintln!("error: internal failure (a bug in scanlux; please report it)");
+            ExitCode::from(EXIT_FAILED)
         }
     }
 }
@@ -431,23 +522,230 @@ fn check_png_path(path: &std::path::Path, option: &str) -> Result<()> {
     Ok(())
 }
 
-fn run_render(args: RenderArgs) -> Result<ExitCode> {
-    set_threads(args.threads)?;
-    // Check every option before the (possibly long) render.
-    check_png_path(&args.output, "-o")?;
-    if let Some(p) = &args.false_color {
-        check_png_path(p, "--false-color")?;
+/// An error after the input was accepted: an output could not be written.
+/// `main` gives it [`EXIT_FAILED`] instead of [`EXIT_ERROR`].
+#[derive(Debug, thiserror::Error)]
+#[error("render failed, output not written: {0}")]
+struct Failed(scanlux::RenderError);
+
+/// Marks an output-writing error as a failed render.
+fn failed(e: scanlux::RenderError) -> anyhow::Error {
+    anyhow::Error::new(Failed(e))
+}
+
+/// Refuses an output whose directory does not exist (bad input, checked
+/// before rendering), so that a later write error is a failed render.
+fn check_output_dir(path: &Path, option: &str) -> Result<()> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    if !dir.is_dir() {
+        anyhow::bail!(
+            "{option} {}: the directory {} does not exist",
+            path.display(),
+            dir.display()
+        );
     }
-    if let Some(p) = &args.hdr {
+    Ok(())
+}
+
+fn check_tile_path(path: &Path) -> Result<()> {
+    let ok = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("tile"));
+    if !ok {
+        anyhow::bail!(
+            "-o {}: a tile's file name must end in .tile (the image comes from `scanlux assemble`)",
+            path.display()
+        );
+    }
+    Ok(())
+}
+
+/// The progress bar or progress lines, as `--progress` asks.
+enum Reporter {
+    Bar(ProgressBar),
+    Lines(ProgressLines),
+}
+
+impl Reporter {
+    fn new(mode: ProgressArg, template: &str) -> Self {
+        match mode {
+            ProgressArg::Bar => {
+                let bar = ProgressBar::new(0);
+                bar.set_style(ProgressStyle::with_template(template).expect("static template"));
+                Reporter::Bar(bar)
+            }
+            ProgressArg::Lines => Reporter::Lines(ProgressLines::new()),
+        }
+    }
+    fn sink(&self) -> &dyn Progress {
+        match self {
+            Reporter::Bar(b) => b,
+            Reporter::Lines(l) => l,
+        }
+    }
+    fn stage(&self, name: &'static str) {
+        self.sink().set_message(name);
+    }
+    fn finish(&self) {
+        match self {
+            Reporter::Bar(b) => b.finish_and_clear(),
+            Reporter::Lines(l) => l.set_message("done"),
+        }
+    }
+}
+
+/// The tile `--tiles N --tile-index-from-env VAR` asks for.
+fn index_from_env(var: &str, base: u32, count: u32, height: u32) -> Result<TileIndex> {
+    let value = match std::env::var(var) {
+        Ok(v) => v,
+        Err(std::env::VarError::NotPresent) => anyhow::bail!(
+            "--tile-index-from-env {var}: the variable {var} is not set (Slurm array jobs set SLURM_ARRAY_TASK_ID, Kubernetes Indexed Jobs JOB_COMPLETION_INDEX)"
+        ),
+        Err(std::env::VarError::NotUnicode(v)) => {
+            anyhow::bail!("--tile-index-from-env {var}: {var}={v:?} is not a whole number")
+        }
+    };
+    let Ok(n) = value.trim().parse::<u64>() else {
+        anyhow::bail!("--tile-index-from-env {var}: {var}={value:?} is not a whole number");
+    };
+    let last = u64::from(base) + u64::from(count) - 1;
+    if n < u64::from(base) || n > last {
+        anyhow::bail!(
+            "--tile-index-from-env {var}: {var}={n} is outside {base}..={last}, the indices of --tiles {count} with --tile-index-base {base}"
+        );
+    }
+    TileIndex::new((n - u64::from(base)) as u32, count, height)
+        .map_err(|m| anyhow::anyhow!("--tiles {count}: {m}"))
+}
+
+/// The pixels a tiled render covers (and its band), or `None` for a whole render.
+fn tile_window(
+    args: &RenderArgs,
+    width: u32,
+    height: u32,
+) -> Result<Option<(PixelBounds, Option<TileIndex>)>> {
+    let tile = if let Some(s) = &args.tile {
+        Some(TileIndex::parse(s, height)?)
+    } else if let (Some(n), Some(var)) = (args.tiles, &args.tile_index_from_env) {
+        Some(index_from_env(var, args.tile_index_base, n, height)?)
+    } else {
+        None
+    };
+    if let Some(t) = tile {
+        return Ok(Some((PixelBounds::band(t, width, height), Some(t))));
+    }
+    match &args.pixel_bounds {
+        Some(s) => Ok(Some((PixelBounds::parse(s, width, height)?, None))),
+        None => Ok(None),
+    }
+}
+
+/// Where the false-colour map goes and how it is drawn.
+struct FalseColorOut<'a> {
+    path: &'a Path,
+    log: bool,
+    scale_max: Option<f64>,
+    levels: Option<Isolux>,
+}
+
+/// Writes the PNG, the optional HDR image and false-colour map of a whole
+/// frame (`scanlux render` and `scanlux assemble` alike); returns the white
+/// level used. Write errors are [`Failed`].
+fn write_outputs(
+    frame: &Frame,
+    exposure: Exposure,
+    surfaces: u32,
+    png: &Path,
+    hdr: Option<&Path>,
+    false_color: Option<FalseColorOut>,
+) -> Result<f64> {
+    let white = white_level(frame, exposure);
+    let bytes = to_srgb8(&frame.luminance, white);
+    write_png(png, frame.width, frame.height, &bytes).map_err(failed)?;
+    if let Some(p) = hdr {
+        write_hdr(p, frame).map_err(failed)?;
+    }
+    if let Some(fc) = false_color {
+        let scale = Scale {
+            max: fc.scale_max.unwrap_or_else(|| default_max(frame, surfaces)),
+            log: fc.log,
+        };
+        if !(scale.max > 0.0 && scale.max.is_finite()) {
+            anyhow::bail!("--scale-max must be > 0");
+        }
+        let levels = match fc.levels {
+            Some(Isolux::Levels(l)) => l,
+            Some(Isolux::Count(c)) => even_levels(&scale, c),
+            None => Vec::new(),
+        };
+        let (w, h, img) = render_false_color(frame, surfaces, &scale, &levels);
+        write_png(fc.path, w, h, &img).map_err(failed)?;
+    }
+    Ok(white)
+}
+
+fn check_scale_max(scale_max: Option<f64>) -> Result<()> {
+    if let Some(m) = scale_max {
+        if !(m > 0.0 && m.is_finite()) {
+            anyhow::bail!("--scale-max must be a finite number > 0, not {m}");
+        }
+    }
+    Ok(())
+}
+
+/// Checks the image outputs' names and directories (before any work).
+fn check_image_outputs(png: &Path, hdr: Option<&Path>, false_color: Option<&Path>) -> Result<()> {
+    check_png_path(png, "-o")?;
+    check_output_dir(png, "-o")?;
+    if let Some(p) = false_color {
+        check_png_path(p, "--false-color")?;
+        check_output_dir(p, "--false-color")?;
+    }
+    if let Some(p) = hdr {
         if ImageFormat::from_path(p)? == ImageFormat::Png {
             anyhow::bail!("--hdr {}: use a .exr or .pfm file name", p.display());
         }
+        check_output_dir(p, "--hdr")?;
+    }
+    Ok(())
+}
+
+fn run_render(args: RenderArgs) -> Result<ExitCode> {
+    set_threads(args.threads)?;
+    // Check every option before the (possibly long) render.
+    let tiled = args.tile.is_some() || args.tiles.is_some() || args.pixel_bounds.is_some();
+    if tiled {
+        check_tile_path(&args.output)?;
+        check_output_dir(&args.output, "-o")?;
+        if args.hdr.is_some() || args.false_color.is_some() {
+            anyhow::bail!(
+                "--hdr and --false-color are written by `scanlux assemble` from the tiles, not by a tile render"
+            );
+        }
+    } else {
+        check_image_outputs(
+            &args.output,
+            args.hdr.as_deref(),
+            args.false_color.as_deref(),
+        )?;
     }
     if args.samples == 0 || args.samples > 16 {
         anyhow::bail!("--samples must be between 1 and 16, not {}", args.samples);
     }
+    check_scale_max(args.scale_max)?;
     let levels_arg = args.isolux.as_deref().map(parse_isolux).transpose()?;
-    let mut scene = load_scene(&args.scene)?;
+    let reporter = Reporter::new(
+        args.progress,
+        "{spinner} {msg} {bar:30} {pos}/{len} rows [{elapsed}]",
+    );
+    reporter.stage("loading");
+    let (mut scene, files) = scanlux::load_scene_and_files(&args.scene)?;
+    for w in &scene.warnings {
+        eprintln!("warning: {w}");
+    }
     let exposure = match &args.exposure {
         Some(s) => parse_exposure(s)?,
         None => scene.exposure,
@@ -461,6 +759,8 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
         anyhow::bail!("--ambient must be a finite number >= 0, not {ambient}");
     }
     override_size(&mut scene, args.width, args.height)?;
+    let (width, height) = (scene.view.width, scene.view.height);
+    let window = tile_window(&args, width, height)?;
     let shading = match args.shading {
         Some(ShadingArg::Gouraud) => Shading::Gouraud,
         Some(ShadingArg::Exact) => Shading::Exact,
@@ -472,11 +772,11 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
         ambient,
         samples: args.samples,
     };
-    let progress = ProgressBar::new(0);
-    progress.set_style(
-        ProgressStyle::with_template("{spinner} {msg} {bar:30} {pos}/{len} rows [{elapsed}]")
-            .expect("static template"),
-    );
+    let scene_hash = match window {
+        Some(_) => Some(scanlux::tile::scene_sha256(&files, &scene)?),
+        None => None,
+    };
+    reporter.stage("shadows");
     let t0 = std::time::Instant::now();
     let occluders = (!args.no_shadows).then(|| scanlux::occluders(&scene));
     let normals: Vec<DVec3> = scene
@@ -499,41 +799,68 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
         view: scene.view,
         settings,
     };
-    let (frame, stats) = render(&job, &progress);
-    progress.finish_and_clear();
+    let bounds = window.map_or(PixelBounds::full(width, height), |(b, _)| b);
+    let (frame, stats) = render_window(&job, bounds, reporter.sink());
     let t_render = t0.elapsed();
 
-    let white = white_level(&frame, exposure);
-    let bytes = to_srgb8(&frame.luminance, white);
-    write_png(&args.output, frame.width, frame.height, &bytes)?;
-    if let Some(p) = &args.hdr {
-        write_hdr(p, &frame)?;
-    }
-    if let Some(p) = &args.false_color {
-        let n_surf = scene.surfaces.len() as u32;
-        let scale = Scale {
-            max: args
-                .scale_max
-                .unwrap_or_else(|| default_max(&frame, n_surf)),
-            log: args.log,
-        };
-        if !(scale.max > 0.0 && scale.max.is_finite()) {
-            anyhow::bail!("--scale-max must be > 0");
+    reporter.stage("writing");
+    let n_surf = scene.surfaces.len() as u32;
+    let white = match (window, scene_hash) {
+        (Some((bounds, index)), Some(hash)) => {
+            let v = scene.view;
+            let tile_settings = TileSettings {
+                scanlux: env!("CARGO_PKG_VERSION").into(),
+                shading,
+                tolerance,
+                ambient,
+                samples: args.samples,
+                exposure: match exposure {
+                    Exposure::Auto => None,
+                    Exposure::Fixed(w) => Some(w),
+                },
+                width,
+                height,
+                no_shadows: args.no_shadows,
+                camera: TileCamera {
+                    eye: v.eye.to_array(),
+                    forward: v.forward.to_array(),
+                    right: v.right.to_array(),
+                    up: v.up.to_array(),
+                    tan_half_fov: v.tan_half_fov,
+                },
+            };
+            Tile::new(bounds, index, n_surf, hash, tile_settings, frame)
+                .write(&args.output)
+                .map_err(failed)?;
+            None
         }
-        let levels = match levels_arg {
-            Some(Isolux::Levels(l)) => l,
-            Some(Isolux::Count(c)) => even_levels(&scale, c),
-            None => Vec::new(),
-        };
-        let (w, h, img) = render_false_color(&frame, n_surf, &scale, &levels);
-        write_png(p, w, h, &img)?;
-    }
+        _ => Some(write_outputs(
+            &frame,
+            exposure,
+            n_surf,
+            &args.output,
+            args.hdr.as_deref(),
+            args.false_color.as_deref().map(|path| FalseColorOut {
+                path,
+                log: args.log,
+                scale_max: args.scale_max,
+                levels: levels_arg,
+            }),
+        )?),
+    };
+    reporter.finish();
     if args.stats {
         eprintln!(
             "render      {:.3} s total ({:?} shading, tolerance {tolerance})",
             t_render.as_secs_f64(),
             shading
         );
+        if let Some((b, index)) = window {
+            match index {
+                Some(i) => eprintln!("tile        {i}: pixels {b} (x0,x1,y0,y1)"),
+                None => eprintln!("tile        pixels {b} (x0,x1,y0,y1)"),
+            }
+        }
         eprintln!("faces       {}", stats.faces);
         if let Some(s) = &stats.subdivision {
             eprintln!(
@@ -551,7 +878,10 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
             "time        subdivide {:.3} s, raster {:.3} s, shade {:.3} s",
             stats.time_subdivide_s, stats.time_raster_s, stats.time_shade_s
         );
-        eprintln!("exposure    white = {white} cd/m²");
+        match white {
+            Some(white) => eprintln!("exposure    white = {white} cd/m²"),
+            None => eprintln!("exposure    decided by `scanlux assemble`"),
+        }
         match shadowed.as_ref().and_then(ShadowedLights::stats) {
             Some(p) => {
                 eprintln!(
@@ -563,6 +893,49 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
             None => eprintln!("shadows     off"),
         }
     }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn run_assemble(args: AssembleArgs) -> Result<ExitCode> {
+    check_image_outputs(
+        &args.output,
+        args.hdr.as_deref(),
+        args.false_color.as_deref(),
+    )?;
+    check_scale_max(args.scale_max)?;
+    let levels = args.isolux.as_deref().map(parse_isolux).transpose()?;
+    let reporter = Reporter::new(
+        args.progress,
+        "{spinner} {msg} {bar:30} {pos}/{len} tiles [{elapsed}]",
+    );
+    reporter.stage("reading");
+    reporter.sink().set_length(args.tiles.len() as u64);
+    let mut tiles = Vec::with_capacity(args.tiles.len());
+    for p in &args.tiles {
+        tiles.push((p.clone(), Tile::read(p)?));
+        reporter.sink().inc(1);
+    }
+    let assembled = assemble(&tiles)?;
+    drop(tiles);
+    reporter.stage("writing");
+    let exposure = match assembled.settings.exposure {
+        None => Exposure::Auto,
+        Some(w) => Exposure::Fixed(w),
+    };
+    write_outputs(
+        &assembled.frame,
+        exposure,
+        assembled.surfaces,
+        &args.output,
+        args.hdr.as_deref(),
+        args.false_color.as_deref().map(|path| FalseColorOut {
+            path,
+            log: args.log,
+            scale_max: args.scale_max,
+            levels,
+        }),
+    )?;
+    reporter.finish();
     Ok(ExitCode::SUCCESS)
 }
 

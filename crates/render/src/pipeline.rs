@@ -16,19 +16,20 @@
 
 use std::time::{Duration, Instant};
 
-use indicatif::ProgressBar;
 use rayon::prelude::*;
 use scanlux_geom::{Bounds3, DVec3};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::camera::View;
 use crate::frame::Frame;
+use crate::progress::Progress;
 use crate::raster_pass::{RasterPoly, raster_pass};
 use crate::shading::{
     Emitter, EvalCounter, Irradiance, LightField, Surface, irradiance, normal_toward, ray_surface,
     surface_pixel,
 };
 use crate::subdivide::{SubdivParams, SubdivStats, subdivide};
+use crate::tile::PixelBounds;
 
 /// Fraction of the scene's illuminance scale below which Gouraud refinement
 /// measures error absolutely: errors are relative to
@@ -61,7 +62,7 @@ const NEAR_FRACTION: f64 = 1e-4;
 type ShadedPixel = ([f64; 3], f64, Option<u32>);
 
 /// How the frame is shaded.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Shading {
     /// Exact values at adaptively subdivided vertices, interpolated.
@@ -167,7 +168,37 @@ fn illuminance_scale(job: &Job, counter: &EvalCounter) -> f64 {
 }
 
 /// Renders a frame.
-pub fn render(job: &Job, progress: &ProgressBar) -> (Frame, RenderStats) {
+pub fn render(job: &Job, progress: &dyn Progress) -> (Frame, RenderStats) {
+    render_window(
+        job,
+        PixelBounds::full(job.view.width, job.view.height),
+        progress,
+    )
+}
+
+/// Renders the output pixels `window` of the frame (a tile): a frame of the
+/// window's size whose values are bit for bit those of the same pixels of
+/// [`render`]. Everything that decides a pixel's value is done for the whole
+/// frame as [`render`] does it: the Gouraud subdivision runs on the whole
+/// scene, and the rasteriser clips against the whole image and walks every
+/// row (so plane equations and coverage are the whole frame's); only the
+/// spans in the window's rows are stored, and only the window's pixels are
+/// shaded. With supersampling the window's sample rows and columns are
+/// shaded and filtered.
+///
+/// `window` must lie inside the image.
+pub fn render_window(
+    job: &Job,
+    window: PixelBounds,
+    progress: &dyn Progress,
+) -> (Frame, RenderStats) {
+    assert!(
+        window.x0 < window.x1
+            && window.x1 <= job.view.width
+            && window.y0 < window.y1
+            && window.y1 <= job.view.height,
+        "the window lies inside the image"
+    );
     let samples = job.settings.samples.max(1);
     let view = job.view.scaled(samples);
     let counter = EvalCounter::default();
@@ -246,7 +277,8 @@ pub fn render(job: &Job, progress: &ProgressBar) -> (Frame, RenderStats) {
     // 2. Rasterise.
     let t1 = Instant::now();
     progress.set_message("rasterising");
-    let (hits, raster_stats) = raster_pass(&view, near, far, &polys);
+    let win = window.scaled(samples);
+    let (hits, raster_stats) = raster_pass(&view, near, far, &polys, win.y0..win.y1);
     stats.raster_pixels = raster_stats.pixels;
     stats.raster_dropped = raster_stats.dropped();
     stats.time_raster_s = secs(t1.elapsed());
@@ -254,16 +286,16 @@ pub fn render(job: &Job, progress: &ProgressBar) -> (Frame, RenderStats) {
     // 3. Shade, row by row.
     let t2 = Instant::now();
     progress.set_message("shading");
-    progress.set_length(u64::from(view.height));
-    let (w, h) = (view.width as usize, view.height as usize);
+    progress.set_length(u64::from(win.height()));
+    let w = view.width as usize;
     let ambient = job.settings.ambient;
     let exact_pixels = std::sync::atomic::AtomicU64::new(0);
-    let rows: Vec<Vec<ShadedPixel>> = (0..h)
+    let rows: Vec<Vec<ShadedPixel>> = (win.y0 as usize..win.y1 as usize)
         .into_par_iter()
         .map(|j| {
-            let row = (0..w)
+            let row = (win.x0 as usize..win.x1 as usize)
                 .map(|i| {
-                    let Some((raw, attrs)) = hits[j * w + i] else {
+                    let Some((raw, attrs)) = hits[(j - win.y0 as usize) * w + i] else {
                         return ([0.0; 3], 0.0, None);
                     };
                     let (id, flagged) = (raw & !EXACT_FLAG, raw & EXACT_FLAG != 0);
@@ -299,7 +331,7 @@ pub fn render(job: &Job, progress: &ProgressBar) -> (Frame, RenderStats) {
             row
         })
         .collect();
-    let mut frame = Frame::new(view.width, view.height);
+    let mut frame = Frame::new(win.width(), win.height());
     for (k, (l, lux, id)) in rows.into_iter().flatten().enumerate() {
         frame.luminance[k] = l;
         frame.illuminance[k] = lux;

@@ -1,7 +1,9 @@
 //! One pass of the scanline rasteriser over world polygons.
 
 use scanlux_geom::DVec3;
-use scanlux_raster::{FaceDepthBuffer, Polygon, RasterStats, Rasterizer, Vertex};
+use std::ops::Range;
+
+use scanlux_raster::{FaceDepthBuffer, Polygon, RasterStats, Rasterizer, Span, SpanSink, Vertex};
 
 use crate::camera::View;
 use crate::shading::Irradiance;
@@ -21,9 +23,36 @@ pub struct RasterPoly {
 /// polygon, row by row from the top.
 pub type Hits = Vec<Option<(u32, Irradiance)>>;
 
+/// Keeps the spans of rows `rows` and moves them up by `rows.start`, so a
+/// buffer of the window's rows (full width) stores them. Spans carry their
+/// row functions evaluated at their own row, so moving them changes where
+/// they are stored, not their values.
+struct RowWindow<'a, S> {
+    inner: &'a mut S,
+    rows: Range<u32>,
+}
+
+impl<S: SpanSink<4>> SpanSink<4> for RowWindow<'_, S> {
+    fn span(&mut self, span: &Span<4>) {
+        if self.rows.contains(&span.y) {
+            let mut moved = *span;
+            moved.y -= self.rows.start;
+            self.inner.span(&moved);
+        }
+    }
+}
+
 /// Projects `polys` through `view` (clip planes `near`, `far` in metres) and
-/// rasterises them with hidden-surface removal.
-pub fn raster_pass(view: &View, near: f64, far: f64, polys: &[RasterPoly]) -> (Hits, RasterStats) {
+/// rasterises them with hidden-surface removal over the whole image; returns
+/// the hits of rows `rows` only (`(rows.len() × width)` entries, the first
+/// for row `rows.start`).
+pub fn raster_pass(
+    view: &View,
+    near: f64,
+    far: f64,
+    polys: &[RasterPoly],
+    rows: Range<u32>,
+) -> (Hits, RasterStats) {
     let m = view.clip_from_world(near, far);
     let verts: Vec<Vec<Vertex<4>>> = polys
         .iter()
@@ -41,8 +70,14 @@ pub fn raster_pass(view: &View, near: f64, far: f64, polys: &[RasterPoly]) -> (H
         .map(|(v, p)| Polygon::new(v, p.id))
         .collect();
     let mut raster = Rasterizer::new(view.width, view.height);
-    let mut sink = FaceDepthBuffer::<4>::new(view.width, view.height);
-    let stats = raster.rasterize(&polygons, &mut sink);
+    let mut sink = FaceDepthBuffer::<4>::new(view.width, rows.end - rows.start);
+    let stats = raster.rasterize(
+        &polygons,
+        &mut RowWindow {
+            inner: &mut sink,
+            rows,
+        },
+    );
     let hits = sink
         .samples()
         .iter()

@@ -1,0 +1,635 @@
+//! Tile files: one part of a frame, rendered on its own (a farm node) and
+//! put back together by `scanlux assemble` ([`crate::assemble`]).
+//!
+//! # Bands
+//! `--tile I/N` renders band `I` (0-based) of `N` horizontal bands of whole
+//! rows: band `I` holds rows `⌊I·H/N⌋ .. ⌊(I+1)·H/N⌋` of an image `H` rows
+//! high ([`PixelBounds::band`]), so band heights differ by at most one row
+//! and every band is non-empty when `N ≤ H`. `--pixel-bounds x0,x1,y0,y1`
+//! renders any rectangle (`x0 ≤ x < x1`, `y0 ≤ y < y1`, output pixels, row 0
+//! at the top).
+//!
+//! # File layout (version 1)
+//! All integers and floats little-endian.
+//!
+//! | bytes            | content                                              |
+//! |------------------|------------------------------------------------------|
+//! | 0..8             | magic `SCANTILE`                                     |
+//! | 8..12            | format version, u32 (1)                              |
+//! | 12..20           | header length `L` in bytes, u64                      |
+//! | 20..20+L         | header, UTF-8 JSON ([`TileHeader`])                  |
+//! | 20+L..           | pixels: (x1−x0)·(y1−y0) records of 36 bytes          |
+//!
+//! Pixel records run row by row from `(x0, y0)`; each holds the frame's
+//! values ([`Frame`]) exactly: luminance R, G, B (cd/m², f64), illuminance
+//! (lux, f64), and what the pixel shows (u32 face or source id,
+//! `0xFFFF_FFFF` for the background). f64, so that the assembled frame is
+//! the whole render's frame bit for bit and its PNG/EXR are the same bytes.
+//! The header carries the SHA-256 of the pixel records, so a garbled file is
+//! an error rather than a wrong image.
+//!
+//! # Hashes
+//! - Scene ([`scene_sha256`]): the bytes of the scene file and of its
+//!   geometry file, and the scene as loaded (every surface's vertices and
+//!   reflectance, every area source as drawn, every light with its
+//!   intensity table and colour, in exact `{:?}` form), which covers the
+//!   `.mtl`, `.bin`, `.ies` and `.ldt` files the scene refers to through
+//!   what was read from them. Paths are not hashed: nodes may mount the
+//!   shared directory at different places.
+//! - Settings ([`TileSettings::sha256`]): everything else the pixels depend
+//!   on: shading, tolerance, ambient, samples, exposure, image size,
+//!   shadows on/off, the camera, and the scanlux version.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+
+use crate::error::RenderError;
+use crate::frame::Frame;
+use crate::input::SceneInput;
+use crate::output::write_atomic;
+use crate::shading::LightField;
+
+/// The first bytes of every tile file.
+pub const MAGIC: &[u8; 8] = b"SCANTILE";
+
+/// The layout version this build writes and reads.
+pub const FORMAT_VERSION: u32 = 1;
+
+/// Bytes per pixel record: 4 f64 and one u32.
+const PIXEL_BYTES: usize = 4 * 8 + 4;
+
+/// Bytes before the header: magic, version, header length.
+const PREAMBLE_BYTES: usize = 8 + 4 + 8;
+
+/// Headers longer than this are refused as garbled (real ones are < 2 kB).
+const MAX_HEADER_BYTES: u64 = 1 << 20;
+
+/// The face id written for background pixels.
+const NO_FACE: u32 = u32::MAX;
+
+/// A rectangle of output pixels: columns `x0..x1`, rows `y0..y1` (row 0 at
+/// the top, ends exclusive).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct PixelBounds {
+    /// First column.
+    pub x0: u32,
+    /// One past the last column.
+    pub x1: u32,
+    /// First row.
+    pub y0: u32,
+    /// One past the last row.
+    pub y1: u32,
+}
+
+impl PixelBounds {
+    /// The whole `width × height` image.
+    pub fn full(width: u32, height: u32) -> Self {
+        PixelBounds {
+            x0: 0,
+            x1: width,
+            y0: 0,
+            y1: height,
+        }
+    }
+
+    /// Band `index` of `count` horizontal bands of whole rows (module docs):
+    /// rows `⌊index·H/count⌋ .. ⌊(index+1)·H/count⌋`.
+    pub fn band(tile: TileIndex, width: u32, height: u32) -> Self {
+        let row = |k: u32| (u64::from(k) * u64::from(height) / u64::from(tile.count)) as u32;
+        PixelBounds {
+            x0: 0,
+            x1: width,
+            y0: row(tile.index),
+            y1: row(tile.index + 1),
+        }
+    }
+
+    /// Parses `x0,x1,y0,y1` and checks it against a `width × height` image.
+    pub fn parse(s: &str, width: u32, height: u32) -> Result<Self, RenderError> {
+        let bad = |message: String| RenderError::Option {
+            option: "--pixel-bounds",
+            message,
+        };
+        let v: Vec<u32> = s
+            .split(',')
+            .map(|t| t.trim().parse::<u32>())
+            .collect::<Result<_, _>>()
+            .map_err(|_| bad(format!("{s:?}: write four whole numbers `x0,x1,y0,y1`")))?;
+        let [x0, x1, y0, y1] = v[..] else {
+            return Err(bad(format!(
+                "{s:?}: write four whole numbers `x0,x1,y0,y1`"
+            )));
+        };
+        if !(x0 < x1 && x1 <= width && y0 < y1 && y1 <= height) {
+            return Err(bad(format!(
+                "{s:?}: need x0 < x1 <= {width} and y0 < y1 <= {height} (the image is {width}x{height})"
+            )));
+        }
+        Ok(PixelBounds { x0, x1, y0, y1 })
+    }
+
+    /// Width in pixels.
+    pub fn width(&self) -> u32 {
+        self.x1 - self.x0
+    }
+
+    /// Height in pixels.
+    pub fn height(&self) -> u32 {
+        self.y1 - self.y0
+    }
+
+    /// Number of pixels.
+    pub fn pixels(&self) -> usize {
+        self.width() as usize * self.height() as usize
+    }
+
+    /// The same rectangle in a frame supersampled `factor × factor`.
+    pub fn scaled(&self, factor: u32) -> Self {
+        PixelBounds {
+            x0: self.x0 * factor,
+            x1: self.x1 * factor,
+            y0: self.y0 * factor,
+            y1: self.y1 * factor,
+        }
+    }
+}
+
+impl std::fmt::Display for PixelBounds {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{},{},{},{}", self.x0, self.x1, self.y0, self.y1)
+    }
+}
+
+/// Band `index` (0-based) of `count`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct TileIndex {
+    /// 0-based band number, below `count`.
+    pub index: u32,
+    /// Number of bands.
+    pub count: u32,
+}
+
+impl TileIndex {
+    /// Parses `I/N` (0 ≤ I < N ≤ `height`, so that every band holds a row).
+    pub fn parse(s: &str, height: u32) -> Result<Self, RenderError> {
+        let bad = |message: String| RenderError::Option {
+            option: "--tile",
+            message,
+        };
+        let (i, n) = s
+            .split_once('/')
+            .and_then(|(i, n)| Some((i.trim().parse::<u32>().ok()?, n.trim().parse().ok()?)))
+            .ok_or_else(|| bad(format!("{s:?}: write `I/N`, e.g. `0/8` (I from 0)")))?;
+        Self::new(i, n, height).map_err(bad)
+    }
+
+    /// Band `index` of `count` for an image `height` rows high, or what is wrong.
+    pub fn new(index: u32, count: u32, height: u32) -> Result<Self, String> {
+        if count == 0 || count > height {
+            return Err(format!(
+                "the tile count must be between 1 and the image height {height}, not {count}"
+            ));
+        }
+        if index >= count {
+            return Err(format!(
+                "tile {index} of {count}: tiles are numbered 0 to {}",
+                count - 1
+            ));
+        }
+        Ok(TileIndex { index, count })
+    }
+}
+
+impl std::fmt::Display for TileIndex {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}/{}", self.index, self.count)
+    }
+}
+
+/// The camera as the pixels depend on it (the render's [`crate::camera::View`]
+/// without the size, which [`TileSettings`] holds).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TileCamera {
+    /// Eye position, metres.
+    pub eye: [f64; 3],
+    /// Unit viewing direction.
+    pub forward: [f64; 3],
+    /// Unit right vector.
+    pub right: [f64; 3],
+    /// Unit up vector.
+    pub up: [f64; 3],
+    /// tan(fov_y / 2).
+    pub tan_half_fov: f64,
+}
+
+/// Everything besides the scene that a tile's pixels depend on.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TileSettings {
+    /// The scanlux version that rendered the tile.
+    pub scanlux: String,
+    /// `gouraud` or `exact`.
+    pub shading: crate::pipeline::Shading,
+    /// Gouraud tolerance (relative).
+    pub tolerance: f64,
+    /// Ambient illuminance, lux.
+    pub ambient: f64,
+    /// Supersampling factor per axis.
+    pub samples: u32,
+    /// The luminance (cd/m²) that maps to white, or `None` for `auto`.
+    pub exposure: Option<f64>,
+    /// Whole image width, pixels.
+    pub width: u32,
+    /// Whole image height, pixels.
+    pub height: u32,
+    /// Occlusion ignored.
+    pub no_shadows: bool,
+    /// The camera.
+    pub camera: TileCamera,
+}
+
+impl TileSettings {
+    /// SHA-256 (hex) of the settings' JSON form (fields in declaration
+    /// order, floats in shortest round-trip form).
+    pub fn sha256(&self) -> String {
+        let json = serde_json::to_vec(self).expect("settings serialise");
+        hex(&Sha256::digest(json))
+    }
+
+    /// The first field that differs from `other`, as `name a vs b`.
+    pub fn first_difference(&self, other: &TileSettings) -> Option<String> {
+        let a = serde_json::to_value(self).expect("settings serialise");
+        let b = serde_json::to_value(other).expect("settings serialise");
+        let (serde_json::Value::Object(a), serde_json::Value::Object(b)) = (a, b) else {
+            return None;
+        };
+        a.iter()
+            .find(|(k, v)| b.get(*k) != Some(v))
+            .map(|(k, v)| format!("{k} {v} vs {}", b.get(k).cloned().unwrap_or_default()))
+    }
+}
+
+/// A tile file's header (stored as JSON).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TileHeader {
+    /// The output pixels this tile holds.
+    pub bounds: PixelBounds,
+    /// The band, for `--tile I/N` tiles; `None` for `--pixel-bounds` tiles.
+    pub tile: Option<TileIndex>,
+    /// The scene's surface count (ids from there on are area sources; the
+    /// false-colour map needs it).
+    pub surfaces: u32,
+    /// [`scene_sha256`] of the scene.
+    pub scene_sha256: String,
+    /// [`TileSettings::sha256`] of `settings`.
+    pub settings_sha256: String,
+    /// The settings, readable.
+    pub settings: TileSettings,
+    /// SHA-256 of the pixel records.
+    pub pixels_sha256: String,
+}
+
+/// A tile: its header and its pixels as a frame of the bounds' size.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tile {
+    /// The header.
+    pub header: TileHeader,
+    /// The pixels, `bounds.width() × bounds.height()`.
+    pub frame: Frame,
+}
+
+impl Tile {
+    /// A tile of `frame` (sized as `bounds`); fills in the hashes.
+    pub fn new(
+        bounds: PixelBounds,
+        tile: Option<TileIndex>,
+        surfaces: u32,
+        scene_sha256: String,
+        settings: TileSettings,
+        frame: Frame,
+    ) -> Self {
+        assert_eq!(
+            (frame.width, frame.height),
+            (bounds.width(), bounds.height()),
+            "the frame is the tile's size"
+        );
+        let pixels = pixel_bytes(&frame);
+        Tile {
+            header: TileHeader {
+                bounds,
+                tile,
+                surfaces,
+                scene_sha256,
+                settings_sha256: settings.sha256(),
+                settings,
+                pixels_sha256: hex(&Sha256::digest(&pixels)),
+            },
+            frame,
+        }
+    }
+
+    /// The file's bytes (module docs).
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let header = serde_json::to_vec(&self.header).expect("header serialises");
+        let pixels = pixel_bytes(&self.frame);
+        let mut out = Vec::with_capacity(PREAMBLE_BYTES + header.len() + pixels.len());
+        out.extend_from_slice(MAGIC);
+        out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+        out.extend_from_slice(&(header.len() as u64).to_le_bytes());
+        out.extend_from_slice(&header);
+        out.extend_from_slice(&pixels);
+        out
+    }
+
+    /// Parses a tile file's bytes; errors name `path`.
+    pub fn from_bytes(bytes: &[u8], path: &Path) -> Result<Self, RenderError> {
+        let bad = |message: String| RenderError::Tile {
+            path: path.to_path_buf(),
+            message,
+        };
+        if bytes.len() < PREAMBLE_BYTES || &bytes[..8] != MAGIC {
+            return Err(bad(
+                "not a scanlux tile file (no SCANTILE magic); tiles come from `scanlux render --tile`"
+                    .into(),
+            ));
+        }
+        let version = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes"));
+        if version != FORMAT_VERSION {
+            return Err(bad(format!(
+                "tile format version {version}; this scanlux reads version {FORMAT_VERSION}: render the tiles again with this build"
+            )));
+        }
+        let header_len = u64::from_le_bytes(bytes[12..20].try_into().expect("8 bytes"));
+        if header_len > MAX_HEADER_BYTES || header_len as usize > bytes.len() - PREAMBLE_BYTES {
+            return Err(bad(format!(
+                "truncated or garbled: header of {header_len} bytes in a file of {} bytes",
+                bytes.len()
+            )));
+        }
+        let header_end = PREAMBLE_BYTES + header_len as usize;
+        let header: TileHeader = serde_json::from_slice(&bytes[PREAMBLE_BYTES..header_end])
+            .map_err(|e| bad(format!("garbled header: {e}")))?;
+        let b = header.bounds;
+        let s = &header.settings;
+        if !(b.x0 < b.x1 && b.x1 <= s.width && b.y0 < b.y1 && b.y1 <= s.height) {
+            return Err(bad(format!(
+                "garbled header: bounds {b} outside the {}x{} image",
+                s.width, s.height
+            )));
+        }
+        let pixels = &bytes[header_end..];
+        let expected = b.pixels() * PIXEL_BYTES;
+        if pixels.len() != expected {
+            return Err(bad(format!(
+                "truncated or garbled: {} bytes of pixels, the header's bounds {b} need {expected}",
+                pixels.len()
+            )));
+        }
+        if hex(&Sha256::digest(pixels)) != header.pixels_sha256 {
+            return Err(bad(
+                "garbled: the pixels do not match the checksum in the header".into(),
+            ));
+        }
+        let mut frame = Frame::new(b.width(), b.height());
+        for (k, rec) in pixels.chunks_exact(PIXEL_BYTES).enumerate() {
+            let f = |i: usize| f64::from_le_bytes(rec[8 * i..8 * i + 8].try_into().expect("8"));
+            frame.luminance[k] = [f(0), f(1), f(2)];
+            frame.illuminance[k] = f(3);
+            let id = u32::from_le_bytes(rec[32..36].try_into().expect("4 bytes"));
+            frame.face[k] = (id != NO_FACE).then_some(id);
+        }
+        Ok(Tile { header, frame })
+    }
+
+    /// Writes the tile to `path` (through a temporary file, as every output).
+    pub fn write(&self, path: &Path) -> Result<(), RenderError> {
+        let bytes = self.to_bytes();
+        write_atomic(path, |w| w.write_all(&bytes).map_err(|e| e.to_string()))
+    }
+
+    /// Reads a tile file.
+    pub fn read(path: &Path) -> Result<Self, RenderError> {
+        let bytes = std::fs::read(path).map_err(|e| RenderError::io(path, e))?;
+        Self::from_bytes(&bytes, path)
+    }
+}
+
+fn pixel_bytes(frame: &Frame) -> Vec<u8> {
+    let mut out = Vec::with_capacity(frame.face.len() * PIXEL_BYTES);
+    for k in 0..frame.face.len() {
+        for v in frame.luminance[k] {
+            out.extend_from_slice(&v.to_le_bytes());
+        }
+        out.extend_from_slice(&frame.illuminance[k].to_le_bytes());
+        out.extend_from_slice(&frame.face[k].unwrap_or(NO_FACE).to_le_bytes());
+    }
+    out
+}
+
+/// Lower-case hex of bytes.
+fn hex(bytes: &[u8]) -> String {
+    bytes.iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// SHA-256 (hex) of a scene: the bytes of `files` (the scene file and its
+/// geometry file) and the loaded scene in exact `{:?}` form (module docs).
+pub fn scene_sha256(files: &[PathBuf], scene: &SceneInput) -> Result<String, RenderError> {
+    let mut h = Sha256::new();
+    for f in files {
+        let bytes = std::fs::read(f).map_err(|e| RenderError::io(f, e))?;
+        h.update((bytes.len() as u64).to_le_bytes());
+        h.update(&bytes);
+    }
+    let mut field = |label: &str, text: String| {
+        h.update(label.as_bytes());
+        h.update((text.len() as u64).to_le_bytes());
+        h.update(text.as_bytes());
+    };
+    field("surfaces", format!("{:?}", scene.surfaces));
+    field("emitters", format!("{:?}", scene.emitters));
+    field("lights", format!("{:?}", scene.lights.lights()));
+    let colors: Vec<[f64; 3]> = (0..scene.lights.len())
+        .map(|l| scene.lights.color(l))
+        .collect();
+    field("colors", format!("{colors:?}"));
+    Ok(hex(&h.finalize()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn settings() -> TileSettings {
+        TileSettings {
+            scanlux: "test".into(),
+            shading: crate::pipeline::Shading::Exact,
+            tolerance: 0.01,
+            ambient: 20.0,
+            samples: 1,
+            exposure: None,
+            width: 5,
+            height: 7,
+            no_shadows: false,
+            camera: TileCamera {
+                eye: [0.1, 0.2, 0.3],
+                forward: [0.0, 0.0, -1.0],
+                right: [1.0, 0.0, 0.0],
+                up: [0.0, 1.0, 0.0],
+                tan_half_fov: 0.5,
+            },
+        }
+    }
+
+    fn tile() -> Tile {
+        let b = PixelBounds {
+            x0: 1,
+            x1: 4,
+            y0: 2,
+            y1: 4,
+        };
+        let mut f = Frame::new(3, 2);
+        for k in 0..6 {
+            // Values whose last bits matter: thirds, a subnormal, -0.0.
+            f.luminance[k] = [
+                k as f64 / 3.0,
+                1e3 + k as f64 / 7.0,
+                f64::MIN_POSITIVE / 4.0,
+            ];
+            f.illuminance[k] = if k == 0 { -0.0 } else { 0.1 * k as f64 };
+            f.face[k] = (k % 2 == 0).then_some(k as u32);
+        }
+        Tile::new(b, None, 3, "abc".into(), settings(), f)
+    }
+
+    #[test]
+    fn bands_cover_every_row_once_with_sizes_differing_by_at_most_one() {
+        for h in [1u32, 2, 7, 48, 480, 481] {
+            for n in 1..=h.min(20) {
+                let mut next = 0;
+                let mut sizes = Vec::new();
+                for i in 0..n {
+                    let b = PixelBounds::band(TileIndex { index: i, count: n }, 10, h);
+                    assert_eq!((b.x0, b.x1), (0, 10));
+                    assert_eq!(b.y0, next, "h {h} n {n} i {i}");
+                    assert!(b.y1 > b.y0);
+                    next = b.y1;
+                    sizes.push(b.height());
+                }
+                assert_eq!(next, h);
+                let (lo, hi) = (sizes.iter().min().unwrap(), sizes.iter().max().unwrap());
+                assert!(hi - lo <= 1, "h {h} n {n}: {sizes:?}");
+            }
+        }
+        // 48 rows in 7 bands: ⌊48k/7⌋ = 0, 6, 13, 20, 27, 34, 41, 48.
+        let b = PixelBounds::band(TileIndex { index: 2, count: 7 }, 64, 48);
+        assert_eq!((b.y0, b.y1), (13, 20));
+    }
+
+    #[test]
+    fn tile_and_bounds_options_are_checked() {
+        assert_eq!(
+            TileIndex::parse("2/7", 48).unwrap(),
+            TileIndex { index: 2, count: 7 }
+        );
+        for bad in ["7/7", "1/0", "x/2", "2", "1/49"] {
+            assert!(TileIndex::parse(bad, 48).is_err(), "{bad}");
+        }
+        assert_eq!(
+            PixelBounds::parse("0,64,10,20", 64, 48).unwrap(),
+            PixelBounds {
+                x0: 0,
+                x1: 64,
+                y0: 10,
+                y1: 20
+            }
+        );
+        for bad in ["0,65,0,1", "3,3,0,1", "0,1,2", "0,1,5,4", "a,1,0,1"] {
+            assert!(PixelBounds::parse(bad, 64, 48).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn a_tile_round_trips_bit_for_bit() {
+        let t = tile();
+        let bytes = t.to_bytes();
+        assert_eq!(&bytes[..8], b"SCANTILE");
+        let back = Tile::from_bytes(&bytes, Path::new("t.tile")).unwrap();
+        assert_eq!(back.header, t.header);
+        let bits = |f: &Frame| {
+            f.luminance
+                .iter()
+                .flatten()
+                .chain(&f.illuminance)
+                .map(|v| v.to_bits())
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(bits(&back.frame), bits(&t.frame));
+        assert_eq!(back.frame.face, t.frame.face);
+        // And through a file.
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("a.tile");
+        t.write(&p).unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), bytes);
+        assert_eq!(Tile::read(&p).unwrap(), t);
+    }
+
+    fn error_of(bytes: &[u8]) -> String {
+        Tile::from_bytes(bytes, Path::new("dir/x.tile"))
+            .unwrap_err()
+            .to_string()
+    }
+
+    #[test]
+    fn truncated_or_garbled_files_are_errors_naming_the_file() {
+        let bytes = tile().to_bytes();
+        let header_end = bytes.len() - 6 * PIXEL_BYTES;
+        // Truncated anywhere: in the preamble, the header, the pixels.
+        for cut in [0, 5, 15, header_end - 3, header_end, bytes.len() - 1] {
+            let e = error_of(&bytes[..cut]);
+            assert!(e.starts_with("dir/x.tile: "), "cut {cut}: {e}");
+        }
+        assert!(error_of(&bytes[..bytes.len() - 1]).contains("truncated"));
+        // One pixel bit flipped: the checksum catches it.
+        let mut g = bytes.clone();
+        g[header_end + 40] ^= 1;
+        let e = error_of(&g);
+        assert!(
+            e.starts_with("dir/x.tile: ") && e.contains("checksum"),
+            "{e}"
+        );
+        // Garbled header, magic, version.
+        let mut g = bytes.clone();
+        g[PREAMBLE_BYTES + 1] = b'#';
+        assert!(error_of(&g).contains("garbled header"));
+        let mut g = bytes.clone();
+        g[0] = b'X';
+        assert!(error_of(&g).contains("not a scanlux tile"));
+        let mut g = bytes.clone();
+        g[8] = 9;
+        assert!(error_of(&g).contains("version 9"));
+        // A huge header length does not allocate or panic.
+        let mut g = bytes;
+        g[12..20].copy_from_slice(&u64::MAX.to_le_bytes());
+        assert!(error_of(&g).contains("truncated or garbled"));
+    }
+
+    #[test]
+    fn settings_hash_and_differences_see_every_field() {
+        let a = settings();
+        let mut b = settings();
+        assert_eq!(a.sha256(), b.sha256());
+        assert_eq!(a.first_difference(&b), None);
+        b.tolerance = 0.05;
+        assert_ne!(a.sha256(), b.sha256());
+        assert_eq!(
+            a.first_difference(&b).as_deref(),
+            Some("tolerance 0.01 vs 0.05")
+        );
+        let mut c = settings();
+        c.camera.eye[2] = 0.30000000000000004;
+        assert_ne!(a.sha256(), c.sha256());
+        assert!(a.first_difference(&c).unwrap().starts_with("camera"));
+    }
+}
