@@ -57,6 +57,6 @@ mod volume;
 
 pub use illuminance::{CONE_MARGIN_RAD, LightPlan, lit_cone, source_geometry};
 pub use occluders::{Acceleration, Occluders};
-pub use plan::SourcePlan;
+pub use plan::{RegionShadow, SourcePlan};
 pub use source::{LitCone, SourceGeometry, VisiblePart};
 pub use stats::PlanStats;

@@ -23,13 +23,14 @@
 //! the unplanned path, so a plan can never change an answer, only skip work.
 
 use rayon::prelude::*;
-use scanlux_geom::{DVec3, polygon};
+use scanlux_geom::{Bounds3, DVec3, polygon};
 
 use crate::area;
 use crate::linear;
 use crate::occluders::Occluders;
 use crate::source::{LitCone, SourceGeometry, VisiblePart};
 use crate::stats::{PlanStats, QueryCounters};
+use crate::volume::ConvexVolume;
 
 /// Largest distance between a query's unit normal and the face's planned
 /// unit normal for the plan to answer it.
@@ -73,7 +74,37 @@ enum Status {
     /// One convex occluder hides the whole source from the whole face.
     Umbra,
     /// Lit; `candidates` may shadow it (empty: never shadowed).
-    Lit { candidates: Vec<u32> },
+    Lit {
+        candidates: Vec<u32>,
+        /// The source's extent as the candidates were found with it.
+        reach: Reach,
+    },
+}
+
+/// The far end of the rays from a face to its source, as the plan's hull
+/// used it: the (front part of the) source's points, or for a directional
+/// light the translation that carries a receiver to beyond the scene.
+#[derive(Clone, Debug)]
+enum Reach {
+    Points(Vec<DVec3>),
+    Translate(DVec3),
+}
+
+/// What a plan can say about a convex region of a face toward its source
+/// ([`SourcePlan::region_shadow`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RegionShadow {
+    /// No light from the source reaches any point of the region: the face
+    /// is unlit, or one convex occluder hides the whole source from the
+    /// whole region.
+    Dark,
+    /// No occluder meets the convex hull of the region and the source, so
+    /// every point of the region sees the source as if nothing else were
+    /// there: E is the unshadowed kernel throughout.
+    Unoccluded,
+    /// Some occluder may cast a shadow (or penumbra) boundary across the
+    /// region, or the plan cannot tell (unplanned face, region off the face).
+    Partial,
 }
 
 /// The culling plan of one source over every face of an [`Occluders`] set.
@@ -148,10 +179,86 @@ impl<'a> SourcePlan<'a> {
     pub fn candidate_count(&self, face: u32) -> Option<usize> {
         match self.faces.get(face as usize) {
             Some(FacePlan::Planned {
-                status: Status::Lit { candidates },
+                status: Status::Lit { candidates, .. },
                 ..
             }) => Some(candidates.len()),
             _ => None,
+        }
+    }
+
+    /// Whether shadows of this source can fall on the convex polygon
+    /// `region` (metres), a part of face `face`, for receivers with the
+    /// face's planned normal.
+    ///
+    /// The face's candidates are narrowed to those that may meet the convex
+    /// hull of the region and the source (every ray from a region point to a
+    /// source point lies in it): none means [`RegionShadow::Unoccluded`];
+    /// one that hides every source point from every region vertex (see
+    /// `hides_all`) means [`RegionShadow::Dark`]. The tests are
+    /// conservative, so an answer other than `Partial` is certain; a region
+    /// not on the face within the plan's tolerance is `Partial`.
+    pub fn region_shadow(&self, face: u32, region: &[DVec3]) -> RegionShadow {
+        let Some(FacePlan::Planned { tol, status, .. }) = self.faces.get(face as usize) else {
+            return RegionShadow::Partial;
+        };
+        let occ = self.occluders;
+        if region.len() < 3 || !region.iter().all(|&p| occ.face_contains(face, p, *tol)) {
+            return RegionShadow::Partial;
+        }
+        let (candidates, reach) = match status {
+            Status::Unlit | Status::Umbra => return RegionShadow::Dark,
+            Status::Lit { candidates, reach } => (candidates, reach),
+        };
+        if candidates.is_empty() {
+            return RegionShadow::Unoccluded;
+        }
+        let far: Vec<DVec3> = match reach {
+            Reach::Points(p) => p.clone(),
+            Reach::Translate(d) => region.iter().map(|&x| x + *d).collect(),
+        };
+        let mut hull = region.to_vec();
+        hull.extend_from_slice(&far);
+        // A primitive whose plane has the whole hull on one side (touching
+        // within the smallest query tolerance at most) cannot block a ray
+        // between hull points: `segment::blocks` needs the ends strictly on
+        // opposite sides. This drops the neighbours that share an edge with
+        // the face before the costlier hull test.
+        let touch = occ.tolerance(&[]);
+        let mut crossing = candidates
+            .iter()
+            .map(|&i| occ.prims.get(i))
+            .filter(|prim| {
+                let front = hull.iter().any(|&x| prim.distance(x) > touch);
+                let back = hull.iter().any(|&x| prim.distance(x) < -touch);
+                front && back
+            })
+            .peekable();
+        if crossing.peek().is_none() {
+            return RegionShadow::Unoccluded;
+        }
+        let b = Bounds3::from_points(hull.iter().copied());
+        let bounds = Bounds3 {
+            min: b.min - DVec3::splat(*tol),
+            max: b.max + DVec3::splat(*tol),
+        };
+        let mut boxed = crossing
+            .filter(|prim| bounds.overlaps(&Bounds3::from_points(prim.vertices.iter().copied())))
+            .peekable();
+        if boxed.peek().is_none() {
+            return RegionShadow::Unoccluded;
+        }
+        let volume = ConvexVolume::from_points(&hull, *tol);
+        let mut meets = boxed
+            .filter(|prim| volume.may_overlap_polygon(prim.vertices, prim.normal, &hull))
+            .peekable();
+        if meets.peek().is_none() {
+            return RegionShadow::Unoccluded;
+        }
+        let point_like = matches!(reach, Reach::Points(_));
+        if point_like && meets.any(|prim| hides_all(&prim, region, &far, *tol)) {
+            RegionShadow::Dark
+        } else {
+            RegionShadow::Partial
         }
     }
 
@@ -191,7 +298,7 @@ impl<'a> SourcePlan<'a> {
                 QueryCounters::bump(&self.counters.umbra_face);
                 dark(&self.source)
             }
-            Status::Lit { candidates } => {
+            Status::Lit { candidates, .. } => {
                 if candidates.is_empty() {
                     QueryCounters::bump(&self.counters.unoccluded);
                     return unoccluded(p, n, &self.source);
@@ -273,6 +380,7 @@ fn plan_face(
         status,
     };
     let face_dist = |x: DVec3| normal.dot(x - f0);
+    let mut reach_translate = None;
     let hull_source: Vec<DVec3> = match source {
         SourceGeometry::Point(s) => {
             // Strict, like the kernel: a source a hair in front still lights.
@@ -331,7 +439,10 @@ fn plan_face(
                 return planned(Status::Unlit);
             }
             match occ.far_point(f0, dir) {
-                Some(far) => verts.iter().map(|&x| x + (far - f0)).collect(),
+                Some(far) => {
+                    reach_translate = Some(far - f0);
+                    verts.iter().map(|&x| x + (far - f0)).collect()
+                }
                 None => Vec::new(),
             }
         }
@@ -367,7 +478,11 @@ fn plan_face(
         stats.faces_in_umbra += 1;
         return planned(Status::Umbra);
     }
-    planned(Status::Lit { candidates })
+    let reach = match reach_translate {
+        Some(d) => Reach::Translate(d),
+        None => Reach::Points(hull_source),
+    };
+    planned(Status::Lit { candidates, reach })
 }
 
 /// The points that define a source's extent (none for a directional one).

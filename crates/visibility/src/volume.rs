@@ -9,8 +9,9 @@
 //! then finds they hide nothing).
 //!
 //! The planes are found by brute force: every plane through three of the
-//! points, plus for flat sets the planes through two points perpendicular to
-//! a three-point plane, kept when they support the set. That is cubic in the
+//! points, plus, when those three span a plane holding the whole set (a flat
+//! set), the planes through two of them perpendicular to it, kept when they
+//! support the set. That is cubic in the
 //! point count, which is why sets above [`MAX_HULL_POINTS`] keep only
 //! their box.
 
@@ -40,9 +41,11 @@ impl ConvexVolume {
         let mut planes = Vec::new();
         let n = points.len();
         if n <= MAX_HULL_POINTS {
-            let mut consider = |normal: DVec3, at: DVec3| {
+            // Adds the plane (and its flip) where it supports the set;
+            // returns whether every point lies on it (a flat set).
+            let mut consider = |normal: DVec3, at: DVec3| -> bool {
                 let Some(normal) = normal.try_normalize() else {
-                    return;
+                    return false;
                 };
                 let mut max = f64::NEG_INFINITY;
                 let mut min = f64::INFINITY;
@@ -57,6 +60,7 @@ impl ConvexVolume {
                 if min >= -tol {
                     planes.push((-normal, at));
                 }
+                max <= tol && min >= -tol
             };
             for i in 0..n {
                 for j in i + 1..n {
@@ -66,12 +70,14 @@ impl ConvexVolume {
                         if normal.length_squared() == 0.0 {
                             continue;
                         }
-                        consider(normal, a);
-                        // Side planes of a flat set: through an edge,
-                        // perpendicular to the three-point plane.
-                        consider((b - a).cross(normal), a);
-                        consider((c - b).cross(normal), b);
-                        consider((a - c).cross(normal), c);
+                        // Side planes (through an edge, perpendicular to the
+                        // three-point plane) bound a flat set; a solid set's
+                        // hull faces are all three-point planes.
+                        if consider(normal, a) {
+                            consider((b - a).cross(normal), a);
+                            consider((c - b).cross(normal), b);
+                            consider((a - c).cross(normal), c);
+                        }
                     }
                 }
             }

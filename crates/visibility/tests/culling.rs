@@ -6,7 +6,7 @@ mod common;
 use common::*;
 use scanlux_geom::{DVec3, polygon};
 use scanlux_visibility::{
-    Acceleration, LitCone, Occluders, SourceGeometry, SourcePlan, VisiblePart,
+    Acceleration, LitCone, Occluders, RegionShadow, SourceGeometry, SourcePlan, VisiblePart,
 };
 
 /// Answers must agree to rounding.
@@ -236,4 +236,78 @@ fn a_tilted_receiver_normal_is_not_answered_from_the_face_plan() {
         assert!(!direct.is_dark(), "{source:?}");
         assert_same(&planned, &direct, &format!("{source:?}"));
     }
+}
+
+#[test]
+fn region_answers_hold_at_every_point_of_the_region() {
+    // Random triangles inside random faces of a cluttered room: wherever the
+    // plan says `Dark` or `Unoccluded`, the brute-force path must agree at
+    // every sample point of the triangle (`Partial` promises nothing).
+    let mut rng = Rng::new(77);
+    let faces = room(&mut rng, DVec3::new(10.0, 3.0, 8.0), 1.0, 25);
+    let occ = Occluders::new(faces.clone());
+    let brute = Occluders::with_acceleration(faces.clone(), Acceleration::BruteForce);
+    let nothing = Occluders::new(Vec::new());
+    let normals: Vec<DVec3> = faces.iter().map(|f| normal_of(f)).collect();
+    let mut all = sources();
+    all.push((SourceGeometry::Directional(DVec3::new(0.3, 1.0, 0.2)), None));
+    let mut counts = [0usize; 3];
+    for (k, (source, cone)) in all.into_iter().enumerate() {
+        let plan = SourcePlan::new(&occ, source.clone(), &normals, cone);
+        for q in 0..150 {
+            let face = (rng.next_u64() as usize % faces.len()) as u32;
+            let poly = &faces[face as usize];
+            // Small and large regions alike.
+            let shrink = [1.0, 0.3, 0.05][q % 3];
+            let c = point_on(&mut rng, poly);
+            let region: Vec<DVec3> = (0..3)
+                .map(|_| c + (point_on(&mut rng, poly) - c) * shrink)
+                .collect();
+            let n = normals[face as usize];
+            let answer = plan.region_shadow(face, &region);
+            counts[answer as usize] += 1;
+            for s in 0..30 {
+                let (mut u, mut v) = (rng.f(), rng.f());
+                if u + v > 1.0 {
+                    (u, v) = (1.0 - u, 1.0 - v);
+                }
+                let p = region[0] + (region[1] - region[0]) * u + (region[2] - region[0]) * v;
+                let what = format!("source {k} region {q} face {face} sample {s}: {answer:?}");
+                let truth = brute.visible_part(p, n, &source, Some(face));
+                match answer {
+                    RegionShadow::Dark => {
+                        let outside_cone = match (cone, &source) {
+                            (Some(c), SourceGeometry::Point(s)) => {
+                                scanlux_geom::angle_between(c.axis, p - *s) >= c.half_angle
+                            }
+                            _ => false,
+                        };
+                        assert!(truth.is_dark() || outside_cone, "{what}: {truth:?}");
+                    }
+                    RegionShadow::Unoccluded => {
+                        let free = nothing.visible_part(p, n, &source, None);
+                        assert_same(&truth, &free, &what);
+                    }
+                    RegionShadow::Partial => {}
+                }
+            }
+        }
+    }
+    eprintln!("dark / unoccluded / partial regions: {counts:?}");
+    // The answers are informative, not all `Partial`.
+    assert!(counts[0] > 50 && counts[1] > 50, "{counts:?}");
+}
+
+#[test]
+fn regions_off_their_face_are_partial() {
+    let mut rng = Rng::new(5);
+    let faces = room(&mut rng, DVec3::new(6.0, 3.0, 5.0), 1.5, 6);
+    let occ = Occluders::new(faces.clone());
+    let source = SourceGeometry::Point(DVec3::new(3.0, 2.9, 2.5));
+    let normals: Vec<DVec3> = faces.iter().map(|f| normal_of(f)).collect();
+    let plan = SourcePlan::new(&occ, source, &normals, None);
+    let lifted: Vec<DVec3> = faces[0].iter().map(|&p| p + DVec3::Y * 0.5).collect();
+    assert_eq!(plan.region_shadow(0, &lifted), RegionShadow::Partial);
+    assert_eq!(plan.region_shadow(0, &faces[0][..2]), RegionShadow::Partial);
+    assert_eq!(plan.region_shadow(9999, &faces[0]), RegionShadow::Partial);
 }
