@@ -1,13 +1,16 @@
 //! The scene as the render pipeline takes it, built from a loaded scene.
 
 use scanlux_geom::{DVec3, Plane};
-use scanlux_photometry::Light;
+use std::f64::consts::PI;
+
+use scanlux_photometry::{Distribution, Light};
 
 use scanlux_scene::{Loaded, Scene};
 
 use crate::camera::View;
 use crate::pipeline::Shading;
-use crate::shading::{Emitter, LightField, Surface};
+use crate::shading::{Emitter, LightField, RegionShadow, Surface};
+use crate::subdivide::Kink;
 use crate::tonemap::Exposure;
 
 /// A scene ready to render or probe.
@@ -108,6 +111,19 @@ impl SceneLights {
     }
 }
 
+/// Angles from the axis (radians, strictly inside (0, π)) where a
+/// rotationally symmetric distribution has a corner: a spot's inner and
+/// outer cone, a table's key angles (linear in θ between keys, dark beyond
+/// its last). C–γ tables vary around the axis too and are left to sampling.
+fn corner_angles(d: &Distribution) -> Vec<f64> {
+    let inside = |t: &f64| *t > 0.0 && *t < PI;
+    match d {
+        Distribution::Spot(s) => [s.inner(), s.outer()].into_iter().filter(inside).collect(),
+        Distribution::Tabulated(t) => t.angles().iter().copied().filter(inside).collect(),
+        _ => Vec::new(),
+    }
+}
+
 impl LightField for SceneLights {
     fn len(&self) -> usize {
         self.lights.len()
@@ -118,13 +134,32 @@ impl LightField for SceneLights {
     fn illuminance(&self, light: usize, p: DVec3, n: DVec3, _face: Option<u32>) -> f64 {
         self.lights[light].illuminance(p, n)
     }
-    fn kink_planes(&self) -> Vec<Plane> {
-        self.lights
-            .iter()
-            .filter_map(|l| match l {
-                Light::Area(a) => Some(a.plane()),
-                _ => None,
-            })
-            .collect()
+    fn kinks(&self) -> Vec<Kink> {
+        let mut out = Vec::new();
+        for light in &self.lights {
+            match light {
+                Light::Area(a) => out.push(Kink::Plane(a.plane())),
+                Light::Point(s) => {
+                    for theta in corner_angles(s.distribution()) {
+                        let (sin, cos) = theta.sin_cos();
+                        out.push(Kink::Cone {
+                            apex: s.position(),
+                            axis: s.axis(),
+                            cos,
+                            sin,
+                        });
+                    }
+                }
+                _ => {}
+            }
+        }
+        out
+    }
+    /// Without occlusion nothing casts a shadow.
+    fn region_shadow(&self, _light: usize, _face: u32, _region: &[DVec3]) -> RegionShadow {
+        RegionShadow::Unoccluded
+    }
+    fn unshadowed(&self, light: usize, p: DVec3, n: DVec3) -> f64 {
+        self.lights[light].illuminance(p, n)
     }
 }

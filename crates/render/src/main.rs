@@ -540,6 +540,10 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
                 "subdivided  {} triangles, {} vertices, {} re-fanned for T-junctions",
                 s.triangles, s.vertices, s.conformed
             );
+            eprintln!(
+                "exact tris  {} ({} may hold a shadow boundary, of {} tested)",
+                s.unresolved, s.shadowed_leaves, s.shadow_tests
+            );
             eprintln!("error floor {} lux", stats.error_floor_lux);
         }
         eprintln!("evaluations {} (points x lights)", stats.evaluations);

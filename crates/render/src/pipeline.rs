@@ -6,10 +6,10 @@
 //!   there in closed form.
 //! - `gouraud`: exact illuminance at the vertices of an adaptive subdivision
 //!   ([`crate::subdivide`]); the rasteriser interpolates it
-//!   (perspective-correct, i.e. linearly on the surface). Triangles the
-//!   subdivision could not bring within tolerance by its depth limit (hard
-//!   shadow edges of point sources, where E jumps) are shaded exactly per
-//!   pixel instead.
+//!   (perspective-correct, i.e. linearly on the surface). Triangles a shadow
+//!   boundary may cross (the visibility plans' region test) and those the
+//!   subdivision could not bring within tolerance by its depth limit are
+//!   shaded exactly per pixel instead.
 //!
 //! Pixels are shaded in parallel rows collected in order, and every sum runs
 //! in a fixed order, so the frame is the same bytes for any thread count.
@@ -25,10 +25,10 @@ use crate::camera::View;
 use crate::frame::Frame;
 use crate::raster_pass::{RasterPoly, raster_pass};
 use crate::shading::{
-    Emitter, EvalCounter, Irradiance, LightField, Surface, irradiance, normal_toward, ray_surface,
-    surface_pixel,
+    Emitter, EvalCounter, Irradiance, LightField, RegionShadow, Surface, irradiance,
+    irradiance_known, normal_toward, ray_surface, surface_pixel,
 };
-use crate::subdivide::{SubdivParams, SubdivStats, subdivide};
+use crate::subdivide::{Footprint, Shadows, SubdivParams, SubdivStats, subdivide};
 
 /// Fraction of the scene's illuminance scale below which Gouraud refinement
 /// measures error absolutely: errors are relative to
@@ -206,16 +206,27 @@ pub fn render(job: &Job, progress: &ProgressBar) -> (Frame, RenderStats) {
                 floor: ERROR_FLOOR_FRACTION * e_scale,
                 min_edge: diag / MIN_EDGE_DIVISIONS,
                 max_depth: MAX_SUBDIVISION_DEPTH,
+                footprint: Some(Footprint {
+                    eye,
+                    pixel_at_unit_distance: 2.0 * view.tan_half_fov / f64::from(view.height),
+                }),
             };
             stats.error_floor_lux = params.floor;
             let normals: Vec<DVec3> = job.surfaces.iter().map(|s| normal_toward(s, eye)).collect();
             let faces: Vec<Vec<DVec3>> = job.surfaces.iter().map(|s| s.vertices.clone()).collect();
             progress.set_message("subdividing");
-            let eval = |f: usize, p: DVec3| -> Irradiance {
-                irradiance(job.lights, p, normals[f], Some(f as u32), &counter)
+            let eval = |f: usize, p: DVec3, known: &[RegionShadow]| -> Irradiance {
+                irradiance_known(job.lights, p, normals[f], f as u32, known, &counter)
             };
-            let planes = job.lights.kink_planes();
-            let (tris, sub) = subdivide(&faces, &params, &planes, &eval);
+            let lights = job.lights;
+            let classify =
+                |f: usize, l: u32, t: &[DVec3; 3]| lights.region_shadow(l as usize, f as u32, t);
+            let shadows = Shadows {
+                lights: lights.len() as u32,
+                classify: &classify,
+            };
+            let kinks = job.lights.kinks();
+            let (tris, sub) = subdivide(&faces, &params, &kinks, &eval, &shadows);
             stats.subdivision = Some(sub);
             tris.into_iter()
                 .map(|t| RasterPoly {

@@ -11,6 +11,9 @@ use std::f64::consts::PI;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use scanlux_geom::{DVec3, Plane};
+pub use scanlux_visibility::RegionShadow;
+
+use crate::subdivide::Kink;
 
 /// Values carried per vertex in Gouraud mode and computed per pixel in exact
 /// mode: the colour-weighted illuminance (R, G, B) and the photometric
@@ -31,11 +34,19 @@ pub trait LightField: Sync {
     /// normal `n`, with shadows unless they are turned off; `face` is the
     /// surface `p` lies on (which cannot shadow it), if any.
     fn illuminance(&self, light: usize, p: DVec3, n: DVec3, face: Option<u32>) -> f64;
-    /// Planes across which some light's illuminance has a kink (area
-    /// sources' planes); Gouraud refinement splits hard along them.
-    fn kink_planes(&self) -> Vec<Plane> {
+    /// Surfaces across which some light's illuminance has a kink; Gouraud
+    /// refinement tests where they cross a triangle.
+    fn kinks(&self) -> Vec<Kink> {
         Vec::new()
     }
+    /// Whether a shadow of light `light` can fall on the convex polygon
+    /// `region` of surface `face` (lit on the side the frame's normals face).
+    /// Anything but [`RegionShadow::Partial`] must be certain: Gouraud
+    /// interpolates only across regions without shadow boundaries.
+    fn region_shadow(&self, light: usize, face: u32, region: &[DVec3]) -> RegionShadow;
+    /// Illuminance (lux) of light `light` at `p` (front side of unit normal
+    /// `n`) as if nothing occluded it: the closed-form kernel alone.
+    fn unshadowed(&self, light: usize, p: DVec3, n: DVec3) -> f64;
 }
 
 /// A surface of the scene: a planar convex polygon and its reflectance.
@@ -94,6 +105,36 @@ pub fn irradiance(
     let mut out = [0.0; 4];
     for l in 0..lights.len() {
         let e = lights.illuminance(l, p, n, face);
+        let c = lights.color(l);
+        out[0] += c[0] * e;
+        out[1] += c[1] * e;
+        out[2] += c[2] * e;
+        out[3] += e;
+    }
+    counter.add(lights.len() as u64);
+    out
+}
+
+/// [`irradiance`] at a point of a region of surface `face` over which
+/// `known[l]` holds for light `l` (from [`LightField::region_shadow`]): a
+/// light known dark adds nothing, one known unoccluded its kernel alone, and
+/// only the others run shadow queries. The same values as [`irradiance`] up
+/// to rounding.
+pub fn irradiance_known(
+    lights: &dyn LightField,
+    p: DVec3,
+    n: DVec3,
+    face: u32,
+    known: &[RegionShadow],
+    counter: &EvalCounter,
+) -> Irradiance {
+    let mut out = [0.0; 4];
+    for l in 0..lights.len() {
+        let e = match known.get(l) {
+            Some(RegionShadow::Dark) => 0.0,
+            Some(RegionShadow::Unoccluded) => lights.unshadowed(l, p, n),
+            _ => lights.illuminance(l, p, n, Some(face)),
+        };
         let c = lights.color(l);
         out[0] += c[0] * e;
         out[1] += c[1] * e;

@@ -6,11 +6,12 @@
 //! occluders and faces in one occluder's umbra skip the shadow computation;
 //! probes, which lie on no particular face, use the unplanned queries.
 
-use scanlux_geom::{DVec3, Plane};
+use scanlux_geom::DVec3;
 use scanlux_visibility::{LightPlan, Occluders, PlanStats};
 
 use crate::input::SceneLights;
-use crate::shading::LightField;
+use crate::shading::{LightField, RegionShadow};
+use crate::subdivide::Kink;
 
 /// The scene's lights with exact occlusion by its surfaces.
 pub struct ShadowedLights<'a> {
@@ -74,7 +75,16 @@ impl LightField for ShadowedLights<'_> {
                 .visible_illuminance(p, n, &self.base.lights()[light], face),
         }
     }
-    fn kink_planes(&self) -> Vec<Plane> {
-        self.base.kink_planes()
+    fn kinks(&self) -> Vec<Kink> {
+        self.base.kinks()
+    }
+    fn region_shadow(&self, light: usize, face: u32, region: &[DVec3]) -> RegionShadow {
+        // Unplanned lights (probes) cannot tell.
+        self.plans.get(light).map_or(RegionShadow::Partial, |p| {
+            p.plan().region_shadow(face, region)
+        })
+    }
+    fn unshadowed(&self, light: usize, p: DVec3, n: DVec3) -> f64 {
+        self.base.unshadowed(light, p, n)
     }
 }

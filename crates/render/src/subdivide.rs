@@ -3,18 +3,28 @@
 //! Every face (a planar convex polygon) is fanned into triangles, which are
 //! split 1→4 at their edge midpoints until
 //! 1. the longest edge is at most `min_edge` (a floor on sampling density, so
-//!    a light feature smaller than a whole face is not missed), and
-//! 2. at the three edge midpoints and the centroid, the exact value differs
+//!    a light feature smaller than a whole face is not missed),
+//! 2. no shadow boundary can cross the triangle: the caller's [`Shadows`]
+//!    test (the visibility plans' region test: some occluder meets the hull
+//!    of the triangle and a light) says no, and
+//! 3. at the three edge midpoints and the centroid, the exact value differs
 //!    from the linearly interpolated one by at most
 //!    `REFINE_SAFETY × tolerance × max(|exact|, floor)` in every channel,
 //!
-//! or until `max_depth` splits. A leaf still off at the depth limit is
-//! marked [`Tri::exact`] (unresolved) so the caller can shade it exactly. Where a kink plane crosses a triangle (an
-//! area source's plane: E has a kink there, where the source sets below the
-//! receiver's horizon, which four sample points can straddle unseen), the
-//! points where it crosses the edges and the midpoint between them are test
-//! points too. The values are exact at every vertex; the rasteriser
-//! interpolates them.
+//! or until `max_depth` splits. A triangle that may hold a shadow boundary is
+//! split without sampling (samples can step over a sliver of light or shadow
+//! between them) until it is smaller than [`PARTIAL_STOP_PIXELS`] on screen
+//! or at the depth limit, and is then marked [`Tri::exact`]: the caller
+//! shades it exactly per pixel. A leaf whose samples still miss at the depth
+//! limit is marked the same way. So interpolation is only ever trusted where
+//! the field is an unshadowed closed form (smooth, up to the kinks below).
+//! Where a [`Kink`] surface crosses a triangle (an area source's plane,
+//! where the source sets below the receiver's horizon; a spot's cone edges
+//! and a table's key angles, where I(θ) has a corner), which four sample
+//! points can straddle unseen, the points where it crosses the edges and the
+//! midpoint between them are test points too. The values are exact
+//! at every vertex of an interpolated triangle; the rasteriser interpolates
+//! them.
 //!
 //! **No T-junctions.** Split points are midpoints `(a + b) / 2`, which are
 //! bit-for-bit the same whichever face or direction computes them. After
@@ -33,6 +43,7 @@ use std::collections::{HashMap, HashSet};
 
 use rayon::prelude::*;
 use scanlux_geom::{DVec3, Plane};
+use scanlux_visibility::RegionShadow;
 
 /// The refinement test asks for this fraction of the tolerance at its sample
 /// points, because linear interpolation's error peaks between them (for a
@@ -45,10 +56,87 @@ pub const REFINE_SAFETY: f64 = 0.4;
 /// (relative to the triangle's longest edge) on both sides.
 pub const STRADDLE_REL: f64 = 1e-9;
 
+/// A triangle that may hold a shadow boundary is split until its longest
+/// edge spans at most this many pixels on screen, then shaded exactly per
+/// pixel. Splitting further costs classification and raster set-up per
+/// triangle and only pays where the pieces come out unshadowed (hard edges
+/// of point sources); in a penumbra every piece stays shadowed. 8 pixels
+/// (about 30 pixels of area) balanced the two on the shipped scenes at
+/// 320×240 and 640×480 (frame bench).
+pub const PARTIAL_STOP_PIXELS: f64 = 8.0;
+
 /// Extra levels allowed when walking an edge for the vertices of a finer
 /// neighbour; a neighbour is at most `max_depth` levels finer, so this only
 /// guards against malformed input.
 const EDGE_WALK_SLACK: u32 = 4;
+
+/// Bisection steps that place a kink cone's crossing on an edge: 2⁻⁶⁰ of
+/// the edge, below the rounding of the edge's own coordinates.
+const CROSSING_BISECTIONS: u32 = 60;
+
+/// A surface across which some light's illuminance has a kink (its slope
+/// jumps), which the four sample points of a triangle can straddle unseen:
+/// refinement adds test points where it crosses a triangle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Kink {
+    /// A plane: an area source's, where the source sets below a receiver's
+    /// horizon.
+    Plane(Plane),
+    /// The cone of directions θ = θk about `axis` from a point source at
+    /// `apex`: a spot's inner or outer edge, a key angle of a table (linear
+    /// in θ between keys).
+    Cone {
+        /// Source position, metres.
+        apex: DVec3,
+        /// Unit axis.
+        axis: DVec3,
+        /// cos θk.
+        cos: f64,
+        /// sin θk.
+        sin: f64,
+    },
+}
+
+impl Kink {
+    /// A signed distance-like value (metres), positive on one side: the
+    /// plane's signed distance, or |d|·sin(θk − θ) for the cone (positive
+    /// inside it), in the atan2-free form sin θk·(axis·d) − cos θk·|axis × d|.
+    pub fn side(&self, p: DVec3) -> f64 {
+        match *self {
+            Kink::Plane(pl) => pl.signed_distance(p),
+            Kink::Cone {
+                apex,
+                axis,
+                cos,
+                sin,
+            } => {
+                let d = p - apex;
+                sin * axis.dot(d) - cos * axis.cross(d).length()
+            }
+        }
+    }
+
+    /// Where on the edge a→b (whose ends have side values `da`, `db` of
+    /// opposite signs) the surface crosses, as a fraction of the edge:
+    /// linear for a plane, by bisection on [`Kink::side`] for a cone.
+    fn crossing(&self, a: DVec3, b: DVec3, da: f64, db: f64) -> f64 {
+        match self {
+            Kink::Plane(_) => da / (da - db),
+            Kink::Cone { .. } => {
+                let (mut lo, mut hi) = (0.0, 1.0);
+                for _ in 0..CROSSING_BISECTIONS {
+                    let m = 0.5 * (lo + hi);
+                    if (self.side(a + (b - a) * m) > 0.0) == (da > 0.0) {
+                        lo = m;
+                    } else {
+                        hi = m;
+                    }
+                }
+                0.5 * (lo + hi)
+            }
+        }
+    }
+}
 
 /// What the subdivision aims for.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -62,6 +150,35 @@ pub struct SubdivParams {
     pub min_edge: f64,
     /// Most 1→4 splits of a fan triangle.
     pub max_depth: u32,
+    /// Where the camera is, to stop splitting shadowed triangles at
+    /// [`PARTIAL_STOP_PIXELS`]; `None` splits them to `max_depth`.
+    pub footprint: Option<Footprint>,
+}
+
+/// The camera as the subdivision needs it: screen size of a triangle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Footprint {
+    /// Eye position, metres.
+    pub eye: DVec3,
+    /// Size of one pixel at unit distance in front of the eye (metres per
+    /// metre: 2·tan(fov_y/2) / height).
+    pub pixel_at_unit_distance: f64,
+}
+
+impl Footprint {
+    /// An upper estimate of triangle `t`'s longest edge in pixels, taken at
+    /// the distance of its vertex nearest to the eye.
+    fn pixels(&self, t: &[DVec3; 3], longest: f64) -> f64 {
+        let d = t
+            .iter()
+            .map(|p| (*p - self.eye).length())
+            .fold(f64::INFINITY, f64::min);
+        if d > 0.0 {
+            longest / (d * self.pixel_at_unit_distance)
+        } else {
+            f64::INFINITY
+        }
+    }
 }
 
 /// One output triangle of face `face`, with exact values at its vertices.
@@ -71,11 +188,12 @@ pub struct Tri<const N: usize> {
     pub face: u32,
     /// World positions (metres), in the winding of the face.
     pub p: [DVec3; 3],
-    /// Exact values at the vertices.
+    /// Exact values at the vertices (zero for [`Tri::exact`] triangles, whose
+    /// vertex values are never used).
     pub v: [[f64; N]; 3],
-    /// Unresolved: refinement reached the depth limit with the error still
-    /// above the tolerance (a discontinuity such as a point source's shadow
-    /// edge). The caller should evaluate exactly inside it.
+    /// Shade exactly per pixel: a shadow boundary may cross the triangle, or
+    /// refinement reached the depth limit with the error still above the
+    /// tolerance.
     pub exact: bool,
 }
 
@@ -94,6 +212,10 @@ pub struct SubdivStats {
     pub conformed: usize,
     /// Output triangles marked [`Tri::exact`].
     pub unresolved: usize,
+    /// (Triangle, light) pairs the shadow-boundary test was asked about.
+    pub shadow_tests: usize,
+    /// Leaves marked exact because a shadow boundary may cross them.
+    pub shadowed_leaves: usize,
 }
 
 type Key = [u64; 3];
@@ -108,30 +230,51 @@ fn mid(a: DVec3, b: DVec3) -> DVec3 {
     (a + b) * 0.5
 }
 
+/// A leaf: its corners, and what is known of each light over it (`None`:
+/// shaded exactly, see [`Tri::exact`]).
+type Leaf = ([DVec3; 3], Option<Box<[RegionShadow]>>);
+
 struct FaceWork<const N: usize> {
-    /// Leaf triangles and whether they are unresolved (see [`Tri::exact`]).
-    leaves: Vec<([DVec3; 3], bool)>,
+    leaves: Vec<Leaf>,
     cache: HashMap<Key, [f64; N]>,
     evaluations: usize,
+    shadow_tests: usize,
+    shadowed_leaves: usize,
 }
 
-struct Refiner<'a, const N: usize, F> {
+impl<const N: usize> FaceWork<N> {
+    /// The exact value at `p`, evaluated once per distinct point; `known`
+    /// holds for a region containing `p`.
+    fn value_with<F>(&mut self, face: usize, eval: &F, p: DVec3, known: &[RegionShadow]) -> [f64; N]
+    where
+        F: Fn(usize, DVec3, &[RegionShadow]) -> [f64; N],
+    {
+        if let Some(v) = self.cache.get(&key(p)) {
+            return *v;
+        }
+        let v = eval(face, p, known);
+        self.evaluations += 1;
+        self.cache.insert(key(p), v);
+        v
+    }
+}
+
+struct Refiner<'a, const N: usize, F, S> {
     face: usize,
     params: &'a SubdivParams,
-    planes: &'a [Plane],
+    kinks: &'a [Kink],
     eval: &'a F,
+    shadows: &'a Shadows<'a, S>,
     work: FaceWork<N>,
 }
 
-impl<const N: usize, F: Fn(usize, DVec3) -> [f64; N]> Refiner<'_, N, F> {
-    fn value(&mut self, p: DVec3) -> [f64; N] {
-        if let Some(v) = self.work.cache.get(&key(p)) {
-            return *v;
-        }
-        let v = (self.eval)(self.face, p);
-        self.work.evaluations += 1;
-        self.work.cache.insert(key(p), v);
-        v
+impl<const N: usize, F, S> Refiner<'_, N, F, S>
+where
+    F: Fn(usize, DVec3, &[RegionShadow]) -> [f64; N],
+    S: Fn(usize, u32, &[DVec3; 3]) -> RegionShadow,
+{
+    fn value(&mut self, p: DVec3, known: &[RegionShadow]) -> [f64; N] {
+        self.work.value_with(self.face, self.eval, p, known)
     }
 
     fn error_exceeds(&self, exact: &[f64; N], interp: &[f64; N]) -> bool {
@@ -143,24 +286,30 @@ impl<const N: usize, F: Fn(usize, DVec3) -> [f64; N]> Refiner<'_, N, F> {
     }
 
     /// An uncached evaluation at a test point.
-    fn probe(&mut self, p: DVec3) -> [f64; N] {
+    fn probe(&mut self, p: DVec3, known: &[RegionShadow]) -> [f64; N] {
         self.work.evaluations += 1;
-        (self.eval)(self.face, p)
+        (self.eval)(self.face, p, known)
     }
 
-    /// Whether interpolation misses the exact value where a kink plane
+    /// Whether interpolation misses the exact value where a kink surface
     /// crosses the triangle: at the two edge crossings and between them.
-    fn kink_error(&mut self, t: [DVec3; 3], v: [[f64; N]; 3], eps: f64) -> bool {
-        for k in 0..self.planes.len() {
-            let pl = self.planes[k];
-            let d = t.map(|p| pl.signed_distance(p));
+    fn kink_error(
+        &mut self,
+        t: [DVec3; 3],
+        v: [[f64; N]; 3],
+        eps: f64,
+        known: &[RegionShadow],
+    ) -> bool {
+        for k in 0..self.kinks.len() {
+            let kink = self.kinks[k];
+            let d = t.map(|p| kink.side(p));
             if !(d.iter().any(|&x| x > eps) && d.iter().any(|&x| x < -eps)) {
                 continue;
             }
             let mut crossings: Vec<(DVec3, [f64; N])> = Vec::with_capacity(2);
             for (i, j) in [(0, 1), (1, 2), (2, 0)] {
                 if (d[i] > eps && d[j] < -eps) || (d[i] < -eps && d[j] > eps) {
-                    let s = d[i] / (d[i] - d[j]);
+                    let s = kink.crossing(t[i], t[j], d[i], d[j]);
                     let x = t[i] + s * (t[j] - t[i]);
                     let vx = std::array::from_fn(|c| v[i][c] + s * (v[j][c] - v[i][c]));
                     crossings.push((x, vx));
@@ -172,7 +321,7 @@ impl<const N: usize, F: Fn(usize, DVec3) -> [f64; N]> Refiner<'_, N, F> {
                 crossings.push((mid(x0, x1), std::array::from_fn(|c| 0.5 * (v0[c] + v1[c]))));
             }
             for (x, vx) in crossings {
-                let exact = self.probe(x);
+                let exact = self.probe(x, known);
                 if self.error_exceeds(&exact, &vx) {
                     return true;
                 }
@@ -181,39 +330,85 @@ impl<const N: usize, F: Fn(usize, DVec3) -> [f64; N]> Refiner<'_, N, F> {
         false
     }
 
-    fn refine(&mut self, t: [DVec3; 3], depth: u32) {
+    /// Splits 1→4; `known` holds for `t` and so for its parts (which can
+    /// only learn more).
+    fn split(&mut self, t: [DVec3; 3], depth: u32, known: &[RegionShadow]) {
+        let [a, b, c] = t;
+        let (ab, bc, ca) = (mid(a, b), mid(b, c), mid(c, a));
+        self.refine([a, ab, ca], depth + 1, known);
+        self.refine([ab, b, bc], depth + 1, known);
+        self.refine([ca, bc, c], depth + 1, known);
+        self.refine([ab, bc, ca], depth + 1, known);
+    }
+
+    fn refine(&mut self, t: [DVec3; 3], depth: u32, known: &[RegionShadow]) {
         let [a, b, c] = t;
         let longest = (b - a).length().max((c - b).length()).max((a - c).length());
-        let needs = longest > self.params.min_edge || {
-            let (va, vb, vc) = (self.value(a), self.value(b), self.value(c));
+        let can_split = depth < self.params.max_depth;
+        if longest > self.params.min_edge && can_split {
+            self.split(t, depth, known);
+            return;
+        }
+        let face = self.face;
+        let classify = self.shadows.classify;
+        let mut shadowed = false;
+        let known: Box<[RegionShadow]> = known
+            .iter()
+            .enumerate()
+            .map(|(l, &k)| {
+                if k != RegionShadow::Partial {
+                    return k;
+                }
+                self.work.shadow_tests += 1;
+                let now = classify(face, l as u32, &t);
+                shadowed |= now == RegionShadow::Partial;
+                now
+            })
+            .collect();
+        if shadowed {
+            let on_screen = self
+                .params
+                .footprint
+                .map_or(f64::INFINITY, |f| f.pixels(&t, longest));
+            if can_split && on_screen > PARTIAL_STOP_PIXELS {
+                self.split(t, depth, &known);
+            } else {
+                self.work.shadowed_leaves += 1;
+                self.work.leaves.push((t, None));
+            }
+            return;
+        }
+        let needs = {
+            let (va, vb, vc) = (
+                self.value(a, &known),
+                self.value(b, &known),
+                self.value(c, &known),
+            );
             let mut bad = false;
             for (p, q, vp, vq) in [(a, b, va, vb), (b, c, vb, vc), (c, a, vc, va)] {
-                let exact = self.value(mid(p, q));
+                let exact = self.value(mid(p, q), &known);
                 let interp = std::array::from_fn(|k| 0.5 * (vp[k] + vq[k]));
                 bad |= self.error_exceeds(&exact, &interp);
             }
             if !bad {
                 // The centroid is only a test point: evaluate without caching.
                 let g = (a + b + c) / 3.0;
-                let exact = self.probe(g);
+                let exact = self.probe(g, &known);
                 let interp = std::array::from_fn(|k| (va[k] + vb[k] + vc[k]) / 3.0);
                 bad = self.error_exceeds(&exact, &interp);
             }
             if !bad {
-                bad = self.kink_error(t, [va, vb, vc], STRADDLE_REL * longest);
+                bad = self.kink_error(t, [va, vb, vc], STRADDLE_REL * longest, &known);
             }
             bad
         };
-        if needs && depth < self.params.max_depth {
-            let (ab, bc, ca) = (mid(a, b), mid(b, c), mid(c, a));
-            self.refine([a, ab, ca], depth + 1);
-            self.refine([ab, b, bc], depth + 1);
-            self.refine([ca, bc, c], depth + 1);
-            self.refine([ab, bc, ca], depth + 1);
+        if needs && can_split {
+            self.split(t, depth, &known);
+        } else if needs {
+            // At the depth limit and still off: too steep to follow.
+            self.work.leaves.push((t, None));
         } else {
-            // At the depth limit and still off: the field is discontinuous
-            // here (a hard shadow edge) or too steep to follow.
-            self.work.leaves.push((t, needs));
+            self.work.leaves.push((t, Some(known)));
         }
     }
 }
@@ -240,18 +435,34 @@ fn edge_vertices(a: DVec3, b: DVec3, all: &HashSet<Key>, budget: u32, out: &mut 
     }
 }
 
+/// Where shadows may fall.
+pub struct Shadows<'a, S> {
+    /// Lights are `0..lights`.
+    pub lights: u32,
+    /// `classify(face index, light, triangle)`: what is certain about that
+    /// light's shadows over the triangle of that face (see
+    /// [`RegionShadow`]; `Partial` when nothing is).
+    pub classify: &'a S,
+}
+
 /// Subdivides `faces` (planar convex polygons, metres) adaptively, with
-/// `eval(face index, point)` giving the exact values there; triangles that
-/// `planes` cross are refined to the depth limit.
-pub fn subdivide<const N: usize, F>(
+/// `eval(face index, point, known)` giving the exact values at a point of a
+/// region over which `known[l]` holds for light `l` (so the evaluation can
+/// skip shadow queries for lights known dark or unoccluded there), and
+/// `shadows` classifying regions; `kinks` add test points where they cross
+/// a triangle.
+pub fn subdivide<const N: usize, F, S>(
     faces: &[Vec<DVec3>],
     params: &SubdivParams,
-    planes: &[Plane],
+    kinks: &[Kink],
     eval: &F,
+    shadows: &Shadows<'_, S>,
 ) -> (Vec<Tri<N>>, SubdivStats)
 where
-    F: Fn(usize, DVec3) -> [f64; N] + Sync,
+    F: Fn(usize, DVec3, &[RegionShadow]) -> [f64; N] + Sync,
+    S: Fn(usize, u32, &[DVec3; 3]) -> RegionShadow + Sync,
 {
+    let unknown = vec![RegionShadow::Partial; shadows.lights as usize];
     let works: Vec<FaceWork<N>> = faces
         .par_iter()
         .enumerate()
@@ -259,16 +470,19 @@ where
             let mut r = Refiner {
                 face,
                 params,
-                planes,
+                kinks,
                 eval,
+                shadows,
                 work: FaceWork {
                     leaves: Vec::new(),
                     cache: HashMap::new(),
                     evaluations: 0,
+                    shadow_tests: 0,
+                    shadowed_leaves: 0,
                 },
             };
             for t in fan(poly) {
-                r.refine(t, 0);
+                r.refine(t, 0, &unknown);
             }
             r.work
         })
@@ -280,52 +494,45 @@ where
         .collect();
     let budget = params.max_depth + EDGE_WALK_SLACK;
 
-    let per_face: Vec<(Vec<Tri<N>>, usize, usize)> = works
+    let per_face: Vec<(Vec<Tri<N>>, FaceWork<N>, usize)> = works
         .into_par_iter()
         .enumerate()
         .map(|(face, mut w)| {
             let mut tris = Vec::with_capacity(w.leaves.len());
             let mut conformed = 0;
-            let value = |w: &mut FaceWork<N>, p: DVec3| -> [f64; N] {
-                if let Some(v) = w.cache.get(&key(p)) {
-                    return *v;
-                }
-                w.evaluations += 1;
-                let v = eval(face, p);
-                w.cache.insert(key(p), v);
-                v
-            };
             let leaves = std::mem::take(&mut w.leaves);
-            for ([a, b, c], exact) in leaves {
+            for ([a, b, c], known) in leaves {
+                let exact = known.is_none();
                 let mut ring = Vec::with_capacity(6);
                 for (p, q) in [(a, b), (b, c), (c, a)] {
                     ring.push(p);
                     edge_vertices(p, q, &all, budget, &mut ring);
                 }
-                if ring.len() == 3 {
-                    let v = [value(&mut w, a), value(&mut w, b), value(&mut w, c)];
-                    tris.push(Tri {
-                        face: face as u32,
-                        p: [a, b, c],
-                        v,
-                        exact,
-                    });
+                let shapes: Vec<[DVec3; 3]> = if ring.len() == 3 {
+                    vec![[a, b, c]]
                 } else {
                     conformed += 1;
                     let g = (a + b + c) / 3.0;
-                    let vg = value(&mut w, g);
-                    for i in 0..ring.len() {
-                        let (p, q) = (ring[i], ring[(i + 1) % ring.len()]);
-                        tris.push(Tri {
-                            face: face as u32,
-                            p: [g, p, q],
-                            v: [vg, value(&mut w, p), value(&mut w, q)],
-                            exact,
-                        });
-                    }
+                    (0..ring.len())
+                        .map(|i| [g, ring[i], ring[(i + 1) % ring.len()]])
+                        .collect()
+                };
+                for p in shapes {
+                    // Exact triangles are shaded per pixel: their vertex
+                    // values would never be used.
+                    let v = match &known {
+                        None => [[0.0; N]; 3],
+                        Some(k) => p.map(|q| w.value_with(face, eval, q, k)),
+                    };
+                    tris.push(Tri {
+                        face: face as u32,
+                        p,
+                        v,
+                        exact,
+                    });
                 }
             }
-            (tris, w.evaluations, conformed)
+            (tris, w, conformed)
         })
         .collect();
 
@@ -335,8 +542,10 @@ where
     };
     let mut out = Vec::new();
     let mut positions = HashSet::new();
-    for (tris, evals, conformed) in per_face {
-        stats.evaluations += evals;
+    for (tris, w, conformed) in per_face {
+        stats.evaluations += w.evaluations;
+        stats.shadow_tests += w.shadow_tests;
+        stats.shadowed_leaves += w.shadowed_leaves;
         stats.conformed += conformed;
         for t in &tris {
             for p in t.p {
@@ -361,8 +570,21 @@ mod tests {
             floor: 1e-3,
             min_edge: 10.0,
             max_depth: 10,
+            footprint: None,
         }
     }
+
+    type Classify = fn(usize, u32, &[DVec3; 3]) -> RegionShadow;
+
+    fn no_shadow(_: usize, _: u32, _: &[DVec3; 3]) -> RegionShadow {
+        RegionShadow::Unoccluded
+    }
+
+    /// No shadow boundary anywhere.
+    const NEVER: Shadows<'static, Classify> = Shadows {
+        lights: 1,
+        classify: &(no_shadow as Classify),
+    };
 
     fn square(x0: f64, x1: f64) -> Vec<DVec3> {
         vec![
@@ -389,10 +611,10 @@ mod tests {
     #[test]
     fn steps_are_refined_to_the_limit_and_marked_unresolved() {
         // A hard step (like a point source's shadow edge) at y = 0.37.
-        let f = |_: usize, p: DVec3| [if p.y < 0.37 { 1.0 } else { 2.0 }];
+        let f = |_: usize, p: DVec3, _: &[RegionShadow]| [if p.y < 0.37 { 1.0 } else { 2.0 }];
         let mut p = params(0.01);
         p.max_depth = 6;
-        let (tris, stats) = subdivide(&[square(0.0, 1.0)], &p, &[], &f);
+        let (tris, stats) = subdivide(&[square(0.0, 1.0)], &p, &[], &f, &NEVER);
         assert!(stats.unresolved > 0);
         for t in &tris {
             let lo = t.p.iter().map(|q| q.y).fold(f64::INFINITY, f64::min);
@@ -409,8 +631,8 @@ mod tests {
 
     #[test]
     fn linear_fields_need_no_refinement() {
-        let f = |_: usize, p: DVec3| [1.0 + 2.0 * p.x + 3.0 * p.y];
-        let (tris, stats) = subdivide(&[square(0.0, 1.0)], &params(1e-6), &[], &f);
+        let f = |_: usize, p: DVec3, _: &[RegionShadow]| [1.0 + 2.0 * p.x + 3.0 * p.y];
+        let (tris, stats) = subdivide(&[square(0.0, 1.0)], &params(1e-6), &[], &f, &NEVER);
         assert_eq!(tris.len(), 2);
         assert_eq!(stats.vertices, 4);
     }
@@ -418,17 +640,17 @@ mod tests {
     #[test]
     fn interpolation_error_meets_the_tolerance_on_a_smooth_peak() {
         // A point-source-like field: E = 1 / (d² + r²)^(3/2) with d = 0.3.
-        let f = |_: usize, p: DVec3| {
+        let f = |_: usize, p: DVec3, _: &[RegionShadow]| {
             let r2 = (p.x - 0.4).powi(2) + (p.y - 0.6).powi(2);
             [0.3 / (0.09 + r2).powf(1.5)]
         };
         for tol in [0.05, 0.01, 0.002] {
-            let (tris, _) = subdivide(&[square(0.0, 1.0)], &params(tol), &[], &f);
+            let (tris, _) = subdivide(&[square(0.0, 1.0)], &params(tol), &[], &f, &NEVER);
             let mut worst: f64 = 0.0;
             for i in 0..=100 {
                 for j in 0..=100 {
                     let p = DVec3::new(f64::from(i) / 100.0, f64::from(j) / 100.0, 0.0);
-                    let exact = f(0, p)[0];
+                    let exact = f(0, p, &[])[0];
                     let g = tris.iter().find_map(|t| interp(t, p)).expect("covered");
                     worst = worst.max((g - exact).abs() / exact.max(1e-3));
                 }
@@ -445,16 +667,22 @@ mod tests {
         // E = 1 + 10·max(x − 0.3, 0): linear on both sides of the plane
         // x = 0.3, with a kink on it. Refinement concentrates on the kink and
         // the error meets the tolerance.
-        let f = |_: usize, p: DVec3| [1.0 + 10.0 * (p.x - 0.3).max(0.0)];
+        let f = |_: usize, p: DVec3, _: &[RegionShadow]| [1.0 + 10.0 * (p.x - 0.3).max(0.0)];
         let plane = Plane::from_point_normal(DVec3::new(0.3, 0.0, 0.0), DVec3::X).unwrap();
         let tol = 0.01;
-        let (tris, _) = subdivide(&[square(0.0, 1.0)], &params(tol), &[plane], &f);
+        let (tris, _) = subdivide(
+            &[square(0.0, 1.0)],
+            &params(tol),
+            &[Kink::Plane(plane)],
+            &f,
+            &NEVER,
+        );
         let mut worst: f64 = 0.0;
         for i in 0..=200 {
             for j in 0..=20 {
                 let p = DVec3::new(f64::from(i) / 200.0, f64::from(j) / 20.0, 0.0);
                 let g = tris.iter().find_map(|t| interp(t, p)).expect("covered");
-                worst = worst.max((g - f(0, p)[0]).abs() / f(0, p)[0]);
+                worst = worst.max((g - f(0, p, &[])[0]).abs() / f(0, p, &[])[0]);
             }
         }
         assert!(worst <= tol, "worst {worst}");
@@ -469,7 +697,7 @@ mod tests {
     #[test]
     fn shared_edges_match_vertex_for_vertex() {
         // Two faces sharing the edge x = 1; only the left one has a sharp feature.
-        let f = |face: usize, p: DVec3| {
+        let f = |face: usize, p: DVec3, _: &[RegionShadow]| {
             if face == 0 {
                 [1.0 / (0.01 + (p.x - 0.9).powi(2) + (p.y - 0.5).powi(2))]
             } else {
@@ -477,7 +705,7 @@ mod tests {
             }
         };
         let faces = [square(0.0, 1.0), square(1.0, 2.0)];
-        let (tris, stats) = subdivide(&faces, &params(0.01), &[], &f);
+        let (tris, stats) = subdivide(&faces, &params(0.01), &[], &f, &NEVER);
         assert!(stats.conformed > 0);
         // Every triangle edge on x = 1, collected per side, gives the same set of
         // segments: no vertex of one side lies inside an edge of the other.
@@ -521,15 +749,142 @@ mod tests {
 
     #[test]
     fn same_output_for_one_and_two_threads() {
-        let f = |face: usize, p: DVec3| [(face as f64 + 1.0) / (0.05 + p.length_squared())];
+        let f = |face: usize, p: DVec3, _: &[RegionShadow]| {
+            [(face as f64 + 1.0) / (0.05 + p.length_squared())]
+        };
         let faces = [square(0.0, 1.0), square(1.0, 2.0), square(-1.0, 0.0)];
         let run = |threads| {
             rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)
                 .build()
                 .unwrap()
-                .install(|| subdivide(&faces, &params(0.01), &[], &f))
+                .install(|| subdivide(&faces, &params(0.01), &[], &f, &NEVER))
         };
         assert_eq!(run(1), run(2));
+    }
+
+    /// A sliver of light 0.4 < y < 0.41 on a dark square: too thin for any
+    /// sample point of a coarse mesh to land in.
+    fn sliver(_: usize, p: DVec3, _: &[RegionShadow]) -> [f64; 1] {
+        [if p.y > 0.4 && p.y < 0.41 { 1.0 } else { 0.0 }]
+    }
+
+    /// The classifier a visibility plan would give for the sliver: dark or
+    /// lit for certain away from its edges, unknown across them.
+    fn sliver_classes(_: usize, _: u32, t: &[DVec3; 3]) -> RegionShadow {
+        let lo = t.iter().map(|q| q.y).fold(f64::INFINITY, f64::min);
+        let hi = t.iter().map(|q| q.y).fold(f64::NEG_INFINITY, f64::max);
+        if hi <= 0.4 || lo >= 0.41 {
+            RegionShadow::Dark
+        } else if lo >= 0.4 && hi <= 0.41 {
+            RegionShadow::Unoccluded
+        } else {
+            RegionShadow::Partial
+        }
+    }
+
+    #[test]
+    fn shadow_boundaries_are_shaded_exactly_where_samples_cannot_see_them() {
+        let mut p = params(0.01);
+        p.min_edge = 0.5;
+        // Without the classifier the samples miss the sliver: all zeros.
+        let (blind, _) = subdivide(&[square(0.0, 1.0)], &p, &[], &sliver, &NEVER);
+        assert!(
+            blind
+                .iter()
+                .all(|t| !t.exact && t.v.iter().all(|v| v[0] == 0.0))
+        );
+        // With it, every point is either in an exact triangle or
+        // interpolated right, and the sliver's edges are shaded exactly.
+        let shadows = Shadows {
+            lights: 1,
+            classify: &(sliver_classes as Classify),
+        };
+        let (tris, stats) = subdivide(&[square(0.0, 1.0)], &p, &[], &sliver, &shadows);
+        assert!(stats.shadowed_leaves > 0 && stats.shadowed_leaves == stats.unresolved);
+        for i in 0..=100 {
+            for y in [0.1, 0.3999, 0.4001, 0.405, 0.4099, 0.4101, 0.7] {
+                let q = DVec3::new(f64::from(i) / 100.0, y, 0.0);
+                for t in tris.iter().filter(|t| !t.exact) {
+                    if let Some(g) = interp(t, q) {
+                        // Barycentric rounding only.
+                        assert!((g - sliver(0, q, &[])[0]).abs() < 1e-12, "{q:?}: {g}");
+                    }
+                }
+            }
+        }
+        assert!(
+            tris.iter()
+                .any(|t| !t.exact && t.p.iter().all(|q| q.y < 0.3))
+        );
+        // Exact triangles carry no vertex values (never used).
+        assert!(tris.iter().filter(|t| t.exact).all(|t| t.v == [[0.0]; 3]));
+    }
+
+    #[test]
+    fn evaluations_are_told_what_is_known_about_each_light() {
+        // Interpolated triangles are only ever evaluated with every light
+        // known (dark or unoccluded); unknown lights would need shadow tests.
+        let seen = std::sync::Mutex::new(Vec::new());
+        let f = |face: usize, p: DVec3, known: &[RegionShadow]| {
+            seen.lock().unwrap().extend_from_slice(known);
+            sliver(face, p, known)
+        };
+        let mut p = params(0.01);
+        p.min_edge = 0.5;
+        let shadows = Shadows {
+            lights: 1,
+            classify: &(sliver_classes as Classify),
+        };
+        subdivide(&[square(0.0, 1.0)], &p, &[], &f, &shadows);
+        let seen = seen.into_inner().unwrap();
+        assert!(!seen.is_empty());
+        assert!(seen.iter().all(|&k| k != RegionShadow::Partial));
+        assert!(seen.contains(&RegionShadow::Dark));
+    }
+
+    #[test]
+    fn kink_cones_are_found_and_refined() {
+        // A spot-like corner: E = 1 + 20·max(cos θ − cos 30°, 0) for θ from
+        // the axis −z of a point 0.6 above (0.5, 0.5, 0): a kink on a circle
+        // of radius 0.6·tan 30° ≈ 0.35.
+        let apex = DVec3::new(0.5, 0.5, 0.6);
+        let cos30 = 30f64.to_radians().cos();
+        let f = |_: usize, p: DVec3, _: &[RegionShadow]| {
+            let c = (p - apex).normalize().dot(DVec3::NEG_Z);
+            [1.0 + 20.0 * (c - cos30).max(0.0)]
+        };
+        let kink = Kink::Cone {
+            apex,
+            axis: DVec3::NEG_Z,
+            cos: cos30,
+            sin: 0.5,
+        };
+        // The crossing lies on the cone.
+        let (a, b) = (DVec3::new(0.5, 0.5, 0.0), DVec3::new(1.0, 0.5, 0.0));
+        let x = kink.crossing(a, b, kink.side(a), kink.side(b));
+        let r = 0.6 * 30f64.to_radians().tan();
+        assert!((0.5 + 0.5 * x - (0.5 + r)).abs() < 1e-12, "{x}");
+        let tol = 0.01;
+        let mut p = params(tol);
+        p.min_edge = 0.5;
+        let (tris, stats) = subdivide(&[square(0.0, 1.0)], &p, &[kink], &f, &NEVER);
+        let mut worst: f64 = 0.0;
+        for i in 0..=80 {
+            for j in 0..=80 {
+                let q = DVec3::new(f64::from(i) / 80.0, f64::from(j) / 80.0, 0.0);
+                let exact = f(0, q, &[])[0];
+                // Unresolved triangles are shaded exactly by the caller.
+                let g = tris
+                    .iter()
+                    .find_map(|t| interp(t, q).map(|g| if t.exact { exact } else { g }))
+                    .expect("covered");
+                worst = worst.max((g - exact).abs() / exact);
+            }
+        }
+        assert!(worst <= tol, "worst {worst}");
+        // Refinement follows the circle; only a few triangles on it are left
+        // to exact shading.
+        assert!(stats.unresolved * 20 < stats.triangles, "{stats:?}");
     }
 }

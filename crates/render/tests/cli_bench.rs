@@ -38,8 +38,13 @@ fn bench_prints_a_row_per_tolerance_within_it_and_plots() {
             .find(|l| l.starts_with(&format!("gouraud {tol} ")))
             .unwrap_or_else(|| panic!("no row for {tol}:\n{out}"));
         let cols: Vec<&str> = row.split_whitespace().collect();
-        // gouraud TOL time vertices evaluations max rms speed
-        assert_eq!(cols.len(), 8, "{row}");
+        // gouraud TOL time vertices evaluations max rms speed worst_at
+        assert_eq!(cols.len(), 9, "{row}");
+        let (x, y) = cols[8].split_once(',').unwrap_or_else(|| panic!("{row}"));
+        assert!(
+            x.parse::<u32>().is_ok() && y.parse::<u32>().is_ok(),
+            "{row}"
+        );
         let max: f64 = cols[5].parse().unwrap();
         assert!(max <= tol && max > 0.0, "{row}");
         assert!(cols[3].parse::<u64>().unwrap() > 0, "{row}");

@@ -8,7 +8,7 @@ use std::f64::consts::PI;
 use indicatif::ProgressBar;
 use scanlux::camera::View;
 use scanlux::pipeline::{Job, Settings, Shading, render};
-use scanlux::shading::{LightField, Surface};
+use scanlux::shading::{LightField, RegionShadow, Surface};
 use scanlux_geom::{DVec3, Plane};
 use scanlux_photometry as ph;
 
@@ -31,6 +31,12 @@ impl LightField for Lights {
         [1.0; 3]
     }
     fn illuminance(&self, l: usize, p: DVec3, n: DVec3, _: Option<u32>) -> f64 {
+        self.0[l].illuminance(p, n)
+    }
+    fn region_shadow(&self, _: usize, _: u32, _: &[DVec3]) -> RegionShadow {
+        RegionShadow::Unoccluded
+    }
+    fn unshadowed(&self, l: usize, p: DVec3, n: DVec3) -> f64 {
         self.0[l].illuminance(p, n)
     }
 }

@@ -1,7 +1,11 @@
-//! Gouraud against exact on the shipped Fig 7.6 scene and on the bench room
-//! (tube, three point sources, ceiling panel, blocks): the measured relative
+//! Gouraud against exact on the shipped scenes (Fig 7.6; the furnished room
+//! with a tube, two spots and a ceiling panel) and on the bench room (tube,
+//! three point sources, ceiling panel, blocks): the measured relative
 //! illuminance error, away from silhouette edges, is at most the requested
 //! tolerance (relative to max(E, floor), the floor reported by the render).
+//! The shipped room is checked at 320×240: at that size a thin lit gap under
+//! its furniture, between the sample points of a coarse triangle, showed as
+//! an 18 % error before shadow boundaries were found by the visibility plans.
 //! Also: the same bytes for one and two threads.
 
 use std::path::Path;
@@ -17,13 +21,24 @@ const SCENE: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
     "/../../assets/fig7_6/scene.toml"
 );
+const ROOM: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/room/scene.toml");
 const W: u32 = 160;
 const H: u32 = 120;
 
 fn frame(shading: Shading, tolerance: f64, threads: usize) -> (Frame, RenderStats) {
-    let mut scene = scanlux::load_scene(Path::new(SCENE)).unwrap();
-    scene.view.width = W;
-    scene.view.height = H;
+    scene_frame(SCENE, (W, H), shading, tolerance, threads)
+}
+
+fn scene_frame(
+    path: &str,
+    (w, h): (u32, u32),
+    shading: Shading,
+    tolerance: f64,
+    threads: usize,
+) -> (Frame, RenderStats) {
+    let mut scene = scanlux::load_scene(Path::new(path)).unwrap();
+    scene.view.width = w;
+    scene.view.height = h;
     let job = Job {
         surfaces: &scene.surfaces,
         emitters: &scene.emitters,
@@ -57,6 +72,11 @@ fn gouraud_error_is_within_tolerance_in_the_room() {
     check_tolerances(room_frame);
 }
 
+#[test]
+fn gouraud_error_is_within_tolerance_in_the_shipped_room() {
+    check_tolerances(|s, t| scene_frame(ROOM, (320, 240), s, t, 2));
+}
+
 fn check_tolerances(frame: impl Fn(Shading, f64) -> (Frame, RenderStats)) {
     let (exact, _) = frame(Shading::Exact, 0.01);
     for tol in [0.05, 0.01, 0.002] {
@@ -66,7 +86,8 @@ fn check_tolerances(frame: impl Fn(Shading, f64) -> (Frame, RenderStats)) {
         let err = relative_error(&exact, &g, floor);
         let (worst, n) = (err.max_rel, err.pixels);
         eprintln!("tolerance {tol}: worst relative error {worst:.3e} over {n} pixels");
-        assert!(n > (W * H) as usize / 2, "{n} interior pixels");
+        let all = exact.face.len();
+        assert!(n > all / 2, "{n} interior pixels of {all}");
         assert!(
             worst <= tol,
             "tolerance {tol}: worst relative error {worst} over {n} pixels"
