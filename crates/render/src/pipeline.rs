@@ -186,8 +186,11 @@ pub fn render(job: &Job, progress: &ProgressBar) -> (Frame, RenderStats) {
     let n_surf = job.surfaces.len() as u32;
     let eye = job.view.eye;
 
-    // 1. Polygons with per-vertex values.
+    // 1. Polygons with per-vertex values. Gouraud triangles shaded exactly
+    // get raster id EXACT_FLAG | k, k indexing `exact_tris` (their face and
+    // what is known of each light over them).
     let t0 = Instant::now();
+    let mut exact_tris: Vec<(u32, Box<[RegionShadow]>)> = Vec::new();
     let mut polys: Vec<RasterPoly> = match job.settings.shading {
         Shading::Exact => job
             .surfaces
@@ -229,10 +232,21 @@ pub fn render(job: &Job, progress: &ProgressBar) -> (Frame, RenderStats) {
             let (tris, sub) = subdivide(&faces, &params, &kinks, &eval, &shadows);
             stats.subdivision = Some(sub);
             tris.into_iter()
-                .map(|t| RasterPoly {
-                    world: t.p.to_vec(),
-                    id: if t.exact { t.face | EXACT_FLAG } else { t.face },
-                    attrs: t.v.to_vec(),
+                .map(|t| {
+                    let id = if t.exact {
+                        // Fewer than 2³¹ triangles: memory bounds the mesh
+                        // long before.
+                        let k = exact_tris.len() as u32;
+                        exact_tris.push((t.face, t.known));
+                        EXACT_FLAG | k
+                    } else {
+                        t.face
+                    };
+                    RasterPoly {
+                        world: t.p.to_vec(),
+                        id,
+                        attrs: t.v.to_vec(),
+                    }
                 })
                 .collect()
         }
@@ -277,7 +291,13 @@ pub fn render(job: &Job, progress: &ProgressBar) -> (Frame, RenderStats) {
                     let Some((raw, attrs)) = hits[j * w + i] else {
                         return ([0.0; 3], 0.0, None);
                     };
-                    let (id, flagged) = (raw & !EXACT_FLAG, raw & EXACT_FLAG != 0);
+                    let flagged = raw & EXACT_FLAG != 0;
+                    let (id, known): (u32, &[RegionShadow]) = if flagged {
+                        let (face, known) = &exact_tris[(raw & !EXACT_FLAG) as usize];
+                        (*face, known)
+                    } else {
+                        (raw, &[])
+                    };
                     if id >= n_surf {
                         return ([attrs[0], attrs[1], attrs[2]], 0.0, Some(id));
                     }
@@ -289,14 +309,14 @@ pub fn render(job: &Job, progress: &ProgressBar) -> (Frame, RenderStats) {
                                 exact_pixels.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
                             }
                             let dir = view.pixel_ray(i as u32, j as u32);
+                            let n = normal_toward(s, eye);
                             match ray_surface(eye, dir, s) {
-                                Some(p) => irradiance(
-                                    job.lights,
-                                    p,
-                                    normal_toward(s, eye),
-                                    Some(id),
-                                    &counter,
-                                ),
+                                // Lights known dark or unoccluded over the
+                                // triangle skip their shadow queries.
+                                Some(p) if flagged => {
+                                    irradiance_known(job.lights, p, n, id, known, &counter)
+                                }
+                                Some(p) => irradiance(job.lights, p, n, Some(id), &counter),
                                 // Edge-on face: the rasteriser drew a sliver.
                                 None => [0.0; 4],
                             }

@@ -58,12 +58,13 @@ pub const STRADDLE_REL: f64 = 1e-9;
 
 /// A triangle that may hold a shadow boundary is split until its longest
 /// edge spans at most this many pixels on screen, then shaded exactly per
-/// pixel. Splitting further costs classification and raster set-up per
-/// triangle and only pays where the pieces come out unshadowed (hard edges
-/// of point sources); in a penumbra every piece stays shadowed. 8 pixels
-/// (about 30 pixels of area) balanced the two on the shipped scenes at
-/// 320×240 and 640×480 (frame bench).
-pub const PARTIAL_STOP_PIXELS: f64 = 8.0;
+/// pixel. Splitting further costs classification, vertices and raster set-up
+/// and only pays where the pieces come out unshadowed (hard edges of point
+/// sources); in a penumbra every piece stays shadowed. Measured on the
+/// shipped room at 640×480, tolerance 0.01 (`scanlux bench`, one thread):
+/// 8 px gave 67.8k vertices and 1.27M evaluations, 32 px 36.5k and 1.17M,
+/// 64 px no fewer evaluations; the error is the same (exact either way).
+pub const PARTIAL_STOP_PIXELS: f64 = 32.0;
 
 /// Extra levels allowed when walking an edge for the vertices of a finer
 /// neighbour; a neighbour is at most `max_depth` levels finer, so this only
@@ -182,7 +183,7 @@ impl Footprint {
 }
 
 /// One output triangle of face `face`, with exact values at its vertices.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Tri<const N: usize> {
     /// Index of the face it belongs to.
     pub face: u32,
@@ -195,6 +196,9 @@ pub struct Tri<const N: usize> {
     /// refinement reached the depth limit with the error still above the
     /// tolerance.
     pub exact: bool,
+    /// What is certain about each light over the triangle (`Partial`: not
+    /// known), so exact shading can skip shadow queries for the others.
+    pub known: Box<[RegionShadow]>,
 }
 
 /// Counters of a subdivision.
@@ -230,9 +234,9 @@ fn mid(a: DVec3, b: DVec3) -> DVec3 {
     (a + b) * 0.5
 }
 
-/// A leaf: its corners, and what is known of each light over it (`None`:
-/// shaded exactly, see [`Tri::exact`]).
-type Leaf = ([DVec3; 3], Option<Box<[RegionShadow]>>);
+/// A leaf: its corners, whether it is shaded exactly (see [`Tri::exact`])
+/// and what is known of each light over it.
+type Leaf = ([DVec3; 3], bool, Box<[RegionShadow]>);
 
 struct FaceWork<const N: usize> {
     leaves: Vec<Leaf>,
@@ -374,7 +378,7 @@ where
                 self.split(t, depth, &known);
             } else {
                 self.work.shadowed_leaves += 1;
-                self.work.leaves.push((t, None));
+                self.work.leaves.push((t, true, known));
             }
             return;
         }
@@ -404,11 +408,10 @@ where
         };
         if needs && can_split {
             self.split(t, depth, &known);
-        } else if needs {
-            // At the depth limit and still off: too steep to follow.
-            self.work.leaves.push((t, None));
         } else {
-            self.work.leaves.push((t, Some(known)));
+            // `needs` here: at the depth limit and still off, too steep to
+            // follow.
+            self.work.leaves.push((t, needs, known));
         }
     }
 }
@@ -490,7 +493,7 @@ where
 
     let all: HashSet<Key> = works
         .iter()
-        .flat_map(|w| w.leaves.iter().flat_map(|(t, _)| t).map(|p| key(*p)))
+        .flat_map(|w| w.leaves.iter().flat_map(|(t, _, _)| t).map(|p| key(*p)))
         .collect();
     let budget = params.max_depth + EDGE_WALK_SLACK;
 
@@ -501,8 +504,7 @@ where
             let mut tris = Vec::with_capacity(w.leaves.len());
             let mut conformed = 0;
             let leaves = std::mem::take(&mut w.leaves);
-            for ([a, b, c], known) in leaves {
-                let exact = known.is_none();
+            for ([a, b, c], exact, known) in leaves {
                 let mut ring = Vec::with_capacity(6);
                 for (p, q) in [(a, b), (b, c), (c, a)] {
                     ring.push(p);
@@ -520,15 +522,17 @@ where
                 for p in shapes {
                     // Exact triangles are shaded per pixel: their vertex
                     // values would never be used.
-                    let v = match &known {
-                        None => [[0.0; N]; 3],
-                        Some(k) => p.map(|q| w.value_with(face, eval, q, k)),
+                    let v = if exact {
+                        [[0.0; N]; 3]
+                    } else {
+                        p.map(|q| w.value_with(face, eval, q, &known))
                     };
                     tris.push(Tri {
                         face: face as u32,
                         p,
                         v,
                         exact,
+                        known: known.clone(),
                     });
                 }
             }
