@@ -16,19 +16,9 @@
 //! the next entry point is added, exactly as Sutherland–Hodgman would emit
 //! it, so the formula also holds for non-convex pieces.
 
-use scanlux_geom::{DVec3, Plane, polygon};
+use scanlux_geom::{CONVEXITY_TOLERANCE, DVec3, PLANARITY_TOLERANCE, Plane, polygon};
 
 use crate::error::{PhotometryError, check_finite_vec, check_non_negative};
-
-/// Planarity tolerance of an area source, relative to its size (the
-/// largest distance between the first vertex and any other): vertices read
-/// from text files in single precision are planar to about 1e-7.
-pub const PLANARITY_TOLERANCE: f64 = 1e-6;
-
-/// Convexity tolerance: a turn whose cross product along the polygon normal
-/// is below −this × (size²) counts as concave; collinear vertices (within
-/// rounding) are allowed.
-pub const CONVEXITY_TOLERANCE: f64 = 1e-9;
 
 /// A uniform Lambertian planar convex polygon, emitting on its front side
 /// (vertices counter-clockwise seen from the lit side).
@@ -55,15 +45,12 @@ impl AreaSource {
             check_finite_vec(&format!("area source vertex {i}"), v)?;
         }
         let plane = Plane::from_polygon(&vertices).ok_or(PhotometryError::ZeroArea)?;
-        let v0 = vertices[0];
-        let size = vertices
-            .iter()
-            .map(|&v| (v - v0).length())
-            .fold(0.0, f64::max);
-        let tolerance = PLANARITY_TOLERANCE * size;
-        let centre = polygon::centroid(&vertices);
+        // The same planarity and convexity rules as every other polygon of a
+        // scene (scanlux-geom's), reported with the offending vertex.
+        let tolerance = PLANARITY_TOLERANCE * scanlux_geom::diameter(&vertices);
+        let average = vertices.iter().copied().sum::<DVec3>() / vertices.len() as f64;
         for (i, &v) in vertices.iter().enumerate() {
-            let distance = plane.normal.dot(v - centre).abs();
+            let distance = plane.normal.dot(v - average).abs();
             if distance > tolerance {
                 return Err(PhotometryError::NonPlanar {
                     index: i,
@@ -72,13 +59,19 @@ impl AreaSource {
                 });
             }
         }
-        let m = vertices.len();
-        for i in 0..m {
-            let (a, b, c) = (vertices[i], vertices[(i + 1) % m], vertices[(i + 2) % m]);
-            let turn = plane.normal.dot((b - a).cross(c - b));
-            if turn < -CONVEXITY_TOLERANCE * size * size {
-                return Err(PhotometryError::NonConvex { index: (i + 1) % m });
-            }
+        if !scanlux_geom::is_convex(&vertices, plane.normal) {
+            // The first clockwise turn, or vertex 0 for an outline that
+            // turns only one way but more than once around (a pentagram).
+            let m = vertices.len();
+            let index = (0..m)
+                .find(|&i| {
+                    let (a, b, c) = (vertices[i], vertices[(i + 1) % m], vertices[(i + 2) % m]);
+                    let (e1, e2) = (b - a, c - b);
+                    e1.cross(e2).dot(plane.normal)
+                        < -CONVEXITY_TOLERANCE * e1.length() * e2.length()
+                })
+                .map_or(0, |i| (i + 1) % m);
+            return Err(PhotometryError::NonConvex { index });
         }
         let area = polygon::area(&vertices);
         Ok(Self {

@@ -84,7 +84,7 @@ pub mod linear;
 mod point;
 mod tabulated;
 
-pub use area::{AreaSource, CONVEXITY_TOLERANCE, PLANARITY_TOLERANCE, polygon_illuminance_signed};
+pub use area::{AreaSource, polygon_illuminance_signed};
 pub use cgamma::CGammaTable;
 pub use directional::DirectionalSource;
 pub use distribution::{CosinePower, Distribution, Isotropic, Nishita, SPOT_MIN_COS_GAP, Spot};
@@ -92,4 +92,6 @@ pub use error::PhotometryError;
 pub use light::Light;
 pub use linear::{LinearSource, TUBE_RADIUS};
 pub use point::{POINT_MIN_DISTANCE, PointSource};
+/// The polygon rules area sources are checked with (shared with scene faces).
+pub use scanlux_geom::{CONVEXITY_TOLERANCE, PLANARITY_TOLERANCE};
 pub use tabulated::{CosLut, LUT_BINS, LUT_DEVIATION_BOUND, LUT_NODES, Tabulated};

@@ -320,7 +320,18 @@ fn area_constructor_validates() {
     ];
     assert!(matches!(
         AreaSource::new(dart, 1.0),
-        Err(E::NonConvex { .. })
+        Err(E::NonConvex { index: 2 })
+    ));
+    // A pentagram turns counter-clockwise at every vertex but twice around.
+    let star: Vec<DVec3> = (0..5)
+        .map(|k| {
+            let a = f64::from(k * 2) * std::f64::consts::TAU / 5.0;
+            DVec3::new(a.cos(), a.sin(), 0.0)
+        })
+        .collect();
+    assert!(matches!(
+        AreaSource::new(star, 1.0),
+        Err(E::NonConvex { index: 0 })
     ));
     let mut nan = sq;
     nan[1].y = f64::NAN;
