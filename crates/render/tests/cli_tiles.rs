@@ -305,12 +305,13 @@ fn the_tile_index_comes_from_the_environment_or_a_clear_error() {
         ok(env_render(
             "SLURM_ARRAY_TASK_ID",
             Some(&v),
-            &["--tile-index-base", "1"],
+            &["--tile-index-base", "1", "--threads", "1"],
             &t,
         ));
         slurm.push(t);
     }
-    // The same tiles, byte for byte, as the 0-based ones.
+    // The same tiles, byte for byte, as the 0-based ones (rendered with
+    // the default threads; these with one).
     for (k, s) in tiles.iter().zip(&slurm) {
         assert!(std::fs::read(k).unwrap() == std::fs::read(s).unwrap());
     }
