@@ -6,29 +6,30 @@
 //!   there in closed form.
 //! - `gouraud`: exact illuminance at the vertices of an adaptive subdivision
 //!   ([`crate::subdivide`]); the rasteriser interpolates it
-//!   (perspective-correct, i.e. linearly on the surface). Triangles the
-//!   subdivision could not bring within tolerance by its depth limit (hard
-//!   shadow edges of point sources, where E jumps) are shaded exactly per
-//!   pixel instead.
+//!   (perspective-correct, i.e. linearly on the surface). Triangles a shadow
+//!   boundary may cross (the visibility plans' region test) and those the
+//!   subdivision could not bring within tolerance by its depth limit are
+//!   shaded exactly per pixel instead.
 //!
 //! Pixels are shaded in parallel rows collected in order, and every sum runs
 //! in a fixed order, so the frame is the same bytes for any thread count.
 
 use std::time::{Duration, Instant};
 
-use indicatif::ProgressBar;
 use rayon::prelude::*;
 use scanlux_geom::{Bounds3, DVec3};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::camera::View;
 use crate::frame::Frame;
+use crate::progress::Progress;
 use crate::raster_pass::{RasterPoly, raster_pass};
 use crate::shading::{
-    Emitter, EvalCounter, Irradiance, LightField, Surface, irradiance, normal_toward, ray_surface,
-    surface_pixel,
+    Emitter, EvalCounter, Irradiance, LightField, RegionShadow, Surface, irradiance,
+    irradiance_known, normal_toward, ray_surface, surface_pixel,
 };
-use crate::subdivide::{SubdivParams, SubdivStats, subdivide};
+use crate::subdivide::{Footprint, Shadows, SubdivParams, SubdivStats, subdivide};
+use crate::tile::PixelBounds;
 
 /// Fraction of the scene's illuminance scale below which Gouraud refinement
 /// measures error absolutely: errors are relative to
@@ -61,7 +62,7 @@ const NEAR_FRACTION: f64 = 1e-4;
 type ShadedPixel = ([f64; 3], f64, Option<u32>);
 
 /// How the frame is shaded.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Shading {
     /// Exact values at adaptively subdivided vertices, interpolated.
@@ -167,7 +168,37 @@ fn illuminance_scale(job: &Job, counter: &EvalCounter) -> f64 {
 }
 
 /// Renders a frame.
-pub fn render(job: &Job, progress: &ProgressBar) -> (Frame, RenderStats) {
+pub fn render(job: &Job, progress: &dyn Progress) -> (Frame, RenderStats) {
+    render_window(
+        job,
+        PixelBounds::full(job.view.width, job.view.height),
+        progress,
+    )
+}
+
+/// Renders the output pixels `window` of the frame (a tile): a frame of the
+/// window's size whose values are bit for bit those of the same pixels of
+/// [`render`]. Everything that decides a pixel's value is done for the whole
+/// frame as [`render`] does it: the Gouraud subdivision runs on the whole
+/// scene, and the rasteriser clips against the whole image and walks every
+/// row (so plane equations and coverage are the whole frame's); only the
+/// spans in the window's rows are stored, and only the window's pixels are
+/// shaded. With supersampling the window's sample rows and columns are
+/// shaded and filtered.
+///
+/// `window` must lie inside the image.
+pub fn render_window(
+    job: &Job,
+    window: PixelBounds,
+    progress: &dyn Progress,
+) -> (Frame, RenderStats) {
+    assert!(
+        window.x0 < window.x1
+            && window.x1 <= job.view.width
+            && window.y0 < window.y1
+            && window.y1 <= job.view.height,
+        "the window lies inside the image"
+    );
     let samples = job.settings.samples.max(1);
     let view = job.view.scaled(samples);
     let counter = EvalCounter::default();
@@ -186,8 +217,11 @@ pub fn render(job: &Job, progress: &ProgressBar) -> (Frame, RenderStats) {
     let n_surf = job.surfaces.len() as u32;
     let eye = job.view.eye;
 
-    // 1. Polygons with per-vertex values.
+    // 1. Polygons with per-vertex values. Gouraud triangles shaded exactly
+    // get raster id EXACT_FLAG | k, k indexing `exact_tris` (their face and
+    // what is known of each light over them).
     let t0 = Instant::now();
+    let mut exact_tris: Vec<(u32, Box<[RegionShadow]>)> = Vec::new();
     let mut polys: Vec<RasterPoly> = match job.settings.shading {
         Shading::Exact => job
             .surfaces
@@ -206,22 +240,44 @@ pub fn render(job: &Job, progress: &ProgressBar) -> (Frame, RenderStats) {
                 floor: ERROR_FLOOR_FRACTION * e_scale,
                 min_edge: diag / MIN_EDGE_DIVISIONS,
                 max_depth: MAX_SUBDIVISION_DEPTH,
+                footprint: Some(Footprint {
+                    eye,
+                    pixel_at_unit_distance: 2.0 * view.tan_half_fov / f64::from(view.height),
+                }),
             };
             stats.error_floor_lux = params.floor;
             let normals: Vec<DVec3> = job.surfaces.iter().map(|s| normal_toward(s, eye)).collect();
             let faces: Vec<Vec<DVec3>> = job.surfaces.iter().map(|s| s.vertices.clone()).collect();
             progress.set_message("subdividing");
-            let eval = |f: usize, p: DVec3| -> Irradiance {
-                irradiance(job.lights, p, normals[f], Some(f as u32), &counter)
+            let eval = |f: usize, p: DVec3, known: &[RegionShadow]| -> Irradiance {
+                irradiance_known(job.lights, p, normals[f], f as u32, known, &counter)
             };
-            let planes = job.lights.kink_planes();
-            let (tris, sub) = subdivide(&faces, &params, &planes, &eval);
+            let lights = job.lights;
+            let classify =
+                |f: usize, l: u32, t: &[DVec3; 3]| lights.region_shadow(l as usize, f as u32, t);
+            let shadows = Shadows {
+                lights: lights.len() as u32,
+                classify: &classify,
+            };
+            let kinks = job.lights.kinks();
+            let (tris, sub) = subdivide(&faces, &params, &kinks, &eval, &shadows);
             stats.subdivision = Some(sub);
             tris.into_iter()
-                .map(|t| RasterPoly {
-                    world: t.p.to_vec(),
-                    id: if t.exact { t.face | EXACT_FLAG } else { t.face },
-                    attrs: t.v.to_vec(),
+                .map(|t| {
+                    let id = if t.exact {
+                        // Fewer than 2³¹ triangles: memory bounds the mesh
+                        // long before.
+                        let k = exact_tris.len() as u32;
+                        exact_tris.push((t.face, t.known));
+                        EXACT_FLAG | k
+                    } else {
+                        t.face
+                    };
+                    RasterPoly {
+                        world: t.p.to_vec(),
+                        id,
+                        attrs: t.v.to_vec(),
+                    }
                 })
                 .collect()
         }
@@ -246,7 +302,8 @@ pub fn render(job: &Job, progress: &ProgressBar) -> (Frame, RenderStats) {
     // 2. Rasterise.
     let t1 = Instant::now();
     progress.set_message("rasterising");
-    let (hits, raster_stats) = raster_pass(&view, near, far, &polys);
+    let win = window.scaled(samples);
+    let (hits, raster_stats) = raster_pass(&view, near, far, &polys, win.y0..win.y1);
     stats.raster_pixels = raster_stats.pixels;
     stats.raster_dropped = raster_stats.dropped();
     stats.time_raster_s = secs(t1.elapsed());
@@ -254,19 +311,25 @@ pub fn render(job: &Job, progress: &ProgressBar) -> (Frame, RenderStats) {
     // 3. Shade, row by row.
     let t2 = Instant::now();
     progress.set_message("shading");
-    progress.set_length(u64::from(view.height));
-    let (w, h) = (view.width as usize, view.height as usize);
+    progress.set_length(u64::from(win.height()));
+    let w = view.width as usize;
     let ambient = job.settings.ambient;
     let exact_pixels = std::sync::atomic::AtomicU64::new(0);
-    let rows: Vec<Vec<ShadedPixel>> = (0..h)
+    let rows: Vec<Vec<ShadedPixel>> = (win.y0 as usize..win.y1 as usize)
         .into_par_iter()
         .map(|j| {
-            let row = (0..w)
+            let row = (win.x0 as usize..win.x1 as usize)
                 .map(|i| {
-                    let Some((raw, attrs)) = hits[j * w + i] else {
+                    let Some((raw, attrs)) = hits[(j - win.y0 as usize) * w + i] else {
                         return ([0.0; 3], 0.0, None);
                     };
-                    let (id, flagged) = (raw & !EXACT_FLAG, raw & EXACT_FLAG != 0);
+                    let flagged = raw & EXACT_FLAG != 0;
+                    let (id, known): (u32, &[RegionShadow]) = if flagged {
+                        let (face, known) = &exact_tris[(raw & !EXACT_FLAG) as usize];
+                        (*face, known)
+                    } else {
+                        (raw, &[])
+                    };
                     if id >= n_surf {
                         return ([attrs[0], attrs[1], attrs[2]], 0.0, Some(id));
                     }
@@ -278,14 +341,14 @@ pub fn render(job: &Job, progress: &ProgressBar) -> (Frame, RenderStats) {
                                 exact_pixels.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
                             }
                             let dir = view.pixel_ray(i as u32, j as u32);
+                            let n = normal_toward(s, eye);
                             match ray_surface(eye, dir, s) {
-                                Some(p) => irradiance(
-                                    job.lights,
-                                    p,
-                                    normal_toward(s, eye),
-                                    Some(id),
-                                    &counter,
-                                ),
+                                // Lights known dark or unoccluded over the
+                                // triangle skip their shadow queries.
+                                Some(p) if flagged => {
+                                    irradiance_known(job.lights, p, n, id, known, &counter)
+                                }
+                                Some(p) => irradiance(job.lights, p, n, Some(id), &counter),
                                 // Edge-on face: the rasteriser drew a sliver.
                                 None => [0.0; 4],
                             }
@@ -299,7 +362,7 @@ pub fn render(job: &Job, progress: &ProgressBar) -> (Frame, RenderStats) {
             row
         })
         .collect();
-    let mut frame = Frame::new(view.width, view.height);
+    let mut frame = Frame::new(win.width(), win.height());
     for (k, (l, lux, id)) in rows.into_iter().flatten().enumerate() {
         frame.luminance[k] = l;
         frame.illuminance[k] = lux;
