@@ -11,7 +11,9 @@
 //! point is the pixel ray's intersection with the face's plane, and the
 //! illuminance there is evaluated in closed form; in `gouraud` mode exact
 //! values at the vertices of an adaptive, crack-free subdivision
-//! ([`subdivide`]) are interpolated by the rasteriser. Surfaces are
+//! ([`subdivide`]) are interpolated by the rasteriser, except on triangles a
+//! shadow boundary may cross (the visibility plans' region test), which are
+//! shaded exactly per pixel. Surfaces are
 //! two-sided Lambertian: the normal is turned toward the camera and
 //! L = ρ·(E + ambient)/π per RGB channel ([`shading`]). Area sources are drawn
 //! at their own luminance. Shadows are exact ([`shadows`], on the
@@ -26,6 +28,8 @@
 //! - [`probes`]: probe CSVs and work-plane grids.
 //! - [`diff`]: RMSE, PSNR, max difference, pixels over a threshold, FLIP.
 //! - [`report`]: Gouraud-against-exact error on pixels away from silhouettes.
+//! - [`scaling`]: faces split into 4^k coplanar pieces, for the polygon-count
+//!   sweep of `scanlux bench --scaling`.
 //! - [`tile`]: tile files (part of a frame, f64, with scene and settings
 //!   hashes) for render farms; [`assemble`] joins them into the whole frame.
 //! - [`progress`]: the progress bar, or `progress stage=… done=… total=…`
