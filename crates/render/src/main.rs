@@ -77,14 +77,9 @@ enum ProgressArg {
     Lines,
 }
 
+/// The linear and false-colour outputs `render` and `assemble` share.
 #[derive(Args)]
-struct AssembleArgs {
-    /// Tile files (`scanlux render --tile I/N` or `--pixel-bounds`), in any order.
-    #[arg(required = true, value_name = "TILE")]
-    tiles: Vec<PathBuf>,
-    /// Output PNG (8-bit sRGB), as `scanlux render -o` would write it.
-    #[arg(short, long, value_name = "OUT.png")]
-    output: PathBuf,
+struct ExtraOutputs {
     /// Also write linear luminance (cd/m²) and illuminance (lux) as EXR (or PFM by extension).
     #[arg(long, value_name = "OUT.exr")]
     hdr: Option<PathBuf>,
@@ -100,6 +95,18 @@ struct AssembleArgs {
     /// Isolux contours on the false-colour map: levels in lux (`50,100,200`) or a count (`5`).
     #[arg(long, value_name = "LEVELS|COUNT")]
     isolux: Option<String>,
+}
+
+#[derive(Args)]
+struct AssembleArgs {
+    /// Tile files (`scanlux render --tile I/N` or `--pixel-bounds`), in any order.
+    #[arg(required = true, value_name = "TILE")]
+    tiles: Vec<PathBuf>,
+    /// Output PNG (8-bit sRGB), as `scanlux render -o` would write it.
+    #[arg(short, long, value_name = "OUT.png")]
+    output: PathBuf,
+    #[command(flatten)]
+    extra: ExtraOutputs,
     /// Progress display.
     #[arg(long, value_enum, default_value = "bar")]
     progress: ProgressArg,
@@ -200,21 +207,8 @@ struct RenderArgs {
     /// Anti-aliasing: N×N samples per pixel, box filter (1 = off).
     #[arg(long, default_value_t = 1)]
     samples: u32,
-    /// Also write linear luminance (cd/m²) and illuminance (lux) as EXR (or PFM by extension).
-    #[arg(long, value_name = "OUT.exr")]
-    hdr: Option<PathBuf>,
-    /// Also write the illuminance as a false-colour map with a legend.
-    #[arg(long, value_name = "OUT.png")]
-    false_color: Option<PathBuf>,
-    /// False colour on a logarithmic scale (3 decades).
-    #[arg(long)]
-    log: bool,
-    /// Top of the false-colour scale in lux (default: the image's maximum, rounded up).
-    #[arg(long, value_name = "LUX")]
-    scale_max: Option<f64>,
-    /// Isolux contours on the false-colour map: levels in lux (`50,100,200`) or a count (`5`).
-    #[arg(long, value_name = "LEVELS|COUNT")]
-    isolux: Option<String>,
+    #[command(flatten)]
+    extra: ExtraOutputs,
     /// Ignore occlusion (no shadows).
     #[arg(long)]
     no_shadows: bool,
@@ -725,7 +719,7 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
     if tiled {
         check_tile_path(&args.output)?;
         check_output_dir(&args.output, "-o")?;
-        if args.hdr.is_some() || args.false_color.is_some() {
+        if args.extra.hdr.is_some() || args.extra.false_color.is_some() {
             anyhow::bail!(
                 "--hdr and --false-color are written by `scanlux assemble` from the tiles, not by a tile render"
             );
@@ -733,15 +727,15 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
     } else {
         check_image_outputs(
             &args.output,
-            args.hdr.as_deref(),
-            args.false_color.as_deref(),
+            args.extra.hdr.as_deref(),
+            args.extra.false_color.as_deref(),
         )?;
     }
     if args.samples == 0 || args.samples > 16 {
         anyhow::bail!("--samples must be between 1 and 16, not {}", args.samples);
     }
-    check_scale_max(args.scale_max)?;
-    let levels_arg = args.isolux.as_deref().map(parse_isolux).transpose()?;
+    check_scale_max(args.extra.scale_max)?;
+    let levels_arg = args.extra.isolux.as_deref().map(parse_isolux).transpose()?;
     let reporter = Reporter::new(
         args.progress,
         "{spinner} {msg} {bar:30} {pos}/{len} rows [{elapsed}]",
@@ -844,11 +838,11 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
             exposure,
             n_surf,
             &args.output,
-            args.hdr.as_deref(),
-            args.false_color.as_deref().map(|path| FalseColorOut {
+            args.extra.hdr.as_deref(),
+            args.extra.false_color.as_deref().map(|path| FalseColorOut {
                 path,
-                log: args.log,
-                scale_max: args.scale_max,
+                log: args.extra.log,
+                scale_max: args.extra.scale_max,
                 levels: levels_arg,
             }),
         )?),
@@ -908,11 +902,11 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
 fn run_assemble(args: AssembleArgs) -> Result<ExitCode> {
     check_image_outputs(
         &args.output,
-        args.hdr.as_deref(),
-        args.false_color.as_deref(),
+        args.extra.hdr.as_deref(),
+        args.extra.false_color.as_deref(),
     )?;
-    check_scale_max(args.scale_max)?;
-    let levels = args.isolux.as_deref().map(parse_isolux).transpose()?;
+    check_scale_max(args.extra.scale_max)?;
+    let levels = args.extra.isolux.as_deref().map(parse_isolux).transpose()?;
     let reporter = Reporter::new(
         args.progress,
         "{spinner} {msg} {bar:30} {pos}/{len} tiles [{elapsed}]",
@@ -936,11 +930,11 @@ fn run_assemble(args: AssembleArgs) -> Result<ExitCode> {
         exposure,
         assembled.surfaces,
         &args.output,
-        args.hdr.as_deref(),
-        args.false_color.as_deref().map(|path| FalseColorOut {
+        args.extra.hdr.as_deref(),
+        args.extra.false_color.as_deref().map(|path| FalseColorOut {
             path,
-            log: args.log,
-            scale_max: args.scale_max,
+            log: args.extra.log,
+            scale_max: args.extra.scale_max,
             levels,
         }),
     )?;

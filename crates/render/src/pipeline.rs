@@ -250,7 +250,7 @@ pub fn render_window(
             let faces: Vec<Vec<DVec3>> = job.surfaces.iter().map(|s| s.vertices.clone()).collect();
             progress.set_message("subdividing");
             let eval = |f: usize, p: DVec3, known: &[RegionShadow]| -> Irradiance {
-                irradiance_known(job.lights, p, normals[f], f as u32, known, &counter)
+                irradiance_known(job.lights, p, normals[f], Some(f as u32), known, &counter)
             };
             let lights = job.lights;
             let classify =
@@ -343,12 +343,12 @@ pub fn render_window(
                             let dir = view.pixel_ray(i as u32, j as u32);
                             let n = normal_toward(s, eye);
                             match ray_surface(eye, dir, s) {
-                                // Lights known dark or unoccluded over the
-                                // triangle skip their shadow queries.
-                                Some(p) if flagged => {
-                                    irradiance_known(job.lights, p, n, id, known, &counter)
+                                // Lights known dark or unoccluded over a
+                                // flagged triangle skip their shadow queries
+                                // (`known` is empty otherwise).
+                                Some(p) => {
+                                    irradiance_known(job.lights, p, n, Some(id), known, &counter)
                                 }
-                                Some(p) => irradiance(job.lights, p, n, Some(id), &counter),
                                 // Edge-on face: the rasteriser drew a sliver.
                                 None => [0.0; 4],
                             }

@@ -102,29 +102,19 @@ pub fn irradiance(
     face: Option<u32>,
     counter: &EvalCounter,
 ) -> Irradiance {
-    let mut out = [0.0; 4];
-    for l in 0..lights.len() {
-        let e = lights.illuminance(l, p, n, face);
-        let c = lights.color(l);
-        out[0] += c[0] * e;
-        out[1] += c[1] * e;
-        out[2] += c[2] * e;
-        out[3] += e;
-    }
-    counter.add(lights.len() as u64);
-    out
+    irradiance_known(lights, p, n, face, &[], counter)
 }
 
 /// [`irradiance`] at a point of a region of surface `face` over which
-/// `known[l]` holds for light `l` (from [`LightField::region_shadow`]): a
-/// light known dark adds nothing, one known unoccluded its kernel alone, and
-/// only the others run shadow queries. The same values as [`irradiance`] up
-/// to rounding.
+/// `known[l]` holds for light `l` (from [`LightField::region_shadow`]; lights
+/// beyond `known` are not known): a light known dark adds nothing, one known
+/// unoccluded its kernel alone, and only the others run shadow queries. The
+/// same values as [`irradiance`] up to rounding.
 pub fn irradiance_known(
     lights: &dyn LightField,
     p: DVec3,
     n: DVec3,
-    face: u32,
+    face: Option<u32>,
     known: &[RegionShadow],
     counter: &EvalCounter,
 ) -> Irradiance {
@@ -133,7 +123,7 @@ pub fn irradiance_known(
         let e = match known.get(l) {
             Some(RegionShadow::Dark) => 0.0,
             Some(RegionShadow::Unoccluded) => lights.unshadowed(l, p, n),
-            _ => lights.illuminance(l, p, n, Some(face)),
+            _ => lights.illuminance(l, p, n, face),
         };
         let c = lights.color(l);
         out[0] += c[0] * e;
