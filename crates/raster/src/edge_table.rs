@@ -5,9 +5,9 @@
 //! is a single pass and edges of one row stay in submission order
 //! (deterministic output, and grouped by polygon).
 //!
-//! Polygons that cross a single row centre (most of them when triangles are
-//! about a pixel in size) skip the active edge list: their spans on that row
-//! are computed at set-up and bucketed here directly.
+//! Polygons spanning few rows (most of them when triangles are a few pixels
+//! in size) skip the active edge list: their spans are computed at set-up
+//! (module `direct`) and bucketed here by row directly.
 
 use crate::edge::Edge;
 
@@ -15,8 +15,8 @@ use crate::edge::Edge;
 #[derive(Debug, Default)]
 pub(crate) struct EdgeTable {
     buckets: Vec<Vec<Edge>>,
-    /// Per row: `(poly, start column, end column)` of single-row polygons,
-    /// columns not yet clamped to the image.
+    /// Per row: `(poly, start column, end column)` of polygons converted
+    /// at set-up, columns clamped to the image.
     spans: Vec<Vec<(u32, i32, i32)>>,
     /// Lowest row whose bucket may be non-empty.
     first: usize,
@@ -71,7 +71,7 @@ impl EdgeTable {
         }
     }
 
-    /// The single-row spans of row `row`.
+    /// The set-up spans of row `row`.
     pub(crate) fn spans_on(&self, row: u32) -> &[(u32, i32, i32)] {
         &self.spans[row as usize]
     }
@@ -82,7 +82,7 @@ impl EdgeTable {
     }
 
     /// The first row at or after `row` where some edge starts or some
-    /// single-row span lies, if any.
+    /// set-up span lies, if any.
     pub(crate) fn next_start_at_or_after(&self, row: u32) -> Option<u32> {
         let from = (row as usize).max(self.first);
         self.buckets

@@ -24,6 +24,7 @@ pub(crate) struct Sub8(i32);
 impl Sub8 {
     /// Rounds a pixel coordinate to the nearest 1/256 px (ties away from
     /// zero); `None` when it is not finite or beyond ±[`MAX_ABS`].
+    #[inline]
     pub(crate) fn from_px(px: f64) -> Option<Sub8> {
         let v = px * ONE as f64;
         // `contains` is false for NaN.
@@ -34,13 +35,9 @@ impl Sub8 {
         // cast in range), then the fraction `v − t` is exact in f64.
         let t = v as i64;
         let frac = v - t as f64;
-        let r = if frac >= 0.5 {
-            t + 1
-        } else if frac <= -0.5 {
-            t - 1
-        } else {
-            t
-        };
+        // Branch-free: the fraction's sign is as random as the input, and a
+        // mispredicted branch per coordinate costs more than the compares.
+        let r = t + i64::from(frac >= 0.5) - i64::from(frac <= -0.5);
         let r = r.clamp(-MAX_ABS, MAX_ABS);
         // |r| ≤ 2²⁸, so it fits in i32.
         Some(Sub8(r as i32))

@@ -92,6 +92,7 @@
 
 mod active;
 mod clip;
+mod direct;
 mod edge;
 mod edge_table;
 mod error;

@@ -1,9 +1,12 @@
 //! The scan converter: clip, snap, build the edge table, walk the scanlines.
 
+use std::ops::Range;
+
 use scanlux_geom::DVec4;
 
 use crate::active::ActiveEdges;
 use crate::clip::{ClipOutcome, ClipVolume};
+use crate::direct::{DIRECT_MAX_ROWS, DirectSpans};
 use crate::edge::Edge;
 use crate::edge_table::EdgeTable;
 use crate::error::RasterError;
@@ -11,7 +14,7 @@ use crate::fixed::Sub8;
 use crate::fixed::first_centre_at_or_after;
 use crate::hsr::DepthRow;
 use crate::plane::{DEPTH, FIRST_ATTRIBUTE, PlaneScratch, ScreenPlane, push_planes};
-use crate::polygon::Polygon;
+use crate::polygon::{Polygon, Vertex};
 use crate::sink::SpanSink;
 use crate::span::Span;
 use crate::stats::RasterStats;
@@ -60,6 +63,8 @@ pub struct Rasterizer {
     snapped: Vec<(Sub8, Sub8)>,
     /// Edges of the polygon being set up, before it is accepted.
     new_edges: Vec<Edge>,
+    /// Scratch and spans of a polygon converted at set-up.
+    direct: DirectSpans,
     table: EdgeTable,
     active: ActiveEdges,
     depth_row: DepthRow,
@@ -119,6 +124,7 @@ impl Rasterizer {
             clip_scratch: Vec::new(),
             snapped: Vec::new(),
             new_edges: Vec::new(),
+            direct: DirectSpans::default(),
             table: EdgeTable::default(),
             active: ActiveEdges::default(),
             depth_row: DepthRow::default(),
@@ -256,58 +262,72 @@ impl Rasterizer {
             stats.dropped_zero_area += 1;
             return;
         }
-        if !self.bounds_hold_a_pixel_centre() {
+        let Some(rows) = self.centre_rows() else {
             stats.no_pixel_centres += 1;
             return;
-        }
-        self.new_edges.clear();
-        let n = self.snapped.len();
-        for i in 0..n {
-            let q = self.snapped[if i + 1 == n { 0 } else { i + 1 }];
-            if let Some(edge) = Edge::new(self.snapped[i], q, index, self.height) {
-                self.new_edges.push(edge);
+        };
+        let (first_row, edges) = if rows.end - rows.start <= DIRECT_MAX_ROWS {
+            let edges = self
+                .direct
+                .convert(&self.snapped, rows, i64::from(self.width));
+            let Some(&(first_row, _, _)) = self.direct.spans.first() else {
+                stats.no_pixel_centres += 1;
+                return;
+            };
+            if !self.push_planes(vertices, stats) {
+                return;
             }
-        }
-        if self.new_edges.is_empty() {
-            stats.no_pixel_centres += 1;
-            return;
-        }
-        if !push_planes(
+            for &(row, start, end) in &self.direct.spans {
+                self.table.push_span(row, index, start, end);
+            }
+            (first_row, edges)
+        } else {
+            self.new_edges.clear();
+            let n = self.snapped.len();
+            for i in 0..n {
+                let q = self.snapped[if i + 1 == n { 0 } else { i + 1 }];
+                if let Some(edge) = Edge::new(self.snapped[i], q, index, self.height) {
+                    self.new_edges.push(edge);
+                }
+            }
+            let Some(first_row) = self.new_edges.iter().map(|e| e.row_start).min() else {
+                stats.no_pixel_centres += 1;
+                return;
+            };
+            if !self.push_planes(vertices, stats) {
+                return;
+            }
+            for e in &self.new_edges {
+                self.table.push(*e);
+            }
+            (first_row, self.new_edges.len())
+        };
+        self.first_rows.push(first_row);
+        let own = self.planes.len() - (N + FIRST_ATTRIBUTE);
+        self.depth_planes.push(self.planes[own + DEPTH]);
+        self.face_ids.push(polygon.face_id);
+        stats.rasterized += 1;
+        stats.edges += edges as u64;
+    }
+
+    /// Appends the plane equations of `vertices` to `planes`, or counts the
+    /// polygon as singular and returns false.
+    fn push_planes<const N: usize>(
+        &mut self,
+        vertices: &[Vertex<N>],
+        stats: &mut RasterStats,
+    ) -> bool {
+        let ok = push_planes(
             vertices,
             self.width,
             self.height,
             &mut self.plane_scratch,
             &mut self.planes,
-        ) {
+        );
+        if !ok {
             stats.dropped_singular += 1;
-            return;
         }
-        let first_row = self.new_edges[0].row_start;
-        if self
-            .new_edges
-            .iter()
-            .all(|e| e.row_start == first_row && e.row_end == first_row + 1)
-        {
-            // One row only: pair the crossings now (they all belong to this
-            // polygon, so ordering by column is all the walk needs).
-            self.new_edges.sort_unstable_by_key(|e| e.col);
-            let table = &mut self.table;
-            walk_spans(&self.new_edges, &mut |poly, start, end| {
-                // Both come from i32 columns.
-                table.push_span(first_row, poly, start as i32, end as i32);
-            });
-        } else {
-            for e in &self.new_edges {
-                self.table.push(*e);
-            }
-        }
-        let first_row = self.new_edges.iter().map(|e| e.row_start).min();
-        self.first_rows.push(first_row.unwrap_or(0));
-        let own = self.planes.len() - (N + FIRST_ATTRIBUTE);
-        self.depth_planes.push(self.planes[own + DEPTH]);
-        self.face_ids.push(polygon.face_id);
-        stats.rasterized += 1;
-        stats.edges += self.new_edges.len() as u64;
+        ok
     }
 
     /// Renumbers the accepted polygons in order of their first row (stable,
@@ -351,9 +371,10 @@ impl Rasterizer {
         self.table.renumber(&self.new_of_old);
     }
 
-    /// Whether the snapped outline's bounding box `[min, max)` holds a
-    /// pixel centre of the image; if not, no span can be produced.
-    fn bounds_hold_a_pixel_centre(&self) -> bool {
+    /// The image rows whose centres lie inside the snapped outline's
+    /// bounding box `[min, max)`, or `None` when the box holds no pixel
+    /// centre of the image (then no span can be produced).
+    fn centre_rows(&self) -> Option<Range<i64>> {
         let (mut x0, mut y0) = (i64::MAX, i64::MAX);
         let (mut x1, mut y1) = (i64::MIN, i64::MIN);
         for (x, y) in &self.snapped {
@@ -366,7 +387,7 @@ impl Rasterizer {
             ..first_centre_at_or_after(x1).min(i64::from(self.width));
         let rows = first_centre_at_or_after(y0).max(0)
             ..first_centre_at_or_after(y1).min(i64::from(self.height));
-        !cols.is_empty() && !rows.is_empty()
+        (!cols.is_empty() && !rows.is_empty()).then_some(rows)
     }
 
     /// Walks the scanlines top to bottom.

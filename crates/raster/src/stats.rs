@@ -28,13 +28,16 @@ pub struct RasterStats {
     pub dropped_singular: u64,
     /// More polygons in one call than face indices (2³² − 1).
     pub dropped_capacity: u64,
-    /// Valid, but its bounding box holds no pixel centre of the image
-    /// (sub-pixel, or in the guard band off-screen). Slivers whose box holds
-    /// a centre they do not cover reach the scan converter and emit no span.
+    /// Valid, but covers no pixel centre of the image: its bounding box
+    /// holds none (sub-pixel, or in the guard band off-screen), or it spans
+    /// few rows, is converted at set-up, and none of the centres in its box
+    /// is inside. Taller slivers whose box holds a centre they do not cover
+    /// reach the scan converter and emit no span.
     pub no_pixel_centres: u64,
     /// Polygons that reached the scan converter.
     pub rasterized: u64,
-    /// Edges put in the edge table.
+    /// Edges of rasterized polygons crossing a row centre of the image
+    /// (entered in the edge table, or converted at set-up).
     pub edges: u64,
     /// Spans handed to the sink.
     pub spans: u64,

@@ -1,0 +1,212 @@
+//! Scan conversion at set-up time, for polygons that span few rows.
+//!
+//! A polygon whose bounding box holds at most [`DIRECT_MAX_ROWS`] row
+//! centres (most of them when triangles are a few pixels in size) does not
+//! go through the edge table and the active edge list: each edge's crossing
+//! of each of those rows is evaluated directly, with the same exact formula
+//! the stepped edges of module `edge` use on their first row,
+//!
+//! ```text
+//! c(j) = ⌈N_j / D⌉,   N_j = x_a·Δy + Δx·(y_c − y_a) − ½·Δy,  D = Δy·1 px,
+//! ```
+//!
+//! and the crossings of a row are paired by the same non-zero winding walk.
+//! The pixels covered are therefore exactly those the active edge list would
+//! produce (the stepped DDA is exact, see `edge`), so the output does not
+//! depend on which path a polygon takes. What the direct path buys: no edge
+//! is entered, sorted, stepped or retired, and a polygon that covers no pixel
+//! centre at all (a sub-pixel triangle between centres) is known before its
+//! plane equations are solved, and is dropped.
+
+use std::ops::Range;
+
+use crate::fixed::{HALF, ONE, Sub8, first_centre_at_or_after, floor_div_rem};
+
+/// Largest number of row centres a polygon's bounding box may hold for it to
+/// be converted at set-up. Each row costs one exact division per edge
+/// crossing it, about what entering and stepping an active edge costs; above
+/// a few rows the active list's incremental stepping wins. Chosen by the
+/// `scanline` bench (pixel-sized to ~10 px triangles).
+pub(crate) const DIRECT_MAX_ROWS: i64 = 4;
+
+/// One edge of a polygon, oriented downward (`dy > 0`), in 1/256 px.
+#[derive(Clone, Copy, Debug)]
+struct RowEdge {
+    xa: i64,
+    ya: i64,
+    dx: i64,
+    dy: i64,
+    /// +1 for an edge going down the screen, −1 going up.
+    winding: i32,
+    /// Rows `first..end` whose centre the edge crosses (`y_a ≤ y_c < y_b`).
+    first: i64,
+    end: i64,
+}
+
+/// Scratch storage and result of one direct conversion.
+#[derive(Debug, Default)]
+pub(crate) struct DirectSpans {
+    edges: Vec<RowEdge>,
+    crossings: Vec<(i64, i32)>,
+    /// `(row, start, end)` of the covered pixels, rows ascending, columns
+    /// clamped to the image and non-empty.
+    pub(crate) spans: Vec<(u32, i32, i32)>,
+}
+
+impl DirectSpans {
+    /// Converts the snapped outline `points` on image rows `rows` (the row
+    /// centres inside its bounding box, already clamped to the image) into
+    /// [`DirectSpans::spans`], columns clamped to `0..width`. Returns the
+    /// number of edges that cross a row centre of the image.
+    pub(crate) fn convert(
+        &mut self,
+        points: &[(Sub8, Sub8)],
+        rows: Range<i64>,
+        width: i64,
+    ) -> usize {
+        self.edges.clear();
+        self.spans.clear();
+        let n = points.len();
+        for i in 0..n {
+            let (p, q) = (points[i], points[if i + 1 == n { 0 } else { i + 1 }]);
+            let (x0, y0, x1, y1) = (p.0.raw(), p.1.raw(), q.0.raw(), q.1.raw());
+            let (winding, xa, ya, xb, yb) = match y0.cmp(&y1) {
+                std::cmp::Ordering::Equal => continue,
+                std::cmp::Ordering::Less => (1, x0, y0, x1, y1),
+                std::cmp::Ordering::Greater => (-1, x1, y1, x0, y0),
+            };
+            let first = first_centre_at_or_after(ya).max(rows.start);
+            let end = first_centre_at_or_after(yb).min(rows.end);
+            if first < end {
+                self.edges.push(RowEdge {
+                    xa,
+                    ya,
+                    dx: xb - xa,
+                    dy: yb - ya,
+                    winding,
+                    first,
+                    end,
+                });
+            }
+        }
+        for j in rows {
+            self.crossings.clear();
+            let yc = j * ONE + HALF;
+            for e in &self.edges {
+                if e.first <= j && j < e.end {
+                    let num = e.xa * e.dy + e.dx * (yc - e.ya) - HALF * e.dy;
+                    let (q, r) = floor_div_rem(num, e.dy * ONE);
+                    let col = if r == 0 { q } else { q + 1 };
+                    insert_sorted(&mut self.crossings, (col, e.winding));
+                }
+            }
+            let mut winding = 0;
+            let mut start = 0;
+            for &(col, w) in &self.crossings {
+                let before = winding;
+                winding += w;
+                if before == 0 {
+                    start = col;
+                } else if winding == 0 {
+                    let (s, e) = (start.max(0), col.min(width));
+                    if s < e {
+                        // 0 ≤ j < height, 0 ≤ s < e ≤ width: all fit.
+                        self.spans.push((j as u32, s as i32, e as i32));
+                    }
+                }
+            }
+        }
+        self.edges.len()
+    }
+}
+
+/// Inserts `c` into the column-sorted `crossings` (a handful of entries).
+fn insert_sorted(crossings: &mut Vec<(i64, i32)>, c: (i64, i32)) {
+    let at = crossings
+        .iter()
+        .rposition(|x| x.0 <= c.0)
+        .map_or(0, |k| k + 1);
+    crossings.insert(at, c);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Winding number of the snapped outline at the centre of pixel `(i, j)`
+    /// under the half-open crossing rule (`y_a ≤ y_c < y_b`, crossing at or
+    /// left of the centre counts), by exact integer cross-multiplication: no
+    /// division, independent of the ceiling formula under test.
+    fn winding_at(points: &[(Sub8, Sub8)], i: i64, j: i64) -> i32 {
+        let (xc, yc) = (i * ONE + HALF, j * ONE + HALF);
+        let n = points.len();
+        let mut w = 0;
+        for k in 0..n {
+            let (p, q) = (points[k], points[(k + 1) % n]);
+            let (mut a, mut b, mut s) = ((p.0.raw(), p.1.raw()), (q.0.raw(), q.1.raw()), 1);
+            if a.1 > b.1 {
+                std::mem::swap(&mut a, &mut b);
+                s = -1;
+            }
+            if a.1 <= yc && yc < b.1 {
+                // Crossing x ≤ xc  ⇔  (x_a − x_c)·Δy + Δx·(y_c − y_a) ≤ 0.
+                if (a.0 - xc) * (b.1 - a.1) + (b.0 - a.0) * (yc - a.1) <= 0 {
+                    w += s;
+                }
+            }
+        }
+        w
+    }
+
+    /// Small generator so the test needs no dependency.
+    fn lcg(state: &mut u64) -> i64 {
+        *state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (*state >> 33) as i64
+    }
+
+    #[test]
+    fn spans_are_exactly_the_centres_with_non_zero_winding() {
+        let (width, height) = (12i64, 9i64);
+        let mut state = 7u64;
+        for case in 0..3000 {
+            // 3 to 7 vertices within a few pixels (some off the image), on
+            // the 1/256 grid, often exactly on centres or their rows.
+            let n = 3 + (case % 5) as usize;
+            let (ox, oy) = (lcg(&mut state) % 3600 - 400, lcg(&mut state) % 2700 - 300);
+            let points: Vec<(Sub8, Sub8)> = (0..n)
+                .map(|_| {
+                    let mut c = || {
+                        let v = lcg(&mut state) % 1100;
+                        if v % 3 == 0 { v / 256 * 256 + HALF } else { v }
+                    };
+                    let (x, y) = (ox + c(), oy + c());
+                    let px = |v: i64| Sub8::from_px(v as f64 / ONE as f64).unwrap();
+                    (px(x), px(y))
+                })
+                .collect();
+            let mut direct = DirectSpans::default();
+            direct.convert(&points, 0..height, width);
+            let mut got = vec![false; (width * height) as usize];
+            for &(row, s, e) in &direct.spans {
+                assert!(0 <= s && s < e && i64::from(e) <= width, "{points:?}");
+                for i in s..e {
+                    let cell = &mut got[row as usize * width as usize + i as usize];
+                    assert!(!*cell, "pixel ({i}, {row}) in two spans: {points:?}");
+                    *cell = true;
+                }
+            }
+            for j in 0..height {
+                for i in 0..width {
+                    let expected = winding_at(&points, i, j) != 0;
+                    assert_eq!(
+                        got[(j * width + i) as usize],
+                        expected,
+                        "pixel ({i}, {j}) of {points:?}"
+                    );
+                }
+            }
+        }
+    }
+}
