@@ -1,9 +1,9 @@
 //! The active edge list: edges crossing the current scanline, ordered by
-//! (polygon, column).
+//! (polygon first row, polygon, column).
 
 use crate::edge::Edge;
 
-/// Active edges, kept sorted by `(poly, col)`.
+/// Active edges, kept sorted by [`key`].
 #[derive(Debug, Default)]
 pub(crate) struct ActiveEdges {
     edges: Vec<Edge>,
@@ -22,7 +22,7 @@ impl ActiveEdges {
         self.edges.is_empty()
     }
 
-    /// The active edges, sorted by `(poly, col)`.
+    /// The active edges, sorted by [`key`] (so grouped by polygon).
     pub(crate) fn edges(&self) -> &[Edge] {
         &self.edges
     }
@@ -32,7 +32,7 @@ impl ActiveEdges {
     /// Edges already active barely change order from one row to the next,
     /// and new edges arrive sorted, so both are sorted by insertion (linear
     /// for nearly sorted input) and then merged, which keeps a row with many
-    /// polygons linear; with polygons numbered by first row, most new edges
+    /// polygons linear; with polygons ordered by first row, most new edges
     /// land at the end.
     pub(crate) fn enter(&mut self, new: &[Edge]) {
         insertion_sort(&mut self.edges);
@@ -41,8 +41,7 @@ impl ActiveEdges {
         }
         self.incoming.clear();
         self.incoming.extend_from_slice(new);
-        // Buckets are sorted when the table is renumbered; this is a linear
-        // check then.
+        // Buckets are sorted before the scan; this is a linear check then.
         insertion_sort(&mut self.incoming);
         self.merged.clear();
         self.merged.reserve(self.edges.len() + self.incoming.len());
@@ -74,8 +73,10 @@ impl ActiveEdges {
     }
 }
 
-fn key(e: &Edge) -> (u32, i32) {
-    (e.poly, e.col)
+/// Sort key: polygons by first row, then submission (the order of polygon
+/// indices renumbered by first row), then edges by column.
+fn key(e: &Edge) -> (u32, u32, i32) {
+    (e.poly_first_row, e.poly, e.col)
 }
 
 fn insertion_sort(edges: &mut [Edge]) {

@@ -20,8 +20,12 @@ use crate::fixed::{HALF, ONE, Sub8, first_centre_at_or_after, floor_div_rem};
 /// One edge, active on rows `row_start..row_end`.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Edge {
-    /// Index of the owning polygon in this frame's polygon records.
+    /// Index of the owning polygon in this frame's polygon records
+    /// (submission order).
     pub(crate) poly: u32,
+    /// First row of the owning polygon (set when the polygon is entered; 0
+    /// before): with `poly`, the active list's sort key.
+    pub(crate) poly_first_row: u32,
     /// +1 for an edge going down the screen (increasing `y`), −1 going up.
     pub(crate) winding: i32,
     /// First row (clamped to the image).
@@ -74,6 +78,7 @@ impl Edge {
         let (col, step_col) = (col as i32, step_col as i32);
         Some(Edge {
             poly,
+            poly_first_row: 0,
             winding,
             // 0 ≤ first < end ≤ height, so both fit in u32.
             row_start: first as u32,

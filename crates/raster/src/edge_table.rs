@@ -55,19 +55,12 @@ impl EdgeTable {
         self.spans[row].push((poly, start, end));
     }
 
-    /// Renames polygon `p` to `map[p]` in every edge and span, then sorts
-    /// each bucket by `(poly, col)` so the active list can take it as is.
-    pub(crate) fn renumber(&mut self, map: &[u32]) {
-        for b in &mut self.buckets {
-            for e in b.iter_mut() {
-                e.poly = map[e.poly as usize];
-            }
-            b.sort_unstable_by_key(|e| (e.poly, e.col));
-        }
-        for b in &mut self.spans {
-            for s in b.iter_mut() {
-                s.0 = map[s.0 as usize];
-            }
+    /// Sorts each bucket by the active list's key (polygon first row,
+    /// polygon, column), so the active list can take it as is.
+    pub(crate) fn sort_buckets(&mut self) {
+        let first = self.first;
+        for b in &mut self.buckets[first..] {
+            b.sort_unstable_by_key(|e| (e.poly_first_row, e.poly, e.col));
         }
     }
 

@@ -35,18 +35,9 @@ impl DepthRow {
 
     /// Depth-tests columns `x0..x1` of polygon `poly`, whose depth at the
     /// centre of column `x` is `per_pixel·(x + ½) + at_origin`. Nearer wins;
-    /// on exact ties the earlier submitted polygon wins (`submitted[poly]` is
-    /// a polygon's submission rank), whatever order a row's spans are tested
-    /// in.
-    pub(crate) fn test(
-        &mut self,
-        poly: u32,
-        x0: usize,
-        x1: usize,
-        per_pixel: f64,
-        at_origin: f64,
-        submitted: &[u32],
-    ) {
+    /// on exact ties the earlier submitted polygon (smaller index) wins,
+    /// whatever order a row's spans are tested in.
+    pub(crate) fn test(&mut self, poly: u32, x0: usize, x1: usize, per_pixel: f64, at_origin: f64) {
         debug_assert!(
             poly != NONE,
             "invariant: polygon indices stay below u32::MAX"
@@ -58,7 +49,7 @@ impl DepthRow {
         {
             let z = per_pixel * (x as f64 + 0.5) + at_origin;
             // An untouched pixel has depth +∞, so `*o` is a polygon on a tie.
-            if z < *d || (z == *d && submitted[poly as usize] < submitted[*o as usize]) {
+            if z < *d || (z == *d && poly < *o) {
                 *d = z;
                 *o = poly;
             }

@@ -73,22 +73,12 @@ pub struct Rasterizer {
     /// polygon in submission order (kept between calls so large frames do
     /// not re-fault memory).
     planes: Vec<ScreenPlane>,
-    /// Their depth planes again, packed and (after renumbering) in scan
-    /// order: the depth test of every span reads one, and a compact array
-    /// stays in cache where the full planes do not.
+    /// Their depth planes again, packed (submission order): the depth test
+    /// of every span reads one, and a compact array stays in cache where the
+    /// full planes do not.
     depth_planes: Vec<ScreenPlane>,
-    /// Their face ids (after renumbering, in scan order).
+    /// Their face ids (submission order).
     face_ids: Vec<u32>,
-    /// Their first rows.
-    first_rows: Vec<u32>,
-    /// After renumbering: the submission rank of each polygon.
-    submitted: Vec<u32>,
-    /// Renumbering scratch: new index of each submitted polygon, row counts,
-    /// and the permuted arrays before they are swapped in.
-    new_of_old: Vec<u32>,
-    row_starts: Vec<u32>,
-    permuted_depth: Vec<ScreenPlane>,
-    permuted_faces: Vec<u32>,
 }
 
 impl Rasterizer {
@@ -132,12 +122,6 @@ impl Rasterizer {
             planes: Vec::new(),
             depth_planes: Vec::new(),
             face_ids: Vec::new(),
-            first_rows: Vec::new(),
-            submitted: Vec::new(),
-            new_of_old: Vec::new(),
-            row_starts: Vec::new(),
-            permuted_depth: Vec::new(),
-            permuted_faces: Vec::new(),
         })
     }
 
@@ -195,13 +179,12 @@ impl Rasterizer {
         self.planes.clear();
         self.depth_planes.clear();
         self.face_ids.clear();
-        self.first_rows.clear();
         for polygon in polygons {
             stats.polygons += 1;
             self.set_up(polygon, &mut stats);
         }
         if self.width > 0 && self.height > 0 {
-            self.renumber_by_first_row();
+            self.table.sort_buckets();
             self.scan::<N, S>(sink, &mut stats);
         }
         stats
@@ -266,21 +249,21 @@ impl Rasterizer {
             stats.no_pixel_centres += 1;
             return;
         };
-        let (first_row, edges) = if rows.end - rows.start <= DIRECT_MAX_ROWS {
+        let edges = if rows.end - rows.start <= DIRECT_MAX_ROWS {
             let edges = self
                 .direct
                 .convert(&self.snapped, rows, i64::from(self.width));
-            let Some(&(first_row, _, _)) = self.direct.spans.first() else {
+            if self.direct.spans.is_empty() {
                 stats.no_pixel_centres += 1;
                 return;
-            };
+            }
             if !self.push_planes(vertices, stats) {
                 return;
             }
             for &(row, start, end) in &self.direct.spans {
                 self.table.push_span(row, index, start, end);
             }
-            (first_row, edges)
+            edges
         } else {
             self.new_edges.clear();
             let n = self.snapped.len();
@@ -297,12 +280,14 @@ impl Rasterizer {
             if !self.push_planes(vertices, stats) {
                 return;
             }
-            for e in &self.new_edges {
+            for e in &mut self.new_edges {
+                // Active edges are ordered by polygon first row, then
+                // submission, so new polygons join the list at its end.
+                e.poly_first_row = first_row;
                 self.table.push(*e);
             }
-            (first_row, self.new_edges.len())
+            self.new_edges.len()
         };
-        self.first_rows.push(first_row);
         let own = self.planes.len() - (N + FIRST_ATTRIBUTE);
         self.depth_planes.push(self.planes[own + DEPTH]);
         self.face_ids.push(polygon.face_id);
@@ -328,47 +313,6 @@ impl Rasterizer {
             stats.dropped_singular += 1;
         }
         ok
-    }
-
-    /// Renumbers the accepted polygons in order of their first row (stable,
-    /// so submission order within a row), permuting their depth planes and
-    /// face ids to match (the full planes stay in submission order and are
-    /// reached through `submitted` when a span is emitted). Polygons active
-    /// on one scanline are then neighbours in memory for the depth test, and
-    /// new polygons enter the active list at its end. Depth ties still go to
-    /// the earlier submitted polygon through `submitted`.
-    fn renumber_by_first_row(&mut self) {
-        let n = self.face_ids.len();
-        let rows = self.height as usize;
-        self.row_starts.clear();
-        self.row_starts.resize(rows + 1, 0);
-        for &r in &self.first_rows {
-            self.row_starts[r as usize + 1] += 1;
-        }
-        for j in 0..rows {
-            self.row_starts[j + 1] += self.row_starts[j];
-        }
-        self.new_of_old.clear();
-        self.new_of_old.resize(n, 0);
-        self.submitted.clear();
-        self.submitted.resize(n, 0);
-        for (old, &r) in self.first_rows.iter().enumerate() {
-            let slot = &mut self.row_starts[r as usize];
-            self.new_of_old[old] = *slot;
-            // Indices are below u32::MAX (checked at set-up).
-            self.submitted[*slot as usize] = old as u32;
-            *slot += 1;
-        }
-        self.permuted_depth.clear();
-        self.permuted_faces.clear();
-        for &old in &self.submitted {
-            let old = old as usize;
-            self.permuted_depth.push(self.depth_planes[old]);
-            self.permuted_faces.push(self.face_ids[old]);
-        }
-        std::mem::swap(&mut self.depth_planes, &mut self.permuted_depth);
-        std::mem::swap(&mut self.face_ids, &mut self.permuted_faces);
-        self.table.renumber(&self.new_of_old);
     }
 
     /// The image rows whose centres lie inside the snapped outline's
@@ -400,7 +344,6 @@ impl Rasterizer {
         let planes = &self.planes;
         let depth_planes = &self.depth_planes;
         let face_ids = &self.face_ids;
-        let submitted = &self.submitted;
         let width = i64::from(self.width);
         self.active.clear();
         self.depth_row.reset(self.width);
@@ -426,21 +369,14 @@ impl Rasterizer {
                     HiddenSurface::Disabled => {
                         stats.spans += 1;
                         stats.pixels += u64::from(x1 - x0);
-                        let q = submitted[p] as usize;
-                        let own = &planes[q * stride..(q + 1) * stride];
+                        let own = &planes[p * stride..(p + 1) * stride];
                         sink.span(&Span::new(row, x0, x1, face_ids[p], own));
                     }
                     HiddenSurface::DepthRow => {
                         let d = &depth_planes[p];
                         let at_origin = d.b * (f64::from(row) + 0.5) + d.c;
-                        self.depth_row.test(
-                            poly,
-                            x0 as usize,
-                            x1 as usize,
-                            d.a,
-                            at_origin,
-                            submitted,
-                        );
+                        self.depth_row
+                            .test(poly, x0 as usize, x1 as usize, d.a, at_origin);
                     }
                 }
             };
@@ -453,8 +389,7 @@ impl Rasterizer {
                     let p = poly as usize;
                     stats.spans += 1;
                     stats.pixels += u64::from(x1 - x0);
-                    let q = submitted[p] as usize;
-                    let own = &planes[q * stride..(q + 1) * stride];
+                    let own = &planes[p * stride..(p + 1) * stride];
                     sink.span(&Span::new(row, x0, x1, face_ids[p], own));
                 });
             }
