@@ -68,6 +68,23 @@ const EXTREME_HIGH: f64 = 1.0e100;
 /// See [`EXTREME_HIGH`].
 const EXTREME_LOW: f64 = 1.0e-100;
 
+/// Largest `|a|·W + |b|·H + |c|` a plane may have on a `W`×`H` image. It
+/// bounds every partial sum of an evaluation anywhere on the image
+/// (`0 ≤ p_x ≤ W`, `0 ≤ p_y ≤ H`), with a factor 2 of margin for rounding,
+/// so span values are always finite. Only polygons whose numbers overflow
+/// exceed it (a vertex at `w ≈ 0` with `z` near `f64::MAX`, say); they are
+/// dropped as singular.
+const MAX_PLANE_BOUND: f64 = f64::MAX / 2.0;
+
+/// Whether every plane stays finite over a `width`×`height` image (see
+/// [`MAX_PLANE_BOUND`]); false for NaN.
+fn bounded_on_image(planes: &[ScreenPlane], width: u32, height: u32) -> bool {
+    let (w, h) = (f64::from(width), f64::from(height));
+    planes
+        .iter()
+        .all(|p| p.a.abs() * w + p.b.abs() * h + p.c.abs() <= MAX_PLANE_BOUND)
+}
+
 /// Solves `f_i = k·r_i` for the vertices of one polygon, in NDC, and converts
 /// the solution to pixel coordinates.
 struct Solver {
@@ -179,7 +196,8 @@ pub(crate) struct PlaneScratch {
 /// Appends the planes of a polygon (see [`DEPTH`], [`INV_W`],
 /// [`FIRST_ATTRIBUTE`]) given its unclipped clip-space positions and
 /// per-vertex attributes to `out`; false (and `out` unchanged) when the
-/// polygon is seen edge-on or its numbers overflow.
+/// polygon is seen edge-on or its numbers overflow (a plane not bounded on
+/// the image, see [`MAX_PLANE_BOUND`]).
 pub(crate) fn push_planes<const N: usize>(
     vertices: &[Vertex<N>],
     width: u32,
@@ -210,20 +228,19 @@ pub(crate) fn push_planes<const N: usize>(
     for k in 0..N {
         out.push(solver.plane(vertices.iter().map(|v| v.attributes[k])));
     }
-    let all_finite = out[before..]
-        .iter()
-        .all(|p| p.a.is_finite() && p.b.is_finite() && p.c.is_finite());
+    let bounded = bounded_on_image(&out[before..], width, height);
     scratch.weights = solver.into_buffer();
-    if !all_finite {
+    if !bounded {
         out.truncate(before);
     }
-    all_finite
+    bounded
 }
 
 /// The triangle case of [`push_planes`] without scratch buffers: Cramer's
 /// rule with the pixel-space conversion folded into the three vertex
 /// weights, so each plane is `Σ_i f_i·W_i`. False (and `out` unchanged)
-/// when the determinant or a plane is not finite or is zero.
+/// when the determinant is zero or not finite, or a plane is not bounded
+/// on the image.
 fn push_triangle_planes<const N: usize>(
     v: [&Vertex<N>; 3],
     width: u32,
@@ -263,9 +280,7 @@ fn push_triangle_planes<const N: usize>(
             v[2].attributes[k],
         ]));
     }
-    // NaN and infinities propagate through the sum.
-    let total: f64 = out[before..].iter().map(|p| p.a + p.b + p.c).sum();
-    if total.is_finite() {
+    if bounded_on_image(&out[before..], width, height) {
         true
     } else {
         out.truncate(before);

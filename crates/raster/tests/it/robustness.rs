@@ -133,3 +133,27 @@ fn extreme_homogeneous_scale_rasterizes_like_unit_scale() {
         }
     }
 }
+
+#[test]
+fn overflowing_planes_are_dropped_not_drawn_with_infinite_depth() {
+    // Found by `hostile_input_never_panics_and_output_is_finite`: a vertex
+    // at w = 0 with z = f64::MAX gives finite plane coefficients whose depth
+    // overflows to +∞ inside the image (it used to panic in the depth tie
+    // rule, or reach the sink as +∞ with removal disabled).
+    let v = |x, y, z, w| Vertex::new(DVec4::new(x, y, z, w), [0.0, 1.0]);
+    let outline = [
+        v(0.0, 1.0162394858654713, f64::MAX, 0.0),
+        v(0.0, 0.0, 0.0, 1.7298634553730379),
+        v(0.8756752699516361, 0.0, 0.0, -0.6215856868275509),
+        v(-1.4312494919232526, 1.8932158638629564, 0.0, 0.0),
+    ];
+    for mode in [HiddenSurface::DepthRow, HiddenSurface::Disabled] {
+        let mut buf = FaceDepthBuffer::<2>::new(24, 16);
+        let stats = Rasterizer::new(24, 16)
+            .with_hidden_surface(mode)
+            .rasterize(&[Polygon::new(&outline, 0)], &mut buf);
+        assert_eq!(stats.dropped_singular, 1, "{stats:?}");
+        assert!(stats.accounted());
+        assert!(buf.samples().iter().all(Option::is_none));
+    }
+}
