@@ -29,6 +29,36 @@ use crate::fixed::{HALF, ONE, Sub8, first_centre_at_or_after, floor_div_rem};
 /// `scanline` bench (pixel-sized to ~10 px triangles).
 pub(crate) const DIRECT_MAX_ROWS: i64 = 4;
 
+/// The column and row centres of a `width`×`height` image inside the
+/// bounding box `[min, max)` of the snapped outline `points`, or `None` when
+/// the box holds no pixel centre of the image (then no span can be produced).
+pub(crate) fn centre_box(
+    points: &[(Sub8, Sub8)],
+    width: u32,
+    height: u32,
+) -> Option<(Range<i64>, Range<i64>)> {
+    let (mut x0, mut y0) = (i64::MAX, i64::MAX);
+    let (mut x1, mut y1) = (i64::MIN, i64::MIN);
+    for (x, y) in points {
+        x0 = x0.min(x.raw());
+        x1 = x1.max(x.raw());
+        y0 = y0.min(y.raw());
+        y1 = y1.max(y.raw());
+    }
+    let cols =
+        first_centre_at_or_after(x0).max(0)..first_centre_at_or_after(x1).min(i64::from(width));
+    let rows =
+        first_centre_at_or_after(y0).max(0)..first_centre_at_or_after(y1).min(i64::from(height));
+    (!cols.is_empty() && !rows.is_empty()).then_some((cols, rows))
+}
+
+/// Largest number of column centres in a polygon's bounding box for which a
+/// crossing's column is found by comparing it with each centre (one multiply
+/// and compare per centre, no division, no branch); wider boxes divide. The
+/// comparisons are the exact ceiling, clamped to the box, which changes no
+/// covered pixel: every covered centre lies in the box.
+const COUNT_MAX_COLS: i64 = 8;
+
 /// One edge of a polygon, oriented downward (`dy > 0`), in 1/256 px.
 #[derive(Clone, Copy, Debug)]
 struct RowEdge {
@@ -54,15 +84,15 @@ pub(crate) struct DirectSpans {
 }
 
 impl DirectSpans {
-    /// Converts the snapped outline `points` on image rows `rows` (the row
-    /// centres inside its bounding box, already clamped to the image) into
-    /// [`DirectSpans::spans`], columns clamped to `0..width`. Returns the
-    /// number of edges that cross a row centre of the image.
+    /// Converts the snapped outline `points` into [`DirectSpans::spans`];
+    /// `cols` and `rows` are the column and row centres inside its bounding
+    /// box, clamped to the image (non-empty). Returns the number of edges
+    /// that cross a row centre of the image.
     pub(crate) fn convert(
         &mut self,
         points: &[(Sub8, Sub8)],
+        cols: Range<i64>,
         rows: Range<i64>,
-        width: i64,
     ) -> usize {
         self.edges.clear();
         self.spans.clear();
@@ -94,9 +124,23 @@ impl DirectSpans {
             let yc = j * ONE + HALF;
             for e in &self.edges {
                 if e.first <= j && j < e.end {
+                    // The crossing's column is ⌈num / den⌉ (module `edge`).
                     let num = e.xa * e.dy + e.dx * (yc - e.ya) - HALF * e.dy;
-                    let (q, r) = floor_div_rem(num, e.dy * ONE);
-                    let col = if r == 0 { q } else { q + 1 };
+                    let den = e.dy * ONE;
+                    let col = if cols.end - cols.start <= COUNT_MAX_COLS {
+                        // ⌈u / den⌉ ≥ m  ⇔  u > (m − 1)·den, counted for
+                        // m = 1..=k: the ceiling clamped to 0..=k.
+                        let u = num - cols.start * den;
+                        let (mut count, mut bound) = (0, 0);
+                        for _ in cols.clone() {
+                            count += i64::from(u > bound);
+                            bound += den;
+                        }
+                        cols.start + count
+                    } else {
+                        let (q, r) = floor_div_rem(num, den);
+                        if r == 0 { q } else { q + 1 }
+                    };
                     insert_sorted(&mut self.crossings, (col, e.winding));
                 }
             }
@@ -108,7 +152,7 @@ impl DirectSpans {
                 if before == 0 {
                     start = col;
                 } else if winding == 0 {
-                    let (s, e) = (start.max(0), col.min(width));
+                    let (s, e) = (start.max(cols.start), col.min(cols.end));
                     if s < e {
                         // 0 ≤ j < height, 0 ≤ s < e ≤ width: all fit.
                         self.spans.push((j as u32, s as i32, e as i32));
@@ -120,13 +164,16 @@ impl DirectSpans {
     }
 }
 
-/// Inserts `c` into the column-sorted `crossings` (a handful of entries).
+/// Inserts `c` into the column-sorted `crossings` (a handful of entries),
+/// after any equal column.
 fn insert_sorted(crossings: &mut Vec<(i64, i32)>, c: (i64, i32)) {
-    let at = crossings
-        .iter()
-        .rposition(|x| x.0 <= c.0)
-        .map_or(0, |k| k + 1);
-    crossings.insert(at, c);
+    crossings.push(c);
+    let mut k = crossings.len() - 1;
+    while k > 0 && crossings[k - 1].0 > c.0 {
+        crossings[k] = crossings[k - 1];
+        k -= 1;
+    }
+    crossings[k] = c;
 }
 
 #[cfg(test)]
@@ -168,26 +215,36 @@ mod tests {
 
     #[test]
     fn spans_are_exactly_the_centres_with_non_zero_winding() {
-        let (width, height) = (12i64, 9i64);
+        let (width, height) = (24i64, 9i64);
         let mut state = 7u64;
         for case in 0..3000 {
             // 3 to 7 vertices within a few pixels (some off the image), on
-            // the 1/256 grid, often exactly on centres or their rows.
+            // the 1/256 grid, often exactly on centres or their rows; every
+            // other case wider than COUNT_MAX_COLS columns (the division).
             let n = 3 + (case % 5) as usize;
-            let (ox, oy) = (lcg(&mut state) % 3600 - 400, lcg(&mut state) % 2700 - 300);
+            // Whole-pixel offsets (every other case) keep centre-aligned
+            // coordinates on centres.
+            let mut offset = |range: i64| {
+                let o = lcg(&mut state) % range - 400;
+                if case % 4 < 2 { o / ONE * ONE } else { o }
+            };
+            let (ox, oy) = (offset(7000), offset(3100));
+            let spread_x = if case % 2 == 0 { 1100 } else { 3200 };
             let points: Vec<(Sub8, Sub8)> = (0..n)
                 .map(|_| {
-                    let mut c = || {
-                        let v = lcg(&mut state) % 1100;
+                    let mut c = |spread: i64| {
+                        let v = lcg(&mut state) % spread;
                         if v % 3 == 0 { v / 256 * 256 + HALF } else { v }
                     };
-                    let (x, y) = (ox + c(), oy + c());
+                    let (x, y) = (ox + c(spread_x), oy + c(1100));
                     let px = |v: i64| Sub8::from_px(v as f64 / ONE as f64).unwrap();
                     (px(x), px(y))
                 })
                 .collect();
             let mut direct = DirectSpans::default();
-            direct.convert(&points, 0..height, width);
+            if let Some((cols, rows)) = centre_box(&points, width as u32, height as u32) {
+                direct.convert(&points, cols, rows);
+            }
             let mut got = vec![false; (width * height) as usize];
             for &(row, s, e) in &direct.spans {
                 assert!(0 <= s && s < e && i64::from(e) <= width, "{points:?}");

@@ -11,13 +11,26 @@
 
 use crate::edge::Edge;
 
+/// A span of a polygon converted at set-up, with its depth along the row.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct SetUpSpan {
+    /// Index of the polygon (submission order).
+    pub(crate) poly: u32,
+    /// Covered columns `start..end`, clamped to the image, non-empty.
+    pub(crate) start: i32,
+    pub(crate) end: i32,
+    /// Depth change per pixel along the row.
+    pub(crate) depth_per_pixel: f64,
+    /// Depth on this row at `p_x = 0`: the depth test needs no look-up.
+    pub(crate) depth_at_origin: f64,
+}
+
 /// Edges grouped by first row.
 #[derive(Debug, Default)]
 pub(crate) struct EdgeTable {
     buckets: Vec<Vec<Edge>>,
-    /// Per row: `(poly, start column, end column)` of polygons converted
-    /// at set-up, columns clamped to the image.
-    spans: Vec<Vec<(u32, i32, i32)>>,
+    /// Per row: the spans of polygons converted at set-up.
+    spans: Vec<Vec<SetUpSpan>>,
     /// Lowest row whose bucket may be non-empty.
     first: usize,
 }
@@ -47,12 +60,12 @@ impl EdgeTable {
         self.buckets[row].push(edge);
     }
 
-    /// Adds the span `start..end` of polygon `poly` on row `row` (below the
-    /// height given to [`EdgeTable::reset`]).
-    pub(crate) fn push_span(&mut self, row: u32, poly: u32, start: i32, end: i32) {
+    /// Adds `span` on row `row` (below the height given to
+    /// [`EdgeTable::reset`]).
+    pub(crate) fn push_span(&mut self, row: u32, span: SetUpSpan) {
         let row = row as usize;
         self.first = self.first.min(row);
-        self.spans[row].push((poly, start, end));
+        self.spans[row].push(span);
     }
 
     /// Sorts each bucket by the active list's key (polygon first row,
@@ -65,7 +78,7 @@ impl EdgeTable {
     }
 
     /// The set-up spans of row `row`.
-    pub(crate) fn spans_on(&self, row: u32) -> &[(u32, i32, i32)] {
+    pub(crate) fn spans_on(&self, row: u32) -> &[SetUpSpan] {
         &self.spans[row as usize]
     }
 

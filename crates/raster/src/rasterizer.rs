@@ -1,17 +1,14 @@
 //! The scan converter: clip, snap, build the edge table, walk the scanlines.
 
-use std::ops::Range;
-
 use scanlux_geom::DVec4;
 
 use crate::active::ActiveEdges;
 use crate::clip::{ClipOutcome, ClipVolume};
-use crate::direct::{DIRECT_MAX_ROWS, DirectSpans};
+use crate::direct::{DIRECT_MAX_ROWS, DirectSpans, centre_box};
 use crate::edge::Edge;
-use crate::edge_table::EdgeTable;
+use crate::edge_table::{EdgeTable, SetUpSpan};
 use crate::error::RasterError;
 use crate::fixed::Sub8;
-use crate::fixed::first_centre_at_or_after;
 use crate::hsr::DepthRow;
 use crate::plane::{DEPTH, FIRST_ATTRIBUTE, PlaneScratch, ScreenPlane, push_planes};
 use crate::polygon::{Polygon, Vertex};
@@ -245,14 +242,12 @@ impl Rasterizer {
             stats.dropped_zero_area += 1;
             return;
         }
-        let Some(rows) = self.centre_rows() else {
+        let Some((cols, rows)) = centre_box(&self.snapped, self.width, self.height) else {
             stats.no_pixel_centres += 1;
             return;
         };
         let edges = if rows.end - rows.start <= DIRECT_MAX_ROWS {
-            let edges = self
-                .direct
-                .convert(&self.snapped, rows, i64::from(self.width));
+            let edges = self.direct.convert(&self.snapped, cols, rows);
             if self.direct.spans.is_empty() {
                 stats.no_pixel_centres += 1;
                 return;
@@ -260,8 +255,19 @@ impl Rasterizer {
             if !self.push_planes(vertices, stats) {
                 return;
             }
+            let own = self.planes.len() - (N + FIRST_ATTRIBUTE);
+            let d = self.planes[own + DEPTH];
             for &(row, start, end) in &self.direct.spans {
-                self.table.push_span(row, index, start, end);
+                self.table.push_span(
+                    row,
+                    SetUpSpan {
+                        poly: index,
+                        start,
+                        end,
+                        depth_per_pixel: d.a,
+                        depth_at_origin: row_depth(&d, row),
+                    },
+                );
             }
             edges
         } else {
@@ -315,25 +321,6 @@ impl Rasterizer {
         ok
     }
 
-    /// The image rows whose centres lie inside the snapped outline's
-    /// bounding box `[min, max)`, or `None` when the box holds no pixel
-    /// centre of the image (then no span can be produced).
-    fn centre_rows(&self) -> Option<Range<i64>> {
-        let (mut x0, mut y0) = (i64::MAX, i64::MAX);
-        let (mut x1, mut y1) = (i64::MIN, i64::MIN);
-        for (x, y) in &self.snapped {
-            x0 = x0.min(x.raw());
-            x1 = x1.max(x.raw());
-            y0 = y0.min(y.raw());
-            y1 = y1.max(y.raw());
-        }
-        let cols = first_centre_at_or_after(x0).max(0)
-            ..first_centre_at_or_after(x1).min(i64::from(self.width));
-        let rows = first_centre_at_or_after(y0).max(0)
-            ..first_centre_at_or_after(y1).min(i64::from(self.height));
-        (!cols.is_empty() && !rows.is_empty()).then_some(rows)
-    }
-
     /// Walks the scanlines top to bottom.
     fn scan<const N: usize, S: SpanSink<N> + ?Sized>(
         &mut self,
@@ -357,33 +344,37 @@ impl Rasterizer {
             }
             self.active.enter(self.table.starting_on(row));
             let edges = self.active.edges();
-            let mut emit = |poly: u32, start: i64, end: i64| {
+            // `depth`: the polygon's depth along this row (per pixel, at
+            // column 0's left edge).
+            let mut emit = |poly: u32, start: i64, end: i64, depth: (f64, f64)| {
                 let (x0, x1) = (start.clamp(0, width), end.clamp(0, width));
                 if x0 >= x1 {
                     return;
                 }
                 // Clamped to 0..=width, itself a u32.
                 let (x0, x1) = (x0 as u32, x1 as u32);
-                let p = poly as usize;
                 match self.hidden_surface {
                     HiddenSurface::Disabled => {
+                        let p = poly as usize;
                         stats.spans += 1;
                         stats.pixels += u64::from(x1 - x0);
                         let own = &planes[p * stride..(p + 1) * stride];
                         sink.span(&Span::new(row, x0, x1, face_ids[p], own));
                     }
                     HiddenSurface::DepthRow => {
-                        let d = &depth_planes[p];
-                        let at_origin = d.b * (f64::from(row) + 0.5) + d.c;
                         self.depth_row
-                            .test(poly, x0 as usize, x1 as usize, d.a, at_origin);
+                            .test(poly, x0 as usize, x1 as usize, depth.0, depth.1);
                     }
                 }
             };
-            for &(poly, start, end) in self.table.spans_on(row) {
-                emit(poly, i64::from(start), i64::from(end));
+            for s in self.table.spans_on(row) {
+                let depth = (s.depth_per_pixel, s.depth_at_origin);
+                emit(s.poly, i64::from(s.start), i64::from(s.end), depth);
             }
-            walk_spans(edges, &mut emit);
+            walk_spans(edges, &mut |poly, start, end| {
+                let d = &depth_planes[poly as usize];
+                emit(poly, start, end, (d.a, row_depth(d, row)));
+            });
             if self.hidden_surface == HiddenSurface::DepthRow {
                 self.depth_row.resolve(|poly, x0, x1| {
                     let p = poly as usize;
@@ -446,6 +437,12 @@ fn walk_spans(edges: &[Edge], emit: &mut impl FnMut(u32, i64, i64)) {
             k += 1;
         }
     }
+}
+
+/// The depth plane `d` on row `row` at `p_x = 0` (the same expression for
+/// every path, so depth tests compare bit-identical values).
+fn row_depth(d: &ScreenPlane, row: u32) -> f64 {
+    d.b * (f64::from(row) + 0.5) + d.c
 }
 
 /// Twice the signed area of a snapped outline, in (1/256 px)², exact.
