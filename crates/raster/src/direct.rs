@@ -1,10 +1,11 @@
 //! Scan conversion at set-up time, for polygons that span few rows.
 //!
 //! A polygon whose bounding box holds at most [`DIRECT_MAX_ROWS`] row
-//! centres (most of them when triangles are a few pixels in size) does not
-//! go through the edge table and the active edge list: each edge's crossing
-//! of each of those rows is evaluated directly, with the same exact formula
-//! the stepped edges of module `edge` use on their first row,
+//! centres (most of them when triangles are up to some tens of pixels in
+//! size) does not go through the edge table and the active edge list: its
+//! spans are computed at once and bucketed by row. Each edge's crossing of
+//! each of those rows is the exact column the stepped edges of module `edge`
+//! compute,
 //!
 //! ```text
 //! c(j) = ⌈N_j / D⌉,   N_j = x_a·Δy + Δx·(y_c − y_a) − ½·Δy,  D = Δy·1 px,
@@ -12,22 +13,28 @@
 //!
 //! and the crossings of a row are paired by the same non-zero winding walk.
 //! The pixels covered are therefore exactly those the active edge list would
-//! produce (the stepped DDA is exact, see `edge`), so the output does not
-//! depend on which path a polygon takes. What the direct path buys: no edge
-//! is entered, sorted, stepped or retired, and a polygon that covers no pixel
-//! centre at all (a sub-pixel triangle between centres) is known before its
-//! plane equations are solved, and is dropped.
+//! produce, so the output does not depend on which path a polygon takes.
+//! Triangles step their two crossings per row with the DDA of module `edge`;
+//! other polygons evaluate `c(j)` per row. What the direct path buys: no edge
+//! is entered, sorted, merged, stepped in the list or retired, and a polygon
+//! that covers no pixel centre at all (a sub-pixel triangle between
+//! centres) is known before its plane equations are solved, and is dropped.
 
 use std::ops::Range;
 
+use crate::edge::Edge;
 use crate::fixed::{HALF, ONE, Sub8, first_centre_at_or_after, floor_div_rem};
 
 /// Largest number of row centres a polygon's bounding box may hold for it to
-/// be converted at set-up. Each row costs one exact division per edge
-/// crossing it, about what entering and stepping an active edge costs; above
-/// a few rows the active list's incremental stepping wins. Chosen by the
-/// `scanline` bench (pixel-sized to ~10 px triangles).
-pub(crate) const DIRECT_MAX_ROWS: i64 = 4;
+/// be converted at set-up. Measured with the `scanline` bench scenes (and
+/// cachegrind counts): 2 rows cost a third more instructions and twice the
+/// L1 misses of 4 at 100k triangles (640×480), 16 saves 6 % of the
+/// instructions and 40 % of the L1 misses of 4 at 10k. Beyond 16, taller
+/// polygons trade L1 misses of the active list for last-level misses of
+/// their stored per-row spans (32 and 64 rows: up to 15 % more of those at
+/// 1k–10k triangles), with no clear gain where scanlux is already fastest.
+/// Large polygons keep the active list.
+pub(crate) const DIRECT_MAX_ROWS: i64 = 16;
 
 /// The column and row centres of a `width`×`height` image inside the
 /// bounding box `[min, max)` of the snapped outline `points`, or `None` when
@@ -96,6 +103,9 @@ impl DirectSpans {
     ) -> usize {
         self.edges.clear();
         self.spans.clear();
+        if let [a, b, c] = *points {
+            return self.convert_triangle([a, b, c], cols, rows);
+        }
         let n = points.len();
         for i in 0..n {
             let (p, q) = (points[i], points[if i + 1 == n { 0 } else { i + 1 }]);
@@ -161,6 +171,56 @@ impl DirectSpans {
             }
         }
         self.edges.len()
+    }
+}
+
+impl DirectSpans {
+    /// [`DirectSpans::convert`] for a triangle (of non-zero area). Every row
+    /// centre inside it crosses exactly two edges, going opposite ways (the
+    /// long edge from the top vertex to the bottom one, and one of the two
+    /// short ones: rows are top-inclusive and bottom-exclusive), so the
+    /// winding walk reduces to the span between the two crossings. The
+    /// crossings are stepped from row to row by the exact DDA of module
+    /// `edge`, the same columns the general case computes row by row.
+    fn convert_triangle(
+        &mut self,
+        points: [(Sub8, Sub8); 3],
+        cols: Range<i64>,
+        rows: Range<i64>,
+    ) -> usize {
+        // rows.end is at most the image height, a u32.
+        let height = rows.end as u32;
+        let mut edges = [None, None, None];
+        let mut m = 0;
+        for i in 0..3 {
+            if let Some(e) = Edge::new(points[i], points[(i + 1) % 3], 0, height) {
+                edges[m] = Some(e);
+                m += 1;
+            }
+        }
+        let edges = &mut edges[..m];
+        for j in rows {
+            let (mut lo, mut hi, mut hits) = (i64::MAX, i64::MIN, 0);
+            for e in edges.iter_mut().flatten() {
+                let (start, end) = (i64::from(e.row_start), i64::from(e.row_end));
+                if start <= j && j < end {
+                    let col = i64::from(e.col);
+                    lo = lo.min(col);
+                    hi = hi.max(col);
+                    hits += 1;
+                    if j + 1 < end {
+                        e.step();
+                    }
+                }
+            }
+            debug_assert!(hits == 0 || hits == 2, "invariant: two crossings per row");
+            let (s, e) = (lo.max(cols.start), hi.min(cols.end));
+            if hits == 2 && s < e {
+                // 0 ≤ j < height, 0 ≤ s < e ≤ width: all fit.
+                self.spans.push((j as u32, s as i32, e as i32));
+            }
+        }
+        m
     }
 }
 

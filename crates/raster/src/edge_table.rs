@@ -62,6 +62,7 @@ impl EdgeTable {
 
     /// Adds `span` on row `row` (below the height given to
     /// [`EdgeTable::reset`]).
+    #[inline]
     pub(crate) fn push_span(&mut self, row: u32, span: SetUpSpan) {
         let row = row as usize;
         self.first = self.first.min(row);
