@@ -14,8 +14,9 @@
 //! and the crossings of a row are paired by the same non-zero winding walk.
 //! The pixels covered are therefore exactly those the active edge list would
 //! produce, so the output does not depend on which path a polygon takes.
-//! Triangles step their two crossings per row with the DDA of module `edge`;
-//! other polygons evaluate `c(j)` per row. What the direct path buys: no edge
+//! (A triangle's row has exactly two crossings: no sort, no walk; taller
+//! triangles step them with the DDA of module `edge`.) What the direct path
+//! buys: no edge
 //! is entered, sorted, merged, stepped in the list or retired, and a polygon
 //! that covers no pixel centre at all (a sub-pixel triangle between
 //! centres) is known before its plane equations are solved, and is dropped.
@@ -66,6 +67,13 @@ pub(crate) fn centre_box(
 /// covered pixel: every covered centre lies in the box.
 const COUNT_MAX_COLS: i64 = 8;
 
+/// Triangles whose box holds at least this many row centres step their
+/// crossings with the edge DDA (two divisions per edge at set-up, additions
+/// per row); shorter ones evaluate each crossing directly (no division in
+/// narrow boxes). By cachegrind counts on the bench scenes, 3 beats 2 and 4
+/// at 100k and 1M triangles.
+const STEP_MIN_ROWS: i64 = 3;
+
 /// One edge of a polygon, oriented downward (`dy > 0`), in 1/256 px.
 #[derive(Clone, Copy, Debug)]
 struct RowEdge {
@@ -103,8 +111,10 @@ impl DirectSpans {
     ) -> usize {
         self.edges.clear();
         self.spans.clear();
-        if let [a, b, c] = *points {
-            return self.convert_triangle([a, b, c], cols, rows);
+        if let [a, b, c] = *points
+            && rows.end - rows.start >= STEP_MIN_ROWS
+        {
+            return self.step_triangle([a, b, c], cols, rows);
         }
         let n = points.len();
         for i in 0..n {
@@ -129,29 +139,15 @@ impl DirectSpans {
                 });
             }
         }
+        if n == 3 {
+            return self.pair_triangle_crossings(cols, rows);
+        }
         for j in rows {
             self.crossings.clear();
             let yc = j * ONE + HALF;
             for e in &self.edges {
                 if e.first <= j && j < e.end {
-                    // The crossing's column is ⌈num / den⌉ (module `edge`).
-                    let num = e.xa * e.dy + e.dx * (yc - e.ya) - HALF * e.dy;
-                    let den = e.dy * ONE;
-                    let col = if cols.end - cols.start <= COUNT_MAX_COLS {
-                        // ⌈u / den⌉ ≥ m  ⇔  u > (m − 1)·den, counted for
-                        // m = 1..=k: the ceiling clamped to 0..=k.
-                        let u = num - cols.start * den;
-                        let (mut count, mut bound) = (0, 0);
-                        for _ in cols.clone() {
-                            count += i64::from(u > bound);
-                            bound += den;
-                        }
-                        cols.start + count
-                    } else {
-                        let (q, r) = floor_div_rem(num, den);
-                        if r == 0 { q } else { q + 1 }
-                    };
-                    insert_sorted(&mut self.crossings, (col, e.winding));
+                    insert_sorted(&mut self.crossings, (e.col(yc, &cols), e.winding));
                 }
             }
             let mut winding = 0;
@@ -175,14 +171,40 @@ impl DirectSpans {
 }
 
 impl DirectSpans {
-    /// [`DirectSpans::convert`] for a triangle (of non-zero area). Every row
-    /// centre inside it crosses exactly two edges, going opposite ways (the
-    /// long edge from the top vertex to the bottom one, and one of the two
-    /// short ones: rows are top-inclusive and bottom-exclusive), so the
-    /// winding walk reduces to the span between the two crossings. The
-    /// crossings are stepped from row to row by the exact DDA of module
-    /// `edge`, the same columns the general case computes row by row.
-    fn convert_triangle(
+    /// The crossing walk of [`DirectSpans::convert`] for a triangle (of
+    /// non-zero area), with its edges in `self.edges`. Every row centre
+    /// inside it crosses exactly two edges, going opposite ways (the long
+    /// edge from the top vertex to the bottom one, and one of the two short
+    /// ones: rows are top-inclusive and bottom-exclusive), so the winding
+    /// walk reduces to the span between the two crossings.
+    fn pair_triangle_crossings(&mut self, cols: Range<i64>, rows: Range<i64>) -> usize {
+        for j in rows {
+            let yc = j * ONE + HALF;
+            let (mut lo, mut hi, mut hits) = (i64::MAX, i64::MIN, 0);
+            for e in &self.edges {
+                if e.first <= j && j < e.end {
+                    let col = e.col(yc, &cols);
+                    lo = lo.min(col);
+                    hi = hi.max(col);
+                    hits += 1;
+                }
+            }
+            debug_assert!(hits == 0 || hits == 2, "invariant: two crossings per row");
+            if hits == 2 && lo < hi {
+                // 0 ≤ j < height, 0 ≤ lo < hi ≤ width: all fit.
+                self.spans.push((j as u32, lo as i32, hi as i32));
+            }
+        }
+        self.edges.len()
+    }
+}
+
+impl DirectSpans {
+    /// [`DirectSpans::convert`] for a triangle (of non-zero area) on at
+    /// least [`STEP_MIN_ROWS`] rows: the two crossings of each row (see
+    /// [`DirectSpans::pair_triangle_crossings`]) are stepped from row to row
+    /// by the exact DDA of module `edge`, the same columns `c(j)` gives.
+    fn step_triangle(
         &mut self,
         points: [(Sub8, Sub8); 3],
         cols: Range<i64>,
@@ -221,6 +243,31 @@ impl DirectSpans {
             }
         }
         m
+    }
+}
+
+impl RowEdge {
+    /// The column of the first pixel centre at or right of the crossing of
+    /// row centre `yc`, `⌈num / den⌉` (module `edge`), clamped to `cols`
+    /// (which holds every covered centre, so no covered pixel changes).
+    fn col(&self, yc: i64, cols: &Range<i64>) -> i64 {
+        let num = self.xa * self.dy + self.dx * (yc - self.ya) - HALF * self.dy;
+        let den = self.dy * ONE;
+        if cols.end - cols.start <= COUNT_MAX_COLS {
+            // ⌈u / den⌉ ≥ m  ⇔  u > (m − 1)·den, counted for m = 1..=k: the
+            // ceiling clamped to 0..=k.
+            let u = num - cols.start * den;
+            let (mut count, mut bound) = (0, 0);
+            for _ in cols.clone() {
+                count += i64::from(u > bound);
+                bound += den;
+            }
+            cols.start + count
+        } else {
+            let (q, r) = floor_div_rem(num, den);
+            let col = if r == 0 { q } else { q + 1 };
+            col.clamp(cols.start, cols.end)
+        }
     }
 }
 

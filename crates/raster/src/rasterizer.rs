@@ -447,6 +447,13 @@ fn row_depth(d: &ScreenPlane, row: u32) -> f64 {
 
 /// Twice the signed area of a snapped outline, in (1/256 px)², exact.
 fn twice_area(points: &[(Sub8, Sub8)]) -> i128 {
+    if let [a, b, c] = points {
+        // One cross product of edge vectors: |Δ| ≤ 2²⁹ (coordinates within
+        // ±MAX_ABS = 2²⁸), so each product is below 2⁵⁸ and i64 is exact.
+        let (ux, uy) = (b.0.raw() - a.0.raw(), b.1.raw() - a.1.raw());
+        let (vx, vy) = (c.0.raw() - a.0.raw(), c.1.raw() - a.1.raw());
+        return i128::from(ux * vy - vx * uy);
+    }
     let n = points.len();
     (0..n)
         .map(|i| {
