@@ -46,7 +46,9 @@ pub struct Span<const N: usize> {
 
 /// Smallest `1/w` used when dividing attributes: only reached at pixel
 /// centres the fixed-point snap (≤ 1/512 px) pushes past a near plane that is
-/// itself at `w ≈ 0`; it keeps the division finite instead of NaN.
+/// itself at `w ≈ 0`, or inside non-planar outlines whose least-squares `1/w`
+/// plane turns negative; it keeps the division finite instead of NaN (the
+/// attribute there is meaningless and is clamped to the finite range).
 const MIN_INV_W: f64 = f64::MIN_POSITIVE;
 
 impl<const N: usize> Span<N> {
@@ -102,7 +104,10 @@ impl<const N: usize> Span<N> {
         let xc = f64::from(x) + 0.5;
         std::array::from_fn(|k| {
             let f = &self.attr_w[k];
-            (f.per_pixel * xc + f.at_origin) * w
+            // `attr/w` is bounded on the image (module `plane`) and `w` is
+            // finite, so the product is finite or ±∞, never NaN; ±∞ only
+            // where `1/w` fell to [`MIN_INV_W`] (see there) and is clamped.
+            ((f.per_pixel * xc + f.at_origin) * w).clamp(-f64::MAX, f64::MAX)
         })
     }
 }

@@ -157,3 +157,26 @@ fn overflowing_planes_are_dropped_not_drawn_with_infinite_depth() {
         assert!(buf.samples().iter().all(Option::is_none));
     }
 }
+
+#[test]
+fn attributes_stay_finite_where_a_non_planar_outline_has_negative_inverse_w() {
+    // Found by `hostile_input_never_panics_and_output_is_finite`: the
+    // least-squares 1/w plane of this non-planar outline is negative on some
+    // covered centres, where the attributes used to overflow to −∞.
+    let v = |x, y, w| Vertex::new(DVec4::new(x, y, 0.0, w), [0.0, 1.0]);
+    let outline = [
+        v(0.0, 0.0, 1.9624119134398856),
+        v(-0.5099818231007638, 0.0, 0.0),
+        v(-1.7381802371025026, 0.0, 0.1060615987256657),
+        v(-3.0e10, -3.0e10, 0.0),
+    ];
+    let mut buf = FaceDepthBuffer::<2>::new(24, 16);
+    let stats = Rasterizer::new(24, 16).rasterize(&[Polygon::new(&outline, 0)], &mut buf);
+    assert!(stats.accounted());
+    let covered: Vec<_> = buf.samples().iter().flatten().collect();
+    assert!(!covered.is_empty(), "{stats:?}");
+    for s in covered {
+        assert!(s.depth.is_finite() && s.inv_w.is_finite());
+        assert!(s.attributes.iter().all(|a| a.is_finite()), "{s:?}");
+    }
+}
