@@ -49,13 +49,6 @@ impl Sub8 {
     }
 }
 
-/// `⌈n / d⌉` for `d > 0`, exact for all `i64` inputs.
-pub(crate) fn ceil_div(n: i64, d: i64) -> i64 {
-    debug_assert!(d > 0, "invariant: positive denominator");
-    let q = n.div_euclid(d);
-    if n.rem_euclid(d) == 0 { q } else { q + 1 }
-}
-
 /// `(⌊n / d⌋, n mod d)` for `d > 0`, exact, with the remainder in `[0, d)`.
 ///
 /// The quotient is estimated in f64 (one division, much cheaper than a
@@ -80,13 +73,25 @@ pub(crate) fn floor_div_rem(n: i64, d: i64) -> (i64, i64) {
 
 /// The first pixel (row or column) index whose centre is at or after the
 /// fixed-point coordinate `v`: `⌈(v − ½) / 1⌉` in pixel units.
+///
+/// `⌈(v − HALF) / ONE⌉ = ⌊(v − HALF + ONE − 1) / ONE⌋`, and an arithmetic
+/// right shift is the floor division by a power of two (one add and one
+/// shift; `|v| ≤ MAX_ABS`, so the sum cannot overflow).
+#[inline]
 pub(crate) fn first_centre_at_or_after(v: i64) -> i64 {
-    ceil_div(v - HALF, ONE)
+    (v - HALF + ONE - 1) >> SUBPIXEL_BITS
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `⌈n / d⌉` for `d > 0`, exact for all `i64` inputs.
+    fn ceil_div(n: i64, d: i64) -> i64 {
+        debug_assert!(d > 0, "invariant: positive denominator");
+        let q = n.div_euclid(d);
+        if n.rem_euclid(d) == 0 { q } else { q + 1 }
+    }
 
     #[test]
     fn snapping_rounds_to_nearest_256th() {
@@ -99,6 +104,18 @@ mod tests {
         assert_eq!(Sub8::from_px(-1.5 / 256.0).map(Sub8::raw), Some(-2));
         assert_eq!(Sub8::from_px(2.5 / 256.0).map(Sub8::raw), Some(3));
         assert_eq!(Sub8::from_px(-0.49 / 256.0).map(Sub8::raw), Some(0));
+    }
+
+    #[test]
+    fn first_centre_matches_exact_ceiling() {
+        for v in -5000..5000 {
+            let exact = (v - HALF).div_euclid(ONE) + i64::from((v - HALF).rem_euclid(ONE) != 0);
+            assert_eq!(first_centre_at_or_after(v), exact, "{v}");
+        }
+        for v in [MAX_ABS, -MAX_ABS, MAX_ABS - 1, -MAX_ABS + 1] {
+            let exact = (v - HALF).div_euclid(ONE) + i64::from((v - HALF).rem_euclid(ONE) != 0);
+            assert_eq!(first_centre_at_or_after(v), exact, "{v}");
+        }
     }
 
     #[test]
