@@ -67,11 +67,15 @@ pub(crate) fn centre_box(
 /// covered pixel: every covered centre lies in the box.
 const COUNT_MAX_COLS: i64 = 8;
 
-/// Triangles whose box holds at least this many row centres step their
-/// crossings with the edge DDA (two divisions per edge at set-up, additions
-/// per row); shorter ones evaluate each crossing directly (no division in
-/// narrow boxes). By cachegrind counts on the bench scenes, 3 beats 2 and 4
-/// at 100k and 1M triangles.
+/// Triangles whose box is wider than [`COUNT_MAX_COLS`] and holds at least
+/// this many row centres step their crossings with the edge DDA (two
+/// divisions per edge at set-up, additions per row); the others evaluate
+/// each crossing on each row (in narrow boxes by comparisons, without any
+/// division). Measured on the bench scenes: 3 rows beat 2 and 4 by
+/// cachegrind counts; and evaluating narrow triangles instead of stepping
+/// them took 18 % less time at 100k triangles (640×480, best of 4×25 frames)
+/// although it executes 2 % more instructions — the divisions are on the
+/// critical path.
 const STEP_MIN_ROWS: i64 = 3;
 
 /// One edge of a polygon, oriented downward (`dy > 0`), in 1/256 px.
@@ -113,6 +117,7 @@ impl DirectSpans {
         self.spans.clear();
         if let [a, b, c] = *points
             && rows.end - rows.start >= STEP_MIN_ROWS
+            && cols.end - cols.start > COUNT_MAX_COLS
         {
             return self.step_triangle([a, b, c], cols, rows);
         }
@@ -201,7 +206,8 @@ impl DirectSpans {
 
 impl DirectSpans {
     /// [`DirectSpans::convert`] for a triangle (of non-zero area) on at
-    /// least [`STEP_MIN_ROWS`] rows: the two crossings of each row (see
+    /// least [`STEP_MIN_ROWS`] rows in a box wider than [`COUNT_MAX_COLS`]:
+    /// the two crossings of each row (see
     /// [`DirectSpans::pair_triangle_crossings`]) are stepped from row to row
     /// by the exact DDA of module `edge`, the same columns `c(j)` gives.
     fn step_triangle(
