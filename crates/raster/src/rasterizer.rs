@@ -70,10 +70,6 @@ pub struct Rasterizer {
     /// polygon in submission order (kept between calls so large frames do
     /// not re-fault memory).
     planes: Vec<ScreenPlane>,
-    /// Their depth planes again, packed (submission order): the depth test
-    /// of every span reads one, and a compact array stays in cache where the
-    /// full planes do not.
-    depth_planes: Vec<ScreenPlane>,
     /// Their face ids (submission order).
     face_ids: Vec<u32>,
 }
@@ -117,7 +113,6 @@ impl Rasterizer {
             depth_row: DepthRow::default(),
             plane_scratch: PlaneScratch::default(),
             planes: Vec::new(),
-            depth_planes: Vec::new(),
             face_ids: Vec::new(),
         })
     }
@@ -174,7 +169,6 @@ impl Rasterizer {
         let mut stats = RasterStats::default();
         self.table.reset(self.height);
         self.planes.clear();
-        self.depth_planes.clear();
         self.face_ids.clear();
         for polygon in polygons {
             stats.polygons += 1;
@@ -294,8 +288,6 @@ impl Rasterizer {
             }
             self.new_edges.len()
         };
-        let own = self.planes.len() - (N + FIRST_ATTRIBUTE);
-        self.depth_planes.push(self.planes[own + DEPTH]);
         self.face_ids.push(polygon.face_id);
         stats.rasterized += 1;
         stats.edges += edges as u64;
@@ -329,7 +321,6 @@ impl Rasterizer {
     ) {
         let stride = N + FIRST_ATTRIBUTE;
         let planes = &self.planes;
-        let depth_planes = &self.depth_planes;
         let face_ids = &self.face_ids;
         let width = i64::from(self.width);
         self.active.clear();
@@ -372,7 +363,9 @@ impl Rasterizer {
                 emit(s.poly, i64::from(s.start), i64::from(s.end), depth);
             }
             walk_spans(edges, &mut |poly, start, end| {
-                let d = &depth_planes[poly as usize];
+                // Set-up spans carry their depth; an active-list polygon
+                // spans many rows, so its planes stay in cache meanwhile.
+                let d = &planes[poly as usize * stride + DEPTH];
                 emit(poly, start, end, (d.a, row_depth(d, row)));
             });
             if self.hidden_surface == HiddenSurface::DepthRow {
