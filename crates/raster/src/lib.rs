@@ -46,6 +46,13 @@
 //! horizontal edge, below), so it is drawn exactly once — no cracks, no double
 //! hits — also after clipping.
 //!
+//! Polygons whose bounding box holds at most 16 row centres (module
+//! `direct`) skip the active edge list: the same exact crossings are
+//! evaluated row by row at set-up and their spans are bucketed by row, so a
+//! sub-pixel triangle that covers no centre is dropped before its planes are
+//! solved. Larger polygons go through the edge table and the active edge
+//! list. Both paths give the same pixels.
+//!
 //! # Hidden-surface removal
 //! A one-row depth buffer ([`HiddenSurface::DepthRow`], the default): each
 //! pixel of each span is depth-tested on NDC `z/w` (smaller is nearer; exact
@@ -72,8 +79,10 @@
 //!
 //! # Degenerate input
 //! Fewer than 3 vertices, NaN/infinite coordinates or attributes, zero area
-//! after snapping, polygons seen edge-on (singular planes) and polygons whose
-//! bounding box holds no pixel centre are dropped and counted in
+//! after snapping, polygons seen edge-on (singular planes, or planes that
+//! would overflow on the image) and polygons that cover no pixel centre
+//! (their bounding box holds none, or — for those converted at set-up, see
+//! below — none inside) are dropped and counted in
 //! [`RasterStats`]; nothing panics or overflows for any finite or non-finite
 //! input. Clip coordinates of extreme magnitude (up to ±f64::MAX) are
 //! rescaled by a power of two before the plane solve, so they rasterize like
