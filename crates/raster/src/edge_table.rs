@@ -5,19 +5,32 @@
 //! is a single pass and edges of one row stay in submission order
 //! (deterministic output, and grouped by polygon).
 //!
-//! Polygons that cross a single row centre (most of them when triangles are
-//! about a pixel in size) skip the active edge list: their spans on that row
-//! are computed at set-up and bucketed here directly.
+//! Polygons spanning few rows (most of them when triangles are a few pixels
+//! in size) skip the active edge list: their spans are computed at set-up
+//! (module `direct`) and bucketed here by row directly.
 
 use crate::edge::Edge;
+
+/// A span of a polygon converted at set-up, with its depth along the row.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct SetUpSpan {
+    /// Index of the polygon (submission order).
+    pub(crate) poly: u32,
+    /// Covered columns `start..end`, clamped to the image, non-empty.
+    pub(crate) start: i32,
+    pub(crate) end: i32,
+    /// Depth change per pixel along the row.
+    pub(crate) depth_per_pixel: f64,
+    /// Depth on this row at `p_x = 0`: the depth test needs no look-up.
+    pub(crate) depth_at_origin: f64,
+}
 
 /// Edges grouped by first row.
 #[derive(Debug, Default)]
 pub(crate) struct EdgeTable {
     buckets: Vec<Vec<Edge>>,
-    /// Per row: `(poly, start column, end column)` of single-row polygons,
-    /// columns not yet clamped to the image.
-    spans: Vec<Vec<(u32, i32, i32)>>,
+    /// Per row: the spans of polygons converted at set-up.
+    spans: Vec<Vec<SetUpSpan>>,
     /// Lowest row whose bucket may be non-empty.
     first: usize,
 }
@@ -47,32 +60,26 @@ impl EdgeTable {
         self.buckets[row].push(edge);
     }
 
-    /// Adds the span `start..end` of polygon `poly` on row `row` (below the
-    /// height given to [`EdgeTable::reset`]).
-    pub(crate) fn push_span(&mut self, row: u32, poly: u32, start: i32, end: i32) {
+    /// Adds `span` on row `row` (below the height given to
+    /// [`EdgeTable::reset`]).
+    #[inline]
+    pub(crate) fn push_span(&mut self, row: u32, span: SetUpSpan) {
         let row = row as usize;
         self.first = self.first.min(row);
-        self.spans[row].push((poly, start, end));
+        self.spans[row].push(span);
     }
 
-    /// Renames polygon `p` to `map[p]` in every edge and span, then sorts
-    /// each bucket by `(poly, col)` so the active list can take it as is.
-    pub(crate) fn renumber(&mut self, map: &[u32]) {
-        for b in &mut self.buckets {
-            for e in b.iter_mut() {
-                e.poly = map[e.poly as usize];
-            }
-            b.sort_unstable_by_key(|e| (e.poly, e.col));
-        }
-        for b in &mut self.spans {
-            for s in b.iter_mut() {
-                s.0 = map[s.0 as usize];
-            }
+    /// Sorts each bucket by the active list's key (polygon first row,
+    /// polygon, column), so the active list can take it as is.
+    pub(crate) fn sort_buckets(&mut self) {
+        let first = self.first;
+        for b in &mut self.buckets[first..] {
+            b.sort_unstable_by_key(|e| (e.poly_first_row, e.poly, e.col));
         }
     }
 
-    /// The single-row spans of row `row`.
-    pub(crate) fn spans_on(&self, row: u32) -> &[(u32, i32, i32)] {
+    /// The set-up spans of row `row`.
+    pub(crate) fn spans_on(&self, row: u32) -> &[SetUpSpan] {
         &self.spans[row as usize]
     }
 
@@ -82,7 +89,7 @@ impl EdgeTable {
     }
 
     /// The first row at or after `row` where some edge starts or some
-    /// single-row span lies, if any.
+    /// set-up span lies, if any.
     pub(crate) fn next_start_at_or_after(&self, row: u32) -> Option<u32> {
         let from = (row as usize).max(self.first);
         self.buckets

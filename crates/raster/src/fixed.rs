@@ -24,6 +24,7 @@ pub(crate) struct Sub8(i32);
 impl Sub8 {
     /// Rounds a pixel coordinate to the nearest 1/256 px (ties away from
     /// zero); `None` when it is not finite or beyond ±[`MAX_ABS`].
+    #[inline]
     pub(crate) fn from_px(px: f64) -> Option<Sub8> {
         let v = px * ONE as f64;
         // `contains` is false for NaN.
@@ -34,13 +35,9 @@ impl Sub8 {
         // cast in range), then the fraction `v − t` is exact in f64.
         let t = v as i64;
         let frac = v - t as f64;
-        let r = if frac >= 0.5 {
-            t + 1
-        } else if frac <= -0.5 {
-            t - 1
-        } else {
-            t
-        };
+        // Branch-free: the fraction's sign is as random as the input, and a
+        // mispredicted branch per coordinate costs more than the compares.
+        let r = t + i64::from(frac >= 0.5) - i64::from(frac <= -0.5);
         let r = r.clamp(-MAX_ABS, MAX_ABS);
         // |r| ≤ 2²⁸, so it fits in i32.
         Some(Sub8(r as i32))
@@ -50,13 +47,6 @@ impl Sub8 {
     pub(crate) fn raw(self) -> i64 {
         i64::from(self.0)
     }
-}
-
-/// `⌈n / d⌉` for `d > 0`, exact for all `i64` inputs.
-pub(crate) fn ceil_div(n: i64, d: i64) -> i64 {
-    debug_assert!(d > 0, "invariant: positive denominator");
-    let q = n.div_euclid(d);
-    if n.rem_euclid(d) == 0 { q } else { q + 1 }
 }
 
 /// `(⌊n / d⌋, n mod d)` for `d > 0`, exact, with the remainder in `[0, d)`.
@@ -83,13 +73,25 @@ pub(crate) fn floor_div_rem(n: i64, d: i64) -> (i64, i64) {
 
 /// The first pixel (row or column) index whose centre is at or after the
 /// fixed-point coordinate `v`: `⌈(v − ½) / 1⌉` in pixel units.
+///
+/// `⌈(v − HALF) / ONE⌉ = ⌊(v − HALF + ONE − 1) / ONE⌋`, and an arithmetic
+/// right shift is the floor division by a power of two (one add and one
+/// shift; `|v| ≤ MAX_ABS`, so the sum cannot overflow).
+#[inline]
 pub(crate) fn first_centre_at_or_after(v: i64) -> i64 {
-    ceil_div(v - HALF, ONE)
+    (v - HALF + ONE - 1) >> SUBPIXEL_BITS
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `⌈n / d⌉` for `d > 0`, exact for all `i64` inputs.
+    fn ceil_div(n: i64, d: i64) -> i64 {
+        debug_assert!(d > 0, "invariant: positive denominator");
+        let q = n.div_euclid(d);
+        if n.rem_euclid(d) == 0 { q } else { q + 1 }
+    }
 
     #[test]
     fn snapping_rounds_to_nearest_256th() {
@@ -102,6 +104,18 @@ mod tests {
         assert_eq!(Sub8::from_px(-1.5 / 256.0).map(Sub8::raw), Some(-2));
         assert_eq!(Sub8::from_px(2.5 / 256.0).map(Sub8::raw), Some(3));
         assert_eq!(Sub8::from_px(-0.49 / 256.0).map(Sub8::raw), Some(0));
+    }
+
+    #[test]
+    fn first_centre_matches_exact_ceiling() {
+        for v in -5000..5000 {
+            let exact = (v - HALF).div_euclid(ONE) + i64::from((v - HALF).rem_euclid(ONE) != 0);
+            assert_eq!(first_centre_at_or_after(v), exact, "{v}");
+        }
+        for v in [MAX_ABS, -MAX_ABS, MAX_ABS - 1, -MAX_ABS + 1] {
+            let exact = (v - HALF).div_euclid(ONE) + i64::from((v - HALF).rem_euclid(ONE) != 0);
+            assert_eq!(first_centre_at_or_after(v), exact, "{v}");
+        }
     }
 
     #[test]

@@ -4,14 +4,14 @@ use scanlux_geom::DVec4;
 
 use crate::active::ActiveEdges;
 use crate::clip::{ClipOutcome, ClipVolume};
+use crate::direct::{DIRECT_MAX_ROWS, DirectSpans, centre_box};
 use crate::edge::Edge;
-use crate::edge_table::EdgeTable;
+use crate::edge_table::{EdgeTable, SetUpSpan};
 use crate::error::RasterError;
 use crate::fixed::Sub8;
-use crate::fixed::first_centre_at_or_after;
 use crate::hsr::DepthRow;
 use crate::plane::{DEPTH, FIRST_ATTRIBUTE, PlaneScratch, ScreenPlane, push_planes};
-use crate::polygon::Polygon;
+use crate::polygon::{Polygon, Vertex};
 use crate::sink::SpanSink;
 use crate::span::Span;
 use crate::stats::RasterStats;
@@ -60,6 +60,8 @@ pub struct Rasterizer {
     snapped: Vec<(Sub8, Sub8)>,
     /// Edges of the polygon being set up, before it is accepted.
     new_edges: Vec<Edge>,
+    /// Scratch and spans of a polygon converted at set-up.
+    direct: DirectSpans,
     table: EdgeTable,
     active: ActiveEdges,
     depth_row: DepthRow,
@@ -68,22 +70,8 @@ pub struct Rasterizer {
     /// polygon in submission order (kept between calls so large frames do
     /// not re-fault memory).
     planes: Vec<ScreenPlane>,
-    /// Their depth planes again, packed and (after renumbering) in scan
-    /// order: the depth test of every span reads one, and a compact array
-    /// stays in cache where the full planes do not.
-    depth_planes: Vec<ScreenPlane>,
-    /// Their face ids (after renumbering, in scan order).
+    /// Their face ids (submission order).
     face_ids: Vec<u32>,
-    /// Their first rows.
-    first_rows: Vec<u32>,
-    /// After renumbering: the submission rank of each polygon.
-    submitted: Vec<u32>,
-    /// Renumbering scratch: new index of each submitted polygon, row counts,
-    /// and the permuted arrays before they are swapped in.
-    new_of_old: Vec<u32>,
-    row_starts: Vec<u32>,
-    permuted_depth: Vec<ScreenPlane>,
-    permuted_faces: Vec<u32>,
 }
 
 impl Rasterizer {
@@ -119,19 +107,13 @@ impl Rasterizer {
             clip_scratch: Vec::new(),
             snapped: Vec::new(),
             new_edges: Vec::new(),
+            direct: DirectSpans::default(),
             table: EdgeTable::default(),
             active: ActiveEdges::default(),
             depth_row: DepthRow::default(),
             plane_scratch: PlaneScratch::default(),
             planes: Vec::new(),
-            depth_planes: Vec::new(),
             face_ids: Vec::new(),
-            first_rows: Vec::new(),
-            submitted: Vec::new(),
-            new_of_old: Vec::new(),
-            row_starts: Vec::new(),
-            permuted_depth: Vec::new(),
-            permuted_faces: Vec::new(),
         })
     }
 
@@ -187,15 +169,13 @@ impl Rasterizer {
         let mut stats = RasterStats::default();
         self.table.reset(self.height);
         self.planes.clear();
-        self.depth_planes.clear();
         self.face_ids.clear();
-        self.first_rows.clear();
         for polygon in polygons {
             stats.polygons += 1;
             self.set_up(polygon, &mut stats);
         }
         if self.width > 0 && self.height > 0 {
-            self.renumber_by_first_row();
+            self.table.sort_buckets();
             self.scan::<N, S>(sink, &mut stats);
         }
         stats
@@ -256,117 +236,81 @@ impl Rasterizer {
             stats.dropped_zero_area += 1;
             return;
         }
-        if !self.bounds_hold_a_pixel_centre() {
+        let Some((cols, rows)) = centre_box(&self.snapped, self.width, self.height) else {
             stats.no_pixel_centres += 1;
             return;
-        }
-        self.new_edges.clear();
-        let n = self.snapped.len();
-        for i in 0..n {
-            let q = self.snapped[if i + 1 == n { 0 } else { i + 1 }];
-            if let Some(edge) = Edge::new(self.snapped[i], q, index, self.height) {
-                self.new_edges.push(edge);
+        };
+        let edges = if rows.end - rows.start <= DIRECT_MAX_ROWS {
+            let edges = self.direct.convert(&self.snapped, cols, rows);
+            if self.direct.spans.is_empty() {
+                stats.no_pixel_centres += 1;
+                return;
             }
-        }
-        if self.new_edges.is_empty() {
-            stats.no_pixel_centres += 1;
-            return;
-        }
-        if !push_planes(
+            if !self.push_planes(vertices, stats) {
+                return;
+            }
+            let own = self.planes.len() - (N + FIRST_ATTRIBUTE);
+            let d = self.planes[own + DEPTH];
+            for &(row, start, end) in &self.direct.spans {
+                self.table.push_span(
+                    row,
+                    SetUpSpan {
+                        poly: index,
+                        start,
+                        end,
+                        depth_per_pixel: d.a,
+                        depth_at_origin: row_depth(&d, row),
+                    },
+                );
+            }
+            edges
+        } else {
+            self.new_edges.clear();
+            let n = self.snapped.len();
+            for i in 0..n {
+                let q = self.snapped[if i + 1 == n { 0 } else { i + 1 }];
+                if let Some(edge) = Edge::new(self.snapped[i], q, index, self.height) {
+                    self.new_edges.push(edge);
+                }
+            }
+            let Some(first_row) = self.new_edges.iter().map(|e| e.row_start).min() else {
+                stats.no_pixel_centres += 1;
+                return;
+            };
+            if !self.push_planes(vertices, stats) {
+                return;
+            }
+            for e in &mut self.new_edges {
+                // Active edges are ordered by polygon first row, then
+                // submission, so new polygons join the list at its end.
+                e.poly_first_row = first_row;
+                self.table.push(*e);
+            }
+            self.new_edges.len()
+        };
+        self.face_ids.push(polygon.face_id);
+        stats.rasterized += 1;
+        stats.edges += edges as u64;
+    }
+
+    /// Appends the plane equations of `vertices` to `planes`, or counts the
+    /// polygon as singular and returns false.
+    fn push_planes<const N: usize>(
+        &mut self,
+        vertices: &[Vertex<N>],
+        stats: &mut RasterStats,
+    ) -> bool {
+        let ok = push_planes(
             vertices,
             self.width,
             self.height,
             &mut self.plane_scratch,
             &mut self.planes,
-        ) {
+        );
+        if !ok {
             stats.dropped_singular += 1;
-            return;
         }
-        let first_row = self.new_edges[0].row_start;
-        if self
-            .new_edges
-            .iter()
-            .all(|e| e.row_start == first_row && e.row_end == first_row + 1)
-        {
-            // One row only: pair the crossings now (they all belong to this
-            // polygon, so ordering by column is all the walk needs).
-            self.new_edges.sort_unstable_by_key(|e| e.col);
-            let table = &mut self.table;
-            walk_spans(&self.new_edges, &mut |poly, start, end| {
-                // Both come from i32 columns.
-                table.push_span(first_row, poly, start as i32, end as i32);
-            });
-        } else {
-            for e in &self.new_edges {
-                self.table.push(*e);
-            }
-        }
-        let first_row = self.new_edges.iter().map(|e| e.row_start).min();
-        self.first_rows.push(first_row.unwrap_or(0));
-        let own = self.planes.len() - (N + FIRST_ATTRIBUTE);
-        self.depth_planes.push(self.planes[own + DEPTH]);
-        self.face_ids.push(polygon.face_id);
-        stats.rasterized += 1;
-        stats.edges += self.new_edges.len() as u64;
-    }
-
-    /// Renumbers the accepted polygons in order of their first row (stable,
-    /// so submission order within a row), permuting their depth planes and
-    /// face ids to match (the full planes stay in submission order and are
-    /// reached through `submitted` when a span is emitted). Polygons active
-    /// on one scanline are then neighbours in memory for the depth test, and
-    /// new polygons enter the active list at its end. Depth ties still go to
-    /// the earlier submitted polygon through `submitted`.
-    fn renumber_by_first_row(&mut self) {
-        let n = self.face_ids.len();
-        let rows = self.height as usize;
-        self.row_starts.clear();
-        self.row_starts.resize(rows + 1, 0);
-        for &r in &self.first_rows {
-            self.row_starts[r as usize + 1] += 1;
-        }
-        for j in 0..rows {
-            self.row_starts[j + 1] += self.row_starts[j];
-        }
-        self.new_of_old.clear();
-        self.new_of_old.resize(n, 0);
-        self.submitted.clear();
-        self.submitted.resize(n, 0);
-        for (old, &r) in self.first_rows.iter().enumerate() {
-            let slot = &mut self.row_starts[r as usize];
-            self.new_of_old[old] = *slot;
-            // Indices are below u32::MAX (checked at set-up).
-            self.submitted[*slot as usize] = old as u32;
-            *slot += 1;
-        }
-        self.permuted_depth.clear();
-        self.permuted_faces.clear();
-        for &old in &self.submitted {
-            let old = old as usize;
-            self.permuted_depth.push(self.depth_planes[old]);
-            self.permuted_faces.push(self.face_ids[old]);
-        }
-        std::mem::swap(&mut self.depth_planes, &mut self.permuted_depth);
-        std::mem::swap(&mut self.face_ids, &mut self.permuted_faces);
-        self.table.renumber(&self.new_of_old);
-    }
-
-    /// Whether the snapped outline's bounding box `[min, max)` holds a
-    /// pixel centre of the image; if not, no span can be produced.
-    fn bounds_hold_a_pixel_centre(&self) -> bool {
-        let (mut x0, mut y0) = (i64::MAX, i64::MAX);
-        let (mut x1, mut y1) = (i64::MIN, i64::MIN);
-        for (x, y) in &self.snapped {
-            x0 = x0.min(x.raw());
-            x1 = x1.max(x.raw());
-            y0 = y0.min(y.raw());
-            y1 = y1.max(y.raw());
-        }
-        let cols = first_centre_at_or_after(x0).max(0)
-            ..first_centre_at_or_after(x1).min(i64::from(self.width));
-        let rows = first_centre_at_or_after(y0).max(0)
-            ..first_centre_at_or_after(y1).min(i64::from(self.height));
-        !cols.is_empty() && !rows.is_empty()
+        ok
     }
 
     /// Walks the scanlines top to bottom.
@@ -377,9 +321,7 @@ impl Rasterizer {
     ) {
         let stride = N + FIRST_ATTRIBUTE;
         let planes = &self.planes;
-        let depth_planes = &self.depth_planes;
         let face_ids = &self.face_ids;
-        let submitted = &self.submitted;
         let width = i64::from(self.width);
         self.active.clear();
         self.depth_row.reset(self.width);
@@ -393,47 +335,45 @@ impl Rasterizer {
             }
             self.active.enter(self.table.starting_on(row));
             let edges = self.active.edges();
-            let mut emit = |poly: u32, start: i64, end: i64| {
+            // `depth`: the polygon's depth along this row (per pixel, at
+            // column 0's left edge).
+            let mut emit = |poly: u32, start: i64, end: i64, depth: (f64, f64)| {
                 let (x0, x1) = (start.clamp(0, width), end.clamp(0, width));
                 if x0 >= x1 {
                     return;
                 }
                 // Clamped to 0..=width, itself a u32.
                 let (x0, x1) = (x0 as u32, x1 as u32);
-                let p = poly as usize;
                 match self.hidden_surface {
                     HiddenSurface::Disabled => {
+                        let p = poly as usize;
                         stats.spans += 1;
                         stats.pixels += u64::from(x1 - x0);
-                        let q = submitted[p] as usize;
-                        let own = &planes[q * stride..(q + 1) * stride];
+                        let own = &planes[p * stride..(p + 1) * stride];
                         sink.span(&Span::new(row, x0, x1, face_ids[p], own));
                     }
                     HiddenSurface::DepthRow => {
-                        let d = &depth_planes[p];
-                        let at_origin = d.b * (f64::from(row) + 0.5) + d.c;
-                        self.depth_row.test(
-                            poly,
-                            x0 as usize,
-                            x1 as usize,
-                            d.a,
-                            at_origin,
-                            submitted,
-                        );
+                        self.depth_row
+                            .test(poly, x0 as usize, x1 as usize, depth.0, depth.1);
                     }
                 }
             };
-            for &(poly, start, end) in self.table.spans_on(row) {
-                emit(poly, i64::from(start), i64::from(end));
+            for s in self.table.spans_on(row) {
+                let depth = (s.depth_per_pixel, s.depth_at_origin);
+                emit(s.poly, i64::from(s.start), i64::from(s.end), depth);
             }
-            walk_spans(edges, &mut emit);
+            walk_spans(edges, &mut |poly, start, end| {
+                // Set-up spans carry their depth; an active-list polygon
+                // spans many rows, so its planes stay in cache meanwhile.
+                let d = &planes[poly as usize * stride + DEPTH];
+                emit(poly, start, end, (d.a, row_depth(d, row)));
+            });
             if self.hidden_surface == HiddenSurface::DepthRow {
                 self.depth_row.resolve(|poly, x0, x1| {
                     let p = poly as usize;
                     stats.spans += 1;
                     stats.pixels += u64::from(x1 - x0);
-                    let q = submitted[p] as usize;
-                    let own = &planes[q * stride..(q + 1) * stride];
+                    let own = &planes[p * stride..(p + 1) * stride];
                     sink.span(&Span::new(row, x0, x1, face_ids[p], own));
                 });
             }
@@ -492,8 +432,21 @@ fn walk_spans(edges: &[Edge], emit: &mut impl FnMut(u32, i64, i64)) {
     }
 }
 
+/// The depth plane `d` on row `row` at `p_x = 0` (the same expression for
+/// every path, so depth tests compare bit-identical values).
+fn row_depth(d: &ScreenPlane, row: u32) -> f64 {
+    d.b * (f64::from(row) + 0.5) + d.c
+}
+
 /// Twice the signed area of a snapped outline, in (1/256 px)², exact.
 fn twice_area(points: &[(Sub8, Sub8)]) -> i128 {
+    if let [a, b, c] = points {
+        // One cross product of edge vectors: |Δ| ≤ 2²⁹ (coordinates within
+        // ±MAX_ABS = 2²⁸), so each product is below 2⁵⁸ and i64 is exact.
+        let (ux, uy) = (b.0.raw() - a.0.raw(), b.1.raw() - a.1.raw());
+        let (vx, vy) = (c.0.raw() - a.0.raw(), c.1.raw() - a.1.raw());
+        return i128::from(ux * vy - vx * uy);
+    }
     let n = points.len();
     (0..n)
         .map(|i| {

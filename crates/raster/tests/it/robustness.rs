@@ -133,3 +133,50 @@ fn extreme_homogeneous_scale_rasterizes_like_unit_scale() {
         }
     }
 }
+
+#[test]
+fn overflowing_planes_are_dropped_not_drawn_with_infinite_depth() {
+    // Found by `hostile_input_never_panics_and_output_is_finite`: a vertex
+    // at w = 0 with z = f64::MAX gives finite plane coefficients whose depth
+    // overflows to +∞ inside the image (it used to panic in the depth tie
+    // rule, or reach the sink as +∞ with removal disabled).
+    let v = |x, y, z, w| Vertex::new(DVec4::new(x, y, z, w), [0.0, 1.0]);
+    let outline = [
+        v(0.0, 1.0162394858654713, f64::MAX, 0.0),
+        v(0.0, 0.0, 0.0, 1.7298634553730379),
+        v(0.8756752699516361, 0.0, 0.0, -0.6215856868275509),
+        v(-1.4312494919232526, 1.8932158638629564, 0.0, 0.0),
+    ];
+    for mode in [HiddenSurface::DepthRow, HiddenSurface::Disabled] {
+        let mut buf = FaceDepthBuffer::<2>::new(24, 16);
+        let stats = Rasterizer::new(24, 16)
+            .with_hidden_surface(mode)
+            .rasterize(&[Polygon::new(&outline, 0)], &mut buf);
+        assert_eq!(stats.dropped_singular, 1, "{stats:?}");
+        assert!(stats.accounted());
+        assert!(buf.samples().iter().all(Option::is_none));
+    }
+}
+
+#[test]
+fn attributes_stay_finite_where_a_non_planar_outline_has_negative_inverse_w() {
+    // Found by `hostile_input_never_panics_and_output_is_finite`: the
+    // least-squares 1/w plane of this non-planar outline is negative on some
+    // covered centres, where the attributes used to overflow to −∞.
+    let v = |x, y, w| Vertex::new(DVec4::new(x, y, 0.0, w), [0.0, 1.0]);
+    let outline = [
+        v(0.0, 0.0, 1.9624119134398856),
+        v(-0.5099818231007638, 0.0, 0.0),
+        v(-1.7381802371025026, 0.0, 0.1060615987256657),
+        v(-3.0e10, -3.0e10, 0.0),
+    ];
+    let mut buf = FaceDepthBuffer::<2>::new(24, 16);
+    let stats = Rasterizer::new(24, 16).rasterize(&[Polygon::new(&outline, 0)], &mut buf);
+    assert!(stats.accounted());
+    let covered: Vec<_> = buf.samples().iter().flatten().collect();
+    assert!(!covered.is_empty(), "{stats:?}");
+    for s in covered {
+        assert!(s.depth.is_finite() && s.inv_w.is_finite());
+        assert!(s.attributes.iter().all(|a| a.is_finite()), "{s:?}");
+    }
+}
