@@ -218,20 +218,12 @@ impl<'a> SourcePlan<'a> {
         };
         let mut hull = region.to_vec();
         hull.extend_from_slice(&far);
-        // A primitive whose plane has the whole hull on one side (touching
-        // within the smallest query tolerance at most) cannot block a ray
-        // between hull points: `segment::blocks` needs the ends strictly on
-        // opposite sides. This drops the neighbours that share an edge with
-        // the face before the costlier hull test.
+        // Cheap plane-side test first (see `straddles`), then the hull.
         let touch = occ.tolerance(&[]);
         let mut crossing = candidates
             .iter()
             .map(|&i| occ.prims.get(i))
-            .filter(|prim| {
-                let front = hull.iter().any(|&x| prim.distance(x) > touch);
-                let back = hull.iter().any(|&x| prim.distance(x) < -touch);
-                front && back
-            })
+            .filter(|prim| straddles(prim, &hull, touch))
             .peekable();
         if crossing.peek().is_none() {
             return RegionShadow::Unoccluded;
@@ -453,6 +445,7 @@ fn plan_face(
         SourceGeometry::Area(v) => polygon::unit_normal(v).map(|ns| (ns, v[0])),
         _ => None,
     };
+    let touch = occ.tolerance(&[]);
     let candidates: Vec<u32> = occ
         .candidates(&hull, Some(face), tol)
         .into_iter()
@@ -463,7 +456,8 @@ fn plan_face(
             // On or behind an area source's plane: beyond every ray.
             let before_source = area_plane
                 .is_none_or(|(ns, s0)| prim.vertices.iter().any(|&x| ns.dot(x - s0) > tol));
-            in_front && before_source
+            // Its plane with the whole hull on one side: no ray crosses it.
+            in_front && before_source && straddles(&prim, &hull, touch)
         })
         .collect();
     stats.candidate_occluders += candidates.len() as u64;
@@ -483,6 +477,19 @@ fn plan_face(
         None => Reach::Points(hull_source),
     };
     planned(Status::Lit { candidates, reach })
+}
+
+/// Whether the primitive's plane has points of `hull` strictly on both
+/// sides (beyond `touch`, the smallest tolerance any query uses). If not,
+/// no segment between two hull points can be blocked by it:
+/// `segment::blocks` needs the ends strictly on opposite sides, and the
+/// linear and area paths meet it only in a point or an edge of the hull
+/// (zero measure, no light removed). This drops the faces that share an
+/// edge with the receiver's face, and coplanar neighbours.
+fn straddles(prim: &crate::primitive::Primitive<'_>, hull: &[DVec3], touch: f64) -> bool {
+    let front = hull.iter().any(|&x| prim.distance(x) > touch);
+    let back = hull.iter().any(|&x| prim.distance(x) < -touch);
+    front && back
 }
 
 /// The points that define a source's extent (none for a directional one).

@@ -311,3 +311,50 @@ fn regions_off_their_face_are_partial() {
     assert_eq!(plan.region_shadow(0, &faces[0][..2]), RegionShadow::Partial);
     assert_eq!(plan.region_shadow(9999, &faces[0]), RegionShadow::Partial);
 }
+
+#[test]
+fn occluders_touching_the_hull_are_dropped_without_changing_answers() {
+    // A box on a floor, and sources lying exactly in the planes of its
+    // faces (a tube along its top face's plane, a panel in its side's
+    // plane, a point on its top plane): the box's faces then only touch the
+    // hull of a floor face and the source, and the plan drops them. Every
+    // answer must still equal the brute-force one.
+    let mut faces = box_faces(DVec3::new(0.0, -1.0, 0.0), DVec3::new(6.0, 0.0, 6.0));
+    faces.retain(|f| normal_of(f).y > 0.5); // the floor: the box's top face
+    let floor = faces.len();
+    faces.extend(box_faces(
+        DVec3::new(2.0, 0.0, 2.0),
+        DVec3::new(3.0, 1.0, 3.0),
+    ));
+    let occ = Occluders::new(faces.clone());
+    let brute = Occluders::with_acceleration(faces.clone(), Acceleration::BruteForce);
+    let normals: Vec<DVec3> = faces.iter().map(|f| normal_of(f)).collect();
+    let sources = [
+        SourceGeometry::Linear {
+            a: DVec3::new(1.0, 1.0, 4.0),
+            b: DVec3::new(5.0, 1.0, 4.5),
+        },
+        SourceGeometry::Area(vec![
+            DVec3::new(3.0, 0.2, 2.2),
+            DVec3::new(3.0, 0.2, 2.8),
+            DVec3::new(3.0, 0.8, 2.8),
+            DVec3::new(3.0, 0.8, 2.2),
+        ]),
+        SourceGeometry::Point(DVec3::new(4.0, 1.0, 1.0)),
+    ];
+    let mut rng = Rng::new(31);
+    for (k, source) in sources.into_iter().enumerate() {
+        let plan = SourcePlan::new(&occ, source.clone(), &normals, None);
+        for q in 0..400 {
+            let face = (rng.next_u64() as usize % faces.len()) as u32;
+            let p = point_on(&mut rng, &faces[face as usize]);
+            let n = normals[face as usize];
+            let what = format!("source {k} query {q} face {face} (floor faces: {floor})");
+            assert_same(
+                &plan.visible_part(face, p, n),
+                &brute.visible_part(p, n, &source, Some(face)),
+                &what,
+            );
+        }
+    }
+}
