@@ -68,6 +68,14 @@ pub(crate) fn visible_pieces(
         if !shadow_half_spaces(prim, p, front, source_normal, tol, &mut spaces) {
             continue;
         }
+        // A half-space with the whole source strictly outside: no shadow on
+        // it (the clip below would come out empty), without clipping.
+        if spaces
+            .iter()
+            .any(|&(m, q)| front.iter().all(|&v| m.dot(v - q) < 0.0))
+        {
+            continue;
+        }
         // The shadow on the whole source; skip occluders that cast none.
         let mut shadow = front.to_vec();
         for &(m, q) in &spaces {
