@@ -117,6 +117,18 @@ fn label(n: usize) -> String {
     }
 }
 
+/// FNV-1a over the bits of every attribute: equal checksums before and
+/// after a change to the rasterizer show it kept the output bit for bit.
+fn checksum(pixels: &[[f64; 4]]) -> u64 {
+    pixels
+        .iter()
+        .flatten()
+        .flat_map(|v| v.to_bits().to_le_bytes())
+        .fold(0xCBF2_9CE4_8422_2325, |h, b| {
+            (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01B3)
+        })
+}
+
 fn bench_resolution(c: &mut Criterion, width: u32, height: u32) {
     let mut group = c.benchmark_group(format!("scanline_{width}x{height}"));
     group
@@ -149,12 +161,14 @@ fn bench_resolution(c: &mut Criterion, width: u32, height: u32) {
         }
         eprintln!(
             "scanline {width}x{height} {}: scanlux spans/frame {} pixels/frame {}; \
-             coverage agrees with euc on {:.3}% of pixels, attributes within 1e-3 on {:.3}%",
+             coverage agrees with euc on {:.3}% of pixels, attributes within 1e-3 on {:.3}%; \
+             scanlux output checksum {:016x}",
             label(n),
             stats.spans,
             stats.pixels,
             100.0 * same_coverage as f64 / (w * h) as f64,
             100.0 * close as f64 / (w * h) as f64,
+            checksum(buf.pixels()),
         );
 
         group.throughput(Throughput::Elements(n as u64));
