@@ -246,8 +246,9 @@ impl<'a> SourcePlan<'a> {
         if meets.peek().is_none() {
             return RegionShadow::Unoccluded;
         }
-        let point_like = matches!(reach, Reach::Points(_));
-        if point_like && meets.any(|prim| hides_all(&prim, region, &far, *tol)) {
+        // `hides_all` is for sources of finite extent (not directional).
+        let finite = matches!(reach, Reach::Points(_));
+        if finite && meets.any(|prim| hides_all(&prim, region, &far, *tol)) {
             RegionShadow::Dark
         } else {
             RegionShadow::Partial
