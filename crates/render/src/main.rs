@@ -97,6 +97,14 @@ struct ExtraOutputs {
     isolux: Option<String>,
 }
 
+impl ExtraOutputs {
+    /// Checks the false-colour options; the isolux levels, if asked for.
+    fn false_color_levels(&self) -> Result<Option<Isolux>> {
+        check_scale_max(self.scale_max)?;
+        self.isolux.as_deref().map(parse_isolux).transpose()
+    }
+}
+
 #[derive(Args)]
 struct AssembleArgs {
     /// Tile files (`scanlux render --tile I/N` or `--pixel-bounds`), in any order.
@@ -734,8 +742,7 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
     if args.samples == 0 || args.samples > 16 {
         anyhow::bail!("--samples must be between 1 and 16, not {}", args.samples);
     }
-    check_scale_max(args.extra.scale_max)?;
-    let levels_arg = args.extra.isolux.as_deref().map(parse_isolux).transpose()?;
+    let levels_arg = args.extra.false_color_levels()?;
     let reporter = Reporter::new(
         args.progress,
         "{spinner} {msg} {bar:30} {pos}/{len} rows [{elapsed}]",
@@ -905,8 +912,7 @@ fn run_assemble(args: AssembleArgs) -> Result<ExitCode> {
         args.extra.hdr.as_deref(),
         args.extra.false_color.as_deref(),
     )?;
-    check_scale_max(args.extra.scale_max)?;
-    let levels = args.extra.isolux.as_deref().map(parse_isolux).transpose()?;
+    let levels = args.extra.false_color_levels()?;
     let reporter = Reporter::new(
         args.progress,
         "{spinner} {msg} {bar:30} {pos}/{len} tiles [{elapsed}]",
