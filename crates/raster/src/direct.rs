@@ -15,7 +15,9 @@
 //! The pixels covered are therefore exactly those the active edge list would
 //! produce, so the output does not depend on which path a polygon takes.
 //! (A triangle's row has exactly two crossings: no sort, no walk; taller
-//! triangles step them with the DDA of module `edge`.) What the direct path
+//! triangles step them with the DDA of module `edge`, and triangles whose
+//! box holds only a few centres test each centre against the three edges
+//! by the same crossing rule.) What the direct path
 //! buys: no edge
 //! is entered, sorted, merged, stepped in the list or retired, and a polygon
 //! that covers no pixel centre at all (a sub-pixel triangle between
@@ -67,6 +69,17 @@ pub(crate) fn centre_box(
 /// covered pixel: every covered centre lies in the box.
 const COUNT_MAX_COLS: i64 = 8;
 
+/// Triangles whose box holds at most this many pixel centres are converted
+/// by testing each centre (no per-row ceilings; see
+/// `DirectSpans::test_triangle_centres`). Measured on the bench scenes
+/// (cachegrind counts of one frame): with 1M triangles at 640×480 (boxes
+/// of 1–4 centres) the whole frame takes 7.8 % fewer instructions than the
+/// per-row ceilings and runs about 8 % faster; at 100k (boxes of about 12
+/// centres) the counts for 4, 9, 16 and 128 are within 0.3 % of each other
+/// and of the ceilings. 16 covers the boxes of the 100k scene without
+/// reaching the wider boxes where stepping wins.
+const TEST_MAX_CENTRES: i64 = 16;
+
 /// Triangles whose box is wider than [`COUNT_MAX_COLS`] and holds at least
 /// this many row centres step their crossings with the edge DDA (two
 /// divisions per edge at set-up, additions per row); the others evaluate
@@ -115,6 +128,11 @@ impl DirectSpans {
     ) -> usize {
         self.edges.clear();
         self.spans.clear();
+        if let [a, b, c] = *points
+            && (rows.end - rows.start) * (cols.end - cols.start) <= TEST_MAX_CENTRES
+        {
+            return self.test_triangle_centres([a, b, c], cols, rows);
+        }
         if let [a, b, c] = *points
             && rows.end - rows.start >= STEP_MIN_ROWS
             && cols.end - cols.start > COUNT_MAX_COLS
@@ -249,6 +267,82 @@ impl DirectSpans {
             }
         }
         m
+    }
+}
+
+impl DirectSpans {
+    /// [`DirectSpans::convert`] for a triangle whose box holds at most
+    /// [`TEST_MAX_CENTRES`] centres: each centre is tested against the three
+    /// edges by the crossing rule itself — an edge counts when
+    /// `y_a ≤ y_c < y_b` and it crosses the row at or left of the centre,
+    /// `(x_a − x_c)·Δy + Δx·(y_c − y_a) ≤ 0` — and is covered when the
+    /// windings of the edges that count do not cancel. That is exactly
+    /// `c(j) ≤ i` for the left crossing and `i < c(j)` for the right one, so
+    /// the spans are those of the other paths, found without the per-row
+    /// ceilings.
+    fn test_triangle_centres(
+        &mut self,
+        points: [(Sub8, Sub8); 3],
+        cols: Range<i64>,
+        rows: Range<i64>,
+    ) -> usize {
+        let (xc0, yc0) = (cols.start * ONE + HALF, rows.start * ONE + HALF);
+        // Per edge, oriented downward: its rows `y_a ≤ y_c < y_b`, winding,
+        // and the left-of-centre test value
+        // `t = (x_a − x_c)·Δy + Δx·(y_c − y_a)` at the box's first centre,
+        // which changes by `−Δy·1 px` per column and `Δx·1 px` per row
+        // (|t| < 2⁶⁰: see `crate::fixed::MAX_ABS`).
+        let mut ya = [0; 3];
+        let mut yb = [0; 3];
+        let mut winding = [0; 3];
+        let mut t_row = [0; 3];
+        let mut per_col = [0; 3];
+        let mut per_row = [0; 3];
+        for k in 0..3 {
+            let (p, q) = (points[k], points[if k == 2 { 0 } else { k + 1 }]);
+            let (x0, y0, x1, y1) = (p.0.raw(), p.1.raw(), q.0.raw(), q.1.raw());
+            let (xa, a, xb, b, w) = if y0 <= y1 {
+                (x0, y0, x1, y1, 1)
+            } else {
+                (x1, y1, x0, y0, -1)
+            };
+            let (dx, dy) = (xb - xa, b - a);
+            (ya[k], yb[k], winding[k]) = (a, b, w);
+            t_row[k] = (xa - xc0) * dy + dx * (yc0 - a);
+            per_col[k] = -dy * ONE;
+            per_row[k] = dx * ONE;
+        }
+        let mut crossing = [false; 3];
+        for j in rows {
+            let yc = j * ONE + HALF;
+            // A horizontal edge (Δy = 0) has no row with y_a ≤ y_c < y_b.
+            let w: [i32; 3] = std::array::from_fn(|k| {
+                let on_row = ya[k] <= yc && yc < yb[k];
+                crossing[k] |= on_row;
+                if on_row { winding[k] } else { 0 }
+            });
+            let mut t = t_row;
+            let (mut first, mut end) = (cols.end, cols.start);
+            for i in cols.clone() {
+                let sum: i32 = (0..3).map(|k| if t[k] <= 0 { w[k] } else { 0 }).sum();
+                if sum != 0 {
+                    first = first.min(i);
+                    end = i + 1;
+                }
+                for k in 0..3 {
+                    t[k] += per_col[k];
+                }
+            }
+            // A triangle's covered centres on a row are contiguous.
+            if first < end {
+                // 0 ≤ j < height, 0 ≤ first < end ≤ width: all fit.
+                self.spans.push((j as u32, first as i32, end as i32));
+            }
+            for k in 0..3 {
+                t_row[k] += per_row[k];
+            }
+        }
+        crossing.iter().filter(|&&c| c).count()
     }
 }
 
