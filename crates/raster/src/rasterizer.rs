@@ -16,6 +16,19 @@ use crate::sink::SpanSink;
 use crate::span::Span;
 use crate::stats::RasterStats;
 
+/// Polygons set up per group: the vertices of the next group are loaded
+/// before a group is set up (see [`touch_vertices`]). Measured on the
+/// bench scenes (minimum of 25 frames, interleaved with the previous code):
+/// 4 and 8 gave the same, 16 and 32 lost the gain at 1M triangles; with 8,
+/// 100k triangles at 640×480 took 0.72–0.78× the time of no look-ahead.
+const PREFETCH_POLYGONS: usize = 8;
+
+/// Visible spans whose planes are loaded before any of them is handed to
+/// the sink (see `Rasterizer::scan`). Measured: 1M triangles at 640×480
+/// took 0.95× the time of loading each span's planes as it is emitted; 16
+/// and 32 gave the same.
+const EMIT_BATCH: usize = 16;
+
 /// Largest image side in pixels. With the guard band it keeps every snapped
 /// coordinate inside the fixed-point range (2²⁰ px).
 pub const MAX_DIMENSION: u32 = 1 << 19;
@@ -152,7 +165,17 @@ impl Rasterizer {
         polygons: &[Polygon<'_, N>],
         sink: &mut S,
     ) -> RasterStats {
-        self.rasterize_iter(polygons.iter().copied(), sink)
+        let mut stats = self.begin_frame();
+        for (k, chunk) in polygons.chunks(PREFETCH_POLYGONS).enumerate() {
+            if let Some(next) = polygons.get((k + 1) * PREFETCH_POLYGONS..) {
+                touch_vertices(&next[..next.len().min(PREFETCH_POLYGONS)]);
+            }
+            for &polygon in chunk {
+                stats.polygons += 1;
+                self.set_up(polygon, &mut stats);
+            }
+        }
+        self.finish_frame(sink, stats)
     }
 
     /// [`Rasterizer::rasterize`] for polygons produced by an iterator (no
@@ -166,14 +189,29 @@ impl Rasterizer {
         I: IntoIterator<Item = Polygon<'a, N>>,
         S: SpanSink<N> + ?Sized,
     {
-        let mut stats = RasterStats::default();
-        self.table.reset(self.height);
-        self.planes.clear();
-        self.face_ids.clear();
+        let mut stats = self.begin_frame();
         for polygon in polygons {
             stats.polygons += 1;
             self.set_up(polygon, &mut stats);
         }
+        self.finish_frame(sink, stats)
+    }
+
+    /// Empties the tables for a new frame.
+    fn begin_frame(&mut self) -> RasterStats {
+        self.table.reset(self.height);
+        self.planes.clear();
+        self.face_ids.clear();
+        RasterStats::default()
+    }
+
+    /// Walks the scanlines of the polygons set up since
+    /// [`Rasterizer::begin_frame`].
+    fn finish_frame<const N: usize, S: SpanSink<N> + ?Sized>(
+        &mut self,
+        sink: &mut S,
+        mut stats: RasterStats,
+    ) -> RasterStats {
         if self.width > 0 && self.height > 0 {
             self.table.sort_buckets();
             self.scan::<N, S>(sink, &mut stats);
@@ -325,6 +363,7 @@ impl Rasterizer {
         let width = i64::from(self.width);
         self.active.clear();
         self.depth_row.reset(self.width);
+        let mut runs = Vec::new();
         let mut row = 0;
         while row < self.height {
             if self.active.is_empty() {
@@ -369,18 +408,48 @@ impl Rasterizer {
                 emit(poly, start, end, (d.a, row_depth(d, row)));
             });
             if self.hidden_surface == HiddenSurface::DepthRow {
-                self.depth_row.resolve(|poly, x0, x1| {
-                    let p = poly as usize;
-                    stats.spans += 1;
-                    stats.pixels += u64::from(x1 - x0);
-                    let own = &planes[p * stride..(p + 1) * stride];
-                    sink.span(&Span::new(row, x0, x1, face_ids[p], own));
-                });
+                runs.clear();
+                self.depth_row
+                    .resolve(|poly, x0, x1| runs.push((poly, x0, x1)));
+                // The planes of a row's winners lie anywhere in `planes`
+                // (submission order): loading a few spans' planes before
+                // any is used lets their cache misses overlap (as in
+                // `touch_vertices`).
+                for chunk in runs.chunks(EMIT_BATCH) {
+                    let mut touch = 0.0;
+                    for &(poly, _, _) in chunk {
+                        let p = poly as usize * stride;
+                        touch += planes[p].a + planes[p + stride / 2].a + planes[p + stride - 1].c;
+                    }
+                    std::hint::black_box(touch);
+                    for &(poly, x0, x1) in chunk {
+                        let p = poly as usize;
+                        stats.spans += 1;
+                        stats.pixels += u64::from(x1 - x0);
+                        let own = &planes[p * stride..(p + 1) * stride];
+                        sink.span(&Span::new(row, x0, x1, face_ids[p], own));
+                    }
+                }
             }
             self.active.advance(row);
             row += 1;
         }
     }
+}
+
+/// Loads the first and last value of every vertex of `polygons` and
+/// discards the sum: the loads do not depend on each other, so their cache
+/// misses overlap, and the lines are in cache when the polygons are set up
+/// (a loop that reads each polygon only when it sets it up waits for one
+/// miss at a time). Safe Rust has no prefetch instruction; `black_box`
+/// keeps the loads from being optimised away.
+fn touch_vertices<const N: usize>(polygons: &[Polygon<'_, N>]) {
+    let sum: f64 = polygons
+        .iter()
+        .flat_map(|p| p.vertices)
+        .map(|v| v.clip.x + v.attributes.last().copied().unwrap_or(v.clip.w))
+        .sum();
+    std::hint::black_box(sum);
 }
 
 /// Projects clip-space points (inside the clip volume) to fixed-point pixel
