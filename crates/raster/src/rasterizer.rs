@@ -16,13 +16,6 @@ use crate::sink::SpanSink;
 use crate::span::Span;
 use crate::stats::RasterStats;
 
-/// Polygons set up per group: the vertices of the next group are loaded
-/// before a group is set up (see [`touch_vertices`]). Measured on the
-/// bench scenes (minimum of 25 frames, interleaved with the previous code):
-/// 4 and 8 gave the same, 16 and 32 lost the gain at 1M triangles; with 8,
-/// 100k triangles at 640×480 took 0.72–0.78× the time of no look-ahead.
-const PREFETCH_POLYGONS: usize = 8;
-
 /// Visible spans whose planes are loaded before any of them is handed to
 /// the sink (see `Rasterizer::scan`). Measured: 1M triangles at 640×480
 /// took 0.95× the time of loading each span's planes as it is emitted; 16
@@ -165,17 +158,7 @@ impl Rasterizer {
         polygons: &[Polygon<'_, N>],
         sink: &mut S,
     ) -> RasterStats {
-        let mut stats = self.begin_frame();
-        for (k, chunk) in polygons.chunks(PREFETCH_POLYGONS).enumerate() {
-            if let Some(next) = polygons.get((k + 1) * PREFETCH_POLYGONS..) {
-                touch_vertices(&next[..next.len().min(PREFETCH_POLYGONS)]);
-            }
-            for &polygon in chunk {
-                stats.polygons += 1;
-                self.set_up(polygon, &mut stats);
-            }
-        }
-        self.finish_frame(sink, stats)
+        self.rasterize_iter(polygons.iter().copied(), sink)
     }
 
     /// [`Rasterizer::rasterize`] for polygons produced by an iterator (no
@@ -189,29 +172,14 @@ impl Rasterizer {
         I: IntoIterator<Item = Polygon<'a, N>>,
         S: SpanSink<N> + ?Sized,
     {
-        let mut stats = self.begin_frame();
+        let mut stats = RasterStats::default();
+        self.table.reset(self.height);
+        self.planes.clear();
+        self.face_ids.clear();
         for polygon in polygons {
             stats.polygons += 1;
             self.set_up(polygon, &mut stats);
         }
-        self.finish_frame(sink, stats)
-    }
-
-    /// Empties the tables for a new frame.
-    fn begin_frame(&mut self) -> RasterStats {
-        self.table.reset(self.height);
-        self.planes.clear();
-        self.face_ids.clear();
-        RasterStats::default()
-    }
-
-    /// Walks the scanlines of the polygons set up since
-    /// [`Rasterizer::begin_frame`].
-    fn finish_frame<const N: usize, S: SpanSink<N> + ?Sized>(
-        &mut self,
-        sink: &mut S,
-        mut stats: RasterStats,
-    ) -> RasterStats {
         if self.width > 0 && self.height > 0 {
             self.table.sort_buckets();
             self.scan::<N, S>(sink, &mut stats);
@@ -413,8 +381,10 @@ impl Rasterizer {
                     .resolve(|poly, x0, x1| runs.push((poly, x0, x1)));
                 // The planes of a row's winners lie anywhere in `planes`
                 // (submission order): loading a few spans' planes before
-                // any is used lets their cache misses overlap (as in
-                // `touch_vertices`).
+                // any is used lets their cache misses overlap (a loop that
+                // loads each span's planes as it emits it waits for one
+                // miss at a time). Safe Rust has no prefetch instruction;
+                // `black_box` keeps the loads from being optimised away.
                 for chunk in runs.chunks(EMIT_BATCH) {
                     let mut touch = 0.0;
                     for &(poly, _, _) in chunk {
@@ -435,21 +405,6 @@ impl Rasterizer {
             row += 1;
         }
     }
-}
-
-/// Loads the first and last value of every vertex of `polygons` and
-/// discards the sum: the loads do not depend on each other, so their cache
-/// misses overlap, and the lines are in cache when the polygons are set up
-/// (a loop that reads each polygon only when it sets it up waits for one
-/// miss at a time). Safe Rust has no prefetch instruction; `black_box`
-/// keeps the loads from being optimised away.
-fn touch_vertices<const N: usize>(polygons: &[Polygon<'_, N>]) {
-    let sum: f64 = polygons
-        .iter()
-        .flat_map(|p| p.vertices)
-        .map(|v| v.clip.x + v.attributes.last().copied().unwrap_or(v.clip.w))
-        .sum();
-    std::hint::black_box(sum);
 }
 
 /// Projects clip-space points (inside the clip volume) to fixed-point pixel

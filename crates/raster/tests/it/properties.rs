@@ -259,30 +259,6 @@ proptest! {
         prop_assert_eq!(sink.hit_counts(), &expected[..]);
     }
 
-    /// `rasterize` (a slice, read ahead in groups) and `rasterize_iter` (an
-    /// iterator, read one polygon at a time) are two set-up loops; any
-    /// number of polygons, not only whole groups, gives the same buffer and
-    /// statistics through both.
-    #[test]
-    fn slice_and_iterator_entry_points_agree(
-        tris in prop::collection::vec((coord(-8, 56), coord(-8, 48), -3000i64..3000, -3000i64..3000, -3000i64..3000, -3000i64..3000, -0.9f64..0.9), 0..70),
-    ) {
-        let verts: Vec<_> = tris.iter()
-            .map(|&(x, y, a, b, c, d, z)| {
-                let outline = [(x, y), (x + a, y + b), (x + c, y + d)];
-                outline.iter().map(|&p| grid_vertex(p, z)).collect::<Vec<_>>()
-            })
-            .collect();
-        let polys: Vec<_> = verts.iter().enumerate().map(|(k, v)| Polygon::new(v, k as u32)).collect();
-        let mut raster = Rasterizer::new(W, H);
-        let mut by_slice = FaceDepthBuffer::<0>::new(W, H);
-        let mut by_iter = FaceDepthBuffer::<0>::new(W, H);
-        let slice_stats = raster.rasterize(&polys, &mut by_slice);
-        let iter_stats = raster.rasterize_iter(polys.iter().copied(), &mut by_iter);
-        prop_assert_eq!(slice_stats, iter_stats);
-        prop_assert!(by_slice == by_iter);
-    }
-
     #[test]
     fn shifting_by_whole_pixels_shifts_output_exactly(
         outline in star_polygon(), dx in -8i64..8, dy in -8i64..8, tilt in -0.02f64..0.02,
