@@ -7,15 +7,29 @@
 //!
 //! Polygons spanning few rows (most of them when triangles are a few pixels
 //! in size) skip the active edge list: their spans are computed at set-up
-//! (module `direct`) and bucketed here by row directly.
+//! (module `direct`) and kept here in buckets of [`BAND_ROWS`] rows, in
+//! submission order; when the scan reaches a band, a stable counting sort
+//! orders its spans by row.
 
 use crate::edge::Edge;
 
+/// Rows per bucket of set-up spans. Each bucket is a write stream while
+/// polygons are set up; with one bucket per row (480 at 640×480) the
+/// streams' tails no longer fit in the L1 cache beside everything else
+/// set-up touches. Measured on the bench scenes (median of 21 paired
+/// frames against one bucket per row): 100k triangles at 640×480 take
+/// 0.80–0.88× the time with bands of 16 rows (4: 0.88×, 8: 0.89×, 32 and
+/// 64: as 16), 1M at 1920×1080 0.81×, 1M at 640×480 0.97–0.98×; the
+/// scenes of 1k and 10k larger triangles change by less than 8 %.
+pub(crate) const BAND_ROWS: usize = 16;
+
 /// A span of a polygon converted at set-up, with its depth along the row.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct SetUpSpan {
     /// Index of the polygon (submission order).
     pub(crate) poly: u32,
+    /// Its row.
+    pub(crate) row: u32,
     /// Covered columns `start..end`, clamped to the image, non-empty.
     pub(crate) start: i32,
     pub(crate) end: i32,
@@ -29,8 +43,14 @@ pub(crate) struct SetUpSpan {
 #[derive(Debug, Default)]
 pub(crate) struct EdgeTable {
     buckets: Vec<Vec<Edge>>,
-    /// Per row: the spans of polygons converted at set-up.
-    spans: Vec<Vec<SetUpSpan>>,
+    /// Per band of [`BAND_ROWS`] rows: the spans of polygons converted at
+    /// set-up, in submission order.
+    bands: Vec<Vec<SetUpSpan>>,
+    /// The spans of band `sorted_band` ordered by row (stable), and where
+    /// each of its rows starts.
+    sorted: Vec<SetUpSpan>,
+    row_starts: Vec<usize>,
+    sorted_band: Option<usize>,
     /// Lowest row whose bucket may be non-empty.
     first: usize,
 }
@@ -44,11 +64,13 @@ impl EdgeTable {
         for b in &mut self.buckets {
             b.clear();
         }
-        self.spans.resize_with(rows, Vec::new);
-        self.spans.truncate(rows);
-        for b in &mut self.spans {
+        let bands = rows.div_ceil(BAND_ROWS);
+        self.bands.resize_with(bands, Vec::new);
+        self.bands.truncate(bands);
+        for b in &mut self.bands {
             b.clear();
         }
+        self.sorted_band = None;
         self.first = rows;
     }
 
@@ -60,13 +82,13 @@ impl EdgeTable {
         self.buckets[row].push(edge);
     }
 
-    /// Adds `span` on row `row` (below the height given to
+    /// Adds `span` (its row below the height given to
     /// [`EdgeTable::reset`]).
     #[inline]
-    pub(crate) fn push_span(&mut self, row: u32, span: SetUpSpan) {
-        let row = row as usize;
+    pub(crate) fn push_span(&mut self, span: SetUpSpan) {
+        let row = span.row as usize;
         self.first = self.first.min(row);
-        self.spans[row].push(span);
+        self.bands[row / BAND_ROWS].push(span);
     }
 
     /// Sorts each bucket by the active list's key (polygon first row,
@@ -78,9 +100,39 @@ impl EdgeTable {
         }
     }
 
-    /// The set-up spans of row `row`.
-    pub(crate) fn spans_on(&self, row: u32) -> &[SetUpSpan] {
-        &self.spans[row as usize]
+    /// The set-up spans of row `row`, in submission order.
+    pub(crate) fn spans_on(&mut self, row: u32) -> &[SetUpSpan] {
+        let (band, k) = (row as usize / BAND_ROWS, row as usize % BAND_ROWS);
+        if self.sorted_band != Some(band) {
+            self.sort_band(band);
+        }
+        &self.sorted[self.row_starts[k]..self.row_starts[k + 1]]
+    }
+
+    /// Orders the spans of band `band` by row into `sorted` (a counting
+    /// sort: stable, so each row keeps submission order).
+    fn sort_band(&mut self, band: usize) {
+        let spans = &self.bands[band];
+        let mut counts = [0usize; BAND_ROWS];
+        for s in spans {
+            counts[s.row as usize % BAND_ROWS] += 1;
+        }
+        self.row_starts.clear();
+        self.row_starts.push(0);
+        let mut start = 0;
+        for count in counts {
+            start += count;
+            self.row_starts.push(start);
+        }
+        let mut next: [usize; BAND_ROWS] = std::array::from_fn(|k| self.row_starts[k]);
+        self.sorted.clear();
+        self.sorted.resize(spans.len(), SetUpSpan::default());
+        for s in spans {
+            let k = s.row as usize % BAND_ROWS;
+            self.sorted[next[k]] = *s;
+            next[k] += 1;
+        }
+        self.sorted_band = Some(band);
     }
 
     /// The edges starting on row `row`.
@@ -95,8 +147,8 @@ impl EdgeTable {
         self.buckets
             .get(from..)?
             .iter()
-            .zip(&self.spans[from..])
-            .position(|(b, s)| !b.is_empty() || !s.is_empty())
+            .enumerate()
+            .position(|(k, b)| !b.is_empty() || !self.bands[(from + k) / BAND_ROWS].is_empty())
             // Rows are below the height, a u32.
             .map(|k| (from + k) as u32)
     }

@@ -258,16 +258,14 @@ impl Rasterizer {
             let own = self.planes.len() - (N + FIRST_ATTRIBUTE);
             let d = self.planes[own + DEPTH];
             for &(row, start, end) in &self.direct.spans {
-                self.table.push_span(
+                self.table.push_span(SetUpSpan {
+                    poly: index,
                     row,
-                    SetUpSpan {
-                        poly: index,
-                        start,
-                        end,
-                        depth_per_pixel: d.a,
-                        depth_at_origin: row_depth(&d, row),
-                    },
-                );
+                    start,
+                    end,
+                    depth_per_pixel: d.a,
+                    depth_at_origin: row_depth(&d, row),
+                });
             }
             edges
         } else {
