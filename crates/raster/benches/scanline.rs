@@ -11,10 +11,15 @@
 //! f32 depth buffer). Buffers are cleared inside the timed loop for both.
 //! The triangles are fixed by a seed.
 //!
+//! Besides criterion's estimates, each scene prints the median ratio
+//! euc/scanlux of 15 pairs of frames run back to back (alternating which
+//! goes first): on a shared machine whose speed drifts over seconds, the
+//! paired ratio is the steadier reading.
+//!
 //! Run: `cargo bench -p scanlux-raster --bench scanline`.
 
 use std::hint::black_box;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use euc::buffer::Buffer2d;
@@ -25,6 +30,10 @@ use scanlux_raster::{AttributeBuffer, Polygon, Rasterizer, Vertex};
 
 /// Mean number of triangles covering a pixel.
 const DEPTH_COMPLEXITY: f64 = 2.0;
+
+/// Untimed-by-criterion frame pairs (one frame of each rasterizer) whose
+/// time ratio is reported per scene.
+const PAIRED_FRAMES: usize = 15;
 
 /// SplitMix64: a small seeded generator, so both rasterizers see the same
 /// triangles on every run.
@@ -169,6 +178,45 @@ fn bench_resolution(c: &mut Criterion, width: u32, height: u32) {
             100.0 * same_coverage as f64 / (w * h) as f64,
             100.0 * close as f64 / (w * h) as f64,
             checksum(buf.pixels()),
+        );
+
+        // Paired frames, alternating which rasterizer goes first: the
+        // median of the per-pair ratios is robust to the slow drifts of a
+        // shared machine, which shift criterion's two estimates apart.
+        let mut ratios: Vec<f64> = (0..PAIRED_FRAMES)
+            .map(|k| {
+                let mut time_scanlux = || {
+                    let t = Instant::now();
+                    buf.clear();
+                    black_box(raster.rasterize(&polys, &mut buf));
+                    t.elapsed().as_secs_f64()
+                };
+                let mut time_euc = || {
+                    let t = Instant::now();
+                    colour.clear([0.0; 4]);
+                    depth.clear(1.0);
+                    Pass.draw::<EucTriangles, _>(&s.euc, &mut colour, Some(&mut depth));
+                    black_box(colour.as_ref()[0]);
+                    t.elapsed().as_secs_f64()
+                };
+                let (a, b) = if k % 2 == 0 {
+                    let a = time_scanlux();
+                    (a, time_euc())
+                } else {
+                    let b = time_euc();
+                    (time_scanlux(), b)
+                };
+                b / a
+            })
+            .collect();
+        ratios.sort_by(f64::total_cmp);
+        eprintln!(
+            "scanline {width}x{height} {}: paired frames euc/scanlux median {:.2} (range {:.2}..{:.2}, {} pairs)",
+            label(n),
+            ratios[ratios.len() / 2],
+            ratios[0],
+            ratios[ratios.len() - 1],
+            ratios.len(),
         );
 
         group.throughput(Throughput::Elements(n as u64));

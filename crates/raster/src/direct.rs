@@ -3,9 +3,9 @@
 //! A polygon whose bounding box holds at most [`DIRECT_MAX_ROWS`] row
 //! centres (most of them when triangles are up to some tens of pixels in
 //! size) does not go through the edge table and the active edge list: its
-//! spans are computed at once and bucketed by row. Each edge's crossing of
-//! each of those rows is the exact column the stepped edges of module `edge`
-//! compute,
+//! spans are computed at once and bucketed by band of rows (module
+//! `edge_table`). Each edge's crossing of each of those rows is the exact
+//! column the stepped edges of module `edge` compute,
 //!
 //! ```text
 //! c(j) = ⌈N_j / D⌉,   N_j = x_a·Δy + Δx·(y_c − y_a) − ½·Δy,  D = Δy·1 px,

@@ -48,10 +48,12 @@
 //!
 //! Polygons whose bounding box holds at most 16 row centres (module
 //! `direct`) skip the active edge list: the same exact crossings are
-//! evaluated row by row at set-up and their spans are bucketed by row, so a
-//! sub-pixel triangle that covers no centre is dropped before its planes are
-//! solved. Larger polygons go through the edge table and the active edge
-//! list. Both paths give the same pixels.
+//! evaluated row by row at set-up (for a triangle whose box holds at most
+//! 16 centres, by testing each centre against its edges) and their spans
+//! are bucketed by bands of 16 rows, so a sub-pixel triangle that covers no
+//! centre is dropped before its planes are solved. Larger polygons go
+//! through the edge table and the active edge list. Both paths give the
+//! same pixels.
 //!
 //! # Hidden-surface removal
 //! A one-row depth buffer ([`HiddenSurface::DepthRow`], the default): each
