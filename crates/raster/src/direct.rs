@@ -17,9 +17,8 @@
 //! (A triangle's row has exactly two crossings: no sort, no walk; taller
 //! triangles step them with the DDA of module `edge`, and triangles whose
 //! box holds only a few centres test each centre against the three edges
-//! by the same crossing rule.) What the direct path
-//! buys: no edge
-//! is entered, sorted, merged, stepped in the list or retired, and a polygon
+//! by the same crossing rule.) What the direct path buys: no edge is
+//! entered, sorted, merged, stepped in the list or retired, and a polygon
 //! that covers no pixel centre at all (a sub-pixel triangle between
 //! centres) is known before its plane equations are solved, and is dropped.
 
