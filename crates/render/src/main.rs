@@ -103,6 +103,17 @@ impl ExtraOutputs {
         check_scale_max(self.scale_max)?;
         self.isolux.as_deref().map(parse_isolux).transpose()
     }
+
+    /// The false-colour map to write, if one was asked for, with the
+    /// `levels` from [`ExtraOutputs::false_color_levels`].
+    fn false_color_out(&self, levels: Option<Isolux>) -> Option<FalseColorOut<'_>> {
+        self.false_color.as_deref().map(|path| FalseColorOut {
+            path,
+            log: self.log,
+            scale_max: self.scale_max,
+            levels,
+        })
+    }
 }
 
 #[derive(Args)]
@@ -846,12 +857,7 @@ fn run_render(args: RenderArgs) -> Result<ExitCode> {
             n_surf,
             &args.output,
             args.extra.hdr.as_deref(),
-            args.extra.false_color.as_deref().map(|path| FalseColorOut {
-                path,
-                log: args.extra.log,
-                scale_max: args.extra.scale_max,
-                levels: levels_arg,
-            }),
+            args.extra.false_color_out(levels_arg),
         )?),
     };
     reporter.finish();
@@ -937,12 +943,7 @@ fn run_assemble(args: AssembleArgs) -> Result<ExitCode> {
         assembled.surfaces,
         &args.output,
         args.extra.hdr.as_deref(),
-        args.extra.false_color.as_deref().map(|path| FalseColorOut {
-            path,
-            log: args.extra.log,
-            scale_max: args.extra.scale_max,
-            levels,
-        }),
+        args.extra.false_color_out(levels),
     )?;
     reporter.finish();
     Ok(ExitCode::SUCCESS)
