@@ -9,28 +9,39 @@ const FIG: &str = concat!(
     "/../../assets/fig7_6/scene.toml"
 );
 
-#[test]
-fn bench_prints_a_row_per_tolerance_within_it_and_plots() {
-    let dir = tempfile::tempdir().unwrap();
-    let plot = dir.path().join("err.png");
+/// Runs `scanlux bench` on the Fig 7.6 scene with `args`; its standard
+/// output, after checking it succeeded.
+fn bench(args: &[&str]) -> String {
     let o = Command::new(env!("CARGO_BIN_EXE_scanlux"))
-        .args([
-            "bench", FIG, "--width", "120", "--height", "90", "--repeat", "1",
-        ])
-        .args([
-            "--tolerances",
-            "0.05,0.01",
-            "--plot",
-            plot.to_str().unwrap(),
-        ])
+        .args(["bench", FIG])
+        .args(args)
         .output()
         .unwrap();
-    let out = String::from_utf8_lossy(&o.stdout);
+    let out = String::from_utf8_lossy(&o.stdout).into_owned();
     assert!(
         o.status.success(),
         "{}\n{out}",
         String::from_utf8_lossy(&o.stderr)
     );
+    out
+}
+
+#[test]
+fn bench_prints_a_row_per_tolerance_within_it_and_plots() {
+    let dir = tempfile::tempdir().unwrap();
+    let plot = dir.path().join("err.png");
+    let out = bench(&[
+        "--width",
+        "120",
+        "--height",
+        "90",
+        "--repeat",
+        "1",
+        "--tolerances",
+        "0.05,0.01",
+        "--plot",
+        plot.to_str().unwrap(),
+    ]);
     assert!(out.contains("cores available"), "{out}");
     assert!(out.lines().any(|l| l.starts_with("exact ")), "{out}");
     for tol in [0.05, 0.01] {
@@ -98,28 +109,17 @@ fn parse_scaling_row(line: &str) -> ScalingRow {
 
 #[test]
 fn bench_scaling_table_grows_pixels_and_faces_by_four_per_step() {
-    let o = Command::new(env!("CARGO_BIN_EXE_scanlux"))
-        .args([
-            "bench",
-            FIG,
-            "--width",
-            "40",
-            "--height",
-            "32",
-            "--repeat",
-            "1",
-            "--tolerances",
-            "0.05",
-            "--scaling",
-        ])
-        .output()
-        .unwrap();
-    let out = String::from_utf8_lossy(&o.stdout);
-    assert!(
-        o.status.success(),
-        "{}\n{out}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    let out = bench(&[
+        "--width",
+        "40",
+        "--height",
+        "32",
+        "--repeat",
+        "1",
+        "--tolerances",
+        "0.05",
+        "--scaling",
+    ]);
     // The settings line, then the header.
     assert!(
         out.lines()
