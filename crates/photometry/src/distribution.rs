@@ -70,6 +70,57 @@ impl Distribution {
             Self::CGamma(d) => d.peak(),
         }
     }
+
+    /// Angles θ from the axis (radians, strictly inside (0, π), increasing)
+    /// where the intensity has a corner, i.e. I(θ) is not smooth across the
+    /// cone θ = const: a spot's inner and outer cone, a table's key angles
+    /// (linear in θ between keys, zero beyond its last). Adaptive refinement
+    /// tests where these cones cross a surface.
+    ///
+    /// Empty for the smooth analytic curves (isotropic, Nishita), for
+    /// cosⁿ (whose cut-off at θ = π/2 is left to sample tests) and for C–γ
+    /// tables, which vary about the axis too and are left to sampling.
+    pub fn corner_angles(&self) -> Vec<f64> {
+        let inside = |t: &f64| *t > 0.0 && *t < PI;
+        match self {
+            Self::Spot(s) => [s.inner(), s.outer()].into_iter().filter(inside).collect(),
+            Self::Tabulated(t) => t.angles().iter().copied().filter(inside).collect(),
+            Self::Isotropic(_) | Self::Nishita(_) | Self::CosinePower(_) | Self::CGamma(_) => {
+                Vec::new()
+            }
+        }
+    }
+
+    /// The angle θ from the axis (radians) beyond which the intensity is
+    /// zero in every direction, or `None` when no such angle below π exists
+    /// (isotropic; Nishita, which reaches 0 only at θ = π). cosⁿ: π/2; a
+    /// spot: its outer cone; a table (θ or C–γ): the key angle after the
+    /// last non-zero value (0 when every value is zero).
+    pub fn cutoff_angle(&self) -> Option<f64> {
+        let cutoff = match self {
+            Self::Isotropic(_) | Self::Nishita(_) => return None,
+            Self::CosinePower(_) => std::f64::consts::FRAC_PI_2,
+            Self::Spot(s) => s.outer(),
+            Self::Tabulated(t) => zero_beyond(t.angles(), |k| t.values()[k] > 0.0),
+            Self::CGamma(c) => {
+                let planes = c.c_angles().len();
+                zero_beyond(c.gamma_angles(), |k| {
+                    (0..planes).any(|i| c.value(i, k) > 0.0)
+                })
+            }
+        };
+        (cutoff < PI).then_some(cutoff)
+    }
+}
+
+/// For key angles `angles` (radians, increasing) with linear interpolation
+/// and zero outside the table, the angle beyond which the intensity is 0.
+fn zero_beyond(angles: &[f64], lit: impl Fn(usize) -> bool) -> f64 {
+    match (0..angles.len()).rev().find(|&k| lit(k)) {
+        None => 0.0,
+        Some(k) if k + 1 < angles.len() => angles[k + 1],
+        Some(k) => angles[k],
+    }
 }
 
 /// I(θ) = I for every direction. Flux 4π·I.

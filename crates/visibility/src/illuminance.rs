@@ -9,7 +9,7 @@
 //! - Directional: `E⊥·cos α` when the ray toward the light is free.
 
 use scanlux_geom::DVec3;
-use scanlux_photometry::{Distribution, Light, PointSource, polygon_illuminance_signed};
+use scanlux_photometry::{Light, PointSource, polygon_illuminance_signed};
 
 use crate::occluders::Occluders;
 use crate::plan::SourcePlan;
@@ -34,34 +34,14 @@ pub fn source_geometry(light: &Light) -> SourceGeometry {
 }
 
 /// The cone outside which a point source's intensity is zero, if it has one
-/// narrower than the whole sphere.
+/// narrower than the whole sphere (the distribution's
+/// [`scanlux_photometry::Distribution::cutoff_angle`] plus [`CONE_MARGIN_RAD`]).
 pub fn lit_cone(source: &PointSource) -> Option<LitCone> {
-    let half_angle = match source.distribution() {
-        Distribution::Isotropic(_) | Distribution::Nishita(_) => return None,
-        Distribution::CosinePower(_) => std::f64::consts::FRAC_PI_2,
-        Distribution::Spot(s) => s.outer(),
-        Distribution::Tabulated(t) => zero_beyond(t.angles(), |k| t.values()[k] > 0.0),
-        Distribution::CGamma(c) => {
-            let planes = c.c_angles().len();
-            zero_beyond(c.gamma_angles(), |k| {
-                (0..planes).any(|i| c.value(i, k) > 0.0)
-            })
-        }
-    };
-    (half_angle + CONE_MARGIN_RAD < std::f64::consts::PI).then(|| LitCone {
+    let half_angle = source.distribution().cutoff_angle()? + CONE_MARGIN_RAD;
+    (half_angle < std::f64::consts::PI).then(|| LitCone {
         axis: source.axis(),
-        half_angle: half_angle + CONE_MARGIN_RAD,
+        half_angle,
     })
-}
-
-/// For key angles `angles` (radians, increasing) with linear interpolation
-/// and zero outside the table, the angle beyond which the intensity is 0.
-fn zero_beyond(angles: &[f64], lit: impl Fn(usize) -> bool) -> f64 {
-    match (0..angles.len()).rev().find(|&k| lit(k)) {
-        None => 0.0,
-        Some(k) if k + 1 < angles.len() => angles[k + 1],
-        Some(k) => angles[k],
-    }
 }
 
 /// Illuminance (lux) from `light` through the visible part `part` at `p`
