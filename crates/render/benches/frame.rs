@@ -10,11 +10,12 @@
 use std::time::Instant;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use scanlux::frame::Frame;
-use scanlux::pipeline::{RenderStats, Shading};
-use scanlux::report::relative_error;
+use scanlux_render::frame::Frame;
+use scanlux_render::pipeline::RenderStats;
+use scanlux_render::report::relative_error;
+use scanlux_render::settings::Shading;
 
-#[path = "../tests/common/room.rs"]
+#[path = "../tests/it/common/room.rs"]
 mod room;
 
 const W: u32 = 640;

@@ -13,7 +13,8 @@ use std::path::PathBuf;
 
 use crate::error::RenderError;
 use crate::frame::Frame;
-use crate::tile::{PixelBounds, Tile, TileIndex, TileSettings};
+use crate::tile::{Tile, TileSettings};
+use crate::window::{PixelBounds, TileIndex};
 
 /// The whole frame put back together.
 #[derive(Debug, Clone, PartialEq)]
@@ -180,7 +181,7 @@ fn check_coverage(tiles: &[(PathBuf, Tile)], width: u32, height: u32) -> Result<
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::pipeline::Shading;
+    use crate::settings::Shading;
     use crate::tile::TileCamera;
 
     fn settings(tolerance: f64) -> TileSettings {

@@ -21,7 +21,8 @@ use serde::Serialize;
 use crate::error::RenderError;
 use crate::frame::{Frame, luma};
 use crate::output::ImageFormat;
-use crate::tonemap::{Exposure, to_srgb8, white_level};
+use crate::settings::Exposure;
+use crate::tonemap::{to_srgb8, white_level};
 
 /// An image read for comparison.
 #[derive(Debug, Clone, PartialEq)]

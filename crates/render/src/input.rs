@@ -1,17 +1,16 @@
 //! The scene as the render pipeline takes it, built from a loaded scene.
 
 use scanlux_geom::{DVec3, Plane};
-use std::f64::consts::PI;
 
-use scanlux_photometry::{Distribution, Light};
+use scanlux_photometry::Light;
 
 use scanlux_scene::{Loaded, Scene};
 
 use crate::camera::View;
-use crate::pipeline::Shading;
+use crate::settings::Exposure;
+use crate::settings::Shading;
 use crate::shading::{Emitter, LightField, RegionShadow, Surface};
 use crate::subdivide::Kink;
-use crate::tonemap::Exposure;
 
 /// A scene ready to render or probe.
 pub struct SceneInput {
@@ -77,15 +76,9 @@ impl SceneInput {
             emitters,
             lights,
             view: View::new(c.eye, c.look_at, c.up, c.fov_y_deg, c.width, c.height),
-            shading: match r.shading {
-                scanlux_scene::Shading::Exact => Shading::Exact,
-                _ => Shading::Gouraud,
-            },
+            shading: r.shading,
             tolerance: r.tolerance,
-            exposure: match r.exposure {
-                scanlux_scene::Exposure::Luminance(l) => Exposure::Fixed(l),
-                _ => Exposure::Auto,
-            },
+            exposure: r.exposure,
             ambient: r.ambient_lux,
             warnings,
         }
@@ -111,19 +104,6 @@ impl SceneLights {
     }
 }
 
-/// Angles from the axis (radians, strictly inside (0, π)) where a
-/// rotationally symmetric distribution has a corner: a spot's inner and
-/// outer cone, a table's key angles (linear in θ between keys, dark beyond
-/// its last). C–γ tables vary around the axis too and are left to sampling.
-fn corner_angles(d: &Distribution) -> Vec<f64> {
-    let inside = |t: &f64| *t > 0.0 && *t < PI;
-    match d {
-        Distribution::Spot(s) => [s.inner(), s.outer()].into_iter().filter(inside).collect(),
-        Distribution::Tabulated(t) => t.angles().iter().copied().filter(inside).collect(),
-        _ => Vec::new(),
-    }
-}
-
 impl LightField for SceneLights {
     fn len(&self) -> usize {
         self.lights.len()
@@ -140,7 +120,7 @@ impl LightField for SceneLights {
             match light {
                 Light::Area(a) => out.push(Kink::Plane(a.plane())),
                 Light::Point(s) => {
-                    for theta in corner_angles(s.distribution()) {
+                    for theta in s.distribution().corner_angles() {
                         let (sin, cos) = theta.sin_cos();
                         out.push(Kink::Cone {
                             apex: s.position(),

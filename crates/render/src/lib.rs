@@ -30,10 +30,14 @@
 //! - [`report`]: Gouraud-against-exact error on pixels away from silhouettes.
 //! - [`scaling`]: faces split into 4^k coplanar pieces, for the polygon-count
 //!   sweep of `scanlux bench --scaling`.
+//! - [`settings`]: shading mode, exposure and the settings of a render.
+//! - [`window`]: the pixels a render covers, and tile bands.
 //! - [`tile`]: tile files (part of a frame, f64, with scene and settings
 //!   hashes) for render farms; [`assemble`] joins them into the whole frame.
-//! - [`progress`]: the progress bar, or `progress stage=… done=… total=…`
-//!   lines for farm managers.
+//! - [`progress`]: where the pipeline reports progress ([`progress::Quiet`]
+//!   reports nothing).
+//! - [`bench`]: the measuring behind `scanlux bench`: timed renders, the
+//!   Gouraud tolerance ladder, the scaling sweeps.
 //!
 //! Determinism: all parallel work (rayon) is collected in a fixed order and
 //! every sum runs in a fixed order, so outputs are the same bytes for any
@@ -42,6 +46,7 @@
 use std::path::{Path, PathBuf};
 
 pub mod assemble;
+pub mod bench;
 pub mod camera;
 pub mod diff;
 mod error;
@@ -55,11 +60,13 @@ pub mod progress;
 mod raster_pass;
 pub mod report;
 pub mod scaling;
+pub mod settings;
 pub mod shading;
 pub mod shadows;
 pub mod subdivide;
 pub mod tile;
 pub mod tonemap;
+pub mod window;
 
 pub use error::RenderError;
 use input::SceneInput;

@@ -18,18 +18,19 @@ use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
 use scanlux_geom::{Bounds3, DVec3};
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
 use crate::camera::View;
 use crate::frame::Frame;
 use crate::progress::Progress;
 use crate::raster_pass::{RasterPoly, raster_pass};
+use crate::settings::{Settings, Shading};
 use crate::shading::{
     Emitter, EvalCounter, Irradiance, LightField, RegionShadow, Surface, irradiance,
     irradiance_known, normal_toward, ray_surface, surface_pixel,
 };
 use crate::subdivide::{Footprint, Shadows, SubdivParams, SubdivStats, subdivide};
-use crate::tile::PixelBounds;
+use crate::window::PixelBounds;
 
 /// Fraction of the scene's illuminance scale below which Gouraud refinement
 /// measures error absolutely: errors are relative to
@@ -60,29 +61,6 @@ const NEAR_FRACTION: f64 = 1e-4;
 
 /// One shaded pixel: luminance (cd/m², RGB), illuminance (lux), what it shows.
 type ShadedPixel = ([f64; 3], f64, Option<u32>);
-
-/// How the frame is shaded.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Shading {
-    /// Exact values at adaptively subdivided vertices, interpolated.
-    Gouraud,
-    /// Exact values at every pixel centre.
-    Exact,
-}
-
-/// Render settings (after the command line has overridden the scene's).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Settings {
-    /// Shading mode.
-    pub shading: Shading,
-    /// Relative illuminance error Gouraud refinement aims for.
-    pub tolerance: f64,
-    /// Lux added everywhere (Nishita-style constant ambient).
-    pub ambient: f64,
-    /// Supersampling: `samples × samples` per pixel, box filter (1 = off).
-    pub samples: u32,
-}
 
 /// What a render did, for `--stats`.
 #[derive(Debug, Clone, Default, Serialize)]

@@ -119,11 +119,11 @@ mod tests {
     use crate::camera::View;
     use crate::frame::Frame;
     use crate::input::SceneLights;
-    use crate::pipeline::{Job, RenderStats, Settings, Shading, render};
+    use crate::pipeline::{Job, RenderStats, render};
     use crate::report::relative_error;
+    use crate::settings::{Settings, Shading};
     use crate::shading::{Emitter, normal_toward};
     use crate::shadows::ShadowedLights;
-    use indicatif::ProgressBar;
     use scanlux_geom::{Plane, area, newell_normal};
     use scanlux_photometry as ph;
     use scanlux_visibility::Occluders;
@@ -449,7 +449,7 @@ mod tests {
                 samples: 1,
             },
         };
-        render(&job, &ProgressBar::hidden())
+        render(&job, &crate::progress::Quiet)
     }
 
     #[test]

@@ -6,26 +6,18 @@
 //! different scenes (or modes) can be compared on one scale.
 
 use crate::frame::{Frame, luma};
+use crate::settings::Exposure;
 
 /// Fraction of covered pixels that `auto` exposure keeps below white: the
 /// brightest 1 % (lamp hot spots) clip, the rest of the image keeps its
 /// gradients. Chosen by looking at the shipped scenes.
 pub const AUTO_PERCENTILE: f64 = 0.99;
 
-/// How linear luminance becomes display values.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Exposure {
-    /// The [`AUTO_PERCENTILE`] of covered pixels' Y maps to white.
-    Auto,
-    /// This luminance (cd/m², > 0) maps to white.
-    Fixed(f64),
-}
-
 /// The luminance (cd/m²) that maps to white for this frame. Always finite and
 /// positive: a black frame gets white = 1 cd/m² (and stays black).
 pub fn white_level(frame: &Frame, exposure: Exposure) -> f64 {
     match exposure {
-        Exposure::Fixed(w) => w,
+        Exposure::Luminance(w) => w,
         Exposure::Auto => {
             let mut ys: Vec<f64> = frame
                 .luminance
@@ -110,7 +102,7 @@ mod tests {
         let w = white_level(&f, Exposure::Auto);
         // Index round(200 * 0.99) = 198 of the sorted values 0..200.
         assert!((w - 198.0).abs() < 1e-9, "{w}");
-        assert_eq!(white_level(&f, Exposure::Fixed(42.0)), 42.0);
+        assert_eq!(white_level(&f, Exposure::Luminance(42.0)), 42.0);
         assert_eq!(white_level(&Frame::new(3, 3), Exposure::Auto), 1.0);
     }
 }

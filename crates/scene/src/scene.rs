@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use scanlux_geom::{Bounds3, DVec3};
 use scanlux_photometry::Light;
@@ -20,7 +20,7 @@ use crate::obj::parse_obj;
 pub const DEFAULT_TOLERANCE: f64 = 0.01;
 
 /// How images are shaded.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Shading {
     /// Exact vertex illuminance, adaptive subdivision, Gouraud interpolation.

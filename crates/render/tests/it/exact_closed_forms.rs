@@ -5,12 +5,12 @@
 
 use std::f64::consts::PI;
 
-use indicatif::ProgressBar;
-use scanlux::camera::View;
-use scanlux::pipeline::{Job, Settings, Shading, render};
-use scanlux::shading::{LightField, RegionShadow, Surface};
 use scanlux_geom::{DVec3, Plane};
 use scanlux_photometry as ph;
+use scanlux_render::camera::View;
+use scanlux_render::pipeline::{Job, render};
+use scanlux_render::settings::{Settings, Shading};
+use scanlux_render::shading::{LightField, RegionShadow, Surface};
 
 /// Agreement asked of every pixel: the kernels are closed forms in f64, the
 /// oracles are closed forms or converged quadrature, so only rounding and
@@ -90,7 +90,7 @@ fn check(lights: Vec<ph::Light>, oracle: impl Fn(DVec3) -> f64) {
             samples: 1,
         },
     };
-    let (frame, _) = render(&job, &ProgressBar::hidden());
+    let (frame, _) = render(&job, &scanlux_render::progress::Quiet);
     let mut checked = 0;
     for j in 0..H {
         for i in 0..W {

@@ -8,10 +8,10 @@
 
 use std::path::{Path, PathBuf};
 
-use indicatif::ProgressBar;
-use scanlux::diff::{LoadedImage, diff_images, load_image};
-use scanlux::pipeline::{Job, Settings, Shading, render};
-use scanlux::tonemap::{to_srgb8, white_level};
+use scanlux_render::diff::{LoadedImage, diff_images, load_image};
+use scanlux_render::pipeline::{Job, render};
+use scanlux_render::settings::{Settings, Shading};
+use scanlux_render::tonemap::{to_srgb8, white_level};
 
 const FIG7_6: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
@@ -32,7 +32,7 @@ const GOLDEN_MAX_RMSE: f64 = 1.0 / 255.0;
 const GOLDEN_MAX_FLIP: f64 = 0.005;
 
 fn render_png(scene_path: &str, shading: Shading) -> Vec<u8> {
-    let mut scene = scanlux::load_scene(Path::new(scene_path)).unwrap();
+    let mut scene = scanlux_render::load_scene(Path::new(scene_path)).unwrap();
     scene.view.width = W;
     scene.view.height = H;
     let job = Job {
@@ -47,7 +47,7 @@ fn render_png(scene_path: &str, shading: Shading) -> Vec<u8> {
             samples: 1,
         },
     };
-    let (frame, _) = render(&job, &ProgressBar::hidden());
+    let (frame, _) = render(&job, &scanlux_render::progress::Quiet);
     to_srgb8(&frame.luminance, white_level(&frame, scene.exposure))
 }
 
@@ -55,7 +55,7 @@ fn check(scene: &str, name: &str, shading: Shading) {
     let golden = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("tests/golden/{name}.png"));
     let rgb = render_png(scene, shading);
     if std::env::var_os("BLESS").is_some() {
-        scanlux::output::write_png(&golden, W, H, &rgb).unwrap();
+        scanlux_render::output::write_png(&golden, W, H, &rgb).unwrap();
         return;
     }
     let want = load_image(&golden).unwrap_or_else(|e| panic!("{e}; run with BLESS=1 to create it"));
@@ -73,8 +73,8 @@ fn check(scene: &str, name: &str, shading: Shading) {
             dir.join(format!("{name}.png")),
             dir.join(format!("{name}.diff.png")),
         );
-        scanlux::output::write_png(&actual, W, H, &rgb).unwrap();
-        scanlux::output::write_png(&diff, W, H, &heat).unwrap();
+        scanlux_render::output::write_png(&actual, W, H, &rgb).unwrap();
+        scanlux_render::output::write_png(&diff, W, H, &heat).unwrap();
         panic!(
             "{name}: rmse {} (max {GOLDEN_MAX_RMSE}), flip {} (max {GOLDEN_MAX_FLIP}); \
              new image {}, heat map {}; BLESS=1 regenerates if the change is intended",

@@ -10,12 +10,10 @@
 
 use std::path::Path;
 
-use indicatif::ProgressBar;
-
-mod common;
-use scanlux::frame::Frame;
-use scanlux::pipeline::{Job, RenderStats, Settings, Shading, render};
-use scanlux::report::relative_error;
+use scanlux_render::frame::Frame;
+use scanlux_render::pipeline::{Job, RenderStats, render};
+use scanlux_render::report::relative_error;
+use scanlux_render::settings::{Settings, Shading};
 
 const SCENE: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
@@ -36,7 +34,7 @@ fn scene_frame(
     tolerance: f64,
     threads: usize,
 ) -> (Frame, RenderStats) {
-    let mut scene = scanlux::load_scene(Path::new(path)).unwrap();
+    let mut scene = scanlux_render::load_scene(Path::new(path)).unwrap();
     scene.view.width = w;
     scene.view.height = h;
     let job = Job {
@@ -55,11 +53,11 @@ fn scene_frame(
         .num_threads(threads)
         .build()
         .unwrap()
-        .install(|| render(&job, &ProgressBar::hidden()))
+        .install(|| render(&job, &scanlux_render::progress::Quiet))
 }
 
 fn room_frame(shading: Shading, tolerance: f64) -> (Frame, RenderStats) {
-    common::room::render_room(shading, tolerance, W, H)
+    crate::common::room::render_room(shading, tolerance, W, H)
 }
 
 #[test]

@@ -2,15 +2,15 @@
 //! a tube, three point sources (Nishita, glTF spot, 10° table) and a ceiling
 //! panel. Built in code so the bench needs no scene file.
 
-use indicatif::ProgressBar;
-use scanlux::camera::View;
-use scanlux::frame::Frame;
-use scanlux::input::SceneLights;
-use scanlux::pipeline::{Job, RenderStats, Settings, Shading, render};
-use scanlux::shading::{Emitter, Surface, normal_toward};
-use scanlux::shadows::ShadowedLights;
 use scanlux_geom::{DVec3, Plane};
 use scanlux_photometry as ph;
+use scanlux_render::camera::View;
+use scanlux_render::frame::Frame;
+use scanlux_render::input::SceneLights;
+use scanlux_render::pipeline::{Job, RenderStats, render};
+use scanlux_render::settings::{Settings, Shading};
+use scanlux_render::shading::{Emitter, Surface, normal_toward};
+use scanlux_render::shadows::ShadowedLights;
 use scanlux_visibility::Occluders;
 
 fn quad(a: DVec3, u: DVec3, v: DVec3, rho: [f64; 3]) -> Surface {
@@ -151,5 +151,5 @@ pub fn render_room(
             samples: 1,
         },
     };
-    render(&job, &ProgressBar::hidden())
+    render(&job, &scanlux_render::progress::Quiet)
 }

@@ -1,0 +1,203 @@
+//! `scanlux bench`: time against error (exact as the reference, Gouraud at a
+//! ladder of tolerances) and `--scaling`, printed as tables.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use clap::Args;
+use scanlux_render::bench::{self, ScalingRow};
+use scanlux_render::input::SceneInput;
+use scanlux_render::settings::Shading;
+use scanlux_render::shading::LightField;
+
+use crate::args::{load_scene, override_size, set_threads};
+use crate::outputs::check_png_path;
+
+#[derive(Args)]
+pub(crate) struct BenchArgs {
+    /// Scene file (TOML).
+    pub(crate) scene: PathBuf,
+    /// Gouraud tolerances to measure, comma-separated.
+    #[arg(long, default_value = "0.05,0.01,0.002", value_name = "T1,T2,...")]
+    pub(crate) tolerances: String,
+    /// Also draw error against time (log-log) as a PNG.
+    #[arg(long, value_name = "OUT.png")]
+    pub(crate) plot: Option<PathBuf>,
+    /// Image width in pixels (default: the scene camera's).
+    #[arg(long)]
+    pub(crate) width: Option<u32>,
+    /// Image height in pixels (default: the scene camera's).
+    #[arg(long)]
+    pub(crate) height: Option<u32>,
+    /// Renders per mode; the table shows the median time.
+    #[arg(long, default_value_t = 3)]
+    pub(crate) repeat: u32,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub(crate) threads: Option<usize>,
+    /// Also print the scaling table: time against pixels (4 image sizes) and
+    /// against polygon count (every face split ×1, ×4, ×16, ×64), exact and
+    /// gouraud at the scene's tolerance.
+    #[arg(long)]
+    pub(crate) scaling: bool,
+}
+
+pub(crate) fn parse_tolerances(s: &str) -> Result<Vec<f64>> {
+    let t: Result<Vec<f64>, _> = s.split(',').map(|t| t.trim().parse::<f64>()).collect();
+    match t {
+        Ok(t) if !t.is_empty() && t.iter().all(|x| *x > 0.0 && x.is_finite()) => Ok(t),
+        _ => anyhow::bail!("--tolerances {s:?}: write relative tolerances > 0, e.g. `0.05,0.01`"),
+    }
+}
+
+pub(crate) fn run(args: BenchArgs) -> Result<ExitCode> {
+    set_threads(args.threads)?;
+    let tolerances = parse_tolerances(&args.tolerances)?;
+    if args.repeat == 0 {
+        anyhow::bail!("--repeat must be at least 1");
+    }
+    if let Some(p) = &args.plot {
+        check_png_path(p, "--plot")?;
+    }
+    let mut scene = load_scene(&args.scene)?;
+    override_size(&mut scene, args.width, args.height)?;
+    let t0 = std::time::Instant::now();
+    let occluders = scanlux_render::occluders(&scene);
+    let lights = bench::plan_lights(&scene, &occluders);
+    let t_plan = t0.elapsed().as_secs_f64();
+    let cores = std::thread::available_parallelism().map_or(1, usize::from);
+    println!(
+        "scene {}: {}x{}, {} faces, {} lights; median of {} renders per mode; shadow plan {:.3} s (not included)",
+        args.scene.display(),
+        scene.view.width,
+        scene.view.height,
+        scene.surfaces.len(),
+        scene.lights.len(),
+        args.repeat,
+        t_plan
+    );
+    println!(
+        "machine: {} {}, {cores} cores available, --threads {}",
+        std::env::consts::ARCH,
+        std::env::consts::OS,
+        args.threads.map_or_else(
+            || format!("default ({})", rayon::current_num_threads()),
+            |n| n.to_string()
+        )
+    );
+    let rows = bench::ladder(&scene, &lights, &tolerances, args.repeat);
+    let t_exact = rows[0].time_s;
+    println!(
+        "{:<16} {:>9} {:>9} {:>12} {:>10} {:>10} {:>8} {:>10}",
+        "mode", "time_s", "vertices", "evaluations", "max_rel", "rms_rel", "speed", "worst_at"
+    );
+    let mut points = Vec::new();
+    for row in &rows {
+        let (Some(tol), Some(err)) = (row.tolerance, &row.error) else {
+            println!(
+                "{:<16} {:>9.3} {:>9} {:>12} {:>10} {:>10} {:>7.2}x {:>10}",
+                "exact", row.time_s, "-", row.evaluations, "reference", "reference", 1.0, "-"
+            );
+            continue;
+        };
+        let label = format!("gouraud {tol}");
+        let worst_at = err
+            .worst_pixel
+            .map_or_else(|| "-".to_owned(), |(x, y)| format!("{x},{y}"));
+        println!(
+            "{:<16} {:>9.3} {:>9} {:>12} {:>10.2e} {:>10.2e} {:>7.2}x {:>10}",
+            label,
+            row.time_s,
+            row.vertices.unwrap_or(0),
+            row.evaluations,
+            err.max_rel,
+            err.rms_rel,
+            t_exact / row.time_s,
+            worst_at
+        );
+        points.push(scanlux_plot::ErrorPoint {
+            label: format!("tol {tol}"),
+            seconds: row.time_s,
+            max_rel_error: err.max_rel,
+            rms_rel_error: err.rms_rel,
+        });
+    }
+    println!(
+        "errors: |E - E_exact| / max(E_exact, floor) on pixels whose 3x3 neighbourhood shows one face; direct light only; worst_at = pixel (column,row) of max_rel"
+    );
+    if let Some(p) = &args.plot {
+        let opts = scanlux_plot::ErrorPlotOptions {
+            reference_seconds: Some(t_exact),
+            ..Default::default()
+        };
+        scanlux_plot::write_error_time_png(p, &points, &opts)
+            .with_context(|| format!("writing {}", p.display()))?;
+    }
+    if args.scaling {
+        let rows = bench::scaling_rows(&scene, &lights, t_plan, args.repeat);
+        print_scaling(&scene, &rows, args.repeat);
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Prints the `--scaling` table of [`bench::scaling_rows`].
+pub(crate) fn print_scaling(scene: &SceneInput, rows: &[ScalingRow], repeat: u32) {
+    let tolerance = scene.tolerance;
+    println!();
+    println!(
+        "scaling: median of {repeat} renders per row, repeats round-robin over the rows; gouraud at the scene's tolerance {tolerance}; direct light only; plan_s = shadow plan of that scene, not in time_s; ratio = time_s / the first row of its sweep and mode"
+    );
+    println!(
+        "  pixels: the camera's aspect at 1/4, 1/2, 1, 2 x {}x{} ({} faces); faces: every face split into 4^k coplanar pieces (split x1, x4, x16, x64) at {}x{}",
+        scene.view.width,
+        scene.view.height,
+        scene.surfaces.len(),
+        scene.view.width,
+        scene.view.height
+    );
+    println!(
+        "{:<7} {:<8} {:>9} {:>6} {:>8} {:>7} {:>8} {:>9} {:>12} {:>9} {:>9} {:>7}",
+        "sweep",
+        "mode",
+        "size",
+        "split",
+        "pixels",
+        "faces",
+        "plan_s",
+        "time_s",
+        "evaluations",
+        "vertices",
+        "us_per_px",
+        "ratio"
+    );
+    let mut first: Option<(&str, Shading, f64)> = None;
+    for r in rows {
+        let t_first = match first {
+            Some((sweep, shading, t)) if sweep == r.sweep && shading == r.shading => t,
+            _ => {
+                first = Some((r.sweep, r.shading, r.time_s));
+                r.time_s
+            }
+        };
+        let pixels = u64::from(r.width) * u64::from(r.height);
+        println!(
+            "{:<7} {:<8} {:>9} {:>6} {:>8} {:>7} {:>8.5} {:>9.5} {:>12} {:>9} {:>9.3} {:>6.2}x",
+            r.sweep,
+            match r.shading {
+                Shading::Exact => "exact",
+                Shading::Gouraud => "gouraud",
+            },
+            format!("{}x{}", r.width, r.height),
+            format!("x{}", r.split),
+            pixels,
+            r.faces,
+            r.plan_s,
+            r.time_s,
+            r.evaluations,
+            r.vertices.map_or_else(|| "-".to_owned(), |v| v.to_string()),
+            r.time_s * 1e6 / pixels as f64,
+            r.time_s / t_first
+        );
+    }
+}

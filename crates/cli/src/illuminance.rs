@@ -1,0 +1,131 @@
+//! `scanlux illuminance`: exact lux at probe points or on a grid.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Result;
+use clap::Args;
+use scanlux_render::probes::{Grid, evaluate, read_probes, summarize, write_csv};
+use scanlux_render::shading::LightField;
+use scanlux_render::shadows::ShadowedLights;
+
+use crate::args::{load_scene, parse_vec3, set_threads};
+
+#[derive(Args)]
+pub(crate) struct IlluminanceArgs {
+    /// Scene file (TOML).
+    pub(crate) scene: PathBuf,
+    /// Probe CSV with the header `x,y,z,nx,ny,nz`.
+    #[arg(long, value_name = "PROBES.csv", conflicts_with = "grid")]
+    pub(crate) points: Option<PathBuf>,
+    /// Probe a rectangular grid instead (see --origin, --edge-u, --edge-v, --counts/--spacing).
+    #[arg(long, requires_all = ["origin", "edge_u", "edge_v"])]
+    pub(crate) grid: bool,
+    /// Grid corner `X,Y,Z` (metres).
+    #[arg(long, value_name = "X,Y,Z")]
+    pub(crate) origin: Option<String>,
+    /// First grid edge vector `X,Y,Z` (metres).
+    #[arg(long, value_name = "X,Y,Z")]
+    pub(crate) edge_u: Option<String>,
+    /// Second grid edge vector `X,Y,Z` (metres).
+    #[arg(long, value_name = "X,Y,Z")]
+    pub(crate) edge_v: Option<String>,
+    /// Grid cells along each edge `NU,NV`.
+    #[arg(long, value_name = "NU,NV")]
+    pub(crate) counts: Option<String>,
+    /// Grid spacing in metres (instead of --counts).
+    #[arg(long, value_name = "METRES")]
+    pub(crate) spacing: Option<f64>,
+    /// Probe normal `X,Y,Z` (default: edge-u × edge-v).
+    #[arg(long, value_name = "X,Y,Z")]
+    pub(crate) normal: Option<String>,
+    /// Add one column per light (`light0`, `light1`, … in definition order).
+    #[arg(long)]
+    pub(crate) per_light: bool,
+    /// Ignore occlusion.
+    #[arg(long)]
+    pub(crate) no_shadows: bool,
+    /// With --grid: print only the summary, as JSON.
+    #[arg(long)]
+    pub(crate) json: bool,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub(crate) threads: Option<usize>,
+}
+
+pub(crate) fn run(args: IlluminanceArgs) -> Result<ExitCode> {
+    set_threads(args.threads)?;
+    let (probes, grid) = if args.grid {
+        let counts = match &args.counts {
+            Some(c) => {
+                let v: Vec<u32> = c
+                    .split(',')
+                    .map(|t| t.trim().parse::<u32>())
+                    .collect::<Result<_, _>>()
+                    .map_err(|_| anyhow::anyhow!("--counts {c:?}: write `NU,NV`"))?;
+                if v.len() != 2 {
+                    anyhow::bail!("--counts {c:?}: write `NU,NV`");
+                }
+                Some((v[0], v[1]))
+            }
+            None => None,
+        };
+        let normal = args
+            .normal
+            .as_deref()
+            .map(|s| parse_vec3(s, "--normal"))
+            .transpose()?;
+        let grid = Grid::new(
+            parse_vec3(args.origin.as_deref().unwrap_or_default(), "--origin")?,
+            parse_vec3(args.edge_u.as_deref().unwrap_or_default(), "--edge-u")?,
+            parse_vec3(args.edge_v.as_deref().unwrap_or_default(), "--edge-v")?,
+            counts,
+            args.spacing,
+            normal,
+        )?;
+        (grid.probes(), true)
+    } else {
+        let Some(path) = &args.points else {
+            anyhow::bail!("give --points PROBES.csv or --grid");
+        };
+        (read_probes(path)?, false)
+    };
+    let scene = load_scene(&args.scene)?;
+    let occluders = (!args.no_shadows).then(|| scanlux_render::occluders(&scene));
+    let shadowed = occluders
+        .as_ref()
+        .map(|o| ShadowedLights::unplanned(&scene.lights, o));
+    let lights: &dyn LightField = match &shadowed {
+        Some(s) => s,
+        None => &scene.lights,
+    };
+    let values = evaluate(&probes, |pr| {
+        (0..lights.len())
+            .map(|l| lights.illuminance(l, pr.p, pr.n, None))
+            .collect()
+    });
+    let stdout = std::io::stdout();
+    let mut out = std::io::BufWriter::new(stdout.lock());
+    use std::io::Write;
+    if grid {
+        let lux: Vec<f64> = values
+            .iter()
+            .map(|v| scanlux_render::probes::total(v))
+            .collect();
+        let s = summarize(&lux);
+        if args.json {
+            writeln!(out, "{}", serde_json::to_string_pretty(&s)?)?;
+        } else {
+            write_csv(&mut out, &probes, &values, args.per_light)?;
+            writeln!(
+                out,
+                "# points={} Emin={} Eavg={} Emax={} U0={}",
+                s.points, s.e_min, s.e_avg, s.e_max, s.u0
+            )?;
+        }
+    } else {
+        write_csv(&mut out, &probes, &values, args.per_light)?;
+    }
+    out.flush()?;
+    Ok(ExitCode::SUCCESS)
+}

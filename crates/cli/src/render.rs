@@ -1,0 +1,319 @@
+//! `scanlux render`: a scene to images, or to a tile for `assemble`.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Result;
+use clap::Args;
+use scanlux_geom::DVec3;
+use scanlux_render::pipeline::{Job, render_window};
+use scanlux_render::settings::Exposure;
+use scanlux_render::settings::{Settings, Shading};
+use scanlux_render::shading::{LightField, normal_toward};
+use scanlux_render::shadows::ShadowedLights;
+use scanlux_render::tile::{Tile, TileCamera, TileSettings};
+use scanlux_render::window::{PixelBounds, TileIndex};
+
+use crate::args::{ProgressArg, ShadingArg, override_size, parse_exposure, set_threads};
+use crate::outputs::{
+    ExtraOutputs, check_image_outputs, check_output_dir, check_tile_path, failed, write_outputs,
+};
+use crate::progress::Reporter;
+
+#[derive(Args)]
+pub(crate) struct RenderArgs {
+    /// Scene file (TOML).
+    pub(crate) scene: PathBuf,
+    /// Output PNG (8-bit sRGB).
+    #[arg(short, long, value_name = "OUT.png")]
+    pub(crate) output: PathBuf,
+    /// Shading mode (default: the scene's).
+    #[arg(long)]
+    pub(crate) shading: Option<ShadingArg>,
+    /// Relative illuminance error Gouraud refinement aims for (default: the scene's).
+    #[arg(long)]
+    pub(crate) tolerance: Option<f64>,
+    /// `auto`, or the luminance in cd/m² that maps to white (default: the scene's).
+    #[arg(long)]
+    pub(crate) exposure: Option<String>,
+    /// Ambient illuminance in lux added everywhere (default: the scene's).
+    #[arg(long)]
+    pub(crate) ambient: Option<f64>,
+    /// Image width in pixels (default: the scene camera's).
+    #[arg(long)]
+    pub(crate) width: Option<u32>,
+    /// Image height in pixels (default: the scene camera's).
+    #[arg(long)]
+    pub(crate) height: Option<u32>,
+    /// Anti-aliasing: N×N samples per pixel, box filter (1 = off).
+    #[arg(long, default_value_t = 1)]
+    pub(crate) samples: u32,
+    #[command(flatten)]
+    pub(crate) extra: ExtraOutputs,
+    /// Ignore occlusion (no shadows).
+    #[arg(long)]
+    pub(crate) no_shadows: bool,
+    /// Print what the render did (faces, vertices, evaluations, times) to stderr.
+    #[arg(long)]
+    pub(crate) stats: bool,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub(crate) threads: Option<usize>,
+    /// Render only band I (from 0) of N horizontal bands of rows into a tile
+    /// file (-o NAME.tile); join the tiles with `scanlux assemble`.
+    #[arg(long, value_name = "I/N", conflicts_with_all = ["tiles", "pixel_bounds"])]
+    pub(crate) tile: Option<String>,
+    /// Render one of N bands, its index taken from --tile-index-from-env.
+    #[arg(
+        long,
+        value_name = "N",
+        requires = "tile_index_from_env",
+        conflicts_with = "pixel_bounds"
+    )]
+    pub(crate) tiles: Option<u32>,
+    /// The environment variable holding the tile index, e.g.
+    /// SLURM_ARRAY_TASK_ID or JOB_COMPLETION_INDEX (needs --tiles N).
+    #[arg(long, value_name = "VAR", requires = "tiles")]
+    pub(crate) tile_index_from_env: Option<String>,
+    /// The variable's value for tile 0 (1 for a Slurm `--array=1-N`).
+    #[arg(
+        long,
+        value_name = "B",
+        default_value_t = 0,
+        requires = "tile_index_from_env"
+    )]
+    pub(crate) tile_index_base: u32,
+    /// Render only output pixels x0 <= x < x1, y0 <= y < y1 into a tile file.
+    #[arg(long, value_name = "x0,x1,y0,y1")]
+    pub(crate) pixel_bounds: Option<String>,
+    /// Progress display.
+    #[arg(long, value_enum, default_value = "bar")]
+    pub(crate) progress: ProgressArg,
+}
+
+/// The tile `--tiles N --tile-index-from-env VAR` asks for.
+pub(crate) fn index_from_env(var: &str, base: u32, count: u32, height: u32) -> Result<TileIndex> {
+    let value = match std::env::var(var) {
+        Ok(v) => v,
+        Err(std::env::VarError::NotPresent) => anyhow::bail!(
+            "--tile-index-from-env {var}: the variable {var} is not set (Slurm array jobs set SLURM_ARRAY_TASK_ID, Kubernetes Indexed Jobs JOB_COMPLETION_INDEX)"
+        ),
+        Err(std::env::VarError::NotUnicode(v)) => {
+            anyhow::bail!("--tile-index-from-env {var}: {var}={v:?} is not a whole number")
+        }
+    };
+    let Ok(n) = value.trim().parse::<u64>() else {
+        anyhow::bail!("--tile-index-from-env {var}: {var}={value:?} is not a whole number");
+    };
+    let last = u64::from(base) + u64::from(count) - 1;
+    if n < u64::from(base) || n > last {
+        anyhow::bail!(
+            "--tile-index-from-env {var}: {var}={n} is outside {base}..={last}, the indices of --tiles {count} with --tile-index-base {base}"
+        );
+    }
+    TileIndex::new((n - u64::from(base)) as u32, count, height)
+        .map_err(|m| anyhow::anyhow!("--tiles {count}: {m}"))
+}
+
+/// The pixels a tiled render covers (and its band), or `None` for a whole render.
+pub(crate) fn tile_window(
+    args: &RenderArgs,
+    width: u32,
+    height: u32,
+) -> Result<Option<(PixelBounds, Option<TileIndex>)>> {
+    let tile = if let Some(s) = &args.tile {
+        Some(TileIndex::parse(s, height)?)
+    } else if let (Some(n), Some(var)) = (args.tiles, &args.tile_index_from_env) {
+        Some(index_from_env(var, args.tile_index_base, n, height)?)
+    } else {
+        None
+    };
+    if let Some(t) = tile {
+        return Ok(Some((PixelBounds::band(t, width, height), Some(t))));
+    }
+    match &args.pixel_bounds {
+        Some(s) => Ok(Some((PixelBounds::parse(s, width, height)?, None))),
+        None => Ok(None),
+    }
+}
+
+pub(crate) fn run(args: RenderArgs) -> Result<ExitCode> {
+    set_threads(args.threads)?;
+    // Check every option before the (possibly long) render.
+    let tiled = args.tile.is_some() || args.tiles.is_some() || args.pixel_bounds.is_some();
+    if tiled {
+        check_tile_path(&args.output)?;
+        check_output_dir(&args.output, "-o")?;
+        if args.extra.hdr.is_some() || args.extra.false_color.is_some() {
+            anyhow::bail!(
+                "--hdr and --false-color are written by `scanlux assemble` from the tiles, not by a tile render"
+            );
+        }
+    } else {
+        check_image_outputs(
+            &args.output,
+            args.extra.hdr.as_deref(),
+            args.extra.false_color.as_deref(),
+        )?;
+    }
+    if args.samples == 0 || args.samples > 16 {
+        anyhow::bail!("--samples must be between 1 and 16, not {}", args.samples);
+    }
+    let levels_arg = args.extra.false_color_levels()?;
+    let reporter = Reporter::new(
+        args.progress,
+        "{spinner} {msg} {bar:30} {pos}/{len} rows [{elapsed}]",
+    );
+    reporter.stage("loading");
+    let (mut scene, files) = scanlux_render::load_scene_and_files(&args.scene)?;
+    for w in &scene.warnings {
+        eprintln!("warning: {w}");
+    }
+    let exposure = match &args.exposure {
+        Some(s) => parse_exposure(s)?,
+        None => scene.exposure,
+    };
+    let tolerance = args.tolerance.unwrap_or(scene.tolerance);
+    if !(tolerance > 0.0 && tolerance < 1.0) {
+        anyhow::bail!("--tolerance must be in (0, 1), not {tolerance}");
+    }
+    let ambient = args.ambient.unwrap_or(scene.ambient);
+    if !(ambient >= 0.0 && ambient.is_finite()) {
+        anyhow::bail!("--ambient must be a finite number >= 0, not {ambient}");
+    }
+    override_size(&mut scene, args.width, args.height)?;
+    let (width, height) = (scene.view.width, scene.view.height);
+    let window = tile_window(&args, width, height)?;
+    let shading = match args.shading {
+        Some(ShadingArg::Gouraud) => Shading::Gouraud,
+        Some(ShadingArg::Exact) => Shading::Exact,
+        None => scene.shading,
+    };
+    let settings = Settings {
+        shading,
+        tolerance,
+        ambient,
+        samples: args.samples,
+    };
+    let scene_hash = match window {
+        Some(_) => Some(scanlux_render::tile::scene_sha256(&files, &scene)?),
+        None => None,
+    };
+    reporter.stage("shadows");
+    let t0 = std::time::Instant::now();
+    let occluders = (!args.no_shadows).then(|| scanlux_render::occluders(&scene));
+    let normals: Vec<DVec3> = scene
+        .surfaces
+        .iter()
+        .map(|s| normal_toward(s, scene.view.eye))
+        .collect();
+    let shadowed = occluders
+        .as_ref()
+        .map(|o| ShadowedLights::planned(&scene.lights, o, &normals));
+    let lights: &dyn LightField = match &shadowed {
+        Some(s) => s,
+        None => &scene.lights,
+    };
+    let t_plan = t0.elapsed();
+    let job = Job {
+        surfaces: &scene.surfaces,
+        emitters: &scene.emitters,
+        lights,
+        view: scene.view,
+        settings,
+    };
+    let bounds = window.map_or(PixelBounds::full(width, height), |(b, _)| b);
+    let (frame, stats) = render_window(&job, bounds, reporter.sink());
+    let t_render = t0.elapsed();
+
+    reporter.stage("writing");
+    let n_surf = scene.surfaces.len() as u32;
+    let white = match (window, scene_hash) {
+        (Some((bounds, index)), Some(hash)) => {
+            let v = scene.view;
+            let tile_settings = TileSettings {
+                scanlux: env!("CARGO_PKG_VERSION").into(),
+                shading,
+                tolerance,
+                ambient,
+                samples: args.samples,
+                exposure: match exposure {
+                    Exposure::Auto => None,
+                    Exposure::Luminance(w) => Some(w),
+                },
+                width,
+                height,
+                no_shadows: args.no_shadows,
+                camera: TileCamera {
+                    eye: v.eye.to_array(),
+                    forward: v.forward.to_array(),
+                    right: v.right.to_array(),
+                    up: v.up.to_array(),
+                    tan_half_fov: v.tan_half_fov,
+                },
+            };
+            Tile::new(bounds, index, n_surf, hash, tile_settings, frame)
+                .write(&args.output)
+                .map_err(failed)?;
+            None
+        }
+        _ => Some(write_outputs(
+            &frame,
+            exposure,
+            n_surf,
+            &args.output,
+            args.extra.hdr.as_deref(),
+            args.extra.false_color_out(levels_arg),
+        )?),
+    };
+    reporter.finish();
+    if args.stats {
+        eprintln!(
+            "render      {:.3} s total ({:?} shading, tolerance {tolerance})",
+            t_render.as_secs_f64(),
+            shading
+        );
+        if let Some((b, index)) = window {
+            match index {
+                Some(i) => eprintln!("tile        {i}: pixels {b} (x0,x1,y0,y1)"),
+                None => eprintln!("tile        pixels {b} (x0,x1,y0,y1)"),
+            }
+        }
+        eprintln!("faces       {}", stats.faces);
+        if let Some(s) = &stats.subdivision {
+            eprintln!(
+                "subdivided  {} triangles, {} vertices, {} re-fanned for T-junctions",
+                s.triangles, s.vertices, s.conformed
+            );
+            eprintln!(
+                "exact tris  {} ({} may hold a shadow boundary, of {} tested)",
+                s.unresolved, s.shadowed_leaves, s.shadow_tests
+            );
+            eprintln!("error floor {} lux", stats.error_floor_lux);
+        }
+        eprintln!("evaluations {} (points x lights)", stats.evaluations);
+        eprintln!(
+            "raster      {} polygons, {} dropped, {} span pixels; {} pixels covered",
+            stats.raster_polygons, stats.raster_dropped, stats.raster_pixels, stats.covered_pixels
+        );
+        eprintln!(
+            "time        subdivide {:.3} s, raster {:.3} s, shade {:.3} s",
+            stats.time_subdivide_s, stats.time_raster_s, stats.time_shade_s
+        );
+        match white {
+            Some(white) => eprintln!("exposure    white = {white} cd/m²"),
+            None => eprintln!("exposure    decided by `scanlux assemble`"),
+        }
+        match shadowed.as_ref().and_then(ShadowedLights::stats) {
+            Some(p) => {
+                eprintln!(
+                    "shadows     planned in {:.3} s, over all lights:",
+                    t_plan.as_secs_f64()
+                );
+                eprintln!("{p}");
+            }
+            None => eprintln!("shadows     off"),
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}

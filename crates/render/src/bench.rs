@@ -1,0 +1,264 @@
+//! The measuring behind `scanlux bench`: timed renders (median of repeats),
+//! the Gouraud tolerance ladder against exact shading, and the scaling
+//! sweeps (pixels and polygon count). Returns rows; the command line prints
+//! them. Every render here is direct light only (ambient 0), so errors are
+//! those of the illuminance the lights give, not diluted by a constant.
+
+use scanlux_geom::DVec3;
+
+use crate::frame::Frame;
+use crate::input::SceneInput;
+use crate::pipeline::{Job, RenderStats, render};
+use crate::progress::Quiet;
+use crate::report::{ErrorSummary, relative_error};
+use crate::scaling::{Split, split_surfaces};
+use crate::settings::{Settings, Shading};
+use crate::shading::normal_toward;
+use crate::shadows::ShadowedLights;
+
+/// Median of a non-empty list of times.
+pub fn median(mut t: Vec<f64>) -> f64 {
+    t.sort_by(f64::total_cmp);
+    let n = t.len();
+    if n % 2 == 1 {
+        t[n / 2]
+    } else {
+        0.5 * (t[n / 2 - 1] + t[n / 2])
+    }
+}
+
+/// Render settings of every bench run. Direct light only (ambient 0): the
+/// error is that of the illuminance the lights give, not diluted by a
+/// constant.
+pub fn bench_settings(shading: Shading, tolerance: f64) -> Settings {
+    Settings {
+        shading,
+        tolerance,
+        ambient: 0.0,
+        samples: 1,
+    }
+}
+
+/// Renders `job` `repeat` times: the median time in seconds, and the last
+/// render's frame and stats.
+pub fn timed_render(job: &Job, repeat: u32) -> (f64, Frame, RenderStats) {
+    let mut times = Vec::new();
+    let mut last = None;
+    for _ in 0..repeat {
+        let t = std::time::Instant::now();
+        let out = render(job, &Quiet);
+        times.push(t.elapsed().as_secs_f64());
+        last = Some(out);
+    }
+    let (frame, stats) = last.expect("repeat >= 1");
+    (median(times), frame, stats)
+}
+
+/// One mode of the tolerance ladder: exact (the reference) or Gouraud at a
+/// tolerance, with its median time and its error against exact.
+#[derive(Debug, Clone)]
+pub struct LadderRow {
+    /// Gouraud tolerance, or `None` for the exact reference.
+    pub tolerance: Option<f64>,
+    /// Median render time, seconds.
+    pub time_s: f64,
+    /// Subdivision vertices (Gouraud only).
+    pub vertices: Option<usize>,
+    /// Illuminance evaluations (points × lights).
+    pub evaluations: u64,
+    /// Error against the exact render (Gouraud only).
+    pub error: Option<ErrorSummary>,
+}
+
+/// Renders `scene` exactly (the first row, the reference) and with Gouraud
+/// at each of `tolerances`, each `repeat` times (`repeat` ≥ 1), with the
+/// planned `lights`.
+pub fn ladder(
+    scene: &SceneInput,
+    lights: &ShadowedLights,
+    tolerances: &[f64],
+    repeat: u32,
+) -> Vec<LadderRow> {
+    let run = |shading: Shading, tolerance: f64| {
+        let job = Job {
+            surfaces: &scene.surfaces,
+            emitters: &scene.emitters,
+            lights,
+            view: scene.view,
+            settings: bench_settings(shading, tolerance),
+        };
+        timed_render(&job, repeat)
+    };
+    let (t_exact, exact, xs) = run(Shading::Exact, 0.01);
+    let mut rows = vec![LadderRow {
+        tolerance: None,
+        time_s: t_exact,
+        vertices: None,
+        evaluations: xs.evaluations,
+        error: None,
+    }];
+    for &tol in tolerances {
+        let (t, g, st) = run(Shading::Gouraud, tol);
+        rows.push(LadderRow {
+            tolerance: Some(tol),
+            time_s: t,
+            vertices: Some(st.subdivision.map_or(0, |s| s.vertices)),
+            evaluations: st.evaluations,
+            error: Some(relative_error(&exact, &g, st.error_floor_lux)),
+        });
+    }
+    rows
+}
+
+/// Plans the shadows of `scene`'s lights for the frame's camera: the
+/// occluders must outlive the plans.
+pub fn plan_lights<'a>(
+    scene: &'a SceneInput,
+    occluders: &'a scanlux_visibility::Occluders,
+) -> ShadowedLights<'a> {
+    let normals: Vec<DVec3> = scene
+        .surfaces
+        .iter()
+        .map(|s| normal_toward(s, scene.view.eye))
+        .collect();
+    ShadowedLights::planned(&scene.lights, occluders, &normals)
+}
+
+/// Image sizes of the pixel sweep, as fractions (numerator, denominator) of
+/// the bench's image size, both sides scaled (the camera's aspect kept):
+/// ×4 pixels per step.
+pub const SCALING_SIZES: [(u32, u32); 4] = [(1, 4), (1, 2), (1, 1), (2, 1)];
+
+/// Split levels of the polygon-count sweep: every face split into 4^k
+/// pieces (×1, ×4, ×16, ×64 for triangles and quadrilaterals).
+pub const SCALING_LEVELS: std::ops::RangeInclusive<u32> = 0..=3;
+
+/// One row of the scaling table.
+#[derive(Debug, Clone)]
+pub struct ScalingRow {
+    /// `pixels` or `faces`.
+    pub sweep: &'static str,
+    /// Shading mode.
+    pub shading: Shading,
+    /// Image width, pixels.
+    pub width: u32,
+    /// Image height, pixels.
+    pub height: u32,
+    /// Pieces per input face.
+    pub split: u32,
+    /// Faces rendered.
+    pub faces: usize,
+    /// Shadow-plan time of that scene, seconds (not in `time_s`).
+    pub plan_s: f64,
+    /// Median render time, seconds.
+    pub time_s: f64,
+    /// Illuminance evaluations (points × lights).
+    pub evaluations: u64,
+    /// Subdivision vertices (Gouraud only).
+    pub vertices: Option<usize>,
+}
+
+/// `bench --scaling`: rows of time against pixels at the scene's polygon count, and
+/// against polygon count at the bench's image size, each for exact and for
+/// gouraud at the scene's tolerance; `lights` are the unsplit scene's
+/// planned lights (planned in `t_plan` s). The repeats run round-robin over
+/// all rows (every row once, then again), so a slow spell of a shared
+/// machine slows every row alike instead of a few.
+pub fn scaling_rows(
+    scene: &SceneInput,
+    lights: &ShadowedLights,
+    t_plan: f64,
+    repeat: u32,
+) -> Vec<ScalingRow> {
+    let tolerance = scene.tolerance;
+    let modes = [Shading::Exact, Shading::Gouraud];
+    // The split scenes, their occluders, and the shadow plans (timed).
+    let splits: Vec<(u32, Split)> = SCALING_LEVELS
+        .map(|level| {
+            let split = split_surfaces(&scene.surfaces, level);
+            (4u32.pow(level), split)
+        })
+        .collect();
+    let occluders: Vec<(scanlux_visibility::Occluders, f64)> = splits
+        .iter()
+        .map(|(_, split)| {
+            let t0 = std::time::Instant::now();
+            let o = scanlux_visibility::Occluders::new(
+                split.surfaces.iter().map(|s| s.vertices.clone()).collect(),
+            );
+            (o, t0.elapsed().as_secs_f64())
+        })
+        .collect();
+    let planned: Vec<(ShadowedLights, f64)> = splits
+        .iter()
+        .zip(&occluders)
+        .map(|((_, split), (o, t_occluders))| {
+            let t0 = std::time::Instant::now();
+            let normals: Vec<DVec3> = split
+                .surfaces
+                .iter()
+                .map(|s| normal_toward(s, scene.view.eye))
+                .collect();
+            let l = ShadowedLights::planned(&scene.lights, o, &normals);
+            (l, t_occluders + t0.elapsed().as_secs_f64())
+        })
+        .collect();
+    // Every row's job: (sweep, split factor, plan time, job).
+    let mut jobs: Vec<(&'static str, u32, f64, Job)> = Vec::new();
+    for shading in modes {
+        for (num, den) in SCALING_SIZES {
+            let mut view = scene.view;
+            view.width = (scene.view.width * num).div_ceil(den).max(1);
+            view.height = (scene.view.height * num).div_ceil(den).max(1);
+            let job = Job {
+                surfaces: &scene.surfaces,
+                emitters: &scene.emitters,
+                lights,
+                view,
+                settings: bench_settings(shading, tolerance),
+            };
+            jobs.push(("pixels", 1, t_plan, job));
+        }
+    }
+    for shading in modes {
+        for ((factor, split), (split_lights, plan_s)) in splits.iter().zip(&planned) {
+            let job = Job {
+                surfaces: &split.surfaces,
+                emitters: &scene.emitters,
+                lights: split_lights,
+                view: scene.view,
+                settings: bench_settings(shading, tolerance),
+            };
+            jobs.push(("faces", *factor, *plan_s, job));
+        }
+    }
+    let mut times: Vec<Vec<f64>> = vec![Vec::new(); jobs.len()];
+    let mut stats = vec![None; jobs.len()];
+    for _ in 0..repeat {
+        for (k, (_, _, _, job)) in jobs.iter().enumerate() {
+            let t = std::time::Instant::now();
+            let (_, st) = render(job, &Quiet);
+            times[k].push(t.elapsed().as_secs_f64());
+            stats[k] = Some(st);
+        }
+    }
+    jobs.iter()
+        .zip(times)
+        .zip(stats)
+        .map(|(((sweep, split, plan_s, job), t), st)| {
+            let st = st.expect("repeat >= 1");
+            ScalingRow {
+                sweep,
+                shading: job.settings.shading,
+                width: job.view.width,
+                height: job.view.height,
+                split: *split,
+                faces: st.faces,
+                plan_s: *plan_s,
+                time_s: median(t),
+                evaluations: st.evaluations,
+                vertices: st.subdivision.map(|s| s.vertices),
+            }
+        })
+        .collect()
+}

@@ -1,0 +1,68 @@
+//! The measuring behind `scanlux bench`, without the binary: the tolerance
+//! ladder's rows and their errors, and the scaling sweeps' sizes.
+
+use std::path::Path;
+
+use scanlux_render::bench::{SCALING_LEVELS, SCALING_SIZES, ladder, plan_lights, scaling_rows};
+use scanlux_render::settings::Shading;
+
+const FIG: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../assets/fig7_6/scene.toml"
+);
+
+fn small_fig() -> scanlux_render::input::SceneInput {
+    let mut scene = scanlux_render::load_scene(Path::new(FIG)).unwrap();
+    scene.view.width = 64;
+    scene.view.height = 48;
+    scene
+}
+
+#[test]
+fn ladder_has_the_exact_reference_first_and_gouraud_within_each_tolerance() {
+    let scene = small_fig();
+    let occluders = scanlux_render::occluders(&scene);
+    let lights = plan_lights(&scene, &occluders);
+    let tolerances = [0.05, 0.01];
+    let rows = ladder(&scene, &lights, &tolerances, 1);
+    assert_eq!(rows.len(), 3);
+    assert!(rows[0].tolerance.is_none() && rows[0].error.is_none());
+    assert_eq!(
+        rows[0].evaluations,
+        64 * 48 * 4,
+        "exact: every pixel x 4 lights"
+    );
+    for (row, tol) in rows[1..].iter().zip(tolerances) {
+        assert_eq!(row.tolerance, Some(tol));
+        let err = row.error.as_ref().unwrap();
+        assert!(
+            err.max_rel <= tol,
+            "tolerance {tol}: max error {}",
+            err.max_rel
+        );
+        assert!(row.vertices.unwrap() > 0 && row.time_s > 0.0);
+    }
+}
+
+#[test]
+fn scaling_rows_grow_pixels_and_faces_by_four_per_step() {
+    let scene = small_fig();
+    let occluders = scanlux_render::occluders(&scene);
+    let lights = plan_lights(&scene, &occluders);
+    let rows = scaling_rows(&scene, &lights, 0.0, 1);
+    let per_sweep = SCALING_SIZES.len() + SCALING_LEVELS.count();
+    assert_eq!(rows.len(), 2 * per_sweep, "two modes, two sweeps");
+    let pixels: Vec<u64> = rows
+        .iter()
+        .filter(|r| r.sweep == "pixels" && r.shading == Shading::Exact)
+        .map(|r| u64::from(r.width) * u64::from(r.height))
+        .collect();
+    assert_eq!(pixels, [16 * 12, 32 * 24, 64 * 48, 128 * 96]);
+    let faces: Vec<usize> = rows
+        .iter()
+        .filter(|r| r.sweep == "faces" && r.shading == Shading::Gouraud)
+        .map(|r| r.faces)
+        .collect();
+    assert_eq!(faces, [5, 20, 80, 320]);
+    assert!(rows.iter().all(|r| r.time_s > 0.0));
+}
