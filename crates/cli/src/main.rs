@@ -44,7 +44,7 @@ use crate::render::RenderArgs;
 /// Exit status for "the comparison found differences beyond the thresholds".
 pub(crate) const EXIT_DIFFERENT: u8 = 1;
 /// Exit status for bad input (scene, options, tiles; usage).
-const EXIT_ERROR: u8 = 2;
+pub(crate) const EXIT_ERROR: u8 = 2;
 /// Exit status for a failed render (writing an output failed; internal error).
 pub(crate) const EXIT_FAILED: u8 = 3;
 

@@ -63,7 +63,7 @@ pub(crate) fn check_png_path(path: &std::path::Path, option: &str) -> Result<()>
 }
 
 /// An error after the input was accepted: an output could not be written.
-/// `main` gives it [`EXIT_FAILED`] instead of [`EXIT_ERROR`].
+/// `main` gives it [`crate::EXIT_FAILED`] instead of [`crate::EXIT_ERROR`].
 #[derive(Debug, thiserror::Error)]
 #[error("render failed, output not written: {0}")]
 pub(crate) struct Failed(scanlux_render::RenderError);

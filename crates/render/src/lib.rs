@@ -36,7 +36,7 @@
 //!   hashes) for render farms; [`assemble`] joins them into the whole frame.
 //! - [`progress`]: where the pipeline reports progress ([`progress::Quiet`]
 //!   reports nothing).
-//! - [`bench`]: the measuring behind `scanlux bench`: timed renders, the
+//! - [`bench`](mod@bench): the measuring behind `scanlux bench`: timed renders, the
 //!   Gouraud tolerance ladder, the scaling sweeps.
 //!
 //! Determinism: all parallel work (rayon) is collected in a fixed order and

@@ -9,7 +9,7 @@
 //!   seen from above a downward-pointing luminaire** (IES type C, EULUMDAT),
 //!   C = 0 along the luminaire's length (the scene's `up`, the "C0 direction").
 //!   Seen along the axis (from the luminaire toward the lit floor) that turn is
-//!   clockwise; [`crate::light`] converts to photometry's frame accordingly.
+//!   clockwise; the light loader converts to photometry's frame accordingly.
 //! - A rotationally symmetric file has one plane, `c_deg == [0.0]`.
 //! - Type B files (IES) are relabelled so that the polar axis is the
 //!   luminaire's lateral axis: C = V (vertical angle) and γ = 90° − H; see
