@@ -1,9 +1,10 @@
 //! Options and parsing shared by several commands.
 
 use anyhow::{Context, Result};
-use clap::ValueEnum;
+use clap::{Args, ValueEnum};
 use scanlux_geom::DVec3;
 use scanlux_render::input::SceneInput;
+use scanlux_render::limits::{DEFAULT_MEMORY_BUDGET_BYTES, check_image_side};
 use scanlux_render::settings::Exposure;
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -20,22 +21,48 @@ pub(crate) enum ShadingArg {
     Exact,
 }
 
-/// Applies `--width`/`--height` over the scene's camera size; 0×0 is refused.
+/// Applies `--width`/`--height` over the scene's camera size; sides must
+/// lie in 1..=[`scanlux_render::limits::MAX_IMAGE_SIDE`], as in the scene file.
 pub(crate) fn override_size(
     scene: &mut SceneInput,
     width: Option<u32>,
     height: Option<u32>,
 ) -> Result<()> {
     if let Some(w) = width {
+        check_image_side("--width", w)?;
         scene.view.width = w;
     }
     if let Some(h) = height {
+        check_image_side("--height", h)?;
         scene.view.height = h;
     }
-    if scene.view.width == 0 || scene.view.height == 0 {
-        anyhow::bail!("the image size must be at least 1x1");
-    }
     Ok(())
+}
+
+/// `--memory-budget`: how much memory a command may plan to use.
+#[derive(Args, Clone, Copy)]
+pub(crate) struct MemoryBudget {
+    /// Memory the command may plan to use, GiB; requests whose estimate is
+    /// larger (image size × samples², grid points, tiles) are refused before
+    /// any work.
+    #[arg(long = "memory-budget", value_name = "GIB", default_value_t = DEFAULT_MEMORY_BUDGET_BYTES as f64 / GIB)]
+    gib: f64,
+}
+
+/// Bytes per GiB.
+const GIB: f64 = (1u64 << 30) as f64;
+
+impl MemoryBudget {
+    /// The budget in bytes.
+    pub(crate) fn bytes(&self) -> Result<u64> {
+        if !(self.gib > 0.0 && self.gib.is_finite()) {
+            anyhow::bail!(
+                "--memory-budget must be a number of GiB > 0, not {}",
+                self.gib
+            );
+        }
+        Ok((self.gib * GIB).min(u64::MAX as f64) as u64)
+    }
 }
 
 pub(crate) fn set_threads(threads: Option<usize>) -> Result<()> {

@@ -9,7 +9,8 @@ use scanlux_render::probes::{Grid, evaluate, read_probes, summarize, write_csv};
 use scanlux_render::shading::LightField;
 use scanlux_render::shadows::ShadowedLights;
 
-use crate::args::{load_scene, parse_vec3, set_threads};
+use crate::args::{MemoryBudget, load_scene, parse_vec3, set_threads};
+use scanlux_render::limits::{check_budget, probe_bytes};
 
 #[derive(Args)]
 pub(crate) struct IlluminanceArgs {
@@ -36,7 +37,8 @@ pub(crate) struct IlluminanceArgs {
     /// Grid spacing in metres (instead of --counts).
     #[arg(long, value_name = "METRES")]
     pub(crate) spacing: Option<f64>,
-    /// Probe normal `X,Y,Z` (default: edge-u × edge-v).
+    /// Probe normal `X,Y,Z` (default: up, +y, for a horizontal grid;
+    /// edge-u × edge-v otherwise).
     #[arg(long, value_name = "X,Y,Z")]
     pub(crate) normal: Option<String>,
     /// Add one column per light (`light0`, `light1`, … in definition order).
@@ -48,6 +50,8 @@ pub(crate) struct IlluminanceArgs {
     /// With --grid: print only the summary, as JSON.
     #[arg(long)]
     pub(crate) json: bool,
+    #[command(flatten)]
+    pub(crate) budget: MemoryBudget,
     /// Worker threads (default: all cores).
     #[arg(long)]
     pub(crate) threads: Option<usize>,
@@ -55,7 +59,7 @@ pub(crate) struct IlluminanceArgs {
 
 pub(crate) fn run(args: IlluminanceArgs) -> Result<ExitCode> {
     set_threads(args.threads)?;
-    let (probes, grid) = if args.grid {
+    let (grid, probes) = if args.grid {
         let counts = match &args.counts {
             Some(c) => {
                 let v: Vec<u32> = c
@@ -83,14 +87,24 @@ pub(crate) fn run(args: IlluminanceArgs) -> Result<ExitCode> {
             args.spacing,
             normal,
         )?;
-        (grid.probes(), true)
+        (Some(grid), Vec::new())
     } else {
         let Some(path) = &args.points else {
             anyhow::bail!("give --points PROBES.csv or --grid");
         };
-        (read_probes(path)?, false)
+        (None, read_probes(path)?)
     };
     let scene = load_scene(&args.scene)?;
+    let count = grid.as_ref().map_or(probes.len() as u64, Grid::probe_count);
+    check_budget(
+        &format!("{count} probes of {} lights", scene.lights.len()),
+        probe_bytes(count, scene.lights.len()),
+        args.budget.bytes()?,
+    )?;
+    let probes = match &grid {
+        Some(g) => g.probes(),
+        None => probes,
+    };
     let occluders = (!args.no_shadows).then(|| scanlux_render::occluders(&scene));
     let shadowed = occluders
         .as_ref()
@@ -104,10 +118,19 @@ pub(crate) fn run(args: IlluminanceArgs) -> Result<ExitCode> {
             .map(|l| lights.illuminance(l, pr.p, pr.n, None))
             .collect()
     });
+    if !scene.lights.is_empty() && values.iter().flatten().all(|&e| e == 0.0) {
+        eprintln!(
+            "warning: every probe reads 0 lux: no light reaches the side their normal faces; check --normal{}",
+            grid.as_ref().map_or_else(String::new, |g| {
+                let n = g.normal();
+                format!(" (the grid's probes face {},{},{})", n.x, n.y, n.z)
+            })
+        );
+    }
     let stdout = std::io::stdout();
     let mut out = std::io::BufWriter::new(stdout.lock());
     use std::io::Write;
-    if grid {
+    if grid.is_some() {
         let lux: Vec<f64> = values
             .iter()
             .map(|v| scanlux_render::probes::total(v))

@@ -7,10 +7,13 @@
 //!   unreadable, an output in a directory that does not exist, tiles that do
 //!   not make one image — found before any output is written;
 //! - 3 a failed render: the input was accepted but writing an output failed
-//!   (disk full, permissions, the path taken by a directory) or scanlux hit
-//!   an internal error (a panic; a bug to report). Nothing partial is left.
+//!   (disk full, permissions, the path taken by a directory). Nothing
+//!   partial is left, and of several outputs none is replaced unless all
+//!   were written;
+//! - 4 an internal failure (a panic: a bug to report). Deterministic, so
+//!   not worth retrying.
 //!
-//! Farm managers can retry 3 and should not retry 2. See docs/farm.md for
+//! Farm managers can retry 3 and should not retry 2 or 4. See docs/farm.md for
 //! tiles (`render --tile`, `assemble`) and `--progress=lines`.
 //!
 //! The engine is the `scanlux-render` library; this crate holds only the
@@ -47,6 +50,9 @@ pub(crate) const EXIT_DIFFERENT: u8 = 1;
 pub(crate) const EXIT_ERROR: u8 = 2;
 /// Exit status for a failed render (writing an output failed; internal error).
 pub(crate) const EXIT_FAILED: u8 = 3;
+/// Exit status for an internal failure (a panic): a bug, deterministic, so
+/// farm managers must not retry it the way they retry [`EXIT_FAILED`].
+const EXIT_BUG: u8 = 4;
 
 #[derive(Parser)]
 #[command(
@@ -104,8 +110,10 @@ fn main() -> ExitCode {
         }
         Err(_) => {
             // The panic hook has printed the message and location.
-            eprintln!("error: internal failure (a bug in scanlux; please report it)");
-            ExitCode::from(EXIT_FAILED)
+            eprintln!(
+                "error: internal failure (a bug in scanlux; please report it with the input; retrying will not help)"
+            );
+            ExitCode::from(EXIT_BUG)
         }
     }
 }

@@ -8,7 +8,7 @@ use anyhow::Result;
 use clap::Args;
 use scanlux_render::falsecolor::{Scale, default_max, even_levels, render_false_color};
 use scanlux_render::frame::Frame;
-use scanlux_render::output::{ImageFormat, write_hdr, write_png};
+use scanlux_render::output::{ImageFormat, stage_hdr, stage_png};
 use scanlux_render::settings::Exposure;
 use scanlux_render::tonemap::{to_srgb8, white_level};
 use std::path::PathBuf;
@@ -53,6 +53,7 @@ impl ExtraOutputs {
 }
 
 pub(crate) fn check_png_path(path: &std::path::Path, option: &str) -> Result<()> {
+    check_not_a_directory(path, option)?;
     if ImageFormat::from_path(path)? != ImageFormat::Png {
         anyhow::bail!(
             "{option} {}: the file name must end in .png",
@@ -91,6 +92,7 @@ pub(crate) fn check_output_dir(path: &Path, option: &str) -> Result<()> {
 }
 
 pub(crate) fn check_tile_path(path: &Path) -> Result<()> {
+    check_not_a_directory(path, "-o")?;
     let ok = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("tile"));
@@ -124,9 +126,11 @@ pub(crate) fn write_outputs(
 ) -> Result<f64> {
     let white = white_level(frame, exposure);
     let bytes = to_srgb8(&frame.luminance, white);
-    write_png(png, frame.width, frame.height, &bytes).map_err(failed)?;
+    // Every output is written to a temporary first; they are renamed into
+    // place only when all of them were written (all or nothing).
+    let mut staged = vec![stage_png(png, frame.width, frame.height, &bytes).map_err(failed)?];
     if let Some(p) = hdr {
-        write_hdr(p, frame).map_err(failed)?;
+        staged.push(stage_hdr(p, frame).map_err(failed)?);
     }
     if let Some(fc) = false_color {
         let scale = Scale {
@@ -142,7 +146,10 @@ pub(crate) fn write_outputs(
             None => Vec::new(),
         };
         let (w, h, img) = render_false_color(frame, surfaces, &scale, &levels);
-        write_png(fc.path, w, h, &img).map_err(failed)?;
+        staged.push(stage_png(fc.path, w, h, &img).map_err(failed)?);
+    }
+    for s in staged {
+        s.commit().map_err(failed)?;
     }
     Ok(white)
 }
@@ -161,6 +168,7 @@ pub(crate) fn check_image_outputs(
     png: &Path,
     hdr: Option<&Path>,
     false_color: Option<&Path>,
+    inputs: &[&Path],
 ) -> Result<()> {
     check_png_path(png, "-o")?;
     check_output_dir(png, "-o")?;
@@ -169,10 +177,71 @@ pub(crate) fn check_image_outputs(
         check_output_dir(p, "--false-color")?;
     }
     if let Some(p) = hdr {
+        check_not_a_directory(p, "--hdr")?;
         if ImageFormat::from_path(p)? == ImageFormat::Png {
             anyhow::bail!("--hdr {}: use a .exr or .pfm file name", p.display());
         }
         check_output_dir(p, "--hdr")?;
+    }
+    let outputs: Vec<(&str, &Path)> = [
+        ("-o", Some(png)),
+        ("--hdr", hdr),
+        ("--false-color", false_color),
+    ]
+    .into_iter()
+    .filter_map(|(o, p)| p.map(|p| (o, p)))
+    .collect();
+    check_distinct(&outputs, inputs)
+}
+
+/// The file a path names, for comparing paths that may be spelled
+/// differently (`a.png`, `./a.png`): its directory made canonical, then its
+/// name. A directory that does not exist is caught by [`check_output_dir`].
+fn identity(path: &Path) -> PathBuf {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let dir = dir.canonicalize().unwrap_or_else(|_| dir.to_path_buf());
+    match path.file_name() {
+        Some(name) => dir.join(name),
+        None => dir,
+    }
+}
+
+/// Refuses outputs that name the same file as each other or as an input
+/// (the scene file, a tile): one would overwrite the other.
+pub(crate) fn check_distinct(outputs: &[(&str, &Path)], inputs: &[&Path]) -> Result<()> {
+    for (k, (opt, p)) in outputs.iter().enumerate() {
+        let id = identity(p);
+        for (other, q) in &outputs[..k] {
+            if identity(q) == id {
+                anyhow::bail!(
+                    "{opt} {} and {other} {} name the same file; give each output its own name",
+                    p.display(),
+                    q.display()
+                );
+            }
+        }
+        for q in inputs {
+            if identity(q) == id {
+                anyhow::bail!(
+                    "{opt} {}: that is an input of this command; write the output elsewhere",
+                    p.display()
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Refuses an output path that is a directory, saying so.
+pub(crate) fn check_not_a_directory(path: &Path, option: &str) -> Result<()> {
+    if path.is_dir() {
+        anyhow::bail!(
+            "{option} {}: is a directory; give a file name",
+            path.display()
+        );
     }
     Ok(())
 }

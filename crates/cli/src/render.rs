@@ -14,11 +14,15 @@ use scanlux_render::shadows::ShadowedLights;
 use scanlux_render::tile::{Tile, TileCamera, TileSettings};
 use scanlux_render::window::{PixelBounds, TileIndex};
 
-use crate::args::{ProgressArg, ShadingArg, override_size, parse_exposure, set_threads};
+use crate::args::{
+    MemoryBudget, ProgressArg, ShadingArg, override_size, parse_exposure, set_threads,
+};
 use crate::outputs::{
-    ExtraOutputs, check_image_outputs, check_output_dir, check_tile_path, failed, write_outputs,
+    ExtraOutputs, check_distinct, check_image_outputs, check_output_dir, check_tile_path, failed,
+    write_outputs,
 };
 use crate::progress::Reporter;
+use scanlux_render::limits::{check_budget, frame_bytes};
 
 #[derive(Args)]
 pub(crate) struct RenderArgs {
@@ -48,6 +52,8 @@ pub(crate) struct RenderArgs {
     /// Anti-aliasing: N×N samples per pixel, box filter (1 = off).
     #[arg(long, default_value_t = 1)]
     pub(crate) samples: u32,
+    #[command(flatten)]
+    pub(crate) budget: MemoryBudget,
     #[command(flatten)]
     pub(crate) extra: ExtraOutputs,
     /// Ignore occlusion (no shadows).
@@ -144,6 +150,7 @@ pub(crate) fn run(args: RenderArgs) -> Result<ExitCode> {
     if tiled {
         check_tile_path(&args.output)?;
         check_output_dir(&args.output, "-o")?;
+        check_distinct(&[("-o", &args.output)], &[&args.scene])?;
         if args.extra.hdr.is_some() || args.extra.false_color.is_some() {
             anyhow::bail!(
                 "--hdr and --false-color are written by `scanlux assemble` from the tiles, not by a tile render"
@@ -154,6 +161,7 @@ pub(crate) fn run(args: RenderArgs) -> Result<ExitCode> {
             &args.output,
             args.extra.hdr.as_deref(),
             args.extra.false_color.as_deref(),
+            &[&args.scene],
         )?;
     }
     if args.samples == 0 || args.samples > 16 {
@@ -173,9 +181,16 @@ pub(crate) fn run(args: RenderArgs) -> Result<ExitCode> {
         Some(s) => parse_exposure(s)?,
         None => scene.exposure,
     };
+    // The scene's tolerance was checked at load; only the option is new.
     let tolerance = args.tolerance.unwrap_or(scene.tolerance);
     if !(tolerance > 0.0 && tolerance < 1.0) {
-        anyhow::bail!("--tolerance must be in (0, 1), not {tolerance}");
+        match args.tolerance {
+            Some(_) => anyhow::bail!("--tolerance must be in (0, 1), not {tolerance}"),
+            None => anyhow::bail!(
+                "{}: [render] tolerance must be in (0, 1), not {tolerance}",
+                args.scene.display()
+            ),
+        }
     }
     let ambient = args.ambient.unwrap_or(scene.ambient);
     if !(ambient >= 0.0 && ambient.is_finite()) {
@@ -184,6 +199,18 @@ pub(crate) fn run(args: RenderArgs) -> Result<ExitCode> {
     override_size(&mut scene, args.width, args.height)?;
     let (width, height) = (scene.view.width, scene.view.height);
     let window = tile_window(&args, width, height)?;
+    let bounds = window.map_or(PixelBounds::full(width, height), |(b, _)| b);
+    check_budget(
+        &format!(
+            "rendering {}x{} pixels with {}x{} samples each",
+            bounds.width(),
+            bounds.height(),
+            args.samples,
+            args.samples
+        ),
+        frame_bytes(bounds.width(), bounds.height(), args.samples),
+        args.budget.bytes()?,
+    )?;
     let shading = match args.shading {
         Some(ShadingArg::Gouraud) => Shading::Gouraud,
         Some(ShadingArg::Exact) => Shading::Exact,
@@ -222,7 +249,6 @@ pub(crate) fn run(args: RenderArgs) -> Result<ExitCode> {
         view: scene.view,
         settings,
     };
-    let bounds = window.map_or(PixelBounds::full(width, height), |(b, _)| b);
     let (frame, stats) = render_window(&job, bounds, reporter.sink());
     let t_render = t0.elapsed();
 

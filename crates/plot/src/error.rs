@@ -12,6 +12,16 @@ pub enum PlotError {
     /// An error plot was asked for with no point.
     #[error("no (time, error) point to draw: the report needs at least one gouraud run")]
     NoPoints,
+    /// The image is larger than a chart needs (a typo guard on memory).
+    #[error("image {width}×{height} px is too large for a chart; use at most {max}×{max} px")]
+    ImageTooLarge {
+        /// Requested width in pixels.
+        width: u32,
+        /// Requested height in pixels.
+        height: u32,
+        /// Largest accepted side in pixels.
+        max: u32,
+    },
     /// The image is too small for the chart's text and legend.
     #[error(
         "image {width}×{height} px is too small for the chart; use at least {min_width}×{min_height} px"

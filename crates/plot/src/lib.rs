@@ -53,7 +53,7 @@ pub use error_time::{
 };
 pub use palette::colours;
 pub use polar::{
-    CConvention, Curve, MIN_SIZE, PolarLayout, PolarOptions, SAME_PLANE_TOLERANCE, THETA_STEP_DEG,
-    Trace, polar_png, render_polar, ring_scale, traces, write_polar_png,
+    CConvention, Curve, MAX_SIDE, MIN_SIZE, PolarLayout, PolarOptions, SAME_PLANE_TOLERANCE,
+    THETA_STEP_DEG, Trace, polar_png, render_polar, ring_scale, traces, write_polar_png,
 };
 pub use source::{curve_from_photometric_file, curve_from_scene, curve_from_scene_light};

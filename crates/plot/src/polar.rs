@@ -34,6 +34,10 @@ pub const SAME_PLANE_TOLERANCE: f64 = 1e-9;
 /// Smallest accepted image, in pixels (room for title, labels and legend).
 pub const MIN_SIZE: (u32, u32) = (320, 240);
 
+/// Largest chart side in pixels: 16384² RGB is 768 MiB, far past any
+/// printed chart.
+pub const MAX_SIDE: u32 = 16_384;
+
 /// Half-extent of the drawn square in units of the outer ring radius:
 /// leaves room for the angle labels outside the outer ring.
 const EXTENT: f64 = 1.2;
@@ -289,7 +293,14 @@ pub fn write_polar_png(
 }
 
 pub(crate) fn check_size(width: u32, height: u32) -> Result<(), PlotError> {
-    if width < MIN_SIZE.0 || height < MIN_SIZE.1 || width > 16384 || height > 16384 {
+    if width > MAX_SIDE || height > MAX_SIDE {
+        return Err(PlotError::ImageTooLarge {
+            width,
+            height,
+            max: MAX_SIDE,
+        });
+    }
+    if width < MIN_SIZE.0 || height < MIN_SIZE.1 {
         return Err(PlotError::ImageSize {
             width,
             height,

@@ -87,6 +87,18 @@ pub enum RenderError {
         /// What is wrong with it.
         message: String,
     },
+    /// A request would need more memory than the budget allows.
+    #[error(
+        "{what} needs about {needed} of memory, more than the budget of {budget}; ask for less, or raise the budget with --memory-budget GIB"
+    )]
+    Budget {
+        /// What was asked for.
+        what: String,
+        /// The estimate, formatted.
+        needed: String,
+        /// The budget, formatted.
+        budget: String,
+    },
     /// The tiles given to `assemble` do not make one image (missing,
     /// doubled, from another scene or other settings).
     #[error("{0}")]

@@ -30,6 +30,8 @@
 //! - [`report`]: Gouraud-against-exact error on pixels away from silhouettes.
 //! - [`scaling`]: faces split into 4^k coplanar pieces, for the polygon-count
 //!   sweep of `scanlux bench --scaling`.
+//! - [`limits`]: image sizes, memory budgets and file-size caps, checked
+//!   before work starts.
 //! - [`settings`]: shading mode, exposure and the settings of a render.
 //! - [`window`]: the pixels a render covers, and tile bands.
 //! - [`tile`]: tile files (part of a frame, f64, with scene and settings
@@ -53,6 +55,7 @@ mod error;
 pub mod falsecolor;
 pub mod frame;
 pub mod input;
+pub mod limits;
 pub mod output;
 pub mod pipeline;
 pub mod probes;

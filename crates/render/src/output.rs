@@ -41,12 +41,33 @@ impl ImageFormat {
     }
 }
 
-/// Writes `path` through a temporary file in the same directory and renames
-/// it into place when `write` succeeded. On error nothing is left behind.
-pub fn write_atomic(
+/// A complete output in a temporary file beside its destination, not yet
+/// renamed into place: several outputs of one command are all staged first
+/// and committed only when every one was written, so a failure leaves none
+/// of them replaced. Dropping it removes the temporary.
+#[derive(Debug)]
+pub struct Staged {
+    tmp: tempfile::NamedTempFile,
+    path: PathBuf,
+}
+
+impl Staged {
+    /// Renames the temporary over the destination.
+    pub fn commit(self) -> Result<(), RenderError> {
+        let path = self.path;
+        self.tmp
+            .persist(&path)
+            .map_err(|e| RenderError::io(&path, e.error))?;
+        Ok(())
+    }
+}
+
+/// Writes a temporary file in `path`'s directory with `write` and syncs it;
+/// [`Staged::commit`] renames it to `path`. On error nothing is left behind.
+pub fn stage(
     path: &Path,
     write: impl FnOnce(&mut BufWriter<&File>) -> Result<(), String>,
-) -> Result<(), RenderError> {
+) -> Result<Staged, RenderError> {
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
@@ -73,9 +94,20 @@ pub fn write_atomic(
     tmp.as_file()
         .sync_all()
         .map_err(|e| RenderError::io(path, e))?;
-    tmp.persist(path)
-        .map_err(|e| RenderError::io(path, e.error))?;
-    Ok(())
+    Ok(Staged {
+        tmp,
+        path: path.to_path_buf(),
+    })
+}
+
+/// Writes `path` through a temporary file in the same directory and renames
+/// it into place when `write` succeeded ([`stage`], then commit). On error
+/// nothing is left behind.
+pub fn write_atomic(
+    path: &Path,
+    write: impl FnOnce(&mut BufWriter<&File>) -> Result<(), String>,
+) -> Result<(), RenderError> {
+    stage(path, write)?.commit()
 }
 
 #[cfg(unix)]
@@ -91,8 +123,13 @@ fn default_permissions() -> Option<std::fs::Permissions> {
 
 /// Writes 8-bit RGB bytes (row 0 at the top) as a PNG.
 pub fn write_png(path: &Path, width: u32, height: u32, rgb8: &[u8]) -> Result<(), RenderError> {
+    stage_png(path, width, height, rgb8)?.commit()
+}
+
+/// [`write_png`], staged (not yet renamed into place).
+pub fn stage_png(path: &Path, width: u32, height: u32, rgb8: &[u8]) -> Result<Staged, RenderError> {
     use image::ImageEncoder;
-    write_atomic(path, |w| {
+    stage(path, |w| {
         image::codecs::png::PngEncoder::new(w)
             .write_image(rgb8, width, height, image::ExtendedColorType::Rgb8)
             .map_err(|e| e.to_string())
@@ -103,9 +140,14 @@ pub fn write_png(path: &Path, width: u32, height: u32, rgb8: &[u8]) -> Result<()
 /// illuminance (lux, channel `illuminance`) as EXR or, for a `.pfm` path,
 /// its luminance as a PFM (which holds RGB only).
 pub fn write_hdr(path: &Path, frame: &Frame) -> Result<(), RenderError> {
+    stage_hdr(path, frame)?.commit()
+}
+
+/// [`write_hdr`], staged (not yet renamed into place).
+pub fn stage_hdr(path: &Path, frame: &Frame) -> Result<Staged, RenderError> {
     match ImageFormat::from_path(path)? {
-        ImageFormat::Exr => write_exr(path, frame),
-        ImageFormat::Pfm => write_pfm(path, frame),
+        ImageFormat::Exr => stage_exr(path, frame),
+        ImageFormat::Pfm => stage_pfm(path, frame),
         ImageFormat::Png => Err(RenderError::Option {
             option: "--hdr",
             message: format!(
@@ -116,7 +158,7 @@ pub fn write_hdr(path: &Path, frame: &Frame) -> Result<(), RenderError> {
     }
 }
 
-fn write_exr(path: &Path, frame: &Frame) -> Result<(), RenderError> {
+fn stage_exr(path: &Path, frame: &Frame) -> Result<Staged, RenderError> {
     use exr::prelude::*;
     let w = frame.width as usize;
     let pixels = SpecificChannels::build()
@@ -139,13 +181,13 @@ fn write_exr(path: &Path, frame: &Frame) -> Result<(), RenderError> {
     // default encoding's "unspecified" line order is not).
     let image =
         Image::from_encoded_channels((w, frame.height as usize), Encoding::SMALL_LOSSLESS, pixels);
-    write_atomic(path, |out| {
+    stage(path, |out| {
         image.write().to_buffered(out).map_err(|e| e.to_string())
     })
 }
 
-fn write_pfm(path: &Path, frame: &Frame) -> Result<(), RenderError> {
-    write_atomic(path, |out| {
+fn stage_pfm(path: &Path, frame: &Frame) -> Result<Staged, RenderError> {
+    stage(path, |out| {
         let io = |e: std::io::Error| e.to_string();
         // Negative scale = little-endian; rows run bottom to top.
         write!(out, "PF\n{} {}\n-1.0\n", frame.width, frame.height).map_err(io)?;

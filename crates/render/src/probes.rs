@@ -16,6 +16,7 @@ use scanlux_geom::DVec3;
 use serde::Serialize;
 
 use crate::error::RenderError;
+use crate::limits::{Capped, MAX_PROBE_FILE_BYTES};
 
 /// The CSV header probes are read with.
 pub const PROBE_HEADER: [&str; 6] = ["x", "y", "z", "nx", "ny", "nz"];
@@ -35,7 +36,7 @@ pub struct Probe {
 /// errors naming the row (1-based, after the header).
 pub fn read_probes(path: &Path) -> Result<Vec<Probe>, RenderError> {
     let file = std::fs::File::open(path).map_err(|e| RenderError::io(path, e))?;
-    read_probes_from(file, path)
+    read_probes_from(Capped::new(file, MAX_PROBE_FILE_BYTES), path)
 }
 
 fn row_err(path: &Path, row: usize, message: impl Into<String>) -> RenderError {
@@ -211,17 +212,36 @@ impl Grid {
         }
         let counts = match (counts, spacing) {
             (Some(c), _) => c,
-            (None, Some(s)) if s > 0.0 && s.is_finite() => (
-                (edge_u.length() / s).round().max(1.0) as u32,
-                (edge_v.length() / s).round().max(1.0) as u32,
-            ),
+            (None, Some(s)) if s > 0.0 && s.is_finite() => {
+                let count = |edge: DVec3| {
+                    let n = (edge.length() / s).round().max(1.0);
+                    // `as` saturates; refuse instead of silently capping.
+                    (n <= f64::from(u32::MAX)).then_some(n as u32)
+                };
+                match (count(edge_u), count(edge_v)) {
+                    (Some(nu), Some(nv)) => (nu, nv),
+                    _ => {
+                        return Err(bad(format!(
+                            "spacing {s} m gives more than {} points along an edge; use a larger --spacing",
+                            u32::MAX
+                        )));
+                    }
+                }
+            }
             (None, Some(s)) => return Err(bad(format!("spacing must be > 0, not {s}"))),
             (None, None) => return Err(bad("give --counts NU,NV or --spacing S".into())),
         };
         if counts.0 == 0 || counts.1 == 0 {
             return Err(bad("counts must be at least 1".into()));
         }
-        let normal = normal.unwrap_or(cross);
+        // A horizontal grid's probes face up unless told otherwise: a floor
+        // grid given x-then-z edges has edge_u × edge_v pointing down, and
+        // would read 0 lux from every ceiling light without a word.
+        let normal = normal.unwrap_or(if is_horizontal(cross) {
+            DVec3::Y
+        } else {
+            cross
+        });
         if normal.length_squared() == 0.0 || !normal.is_finite() {
             return Err(bad("the normal must be finite and non-zero".into()));
         }
@@ -232,6 +252,16 @@ impl Grid {
             counts,
             normal: normal.normalize(),
         })
+    }
+
+    /// Number of probes, `NU × NV`.
+    pub fn probe_count(&self) -> u64 {
+        u64::from(self.counts.0) * u64::from(self.counts.1)
+    }
+
+    /// The probes' unit normal.
+    pub fn normal(&self) -> DVec3 {
+        self.normal
     }
 
     /// The probes, row by row along `edge_u`, then `edge_v`.
@@ -251,6 +281,18 @@ impl Grid {
         }
         out
     }
+}
+
+/// Sine of the largest tilt (about 0.06°) at which a grid still counts as
+/// horizontal for its default normal: edges typed to a few digits
+/// (`2.5,0,0` and `0,0,3.0001`) stay horizontal.
+const HORIZONTAL_SINE: f64 = 1e-3;
+
+/// Whether a plane of normal `cross` (any length > 0) is horizontal
+/// (normal along ±y), within [`HORIZONTAL_SINE`].
+fn is_horizontal(cross: DVec3) -> bool {
+    let len = cross.length();
+    DVec3::new(cross.x, 0.0, cross.z).length() <= HORIZONTAL_SINE * len
 }
 
 /// The work-plane summary: minimum, average, maximum and uniformity.
@@ -349,5 +391,33 @@ mod tests {
         assert_eq!((s.e_min, s.e_avg, s.e_max), (100.0, 250.0, 400.0));
         assert!((s.u0 - 0.4).abs() < 1e-15);
         assert!(Grid::new(DVec3::ZERO, DVec3::X, DVec3::X, Some((1, 1)), None, None).is_err());
+    }
+
+    #[test]
+    fn a_floor_grid_faces_up_whatever_the_order_of_its_edges() {
+        // x then z: edge_u × edge_v points down (−y).
+        let g = Grid::new(DVec3::ZERO, DVec3::X, DVec3::Z, Some((2, 2)), None, None).unwrap();
+        assert_eq!(g.normal(), DVec3::Y);
+        // A wall grid keeps edge_u × edge_v; an explicit normal is used as given.
+        let wall = Grid::new(DVec3::ZERO, DVec3::X, DVec3::Y, Some((2, 2)), None, None).unwrap();
+        assert_eq!(wall.normal(), DVec3::Z);
+        let down = Some(DVec3::NEG_Y);
+        let g = Grid::new(DVec3::ZERO, DVec3::X, DVec3::Z, Some((2, 2)), None, down).unwrap();
+        assert_eq!(g.normal(), DVec3::NEG_Y);
+    }
+
+    #[test]
+    fn absurd_spacings_are_refused_and_counts_do_not_overflow() {
+        let e = Grid::new(
+            DVec3::ZERO,
+            10.0 * DVec3::X,
+            DVec3::Z,
+            None,
+            Some(1e-12),
+            None,
+        );
+        assert!(e.unwrap_err().to_string().contains("larger --spacing"));
+        let g = Grid::new(DVec3::ZERO, DVec3::X, DVec3::Z, None, Some(1e-9), None).unwrap();
+        assert_eq!(g.probe_count(), 1_000_000_000 * 1_000_000_000);
     }
 }

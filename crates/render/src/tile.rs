@@ -49,6 +49,7 @@ use sha2::{Digest, Sha256};
 use crate::error::RenderError;
 use crate::frame::Frame;
 use crate::input::SceneInput;
+use crate::limits::{MAX_IMAGE_SIDE, read_capped};
 use crate::output::write_atomic;
 use crate::shading::LightField;
 use crate::window::{PixelBounds, TileIndex};
@@ -235,6 +236,21 @@ impl Tile {
             .map_err(|e| bad(format!("garbled header: {e}")))?;
         let b = header.bounds;
         let s = &header.settings;
+        // Validated before anything is allocated from these numbers.
+        if !(1..=MAX_IMAGE_SIDE).contains(&s.width) || !(1..=MAX_IMAGE_SIDE).contains(&s.height) {
+            return Err(bad(format!(
+                "garbled header: image size {}x{}; sides are between 1 and {MAX_IMAGE_SIDE}",
+                s.width, s.height
+            )));
+        }
+        if let Some(t) = header.tile {
+            if TileIndex::new(t.index, t.count, s.height).is_err() {
+                return Err(bad(format!(
+                    "garbled header: tile {}/{} of an image {} rows high",
+                    t.index, t.count, s.height
+                )));
+            }
+        }
         if !(b.x0 < b.x1 && b.x1 <= s.width && b.y0 < b.y1 && b.y1 <= s.height) {
             return Err(bad(format!(
                 "garbled header: bounds {b} outside the {}x{} image",
@@ -271,10 +287,16 @@ impl Tile {
         write_atomic(path, |w| w.write_all(&bytes).map_err(|e| e.to_string()))
     }
 
-    /// Reads a tile file.
-    pub fn read(path: &Path) -> Result<Self, RenderError> {
-        let bytes = std::fs::read(path).map_err(|e| RenderError::io(path, e))?;
+    /// Reads a tile file of at most `max_bytes` bytes (a longer file, or
+    /// one that never ends, is an error naming the cap).
+    pub fn read(path: &Path, max_bytes: u64) -> Result<Self, RenderError> {
+        let bytes = read_capped(path, max_bytes)?;
         Self::from_bytes(&bytes, path)
+    }
+
+    /// Memory the tile's pixels hold, bytes (for budgets).
+    pub fn bytes(&self) -> u64 {
+        self.header.bounds.pixels() as u64 * crate::limits::FRAME_BYTES_PER_SAMPLE
     }
 }
 
@@ -434,7 +456,7 @@ mod tests {
         let p = dir.path().join("a.tile");
         t.write(&p).unwrap();
         assert_eq!(std::fs::read(&p).unwrap(), bytes);
-        assert_eq!(Tile::read(&p).unwrap(), t);
+        assert_eq!(Tile::read(&p, 1 << 20).unwrap(), t);
     }
 
     fn error_of(bytes: &[u8]) -> String {

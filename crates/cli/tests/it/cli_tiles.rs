@@ -23,6 +23,19 @@ fn run(args: &[&str]) -> Output {
     scanlux().args(args).output().unwrap()
 }
 
+/// `run` with a file-size limit of one 512-byte block and SIGXFSZ ignored
+/// (an ignored disposition survives `exec`), so writes past it fail with
+/// EFBIG instead of killing the process.
+fn run_file_limited(args: &[&str]) -> Output {
+    Command::new("sh")
+        .arg("-c")
+        .arg("trap '' XFSZ; ulimit -f 1; exec \"$0\" \"$@\"")
+        .arg(env!("CARGO_BIN_EXE_scanlux"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
@@ -389,20 +402,27 @@ fn exit_codes_tell_bad_input_from_a_failed_render() {
         assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
         assert!(stderr(&o).contains(expect), "{args:?}: {}", stderr(&o));
     }
-    // A failed render: the input is fine, writing the output fails (a
-    // directory holds the output's name): 3, and nothing else is left.
+    // A directory where the output should go is bad input, said up front.
     let taken = d.join("taken.png");
     std::fs::create_dir(&taken).unwrap();
     let o = run(&[&["render", FIG, "-o", s(&taken)], &opts[..]].concat());
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("is a directory"), "{}", stderr(&o));
+    // A failed render: the input is fine, writing the output fails (a
+    // file-size limit of 512 bytes, its signal ignored so that the write
+    // returns an error): 3, and nothing else is left.
+    let out = d.join("out.png");
+    let o = run_file_limited(&[&["render", FIG, "-o", s(&out)], &opts[..]].concat());
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
     assert!(stderr(&o).starts_with("error: render failed, output not written: "));
-    let tile_taken = d.join("taken.tile");
-    std::fs::create_dir(&tile_taken).unwrap();
-    let o = run(&[
-        &["render", FIG, "-o", s(&tile_taken), "--tile", "0/1"],
-        &opts[..],
-    ]
-    .concat());
+    let tile_out = d.join("out.tile");
+    let o = run_file_limited(
+        &[
+            &["render", FIG, "-o", s(&tile_out), "--tile", "0/1"],
+            &opts[..],
+        ]
+        .concat(),
+    );
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
     let t = d.join("t.tile");
     ok(run(&[
@@ -410,8 +430,9 @@ fn exit_codes_tell_bad_input_from_a_failed_render() {
         &opts[..],
     ]
     .concat()));
-    let o = assemble(&[t], &["-o", s(&taken)]);
+    let o = run_file_limited(&["assemble", s(&t), "-o", s(&out)]);
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    assert!(!out.exists() && !tile_out.exists());
     let names: Vec<_> = std::fs::read_dir(d)
         .unwrap()
         .map(|e| e.unwrap().file_name().into_string().unwrap())

@@ -7,5 +7,6 @@ mod cli_curve;
 mod cli_diff;
 mod cli_render;
 mod cli_tiles;
+mod hostile;
 mod room_obj_vs_gltf;
 mod shadowed_probes;
