@@ -191,11 +191,14 @@ fn edited_tile(dir: &Path, name: &str, edit: impl Fn(&mut serde_json::Value)) ->
     p
 }
 
+/// An edit of a tile's JSON header.
+type HeaderEdit = fn(&mut serde_json::Value);
+
 #[test]
 fn tile_headers_are_validated_before_anything_is_allocated() {
     let d = tempfile::tempdir().unwrap();
     let out = tmp_path(d.path(), "out.png");
-    let cases: [(&str, &str, fn(&mut serde_json::Value)); 4] = [
+    let cases: [(&str, &str, HeaderEdit); 4] = [
         ("count0.tile", "garbled header: tile", |h| {
             h["tile"]["count"] = 0.into();
         }),
