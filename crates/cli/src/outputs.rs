@@ -25,8 +25,9 @@ pub(crate) struct ExtraOutputs {
     /// False colour on a logarithmic scale (3 decades).
     #[arg(long)]
     pub(crate) log: bool,
-    /// Top of the false-colour scale in lux (default: the image's maximum, rounded up).
-    #[arg(long, value_name = "LUX")]
+    /// Top of the false-colour scale in lux (default: the 99th percentile of
+    /// the surfaces' illuminance, rounded up; brighter pixels saturate).
+    #[arg(long, visible_alias = "max-lux", value_name = "LUX")]
     pub(crate) scale_max: Option<f64>,
     /// Isolux contours on the false-colour map: levels in lux (`50,100,200`) or a count (`5`).
     #[arg(long, value_name = "LEVELS|COUNT")]

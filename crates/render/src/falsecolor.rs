@@ -3,15 +3,16 @@
 //! way the 1985 paper displayed illuminance on its images.
 //!
 //! Scale: from 0 (linear) or `max / 10^LOG_DECADES` (log) to `max`, where
-//! `max` is given or else the largest illuminance of a surface pixel rounded
-//! up to 1, 1.5, 2, 2.5, 3, 4, 5, 6 or 8 × 10^k. Background pixels are dark grey, pixels
+//! `max` is given (`--max-lux`) or else the 99th percentile of the surface
+//! pixels' illuminance ([`SCALE_PERCENTILE`]; brighter pixels saturate)
+//! rounded up to 1, 1.5, 2, 2.5, 3, 4, 5, 6 or 8 × 10^k. Background pixels are dark grey, pixels
 //! showing an area source white. Contours are drawn in black on the pixels
 //! whose value reaches a level while a 4-neighbour on the same face does
 //! not (the brighter side of each crossing).
 
 use font8x8::legacy::BASIC_LEGACY;
 
-use crate::frame::Frame;
+use crate::frame::{Frame, percentile};
 
 /// Decades a logarithmic scale spans below its maximum.
 pub const LOG_DECADES: f64 = 3.0;
@@ -110,16 +111,23 @@ pub fn nice_ceiling(x: f64) -> f64 {
     10.0 * p
 }
 
-/// The default scale top for a frame: its largest surface illuminance, nice.
+/// Quantile of the surface illuminance that sets the default scale top:
+/// the brightest 1 % of surface pixels (the ceiling next to a tube) would
+/// otherwise squeeze the whole room into the bottom colour, so they saturate
+/// instead, as they clip in the `auto`-exposed image.
+pub const SCALE_PERCENTILE: f64 = 0.99;
+
+/// The default scale top for a frame: the [`SCALE_PERCENTILE`] of its
+/// surface illuminance, rounded up to a nice number (`--max-lux` fixes it).
 pub fn default_max(frame: &Frame, surfaces: u32) -> f64 {
-    let m = frame
+    let lux: Vec<f64> = frame
         .illuminance
         .iter()
         .zip(&frame.face)
         .filter(|(_, f)| f.is_some_and(|id| id < surfaces))
         .map(|(e, _)| *e)
-        .fold(0.0, f64::max);
-    nice_ceiling(m)
+        .collect();
+    nice_ceiling(percentile(lux, SCALE_PERCENTILE).unwrap_or(0.0))
 }
 
 /// `count` contour levels spread evenly over the scale (in position).
@@ -258,6 +266,26 @@ pub fn render_false_color(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_few_bright_pixels_do_not_set_the_default_scale() {
+        // 1000 pixels at 100..=199 lux, 5 next to a tube at 50 000 lux.
+        let mut f = Frame::new(1005, 1);
+        for k in 0..1005 {
+            f.face[k] = Some(0);
+            f.illuminance[k] = if k < 1000 {
+                100.0 + (k % 100) as f64
+            } else {
+                5e4
+            };
+        }
+        // The 99th percentile is 199 lux (rank round(1004·0.99) = 994).
+        assert_eq!(default_max(&f, 1), 200.0);
+        // Pixels of other ids (sources, background) never count.
+        f.face[0] = None;
+        f.illuminance[0] = 1e9;
+        assert_eq!(default_max(&f, 1), 200.0);
+    }
 
     #[test]
     fn scale_and_nice_numbers() {

@@ -21,6 +21,18 @@ pub struct Frame {
     pub face: Vec<Option<u32>>,
 }
 
+/// The `q`-quantile (`q` in [0, 1]) of `values` by the nearest-rank rule
+/// on the sorted list (index round((n − 1)·q)), or `None` for no values.
+/// Sorting with `total_cmp` makes it deterministic for any input.
+pub fn percentile(mut values: Vec<f64>, q: f64) -> Option<f64> {
+    if values.is_empty() {
+        return None;
+    }
+    values.sort_by(f64::total_cmp);
+    let k = ((values.len() - 1) as f64 * q.clamp(0.0, 1.0)).round() as usize;
+    Some(values[k])
+}
+
 impl Frame {
     /// A black, uncovered frame.
     pub fn new(width: u32, height: u32) -> Self {

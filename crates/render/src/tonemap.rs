@@ -5,7 +5,7 @@
 //! gives the luminance in cd/m² that maps to white directly, so that images of
 //! different scenes (or modes) can be compared on one scale.
 
-use crate::frame::{Frame, luma};
+use crate::frame::{Frame, luma, percentile};
 use crate::settings::Exposure;
 
 /// Fraction of covered pixels that `auto` exposure keeps below white: the
@@ -19,20 +19,17 @@ pub fn white_level(frame: &Frame, exposure: Exposure) -> f64 {
     match exposure {
         Exposure::Luminance(w) => w,
         Exposure::Auto => {
-            let mut ys: Vec<f64> = frame
+            let ys: Vec<f64> = frame
                 .luminance
                 .iter()
                 .zip(&frame.face)
                 .filter(|(_, f)| f.is_some())
                 .map(|(l, _)| luma(*l))
                 .collect();
-            if ys.is_empty() {
-                return 1.0;
+            match percentile(ys, AUTO_PERCENTILE) {
+                Some(w) if w > 0.0 && w.is_finite() => w,
+                _ => 1.0,
             }
-            ys.sort_by(f64::total_cmp);
-            let k = ((ys.len() - 1) as f64 * AUTO_PERCENTILE).round() as usize;
-            let w = ys[k];
-            if w > 0.0 && w.is_finite() { w } else { 1.0 }
         }
     }
 }
