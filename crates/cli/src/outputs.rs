@@ -8,7 +8,7 @@ use anyhow::Result;
 use clap::Args;
 use scanlux_render::falsecolor::{Scale, default_max, even_levels, render_false_color};
 use scanlux_render::frame::Frame;
-use scanlux_render::output::{ImageFormat, stage_hdr, stage_png};
+use scanlux_render::output::{ImageFormat, parent_dir, stage_hdr, stage_png};
 use scanlux_render::settings::Exposure;
 use scanlux_render::tonemap::{to_srgb8, white_level};
 use std::path::PathBuf;
@@ -78,10 +78,7 @@ pub(crate) fn failed(e: scanlux_render::RenderError) -> anyhow::Error {
 /// Refuses an output whose directory does not exist (bad input, checked
 /// before rendering), so that a later write error is a failed render.
 pub(crate) fn check_output_dir(path: &Path, option: &str) -> Result<()> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
+    let dir = parent_dir(path);
     if !dir.is_dir() {
         anyhow::bail!(
             "{option} {}: the directory {} does not exist",
@@ -199,10 +196,7 @@ pub(crate) fn check_image_outputs(
 /// differently (`a.png`, `./a.png`): its directory made canonical, then its
 /// name. A directory that does not exist is caught by [`check_output_dir`].
 fn identity(path: &Path) -> PathBuf {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
+    let dir = parent_dir(path);
     let dir = dir.canonicalize().unwrap_or_else(|_| dir.to_path_buf());
     match path.file_name() {
         Some(name) => dir.join(name),

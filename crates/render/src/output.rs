@@ -41,6 +41,14 @@ impl ImageFormat {
     }
 }
 
+/// The directory a file path lies in: its parent, or `.` for a bare name.
+pub fn parent_dir(path: &Path) -> &Path {
+    match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    }
+}
+
 /// A complete output in a temporary file beside its destination, not yet
 /// renamed into place: several outputs of one command are all staged first
 /// and committed only when every one was written, so a failure leaves none
@@ -68,10 +76,7 @@ pub fn stage(
     path: &Path,
     write: impl FnOnce(&mut BufWriter<&File>) -> Result<(), String>,
 ) -> Result<Staged, RenderError> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
+    let dir = parent_dir(path);
     let mut builder = tempfile::Builder::new();
     builder.prefix(".scanlux-").suffix(".partial");
     // Temporaries are created private (0600); the result should have the
@@ -84,7 +89,7 @@ pub fn stage(
         builder.permissions(p);
     }
     let tmp = builder
-        .tempfile_in(&dir)
+        .tempfile_in(dir)
         .map_err(|e| RenderError::io(path, e))?;
     {
         let mut w = BufWriter::new(tmp.as_file());
