@@ -246,6 +246,7 @@ pub(crate) fn run(args: RenderArgs) -> Result<ExitCode> {
         surfaces: &scene.surfaces,
         emitters: &scene.emitters,
         lights,
+        indirect: None,
         view: scene.view,
         settings,
     };

@@ -84,6 +84,7 @@ pub fn ladder(
             surfaces: &scene.surfaces,
             emitters: &scene.emitters,
             lights,
+            indirect: None,
             view: scene.view,
             settings: bench_settings(shading, tolerance),
         };
@@ -214,6 +215,7 @@ pub fn scaling_rows(
                 surfaces: &scene.surfaces,
                 emitters: &scene.emitters,
                 lights,
+                indirect: None,
                 view,
                 settings: bench_settings(shading, tolerance),
             };
@@ -226,6 +228,7 @@ pub fn scaling_rows(
                 surfaces: &split.surfaces,
                 emitters: &scene.emitters,
                 lights: split_lights,
+                indirect: None,
                 view: scene.view,
                 settings: bench_settings(shading, tolerance),
             };

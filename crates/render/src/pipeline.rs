@@ -26,8 +26,8 @@ use crate::progress::Progress;
 use crate::raster_pass::{RasterPoly, raster_pass};
 use crate::settings::{Settings, Shading};
 use crate::shading::{
-    Emitter, EvalCounter, Irradiance, LightField, RegionShadow, Surface, irradiance,
-    irradiance_known, normal_toward, ray_surface, surface_pixel,
+    Emitter, EvalCounter, Indirect, Irradiance, LightField, RegionShadow, Surface, irradiance,
+    irradiance_known, normal_toward, ray_surface, surface_pixel, with_indirect,
 };
 use crate::subdivide::{Footprint, Shadows, SubdivParams, SubdivStats, subdivide};
 use crate::window::PixelBounds;
@@ -100,6 +100,10 @@ pub struct Job<'a> {
     pub emitters: &'a [Emitter],
     /// The lights.
     pub lights: &'a dyn LightField,
+    /// Interreflected light, added to the direct light at every point
+    /// shaded (Gouraud vertices, exact pixels), or `None` for direct light
+    /// only.
+    pub indirect: Option<&'a dyn Indirect>,
     /// The camera.
     pub view: View,
     /// Settings.
@@ -228,7 +232,9 @@ pub fn render_window(
             let faces: Vec<Vec<DVec3>> = job.surfaces.iter().map(|s| s.vertices.clone()).collect();
             progress.set_message("subdividing");
             let eval = |f: usize, p: DVec3, known: &[RegionShadow]| -> Irradiance {
-                irradiance_known(job.lights, p, normals[f], Some(f as u32), known, &counter)
+                let e =
+                    irradiance_known(job.lights, p, normals[f], Some(f as u32), known, &counter);
+                with_indirect(e, job.indirect, f as u32, p, normals[f])
             };
             let lights = job.lights;
             let classify =
@@ -324,9 +330,13 @@ pub fn render_window(
                                 // Lights known dark or unoccluded over a
                                 // flagged triangle skip their shadow queries
                                 // (`known` is empty otherwise).
-                                Some(p) => {
-                                    irradiance_known(job.lights, p, n, Some(id), known, &counter)
-                                }
+                                Some(p) => with_indirect(
+                                    irradiance_known(job.lights, p, n, Some(id), known, &counter),
+                                    job.indirect,
+                                    id,
+                                    p,
+                                    n,
+                                ),
                                 // Edge-on face: the rasteriser drew a sliver.
                                 None => [0.0; 4],
                             }

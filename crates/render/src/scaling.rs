@@ -441,6 +441,7 @@ mod tests {
             surfaces,
             emitters: &emitters,
             lights: &lights,
+            indirect: None,
             view: View::new(eye, DVec3::new(1.5, 0.6, 0.8), DVec3::Y, 75.0, 64, 48),
             settings: Settings {
                 shading,

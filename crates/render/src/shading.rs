@@ -49,6 +49,38 @@ pub trait LightField: Sync {
     fn unshadowed(&self, light: usize, p: DVec3, n: DVec3) -> f64;
 }
 
+/// Interreflected light as the pipeline sees it (a radiosity solution).
+pub trait Indirect: Sync {
+    /// Indirect illuminance (lux, RGB: the lights' colours times the
+    /// surfaces' reflectances along the way) at `p` on surface `face`, on
+    /// the side of unit normal `n`.
+    fn indirect(&self, face: u32, p: DVec3, n: DVec3) -> [f64; 3];
+}
+
+/// Weights of linear-sRGB R, G, B in luminance (ITU-R BT.709 / sRGB
+/// primaries, D65): lux of an RGB illuminance is their weighted sum.
+pub const LUMINANCE_WEIGHTS: [f64; 3] = [0.2126, 0.7152, 0.0722];
+
+/// `e` plus the indirect light at `p` (surface `face`, normal `n`), if any:
+/// the RGB channels add channel by channel, the photometric channel adds
+/// the indirect's luminance-weighted sum ([`LUMINANCE_WEIGHTS`]).
+pub fn with_indirect(
+    mut e: Irradiance,
+    indirect: Option<&dyn Indirect>,
+    face: u32,
+    p: DVec3,
+    n: DVec3,
+) -> Irradiance {
+    if let Some(ind) = indirect {
+        let rgb = ind.indirect(face, p, n);
+        for c in 0..3 {
+            e[c] += rgb[c];
+            e[3] += LUMINANCE_WEIGHTS[c] * rgb[c];
+        }
+    }
+    e
+}
+
 /// A surface of the scene: a planar convex polygon and its reflectance.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Surface {

@@ -82,6 +82,7 @@ fn check(lights: Vec<ph::Light>, oracle: impl Fn(DVec3) -> f64) {
         surfaces: &surfaces,
         emitters: &[],
         lights: &lights,
+        indirect: None,
         view: View::new(EYE, LOOK, DVec3::Y, FOV, W, H),
         settings: Settings {
             shading: Shading::Exact,

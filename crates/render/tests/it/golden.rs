@@ -39,6 +39,7 @@ fn render_png(scene_path: &str, shading: Shading) -> Vec<u8> {
         surfaces: &scene.surfaces,
         emitters: &scene.emitters,
         lights: &scene.lights,
+        indirect: None,
         view: scene.view,
         settings: Settings {
             shading,

@@ -41,6 +41,7 @@ fn scene_frame(
         surfaces: &scene.surfaces,
         emitters: &scene.emitters,
         lights: &scene.lights,
+        indirect: None,
         view: scene.view,
         settings: Settings {
             shading,

@@ -136,6 +136,7 @@ pub fn render_room(
         surfaces: &s,
         emitters: &e,
         lights: &lights,
+        indirect: None,
         view: View::new(
             eye,
             DVec3::new(3.0, 1.0, 0.0),
