@@ -117,6 +117,37 @@ impl Occluders {
         out
     }
 
+    /// The faces (ascending, each once) that may cut through the convex hull
+    /// of `points` (metres), leaving out the faces listed in `ignore`.
+    ///
+    /// Conservative: every face with a convex piece that meets the hull and
+    /// whose plane has hull points strictly on both sides (beyond the
+    /// coincidence tolerance) is listed; a few that do not meet it may be
+    /// (the same culling the exact queries use). A face whose plane only
+    /// touches the hull (a wall meeting the floor at a room corner) is left
+    /// out: it can block no segment between two hull points except segments
+    /// lying in its own plane. With no face listed, no segment between two
+    /// points of the hull is blocked, so a caller can skip exact visibility
+    /// for a whole bundle of rays (between two patches, say).
+    pub fn faces_crossing_hull(&self, points: &[DVec3], ignore: &[u32]) -> Vec<u32> {
+        let tol = self.tolerance(points);
+        let mut faces: Vec<u32> = self
+            .candidates(points, None, tol)
+            .into_iter()
+            .filter_map(|i| {
+                let prim = self.prims.get(i);
+                let (lo, hi) = points.iter().fold((0.0f64, 0.0f64), |(lo, hi), &q| {
+                    let d = prim.distance(q);
+                    (lo.min(d), hi.max(d))
+                });
+                (lo < -tol && hi > tol && !ignore.contains(&prim.face)).then_some(prim.face)
+            })
+            .collect();
+        faces.sort_unstable();
+        faces.dedup();
+        faces
+    }
+
     /// Is the open segment from receiver `p` (normal `n`) to the point `s`
     /// free of every face except `ignore`?
     ///

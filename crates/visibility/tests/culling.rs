@@ -358,3 +358,46 @@ fn occluders_touching_the_hull_are_dropped_without_changing_answers() {
         }
     }
 }
+
+/// `faces_crossing_hull` lists a blocker between two patches (in both
+/// acceleration modes) and never an ignored face or one that only touches
+/// the hull; the BVH drops a face far from the hull.
+#[test]
+fn faces_crossing_hull_lists_blockers_only() {
+    let quad = |z: f64, x0: f64, s: f64| {
+        vec![
+            DVec3::new(x0, 0.0, z),
+            DVec3::new(x0 + s, 0.0, z),
+            DVec3::new(x0 + s, s, z),
+            DVec3::new(x0, s, z),
+        ]
+    };
+    // 0: bottom patch, 1: top patch, 2: blocker between, 3: far away,
+    // 4: a wall touching the hull along its side x = 0.
+    let faces = vec![
+        quad(0.0, 0.0, 1.0),
+        quad(2.0, 0.0, 1.0),
+        quad(1.0, 0.25, 0.5),
+        quad(1.0, 10.0, 1.0),
+        vec![
+            DVec3::new(0.0, 0.0, 0.0),
+            DVec3::new(0.0, 1.0, 0.0),
+            DVec3::new(0.0, 1.0, 2.0),
+            DVec3::new(0.0, 0.0, 2.0),
+        ],
+    ];
+    let mut hull = faces[0].clone();
+    hull.extend_from_slice(&faces[1]);
+    for mode in [Acceleration::Bvh, Acceleration::BruteForce] {
+        let occ = Occluders::with_acceleration(faces.clone(), mode);
+        let listed = occ.faces_crossing_hull(&hull, &[0, 1]);
+        // Brute force may keep a far face whose plane cuts the hull.
+        match mode {
+            Acceleration::Bvh => assert_eq!(listed, vec![2]),
+            Acceleration::BruteForce => assert_eq!(listed, vec![2, 3]),
+        }
+        assert!(!occ.faces_crossing_hull(&hull, &[0, 1, 2]).contains(&2));
+        // The patches themselves only touch the hull (their planes support it).
+        assert!(!occ.faces_crossing_hull(&hull, &[]).contains(&0));
+    }
+}
