@@ -1,0 +1,108 @@
+//! Diffuse interreflection for scanlux: hierarchical radiosity with exact
+//! point-to-polygon form factors.
+//!
+//! # Equation
+//! Surfaces are opaque, two-sided Lambertian, with reflectance ρ per RGB
+//! channel. The luminance leaving a point is L(x) = ρ(x)(E_d(x) + E_i(x))/π
+//! and the indirect illuminance is
+//!
+//! ```text
+//! E_i(x) = ∫_S L(y) cos θ_x cos θ_y V(x, y) / |x − y|² dA_y.
+//! ```
+//!
+//! # Discretisation
+//! Each surface has two *sides* (front: the side its counter-clockwise
+//! winding's normal points to; back: the other), each with its own
+//! radiosity: a side receives from and emits into its own half-space only.
+//! A side is a binary tree of convex *elements* ([`element`] rules). An
+//! element s of constant luminance L_s contributes L_s·G(x, s) at x, where
+//! G is the unit-luminance polygon kernel (Lambert's contour formula,
+//! [`kernel`]) over the parts of s that x sees. The point-to-polygon form
+//! factor is F(x → s) = G/π.
+//!
+//! # Hierarchy
+//! Links (Hanrahan, Salzman & Aupperle 1991) join a receiver element r and
+//! an emitter element s at any levels. A link stores ḡ, G averaged over
+//! the smaller of the two elements' quadrature points (by reciprocity,
+//! ∫_r G(x, s) dA = ∫_s G(y, r) dA), a Gauss rule when the two touch, and
+//! whether any occluder face cuts the convex hull of r and s
+//! (`Occluders::faces_crossing_hull`; if none, the unoccluded kernel is
+//! exact for every pair of points). Each link has two error estimates:
+//! quadrature, L_s·|ḡ − ḡ'| with ḡ' a cruder rule, and emitter
+//! non-uniformity, ḡ·ΔL_s (ΔL_s: ρ times the spread of the direct light over
+//! s's samples, or the difference of its children's luminances). A link
+//! whose larger estimate exceeds `tolerance × (1 − ρ_max) × L_s·ḡ` (at least
+//! [`settings::LINK_FLOOR_REL`] of `tolerance × local total illuminance`,
+//! itself at least the dark floor) is replaced by links to the two halves
+//! of the element responsible. Links start between the root elements of
+//! every pair of sides that face each other, only from sides that carry
+//! light (a side that gets no light costs nothing), and refinement runs in
+//! rounds, one level per round, re-solving in between (links are refined
+//! by the current luminances, "BF refinement"). There are no clusters: the
+//! root links are all pairs of facing lit sides, O(S²) in the number of
+//! sides S; below the roots links grow about linearly with the patches.
+//!
+//! # Solver
+//! Jacobi sweeps: every element gathers Σ L_s·ḡ over its links (in
+//! parallel, each sum in link order: bit-identical for any thread count),
+//! then push–pull moves each element's gathered illuminance down to its
+//! leaves and area-averages luminances back up. The operator has norm at
+//! most ρ_max (closure: Σ G/π ≤ 1), so after a change δ the remaining
+//! iteration error is at most ρ_max/(1 − ρ_max)·δ; sweeps stop when that is
+//! below [`settings::ITERATION_SHARE`] of the tolerance times the dark
+//! floor.
+//!
+//! # Gather
+//! [`Solution::indirect`] evaluates, at a point, the sum over the links of
+//! the leaf holding it and of the leaf's ancestors of L_s·G(x, s) with the
+//! exact kernel at x (Hanrahan's final gather): the receiver-side error of
+//! the solve disappears and only the emitter-side one (s taken as uniform)
+//! remains; [`SolveStats::estimated_error`] sums those bounds along each
+//! leaf's path.
+//!
+//! # Conventions
+//! Metres, lux, cd/m², RGB `[f64; 3]`, f64 throughout. A receiver on a
+//! surface is not shadowed by it (its face is ignored). The kernel is 0 in
+//! and behind an emitter's plane; gather points are nudged into their
+//! surface ([`solution::GATHER_NUDGE_REL`]) so points on the edge where two
+//! surfaces meet take the finite limit from inside. Every tolerance is a
+//! named constant with its reason ([`settings`]). Illuminance in lux for
+//! decisions is the luminance-weighted sum [`LUX_WEIGHTS`] of the RGB
+//! channels.
+//!
+//! # Modules
+//! | module | holds |
+//! |---|---|
+//! | [`surface`] | input: [`Surface`], the [`DirectField`] trait |
+//! | [`settings`] | [`Settings`] and the named tolerances |
+//! | [`kernel`] | G unoccluded and visible, [`form_factor`] (polygon to polygon by quadrature) |
+//! | `element` | elements, their subdivision and quadrature points |
+//! | `link` | link evaluation (kernel average, spread, visibility class) |
+//! | `solve` | [`solve`]: root links, refinement rounds, Jacobi with push–pull |
+//! | [`solution`] | [`Solution`] (the final gather) and [`SolveStats`] |
+//! | [`error`] | [`RadiosityError`] |
+
+mod element;
+pub mod error;
+pub mod kernel;
+mod link;
+pub mod settings;
+pub mod solution;
+mod solve;
+pub mod surface;
+
+pub use error::RadiosityError;
+pub use kernel::form_factor;
+pub use settings::Settings;
+pub use solution::{Solution, SolveStats};
+pub use solve::solve;
+pub use surface::{DirectField, Surface};
+
+/// Weights of linear sRGB R, G, B in luminance (lux from RGB lux).
+pub const LUX_WEIGHTS: [f64; 3] = [0.2126, 0.7152, 0.0722];
+
+/// Lux of an RGB illuminance (or cd/m² of an RGB luminance).
+#[inline]
+pub fn lux(rgb: [f64; 3]) -> f64 {
+    LUX_WEIGHTS[0] * rgb[0] + LUX_WEIGHTS[1] * rgb[1] + LUX_WEIGHTS[2] * rgb[2]
+}

@@ -1,0 +1,314 @@
+//! Links: the kernel from an emitter element to a receiver element.
+//!
+//! A link r ← s stores ḡ, the unit-luminance kernel G(x, s) averaged over
+//! r's quadrature points, its spread (max − min over those points), the
+//! difference between ḡ and G at r's vertex average (the estimate of ḡ's
+//! quadrature error) and how s is seen from r: *clear* when no
+//! occluder face cuts the convex hull of r and s (then no segment between
+//! them is blocked and the unoccluded kernel is exact everywhere, in the
+//! solve and in the gather), else *partial*, with the visible fraction of
+//! the unoccluded kernel at the samples (used, within a bound, by the
+//! gather's cheap form).
+
+use scanlux_geom::DVec3;
+use scanlux_visibility::Occluders;
+
+use crate::element::Element;
+use crate::kernel;
+
+/// Everything a link needs to know about a side.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct SideInfo {
+    /// Occluder face id.
+    pub face: u32,
+    /// Unit normal of the side (the half-space it receives from and emits
+    /// into).
+    pub normal: DVec3,
+}
+
+/// One link into a receiver element.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Link {
+    /// Emitter element.
+    pub emitter: u32,
+    /// Mean of G over the receiver's samples (lux per cd/m²).
+    pub g: f64,
+    /// Max − min of G over the receiver's samples.
+    pub spread: f64,
+    /// Max of G over the samples.
+    pub g_max: f64,
+    /// |ḡ − G(centre)|: the fan rule against the one-point rule at r's
+    /// vertex average, the estimate of ḡ's quadrature error.
+    pub quadrature: f64,
+    /// No occluder can block any segment between the two elements.
+    pub clear: bool,
+    /// Visible share of the unoccluded kernel at the samples (1 when clear).
+    pub fraction: f64,
+    /// One element lies partly behind the other's plane: the samples may
+    /// miss where the kernel is non-zero, so the whole value is uncertain.
+    pub straddle: bool,
+}
+
+/// The link r ← s, or None when they cannot exchange light (neither is
+/// strictly in front of the other) or the kernel vanishes at every sample
+/// and cannot be non-zero elsewhere.
+pub(crate) fn evaluate(
+    occluders: &Occluders,
+    r: &Element,
+    rs: SideInfo,
+    s: &Element,
+    ss: SideInfo,
+    tol: f64,
+) -> Option<Link> {
+    if rs.face == ss.face && rs.normal.dot(ss.normal) > 0.0 {
+        return None; // coplanar pieces of one face (or the same element)
+    }
+    let (s_front, s_behind) = heights(&s.poly, r.poly[0], rs.normal, tol);
+    let (r_front, r_behind) = heights(&r.poly, s.poly[0], ss.normal, tol);
+    if !s_front || !r_front {
+        return None;
+    }
+    let straddle = s_behind || r_behind;
+    let mut hull = Vec::with_capacity(r.poly.len() + s.poly.len());
+    hull.extend_from_slice(&r.poly);
+    hull.extend_from_slice(&s.poly);
+    let clear = occluders
+        .faces_crossing_hull(&hull, &[rs.face, ss.face])
+        .is_empty();
+    // Reciprocity: ∫_r G(x, s) dA_x = ∫_s G(y, r) dA_y, so the average over
+    // r can be taken on the smaller of the two, where the kernel varies
+    // least (a small bright emitter near a large receiver is a peak the
+    // receiver's few points would miss).
+    let on_emitter = s.area < r.area;
+    let (from, from_side, to, to_side, scale) = if on_emitter {
+        (s, ss, &r.poly, rs, s.area / r.area)
+    } else {
+        (r, rs, &s.poly, ss, 1.0)
+    };
+    let kernel_at = |x: DVec3| {
+        let gu = kernel::unoccluded(x, from_side.normal, to, to_side.normal);
+        let gv = if clear || gu == 0.0 {
+            gu
+        } else {
+            kernel::visible(occluders, x, from_side.normal, to, Some(from_side.face)).min(gu)
+        };
+        (gu, gv)
+    };
+    let (mut mean, mut g_min, mut g_max, mut gu_sum) = (0.0, f64::INFINITY, 0.0f64, 0.0);
+    for &(x, w) in &from.samples {
+        let (gu, gv) = kernel_at(x);
+        mean += w * gv;
+        gu_sum += w * gu;
+        g_min = g_min.min(gv);
+        g_max = g_max.max(gv);
+    }
+    if g_max == 0.0 && !straddle {
+        return None;
+    }
+    // The error estimate compares the fan rule with a cruder rule (the
+    // vertex average) when the elements are apart, where the integrand is
+    // smooth; when their bounding spheres meet (a shared edge, a corner)
+    // the integrand's gradient may be singular at the contact and the fan
+    // rule is biased, so a Gauss rule ([`NEAR_ORDER`]² points per fan
+    // triangle) replaces it, and its difference from the rule of half the
+    // order is the estimate (conservative: the perpendicular unit squares
+    // give 2e-5 true error against an estimate of about 1e-3).
+    let (rc, sc) = (
+        scanlux_geom::centroid(&r.poly),
+        scanlux_geom::centroid(&s.poly),
+    );
+    let near = rc.distance(sc) <= radius(&r.poly, rc) + radius(&s.poly, sc);
+    let error = if near {
+        let (mut rich, mut rich_u, mut coarse) = (0.0, 0.0, 0.0);
+        for (x, w) in gauss_samples(&from.poly, NEAR_ORDER) {
+            let (gu, gv) = kernel_at(x);
+            rich += w * gv;
+            rich_u += w * gu;
+        }
+        for (x, w) in gauss_samples(&from.poly, NEAR_ORDER / 2) {
+            coarse += w * kernel_at(x).1;
+        }
+        let err = (rich - coarse).abs();
+        mean = rich;
+        gu_sum = rich_u;
+        err
+    } else {
+        let (_, gc) = kernel_at(scanlux_geom::centroid(&from.poly));
+        (mean - gc).abs()
+    };
+    let g = scale * mean;
+    let fraction = if clear || gu_sum == 0.0 {
+        1.0
+    } else {
+        g / gu_sum
+    };
+    // The spread over r is known only when sampled on r; sampled on s, the
+    // receiver-side variation shows up later as the children's difference.
+    let (spread, g_max) = if on_emitter {
+        (0.0, g)
+    } else {
+        (g_max - g_min.min(g_max), g_max)
+    };
+    Some(Link {
+        emitter: 0, // set by the caller
+        g,
+        spread,
+        g_max,
+        quadrature: scale * error,
+        clear,
+        fraction,
+        straddle,
+    })
+}
+/// Gauss–Legendre points per direction on each fan triangle of a near
+/// pair's sampled element.
+///
+/// Reason: 4 × 4 points integrate the t·log t behaviour of the kernel next
+/// to a shared edge to about 1e-4 relative on the first level, and the
+/// error estimate (its difference from the fan rule) drives the split
+/// where that is not enough.
+pub(crate) const NEAR_ORDER: usize = 4;
+
+/// The largest distance from `c` to a vertex.
+fn radius(poly: &[DVec3], c: DVec3) -> f64 {
+    poly.iter().map(|&v| v.distance(c)).fold(0.0, f64::max)
+}
+
+/// Gauss points (weights summing to 1) over a convex polygon: a fan from
+/// vertex 0, each triangle on its collapsed square.
+fn gauss_samples(poly: &[DVec3], order: usize) -> Vec<(DVec3, f64)> {
+    static RULES: std::sync::OnceLock<Vec<(Vec<f64>, Vec<f64>)>> = std::sync::OnceLock::new();
+    let rules = RULES.get_or_init(|| {
+        (0..=NEAR_ORDER)
+            .map(|n| kernel::gauss_legendre(n.max(1)))
+            .collect()
+    });
+    let (nodes, weights) = &rules[order.min(NEAR_ORDER)];
+    let area = scanlux_geom::area(poly);
+    let mut out = Vec::with_capacity(order * order * poly.len());
+    if area <= 0.0 {
+        return out;
+    }
+    for k in 1..poly.len().saturating_sub(1) {
+        let (a, b, c) = (poly[0], poly[k], poly[k + 1]);
+        let t = 0.5 * (b - a).cross(c - a).length();
+        for (i, &u) in nodes.iter().enumerate() {
+            for (j, &v) in nodes.iter().enumerate() {
+                let x = a + (b - a) * u + (c - b) * (u * v);
+                out.push((x, weights[i] * weights[j] * 2.0 * t * u / area));
+            }
+        }
+    }
+    out
+}
+
+/// Whether some vertex of `poly` is strictly in front of (and some strictly
+/// behind) the plane through `at` with unit normal `normal`.
+fn heights(poly: &[DVec3], at: DVec3, normal: DVec3, tol: f64) -> (bool, bool) {
+    let mut front = false;
+    let mut behind = false;
+    for &v in poly {
+        let h = normal.dot(v - at);
+        front |= h > tol;
+        behind |= h < -tol;
+    }
+    (front, behind)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Hottel's closed form for perpendicular unit squares sharing an edge.
+    const F_PERP: f64 = 0.200_043_776;
+
+    #[test]
+    fn near_rule_on_perpendicular_squares() {
+        let floor = vec![
+            DVec3::new(0.0, 0.0, 0.0),
+            DVec3::new(0.0, 0.0, 1.0),
+            DVec3::new(1.0, 0.0, 1.0),
+            DVec3::new(1.0, 0.0, 0.0),
+        ];
+        let wall = vec![
+            DVec3::new(0.0, 0.0, 0.0),
+            DVec3::new(0.0, 1.0, 0.0),
+            DVec3::new(0.0, 1.0, 1.0),
+            DVec3::new(0.0, 0.0, 1.0),
+        ];
+        let occ = Occluders::new(vec![floor.clone(), wall.clone()]);
+        let r = Element::new(0, floor, 0);
+        let s = Element::new(1, wall, 0);
+        let ri = SideInfo {
+            face: 0,
+            normal: DVec3::Y,
+        };
+        let si = SideInfo {
+            face: 1,
+            normal: DVec3::X,
+        };
+        let l = evaluate(&occ, &r, ri, &s, si, 1e-12).unwrap();
+        let f = l.g / std::f64::consts::PI;
+        println!(
+            "F = {f}, error estimate {}",
+            l.quadrature / std::f64::consts::PI
+        );
+        assert!((f - F_PERP).abs() < 0.2 * F_PERP);
+    }
+}
+
+#[cfg(test)]
+mod reciprocity_tests {
+    use super::*;
+
+    #[test]
+    fn sampling_on_the_smaller_element_matches_a_fine_rule() {
+        // Floor 4×5 (normal +y) and a small ceiling patch at y = 3 (normal −y),
+        // and a small wall patch near the floor's edge (x = 0, normal +x).
+        let floor = vec![
+            DVec3::new(0.0, 0.0, 0.0),
+            DVec3::new(0.0, 0.0, 5.0),
+            DVec3::new(4.0, 0.0, 5.0),
+            DVec3::new(4.0, 0.0, 0.0),
+        ];
+        let ceil = vec![
+            DVec3::new(1.0, 3.0, 3.0),
+            DVec3::new(1.0, 3.0, 3.5),
+            DVec3::new(1.5, 3.0, 3.5),
+            DVec3::new(1.5, 3.0, 3.0),
+        ];
+        let mut ceil_ccw = ceil.clone();
+        ceil_ccw.reverse();
+        let wall = vec![
+            DVec3::new(0.0, 0.0, 1.0),
+            DVec3::new(0.0, 0.5, 1.0),
+            DVec3::new(0.0, 0.5, 1.5),
+            DVec3::new(0.0, 0.0, 1.5),
+        ];
+        assert_eq!(scanlux_geom::unit_normal(&ceil_ccw), Some(-DVec3::Y));
+        assert_eq!(scanlux_geom::unit_normal(&wall), Some(DVec3::X));
+        let occ = Occluders::new(vec![floor.clone(), ceil_ccw.clone(), wall.clone()]);
+        let r = Element::new(0, floor.clone(), 0);
+        let ri = SideInfo {
+            face: 0,
+            normal: DVec3::Y,
+        };
+        for (s_poly, n, face) in [(ceil_ccw, -DVec3::Y, 1), (wall, DVec3::X, 2)] {
+            let s = Element::new(1, s_poly.clone(), 0);
+            let si = SideInfo { face, normal: n };
+            let l = evaluate(&occ, &r, ri, &s, si, 1e-12).unwrap();
+            // The reference from the small side, by reciprocity (the floor's
+            // integrand is singular at the contact).
+            let a = scanlux_geom::area(&s_poly) / scanlux_geom::area(&floor);
+            let reference =
+                a * std::f64::consts::PI * crate::kernel::form_factor(&s_poly, &floor, None, 32);
+            println!(
+                "g {} reference {} rel {}",
+                l.g,
+                reference,
+                l.g / reference - 1.0
+            );
+            assert!((l.g / reference - 1.0).abs() < 1e-3);
+        }
+    }
+}

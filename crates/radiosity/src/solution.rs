@@ -1,0 +1,245 @@
+//! The solved hierarchy, the final gather and the solve's statistics.
+
+use scanlux_geom::DVec3;
+use scanlux_visibility::Occluders;
+
+use crate::settings::GATHER_SHARE;
+use crate::solve::{Hierarchy, leaf_path};
+use crate::surface::Surface;
+use crate::{kernel, lux};
+
+/// Move gather points this fraction of the way toward their surface's
+/// vertex average before evaluating.
+///
+/// Reason: a point exactly on the edge where two surfaces meet lies in the
+/// neighbour's plane, where the kernel is 0 by convention, while its limit
+/// from inside the receiver is finite (up to π·L). The kernel is continuous
+/// up to the edge from inside, so a 1e-9 relative move takes that limit
+/// with an error of order 1e-9·log(1e-9) ≈ 2e-8 relative, and changes
+/// nothing visible elsewhere.
+pub const GATHER_NUDGE_REL: f64 = 1e-9;
+
+/// What the solve did and how good it is.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SolveStats {
+    /// Leaf elements (patches) over all sides.
+    pub patches: usize,
+    /// All elements (leaves and inner ones).
+    pub elements: usize,
+    /// Sides (two per surface).
+    pub sides: usize,
+    /// Sides with any light (direct or indirect).
+    pub lit_sides: usize,
+    /// Links.
+    pub links: usize,
+    /// Links with no occluder between their elements (unoccluded kernel exact).
+    pub clear_links: usize,
+    /// Refinement rounds done.
+    pub rounds: u32,
+    /// Jacobi sweeps over all solves.
+    pub iterations: u32,
+    /// Remaining iteration error after the last solve (geometric-series
+    /// bound ρ_max/(1 − ρ_max)·last change), relative to the dark floor.
+    pub residual_bound: f64,
+    /// Estimated gather error: over leaves, the largest sum of the
+    /// emitter-side link bounds on the leaf's path, relative to the leaf's
+    /// total illuminance (at least the dark floor). An estimate, not a
+    /// proof: the bounds come from the samples.
+    pub estimated_error: f64,
+    /// The same, area-weighted mean over the lit leaves.
+    pub estimated_error_mean: f64,
+    /// Σ over leaves of area × mean direct illuminance (lm, lux-weighted):
+    /// the direct flux the solve sees (the lights' flux onto surfaces,
+    /// up to the sampling of the direct light).
+    pub direct_lumens: f64,
+    /// Σ over leaves of area × mean indirect illuminance (lm, lux-weighted).
+    pub indirect_lumens: f64,
+    /// Refinement stopped because the link budget was reached.
+    pub link_budget_hit: bool,
+    /// Seconds: elements and direct sampling.
+    pub seconds_setup: f64,
+    /// Seconds: root links.
+    pub seconds_link: f64,
+    /// Seconds: refinement (splits, direct sampling, new links).
+    pub seconds_refine: f64,
+    /// Seconds: Jacobi sweeps.
+    pub seconds_iterate: f64,
+}
+
+/// The solved interreflection: answers the indirect illuminance anywhere on
+/// a surface, with the exact kernel.
+pub struct Solution<'o> {
+    pub(crate) h: Hierarchy,
+    occluders: &'o Occluders,
+    /// For each occluder face, its surfaces (index, vertex average).
+    by_face: Vec<Vec<(u32, DVec3, Vec<DVec3>)>>,
+    tolerance: f64,
+    stats: SolveStats,
+}
+
+impl<'o> Solution<'o> {
+    pub(crate) fn new(
+        h: Hierarchy,
+        surfaces: &[Surface],
+        occluders: &'o Occluders,
+        tolerance: f64,
+        mut stats: SolveStats,
+    ) -> Self {
+        let mut by_face = vec![Vec::new(); occluders.face_count()];
+        for (i, s) in surfaces.iter().enumerate() {
+            by_face[s.face as usize].push((
+                i as u32,
+                scanlux_geom::centroid(&s.vertices),
+                s.vertices.clone(),
+            ));
+        }
+        stats.sides = h.sides.len();
+        stats.elements = h.elems.len();
+        stats.patches = h.elems.iter().filter(|e| e.children.is_none()).count();
+        stats.links = h.link_count();
+        stats.clear_links = h.in_links.iter().flatten().filter(|l| l.clear).count();
+        stats.lit_sides = h
+            .sides
+            .iter()
+            .filter(|s| {
+                lux(h.lum[s.root as usize]) > 0.0 || !h.in_links[s.root as usize].is_empty()
+            })
+            .count();
+        for (e, el) in h.elems.iter().enumerate() {
+            if el.children.is_none() {
+                stats.direct_lumens += el.area * lux(el.direct);
+                stats.indirect_lumens += el.area * lux(h.e_ind[e]);
+            }
+        }
+        let (max, mean) = estimated_error(&h);
+        stats.estimated_error = max;
+        stats.estimated_error_mean = mean;
+        Self {
+            h,
+            occluders,
+            by_face,
+            tolerance,
+            stats,
+        }
+    }
+
+    /// What the solve did.
+    pub fn stats(&self) -> &SolveStats {
+        &self.stats
+    }
+
+    /// E_indirect (RGB lux) at `p` on occluder face `face`, on the side of
+    /// unit normal `n` (± the face normal): the sum over the links of the
+    /// leaf holding `p` and its ancestors of L_s·G(p, s), with the exact
+    /// kernel at `p`. A clear link uses the unoccluded kernel (exact); a
+    /// partly occluded one the exact visible pieces, or — while the sum of
+    /// their bounds stays within [`GATHER_SHARE`] of the allowance — the
+    /// unoccluded kernel times the link's visible fraction f (error at most
+    /// max(f, 1 − f) times the unoccluded value). Zero for an unknown face.
+    pub fn indirect(&self, face: u32, p: DVec3, n: DVec3) -> [f64; 3] {
+        let Some(list) = self.by_face.get(face as usize) else {
+            return [0.0; 3];
+        };
+        let Some(&(surface, centre, _)) = (if list.len() == 1 {
+            list.first()
+        } else {
+            list.iter()
+                .find(|(_, _, poly)| contains(poly, p))
+                .or_else(|| {
+                    list.iter()
+                        .min_by(|a, b| a.1.distance_squared(p).total_cmp(&b.1.distance_squared(p)))
+                })
+        }) else {
+            return [0.0; 3];
+        };
+        if !p.is_finite() || !n.is_finite() {
+            return [0.0; 3];
+        }
+        let front = &self.h.sides[2 * surface as usize];
+        let side = if n.dot(front.info.normal) >= 0.0 {
+            front
+        } else {
+            &self.h.sides[2 * surface as usize + 1]
+        };
+        let normal = side.info.normal;
+        let x = p + (centre - p) * GATHER_NUDGE_REL;
+        let mut path = Vec::with_capacity(16);
+        let leaf = leaf_path(&self.h.elems, side.root, x, |e| path.push(e));
+        let budget = GATHER_SHARE * self.h.allowance(leaf, self.tolerance);
+        let mut spent = 0.0;
+        let mut e = [0.0; 3];
+        for &r in &path {
+            for l in &self.h.in_links[r as usize] {
+                let ls = self.h.lum[l.emitter as usize];
+                if ls == [0.0; 3] {
+                    continue;
+                }
+                let s = &self.h.elems[l.emitter as usize];
+                let ns = self.h.sides[s.side as usize].info.normal;
+                let gu = kernel::unoccluded(x, normal, &s.poly, ns);
+                if gu == 0.0 {
+                    continue;
+                }
+                let g = if l.clear {
+                    gu
+                } else {
+                    let cheap_bound = lux(ls) * gu * l.fraction.max(1.0 - l.fraction);
+                    if spent + cheap_bound <= budget {
+                        spent += cheap_bound;
+                        gu * l.fraction
+                    } else {
+                        kernel::visible(self.occluders, x, normal, &s.poly, Some(side.info.face))
+                            .min(gu)
+                    }
+                };
+                for c in 0..3 {
+                    e[c] += ls[c] * g;
+                }
+            }
+        }
+        e
+    }
+}
+
+/// Is `p` inside the convex polygon (or on its edge), judged in its plane?
+fn contains(poly: &[DVec3], p: DVec3) -> bool {
+    let n = scanlux_geom::newell_normal(poly);
+    let k = poly.len();
+    (0..k).all(|i| {
+        let (a, b) = (poly[i], poly[(i + 1) % k]);
+        (b - a).cross(p - a).dot(n)
+            >= -1e-9 * (b - a).length_squared().max(f64::MIN_POSITIVE) * n.length()
+    })
+}
+
+/// (max, area-weighted mean) over lit leaves of the summed emitter-side
+/// bounds on the leaf's path relative to its allowance basis.
+fn estimated_error(h: &Hierarchy) -> (f64, f64) {
+    let mut sums = vec![0.0; h.elems.len()];
+    // Parents are created before children, so one pass in index order
+    // accumulates each path.
+    let mut parent_sum = vec![0.0; h.elems.len()];
+    for e in 0..h.elems.len() {
+        let own: f64 = h.in_links[e].iter().map(|l| h.link_errors(l).1).sum();
+        sums[e] = parent_sum[e] + own;
+        if let Some([a, b]) = h.elems[e].children {
+            parent_sum[a as usize] = sums[e];
+            parent_sum[b as usize] = sums[e];
+        }
+    }
+    let (mut max, mut acc, mut area) = (0.0f64, 0.0, 0.0);
+    for (e, el) in h.elems.iter().enumerate() {
+        if el.children.is_some() {
+            continue;
+        }
+        let total = lux(el.direct) + lux(h.e_ind[e]);
+        if total <= 0.0 {
+            continue;
+        }
+        let rel = sums[e] / total.max(h.floor);
+        max = max.max(rel);
+        acc += rel * el.area;
+        area += el.area;
+    }
+    (max, if area > 0.0 { acc / area } else { 0.0 })
+}

@@ -1,0 +1,540 @@
+//! The hierarchical solve: elements, links, refinement rounds and the
+//! Jacobi iteration with push–pull.
+
+use std::collections::BTreeSet;
+use std::time::Instant;
+
+use rayon::prelude::*;
+use scanlux_geom::DVec3;
+use scanlux_visibility::Occluders;
+use scanlux_visibility::tolerance::COINCIDENCE_REL;
+
+use crate::element::{self, Element};
+use crate::link::{self, Link, SideInfo};
+use crate::settings::{
+    DARK_FLOOR_REL, ITERATION_SHARE, LINK_FLOOR_REL, MAX_DEPTH, MIN_ELEMENT_REL, Settings,
+};
+use crate::solution::{Solution, SolveStats};
+use crate::surface::{self, DirectField, Surface};
+use crate::{LUX_WEIGHTS, RadiosityError, lux};
+
+/// One side of a surface.
+#[derive(Clone, Debug)]
+pub(crate) struct Side {
+    /// Occluder face and the side's unit normal.
+    pub info: SideInfo,
+    /// Reflectance, RGB.
+    pub rho: [f64; 3],
+    /// Root element.
+    pub root: u32,
+    /// Root links from this side as an emitter exist.
+    pub linked: bool,
+}
+
+/// What refinement does with a link.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Decision {
+    Keep,
+    SplitReceiver,
+    SplitEmitter,
+}
+
+/// The state of a solve (becomes the [`Solution`]).
+pub(crate) struct Hierarchy {
+    pub sides: Vec<Side>,
+    pub elems: Vec<Element>,
+    /// Links into each element (index = receiver element).
+    pub in_links: Vec<Vec<Link>>,
+    /// Indirect illuminance gathered by each element's own links, RGB lux.
+    pub gathered: Vec<[f64; 3]>,
+    /// Indirect illuminance: at leaves the sum over the path from the root,
+    /// at inner elements the area average of the children. RGB lux.
+    pub e_ind: Vec<[f64; 3]>,
+    /// Luminance (cd/m²), RGB: ρ(E_d + E_i)/π at leaves, area averages above.
+    pub lum: Vec<[f64; 3]>,
+    /// The dark floor (lux).
+    pub floor: f64,
+    /// Coincidence tolerance (m).
+    pub tol: f64,
+    /// Smallest element area (m²).
+    pub min_area: f64,
+    /// Largest reflectance of any channel.
+    pub rho_max: f64,
+}
+
+/// Solves for the indirect illuminance.
+///
+/// `surfaces` are the reflecting polygons (each names its occluder face);
+/// `occluders` are the scene's faces for visibility (usually the same
+/// polygons); `direct` gives the direct light; `progress(done, total)` is
+/// called after each refinement round.
+pub fn solve<'o>(
+    surfaces: &[Surface],
+    occluders: &'o Occluders,
+    direct: &dyn DirectField,
+    settings: &Settings,
+    progress: &dyn Fn(u64, u64),
+) -> Result<Solution<'o>, RadiosityError> {
+    settings.check()?;
+    let t0 = Instant::now();
+    let faces = occluders.face_count();
+    let mut sides = Vec::with_capacity(2 * surfaces.len());
+    let mut elems = Vec::with_capacity(2 * surfaces.len());
+    let mut rho_max: f64 = 0.0;
+    for (i, s) in surfaces.iter().enumerate() {
+        let plane = surface::check(i, s, faces)?;
+        rho_max = s.rho.iter().copied().fold(rho_max, f64::max);
+        for back in [false, true] {
+            let mut poly = s.vertices.clone();
+            let normal = if back {
+                poly.reverse();
+                -plane.normal
+            } else {
+                plane.normal
+            };
+            let side = sides.len() as u32;
+            sides.push(Side {
+                info: SideInfo {
+                    face: s.face,
+                    normal,
+                },
+                rho: s.rho,
+                root: elems.len() as u32,
+                linked: false,
+            });
+            elems.push(Element::new(side, poly, 0));
+        }
+    }
+    let bounds = scanlux_geom::Bounds3::from_points(
+        surfaces.iter().flat_map(|s| s.vertices.iter().copied()),
+    );
+    let scale = bounds.magnitude().max(bounds.extent().max_element());
+    let diameter = bounds.extent().length();
+    let n = elems.len();
+    let mut h = Hierarchy {
+        sides,
+        elems,
+        in_links: vec![Vec::new(); n],
+        gathered: vec![[0.0; 3]; n],
+        e_ind: vec![[0.0; 3]; n],
+        lum: vec![[0.0; 3]; n],
+        floor: 0.0,
+        tol: COINCIDENCE_REL * scale.max(f64::MIN_POSITIVE),
+        min_area: (MIN_ELEMENT_REL * diameter).powi(2),
+        rho_max,
+    };
+    let ids: Vec<u32> = (0..n as u32).collect();
+    h.sample_direct(&ids, direct);
+    h.push_pull();
+    let t_setup = t0.elapsed().as_secs_f64();
+
+    let mut stats = SolveStats::default();
+    let t1 = Instant::now();
+    h.link_lit_sides(occluders);
+    let mut t_link = t1.elapsed().as_secs_f64();
+    let t2 = Instant::now();
+    let (it, res) = h.iterate(settings);
+    let mut t_iterate = t2.elapsed().as_secs_f64();
+    stats.iterations += it;
+    stats.residual_bound = res;
+    let mut t_refine = 0.0;
+    let total = u64::from(settings.max_rounds);
+    progress(0, total);
+    for round in 0..settings.max_rounds {
+        if h.link_count() >= settings.max_links {
+            stats.link_budget_hit = true;
+            break;
+        }
+        let t = Instant::now();
+        let refined = h.refine_round(occluders, direct, settings);
+        h.push_pull();
+        t_refine += t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        h.link_lit_sides(occluders);
+        t_link += t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        let (it, res) = h.iterate(settings);
+        t_iterate += t.elapsed().as_secs_f64();
+        stats.iterations += it;
+        stats.residual_bound = res;
+        stats.rounds = round + 1;
+        progress(u64::from(round + 1), total);
+        if refined == 0 {
+            break;
+        }
+    }
+    progress(total, total);
+    stats.seconds_setup = t_setup;
+    stats.seconds_link = t_link;
+    stats.seconds_refine = t_refine;
+    stats.seconds_iterate = t_iterate;
+    Ok(Solution::new(
+        h,
+        surfaces,
+        occluders,
+        settings.tolerance,
+        stats,
+    ))
+}
+
+impl Hierarchy {
+    /// Total number of links.
+    pub fn link_count(&self) -> usize {
+        self.in_links.iter().map(Vec::len).sum()
+    }
+
+    /// Samples the direct light at the elements `ids` (in parallel, each
+    /// element's mean and spread in a fixed order).
+    fn sample_direct(&mut self, ids: &[u32], direct: &dyn DirectField) {
+        let results: Vec<([f64; 3], [f64; 3])> = ids
+            .par_iter()
+            .map(|&e| {
+                let el = &self.elems[e as usize];
+                let side = &self.sides[el.side as usize];
+                let (mut mean, mut lo, mut hi) = ([0.0; 3], [f64::INFINITY; 3], [0.0f64; 3]);
+                for &(x, w) in &el.samples {
+                    let d = direct.direct(side.info.face, x, side.info.normal);
+                    for c in 0..3 {
+                        let v = if d[c].is_finite() { d[c].max(0.0) } else { 0.0 };
+                        mean[c] += w * v;
+                        lo[c] = lo[c].min(v);
+                        hi[c] = hi[c].max(v);
+                    }
+                }
+                let spread = [0, 1, 2].map(|c| (hi[c] - lo[c]).max(0.0));
+                (mean, spread)
+            })
+            .collect();
+        for (&e, (mean, spread)) in ids.iter().zip(results) {
+            self.elems[e as usize].direct = mean;
+            self.elems[e as usize].direct_spread = spread;
+        }
+    }
+
+    /// Root links from every side that now emits (luminance > 0) and has
+    /// none yet, to every side it can light.
+    fn link_lit_sides(&mut self, occluders: &Occluders) {
+        let mut jobs = Vec::new();
+        for s in 0..self.sides.len() {
+            let root = self.sides[s].root;
+            if self.sides[s].linked || lux(self.lum[root as usize]) <= 0.0 {
+                continue;
+            }
+            self.sides[s].linked = true;
+            for r in 0..self.sides.len() {
+                if r != s {
+                    jobs.push((self.sides[r].root, root));
+                }
+            }
+        }
+        self.add_links(occluders, &jobs);
+    }
+
+    /// Evaluates the links (receiver, emitter) in parallel and files them
+    /// in job order.
+    fn add_links(&mut self, occluders: &Occluders, jobs: &[(u32, u32)]) {
+        let links: Vec<Option<Link>> = jobs
+            .par_iter()
+            .map(|&(r, s)| {
+                let (re, se) = (&self.elems[r as usize], &self.elems[s as usize]);
+                let (ri, si) = (
+                    self.sides[re.side as usize].info,
+                    self.sides[se.side as usize].info,
+                );
+                link::evaluate(occluders, re, ri, se, si, self.tol).map(|mut l| {
+                    l.emitter = s;
+                    l
+                })
+            })
+            .collect();
+        for (&(r, _), l) in jobs.iter().zip(links) {
+            if let Some(l) = l {
+                self.in_links[r as usize].push(l);
+            }
+        }
+    }
+
+    /// Can element `e` be split further?
+    fn splittable(&self, e: u32) -> bool {
+        let el = &self.elems[e as usize];
+        el.children.is_some()
+            || (!el.unsplittable && el.depth < MAX_DEPTH && el.area > 2.0 * self.min_area)
+    }
+
+    /// Variation of an emitter's luminance over its area (cd/m², lux-weighted):
+    /// the larger of ρ times the spread of its direct samples (over π) and,
+    /// once split, the difference between its children.
+    fn emitter_variation(&self, s: u32) -> f64 {
+        let el = &self.elems[s as usize];
+        let rho = self.sides[el.side as usize].rho;
+        let direct: f64 = (0..3)
+            .map(|c| LUX_WEIGHTS[c] * rho[c] * el.direct_spread[c])
+            .sum();
+        let children = el.children.map_or(0.0, |[a, b]| {
+            (lux(self.lum[a as usize]) - lux(self.lum[b as usize])).abs()
+        });
+        (direct / std::f64::consts::PI).max(children)
+    }
+
+    /// The receiver-side (quadrature) and emitter-side (non-uniform
+    /// emitter) error bounds of a link (lux).
+    pub fn link_errors(&self, l: &Link) -> (f64, f64) {
+        let ls = lux(self.lum[l.emitter as usize]);
+        let quadrature = if l.straddle {
+            l.quadrature.max(l.g_max)
+        } else {
+            l.quadrature
+        };
+        (ls * quadrature, l.g * self.emitter_variation(l.emitter))
+    }
+
+    /// The error allowance for receiver `r` (lux): the tolerance times its
+    /// total illuminance, at least the dark floor.
+    pub fn allowance(&self, r: u32, tolerance: f64) -> f64 {
+        let el = &self.elems[r as usize];
+        let total = lux(el.direct) + lux(self.e_ind[r as usize]);
+        tolerance * total.max(self.floor)
+    }
+
+    /// Both bounds are held to the tolerance relative to the link's own
+    /// illuminance L_s·ḡ (at least [`LINK_FLOOR_REL`] of the receiver's
+    /// allowance), times 1 − ρ_max. Relative, because the errors of a
+    /// receiver's links need not cancel: quadrature errors are systematic, and an emitter whose luminance varies over it
+    /// delivers its flux to the wrong receivers in a way correlated with
+    /// the geometry (a bright part near a corner sends more to the
+    /// neighbouring wall than the element's average does). Times 1 − ρ_max,
+    /// because such an error in the flux a link carries returns with every
+    /// bounce. Measured on the closed box: with an absolute emitter-side
+    /// allowance the energy balance drifted by 2 % as the tolerance
+    /// tightened; held this way it stays within 0.02 %.
+    fn decide(&self, r: u32, l: &Link, tolerance: f64) -> Decision {
+        let (err_r, err_s) = self.link_errors(l);
+        let allow = self.allowance(r, tolerance);
+        let own = tolerance * lux(self.lum[l.emitter as usize]) * l.g;
+        let allow_r = own.max(LINK_FLOOR_REL * allow) * (1.0 - self.rho_max);
+        let (over_r, over_s) = (err_r > allow_r, err_s > allow_r);
+        if !over_r && !over_s {
+            return Decision::Keep;
+        }
+        let (can_r, can_s) = (self.splittable(r), self.splittable(l.emitter));
+        // Split the side whose bound is exceeded more.
+        let r_first =
+            err_r / allow_r.max(f64::MIN_POSITIVE) >= err_s / allow_r.max(f64::MIN_POSITIVE);
+        match (r_first, can_r, can_s) {
+            (true, true, _) | (false, true, false) => Decision::SplitReceiver,
+            (_, _, true) => Decision::SplitEmitter,
+            _ => Decision::Keep,
+        }
+    }
+
+    /// One refinement round; returns the number of links replaced.
+    fn refine_round(
+        &mut self,
+        occluders: &Occluders,
+        direct: &dyn DirectField,
+        settings: &Settings,
+    ) -> usize {
+        let tolerance = settings.tolerance;
+        let decisions: Vec<Vec<Decision>> = (0..self.elems.len() as u32)
+            .into_par_iter()
+            .map(|r| {
+                self.in_links[r as usize]
+                    .iter()
+                    .map(|l| self.decide(r, l, tolerance))
+                    .collect()
+            })
+            .collect();
+        let mut to_split = BTreeSet::new();
+        for (r, ds) in decisions.iter().enumerate() {
+            for (l, d) in self.in_links[r].iter().zip(ds) {
+                match d {
+                    Decision::SplitReceiver => {
+                        to_split.insert(r as u32);
+                    }
+                    Decision::SplitEmitter => {
+                        to_split.insert(l.emitter);
+                    }
+                    Decision::Keep => {}
+                }
+            }
+        }
+        let mut new_ids = Vec::new();
+        for &e in &to_split {
+            if self.elems[e as usize].children.is_some() {
+                continue;
+            }
+            let el = &self.elems[e as usize];
+            match element::split(&el.poly, 0.0) {
+                Some((a, b, normal, origin)) => {
+                    let (side, depth) = (el.side, el.depth + 1);
+                    let first = self.elems.len() as u32;
+                    self.elems.push(Element::new(side, a, depth));
+                    self.elems.push(Element::new(side, b, depth));
+                    let el = &mut self.elems[e as usize];
+                    el.children = Some([first, first + 1]);
+                    el.split = (normal, origin);
+                    new_ids.extend([first, first + 1]);
+                    for _ in 0..2 {
+                        self.in_links.push(Vec::new());
+                        self.gathered.push([0.0; 3]);
+                        self.e_ind.push(self.e_ind[e as usize]);
+                        self.lum.push(self.lum[e as usize]);
+                    }
+                }
+                None => self.elems[e as usize].unsplittable = true,
+            }
+        }
+        self.sample_direct(&new_ids, direct);
+        let mut jobs = Vec::new();
+        let mut refined = 0;
+        for (r, ds) in decisions.into_iter().enumerate() {
+            let old = std::mem::take(&mut self.in_links[r]);
+            let mut kept = Vec::with_capacity(old.len());
+            for (l, d) in old.into_iter().zip(ds) {
+                let target = match d {
+                    Decision::SplitReceiver => r as u32,
+                    Decision::SplitEmitter => l.emitter,
+                    Decision::Keep => u32::MAX,
+                };
+                match self.elems.get(target as usize).and_then(|el| el.children) {
+                    Some([a, b]) => {
+                        refined += 1;
+                        if d == Decision::SplitReceiver {
+                            jobs.extend([(a, l.emitter), (b, l.emitter)]);
+                        } else {
+                            jobs.extend([(r as u32, a), (r as u32, b)]);
+                        }
+                    }
+                    None => kept.push(l),
+                }
+            }
+            self.in_links[r] = kept;
+        }
+        self.add_links(occluders, &jobs);
+        refined
+    }
+
+    /// Jacobi sweeps until the geometric-series bound on the remaining
+    /// iteration error is below its share of the tolerance. Returns the
+    /// sweeps done and that bound relative to the dark floor.
+    fn iterate(&mut self, settings: &Settings) -> (u32, f64) {
+        let factor = if self.rho_max > 0.0 {
+            self.rho_max / (1.0 - self.rho_max)
+        } else {
+            0.0
+        };
+        let mut bound = 0.0;
+        for it in 1..=settings.max_iterations {
+            let gathered: Vec<[f64; 3]> = self
+                .in_links
+                .par_iter()
+                .map(|links| {
+                    let mut e = [0.0; 3];
+                    for l in links {
+                        let ls = self.lum[l.emitter as usize];
+                        for c in 0..3 {
+                            e[c] += ls[c] * l.g;
+                        }
+                    }
+                    e
+                })
+                .collect();
+            self.gathered = gathered;
+            let delta = self.push_pull();
+            let limit = ITERATION_SHARE * settings.tolerance * self.floor;
+            bound = factor * delta;
+            if bound <= limit || delta == 0.0 {
+                return (
+                    it,
+                    if self.floor > 0.0 {
+                        bound / self.floor
+                    } else {
+                        0.0
+                    },
+                );
+            }
+        }
+        (
+            settings.max_iterations,
+            if self.floor > 0.0 {
+                bound / self.floor
+            } else {
+                0.0
+            },
+        )
+    }
+
+    /// Push the gathered illuminance down each side's tree and pull the
+    /// luminances up; updates the dark floor. Returns the largest change of
+    /// any leaf's indirect illuminance (lux, any channel).
+    pub fn push_pull(&mut self) -> f64 {
+        let mut delta: f64 = 0.0;
+        let (mut lit_area, mut lit_sum) = (0.0, 0.0);
+        for s in 0..self.sides.len() {
+            let root = self.sides[s].root;
+            let rho = self.sides[s].rho;
+            let (_, e, d) = self.pp(root, [0.0; 3], rho, &mut delta);
+            let total = lux(e) + lux(d);
+            if total > 0.0 {
+                let a = self.elems[root as usize].area;
+                lit_area += a;
+                lit_sum += a * total;
+            }
+        }
+        self.floor = if lit_area > 0.0 {
+            DARK_FLOOR_REL * lit_sum / lit_area
+        } else {
+            0.0
+        };
+        delta
+    }
+
+    /// Returns the element's (luminance, indirect, direct), area averages.
+    fn pp(
+        &mut self,
+        el: u32,
+        down: [f64; 3],
+        rho: [f64; 3],
+        delta: &mut f64,
+    ) -> ([f64; 3], [f64; 3], [f64; 3]) {
+        let i = el as usize;
+        let g = self.gathered[i];
+        let e = [0, 1, 2].map(|c| down[c] + g[c]);
+        match self.elems[i].children {
+            None => {
+                let d = self.elems[i].direct;
+                for c in 0..3 {
+                    *delta = delta.max((e[c] - self.e_ind[i][c]).abs());
+                }
+                self.e_ind[i] = e;
+                self.lum[i] = [0, 1, 2].map(|c| rho[c] * (d[c] + e[c]) / std::f64::consts::PI);
+                (self.lum[i], e, d)
+            }
+            Some([a, b]) => {
+                let (la, ea, da) = self.pp(a, e, rho, delta);
+                let (lb, eb, db) = self.pp(b, e, rho, delta);
+                let (wa, wb) = (self.elems[a as usize].area, self.elems[b as usize].area);
+                let w = wa + wb;
+                let avg = |x: [f64; 3], y: [f64; 3]| [0, 1, 2].map(|c| (wa * x[c] + wb * y[c]) / w);
+                self.lum[i] = avg(la, lb);
+                self.e_ind[i] = avg(ea, eb);
+                (self.lum[i], self.e_ind[i], avg(da, db))
+            }
+        }
+    }
+}
+
+/// The leaf of side tree `root` holding point `p` (by the split planes).
+pub(crate) fn leaf_path(elems: &[Element], root: u32, p: DVec3, mut visit: impl FnMut(u32)) -> u32 {
+    let mut e = root;
+    loop {
+        visit(e);
+        match elems[e as usize].children {
+            None => return e,
+            Some([a, b]) => {
+                let (n, o) = elems[e as usize].split;
+                e = if n.dot(p - o) >= 0.0 { a } else { b };
+            }
+        }
+    }
+}
