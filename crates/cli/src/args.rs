@@ -39,6 +39,46 @@ pub(crate) fn override_size(
     Ok(())
 }
 
+/// `--interreflection on|off`.
+#[derive(Clone, Copy, ValueEnum)]
+pub(crate) enum OnOff {
+    On,
+    Off,
+}
+
+/// `--interreflection` and `--indirect-tolerance`, shared by the commands
+/// that shade (render, illuminance, bench).
+#[derive(Args, Clone, Copy)]
+pub(crate) struct InterreflectionArgs {
+    /// Diffuse interreflection between the surfaces (default: the scene's
+    /// `[render] interreflection`, off unless it says true).
+    #[arg(long, value_enum, value_name = "on|off")]
+    pub(crate) interreflection: Option<OnOff>,
+    /// Error bound of the interreflection solve relative to the local total
+    /// illuminance (default: the scene's `indirect_tolerance`, else the
+    /// solver's).
+    #[arg(long, value_name = "T")]
+    pub(crate) indirect_tolerance: Option<f64>,
+}
+
+impl InterreflectionArgs {
+    /// The tolerance to solve with, or `None` when interreflection is off.
+    /// `Some(None)` asks for the solver's default tolerance.
+    pub(crate) fn resolve(&self, scene: &SceneInput) -> Result<Option<Option<f64>>> {
+        if let Some(t) = self.indirect_tolerance {
+            if !(t > 0.0 && t < 1.0) {
+                anyhow::bail!("--indirect-tolerance must be in (0, 1), not {t}");
+            }
+        }
+        let on = match self.interreflection {
+            Some(OnOff::On) => true,
+            Some(OnOff::Off) => false,
+            None => scene.interreflection,
+        };
+        Ok(on.then_some(self.indirect_tolerance.or(scene.indirect_tolerance)))
+    }
+}
+
 /// `--memory-budget`: how much memory a command may plan to use.
 #[derive(Args, Clone, Copy)]
 pub(crate) struct MemoryBudget {

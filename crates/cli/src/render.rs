@@ -14,8 +14,12 @@ use scanlux_render::shadows::ShadowedLights;
 use scanlux_render::tile::{Tile, TileCamera, TileSettings};
 use scanlux_render::window::{PixelBounds, TileIndex};
 
+use scanlux_render::interreflection;
+use scanlux_render::shading::Indirect;
+
 use crate::args::{
-    MemoryBudget, ProgressArg, ShadingArg, override_size, parse_exposure, set_threads,
+    InterreflectionArgs, MemoryBudget, ProgressArg, ShadingArg, override_size, parse_exposure,
+    set_threads,
 };
 use crate::outputs::{
     ExtraOutputs, check_distinct, check_image_outputs, check_output_dir, check_tile_path, failed,
@@ -56,9 +60,12 @@ pub(crate) struct RenderArgs {
     pub(crate) budget: MemoryBudget,
     #[command(flatten)]
     pub(crate) extra: ExtraOutputs,
-    /// Ignore occlusion (no shadows).
+    /// Ignore occlusion (no shadows of the lights; the interreflection's
+    /// own visibility between surfaces stays exact).
     #[arg(long)]
     pub(crate) no_shadows: bool,
+    #[command(flatten)]
+    pub(crate) interreflection: InterreflectionArgs,
     /// Print what the render did (faces, vertices, evaluations, times) to stderr.
     #[arg(long)]
     pub(crate) stats: bool,
@@ -242,11 +249,43 @@ pub(crate) fn run(args: RenderArgs) -> Result<ExitCode> {
         None => &scene.lights,
     };
     let t_plan = t0.elapsed();
+    let indirect_tolerance = args.interreflection.resolve(&scene)?;
+    // The solve sees both sides of every surface: its direct light is not
+    // planned for the camera's side.
+    let solve_occluders = match (&occluders, indirect_tolerance) {
+        (None, Some(_)) => Some(scanlux_render::occluders(&scene)),
+        _ => None,
+    };
+    let t_solve0 = std::time::Instant::now();
+    let solution = match indirect_tolerance {
+        Some(tol) => {
+            let o = occluders
+                .as_ref()
+                .or(solve_occluders.as_ref())
+                .expect("built above");
+            let unplanned = occluders
+                .as_ref()
+                .map(|o| ShadowedLights::unplanned(&scene.lights, o));
+            let direct: &dyn LightField = match &unplanned {
+                Some(s) => s,
+                None => &scene.lights,
+            };
+            Some(interreflection::solve(
+                &scene.surfaces,
+                o,
+                direct,
+                tol,
+                reporter.sink(),
+            )?)
+        }
+        None => None,
+    };
+    let t_solve = t_solve0.elapsed();
     let job = Job {
         surfaces: &scene.surfaces,
         emitters: &scene.emitters,
         lights,
-        indirect: None,
+        indirect: solution.as_ref().map(|s| s as &dyn Indirect),
         view: scene.view,
         settings,
     };
@@ -271,6 +310,8 @@ pub(crate) fn run(args: RenderArgs) -> Result<ExitCode> {
                 width,
                 height,
                 no_shadows: args.no_shadows,
+                interreflection: indirect_tolerance
+                    .map(|t| t.unwrap_or(interreflection::Settings::default().tolerance)),
                 camera: TileCamera {
                     eye: v.eye.to_array(),
                     forward: v.forward.to_array(),
@@ -327,6 +368,10 @@ pub(crate) fn run(args: RenderArgs) -> Result<ExitCode> {
             "time        subdivide {:.3} s, raster {:.3} s, shade {:.3} s",
             stats.time_subdivide_s, stats.time_raster_s, stats.time_shade_s
         );
+        match &solution {
+            Some(s) => print_solve_stats(s.stats(), t_solve.as_secs_f64()),
+            None => eprintln!("indirect    off (direct light only)"),
+        }
         match white {
             Some(white) => eprintln!("exposure    white = {white} cd/m²"),
             None => eprintln!("exposure    decided by `scanlux assemble`"),
@@ -343,4 +388,32 @@ pub(crate) fn run(args: RenderArgs) -> Result<ExitCode> {
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// `--stats` lines of the interreflection solve.
+pub(crate) fn print_solve_stats(s: &interreflection::SolveStats, seconds: f64) {
+    eprintln!(
+        "indirect    solved in {seconds:.3} s: {} patches ({} elements), {} links ({} unoccluded), {} rounds, {} iterations",
+        s.patches, s.elements, s.links, s.clear_links, s.rounds, s.iterations
+    );
+    eprintln!(
+        "indirect    residual bound {:.2e}, estimated error max {:.2e} / mean {:.2e} (relative to local total illuminance){}",
+        s.residual_bound,
+        s.estimated_error,
+        s.estimated_error_mean,
+        if s.link_budget_hit {
+            "; link budget reached"
+        } else {
+            ""
+        }
+    );
+    eprintln!(
+        "indirect    flux: direct {:.1} lm, indirect {:.1} lm onto surfaces; time setup {:.3} s, links {:.3} s, refine {:.3} s, iterate {:.3} s",
+        s.direct_lumens,
+        s.indirect_lumens,
+        s.seconds_setup,
+        s.seconds_link,
+        s.seconds_refine,
+        s.seconds_iterate
+    );
 }

@@ -87,6 +87,9 @@ pub enum RenderError {
         /// What is wrong with it.
         message: String,
     },
+    /// The interreflection solve refused its input.
+    #[error("interreflection: {0}")]
+    Radiosity(#[from] scanlux_radiosity::RadiosityError),
     /// A request would need more memory than the budget allows.
     #[error(
         "{what} needs about {needed} of memory, more than the budget of {budget}; ask for less, or raise the budget with --memory-budget GIB"

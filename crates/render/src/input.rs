@@ -30,6 +30,12 @@ pub struct SceneInput {
     pub exposure: Exposure,
     /// The scene's ambient illuminance, lux.
     pub ambient: f64,
+    /// Whether the scene asks for interreflection (`[render]
+    /// interreflection`).
+    pub interreflection: bool,
+    /// The interreflection tolerance the scene asks for, or `None` for the
+    /// solver's default.
+    pub indirect_tolerance: Option<f64>,
     /// Load warnings, to print.
     pub warnings: Vec<String>,
 }
@@ -80,6 +86,8 @@ impl SceneInput {
             tolerance: r.tolerance,
             exposure: r.exposure,
             ambient: r.ambient_lux,
+            interreflection: r.interreflection,
+            indirect_tolerance: r.indirect_tolerance,
             warnings,
         }
     }

@@ -30,6 +30,8 @@
 //! - [`report`]: Gouraud-against-exact error on pixels away from silhouettes.
 //! - [`scaling`]: faces split into 4^k coplanar pieces, for the polygon-count
 //!   sweep of `scanlux bench --scaling`.
+//! - [`interreflection`]: the radiosity solve of the scene's surfaces
+//!   (`scanlux-radiosity`) as the pipeline's indirect light.
 //! - [`limits`]: image sizes, memory budgets and file-size caps, checked
 //!   before work starts.
 //! - [`settings`]: shading mode, exposure and the settings of a render.
@@ -55,6 +57,7 @@ mod error;
 pub mod falsecolor;
 pub mod frame;
 pub mod input;
+pub mod interreflection;
 pub mod limits;
 pub mod output;
 pub mod pipeline;

@@ -109,6 +109,9 @@ pub struct TileSettings {
     pub height: u32,
     /// Occlusion ignored.
     pub no_shadows: bool,
+    /// The interreflection tolerance, or `None` for direct light only.
+    #[serde(default)]
+    pub interreflection: Option<f64>,
     /// The camera.
     pub camera: TileCamera,
 }
@@ -356,6 +359,7 @@ mod tests {
             width: 5,
             height: 7,
             no_shadows: false,
+            interreflection: None,
             camera: TileCamera {
                 eye: [0.1, 0.2, 0.3],
                 forward: [0.0, 0.0, -1.0],

@@ -58,6 +58,8 @@ pub(crate) struct RenderSection {
     pub(crate) tolerance: Option<Spanned<f64>>,
     pub(crate) exposure: Option<Spanned<ExposureEntry>>,
     pub(crate) ambient: Option<Spanned<f64>>,
+    pub(crate) interreflection: Option<Spanned<bool>>,
+    pub(crate) indirect_tolerance: Option<Spanned<f64>>,
 }
 
 /// `exposure = "auto"` or a luminance.

@@ -48,8 +48,16 @@ pub struct RenderSettings {
     pub tolerance: f64,
     /// `auto` (default) or a luminance in cd/m².
     pub exposure: Exposure,
-    /// Constant ambient illuminance added everywhere, lux (≥ 0; default 0).
+    /// Constant ambient illuminance added everywhere, lux (≥ 0; default 0):
+    /// an explicit extra for direct-only runs.
     pub ambient_lux: f64,
+    /// Diffuse interreflection between the surfaces (design §11), when the
+    /// file says `interreflection = true`. Off by default for now: the
+    /// solve does not yet meet its speed target on the shipped room.
+    pub interreflection: bool,
+    /// Error bound of the interreflection solve relative to the local total
+    /// illuminance, in (0, 1); `None` for the solver's default.
+    pub indirect_tolerance: Option<f64>,
 }
 
 impl Default for RenderSettings {
@@ -59,6 +67,8 @@ impl Default for RenderSettings {
             tolerance: DEFAULT_TOLERANCE,
             exposure: Exposure::Auto,
             ambient_lux: 0.0,
+            interreflection: false,
+            indirect_tolerance: None,
         }
     }
 }
@@ -297,6 +307,20 @@ fn render_settings(src: &Source<'_>, file: &SceneFile) -> Result<RenderSettings,
             ));
         }
         r.ambient_lux = v;
+    }
+    if let Some(i) = &sec.interreflection {
+        r.interreflection = *i.get_ref();
+    }
+    if let Some(t) = &sec.indirect_tolerance {
+        let v = *t.get_ref();
+        if !(v > 0.0 && v < 1.0) {
+            return Err(src.invalid(
+                t.span(),
+                format!("indirect_tolerance = {v} must lie in (0, 1)"),
+                "write a relative error such as indirect_tolerance = 0.01",
+            ));
+        }
+        r.indirect_tolerance = Some(v);
     }
     Ok(r)
 }

@@ -205,11 +205,13 @@ fn camera_and_render_settings_round_trip() {
             shading: Shading::Gouraud,
             tolerance: 0.01,
             exposure: Exposure::Auto,
-            ambient_lux: 0.0
+            ambient_lux: 0.0,
+            interreflection: false,
+            indirect_tolerance: None,
         }
     );
     let d = fixtures_dir();
-    let text = "[scene]\ngeometry = \"box_room.obj\"\n[render]\nshading = \"exact\"\ntolerance = 0.05\nexposure = 120.5\nambient = 3.0\n[[light]]\nkind = \"point\"\nposition = [1, 2, 3]\nintensity = 10\n";
+    let text = "[scene]\ngeometry = \"box_room.obj\"\n[render]\nshading = \"exact\"\ntolerance = 0.05\nexposure = 120.5\nambient = 3.0\ninterreflection = true\nindirect_tolerance = 0.02\n[[light]]\nkind = \"point\"\nposition = [1, 2, 3]\nintensity = 10\n";
     let s = Scene::from_toml_str(text, &d.join("x.toml")).unwrap().value;
     assert_eq!(
         s.render,
@@ -217,7 +219,9 @@ fn camera_and_render_settings_round_trip() {
             shading: Shading::Exact,
             tolerance: 0.05,
             exposure: Exposure::Luminance(120.5),
-            ambient_lux: 3.0
+            ambient_lux: 3.0,
+            interreflection: true,
+            indirect_tolerance: Some(0.02),
         }
     );
 }
