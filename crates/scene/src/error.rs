@@ -55,7 +55,31 @@ pub enum SceneError {
         /// The geometry file.
         path: PathBuf,
     },
-    /// tobj could not parse the OBJ file.
+    /// A line of an OBJ or MTL file is malformed or beyond a limit (found by
+    /// the validating pass before tobj, so it names the line).
+    #[error("{}:{line}: {message} (line: \"{text}\")", path.display())]
+    ObjLine {
+        /// The OBJ or MTL file.
+        path: PathBuf,
+        /// 1-based line.
+        line: usize,
+        /// The offending line, trimmed (cut after 80 characters).
+        text: String,
+        /// What is wrong and what to write instead.
+        message: String,
+    },
+    /// A file is larger than the cap for its kind (see the crate README's
+    /// limits table); nothing past the cap was read.
+    #[error("{}: the {what} is larger than {} (the scanlux limit for it, {cap} bytes); check the path names the right file, or simplify or split the file", path.display(), crate::limits::mib(*cap))]
+    TooLarge {
+        /// The file.
+        path: PathBuf,
+        /// What kind of input it is (`scene file`, `IES file`…).
+        what: &'static str,
+        /// The cap, bytes.
+        cap: u64,
+    },
+    /// tobj could not parse the (already validated) OBJ file.
     #[error("{}: cannot parse OBJ ({message}); check the file is Wavefront OBJ text", path.display())]
     Obj {
         /// The OBJ file.
@@ -158,6 +182,14 @@ pub enum WarningKind {
     EmptyGeometry,
     /// A reflectance outside [0, 1] was clamped.
     ReflectanceClamped,
+    /// A malformed line of a statement scanlux does not use was ignored.
+    MalformedLineIgnored,
+    /// Faces with the same vertices as an earlier face (any rotation, either
+    /// winding) were removed.
+    DuplicateFacesRemoved,
+    /// A tabulated intensity curve has more values than
+    /// [`crate::LONG_CURVE_VALUES`]; accepted, but slow to render.
+    LongCurve,
 }
 
 /// A problem that did not stop the load. Warnings are data: the loader

@@ -36,6 +36,7 @@ pub(crate) fn parse_gltf(
     check_accessor_indices(document.as_json()).map_err(&err)?;
     let document =
         gltf::Document::from_json(document.into_json()).map_err(|e| err(e.to_string()))?;
+    crate::limits::check_gltf_buffers(path, &document, base)?;
     let buffers = gltf::import_buffers(&document, base, blob).map_err(|e| err(e.to_string()))?;
     let loc = path.display().to_string();
     let mut geometry = Geometry::default();
@@ -51,6 +52,7 @@ pub(crate) fn parse_gltf(
     let mut stack: Vec<(gltf::Node, DMat4)> = scene.nodes().map(|n| (n, DMat4::IDENTITY)).collect();
     stack.reverse();
     let world_scale = DMat4::from_scale(DVec3::splat(scale));
+    let mut counted = (0, 0); // vertices, triangles so far (limits)
     while let Some((node, parent)) = stack.pop() {
         if std::mem::replace(&mut visited[node.index()], true) {
             return Err(err(format!(
@@ -90,6 +92,7 @@ pub(crate) fn parse_gltf(
                 if let Err(m) = check_primitive_accessors(&primitive) {
                     return Err(err(format!("{label}: {m}")));
                 }
+                crate::limits::check_gltf_counts(path, &label, &primitive, &mut counted)?;
                 let reader = primitive.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
                 let Some(positions) = reader.read_positions() else {
                     warnings.push(LoadWarning::new(

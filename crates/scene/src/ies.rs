@@ -23,6 +23,7 @@
 use std::path::Path;
 
 use crate::error::SceneError;
+use crate::num::Num;
 use crate::photometric::{
     PhotometricFile, PhotometricFormat, PhotometricType, TiltTable, collapse_identical_planes,
     unfold,
@@ -94,7 +95,10 @@ impl Parser<'_> {
         if v.fract() != 0.0 || v < 1.0 || v > MAX_ANGLES as f64 {
             return Err(self.err(
                 line,
-                format!("{what} = {v} must be a whole number from 1 to {MAX_ANGLES}"),
+                format!(
+                    "{what} = {} must be a whole number from 1 to {MAX_ANGLES}",
+                    Num(v)
+                ),
             ));
         }
         Ok(v as usize)
@@ -115,7 +119,10 @@ impl Parser<'_> {
 
     fn increasing(&self, v: &[f64], what: &str, line: usize) -> Result<(), SceneError> {
         if v.windows(2).any(|w| !(w[1] > w[0])) {
-            return Err(self.err(line, format!("{what} must increase strictly: {v:?}")));
+            return Err(self.err(
+                line,
+                format!("{what} must increase strictly ({} values)", v.len()),
+            ));
         }
         Ok(())
     }
@@ -163,7 +170,10 @@ pub fn parse_ies(path: &Path, bytes: &[u8]) -> Result<PhotometricFile, SceneErro
             if ![1.0, 2.0, 3.0].contains(&g) {
                 return Err(p.err(
                     gl,
-                    format!("TILT lamp-to-luminaire geometry {g} must be 1, 2 or 3"),
+                    format!(
+                        "TILT lamp-to-luminaire geometry {} must be 1, 2 or 3",
+                        Num(g)
+                    ),
                 ));
             }
             let n = p.count("the number of TILT angles")?;
@@ -172,7 +182,10 @@ pub fn parse_ies(path: &Path, bytes: &[u8]) -> Result<PhotometricFile, SceneErro
             p.increasing(&angles_deg, "TILT angles", line)?;
             let factors = p.list(n, "the TILT multiplying factors")?;
             if let Some(f) = factors.iter().find(|f| **f < 0.0) {
-                return Err(p.err(line, format!("TILT multiplying factor {f} is negative")));
+                return Err(p.err(
+                    line,
+                    format!("TILT multiplying factor {} is negative", Num(*f)),
+                ));
             }
             Some(TiltTable {
                 geometry: g as u32,
@@ -225,7 +238,7 @@ pub fn parse_ies(path: &Path, bytes: &[u8]) -> Result<PhotometricFile, SceneErro
         v => {
             return Err(p.err(
                 tl,
-                format!("photometric type {v} must be 1 (C), 2 (B) or 3 (A)"),
+                format!("photometric type {} must be 1 (C), 2 (B) or 3 (A)", Num(v)),
             ));
         }
     };
@@ -247,22 +260,28 @@ pub fn parse_ies(path: &Path, bytes: &[u8]) -> Result<PhotometricFile, SceneErro
     if units != 1.0 && units != 2.0 {
         return Err(p.err(
             ul,
-            format!("units type {units} must be 1 (feet) or 2 (metres)"),
+            format!("units type {} must be 1 (feet) or 2 (metres)", Num(units)),
         ));
     }
     if !(multiplier > 0.0) {
         return Err(p.err(
             ml,
-            format!("candela multiplier {multiplier} must be positive"),
+            format!("candela multiplier {} must be positive", Num(multiplier)),
         ));
     }
     if !(ballast > 0.0) {
-        return Err(p.err(bl, format!("ballast factor {ballast} must be positive")));
+        return Err(p.err(
+            bl,
+            format!("ballast factor {} must be positive", Num(ballast)),
+        ));
     }
     if old_factor_applies && !(old_factor > 0.0) {
         return Err(p.err(
             ol,
-            format!("ballast-lamp photometric factor {old_factor} must be positive"),
+            format!(
+                "ballast-lamp photometric factor {} must be positive",
+                Num(old_factor)
+            ),
         ));
     }
     let header_lumens = if lumens == -1.0 {
@@ -298,7 +317,7 @@ pub fn parse_ies(path: &Path, bytes: &[u8]) -> Result<PhotometricFile, SceneErro
     for _ in 0..nh {
         let row = p.list(nv, "the candela values")?;
         if let Some(v) = row.iter().find(|v| **v < 0.0) {
-            return Err(p.err(cl, format!("candela value {v} is negative")));
+            return Err(p.err(cl, format!("candela value {} is negative", Num(*v))));
         }
         rows.push(row.into_iter().map(|v| v * scale).collect::<Vec<f64>>());
     }
@@ -315,7 +334,11 @@ pub fn parse_ies(path: &Path, bytes: &[u8]) -> Result<PhotometricFile, SceneErro
             if lo < 0.0 || hi > 180.0 {
                 return Err(p.err(
                     vl,
-                    format!("type C vertical angles {lo}..{hi} must lie within 0..180"),
+                    format!(
+                        "type C vertical angles {}..{} must lie within 0..180",
+                        Num(lo),
+                        Num(hi)
+                    ),
                 ));
             }
             let (c, rows) = unfold_type_c(&p, horizontal, rows, hl)?;

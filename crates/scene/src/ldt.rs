@@ -18,6 +18,7 @@
 use std::path::Path;
 
 use crate::error::SceneError;
+use crate::num::Num;
 use crate::photometric::{
     PhotometricFile, PhotometricFormat, PhotometricType, collapse_identical_planes, unfold,
 };
@@ -64,7 +65,10 @@ impl Lines<'_> {
         if v.fract() != 0.0 || v < lo as f64 || v > hi as f64 {
             return Err(self.err(
                 n,
-                format!("{what} = {v} must be a whole number from {lo} to {hi}"),
+                format!(
+                    "{what} = {} must be a whole number from {lo} to {hi}",
+                    Num(v)
+                ),
             ));
         }
         Ok(v as i64)
@@ -107,7 +111,10 @@ pub fn parse_ldt(path: &Path, bytes: &[u8]) -> Result<PhotometricFile, SceneErro
     let _dff = l.number(22, "downward flux fraction")?;
     let lor = l.number(23, "light output ratio (LOR, %)")?;
     if !(0.0..=100.0).contains(&lor) {
-        return Err(l.err(23, format!("light output ratio {lor} % must lie in 0..100")));
+        return Err(l.err(
+            23,
+            format!("light output ratio {} % must lie in 0..100", Num(lor)),
+        ));
     }
     let conversion = l.number(24, "conversion factor")?;
     let _tilt = l.number(25, "tilt during measurement")?;
@@ -126,7 +133,10 @@ pub fn parse_ldt(path: &Path, bytes: &[u8]) -> Result<PhotometricFile, SceneErro
         let line = base + 2 * n_sets + k;
         let f = l.number(line, "total lamp flux (lm)")?;
         if !(f > 0.0) {
-            return Err(l.err(line, format!("total lamp flux {f} lm must be positive")));
+            return Err(l.err(
+                line,
+                format!("total lamp flux {} lm must be positive", Num(f)),
+            ));
         }
         total_flux += f;
     }
@@ -179,13 +189,19 @@ pub fn parse_ldt(path: &Path, bytes: &[u8]) -> Result<PhotometricFile, SceneErro
     {
         return Err(l.err(
             tokens[10].1,
-            format!("C angles must increase strictly within 0..360: {c_angles:?}"),
+            format!(
+                "the {} C angles must increase strictly within 0..360",
+                c_angles.len()
+            ),
         ));
     }
     if gamma.windows(2).any(|w| !(w[1] > w[0])) || gamma[0] < 0.0 || gamma[ng - 1] > 180.0 {
         return Err(l.err(
             tokens[10 + mc].1,
-            format!("γ angles must increase strictly within 0..180: {gamma:?}"),
+            format!(
+                "the {} γ angles must increase strictly within 0..180",
+                gamma.len()
+            ),
         ));
     }
     let scale = total_flux / 1000.0;
@@ -197,7 +213,7 @@ pub fn parse_ldt(path: &Path, bytes: &[u8]) -> Result<PhotometricFile, SceneErro
                 let k = 10 + mc + ng + s * ng + g;
                 let v = num(k, "intensity")?;
                 if v < 0.0 {
-                    return Err(l.err(tokens[k].1, format!("intensity {v} is negative")));
+                    return Err(l.err(tokens[k].1, format!("intensity {} is negative", Num(v))));
                 }
                 Ok(v * scale)
             })

@@ -62,6 +62,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 mod camera;
+mod dedup;
 mod error;
 mod file;
 mod geometry;
@@ -69,8 +70,11 @@ mod gltf_file;
 pub mod ies;
 pub mod ldt;
 mod light;
+mod limits;
 mod mesh;
+mod num;
 mod obj;
+mod obj_check;
 pub mod photometric;
 mod report;
 mod scene;
@@ -84,6 +88,11 @@ pub use error::{LoadWarning, Loaded, SceneError, WarningKind};
 pub use light::{
     DEFAULT_AXIS, FLUX_MISMATCH_TOLERANCE, LightOrigin, PhotometricSummary, SceneLight,
     to_distribution,
+};
+pub use limits::{
+    LONG_CURVE_VALUES, MAX_COORDINATE_M, MAX_FACE_VERTICES, MAX_FACES, MAX_GEOMETRY_FILE_BYTES,
+    MAX_LIGHTS, MAX_MTL_FILE_BYTES, MAX_PHOTOMETRY_FILE_BYTES, MAX_PIXELS, MAX_SCENE_FILE_BYTES,
+    MAX_VERTICES,
 };
 pub use mesh::{DEFAULT_REFLECTANCE, Face, Material, MaterialId, Mesh, Polygon};
 pub use report::{CameraReport, GeometryReport, LightReport, MaterialReport, SceneReport};

@@ -6,6 +6,8 @@ use serde::Serialize;
 use scanlux_geom::{Bounds3, DVec3};
 
 use crate::error::{LoadWarning, SceneError, WarningKind};
+use crate::limits::MAX_COORDINATE_M;
+use crate::num::{Num, Num3};
 use crate::tessellate::{Prepared, SplitReason, prepare_face};
 
 /// Diffuse reflectance used when a face has no usable material.
@@ -127,7 +129,25 @@ pub(crate) fn build_mesh(
         return Err(SceneError::Geometry {
             path: file.to_path_buf(),
             element: format!("mesh \"{name}\", vertex {}", i + 1),
-            message: format!("coordinate {p} is not a finite number; fix the vertex"),
+            message: format!(
+                "coordinate {} is not a finite number; fix the vertex",
+                Num3(p.to_array())
+            ),
+        });
+    }
+    if let Some((i, p)) = positions
+        .iter()
+        .enumerate()
+        .find(|(_, p)| !(p.abs().max_element() <= MAX_COORDINATE_M))
+    {
+        return Err(SceneError::Geometry {
+            path: file.to_path_buf(),
+            element: format!("mesh \"{name}\", vertex {}", i + 1),
+            message: format!(
+                "position {} m lies beyond the ±{} m coordinate limit (MAX_COORDINATE_M); fix the vertex, the node transform or the scale",
+                Num3(p.to_array()),
+                Num(MAX_COORDINATE_M)
+            ),
         });
     }
     let mut polygons = Vec::with_capacity(faces.len());

@@ -1,50 +1,70 @@
 //! Wavefront OBJ (+ MTL) loading through tobj.
 //!
-//! tobj is run with `triangulate: false`, so polygons stay polygons, and in
-//! f64 (`use_f64`). Each tobj model (object/group × material) becomes one
-//! [`Mesh`]. `Kd` becomes ρ; a missing MTL file, a missing material, or a
-//! material without `Kd` is a warning and ρ = 0.8 grey.
+//! The text first goes through [`crate::obj_check`], which refuses malformed
+//! lines with their line number, enforces the limits and hands tobj a
+//! normalised text it cannot panic on. tobj is then run with `triangulate:
+//! false`, so polygons stay polygons, and in f64 (`use_f64`). Each tobj model
+//! (object/group × material) becomes one [`Mesh`]. `Kd` becomes ρ; a
+//! missing MTL file, a missing material, or a material without `Kd` is a
+//! warning and ρ = 0.8 grey.
 
+use std::collections::HashMap;
 use std::path::Path;
 
 use scanlux_geom::DVec3;
 
 use crate::error::{LoadWarning, SceneError, WarningKind};
 use crate::geometry::Geometry;
+use crate::limits::{MAX_MTL_FILE_BYTES, read_capped};
 use crate::mesh::{Material, RawFace, build_mesh};
+use crate::obj_check::{check_mtl, check_obj};
 
-/// Parses OBJ text; `load_mtl` is asked for each `mtllib` (relative name) and
-/// returns its text, or `None` when it cannot be read. `scale` is metres per
-/// model unit.
+/// Parses OBJ bytes; each `mtllib` is read relative to `mtl_base` (a file
+/// that cannot be opened is a warning, one over its size cap or malformed
+/// an error). `scale` is metres per model unit.
 pub(crate) fn parse_obj(
     path: &Path,
     bytes: &[u8],
     scale: f64,
-    load_mtl: &dyn Fn(&Path) -> Option<Vec<u8>>,
+    mtl_base: &Path,
     warnings: &mut Vec<LoadWarning>,
 ) -> Result<Geometry, SceneError> {
+    let checked = check_obj(path, bytes, scale, warnings)?;
+    let mut libraries: HashMap<String, String> = HashMap::new();
+    let mut missing_mtl = Vec::new();
+    for name in &checked.mtllibs {
+        if libraries.contains_key(name) {
+            continue;
+        }
+        let mtl_path = mtl_base.join(name);
+        match read_capped(&mtl_path, MAX_MTL_FILE_BYTES, "MTL file") {
+            Ok(b) => {
+                let text = check_mtl(&mtl_path, &b, warnings)?;
+                libraries.insert(name.clone(), text);
+            }
+            Err(SceneError::Io { .. }) => missing_mtl.push(name.clone()),
+            Err(e) => return Err(e),
+        }
+    }
     let options = tobj::LoadOptions {
         single_index: false,
         triangulate: false,
         ignore_points: true,
         ignore_lines: true,
     };
-    let missing_mtl = std::cell::RefCell::new(Vec::<String>::new());
-    let mut reader = std::io::BufReader::new(bytes);
-    let (models, materials) =
-        tobj::load_obj_buf(&mut reader, &options, |mtl: &Path| match load_mtl(mtl) {
-            Some(text) => tobj::load_mtl_buf(&mut std::io::BufReader::new(text.as_slice())),
-            None => {
-                missing_mtl.borrow_mut().push(mtl.display().to_string());
-                Err(tobj::LoadError::OpenFileFailed)
-            }
-        })
-        .map_err(|e| SceneError::Obj {
-            path: path.to_path_buf(),
-            message: e.to_string(),
-        })?;
+    let mut reader = std::io::BufReader::new(checked.text.as_bytes());
+    let (models, materials) = tobj::load_obj_buf(&mut reader, &options, |mtl: &Path| {
+        match mtl.to_str().and_then(|m| libraries.get(m)) {
+            Some(text) => tobj::load_mtl_buf(&mut std::io::BufReader::new(text.as_bytes())),
+            None => Err(tobj::LoadError::OpenFileFailed),
+        }
+    })
+    .map_err(|e| SceneError::Obj {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
     let loc = path.display().to_string();
-    for m in missing_mtl.into_inner() {
+    for m in missing_mtl {
         warnings.push(LoadWarning::new(
             WarningKind::MissingMaterialLibrary,
             loc.clone(),

@@ -10,7 +10,8 @@ use scanlux_photometry::Light;
 
 use crate::error::{LoadWarning, Loaded};
 use crate::light::{LightOrigin, PhotometricSummary};
-use crate::scene::{RenderSettings, Scene};
+use crate::num::{Fixed, Num};
+use crate::scene::{Exposure, RenderSettings, Scene};
 
 /// Geometry counts and bounds.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -209,7 +210,7 @@ impl fmt::Display for V3 {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         // `+ 0.0` turns −0 into +0, so an axis prints as (0.000, -1.000, 0.000).
         let [x, y, z] = self.0.map(|c| c + 0.0);
-        write!(f, "({x:.3}, {y:.3}, {z:.3})")
+        write!(f, "({}, {}, {})", Fixed(x, 3), Fixed(y, 3), Fixed(z, 3))
     }
 }
 
@@ -217,23 +218,31 @@ impl fmt::Display for SceneReport {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let g = &self.geometry;
         writeln!(f, "scene     {}", self.scene)?;
-        writeln!(f, "geometry  {} (scale {} m per unit)", g.file, g.scale)?;
         writeln!(
             f,
-            "          {} meshes, {} faces, {} vertices, {:.3} m² of surface",
-            g.meshes, g.faces, g.vertices, g.area_m2
+            "geometry  {} (scale {} m per unit)",
+            g.file,
+            Num(g.scale)
+        )?;
+        writeln!(
+            f,
+            "          {} meshes, {} faces, {} vertices, {} m² of surface",
+            g.meshes,
+            g.faces,
+            g.vertices,
+            Fixed(g.area_m2, 3)
         )?;
         match (g.bounds_min, g.bounds_max) {
             (Some(lo), Some(hi)) => {
                 let size = [hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]];
                 writeln!(
                     f,
-                    "          bounds {} .. {} m, size {:.3} × {:.3} × {:.3} m",
+                    "          bounds {} .. {} m, size {} × {} × {} m",
                     V3(lo),
                     V3(hi),
-                    size[0],
-                    size[1],
-                    size[2]
+                    Fixed(size[0], 3),
+                    Fixed(size[1], 3),
+                    Fixed(size[2], 3)
                 )?;
             }
             _ => writeln!(f, "          bounds: empty (no faces)")?,
@@ -242,15 +251,18 @@ impl fmt::Display for SceneReport {
         for m in &self.materials {
             writeln!(
                 f,
-                "  [{}] {:<20} ρ = ({:.3}, {:.3}, {:.3})  {} faces",
-                m.id, m.name, m.rho[0], m.rho[1], m.rho[2], m.faces
+                "  [{}] {:<20} ρ = {}  {} faces",
+                m.id,
+                m.name,
+                V3(m.rho),
+                m.faces
             )?;
         }
         writeln!(
             f,
-            "lights    {} (total flux {:.1} lm)",
+            "lights    {} (total flux {} lm)",
             self.lights.len(),
-            self.total_flux_lm
+            Fixed(self.total_flux_lm, 1)
         )?;
         for l in &self.lights {
             let origin = match &l.origin {
@@ -267,8 +279,8 @@ impl fmt::Display for SceneReport {
                 _ => {}
             }
             match (l.flux_lm, l.illuminance_lux) {
-                (Some(flux), _) => write!(f, "  {flux:.1} lm")?,
-                (None, Some(e)) => write!(f, "  {e:.1} lx")?,
+                (Some(flux), _) => write!(f, "  {} lm", Fixed(flux, 1))?,
+                (None, Some(e)) => write!(f, "  {} lx", Fixed(e, 1))?,
                 _ => {}
             }
             writeln!(f, "  [{origin}]")?;
@@ -279,7 +291,7 @@ impl fmt::Display for SceneReport {
                 let lamps = p
                     .header_lumens
                     .map_or("absolute photometry".to_owned(), |h| {
-                        format!("{h:.1} lm lamps")
+                        format!("{} lm lamps", Fixed(h, 1))
                     });
                 write!(
                     f,
@@ -289,23 +301,19 @@ impl fmt::Display for SceneReport {
                     p.photometric_type
                 )?;
                 if let Some(lum) = p.header_luminaire_lumens {
-                    write!(f, ", {lum:.1} lm luminaire")?;
+                    write!(f, ", {} lm luminaire", Fixed(lum, 1))?;
                 }
-                write!(f, "; table flux {:.1} lm", p.table_flux_lm)?;
+                write!(f, "; table flux {} lm", Fixed(p.table_flux_lm, 1))?;
                 if p.multiplier != 1.0 {
-                    write!(f, ", × {} (intensity)", p.multiplier)?;
+                    write!(f, ", × {} (intensity)", Num(p.multiplier))?;
                 }
                 if let Some(t) = p.tilt_factor {
-                    write!(f, ", × {t:.3} (tilt)")?;
+                    write!(f, ", × {} (tilt)", Fixed(t, 3))?;
                 }
                 writeln!(f)?;
             }
             if l.color != [1.0; 3] {
-                writeln!(
-                    f,
-                    "               color ({:.3}, {:.3}, {:.3})",
-                    l.color[0], l.color[1], l.color[2]
-                )?;
+                writeln!(f, "               color {}", V3(l.color))?;
             }
         }
         let c = &self.camera;
@@ -318,14 +326,24 @@ impl fmt::Display for SceneReport {
         )?;
         writeln!(
             f,
-            "          fov_y {}°, {}×{} px, clip {:.3e}..{:.3} m",
-            c.fov_y_deg, c.width, c.height, c.near, c.far
+            "          fov_y {}°, {}×{} px, clip {:.3e}..{} m",
+            Num(c.fov_y_deg),
+            c.width,
+            c.height,
+            c.near,
+            Fixed(c.far, 3)
         )?;
         let r = &self.render;
         writeln!(
             f,
-            "render    shading {:?}, tolerance {}, exposure {:?}, ambient {} lx",
-            r.shading, r.tolerance, r.exposure, r.ambient_lux
+            "render    shading {:?}, tolerance {}, exposure {}, ambient {} lx",
+            r.shading,
+            Num(r.tolerance),
+            match r.exposure {
+                Exposure::Auto => "Auto".to_owned(),
+                Exposure::Luminance(l) => format!("Luminance({})", Num(l)),
+            },
+            Num(r.ambient_lux)
         )?;
         if self.warnings.is_empty() {
             writeln!(f, "warnings  none")?;

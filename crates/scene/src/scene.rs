@@ -8,12 +8,21 @@ use scanlux_geom::{Bounds3, DVec3};
 use scanlux_photometry::Light;
 
 use crate::camera::{Camera, DEFAULT_FOV_Y_DEG, DEFAULT_HEIGHT, DEFAULT_WIDTH};
+use crate::dedup::remove_duplicate_faces;
 use crate::error::{LoadWarning, Loaded, SceneError, WarningKind};
+use crate::file::{DistributionEntry, LightEntry};
 use crate::file::{ExposureEntry, SceneFile, Source};
 use crate::geometry::Geometry;
 use crate::gltf_file::parse_gltf;
+use crate::light::LightOrigin;
 use crate::light::{SceneLight, lights_from_file, lights_from_gltf};
+use crate::limits::{
+    LONG_CURVE_VALUES, MAX_COORDINATE_M, MAX_GEOMETRY_FILE_BYTES, MAX_LIGHTS,
+    MAX_PHOTOMETRY_FILE_BYTES, MAX_PIXELS, MAX_SCENE_FILE_BYTES, check_readable_capped,
+    read_capped,
+};
 use crate::mesh::{Face, Material, Mesh};
+use crate::num::{Num, Num3};
 use crate::obj::parse_obj;
 
 /// Default relative tolerance of adaptive Gouraud refinement.
@@ -44,12 +53,22 @@ pub enum Exposure {
 pub struct RenderSettings {
     /// `gouraud` (default) or `exact`.
     pub shading: Shading,
-    /// Relative illuminance error adaptive refinement aims for, in (0, 1].
+    /// Relative illuminance error adaptive refinement aims for, in (0, 1)
+    /// ([`RenderSettings::tolerance_is_valid`]).
     pub tolerance: f64,
     /// `auto` (default) or a luminance in cd/m².
     pub exposure: Exposure,
     /// Constant ambient illuminance added everywhere, lux (≥ 0; default 0).
     pub ambient_lux: f64,
+}
+
+impl RenderSettings {
+    /// The one tolerance rule (scene file and command line): a relative
+    /// error strictly inside (0, 1). 1 would let refinement accept any
+    /// interpolation, and the renderer's sample tests divide by 1 − t.
+    pub fn tolerance_is_valid(tolerance: f64) -> bool {
+        tolerance > 0.0 && tolerance < 1.0
+    }
 }
 
 impl Default for RenderSettings {
@@ -89,9 +108,18 @@ impl Scene {
     /// Loads and validates a scene file and everything it refers to.
     pub fn load(path: impl AsRef<Path>) -> Result<Loaded<Scene>, SceneError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
-            path: path.to_path_buf(),
-            source,
+        let bytes = read_capped(path, MAX_SCENE_FILE_BYTES, "scene file")?;
+        let text = String::from_utf8(bytes).map_err(|e| {
+            let at = e.utf8_error().valid_up_to();
+            let src = Source {
+                path,
+                text: std::str::from_utf8(&e.as_bytes()[..at]).unwrap_or(""),
+            };
+            src.invalid(
+                at..at,
+                "the scene file is not UTF-8 text",
+                "save it as UTF-8 (TOML files must be UTF-8)",
+            )
         })?;
         Self::from_toml_str(&text, path)
     }
@@ -109,21 +137,37 @@ impl Scene {
                 if !(v.is_finite() && v > 0.0) {
                     return Err(src.invalid(
                         s.span(),
-                        format!("scale = {v} must be a positive finite number"),
+                        format!("scale = {} must be a positive finite number", Num(v)),
                         "write metres per model unit, e.g. scale = 0.01 for centimetres",
                     ));
                 }
                 v
             }
         };
+        let render = render_settings(&src, &file)?;
+        check_light_tables(&src, &file, &mut warnings)?;
         let geometry_path = src.resolve(file.scene.geometry.get_ref());
-        let geometry = load_geometry(&geometry_path, scale, &mut warnings)?;
+        let mut geometry = load_geometry(&geometry_path, scale, &mut warnings)?;
+        let gltf_lights = geometry.lights.len();
+        if file.light.len() + gltf_lights > MAX_LIGHTS {
+            return Err(SceneError::Geometry {
+                path: geometry_path,
+                element: "KHR_lights_punctual".to_owned(),
+                message: format!(
+                    "{gltf_lights} glTF lights and {} in the scene file are more than the {MAX_LIGHTS} a scene may hold (MAX_LIGHTS); remove lights",
+                    file.light.len()
+                ),
+            });
+        }
         let mut lights = lights_from_file(&src, &file.light, &mut warnings)?;
         lights.extend(lights_from_gltf(
             &geometry_path,
             &geometry.lights,
             &mut warnings,
         )?);
+        check_light_positions(&src, &lights)?;
+        long_photometric_tables(&lights, &mut warnings);
+        remove_duplicate_faces(&geometry_path, &mut geometry.meshes, &mut warnings);
         if lights.is_empty() {
             return Err(SceneError::NoLights {
                 path: path.to_path_buf(),
@@ -139,7 +183,6 @@ impl Scene {
                 "the geometry has no usable face; images will show only area lights",
             ));
         }
-        let render = render_settings(&src, &file)?;
         let geometry_bounds = meshes
             .iter()
             .fold(Bounds3::EMPTY, |b, m| b.union(m.bounds()));
@@ -227,19 +270,10 @@ fn load_geometry(
             path: path.to_path_buf(),
         });
     }
-    let bytes = std::fs::read(path).map_err(|source| SceneError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let bytes = read_capped(path, MAX_GEOMETRY_FILE_BYTES, "geometry file")?;
     let base = path.parent().unwrap_or(Path::new(""));
     if ext == "obj" {
-        parse_obj(
-            path,
-            &bytes,
-            scale,
-            &|m: &Path| std::fs::read(base.join(m)).ok(),
-            warnings,
-        )
+        parse_obj(path, &bytes, scale, base, warnings)
     } else {
         parse_gltf(path, &bytes, Some(base), scale, warnings)
     }
@@ -265,10 +299,10 @@ fn render_settings(src: &Source<'_>, file: &SceneFile) -> Result<RenderSettings,
     }
     if let Some(t) = &sec.tolerance {
         let v = *t.get_ref();
-        if !(v > 0.0 && v <= 1.0) {
+        if !RenderSettings::tolerance_is_valid(v) {
             return Err(src.invalid(
                 t.span(),
-                format!("tolerance = {v} must lie in (0, 1]"),
+                format!("[render] tolerance = {} must be in (0, 1)", Num(v)),
                 "write a relative error such as tolerance = 0.01",
             ));
         }
@@ -281,7 +315,15 @@ fn render_settings(src: &Source<'_>, file: &SceneFile) -> Result<RenderSettings,
             other => {
                 return Err(src.invalid(
                     e.span(),
-                    format!("exposure {other:?} is neither \"auto\" nor a positive luminance"),
+                    match other {
+                        ExposureEntry::Word(w) => {
+                            format!("exposure \"{w}\" is neither \"auto\" nor a positive luminance")
+                        }
+                        ExposureEntry::Luminance(l) => format!(
+                            "exposure = {} is neither \"auto\" nor a positive luminance",
+                            Num(*l)
+                        ),
+                    },
                     "write exposure = \"auto\" or a luminance in cd/m², e.g. exposure = 100.0",
                 ));
             }
@@ -292,7 +334,7 @@ fn render_settings(src: &Source<'_>, file: &SceneFile) -> Result<RenderSettings,
         if !(v.is_finite() && v >= 0.0) {
             return Err(src.invalid(
                 a.span(),
-                format!("ambient = {v} must be a finite number ≥ 0"),
+                format!("ambient = {} must be a finite number ≥ 0", Num(v)),
                 "write an illuminance in lux, e.g. ambient = 5.0",
             ));
         }
@@ -359,6 +401,34 @@ fn camera(
         DVec3::from_array(*v.get_ref())
     });
     let up = get3(|c| c.up.as_ref()).map_or(DVec3::Y, |v| DVec3::from_array(*v.get_ref()));
+    for (given, value, key) in [(eye_e, eye, "eye"), (at_e, look_at, "look_at")] {
+        if let Some(g) = given
+            && !(value.abs().max_element() <= MAX_COORDINATE_M)
+        {
+            return Err(src.invalid(
+                g.span(),
+                format!(
+                    "camera {key} = {} lies beyond the ±{} m coordinate limit (MAX_COORDINATE_M)",
+                    Num3(value.to_array()),
+                    Num(MAX_COORDINATE_M)
+                ),
+                "write a position in metres inside the limit",
+            ));
+        }
+    }
+    let pixels = u64::from(width) * u64::from(height);
+    if pixels > MAX_PIXELS {
+        let span = sec
+            .and_then(|c| c.width.as_ref().or(c.height.as_ref()))
+            .map_or(0..0, |s| s.span());
+        return Err(src.invalid(
+            span,
+            format!(
+                "camera width × height = {width} × {height} = {pixels} pixels is more than {MAX_PIXELS} (MAX_PIXELS)"
+            ),
+            "render a smaller image (e.g. 16384 × 16384 at most)",
+        ));
+    }
     let (near, far) = Camera::clip_range(eye, bounds);
     Camera::new(eye, look_at, up, fov_y_deg, (width, height), (near, far)).map_err(|e| {
         let SceneError::Camera { field, message } = e else {
@@ -379,4 +449,105 @@ fn camera(
             "fix the [camera] section",
         )
     })
+}
+
+/// Before the lights are built: at most [`MAX_LIGHTS`] `[[light]]` tables;
+/// photometric files named by them fit [`MAX_PHOTOMETRY_FILE_BYTES`] (the
+/// light builder reads them afterwards; a missing file is left for it to
+/// report); tabulated curves longer than [`LONG_CURVE_VALUES`] get a warning.
+fn check_light_tables(
+    src: &Source<'_>,
+    file: &SceneFile,
+    warnings: &mut Vec<LoadWarning>,
+) -> Result<(), SceneError> {
+    if let Some(extra) = file.light.get(MAX_LIGHTS) {
+        return Err(src.invalid(
+            extra.span(),
+            format!(
+                "{} [[light]] tables are more than the {MAX_LIGHTS} a scene may hold (MAX_LIGHTS)",
+                file.light.len()
+            ),
+            "remove lights, or merge rows of lamps into linear or area sources",
+        ));
+    }
+    for entry in &file.light {
+        let e: &LightEntry = entry.get_ref();
+        let Some(d) = &e.distribution else { continue };
+        let DistributionEntry::Table(t) = d.get_ref() else {
+            continue;
+        };
+        for (name, what) in [(&t.ies, "IES file"), (&t.ldt, "EULUMDAT file")] {
+            if let Some(n) = name {
+                match check_readable_capped(&src.resolve(n), MAX_PHOTOMETRY_FILE_BYTES, what) {
+                    Err(e @ SceneError::TooLarge { .. }) => return Err(e),
+                    _ => continue,
+                }
+            }
+        }
+        if let Some(r) = &t.relative
+            && r.len() > LONG_CURVE_VALUES
+        {
+            let (line, _) = src.line_column(d.span().start);
+            warnings.push(LoadWarning::new(
+                WarningKind::LongCurve,
+                format!("{}:{line}", src.path.display()),
+                format!(
+                    "the intensity table has {} values (more than {LONG_CURVE_VALUES}); accepted, but rendering does work per kink, so a coarser table renders faster",
+                    r.len()
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Photometric files whose γ curves or C planes are longer than
+/// [`LONG_CURVE_VALUES`] get a warning (accepted).
+fn long_photometric_tables(lights: &[SceneLight], warnings: &mut Vec<LoadWarning>) {
+    for p in lights.iter().filter_map(|l| l.photometric.as_ref()) {
+        if p.gamma_angles.max(p.c_planes) > LONG_CURVE_VALUES {
+            warnings.push(LoadWarning::new(
+                WarningKind::LongCurve,
+                p.file.display().to_string(),
+                format!(
+                    "the table has {} C planes × {} γ angles (more than {LONG_CURVE_VALUES} in one direction); accepted, but slow to render",
+                    p.c_planes, p.gamma_angles
+                ),
+            ));
+        }
+    }
+}
+
+/// Every light position (points, segment ends, polygon vertices) must lie
+/// within [`MAX_COORDINATE_M`]; the error names the light's line (scene
+/// file) or node (glTF).
+fn check_light_positions(src: &Source<'_>, lights: &[SceneLight]) -> Result<(), SceneError> {
+    for l in lights {
+        let far = lights_bounds(Bounds3::EMPTY, std::slice::from_ref(l));
+        if far.is_empty() || far.min.abs().max(far.max.abs()).max_element() <= MAX_COORDINATE_M {
+            continue;
+        }
+        let message = format!(
+            "light \"{}\" reaches {} .. {} m, beyond the ±{} m coordinate limit (MAX_COORDINATE_M)",
+            l.name,
+            Num3(far.min.to_array()),
+            Num3(far.max.to_array()),
+            Num(MAX_COORDINATE_M)
+        );
+        return Err(match &l.origin {
+            LightOrigin::SceneFile { line, .. } => SceneError::Invalid {
+                path: src.path.to_path_buf(),
+                line: *line,
+                column: 1,
+                message,
+                hint: "write positions in metres inside the limit".to_owned(),
+            },
+            LightOrigin::Gltf { file, node } => SceneError::Geometry {
+                path: file.clone(),
+                element: format!("node {node}"),
+                message: format!("{message}; fix the node's transform or the scale"),
+            },
+        });
+    }
+    Ok(())
 }

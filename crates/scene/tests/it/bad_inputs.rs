@@ -71,17 +71,25 @@ fn nan_light_position_is_invalid_at_its_line() {
 }
 
 #[test]
-fn nan_vertex_names_mesh_and_vertex() {
+fn nan_vertex_names_file_line_and_vertex() {
     let (e, t) = fail("nan_vertex.toml");
-    assert!(matches!(e, SceneError::Geometry { .. }), "{t}");
-    has(&t, &["nan_vertex.obj", "vertex 2", "not a finite number"]);
+    assert!(matches!(e, SceneError::ObjLine { line: 2, .. }), "{t}");
+    has(
+        &t,
+        &[
+            "nan_vertex.obj:2:",
+            "vertex 2",
+            "not a finite number",
+            "v nan 0 0",
+        ],
+    );
 }
 
 #[test]
-fn out_of_range_index_is_an_obj_error() {
+fn out_of_range_index_names_the_line() {
     let (e, t) = fail("bad_index.toml");
-    assert!(matches!(e, SceneError::Obj { .. }), "{t}");
-    has(&t, &["bad_index.obj", "out of bounds"]);
+    assert!(matches!(e, SceneError::ObjLine { line: 4, .. }), "{t}");
+    has(&t, &["bad_index.obj:4:", "out of range", "f 1 2 9"]);
 }
 
 #[test]

@@ -286,9 +286,14 @@ fn obj_faces_are_kept_split_or_dropped_and_counted() {
         "{kinds:?}"
     );
     let sizes: Vec<usize> = s.value.faces().map(|f| f.vertex_vec().len()).collect();
-    // quad kept; twisted quad → 2 triangles; non-planar hexagon → 4; line
-    // dropped; repeated vertex removed → triangle.
-    assert_eq!(sizes, vec![4, 3, 3, 3, 3, 3, 3, 3]);
+    // quad kept; twisted quad → 2 triangles; non-planar hexagon → 4, one of
+    // which repeats a triangle of the twisted quad and is removed as a
+    // duplicate; line dropped; repeated vertex removed → triangle.
+    assert!(
+        kinds.contains(&WarningKind::DuplicateFacesRemoved),
+        "{kinds:?}"
+    );
+    assert_eq!(sizes, vec![4, 3, 3, 3, 3, 3, 3]);
 }
 
 #[test]
