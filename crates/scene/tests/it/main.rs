@@ -6,6 +6,7 @@ mod generate;
 mod bad_inputs;
 mod fixtures;
 mod geometry;
+mod hostile;
 mod photometry_files;
 mod report;
 mod robustness;
