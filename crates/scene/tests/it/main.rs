@@ -5,6 +5,7 @@ mod generate;
 
 mod bad_inputs;
 mod fixtures;
+mod fuzz;
 mod geometry;
 mod hostile;
 mod photometry_files;
