@@ -33,20 +33,28 @@ fn bits(p: DVec3) -> [u64; 3] {
     [p.x, p.y, p.z].map(|c| (c + 0.0).to_bits())
 }
 
-/// The face's vertices in canonical cyclic order (see the module docs).
-fn canonical(mesh: &Mesh, polygon: usize) -> Vec<[u64; 3]> {
-    let pts: Vec<[u64; 3]> = mesh.polygons[polygon]
-        .indices
-        .iter()
-        .map(|&i| bits(mesh.positions[i as usize]))
-        .collect();
+/// The face's vertices in canonical cyclic order (see the module docs),
+/// written into `out`; `pts` is scratch space.
+fn canonical(mesh: &Mesh, polygon: usize, pts: &mut Vec<[u64; 3]>, out: &mut Vec<[u64; 3]>) {
+    pts.clear();
+    pts.extend(
+        mesh.polygons[polygon]
+            .indices
+            .iter()
+            .map(|&i| bits(mesh.positions[i as usize])),
+    );
+    out.clear();
     let n = pts.len();
     let Some(start) = (0..n).min_by_key(|&k| pts[k]) else {
-        return pts;
+        return;
     };
-    let forward: Vec<[u64; 3]> = (0..n).map(|k| pts[(start + k) % n]).collect();
-    let backward: Vec<[u64; 3]> = (0..n).map(|k| pts[(start + n - k) % n]).collect();
-    forward.min(backward)
+    let forward = |k: usize| pts[(start + k) % n];
+    let backward = |k: usize| pts[(start + n - k) % n];
+    let reverse = (1..n)
+        .map(|k| backward(k).cmp(&forward(k)))
+        .find(|o| o.is_ne())
+        .is_some_and(|o| o.is_lt());
+    out.extend((0..n).map(|k| if reverse { backward(k) } else { forward(k) }));
 }
 
 /// A face (mesh index, polygon index) and its canonical key.
@@ -65,10 +73,12 @@ pub(crate) fn remove_duplicate_faces(
     meshes: &mut [Mesh],
     warnings: &mut Vec<LoadWarning>,
 ) {
+    let (mut pts, mut key) = (Vec::new(), Vec::new());
     let mut entries: Vec<(u64, u32, u32)> = Vec::new();
     for (m, mesh) in meshes.iter().enumerate() {
         for p in 0..mesh.polygons.len() {
-            entries.push((hash(&canonical(mesh, p)), m as u32, p as u32));
+            canonical(mesh, p, &mut pts, &mut key);
+            entries.push((hash(&key), m as u32, p as u32));
         }
     }
     entries.sort_unstable();
@@ -85,17 +95,20 @@ pub(crate) fn remove_duplicate_faces(
             .iter()
             .position(|e| e.0 != h)
             .map_or(entries.len(), |k| run_start + k);
-        // Faces of one hash, in face-id order; almost always one or a
-        // group of true copies.
+        // Faces of one hash, in face-id order; almost always one (nothing to
+        // compare) or a group of true copies.
         let mut kept: Vec<Keyed> = Vec::new();
         for &(_, m, p) in &entries[run_start..run_end] {
-            let key = canonical(&meshes[m as usize], p as usize);
+            if run_end - run_start == 1 {
+                break;
+            }
+            canonical(&meshes[m as usize], p as usize, &mut pts, &mut key);
             if let Some((first, _)) = kept.iter().find(|(_, k)| *k == key) {
                 duplicate[m as usize][p as usize] = true;
                 removed += 1;
                 example.get_or_insert((*first, (m, p)));
             } else {
-                kept.push(((m, p), key));
+                kept.push(((m, p), key.clone()));
             }
         }
         run_start = run_end;

@@ -7,6 +7,19 @@
 //! lines). Errors are one [`SceneError`] enum; each names the file and line,
 //! column or element, and says what to write instead.
 //!
+//! # Hostile input
+//! Every file is read with a size cap for its kind ([`MAX_SCENE_FILE_BYTES`],
+//! [`MAX_PHOTOMETRY_FILE_BYTES`], [`MAX_MTL_FILE_BYTES`],
+//! [`MAX_GEOMETRY_FILE_BYTES`]); a device such as `/dev/zero` fails after at
+//! most the cap ([`SceneError::TooLarge`]). Counts are capped before the
+//! work they cause ([`MAX_VERTICES`], [`MAX_FACES`], [`MAX_FACE_VERTICES`],
+//! [`MAX_LIGHTS`], [`MAX_PIXELS`]) and coordinates lie within
+//! [`MAX_COORDINATE_M`]. OBJ and MTL text is validated line by line before
+//! tobj sees it (tobj panics on short MTL colours and reports no lines):
+//! errors are [`SceneError::ObjLine`] with file, line and text; tobj, on the
+//! design card, still splits objects and materials. Exact duplicate faces
+//! are removed with a warning. The crate README has the limits table.
+//!
 //! # Units and frames
 //! Metres, right-handed, y up; cd, cd/m (linear sources), cd/m² (area
 //! sources), lux (directional), lm. `[scene] scale` (metres per model unit)
@@ -20,7 +33,8 @@
 //! (diffuse ρ, linear RGB). Faces from files are checked once: non-finite
 //! coordinates and out-of-range indices are errors; repeated vertices are
 //! removed, zero-area faces dropped, non-planar and non-convex faces split
-//! into triangles by ear clipping, each counted in a warning.
+//! into triangles by ear clipping, faces repeating an earlier one (same
+//! vertices, any rotation or winding) removed, each counted in a warning.
 //! [`Scene::faces`] iterates the faces in world space with a face id (their
 //! position in that order), vertices and material.
 //!
@@ -92,7 +106,7 @@ pub use light::{
 pub use limits::{
     LONG_CURVE_VALUES, MAX_COORDINATE_M, MAX_FACE_VERTICES, MAX_FACES, MAX_GEOMETRY_FILE_BYTES,
     MAX_LIGHTS, MAX_MTL_FILE_BYTES, MAX_PHOTOMETRY_FILE_BYTES, MAX_PIXELS, MAX_SCENE_FILE_BYTES,
-    MAX_VERTICES,
+    MAX_VERTICES, read_capped,
 };
 pub use mesh::{DEFAULT_REFLECTANCE, Face, Material, MaterialId, Mesh, Polygon};
 pub use report::{CameraReport, GeometryReport, LightReport, MaterialReport, SceneReport};

@@ -89,14 +89,12 @@ pub const MAX_PIXELS: u64 = 1 << 28;
 pub const LONG_CURVE_VALUES: usize = 2000;
 
 /// Reads `path` whole, failing with [`SceneError::TooLarge`] if it holds
-/// more than `cap` bytes. A regular file is checked by its length first;
+/// more than `cap` bytes (`what` names the kind of file in the message, e.g.
+/// `"IES file"`). Public so tools reading these files directly (`scanlux
+/// curve lamp.ies`) apply the same caps. A regular file is checked by its length first;
 /// anything else (a device, a FIFO) is read up to `cap + 1` bytes, so the
 /// read stops early and memory stays bounded by the cap.
-pub(crate) fn read_capped(
-    path: &Path,
-    cap: u64,
-    what: &'static str,
-) -> Result<Vec<u8>, SceneError> {
+pub fn read_capped(path: &Path, cap: u64, what: &'static str) -> Result<Vec<u8>, SceneError> {
     let io = |source| SceneError::Io {
         path: path.to_path_buf(),
         source,

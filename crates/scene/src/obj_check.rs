@@ -22,6 +22,7 @@
 //! only Kd), so they are dropped with one warning per file; everything else
 //! becomes a blank line.
 
+use std::fmt::Write as _;
 use std::path::Path;
 
 use crate::error::{LoadWarning, SceneError, WarningKind};
@@ -128,7 +129,7 @@ pub(crate) fn check_obj(
                         )));
                     }
                 }
-                out.push_str(&format!("v {:e} {:e} {:e}", p[0], p[1], p[2]));
+                let _ = write!(out, "v {:e} {:e} {:e}", p[0], p[1], p[2]);
             }
             "f" => {
                 let mut idx = Vec::new();
@@ -176,7 +177,7 @@ pub(crate) fn check_obj(
                     }
                     out.push('f');
                     for a in idx {
-                        out.push_str(&format!(" {a}"));
+                        let _ = write!(out, " {a}");
                     }
                 }
             }
