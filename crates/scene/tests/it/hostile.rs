@@ -330,3 +330,38 @@ fn a_long_tabulated_curve_is_accepted_with_a_warning() {
         ],
     );
 }
+
+#[test]
+fn a_long_photometric_table_is_accepted_with_a_warning() {
+    let d = tempfile::tempdir().unwrap();
+    std::fs::copy(
+        crate_dir().join("tests/fixtures/box_room.obj"),
+        d.path().join("b.obj"),
+    )
+    .unwrap();
+    let nv = 2001;
+    // γ = 0, 0.05, …, 100° written exactly; 100 cd everywhere.
+    let angles: Vec<String> = (0..nv)
+        .map(|k| format!("{}.{:02}", k * 5 / 100, k * 5 % 100))
+        .collect();
+    let ies = format!(
+        "IESNA:LM-63-2002\nTILT=NONE\n1 -1 1 {nv} 1 1 2 0 0 0\n1 1 100\n{}\n0\n{}\n",
+        angles.join(" "),
+        vec!["100"; nv].join(" ")
+    );
+    std::fs::write(d.path().join("long.ies"), ies).unwrap();
+    let p = d.path().join("s.toml");
+    std::fs::write(
+        &p,
+        "[scene]\ngeometry = \"b.obj\"\n[[light]]\nkind = \"point\"\nposition = [1, 2, 1]\ndistribution = { ies = \"long.ies\" }\n",
+    )
+    .unwrap();
+    let loaded = Scene::load(&p).unwrap();
+    let w: Vec<_> = loaded
+        .warnings
+        .iter()
+        .filter(|w| w.kind == WarningKind::LongCurve)
+        .collect();
+    assert_eq!(w.len(), 1, "{:?}", loaded.warnings);
+    has(&w[0].to_string(), &["long.ies", "2001 γ angles"]);
+}
