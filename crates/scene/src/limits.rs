@@ -55,6 +55,12 @@ pub const MAX_VERTICES: usize = 1 << 23;
 /// better simplified before rendering.
 pub const MAX_FACES: usize = 1 << 22;
 
+/// Largest total number of face corners (vertex references summed over
+/// all faces) in one geometry file: 2²⁵ = 33,554,432, eight per face at
+/// [`MAX_FACES`]. Without it a file of a few hundred thousand 1024-gons
+/// would pass the face cap and need gigabytes of indices and triangles.
+pub const MAX_FACE_CORNERS: usize = 1 << 25;
+
 /// Largest number of vertices in one face: 1024. Non-convex faces are split
 /// by ear clipping, which is O(n³) in the vertex count: a 1024-gon takes a
 /// fraction of a second, a 10⁵-gon would take hours. Real polygons (a

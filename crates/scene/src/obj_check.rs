@@ -26,7 +26,9 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use crate::error::{LoadWarning, SceneError, WarningKind};
-use crate::limits::{MAX_COORDINATE_M, MAX_FACE_VERTICES, MAX_FACES, MAX_VERTICES};
+use crate::limits::{
+    MAX_COORDINATE_M, MAX_FACE_CORNERS, MAX_FACE_VERTICES, MAX_FACES, MAX_VERTICES,
+};
 use crate::num::Num;
 
 /// Characters of an offending line quoted in a message.
@@ -71,7 +73,7 @@ pub(crate) fn check_obj(
     let source = String::from_utf8_lossy(bytes);
     let mut out = String::with_capacity(source.len().min(bytes.len()));
     let mut mtllibs = Vec::new();
-    let (mut vertices, mut faces, mut short_faces) = (0usize, 0usize, 0usize);
+    let (mut vertices, mut faces, mut short_faces, mut corners) = (0usize, 0usize, 0usize, 0usize);
     for (k, raw) in source.split('\n').enumerate() {
         let n = k + 1;
         let line = raw.trim_end_matches('\r');
@@ -170,6 +172,12 @@ pub(crate) fn check_obj(
                     short_faces += 1;
                 } else {
                     faces += 1;
+                    corners += idx.len();
+                    if corners > MAX_FACE_CORNERS {
+                        return Err(err(format!(
+                            "the faces up to this line have {corners} corners in all, more than {MAX_FACE_CORNERS} (MAX_FACE_CORNERS); simplify the model"
+                        )));
+                    }
                     if faces > MAX_FACES {
                         return Err(err(format!(
                             "face {faces} is more than the {MAX_FACES} a geometry file may hold (MAX_FACES); simplify the model"
