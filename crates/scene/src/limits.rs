@@ -35,10 +35,10 @@ pub const MAX_PHOTOMETRY_FILE_BYTES: u64 = 16 * MIB;
 pub const MAX_MTL_FILE_BYTES: u64 = 64 * MIB;
 
 /// Largest geometry file (OBJ, glTF JSON, GLB) and largest single external
-/// glTF buffer, bytes: 512 MiB. An OBJ of [`MAX_FACES`] triangles with shared
-/// vertices is about 120 MiB of text (10⁶ triangles: 29 MB), a GLB of them about 70 MiB; 1 GiB
-/// leaves room for verbose exporters (long decimals, normals, texture
-/// coordinates) while bounding the memory a load can take (a device such
+/// glTF buffer, bytes: 512 MiB. An OBJ of [`MAX_FACES`] triangles with
+/// shared vertices is about 120 MiB of text (10⁶ triangles: 29 MB), a GLB
+/// of them about 70 MiB; 512 MiB leaves room for verbose exporters (long
+/// decimals, normals, texture coordinates) while bounding the memory a load can take (a device such
 /// as `/dev/zero` is read up to the cap, so the cap is also the worst-case
 /// memory of the read).
 pub const MAX_GEOMETRY_FILE_BYTES: u64 = 512 * MIB;
@@ -50,8 +50,8 @@ pub const MAX_VERTICES: usize = 1 << 23;
 
 /// Largest number of faces in one geometry file (before splitting
 /// non-convex faces): 2²² = 4,194,304. A million-triangle OBJ loads in
-/// 2.8 s and 231 MB peak (`scanlux info`, measured in the crate README); the renderer's shadow plans and
-/// per-face state grow with the face count, and a room of more faces is
+/// 2.8 s and 231 MB peak (`scanlux info`, measured in the crate README);
+/// the renderer's shadow plans and per-face state grow with the face count, and a room of more faces is
 /// better simplified before rendering.
 pub const MAX_FACES: usize = 1 << 22;
 
