@@ -5,7 +5,9 @@ mod generate;
 
 mod bad_inputs;
 mod fixtures;
+mod fuzz;
 mod geometry;
+mod hostile;
 mod photometry_files;
 mod report;
 mod robustness;
