@@ -158,6 +158,8 @@ pub enum WarningKind {
     EmptyGeometry,
     /// A reflectance outside [0, 1] was clamped.
     ReflectanceClamped,
+    /// The glTF's cameras were not used (orthographic only).
+    GltfCameraIgnored,
 }
 
 /// A problem that did not stop the load. Warnings are data: the loader

@@ -15,6 +15,7 @@ use serde::{Deserialize, de::value::MapAccessDeserializer};
 use toml::Spanned;
 
 use crate::error::SceneError;
+use crate::gltf_file::GltfRef;
 
 /// A 3-vector as written in the file.
 pub(crate) type Vec3 = [f64; 3];
@@ -36,6 +37,8 @@ pub(crate) struct SceneFile {
 pub(crate) struct SceneSection {
     pub(crate) geometry: Spanned<String>,
     pub(crate) scale: Option<Spanned<f64>>,
+    /// glTF only: the scene to load, by index or name.
+    pub(crate) gltf_scene: Option<Spanned<GltfRef>>,
 }
 
 /// `[camera]`; every key optional.
@@ -48,6 +51,8 @@ pub(crate) struct CameraSection {
     pub(crate) fov_y_deg: Option<Spanned<f64>>,
     pub(crate) width: Option<Spanned<u32>>,
     pub(crate) height: Option<Spanned<u32>>,
+    /// glTF only: the file's camera to use, by index or name.
+    pub(crate) gltf: Option<Spanned<GltfRef>>,
 }
 
 /// `[render]`; every key optional.
@@ -83,6 +88,27 @@ impl<'de> Deserialize<'de> for ExposureEntry {
             }
             fn visit_i64<E: de::Error>(self, v: i64) -> Result<Self::Value, E> {
                 Ok(ExposureEntry::Luminance(v as f64))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+impl<'de> Deserialize<'de> for GltfRef {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl Visitor<'_> for V {
+            type Value = GltfRef;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("an index (integer ≥ 0) or a name (string) in the glTF file")
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<Self::Value, E> {
+                Ok(GltfRef::Name(v.to_owned()))
+            }
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<Self::Value, E> {
+                usize::try_from(v)
+                    .map(GltfRef::Index)
+                    .map_err(|_| E::custom(format!("{v} is not an index (integer ≥ 0)")))
             }
         }
         d.deserialize_any(V)

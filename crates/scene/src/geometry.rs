@@ -34,6 +34,39 @@ pub(crate) enum PunctualKind {
     Directional,
 }
 
+/// A glTF camera placed by a node of the loaded scene, in world metres.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct GltfCamera {
+    /// Index in the file's `cameras`.
+    pub(crate) index: usize,
+    /// The camera's `name`, if any.
+    pub(crate) name: Option<String>,
+    /// The node it hangs on.
+    pub(crate) node: usize,
+    /// The node's name (or `node N`).
+    pub(crate) node_name: String,
+    /// Eye: the node's origin, metres.
+    pub(crate) eye: DVec3,
+    /// The node's −Z in world space (not normalised).
+    pub(crate) forward: DVec3,
+    /// The node's +Y in world space (not normalised).
+    pub(crate) up: DVec3,
+    /// The projection.
+    pub(crate) projection: GltfProjection,
+}
+
+/// A glTF camera's projection.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum GltfProjection {
+    /// `yfov` (radians) and the optional `aspectRatio` (width / height).
+    Perspective {
+        yfov_rad: f64,
+        aspect_ratio: Option<f64>,
+    },
+    /// Orthographic (scanlux renders pinhole views only).
+    Orthographic,
+}
+
 /// Meshes, materials and punctual lights of one geometry file.
 #[derive(Debug, Default)]
 pub(crate) struct Geometry {
@@ -41,6 +74,8 @@ pub(crate) struct Geometry {
     pub(crate) materials: Vec<Material>,
     default_id: Option<MaterialId>,
     pub(crate) lights: Vec<PunctualLight>,
+    /// glTF cameras on nodes of the loaded scene, in walk order.
+    pub(crate) cameras: Vec<GltfCamera>,
 }
 
 impl Geometry {

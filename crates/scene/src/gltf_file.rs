@@ -1,20 +1,87 @@
 //! glTF 2.0 loading (.gltf with .bin buffers, or .glb) through the gltf crate.
 //!
-//! The default scene (or the first) is walked from its root nodes; each node's
-//! world transform is the product of its ancestors' local transforms. Every
-//! primitive of mode TRIANGLES becomes faces (others are skipped with a
-//! warning); `baseColorFactor` (RGB) becomes ρ. KHR_lights_punctual lights on
-//! nodes are returned with world position and the node's −Z direction.
-//! Images are never decoded (scanlux does not use textures).
+//! The default scene (or the first, or the one `[scene] gltf_scene` names) is
+//! walked from its root nodes; each node's world transform is the product of
+//! its ancestors' local transforms, and a mesh is placed once per node that
+//! uses it (instancing by node) and, with EXT_mesh_gpu_instancing, once per
+//! instance (world = node × T·R·S of the instance). Every primitive of mode
+//! TRIANGLES becomes faces (others are skipped with a warning);
+//! `baseColorFactor` (RGB) becomes ρ. KHR_lights_punctual lights on nodes are
+//! returned with world position and the node's −Z direction; cameras on
+//! nodes with their world eye, forward (−Z) and up (+Y).
+//!
+//! Accessors are read by [`crate::gltf_accessor`]: float or
+//! KHR_mesh_quantization integer attributes (normalized or not), sparse
+//! accessors, every range checked first.
+//!
+//! Required extensions: those in [`HANDLED_EXTENSIONS`] load; compressed
+//! geometry is refused with the command that writes it uncompressed
+//! ([`refusal`]), anything else by name.
 
 use std::collections::HashMap;
 use std::path::Path;
 
-use scanlux_geom::{DMat4, DVec3};
+use gltf::accessor::{DataType, Dimensions};
+use scanlux_geom::{DMat4, DVec3, DVec4};
 
 use crate::error::{LoadWarning, SceneError, WarningKind};
-use crate::geometry::{Geometry, PunctualKind, PunctualLight};
+use crate::geometry::{Geometry, GltfCamera, GltfProjection, PunctualKind, PunctualLight};
+use crate::gltf_accessor::{self, Elements, Expect, INDEX_INTEGERS, QUANTIZED_INTEGERS};
 use crate::mesh::{Material, MaterialId, RawFace, build_mesh};
+
+/// Extensions scanlux reads, so a file may list them in `extensionsRequired`.
+pub const HANDLED_EXTENSIONS: &[&str] = &[
+    "KHR_lights_punctual",
+    "KHR_mesh_quantization",
+    "EXT_mesh_gpu_instancing",
+    "KHR_texture_transform",
+    "KHR_materials_emissive_strength",
+];
+
+/// Why a required extension is refused and what to run instead, for the
+/// extensions real tools write that scanlux does not decode. The commands
+/// were checked with gltf-transform 4.5.1 and gltfpack 1.3.0 (`gltf-pipeline`
+/// without `-d` keeps Draco compression, so it is not suggested).
+pub fn refusal(extension: &str) -> Option<&'static str> {
+    match extension {
+        "KHR_draco_mesh_compression" => Some(
+            "its meshes are Draco-compressed, which scanlux cannot decode (there is no maintained \
+             Rust Draco decoder); write it uncompressed with `npx @gltf-transform/cli copy in.glb out.glb`",
+        ),
+        "EXT_meshopt_compression" => Some(
+            "its buffers are meshopt-compressed, which scanlux does not decode; write it \
+             uncompressed with `gltfpack -i in.glb -o out.glb` (no `-c`/`-cc`) or \
+             `npx @gltf-transform/cli copy in.glb out.glb`",
+        ),
+        _ => None,
+    }
+}
+
+/// Which glTF scene or camera the scene file asks for: by index or by name.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(crate) enum GltfRef {
+    /// Position in the file's `scenes` / `cameras` array.
+    Index(usize),
+    /// The element's `name` (for cameras, the camera's or its node's name).
+    Name(String),
+}
+
+impl std::fmt::Display for GltfRef {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            GltfRef::Index(i) => write!(f, "{i}"),
+            GltfRef::Name(n) => write!(f, "\"{n}\""),
+        }
+    }
+}
+
+/// Loader options from the scene file.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct GltfOptions {
+    /// `[scene] gltf_scene`: the scene to load (default: the file's default
+    /// scene, or its first).
+    pub(crate) scene: Option<GltfRef>,
+}
 
 /// Parses glTF JSON or GLB bytes; external buffers are read relative to
 /// `base` (None: only embedded / data-URI buffers). `scale` is metres per
@@ -24,6 +91,7 @@ pub(crate) fn parse_gltf(
     bytes: &[u8],
     base: Option<&Path>,
     scale: f64,
+    options: &GltfOptions,
     warnings: &mut Vec<LoadWarning>,
 ) -> Result<Geometry, SceneError> {
     let err = |message: String| SceneError::Gltf {
@@ -33,18 +101,22 @@ pub(crate) fn parse_gltf(
     check_glb_header(bytes).map_err(&err)?;
     let gltf = gltf::Gltf::from_slice_without_validation(bytes).map_err(|e| err(e.to_string()))?;
     let gltf::Gltf { document, blob } = gltf;
-    check_accessor_indices(document.as_json()).map_err(&err)?;
-    let document =
-        gltf::Document::from_json(document.into_json()).map_err(|e| err(e.to_string()))?;
+    let mut root = document.into_json();
+    accept_required_extensions(&mut root).map_err(&err)?;
+    check_accessor_indices(&root).map_err(&err)?;
+    let document = gltf::Document::from_json(root).map_err(|e| err(e.to_string()))?;
     let buffers = gltf::import_buffers(&document, base, blob).map_err(|e| err(e.to_string()))?;
-    let loc = path.display().to_string();
     let mut geometry = Geometry::default();
-    let mut material_ids: HashMap<usize, MaterialId> = HashMap::new();
-    let Some(scene) = document
-        .default_scene()
-        .or_else(|| document.scenes().next())
-    else {
+    let Some(scene) = choose_scene(&document, options.scene.as_ref()).map_err(&err)? else {
         return Ok(geometry);
+    };
+    let mut walk = Walk {
+        path,
+        loc: path.display().to_string(),
+        buffers: &buffers,
+        material_ids: HashMap::new(),
+        geometry: &mut geometry,
+        warnings,
     };
     let node_count = document.nodes().len();
     let mut visited = vec![false; node_count];
@@ -73,122 +145,428 @@ pub(crate) fn parse_gltf(
             .map(str::to_owned)
             .unwrap_or_else(|| format!("node {}", node.index()));
         if let Some(mesh) = node.mesh() {
-            let flip = to_metres.determinant() < 0.0;
-            for (p, primitive) in mesh.primitives().enumerate() {
-                let label = format!("{node_name}/{}#{p}", mesh.name().unwrap_or("mesh"));
-                if primitive.mode() != gltf::mesh::Mode::Triangles {
-                    warnings.push(LoadWarning::new(
-                        WarningKind::UnsupportedPrimitive,
-                        format!("{loc}: {label}"),
-                        format!(
-                            "primitive mode {:?} skipped; only TRIANGLES are loaded",
-                            primitive.mode()
-                        ),
-                    ));
-                    continue;
-                }
-                if let Err(m) = check_primitive_accessors(&primitive) {
-                    return Err(err(format!("{label}: {m}")));
-                }
-                let reader = primitive.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
-                let Some(positions) = reader.read_positions() else {
-                    warnings.push(LoadWarning::new(
-                        WarningKind::UnsupportedPrimitive,
-                        format!("{loc}: {label}"),
-                        "primitive has no POSITION attribute; skipped",
-                    ));
-                    continue;
-                };
-                let positions: Vec<DVec3> = positions
-                    .map(|q| {
-                        to_metres.transform_point3(DVec3::new(
-                            q[0].into(),
-                            q[1].into(),
-                            q[2].into(),
-                        ))
-                    })
-                    .collect();
-                let indices: Vec<u32> = match reader.read_indices() {
-                    Some(i) => i.into_u32().collect(),
-                    None => (0..positions.len() as u32).collect(),
-                };
-                let material = match primitive.material().index() {
-                    Some(i) => match material_ids.get(&i) {
-                        Some(&id) => id,
-                        None => {
-                            let m = primitive.material();
-                            let c = m.pbr_metallic_roughness().base_color_factor();
-                            let id = geometry.add_material(
-                                Material {
-                                    name: m
-                                        .name()
-                                        .map(str::to_owned)
-                                        .unwrap_or_else(|| format!("material {i}")),
-                                    rho: [c[0].into(), c[1].into(), c[2].into()],
-                                },
-                                &loc,
-                                warnings,
-                            );
-                            material_ids.insert(i, id);
-                            id
-                        }
-                    },
-                    None => {
-                        warnings.push(LoadWarning::new(
-                            WarningKind::MissingMaterial,
-                            format!("{loc}: {label}"),
-                            "primitive has no material; ρ = 0.8 grey used",
-                        ));
-                        geometry.default_material()
+            let instances = instance_transforms(&node, &document, &buffers).map_err(|m| {
+                err(format!(
+                    "node {} \"{node_name}\": EXT_mesh_gpu_instancing: {m}",
+                    node.index()
+                ))
+            })?;
+            match instances {
+                None => walk.mesh(&mesh, &node_name, to_metres)?,
+                Some(list) => {
+                    for (k, t) in list.iter().enumerate() {
+                        let name = format!("{node_name}[instance {k}]");
+                        walk.mesh(&mesh, &name, to_metres * *t)?;
                     }
-                };
-                let faces = indices
-                    .chunks(3)
-                    .map(|t| {
-                        let mut indices = t.to_vec();
-                        if flip {
-                            indices.reverse();
-                        }
-                        RawFace { indices, material }
-                    })
-                    .collect();
-                let built = build_mesh(path, label, positions, faces, warnings)?;
-                geometry.push_mesh(built);
+                }
             }
         }
         if let Some(light) = node.light() {
-            let position = to_metres.transform_point3(DVec3::ZERO);
-            let direction = world.transform_vector3(DVec3::NEG_Z).normalize_or_zero();
-            let kind = match light.kind() {
-                gltf::khr_lights_punctual::Kind::Point => PunctualKind::Point,
-                gltf::khr_lights_punctual::Kind::Directional => PunctualKind::Directional,
-                gltf::khr_lights_punctual::Kind::Spot {
-                    inner_cone_angle,
-                    outer_cone_angle,
-                } => PunctualKind::Spot {
-                    inner_rad: inner_cone_angle.into(),
-                    outer_rad: outer_cone_angle.into(),
-                },
-            };
-            geometry.lights.push(PunctualLight {
-                name: light
-                    .name()
-                    .map(str::to_owned)
-                    .unwrap_or_else(|| node_name.clone()),
-                node: node.index(),
-                kind,
-                position,
-                direction,
-                color: light.color().map(f64::from),
-                intensity: light.intensity().into(),
-                range: light.range().map(f64::from),
-            });
+            walk.light(&node, &light, &node_name, world, to_metres);
+        }
+        if let Some(camera) = node.camera() {
+            walk.camera(&node, &camera, &node_name, to_metres);
         }
         let mut children: Vec<_> = node.children().map(|c| (c, world)).collect();
         children.reverse();
         stack.extend(children);
     }
     Ok(geometry)
+}
+
+/// The state of one scene walk.
+struct Walk<'a, 'w> {
+    path: &'a Path,
+    loc: String,
+    buffers: &'a [gltf::buffer::Data],
+    material_ids: HashMap<usize, MaterialId>,
+    geometry: &'a mut Geometry,
+    warnings: &'w mut Vec<LoadWarning>,
+}
+
+/// POSITION: float, or any KHR_mesh_quantization integer type.
+const POSITION: Expect = Expect {
+    what: "POSITION",
+    dimensions: Dimensions::Vec3,
+    float: true,
+    integers: QUANTIZED_INTEGERS,
+    normalized: None,
+};
+
+/// Indices: unsigned integers, not normalized.
+const INDICES: Expect = Expect {
+    what: "indices",
+    dimensions: Dimensions::Scalar,
+    float: false,
+    integers: INDEX_INTEGERS,
+    normalized: Some(false),
+};
+
+impl Walk<'_, '_> {
+    /// Adds every primitive of `mesh`, placed by `to_metres`.
+    fn mesh(
+        &mut self,
+        mesh: &gltf::Mesh<'_>,
+        node_name: &str,
+        to_metres: DMat4,
+    ) -> Result<(), SceneError> {
+        let flip = to_metres.determinant() < 0.0;
+        let mesh_name = mesh.name().unwrap_or("mesh");
+        for (p, primitive) in mesh.primitives().enumerate() {
+            let label = format!("{node_name}/{mesh_name}#{p}");
+            let element = format!(
+                "mesh {} \"{mesh_name}\", primitive {p} (node \"{node_name}\")",
+                mesh.index()
+            );
+            let fail = |m: String| SceneError::Gltf {
+                path: self.path.to_path_buf(),
+                message: format!("{element}: {m}"),
+            };
+            if primitive.mode() != gltf::mesh::Mode::Triangles {
+                self.warnings.push(LoadWarning::new(
+                    WarningKind::UnsupportedPrimitive,
+                    format!("{}: {label}", self.loc),
+                    format!(
+                        "primitive mode {:?} skipped; only TRIANGLES are loaded",
+                        primitive.mode()
+                    ),
+                ));
+                continue;
+            }
+            let Some(position_accessor) = primitive.get(&gltf::Semantic::Positions) else {
+                self.warnings.push(LoadWarning::new(
+                    WarningKind::UnsupportedPrimitive,
+                    format!("{}: {label}", self.loc),
+                    "primitive has no POSITION attribute; skipped",
+                ));
+                continue;
+            };
+            if position_accessor.view().is_none() && position_accessor.sparse().is_none() {
+                return Err(fail(format!(
+                    "POSITION accessor {} has no bufferView and no sparse data (a compressed \
+                     primitive without fallback?); re-export the file uncompressed",
+                    position_accessor.index()
+                )));
+            }
+            let positions =
+                gltf_accessor::read(&position_accessor, self.buffers, POSITION).map_err(fail)?;
+            let positions: Vec<DVec3> = (0..positions.len())
+                .map(|i| {
+                    let q = positions.get(i);
+                    to_metres.transform_point3(DVec3::new(q[0], q[1], q[2]))
+                })
+                .collect();
+            let indices: Vec<u32> = match primitive.indices() {
+                Some(a) => {
+                    if a.view().is_none() && a.sparse().is_none() {
+                        return Err(fail(format!(
+                            "index accessor {} has no bufferView (all indices 0); give it one or drop `indices`",
+                            a.index()
+                        )));
+                    }
+                    let e: Elements =
+                        gltf_accessor::read(&a, self.buffers, INDICES).map_err(fail)?;
+                    // Integer components of at most 32 bits: exact in f64.
+                    e.values.iter().map(|&v| v as u32).collect()
+                }
+                None => (0..positions.len() as u32).collect(),
+            };
+            let material = self.material(&primitive, &label);
+            let faces = indices
+                .chunks(3)
+                .map(|t| {
+                    let mut indices = t.to_vec();
+                    if flip {
+                        indices.reverse();
+                    }
+                    RawFace { indices, material }
+                })
+                .collect();
+            let built = build_mesh(self.path, label, positions, faces, self.warnings)?;
+            self.geometry.push_mesh(built);
+        }
+        Ok(())
+    }
+
+    /// The material id of a primitive's material, added on first use.
+    fn material(&mut self, primitive: &gltf::Primitive<'_>, label: &str) -> MaterialId {
+        let m = primitive.material();
+        let Some(i) = m.index() else {
+            self.warnings.push(LoadWarning::new(
+                WarningKind::MissingMaterial,
+                format!("{}: {label}", self.loc),
+                "primitive has no material; ρ = 0.8 grey used",
+            ));
+            return self.geometry.default_material();
+        };
+        if let Some(&id) = self.material_ids.get(&i) {
+            return id;
+        }
+        let c = m.pbr_metallic_roughness().base_color_factor();
+        let id = self.geometry.add_material(
+            Material {
+                name: m
+                    .name()
+                    .map(str::to_owned)
+                    .unwrap_or_else(|| format!("material {i}")),
+                rho: [c[0].into(), c[1].into(), c[2].into()],
+            },
+            &self.loc,
+            self.warnings,
+        );
+        self.material_ids.insert(i, id);
+        id
+    }
+
+    /// Records a KHR_lights_punctual light on `node`.
+    fn light(
+        &mut self,
+        node: &gltf::Node<'_>,
+        light: &gltf::khr_lights_punctual::Light<'_>,
+        node_name: &str,
+        world: DMat4,
+        to_metres: DMat4,
+    ) {
+        let position = to_metres.transform_point3(DVec3::ZERO);
+        let direction = world.transform_vector3(DVec3::NEG_Z).normalize_or_zero();
+        let kind = match light.kind() {
+            gltf::khr_lights_punctual::Kind::Point => PunctualKind::Point,
+            gltf::khr_lights_punctual::Kind::Directional => PunctualKind::Directional,
+            gltf::khr_lights_punctual::Kind::Spot {
+                inner_cone_angle,
+                outer_cone_angle,
+            } => PunctualKind::Spot {
+                inner_rad: inner_cone_angle.into(),
+                outer_rad: outer_cone_angle.into(),
+            },
+        };
+        self.geometry.lights.push(PunctualLight {
+            name: light
+                .name()
+                .map(str::to_owned)
+                .unwrap_or_else(|| node_name.to_owned()),
+            node: node.index(),
+            kind,
+            position,
+            direction,
+            color: light.color().map(f64::from),
+            intensity: light.intensity().into(),
+            range: light.range().map(f64::from),
+        });
+    }
+
+    /// Records a camera on `node`: eye at the node's origin, looking down
+    /// its −Z with +Y up (glTF §3.10), in world metres.
+    fn camera(
+        &mut self,
+        node: &gltf::Node<'_>,
+        camera: &gltf::Camera<'_>,
+        node_name: &str,
+        to_metres: DMat4,
+    ) {
+        let projection = match camera.projection() {
+            gltf::camera::Projection::Perspective(p) => GltfProjection::Perspective {
+                yfov_rad: p.yfov().into(),
+                aspect_ratio: p.aspect_ratio().map(f64::from),
+            },
+            gltf::camera::Projection::Orthographic(_) => GltfProjection::Orthographic,
+        };
+        self.geometry.cameras.push(GltfCamera {
+            index: camera.index(),
+            name: camera.name().map(str::to_owned),
+            node: node.index(),
+            node_name: node_name.to_owned(),
+            eye: to_metres.transform_point3(DVec3::ZERO),
+            forward: to_metres.transform_vector3(DVec3::NEG_Z),
+            up: to_metres.transform_vector3(DVec3::Y),
+            projection,
+        });
+    }
+}
+
+/// The scene to walk: the one asked for, else the default, else the first.
+fn choose_scene<'d>(
+    document: &'d gltf::Document,
+    wanted: Option<&GltfRef>,
+) -> Result<Option<gltf::Scene<'d>>, String> {
+    let Some(wanted) = wanted else {
+        return Ok(document
+            .default_scene()
+            .or_else(|| document.scenes().next()));
+    };
+    let found = document.scenes().find(|s| match wanted {
+        GltfRef::Index(i) => s.index() == *i,
+        GltfRef::Name(n) => s.name() == Some(n.as_str()),
+    });
+    found.map(Some).ok_or_else(|| {
+        let list: Vec<String> = document
+            .scenes()
+            .map(|s| match s.name() {
+                Some(n) => format!("{} \"{n}\"", s.index()),
+                None => s.index().to_string(),
+            })
+            .collect();
+        format!(
+            "[scene] gltf_scene = {wanted}: the file has no such scene; its scenes are: {}",
+            if list.is_empty() {
+                "none".to_owned()
+            } else {
+                list.join(", ")
+            }
+        )
+    })
+}
+
+/// Removes the extensions scanlux handles from `extensionsRequired` (the
+/// gltf crate's validation refuses any it does not model itself) and refuses
+/// the rest, one line naming the extension and what to do.
+fn accept_required_extensions(root: &mut gltf::json::Root) -> Result<(), String> {
+    if let Some(ext) = root
+        .extensions_required
+        .iter()
+        .find(|e| !HANDLED_EXTENSIONS.contains(&e.as_str()))
+    {
+        return Err(match refusal(ext) {
+            Some(why) => format!("the file requires {ext}: {why}"),
+            None => format!(
+                "the file requires the extension {ext}, which scanlux does not read \
+                 (it reads {}); export the file without it",
+                HANDLED_EXTENSIONS.join(", ")
+            ),
+        });
+    }
+    root.extensions_required.clear();
+    Ok(())
+}
+
+/// EXT_mesh_gpu_instancing TRANSLATION: float or quantized integers.
+const INSTANCE_TRANSLATION: Expect = Expect {
+    what: "TRANSLATION",
+    dimensions: Dimensions::Vec3,
+    float: true,
+    integers: QUANTIZED_INTEGERS,
+    normalized: None,
+};
+
+/// EXT_mesh_gpu_instancing ROTATION: float or normalized signed integers.
+const INSTANCE_ROTATION: Expect = Expect {
+    what: "ROTATION",
+    dimensions: Dimensions::Vec4,
+    float: true,
+    integers: &[DataType::I8, DataType::I16],
+    normalized: Some(true),
+};
+
+/// EXT_mesh_gpu_instancing SCALE: float or quantized integers.
+const INSTANCE_SCALE: Expect = Expect {
+    what: "SCALE",
+    dimensions: Dimensions::Vec3,
+    float: true,
+    integers: QUANTIZED_INTEGERS,
+    normalized: None,
+};
+
+/// The per-instance T·R·S matrices of a node's EXT_mesh_gpu_instancing
+/// (None: the node is not instanced). Missing attributes are identity; all
+/// given attributes must have the same count; rotations are normalised and
+/// must not be zero.
+fn instance_transforms(
+    node: &gltf::Node<'_>,
+    document: &gltf::Document,
+    buffers: &[gltf::buffer::Data],
+) -> Result<Option<Vec<DMat4>>, String> {
+    let Some(ext) = node.extension_value("EXT_mesh_gpu_instancing") else {
+        return Ok(None);
+    };
+    let Some(attributes) = ext.get("attributes").and_then(|a| a.as_object()) else {
+        return Err("the extension has no `attributes` object".to_owned());
+    };
+    let document_accessors: Vec<gltf::Accessor<'_>> = document.accessors().collect();
+    let read = |key: &str, expect: Expect| -> Result<Option<Elements>, String> {
+        let Some(v) = attributes.get(key) else {
+            return Ok(None);
+        };
+        let index = v
+            .as_u64()
+            .and_then(|i| usize::try_from(i).ok())
+            .ok_or_else(|| format!("{key} = {v} is not an accessor index"))?;
+        let a = document_accessors.get(index).ok_or_else(|| {
+            format!(
+                "{key} names accessor {index} but the file has {}",
+                document_accessors.len()
+            )
+        })?;
+        gltf_accessor::read(a, buffers, expect).map(Some)
+    };
+    let t = read("TRANSLATION", INSTANCE_TRANSLATION)?;
+    let r = read("ROTATION", INSTANCE_ROTATION)?;
+    let s = read("SCALE", INSTANCE_SCALE)?;
+    if let Some(key) = attributes.keys().find(|k| {
+        !matches!(k.as_str(), "TRANSLATION" | "ROTATION" | "SCALE") && !k.starts_with('_')
+    }) {
+        return Err(format!(
+            "attribute {key} is not TRANSLATION, ROTATION or SCALE; remove it"
+        ));
+    }
+    let counts: Vec<usize> = [&t, &r, &s]
+        .iter()
+        .filter_map(|e| e.as_ref().map(Elements::len))
+        .collect();
+    let Some(&n) = counts.first() else {
+        return Err("`attributes` names none of TRANSLATION, ROTATION, SCALE".to_owned());
+    };
+    if counts.iter().any(|&c| c != n) {
+        return Err(format!(
+            "TRANSLATION, ROTATION and SCALE have different counts {counts:?}; they must be equal"
+        ));
+    }
+    let mut out = Vec::with_capacity(n);
+    for k in 0..n {
+        let tr = t
+            .as_ref()
+            .map_or(DVec3::ZERO, |e| DVec3::from_slice(e.get(k)));
+        let sc = s
+            .as_ref()
+            .map_or(DVec3::ONE, |e| DVec3::from_slice(e.get(k)));
+        let rot = match &r {
+            None => DMat4::IDENTITY,
+            Some(e) => {
+                let q = DVec4::from_slice(e.get(k));
+                if !(q.length() > 0.0) {
+                    return Err(format!("ROTATION of instance {k} is the zero quaternion"));
+                }
+                rotation(q.normalize())
+            }
+        };
+        out.push(DMat4::from_translation(tr) * rot * DMat4::from_scale(sc));
+    }
+    Ok(Some(out))
+}
+
+/// The rotation matrix of the unit quaternion (x, y, z, w).
+fn rotation(q: DVec4) -> DMat4 {
+    let (x, y, z, w) = (q.x, q.y, q.z, q.w);
+    DMat4::from_cols(
+        DVec4::new(
+            1.0 - 2.0 * (y * y + z * z),
+            2.0 * (x * y + z * w),
+            2.0 * (x * z - y * w),
+            0.0,
+        ),
+        DVec4::new(
+            2.0 * (x * y - z * w),
+            1.0 - 2.0 * (x * x + z * z),
+            2.0 * (y * z + x * w),
+            0.0,
+        ),
+        DVec4::new(
+            2.0 * (x * z + y * w),
+            2.0 * (y * z - x * w),
+            1.0 - 2.0 * (x * x + y * y),
+            0.0,
+        ),
+        DVec4::W,
+    )
 }
 
 /// The gltf crate's validation hooks index `accessors` with a primitive's
@@ -240,112 +618,6 @@ fn check_glb_header(bytes: &[u8]) -> Result<(), String> {
     if (length as usize) < GLB_HEADER_BYTES {
         return Err(format!(
             "the GLB header's length field is {length}, less than the {GLB_HEADER_BYTES}-byte header itself; the file is corrupt, re-export it"
-        ));
-    }
-    Ok(())
-}
-
-/// Positions must be VEC3 of f32 and indices scalars of u8/u16/u32, dense
-/// (not sparse), with a byte stride no smaller than one element, at least one
-/// element, and every byte they read inside their buffer view and the view
-/// inside its buffer: the gltf crate's readers assume all of this (they
-/// compute `offset + stride × (count − 1) + size` unchecked, which overflows
-/// and panics in debug builds on a count of 0 or a huge offset).
-fn check_primitive_accessors(primitive: &gltf::Primitive<'_>) -> Result<(), String> {
-    use gltf::accessor::{DataType, Dimensions};
-    let dense = |a: &gltf::Accessor<'_>, what: &str| -> Result<(), String> {
-        if a.sparse().is_some() {
-            return Err(format!(
-                "{what} accessor {} is sparse, which scanlux does not read",
-                a.index()
-            ));
-        }
-        if let Some(stride) = a.view().and_then(|v| v.stride())
-            && stride < a.size()
-        {
-            return Err(format!(
-                "{what} accessor {}: byte stride {stride} is smaller than an element ({} bytes)",
-                a.index(),
-                a.size()
-            ));
-        }
-        if let Some(view) = a.view() {
-            check_ranges(a, &view, what)?;
-        }
-        Ok(())
-    };
-    if let Some(a) = primitive.get(&gltf::Semantic::Positions) {
-        if a.dimensions() != Dimensions::Vec3 || a.data_type() != DataType::F32 {
-            return Err(format!(
-                "POSITION accessor {} must be VEC3 of FLOAT",
-                a.index()
-            ));
-        }
-        dense(&a, "POSITION")?;
-    }
-    if let Some(a) = primitive.indices() {
-        if a.dimensions() != Dimensions::Scalar
-            || !matches!(a.data_type(), DataType::U8 | DataType::U16 | DataType::U32)
-        {
-            return Err(format!(
-                "index accessor {} must be SCALAR of unsigned integers",
-                a.index()
-            ));
-        }
-        if a.view().is_none() {
-            return Err(format!(
-                "index accessor {} has no bufferView (all indices 0); give it one or drop `indices`",
-                a.index()
-            ));
-        }
-        dense(&a, "index")?;
-    }
-    Ok(())
-}
-
-/// The accessor `a` reads `offset + stride × (count − 1) + size` bytes of
-/// `view`, which must hold them, and `view` must lie inside its buffer (the
-/// declared `byteLength`; loading the buffers checked the data is that long).
-fn check_ranges(
-    a: &gltf::Accessor<'_>,
-    view: &gltf::buffer::View<'_>,
-    what: &str,
-) -> Result<(), String> {
-    let (count, size, offset) = (a.count(), a.size(), a.offset());
-    if count == 0 {
-        return Err(format!(
-            "{what} accessor {}: count is 0; an accessor needs at least one element",
-            a.index()
-        ));
-    }
-    let stride = view.stride().unwrap_or(size);
-    let end = stride
-        .checked_mul(count - 1)
-        .and_then(|x| x.checked_add(size))
-        .and_then(|x| x.checked_add(offset));
-    if end.is_none_or(|e| e > view.length()) {
-        return Err(format!(
-            "{what} accessor {}: {count} elements of {size} bytes (stride {stride}) from byte {offset} \
-             run past the {} bytes of buffer view {}; fix the accessor's count or byteOffset",
-            a.index(),
-            view.length(),
-            view.index()
-        ));
-    }
-    let buffer = view.buffer();
-    if view
-        .offset()
-        .checked_add(view.length())
-        .is_none_or(|e| e > buffer.length())
-    {
-        return Err(format!(
-            "buffer view {}: {} bytes from byte {} run past the {} bytes of buffer {}; \
-             fix the view's byteOffset or byteLength",
-            view.index(),
-            view.length(),
-            view.offset(),
-            buffer.length(),
-            buffer.index()
         ));
     }
     Ok(())

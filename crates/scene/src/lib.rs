@@ -65,6 +65,7 @@ mod camera;
 mod error;
 mod file;
 mod geometry;
+mod gltf_accessor;
 mod gltf_file;
 pub mod ies;
 pub mod ldt;
@@ -81,6 +82,7 @@ pub use camera::{
     NEAR_FAR_RATIO, Ray,
 };
 pub use error::{LoadWarning, Loaded, SceneError, WarningKind};
+pub use gltf_file::{HANDLED_EXTENSIONS, refusal};
 pub use light::{
     DEFAULT_AXIS, FLUX_MISMATCH_TOLERANCE, LightOrigin, PhotometricSummary, SceneLight,
     to_distribution,

@@ -7,11 +7,11 @@ use serde::Serialize;
 use scanlux_geom::{Bounds3, DVec3};
 use scanlux_photometry::Light;
 
-use crate::camera::{Camera, DEFAULT_FOV_Y_DEG, DEFAULT_HEIGHT, DEFAULT_WIDTH};
+use crate::camera::{Camera, DEFAULT_FOV_Y_DEG, DEFAULT_HEIGHT, DEFAULT_WIDTH, MAX_IMAGE_SIDE};
 use crate::error::{LoadWarning, Loaded, SceneError, WarningKind};
 use crate::file::{ExposureEntry, SceneFile, Source};
-use crate::geometry::Geometry;
-use crate::gltf_file::parse_gltf;
+use crate::geometry::{Geometry, GltfCamera, GltfProjection};
+use crate::gltf_file::{GltfOptions, GltfRef, parse_gltf};
 use crate::light::{SceneLight, lights_from_file, lights_from_gltf};
 use crate::mesh::{Face, Material, Mesh};
 use crate::obj::parse_obj;
@@ -117,7 +117,19 @@ impl Scene {
             }
         };
         let geometry_path = src.resolve(file.scene.geometry.get_ref());
-        let geometry = load_geometry(&geometry_path, scale, &mut warnings)?;
+        let options = GltfOptions {
+            scene: file.scene.gltf_scene.as_ref().map(|s| s.get_ref().clone()),
+        };
+        if let Some(s) = &file.scene.gltf_scene
+            && !is_gltf(&geometry_path)
+        {
+            return Err(src.invalid(
+                s.span(),
+                "gltf_scene applies to .gltf/.glb geometry only",
+                "remove gltf_scene or give a glTF file",
+            ));
+        }
+        let geometry = load_geometry(&geometry_path, scale, &options, &mut warnings)?;
         let mut lights = lights_from_file(&src, &file.light, &mut warnings)?;
         lights.extend(lights_from_gltf(
             &geometry_path,
@@ -130,7 +142,10 @@ impl Scene {
             });
         }
         let Geometry {
-            meshes, materials, ..
+            meshes,
+            materials,
+            cameras,
+            ..
         } = geometry;
         if meshes.iter().all(|m| m.polygons.is_empty()) {
             warnings.push(LoadWarning::new(
@@ -143,9 +158,11 @@ impl Scene {
         let geometry_bounds = meshes
             .iter()
             .fold(Bounds3::EMPTY, |b, m| b.union(m.bounds()));
+        let gltf_camera = gltf_camera(&src, &file, &geometry_path, &cameras, &mut warnings)?;
         let camera = camera(
             &src,
             &file,
+            gltf_camera,
             geometry_bounds,
             lights_bounds(geometry_bounds, &lights),
         )?;
@@ -212,9 +229,17 @@ impl Scene {
     }
 }
 
+/// Whether `path` names a glTF file (.gltf or .glb).
+fn is_gltf(path: &Path) -> bool {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("gltf") || e.eq_ignore_ascii_case("glb"))
+}
+
 fn load_geometry(
     path: &Path,
     scale: f64,
+    options: &GltfOptions,
     warnings: &mut Vec<LoadWarning>,
 ) -> Result<Geometry, SceneError> {
     let ext = path
@@ -241,7 +266,7 @@ fn load_geometry(
             warnings,
         )
     } else {
-        parse_gltf(path, &bytes, Some(base), scale, warnings)
+        parse_gltf(path, &bytes, Some(base), scale, options, warnings)
     }
 }
 
@@ -319,25 +344,104 @@ fn lights_bounds(mut b: Bounds3, lights: &[SceneLight]) -> Bounds3 {
     b
 }
 
-/// The camera: given values, the rest framing the geometry (or, without
-/// geometry, the lights); the clip range encloses geometry and lights.
+/// The glTF camera to start from: the one `[camera] gltf` names (an error
+/// if there is none such, or it is orthographic), else, without a `[camera]`
+/// section, the first perspective camera of the loaded glTF scene.
+fn gltf_camera<'c>(
+    src: &Source<'_>,
+    file: &SceneFile,
+    geometry_path: &Path,
+    cameras: &'c [GltfCamera],
+    warnings: &mut Vec<LoadWarning>,
+) -> Result<Option<&'c GltfCamera>, SceneError> {
+    let perspective = |c: &&GltfCamera| matches!(c.projection, GltfProjection::Perspective { .. });
+    let Some(sec) = file.camera.as_ref() else {
+        let first = cameras.iter().find(perspective);
+        if first.is_none() && !cameras.is_empty() {
+            warnings.push(LoadWarning::new(
+                WarningKind::GltfCameraIgnored,
+                geometry_path.display().to_string(),
+                "the glTF's cameras are orthographic, which scanlux does not render; \
+                 the view frames the geometry instead",
+            ));
+        }
+        return Ok(first);
+    };
+    let Some(wanted) = &sec.gltf else {
+        return Ok(None);
+    };
+    let found = cameras.iter().find(|c| match wanted.get_ref() {
+        GltfRef::Index(i) => c.index == *i,
+        GltfRef::Name(n) => c.name.as_deref() == Some(n.as_str()) || c.node_name == *n,
+    });
+    let Some(found) = found else {
+        let list: Vec<String> = cameras
+            .iter()
+            .map(|c| match &c.name {
+                Some(n) => format!("{} \"{n}\" (node \"{}\")", c.index, c.node_name),
+                None => format!("{} (node \"{}\")", c.index, c.node_name),
+            })
+            .collect();
+        return Err(src.invalid(
+            wanted.span(),
+            format!(
+                "camera gltf = {}: {} has no such camera on a node of the loaded scene; its cameras are: {}",
+                wanted.get_ref(),
+                geometry_path.display(),
+                if list.is_empty() { "none".to_owned() } else { list.join(", ") }
+            ),
+            "give a camera index or a camera or node name from that list",
+        ));
+    };
+    if !perspective(&found) {
+        return Err(src.invalid(
+            wanted.span(),
+            format!(
+                "camera gltf = {}: camera {} is orthographic, which scanlux does not render",
+                wanted.get_ref(),
+                found.index
+            ),
+            "pick a perspective camera, or give eye, look_at and fov_y_deg instead",
+        ));
+    }
+    Ok(Some(found))
+}
+
+/// The camera: given values, then the glTF camera's, the rest framing the
+/// geometry (or, without geometry, the lights); the clip range encloses
+/// geometry and lights.
 fn camera(
     src: &Source<'_>,
     file: &SceneFile,
+    gltf: Option<&GltfCamera>,
     geometry_bounds: Bounds3,
     bounds: Bounds3,
 ) -> Result<Camera, SceneError> {
     let sec = file.camera.as_ref();
+    let (gltf_fov, gltf_aspect) = match gltf.map(|c| c.projection) {
+        Some(GltfProjection::Perspective {
+            yfov_rad,
+            aspect_ratio,
+        }) => (Some(yfov_rad.to_degrees()), aspect_ratio),
+        _ => (None, None),
+    };
     let get3 =
         |f: fn(&crate::file::CameraSection) -> Option<&toml::Spanned<[f64; 3]>>| sec.and_then(f);
     let fov = sec.and_then(|c| c.fov_y_deg.as_ref());
-    let fov_y_deg = fov.map_or(DEFAULT_FOV_Y_DEG, |f| *f.get_ref());
-    let width = sec
-        .and_then(|c| c.width.as_ref())
-        .map_or(DEFAULT_WIDTH, |w| *w.get_ref());
-    let height = sec
-        .and_then(|c| c.height.as_ref())
-        .map_or(DEFAULT_HEIGHT, |h| *h.get_ref());
+    let fov_y_deg = fov.map_or(gltf_fov.unwrap_or(DEFAULT_FOV_Y_DEG), |f| *f.get_ref());
+    let given_height = sec.and_then(|c| c.height.as_ref()).map(|h| *h.get_ref());
+    let height = given_height.unwrap_or(DEFAULT_HEIGHT);
+    let width = sec.and_then(|c| c.width.as_ref()).map_or_else(
+        || match gltf_aspect {
+            // The glTF camera's aspect ratio at the given (or default) height.
+            Some(a) if a.is_finite() && a > 0.0 => (f64::from(height) * a)
+                .round()
+                .clamp(1.0, f64::from(MAX_IMAGE_SIDE))
+                as u32,
+            _ => DEFAULT_WIDTH,
+        },
+        |w| *w.get_ref(),
+    );
     let aspect = f64::from(width.max(1)) / f64::from(height.max(1));
     let (frame_eye, frame_at) = Camera::framing(
         if geometry_bounds.is_empty() {
@@ -354,11 +458,23 @@ fn camera(
     );
     let eye_e = get3(|c| c.eye.as_ref());
     let at_e = get3(|c| c.look_at.as_ref());
-    let look_at = at_e.map_or(frame_at, |v| DVec3::from_array(*v.get_ref()));
-    let eye = eye_e.map_or(look_at + (frame_eye - frame_at), |v| {
-        DVec3::from_array(*v.get_ref())
-    });
-    let up = get3(|c| c.up.as_ref()).map_or(DVec3::Y, |v| DVec3::from_array(*v.get_ref()));
+    let given = |e: Option<&toml::Spanned<[f64; 3]>>| e.map(|v| DVec3::from_array(*v.get_ref()));
+    let (eye, look_at, default_up) = match gltf {
+        Some(c) => {
+            let eye = given(eye_e).unwrap_or(c.eye);
+            let at = given(at_e).unwrap_or(eye + c.forward.normalize_or_zero());
+            (eye, at, c.up.normalize_or_zero())
+        }
+        None => {
+            let at = given(at_e).unwrap_or(frame_at);
+            (
+                given(eye_e).unwrap_or(at + (frame_eye - frame_at)),
+                at,
+                DVec3::Y,
+            )
+        }
+    };
+    let up = given(get3(|c| c.up.as_ref())).unwrap_or(default_up);
     let (near, far) = Camera::clip_range(eye, bounds);
     Camera::new(eye, look_at, up, fov_y_deg, (width, height), (near, far)).map_err(|e| {
         let SceneError::Camera { field, message } = e else {
@@ -373,6 +489,7 @@ fn camera(
             "height" => c.height.as_ref().map(|s| s.span()),
             _ => None,
         });
+        let span = span.or_else(|| sec.and_then(|c| c.gltf.as_ref()).map(|s| s.span()));
         src.invalid(
             span.unwrap_or(0..0),
             format!("camera {field}: {message}"),

@@ -6,6 +6,7 @@ mod generate;
 mod bad_inputs;
 mod fixtures;
 mod geometry;
+mod gltf_ext;
 mod photometry_files;
 mod report;
 mod robustness;
