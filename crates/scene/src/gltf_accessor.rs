@@ -259,10 +259,15 @@ fn apply_sparse(
             2 => usize::from(u16::from_le_bytes([b[0], b[1]])),
             _ => u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize,
         };
-        if i >= count || previous.is_some_and(|p| i <= p) {
+        if i >= count {
             return Err(format!(
-                "{what} accessor {id}: sparse index {i} (entry {k}) is out of range or not increasing \
-                 (the accessor has {count} elements; sparse indices must strictly increase)"
+                "{what} accessor {id}: sparse index {i} (entry {k}) is out of range: the accessor has {count} elements"
+            ));
+        }
+        if let Some(p) = previous.filter(|&p| i <= p) {
+            return Err(format!(
+                "{what} accessor {id}: sparse index {i} (entry {k}) is not increasing after {p}; \
+                 sparse indices must strictly increase"
             ));
         }
         previous = Some(i);
