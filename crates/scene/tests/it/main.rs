@@ -4,6 +4,7 @@
 mod generate;
 
 mod bad_inputs;
+mod corpus;
 mod fixtures;
 mod geometry;
 mod gltf_ext;
