@@ -76,6 +76,7 @@ pub mod photometric;
 mod report;
 mod scene;
 mod tessellate;
+pub mod texture;
 
 pub use camera::{
     Camera, DEFAULT_FOV_Y_DEG, DEFAULT_HEIGHT, DEFAULT_WIDTH, MAX_IMAGE_SIDE, MIN_UP_SINE,
