@@ -160,6 +160,14 @@ pub enum WarningKind {
     ReflectanceClamped,
     /// The glTF's cameras were not used (orthographic only).
     GltfCameraIgnored,
+    /// A material reflects 95 % or more in some channel (few real surfaces do).
+    HighReflectance,
+    /// A glTF material is partly metallic: its diffuse ρ is reduced by (1 − metallic).
+    MetallicMaterial,
+    /// A glTF material is emissive; scanlux does not emit light from surfaces.
+    EmissiveMaterial,
+    /// A textured glTF primitive lacks the texture coordinates its material names.
+    MissingTexCoords,
 }
 
 /// A problem that did not stop the load. Warnings are data: the loader

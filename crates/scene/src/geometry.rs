@@ -76,6 +76,10 @@ pub(crate) struct Geometry {
     pub(crate) lights: Vec<PunctualLight>,
     /// glTF cameras on nodes of the loaded scene, in walk order.
     pub(crate) cameras: Vec<GltfCamera>,
+    /// Base-colour textures (glTF).
+    pub(crate) textures: Vec<crate::texture::Texture>,
+    /// The metallic-roughness parameters of glTF materials, by material id.
+    pub(crate) material_pbr: Vec<(MaterialId, crate::texture::MaterialPbr)>,
 }
 
 impl Geometry {

@@ -27,7 +27,9 @@ use scanlux_geom::{DMat4, DVec3, DVec4};
 use crate::error::{LoadWarning, SceneError, WarningKind};
 use crate::geometry::{Geometry, GltfCamera, GltfProjection, PunctualKind, PunctualLight};
 use crate::gltf_accessor::{self, Elements, Expect, INDEX_INTEGERS, QUANTIZED_INTEGERS};
+use crate::gltf_texture;
 use crate::mesh::{Material, MaterialId, RawFace, build_mesh};
+use crate::texture::{MaterialPbr, Texture, TextureId};
 
 /// Extensions scanlux reads, so a file may list them in `extensionsRequired`.
 pub const HANDLED_EXTENSIONS: &[&str] = &[
@@ -114,7 +116,9 @@ pub(crate) fn parse_gltf(
         path,
         loc: path.display().to_string(),
         buffers: &buffers,
+        base,
         material_ids: HashMap::new(),
+        tex_coords: HashMap::new(),
         geometry: &mut geometry,
         warnings,
     };
@@ -179,7 +183,10 @@ struct Walk<'a, 'w> {
     path: &'a Path,
     loc: String,
     buffers: &'a [gltf::buffer::Data],
+    base: Option<&'a Path>,
     material_ids: HashMap<usize, MaterialId>,
+    /// The TEXCOORD set of each textured glTF material (by glTF index).
+    tex_coords: HashMap<usize, u32>,
     geometry: &'a mut Geometry,
     warnings: &'w mut Vec<LoadWarning>,
 }
@@ -192,6 +199,20 @@ const POSITION: Expect = Expect {
     integers: QUANTIZED_INTEGERS,
     normalized: None,
 };
+
+/// TEXCOORD_n: float, or any KHR_mesh_quantization integer type (core
+/// glTF: normalized u8/u16).
+const TEXCOORD: Expect = Expect {
+    what: "TEXCOORD",
+    dimensions: Dimensions::Vec2,
+    float: true,
+    integers: QUANTIZED_INTEGERS,
+    normalized: None,
+};
+
+/// A reflectance at or above this in any channel is warned about: matte
+/// white paint is about 0.85, fresh snow about 0.9.
+pub const HIGH_REFLECTANCE: f64 = 0.95;
 
 /// Indices: unsigned integers, not normalized.
 const INDICES: Expect = Expect {
@@ -271,7 +292,10 @@ impl Walk<'_, '_> {
                 }
                 None => (0..positions.len() as u32).collect(),
             };
-            let material = self.material(&primitive, &label);
+            let material = self.material(&primitive, &label)?;
+            let uvs = self
+                .uvs(&primitive, &label, positions.len())
+                .map_err(fail)?;
             let faces = indices
                 .chunks(3)
                 .map(|t| {
@@ -282,14 +306,20 @@ impl Walk<'_, '_> {
                     RawFace { indices, material }
                 })
                 .collect();
-            let built = build_mesh(self.path, label, positions, faces, self.warnings)?;
+            let mut built = build_mesh(self.path, label, positions, faces, self.warnings)?;
+            built.uvs = uvs;
             self.geometry.push_mesh(built);
         }
         Ok(())
     }
 
-    /// The material id of a primitive's material, added on first use.
-    fn material(&mut self, primitive: &gltf::Primitive<'_>, label: &str) -> MaterialId {
+    /// The material id of a primitive's material, added on first use, with
+    /// its metallic-roughness parameters and base-colour texture.
+    fn material(
+        &mut self,
+        primitive: &gltf::Primitive<'_>,
+        label: &str,
+    ) -> Result<MaterialId, SceneError> {
         let m = primitive.material();
         let Some(i) = m.index() else {
             self.warnings.push(LoadWarning::new(
@@ -297,25 +327,140 @@ impl Walk<'_, '_> {
                 format!("{}: {label}", self.loc),
                 "primitive has no material; ρ = 0.8 grey used",
             ));
-            return self.geometry.default_material();
+            return Ok(self.geometry.default_material());
         };
         if let Some(&id) = self.material_ids.get(&i) {
-            return id;
+            return Ok(id);
         }
-        let c = m.pbr_metallic_roughness().base_color_factor();
-        let id = self.geometry.add_material(
-            Material {
-                name: m
-                    .name()
-                    .map(str::to_owned)
-                    .unwrap_or_else(|| format!("material {i}")),
-                rho: [c[0].into(), c[1].into(), c[2].into()],
+        let name = m
+            .name()
+            .map(str::to_owned)
+            .unwrap_or_else(|| format!("material {i}"));
+        let element = format!("material {i} \"{name}\"");
+        let fail = |message: String| SceneError::Geometry {
+            path: self.path.to_path_buf(),
+            element: element.clone(),
+            message,
+        };
+        let pbr = m.pbr_metallic_roughness();
+        let c = pbr.base_color_factor();
+        let base_color: [f64; 3] = [c[0].into(), c[1].into(), c[2].into()];
+        if base_color
+            .iter()
+            .any(|v| !(v.is_finite() && (0.0..=1.0).contains(v)))
+        {
+            return Err(fail(format!(
+                "baseColorFactor {base_color:?} has a channel outside [0, 1]: a reflectance above 1 \
+                 creates light; give linear values in [0, 1]"
+            )));
+        }
+        let metallic = f64::from(pbr.metallic_factor());
+        let roughness = f64::from(pbr.roughness_factor());
+        for (key, v) in [("metallicFactor", metallic), ("roughnessFactor", roughness)] {
+            if !(0.0..=1.0).contains(&v) {
+                return Err(fail(format!("{key} = {v} must lie in [0, 1]")));
+            }
+        }
+        let diffuse = base_color.map(|c| c * (1.0 - metallic));
+        let texture = gltf_texture::base_color_texture(&m, diffuse, self.buffers, self.base)
+            .map_err(|message| SceneError::Gltf {
+                path: self.path.to_path_buf(),
+                message: format!("{element}: {message}"),
+            })?;
+        let strength = m.emissive_strength().map_or(1.0, f64::from);
+        let emissive = m.emissive_factor().map(|e| f64::from(e) * strength);
+        let at = format!("{}: {element}", self.loc);
+        if metallic > 0.0 {
+            self.warnings.push(LoadWarning::new(
+                WarningKind::MetallicMaterial,
+                at.clone(),
+                format!(
+                    "metallicFactor {metallic} (1 when the file omits it): scanlux uses the diffuse part \
+                     ρ = baseColor·(1 − metallic) = {diffuse:.3?}; set metallicFactor 0 for a matte surface"
+                ),
+            ));
+        }
+        if emissive.iter().any(|&e| e > 0.0) {
+            self.warnings.push(LoadWarning::new(
+                WarningKind::EmissiveMaterial,
+                at.clone(),
+                format!(
+                    "emissive {emissive:.3?}: surfaces do not emit light in scanlux; add an area \
+                     [[light]] in the scene file where this surface should shine"
+                ),
+            ));
+        }
+        let rho = texture.as_ref().map_or(diffuse, Texture::mean);
+        if rho.iter().any(|&r| r >= HIGH_REFLECTANCE) {
+            self.warnings.push(LoadWarning::new(
+                WarningKind::HighReflectance,
+                at,
+                format!(
+                    "ρ = {rho:.3?}{} reaches {HIGH_REFLECTANCE} in a channel; few real surfaces reflect \
+                     that much (white paint ≈ 0.85), check the value",
+                    if texture.is_some() { " (texture mean)" } else { "" }
+                ),
+            ));
+        }
+        let texture = texture.map(|t| {
+            self.tex_coords.insert(i, t.tex_coord);
+            self.geometry.textures.push(t);
+            (self.geometry.textures.len() - 1) as TextureId
+        });
+        let id = self
+            .geometry
+            .add_material(Material { name, rho }, &self.loc, self.warnings);
+        self.geometry.material_pbr.push((
+            id,
+            MaterialPbr {
+                base_color,
+                metallic,
+                roughness,
+                emissive,
+                texture,
             },
-            &self.loc,
-            self.warnings,
-        );
+        ));
         self.material_ids.insert(i, id);
-        id
+        Ok(id)
+    }
+
+    /// The texture coordinates a textured material reads from `primitive`
+    /// (None: untextured, or the set is missing, with a warning).
+    fn uvs(
+        &mut self,
+        primitive: &gltf::Primitive<'_>,
+        label: &str,
+        vertices: usize,
+    ) -> Result<Option<Vec<[f64; 2]>>, String> {
+        let Some(&set) = primitive
+            .material()
+            .index()
+            .and_then(|i| self.tex_coords.get(&i))
+        else {
+            return Ok(None);
+        };
+        let Some(a) = primitive.get(&gltf::Semantic::TexCoords(set)) else {
+            self.warnings.push(LoadWarning::new(
+                WarningKind::MissingTexCoords,
+                format!("{}: {label}", self.loc),
+                format!(
+                    "the material's texture reads TEXCOORD_{set}, which the primitive lacks; \
+                     the texture's mean ρ is used"
+                ),
+            ));
+            return Ok(None);
+        };
+        let e = gltf_accessor::read(&a, self.buffers, TEXCOORD)?;
+        if e.len() != vertices {
+            return Err(format!(
+                "TEXCOORD_{set} accessor {} has {} elements but POSITION has {vertices}",
+                a.index(),
+                e.len()
+            ));
+        }
+        Ok(Some(
+            (0..e.len()).map(|k| [e.get(k)[0], e.get(k)[1]]).collect(),
+        ))
     }
 
     /// Records a KHR_lights_punctual light on `node`.

@@ -67,6 +67,7 @@ mod file;
 mod geometry;
 mod gltf_accessor;
 mod gltf_file;
+mod gltf_texture;
 pub mod ies;
 pub mod ldt;
 mod light;
@@ -83,12 +84,16 @@ pub use camera::{
     NEAR_FAR_RATIO, Ray,
 };
 pub use error::{LoadWarning, Loaded, SceneError, WarningKind};
-pub use gltf_file::{HANDLED_EXTENSIONS, refusal};
+pub use gltf_file::{HANDLED_EXTENSIONS, HIGH_REFLECTANCE, refusal};
+pub use gltf_texture::MAX_IMAGE_BYTES;
 pub use light::{
     DEFAULT_AXIS, FLUX_MISMATCH_TOLERANCE, LightOrigin, PhotometricSummary, SceneLight,
     to_distribution,
 };
 pub use mesh::{DEFAULT_REFLECTANCE, Face, Material, MaterialId, Mesh, Polygon};
-pub use report::{CameraReport, GeometryReport, LightReport, MaterialReport, SceneReport};
+pub use report::{
+    CameraReport, GeometryReport, LightReport, MaterialReport, PbrReport, SceneReport,
+    TextureReport,
+};
 pub use scanlux_geom::{AREA_TOLERANCE, CONVEXITY_TOLERANCE, PLANARITY_TOLERANCE};
 pub use scene::{DEFAULT_TOLERANCE, Exposure, RenderSettings, Scene, Shading};

@@ -53,6 +53,9 @@ pub struct Mesh {
     pub positions: Vec<DVec3>,
     /// Planar convex polygons.
     pub polygons: Vec<Polygon>,
+    /// Texture coordinates per position (glTF meshes whose material has a
+    /// base-colour texture: the set the material names), else None.
+    pub uvs: Option<Vec<[f64; 2]>>,
 }
 
 impl Mesh {
@@ -198,6 +201,7 @@ pub(crate) fn build_mesh(
         name,
         positions,
         polygons,
+        uvs: None,
     })
 }
 

@@ -11,6 +11,7 @@ use scanlux_photometry::Light;
 use crate::error::{LoadWarning, Loaded};
 use crate::light::{LightOrigin, PhotometricSummary};
 use crate::scene::{RenderSettings, Scene};
+use crate::texture::{Sampler, UvTransform};
 
 /// Geometry counts and bounds.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -44,6 +45,42 @@ pub struct MaterialReport {
     pub rho: [f64; 3],
     /// Faces using it.
     pub faces: usize,
+    /// glTF metallic-roughness parameters (None: not from a glTF).
+    pub pbr: Option<PbrReport>,
+}
+
+/// A glTF material's parameters and base-colour texture, as `info` shows.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PbrReport {
+    /// `baseColorFactor` RGB.
+    pub base_color: [f64; 3],
+    /// `metallicFactor` (ρ = baseColor·(1 − metallic)).
+    pub metallic: f64,
+    /// `roughnessFactor` (not used by the diffuse model).
+    pub roughness: f64,
+    /// `emissiveFactor` × emissive strength (not emitted).
+    pub emissive: [f64; 3],
+    /// The base-colour texture.
+    pub texture: Option<TextureReport>,
+}
+
+/// One base-colour texture.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TextureReport {
+    /// Image name or URI.
+    pub name: String,
+    /// Width, texels.
+    pub width: u32,
+    /// Height, texels.
+    pub height: u32,
+    /// The TEXCOORD set read.
+    pub tex_coord: u32,
+    /// Wrap and filters.
+    pub sampler: Sampler,
+    /// KHR_texture_transform.
+    pub transform: UvTransform,
+    /// Mean ρ over the image (linear RGB, factor and metallic applied).
+    pub mean_rho: [f64; 3],
 }
 
 /// One light.
@@ -178,6 +215,28 @@ impl SceneReport {
                     name: m.name.clone(),
                     rho: m.rho,
                     faces: material_faces[i],
+                    pbr: scene
+                        .material_pbr
+                        .get(i)
+                        .cloned()
+                        .flatten()
+                        .map(|p| PbrReport {
+                            base_color: p.base_color,
+                            metallic: p.metallic,
+                            roughness: p.roughness,
+                            emissive: p.emissive,
+                            texture: p.texture.and_then(|t| scene.textures.get(t as usize)).map(
+                                |t| TextureReport {
+                                    name: t.name.clone(),
+                                    width: t.width,
+                                    height: t.height,
+                                    tex_coord: t.tex_coord,
+                                    sampler: t.sampler,
+                                    transform: t.transform,
+                                    mean_rho: t.mean(),
+                                },
+                            ),
+                        }),
                 })
                 .collect(),
             total_flux_lm: lights.iter().filter_map(|l| l.flux_lm).sum(),
@@ -245,6 +304,33 @@ impl fmt::Display for SceneReport {
                 "  [{}] {:<20} ρ = ({:.3}, {:.3}, {:.3})  {} faces",
                 m.id, m.name, m.rho[0], m.rho[1], m.rho[2], m.faces
             )?;
+            if let Some(p) = &m.pbr {
+                write!(
+                    f,
+                    "      baseColor {}, metallic {:.3}, roughness {:.3} (ρ = baseColor·(1 − metallic))",
+                    V3(p.base_color),
+                    p.metallic,
+                    p.roughness
+                )?;
+                if p.emissive.iter().any(|&e| e > 0.0) {
+                    write!(f, ", emissive {} (not a light source)", V3(p.emissive))?;
+                }
+                writeln!(f)?;
+                if let Some(t) = &p.texture {
+                    writeln!(
+                        f,
+                        "      texture {} {}×{} TEXCOORD_{}, mean ρ {}, wrap {:?}/{:?}, filter {:?}",
+                        t.name,
+                        t.width,
+                        t.height,
+                        t.tex_coord,
+                        V3(t.mean_rho),
+                        t.sampler.wrap_s,
+                        t.sampler.wrap_t,
+                        t.sampler.mag_filter
+                    )?;
+                }
+            }
         }
         writeln!(
             f,

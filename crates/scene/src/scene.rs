@@ -15,6 +15,7 @@ use crate::gltf_file::{GltfOptions, GltfRef, parse_gltf};
 use crate::light::{SceneLight, lights_from_file, lights_from_gltf};
 use crate::mesh::{Face, Material, Mesh};
 use crate::obj::parse_obj;
+use crate::texture::{MaterialPbr, Texture};
 
 /// Default relative tolerance of adaptive Gouraud refinement.
 pub const DEFAULT_TOLERANCE: f64 = 0.01;
@@ -77,6 +78,11 @@ pub struct Scene {
     pub meshes: Vec<Mesh>,
     /// Materials; polygons index them.
     pub materials: Vec<Material>,
+    /// glTF metallic-roughness parameters per material id (None: the
+    /// material did not come from a glTF, or is the grey default).
+    pub material_pbr: Vec<Option<MaterialPbr>>,
+    /// Base-colour textures (glTF); [`MaterialPbr::texture`] indexes them.
+    pub textures: Vec<Texture>,
     /// Lights of the scene file, then those of the glTF.
     pub lights: Vec<SceneLight>,
     /// The camera.
@@ -145,8 +151,14 @@ impl Scene {
             meshes,
             materials,
             cameras,
+            textures,
+            material_pbr: pbr_list,
             ..
         } = geometry;
+        let mut material_pbr = vec![None; materials.len()];
+        for (id, p) in pbr_list {
+            material_pbr[id as usize] = Some(p);
+        }
         if meshes.iter().all(|m| m.polygons.is_empty()) {
             warnings.push(LoadWarning::new(
                 WarningKind::EmptyGeometry,
@@ -172,6 +184,8 @@ impl Scene {
             scale,
             meshes,
             materials,
+            material_pbr,
+            textures,
             lights,
             camera,
             render,
@@ -210,6 +224,55 @@ impl Scene {
                 positions: &m.positions,
                 material: &self.materials[p.material as usize],
             })
+    }
+
+    /// The base-colour texture of a face's material, if it has one and the
+    /// face's mesh has the texture coordinates it reads.
+    pub fn face_texture(&self, face: &Face<'_>) -> Option<&Texture> {
+        self.meshes[face.mesh].uvs.as_ref()?;
+        let id = self.material_pbr[face.polygon.material as usize]
+            .as_ref()?
+            .texture?;
+        self.textures.get(id as usize)
+    }
+
+    /// The texture coordinates of a face's vertices, in winding order
+    /// (None: the face's mesh has none).
+    pub fn face_uvs(&self, face: &Face<'_>) -> Option<Vec<[f64; 2]>> {
+        let uvs = self.meshes[face.mesh].uvs.as_ref()?;
+        Some(
+            face.polygon
+                .indices
+                .iter()
+                .map(|&i| uvs[i as usize])
+                .collect(),
+        )
+    }
+
+    /// The face's ρ averaged over its area: with a texture, the exact mean
+    /// of the texture over each fan triangle of the face
+    /// ([`Texture::mean_over_triangle`]) weighted by the triangle's world
+    /// area (UVs are affine on a triangle, so the UV average is the area
+    /// average); otherwise the material's ρ.
+    pub fn face_mean_rho(&self, face: &Face<'_>) -> [f64; 3] {
+        let (Some(t), Some(uv)) = (self.face_texture(face), self.face_uvs(face)) else {
+            return face.rho();
+        };
+        let v = face.vertex_vec();
+        let (mut sum, mut total) = ([0.0; 3], 0.0);
+        for k in 1..v.len() - 1 {
+            let a = (v[k] - v[0]).cross(v[k + 1] - v[0]).length() / 2.0;
+            let m = t.mean_over_triangle(uv[0], uv[k], uv[k + 1]);
+            for c in 0..3 {
+                sum[c] += a * m[c];
+            }
+            total += a;
+        }
+        if total > 0.0 {
+            sum.map(|s| s / total)
+        } else {
+            face.rho()
+        }
     }
 
     /// Number of faces (= one past the largest face id).

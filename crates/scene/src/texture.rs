@@ -28,6 +28,30 @@ pub const MAX_TEXTURE_TEXELS: u64 = 4096 * 4096;
 /// approaches as the covered area grows.
 pub const MAX_MEAN_CELLS: u64 = 1 << 22;
 
+/// Index of a texture in [`crate::Scene::textures`].
+pub type TextureId = u32;
+
+/// The glTF metallic-roughness parameters of a material, as read, and its
+/// base-colour texture. The Lambertian part scanlux uses is the glTF BRDF's
+/// diffuse lobe: ρ_diffuse = baseColor · (1 − metallic) (glTF 2.0 Appendix
+/// B, `c_diff = lerp(baseColor, black, metallic)`); the specular lobe is
+/// not rendered.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MaterialPbr {
+    /// `baseColorFactor` RGB as in the file (linear, each in [0, 1]).
+    pub base_color: [f64; 3],
+    /// `metallicFactor` in [0, 1] (glTF default 1 when absent).
+    pub metallic: f64,
+    /// `roughnessFactor` in [0, 1] (recorded; the diffuse part ignores it).
+    pub roughness: f64,
+    /// `emissiveFactor` × KHR_materials_emissive_strength (relative linear
+    /// RGB; glTF gives emission no photometric unit, so scanlux does not
+    /// emit it).
+    pub emissive: [f64; 3],
+    /// The base-colour texture, if any; its texels already hold ρ_diffuse.
+    pub texture: Option<TextureId>,
+}
+
 /// How texture coordinates outside [0, 1] wrap (glTF sampler `wrapS`/`wrapT`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]

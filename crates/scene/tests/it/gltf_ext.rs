@@ -31,6 +31,8 @@ pub struct Builder {
     pub scenes: Vec<String>,
     pub cameras: Vec<String>,
     pub required: Vec<&'static str>,
+    /// Extra top-level JSON members, e.g. `"materials":[…]`.
+    pub top: Vec<String>,
 }
 
 impl Builder {
@@ -79,8 +81,9 @@ impl Builder {
         } else {
             format!(r#","cameras":[{}]"#, self.cameras.join(","))
         };
+        let top: String = self.top.iter().map(|t| format!(",{t}")).collect();
         format!(
-            r#"{{"asset":{{"version":"2.0","generator":"scanlux test builder"}},"extensionsUsed":[{req}],"extensionsRequired":[{req}],"scene":0,"scenes":{scenes},"nodes":[{}],"meshes":[{}],"accessors":[{}],"bufferViews":[{}],"buffers":[{{"byteLength":{},"uri":"{uri}"}}]{cameras}}}"#,
+            r#"{{"asset":{{"version":"2.0","generator":"scanlux test builder"}},"extensionsUsed":[{req}],"extensionsRequired":[{req}],"scene":0,"scenes":{scenes},"nodes":[{}],"meshes":[{}],"accessors":[{}],"bufferViews":[{}],"buffers":[{{"byteLength":{},"uri":"{uri}"}}]{cameras}{top}}}"#,
             self.nodes.join(","),
             self.meshes.join(","),
             self.accessors.join(","),
@@ -748,4 +751,290 @@ fn orthographic_only_gltf_cameras_are_skipped_with_a_warning() {
         l.warnings
     );
     assert_eq!(l.value.camera.fov_y_deg, scanlux_scene::DEFAULT_FOV_Y_DEG);
+}
+
+/// The sRGB bytes of the 2 × 2 test image, row-major from the top row.
+const TEXELS: [[u8; 3]; 4] = [[255, 0, 0], [0, 255, 0], [0, 0, 255], [188, 188, 188]];
+
+/// A PNG of `TEXELS`.
+fn png() -> Vec<u8> {
+    let mut img = image::RgbImage::new(2, 2);
+    for (k, t) in TEXELS.iter().enumerate() {
+        img.put_pixel((k % 2) as u32, (k / 2) as u32, image::Rgb(*t));
+    }
+    let mut out = std::io::Cursor::new(Vec::new());
+    img.write_to(&mut out, image::ImageFormat::Png).unwrap();
+    out.into_inner()
+}
+
+/// Linear ρ of texel k times `factor`.
+fn texel_rho(k: usize, factor: [f64; 3]) -> [f64; 3] {
+    [0, 1, 2].map(|c| {
+        scanlux_scene::texture::srgb_to_linear(f64::from(TEXELS[k][c]) / 255.0) * factor[c]
+    })
+}
+
+/// How the test image is stored.
+enum ImageAt {
+    View,
+    DataUri,
+    File(&'static str),
+}
+
+/// A unit quad at y = 0 (two triangles) with TEXCOORD_1 spanning the image
+/// once, a material with `factor_json` (RGBA) as baseColorFactor and the
+/// test image as base-colour texture read through TEXCOORD_1, with a
+/// nearest/clamp sampler and a KHR_texture_transform offset of 0
+/// (`transform`: extra JSON for the transform).
+fn textured(at: ImageAt, material_json: &str) -> Builder {
+    let mut b = Builder::default();
+    let v = b.view(
+        &f32_bytes(&[
+            [0.0, 0.0, 0.0],
+            [0.0, 0.0, 1.0],
+            [1.0, 0.0, 1.0],
+            [1.0, 0.0, 0.0],
+        ]),
+        None,
+    );
+    let pos = b.accessor(format!(
+        r#"{{"bufferView":{v},"componentType":{FLOAT},"count":4,"type":"VEC3","min":[0,0,0],"max":[1,0,1]}}"#
+    ));
+    // TEXCOORD_0 is deliberately wrong (all zero) to show set 1 is read;
+    // TEXCOORD_1 as normalized u16 (core glTF): u = x, v = z.
+    let t0 = b.view(&[0u8; 32], None);
+    let uv0 = b.accessor(format!(
+        r#"{{"bufferView":{t0},"componentType":{FLOAT},"count":4,"type":"VEC2"}}"#
+    ));
+    let uv: Vec<u8> = [[0u16, 0], [0, 65535], [65535, 65535], [65535, 0]]
+        .iter()
+        .flatten()
+        .flat_map(|c| c.to_le_bytes())
+        .collect();
+    let t1 = b.view(&uv, None);
+    let uv1 = b.accessor(format!(
+        r#"{{"bufferView":{t1},"componentType":{UNSIGNED_SHORT},"normalized":true,"count":4,"type":"VEC2"}}"#
+    ));
+    let iv = b.view(&u32_bytes(&[0, 1, 2, 0, 2, 3]), None);
+    let ia = b.accessor(format!(
+        r#"{{"bufferView":{iv},"componentType":{UNSIGNED_INT},"count":6,"type":"SCALAR"}}"#
+    ));
+    b.meshes.push(format!(
+        r#"{{"name":"quad","primitives":[{{"attributes":{{"POSITION":{pos},"TEXCOORD_0":{uv0},"TEXCOORD_1":{uv1}}},"indices":{ia},"material":0}}]}}"#
+    ));
+    b.nodes.push(r#"{"mesh":0}"#.to_owned());
+    let image = match at {
+        ImageAt::View => {
+            let pv = b.view(&png(), None);
+            format!(r#"{{"bufferView":{pv},"mimeType":"image/png"}}"#)
+        }
+        ImageAt::DataUri => format!(
+            r#"{{"uri":"data:image/png;base64,{}"}}"#,
+            base64_encode(&png())
+        ),
+        ImageAt::File(name) => format!(r#"{{"uri":"{name}"}}"#),
+    };
+    b.top.push(format!(r#""images":[{image}]"#));
+    b.top.push(
+        r#""samplers":[{"magFilter":9728,"minFilter":9728,"wrapS":33071,"wrapT":33648}]"#
+            .to_owned(),
+    );
+    b.top
+        .push(r#""textures":[{"sampler":0,"source":0}]"#.to_owned());
+    b.top.push(format!(r#""materials":[{material_json}]"#));
+    b
+}
+
+/// Standard base64 (RFC 4648) for the data-URI case.
+fn base64_encode(data: &[u8]) -> String {
+    const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut s = String::new();
+    for c in data.chunks(3) {
+        let n = (u32::from(c[0]) << 16)
+            | (u32::from(*c.get(1).unwrap_or(&0)) << 8)
+            | u32::from(*c.get(2).unwrap_or(&0));
+        for k in 0..4 {
+            if k <= c.len() {
+                s.push(A[(n >> (18 - 6 * k) & 63) as usize] as char);
+            } else {
+                s.push('=');
+            }
+        }
+    }
+    s
+}
+
+const TEXTURED_MATERIAL: &str = r#"{"name":"tiles","pbrMetallicRoughness":{"baseColorFactor":[0.8,0.5,1.0,1.0],"metallicFactor":0.0,"roughnessFactor":0.7,"baseColorTexture":{"index":0,"texCoord":1}}}"#;
+const FACTOR: [f64; 3] = [0.8, 0.5, 1.0];
+
+#[test]
+fn base_color_textures_load_from_views_data_uris_and_files() {
+    let d = tempfile::tempdir().unwrap();
+    std::fs::write(d.path().join("tiles.png"), png()).unwrap();
+    for at in [ImageAt::View, ImageAt::DataUri, ImageAt::File("tiles.png")] {
+        let f = textured(at, TEXTURED_MATERIAL).write(d.path(), "tex");
+        let l = load(d.path(), &f, "").unwrap();
+        let s = &l.value;
+        assert_eq!(s.textures.len(), 1);
+        let t = &s.textures[0];
+        assert_eq!((t.width, t.height, t.tex_coord), (2, 2, 1));
+        use scanlux_scene::texture::{Filter, Wrap};
+        assert_eq!(
+            (t.sampler.wrap_s, t.sampler.wrap_t, t.sampler.mag_filter),
+            (Wrap::ClampToEdge, Wrap::MirroredRepeat, Filter::Nearest)
+        );
+        // Texel (i, j) covers [i/2, (i+1)/2) × [j/2, (j+1)/2) of (u, v).
+        for (k, uv) in [[0.25, 0.25], [0.75, 0.25], [0.25, 0.75], [0.75, 0.75]]
+            .iter()
+            .enumerate()
+        {
+            let got = t.sample(*uv);
+            let want = texel_rho(k, FACTOR);
+            for c in 0..3 {
+                assert!(
+                    (got[c] - want[c]).abs() < 1e-6,
+                    "texel {k}: {got:?} vs {want:?}"
+                );
+            }
+        }
+        // The mesh carries TEXCOORD_1 (not the zero TEXCOORD_0).
+        assert_eq!(s.meshes[0].uvs.as_ref().unwrap()[2], [1.0, 1.0]);
+        // The two faces together cover the image once: their area-weighted
+        // mean ρ is the image mean, which is also the material's ρ.
+        let mean: Vec<f64> = (0..3)
+            .map(|c| (0..4).map(|k| texel_rho(k, FACTOR)[c]).sum::<f64>() / 4.0)
+            .collect();
+        let faces: Vec<_> = s.faces().collect();
+        assert_eq!(faces.len(), 2);
+        let mut avg = [0.0; 3];
+        for f in &faces {
+            let m = s.face_mean_rho(f);
+            let a = scanlux_geom::area(&f.vertex_vec());
+            for c in 0..3 {
+                avg[c] += m[c] * a;
+            }
+        }
+        for c in 0..3 {
+            assert!((avg[c] - mean[c]).abs() < 1e-6, "{avg:?} vs {mean:?}");
+            assert!((s.materials[0].rho[c] - mean[c]).abs() < 1e-6);
+        }
+        let pbr = s.material_pbr[0].as_ref().unwrap();
+        assert_eq!((pbr.metallic, pbr.texture), (0.0, Some(0)));
+        assert!((pbr.roughness - 0.7).abs() < 1e-6);
+        let report = scanlux_scene::SceneReport::from_loaded(&l).to_string();
+        assert!(
+            report.contains("texture") && report.contains("TEXCOORD_1"),
+            "{report}"
+        );
+    }
+}
+
+#[test]
+fn texture_transform_and_missing_texcoords_are_honoured() {
+    let d = tempfile::tempdir().unwrap();
+    let m = r#"{"name":"t","pbrMetallicRoughness":{"baseColorFactor":[1,1,1,1],"metallicFactor":0,"baseColorTexture":{"index":0,"texCoord":1,"extensions":{"KHR_texture_transform":{"offset":[0.5,0],"scale":[1,1],"rotation":0}}}}}"#;
+    let f = textured(ImageAt::View, m).write(d.path(), "tt");
+    let s = load(d.path(), &f, "").unwrap().value;
+    // uv (0.25, 0.25) + offset (0.5, 0) reads texel (1, 0).
+    let got = s.textures[0].sample([0.25, 0.25]);
+    let want = texel_rho(1, [1.0; 3]);
+    assert!(
+        (got[1] - want[1]).abs() < 1e-6 && got[0].abs() < 1e-6,
+        "{got:?}"
+    );
+    // A material reading TEXCOORD_3, which the primitive lacks: a warning,
+    // no UVs, the texture mean as ρ.
+    let m = r#"{"name":"t","pbrMetallicRoughness":{"baseColorFactor":[1,1,1,1],"metallicFactor":0,"baseColorTexture":{"index":0,"texCoord":3}}}"#;
+    let f = textured(ImageAt::View, m).write(d.path(), "nouv");
+    let l = load(d.path(), &f, "").unwrap();
+    assert!(
+        l.warnings
+            .iter()
+            .any(|w| w.kind == scanlux_scene::WarningKind::MissingTexCoords)
+    );
+    assert!(l.value.meshes[0].uvs.is_none());
+    let face = l.value.faces().next().unwrap();
+    assert!(l.value.face_texture(&face).is_none());
+}
+
+#[test]
+fn unreadable_textures_are_errors_naming_texture_image_and_file() {
+    let d = tempfile::tempdir().unwrap();
+    let f = textured(ImageAt::File("gone.png"), TEXTURED_MATERIAL).write(d.path(), "gone");
+    let e = load(d.path(), &f, "").unwrap_err().to_string();
+    assert!(
+        e.contains("gone.gltf") && e.contains("material 0 \"tiles\"") && e.contains("gone.png"),
+        "{e}"
+    );
+    std::fs::write(d.path().join("bad.png"), b"not an image at all").unwrap();
+    let f = textured(ImageAt::File("bad.png"), TEXTURED_MATERIAL).write(d.path(), "bad");
+    let e = load(d.path(), &f, "").unwrap_err().to_string();
+    assert!(e.contains("bad.gltf") && e.contains("texture 0"), "{e}");
+}
+
+/// The quad with an untextured material.
+fn plain(material_json: &str) -> Builder {
+    let mut b = Builder::default();
+    let pos = triangle(&mut b, "");
+    b.meshes.push(format!(
+        r#"{{"name":"tri","primitives":[{{"attributes":{{"POSITION":{pos}}},"material":0}}]}}"#
+    ));
+    b.nodes.push(r#"{"mesh":0}"#.to_owned());
+    b.top.push(format!(r#""materials":[{material_json}]"#));
+    b
+}
+
+#[test]
+fn reflectance_rules_error_above_one_and_warn_at_095_metal_and_emission() {
+    use scanlux_scene::WarningKind as W;
+    let d = tempfile::tempdir().unwrap();
+    let f = plain(r#"{"name":"hot","pbrMetallicRoughness":{"baseColorFactor":[1.2,0.5,0.5,1],"metallicFactor":0}}"#)
+        .write(d.path(), "over");
+    let e = load(d.path(), &f, "").unwrap_err();
+    let t = e.to_string();
+    assert!(matches!(e, SceneError::Geometry { .. }), "{t}");
+    assert!(
+        t.contains("over.gltf") && t.contains("material 0 \"hot\"") && t.contains("[0, 1]"),
+        "{t}"
+    );
+    let kinds = |json: &str| {
+        let f = plain(json).write(d.path(), "m");
+        let l = load(d.path(), &f, "").unwrap();
+        (
+            l.warnings.iter().map(|w| w.kind).collect::<Vec<_>>(),
+            l.value,
+        )
+    };
+    let (w, _) = kinds(
+        r#"{"name":"snow","pbrMetallicRoughness":{"baseColorFactor":[0.96,0.9,0.9,1],"metallicFactor":0}}"#,
+    );
+    assert!(w.contains(&W::HighReflectance), "{w:?}");
+    let (w, _) = kinds(
+        r#"{"name":"paint","pbrMetallicRoughness":{"baseColorFactor":[0.9,0.9,0.9,1],"metallicFactor":0}}"#,
+    );
+    assert!(w.is_empty(), "{w:?}");
+    // metallicFactor absent = 1 (glTF default): ρ_diffuse = 0, warned.
+    let (w, s) = kinds(
+        r#"{"name":"steel","pbrMetallicRoughness":{"baseColorFactor":[0.6,0.6,0.6,1],"metallicFactor":0.25}}"#,
+    );
+    assert!(w.contains(&W::MetallicMaterial), "{w:?}");
+    assert!(
+        (s.materials[0].rho[0] - 0.45).abs() < 1e-6,
+        "{:?}",
+        s.materials[0].rho
+    );
+    let (w, s) =
+        kinds(r#"{"name":"chrome","pbrMetallicRoughness":{"baseColorFactor":[0.6,0.6,0.6,1]}}"#);
+    assert!(
+        w.contains(&W::MetallicMaterial) && s.materials[0].rho == [0.0; 3],
+        "{w:?}"
+    );
+    let (w, s) = kinds(
+        r#"{"name":"sign","emissiveFactor":[1,0.5,0],"extensions":{"KHR_materials_emissive_strength":{"emissiveStrength":4}},"pbrMetallicRoughness":{"metallicFactor":0}}"#,
+    );
+    assert!(w.contains(&W::EmissiveMaterial), "{w:?}");
+    assert_eq!(
+        s.material_pbr[0].as_ref().unwrap().emissive,
+        [4.0, 2.0, 0.0]
+    );
 }
