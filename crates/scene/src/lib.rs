@@ -24,6 +24,23 @@
 //! [`Scene::faces`] iterates the faces in world space with a face id (their
 //! position in that order), vertices and material.
 //!
+//! # glTF
+//! Beyond the core: KHR_mesh_quantization, sparse accessors,
+//! EXT_mesh_gpu_instancing, KHR_lights_punctual, KHR_texture_transform,
+//! KHR_materials_emissive_strength ([`HANDLED_EXTENSIONS`]); a scene other
+//! than the default (`[scene] gltf_scene`) and the file's perspective
+//! cameras (`[camera] gltf`, or the first when there is no `[camera]`).
+//! Draco and meshopt compression are refused with the command that writes
+//! the file uncompressed ([`refusal`]): there is no maintained Rust Draco
+//! decoder, and the maintained meshopt binding needs a newer Rust than the
+//! workspace's `rust-version` plus a C++ build. Materials: ρ =
+//! baseColor·(1 − metallic), the diffuse lobe of the glTF BRDF; a channel
+//! above 1 is an error, ρ ≥ [`HIGH_REFLECTANCE`] a warning; metallic,
+//! roughness and emission are kept in [`Scene::material_pbr`]. Base-colour
+//! textures ([`texture::Texture`]) hold linear ρ per texel; meshes carry the
+//! UV set their material names ([`Mesh::uvs`]); see
+//! [`Scene::face_texture`], [`Scene::face_uvs`], [`Scene::face_mean_rho`].
+//!
 //! # Lights
 //! [`Scene::lights`] are [`SceneLight`]s: a `scanlux_photometry::Light` plus
 //! colour (images only), name, origin, and for photometric files the header

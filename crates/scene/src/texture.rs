@@ -52,6 +52,12 @@ pub struct MaterialPbr {
     pub texture: Option<TextureId>,
 }
 
+/// Largest texel-space coordinate magnitude used as is (2⁵²: beyond it f64
+/// has no fractional bits, so position within a texel is meaningless);
+/// larger ones are clamped, which keeps the integer texel arithmetic far
+/// from overflow.
+const MAX_TEXEL_COORDINATE: f64 = 4_503_599_627_370_496.0;
+
 /// How texture coordinates outside [0, 1] wrap (glTF sampler `wrapS`/`wrapT`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -209,7 +215,17 @@ impl Texture {
     /// the sampler's wrap and magnification filter.
     pub fn sample(&self, uv: [f64; 2]) -> [f64; 3] {
         let [u, v] = self.transform.apply(uv);
-        let (x, y) = (u * f64::from(self.width), v * f64::from(self.height));
+        let limit = |c: f64| {
+            if c.is_nan() {
+                0.0
+            } else {
+                c.clamp(-MAX_TEXEL_COORDINATE, MAX_TEXEL_COORDINATE)
+            }
+        };
+        let (x, y) = (
+            limit(u * f64::from(self.width)),
+            limit(v * f64::from(self.height)),
+        );
         match self.sampler.mag_filter {
             Filter::Nearest => self.texel(x.floor() as i64, y.floor() as i64),
             Filter::Linear => {
@@ -281,7 +297,10 @@ impl Texture {
         };
         let (i0, i1, j0, j1) = (lo(0), hi(0), lo(1), hi(1));
         let cells = (i1 - i0).max(1.0) * (j1 - j0).max(1.0);
-        if !(cells <= MAX_MEAN_CELLS as f64) {
+        let far = [i0, i1, j0, j1]
+            .iter()
+            .any(|c| !(c.abs() <= MAX_TEXEL_COORDINATE));
+        if far || !(cells <= MAX_MEAN_CELLS as f64) {
             return self.mean();
         }
         let (i0, i1, j0, j1) = (i0 as i64, i1 as i64, j0 as i64, j1 as i64);
@@ -479,6 +498,14 @@ mod tests {
         let m = t.mean_over_triangle([0.0, 0.0], [40.0, 0.0], [0.0, 40.0]);
         for (k, v) in t.mean().iter().enumerate() {
             assert!((m[k] - v).abs() < 0.02, "{m:?}");
+        }
+        // Absurd coordinates neither panic nor read out of the image.
+        for p in [[1e300, -1e300], [f64::NAN, 0.5], [f64::INFINITY, 0.0]] {
+            for f in [Filter::Nearest, Filter::Linear] {
+                let t = checker(f, Wrap::Repeat);
+                let _ = t.sample(p);
+                let _ = t.mean_over_triangle(p, [0.0, 0.0], [1e20, 3.0]);
+            }
         }
         // Degenerate: the centroid's sample.
         assert_eq!(
