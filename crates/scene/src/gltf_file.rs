@@ -106,6 +106,7 @@ pub(crate) fn parse_gltf(
     let mut root = document.into_json();
     accept_required_extensions(&mut root).map_err(&err)?;
     check_accessor_indices(&root).map_err(&err)?;
+    check_images(&root).map_err(&err)?;
     let document = gltf::Document::from_json(root).map_err(|e| err(e.to_string()))?;
     let buffers = gltf::import_buffers(&document, base, blob).map_err(|e| err(e.to_string()))?;
     let mut geometry = Geometry::default();
@@ -149,12 +150,22 @@ pub(crate) fn parse_gltf(
             .map(str::to_owned)
             .unwrap_or_else(|| format!("node {}", node.index()));
         if let Some(mesh) = node.mesh() {
-            let instances = instance_transforms(&node, &document, &buffers).map_err(|m| {
-                err(format!(
-                    "node {} \"{node_name}\": EXT_mesh_gpu_instancing: {m}",
-                    node.index()
-                ))
-            })?;
+            let per_instance: usize = mesh
+                .primitives()
+                .map(|p| {
+                    p.indices()
+                        .or_else(|| p.get(&gltf::Semantic::Positions))
+                        .map_or(0, |a| a.count() / 3)
+                })
+                .sum();
+            let max_instances = MAX_INSTANCED_FACES / per_instance.max(1);
+            let instances = instance_transforms(&node, &document, &buffers, max_instances)
+                .map_err(|m| {
+                    err(format!(
+                        "node {} \"{node_name}\": EXT_mesh_gpu_instancing: {m}",
+                        node.index()
+                    ))
+                })?;
             match instances {
                 None => walk.mesh(&mesh, &node_name, to_metres)?,
                 Some(list) => {
@@ -584,6 +595,11 @@ fn accept_required_extensions(root: &mut gltf::json::Root) -> Result<(), String>
     Ok(())
 }
 
+/// Most faces one EXT_mesh_gpu_instancing node may expand to (2²⁴): each
+/// instance becomes its own world-space mesh, so a small file could
+/// otherwise ask for unbounded memory; 16 M faces is far beyond a room.
+pub const MAX_INSTANCED_FACES: usize = 1 << 24;
+
 /// EXT_mesh_gpu_instancing TRANSLATION: float or quantized integers.
 const INSTANCE_TRANSLATION: Expect = Expect {
     what: "TRANSLATION",
@@ -613,12 +629,13 @@ const INSTANCE_SCALE: Expect = Expect {
 
 /// The per-instance T·R·S matrices of a node's EXT_mesh_gpu_instancing
 /// (None: the node is not instanced). Missing attributes are identity; all
-/// given attributes must have the same count; rotations are normalised and
-/// must not be zero.
+/// given attributes must have the same count, at most `max_instances`
+/// (checked before reading); rotations are normalised and must not be zero.
 fn instance_transforms(
     node: &gltf::Node<'_>,
     document: &gltf::Document,
     buffers: &[gltf::buffer::Data],
+    max_instances: usize,
 ) -> Result<Option<Vec<DMat4>>, String> {
     let Some(ext) = node.extension_value("EXT_mesh_gpu_instancing") else {
         return Ok(None);
@@ -641,6 +658,13 @@ fn instance_transforms(
                 document_accessors.len()
             )
         })?;
+        if a.count() > max_instances {
+            return Err(format!(
+                "{key} accessor {index} has {} instances; with this mesh that is more than the \
+                 {MAX_INSTANCED_FACES} faces scanlux expands; reduce the instances",
+                a.count()
+            ));
+        }
         gltf_accessor::read(a, buffers, expect).map(Some)
     };
     let t = read("TRANSLATION", INSTANCE_TRANSLATION)?;
@@ -738,6 +762,28 @@ fn check_accessor_indices(root: &gltf::json::Root) -> Result<(), String> {
                     a.value()
                 ));
             }
+        }
+    }
+    Ok(())
+}
+
+/// The gltf crate's `Image::source` unwraps the `mimeType` of an image in
+/// a bufferView and the `uri` of any other image: reject images lacking them
+/// first.
+fn check_images(root: &gltf::json::Root) -> Result<(), String> {
+    for (i, image) in root.images.iter().enumerate() {
+        match (&image.buffer_view, &image.uri, &image.mime_type) {
+            (Some(_), _, None) => {
+                return Err(format!(
+                    "image {i} is in a bufferView but has no mimeType; add \"mimeType\": \"image/png\" (or image/jpeg)"
+                ));
+            }
+            (None, None, _) => {
+                return Err(format!(
+                    "image {i} has neither a uri nor a bufferView; give it one"
+                ));
+            }
+            _ => {}
         }
     }
     Ok(())

@@ -9,6 +9,8 @@
 
 use std::path::Path;
 
+use proptest::prelude::*;
+
 use scanlux_geom::DVec3;
 use scanlux_scene::{Loaded, Scene, SceneError};
 
@@ -519,9 +521,11 @@ fn one_mesh_under_several_nodes_is_placed_once_per_node() {
     assert_eq!(c, vec![v(-1., 0., 0.), v(0., 0., 0.), v(0., 1., 0.)]);
 }
 
-#[test]
-fn gpu_instancing_places_the_mesh_once_per_instance() {
-    let d = tempfile::tempdir().unwrap();
+/// The triangle under one node (translated +y) with three
+/// EXT_mesh_gpu_instancing instances: f32 translations (0, 0, 0), (5, 0, 0),
+/// (0, 0, 5); i16-normalized rotations identity, 90° about +z, 90° about +y;
+/// f32 scales 1, 2, (1, 3, 1).
+fn gpu_instanced() -> Builder {
     let mut b = Builder::default();
     let pos = triangle(&mut b, "");
     b.mesh("tri", pos, None);
@@ -561,7 +565,13 @@ fn gpu_instancing_places_the_mesh_once_per_instance() {
     ));
     b.required.push("EXT_mesh_gpu_instancing");
     b.required.push("KHR_mesh_quantization");
-    let f = b.write(d.path(), "gpu");
+    b
+}
+
+#[test]
+fn gpu_instancing_places_the_mesh_once_per_instance() {
+    let d = tempfile::tempdir().unwrap();
+    let f = gpu_instanced().write(d.path(), "gpu");
     let s = load(d.path(), &f, "").unwrap().value;
     assert_eq!(s.meshes.len(), 3);
     assert!(
@@ -1037,4 +1047,112 @@ fn reflectance_rules_error_above_one_and_warn_at_095_metal_and_emission() {
         s.material_pbr[0].as_ref().unwrap().emissive,
         [4.0, 2.0, 0.0]
     );
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
+
+    /// Digit and punctuation edits of the JSON, and byte edits of the
+    /// buffer, of the quantized, sparse-free instanced and textured files:
+    /// the loader returns (Ok or Err) and never panics.
+    #[test]
+    fn mutated_extended_gltf_never_panics(
+        which in 0usize..3,
+        json_edits in prop::collection::vec((any::<usize>(), prop::sample::select(b"0123456789-.,e[]{}\"".to_vec())), 0..4),
+        bin_edits in prop::collection::vec((any::<usize>(), any::<u8>()), 0..4),
+    ) {
+        let b = match which {
+            0 => grid_gltf(Some(&ENCODINGS[1])),
+            1 => gpu_instanced(),
+            _ => textured(ImageAt::View, TEXTURED_MATERIAL),
+        };
+        let mut json = b.json("m.bin").into_bytes();
+        for (i, c) in json_edits {
+            let k = i % json.len();
+            json[k] = c;
+        }
+        let mut bin = b.bin.clone();
+        for (i, c) in bin_edits {
+            let k = i % bin.len();
+            bin[k] = c;
+        }
+        let d = tempfile::tempdir().unwrap();
+        std::fs::write(d.path().join("m.gltf"), &json).unwrap();
+        std::fs::write(d.path().join("m.bin"), &bin).unwrap();
+        let _ = load(d.path(), "m.gltf", "");
+    }
+}
+
+#[test]
+fn gpu_instancing_beyond_the_face_cap_is_an_error_before_expanding() {
+    let d = tempfile::tempdir().unwrap();
+    let mut b = gpu_instanced();
+    // A translation accessor of 2²² view-less (zero but one sparse entry)
+    // instances: a few bytes asking for 4 M copies of a 16-triangle mesh,
+    // 64 M faces, over the cap.
+    let pos = b.accessors.len();
+    let v = b.view(&f32_bytes(&[[0.0, 0.0, 0.0]; 48]), None);
+    b.accessors.push(format!(
+        r#"{{"bufferView":{v},"componentType":{FLOAT},"count":48,"type":"VEC3","min":[0,0,0],"max":[0,0,0]}}"#
+    ));
+    let si = b.view(&u32_bytes(&[0]), None);
+    let sv = b.view(&f32_bytes(&[[1.0, 0.0, 0.0]]), None);
+    let many = b.accessor(format!(
+        r#"{{"componentType":{FLOAT},"count":{},"type":"VEC3","sparse":{{"count":1,"indices":{{"bufferView":{si},"componentType":{UNSIGNED_INT}}},"values":{{"bufferView":{sv}}}}}}}"#,
+        1 << 22
+    ));
+    b.meshes[0] = format!(
+        r#"{{"name":"big","primitives":[{{"attributes":{{"POSITION":{pos}}},"mode":4}}]}}"#
+    );
+    b.nodes[0] = format!(
+        r#"{{"name":"crowd","mesh":0,"extensions":{{"EXT_mesh_gpu_instancing":{{"attributes":{{"TRANSLATION":{many}}}}}}}}}"#
+    );
+    let f = b.write(d.path(), "crowd");
+    let e = load(d.path(), &f, "").unwrap_err().to_string();
+    assert!(
+        e.contains("crowd.gltf") && e.contains("node 0 \"crowd\"") && e.contains("instances"),
+        "{e}"
+    );
+}
+
+#[test]
+fn jpeg_base_color_textures_load() {
+    let d = tempfile::tempdir().unwrap();
+    // A uniform 8 × 8 JPEG: baseline JPEG reproduces a flat block to ±2.
+    let img = image::RgbImage::from_pixel(8, 8, image::Rgb([200, 100, 50]));
+    let mut jpg = std::io::Cursor::new(Vec::new());
+    img.write_to(&mut jpg, image::ImageFormat::Jpeg).unwrap();
+    std::fs::write(d.path().join("wood.jpg"), jpg.into_inner()).unwrap();
+    let f = textured(ImageAt::File("wood.jpg"), TEXTURED_MATERIAL).write(d.path(), "jpg");
+    let s = load(d.path(), &f, "").unwrap().value;
+    let got = s.textures[0].sample([0.5, 0.5]);
+    for (c, byte) in [200.0, 100.0, 50.0].into_iter().enumerate() {
+        let lo = scanlux_scene::texture::srgb_to_linear((byte - 3.0) / 255.0) * FACTOR[c];
+        let hi = scanlux_scene::texture::srgb_to_linear((byte + 3.0) / 255.0) * FACTOR[c];
+        assert!(got[c] >= lo && got[c] <= hi, "{c}: {got:?}");
+    }
+}
+
+#[test]
+fn images_without_mime_type_or_source_are_errors_not_panics() {
+    // The gltf crate's Image::source unwraps both (found by the proptest).
+    let d = tempfile::tempdir().unwrap();
+    let json = textured(ImageAt::View, TEXTURED_MATERIAL).json("m.bin");
+    let b = textured(ImageAt::View, TEXTURED_MATERIAL);
+    std::fs::write(d.path().join("m.bin"), &b.bin).unwrap();
+    let view = json.split(r#""images":[{"bufferView":"#).nth(1).unwrap();
+    let view = &view[..view.find(',').unwrap()];
+    let whole = format!(r#""bufferView":{view},"mimeType":"image/png""#);
+    for (from, to, part) in [
+        (r#","mimeType":"image/png""#, "", "mimeType"),
+        (whole.as_str(), r#""name":"x""#, "neither"),
+    ] {
+        assert!(json.contains(from), "{from}");
+        std::fs::write(d.path().join("m.gltf"), json.replace(from, to)).unwrap();
+        let e = load(d.path(), "m.gltf", "").unwrap_err().to_string();
+        assert!(
+            e.contains("m.gltf") && e.contains("image 0") && e.contains(part),
+            "{e}"
+        );
+    }
 }
