@@ -441,8 +441,8 @@ fn gltf_camera<'c>(
         let list: Vec<String> = cameras
             .iter()
             .map(|c| match &c.name {
-                Some(n) => format!("{} \"{n}\" (node \"{}\")", c.index, c.node_name),
-                None => format!("{} (node \"{}\")", c.index, c.node_name),
+                Some(n) => format!("{} \"{n}\" (node {} \"{}\")", c.index, c.node, c.node_name),
+                None => format!("{} (node {} \"{}\")", c.index, c.node, c.node_name),
             })
             .collect();
         return Err(src.invalid(

@@ -734,7 +734,7 @@ fn unknown_or_orthographic_gltf_cameras_are_errors_at_the_key() {
     assert!(matches!(e, SceneError::Invalid { line: 4, .. }), "{t}");
     assert!(
         t.contains("cams.gltf")
-            && t.contains("0 \"view\" (node \"cam node\"), 1 \"plan\" (node \"top\")"),
+            && t.contains("0 \"view\" (node 2 \"cam node\"), 1 \"plan\" (node 3 \"top\")"),
         "{t}"
     );
     let t = load(d.path(), &f, "[camera]\ngltf = \"plan\"")
