@@ -341,3 +341,34 @@ fn component_decoder(dt: DataType, normalized: bool) -> impl Fn(&[u8]) -> f64 {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn normalized_components_follow_the_gltf_formulas() {
+        let d = |t, n, b: &[u8]| component_decoder(t, n)(b);
+        // Signed: max(c / (2ⁿ⁻¹ − 1), −1), so both −128 and −127 are −1.
+        assert_eq!(d(DataType::I8, true, &[0x80]), -1.0);
+        assert_eq!(d(DataType::I8, true, &[0x81]), -1.0);
+        assert_eq!(d(DataType::I8, true, &[127]), 1.0);
+        assert_eq!(d(DataType::I16, true, &(-32768i16).to_le_bytes()), -1.0);
+        assert_eq!(
+            d(DataType::I16, true, &16384i16.to_le_bytes()),
+            16384.0 / 32767.0
+        );
+        // Unsigned: c / (2ⁿ − 1).
+        assert_eq!(d(DataType::U8, true, &[255]), 1.0);
+        assert_eq!(d(DataType::U16, true, &65535u16.to_le_bytes()), 1.0);
+        assert_eq!(d(DataType::U16, true, &1u16.to_le_bytes()), 1.0 / 65535.0);
+        // Not normalized: the integer itself.
+        assert_eq!(d(DataType::I8, false, &[0x80]), -128.0);
+        assert_eq!(d(DataType::U16, false, &65535u16.to_le_bytes()), 65535.0);
+        assert_eq!(
+            d(DataType::U32, false, &u32::MAX.to_le_bytes()),
+            4_294_967_295.0
+        );
+        assert_eq!(d(DataType::F32, false, &1.5f32.to_le_bytes()), 1.5);
+    }
+}
