@@ -33,7 +33,7 @@
 //! Draco and meshopt compression are refused with the command that writes
 //! the file uncompressed ([`refusal`]): there is no maintained Rust Draco
 //! decoder, and the maintained meshopt binding needs a newer Rust than the
-//! workspace's `rust-version` plus a C++ build. Materials: ρ =
+//! workspace's `rust-version` and a C++ compiler, which CI does not have. Materials: ρ =
 //! baseColor·(1 − metallic), the diffuse lobe of the glTF BRDF; a channel
 //! above 1 is an error, ρ ≥ [`HIGH_REFLECTANCE`] a warning; metallic,
 //! roughness and emission are kept in [`Scene::material_pbr`]. Base-colour
