@@ -225,6 +225,12 @@ const TEXCOORD: Expect = Expect {
 /// white paint is about 0.85, fresh snow about 0.9.
 pub const HIGH_REFLECTANCE: f64 = 0.95;
 
+/// Most texels all textures of one file may hold together: two images at
+/// the per-image cap ([`crate::texture::MAX_TEXTURE_TEXELS`], 384 MiB of
+/// f32 texels). Each material keeps its own copy (its factor is baked in),
+/// so without a total a file could multiply one image by its material count.
+pub const MAX_TOTAL_TEXELS: u64 = 2 * crate::texture::MAX_TEXTURE_TEXELS;
+
 /// Indices: unsigned integers, not normalized.
 const INDICES: Expect = Expect {
     what: "indices",
@@ -412,6 +418,24 @@ impl Walk<'_, '_> {
                     if texture.is_some() { " (texture mean)" } else { "" }
                 ),
             ));
+        }
+        if let Some(t) = &texture {
+            let held: u64 = self
+                .geometry
+                .textures
+                .iter()
+                .map(|t| u64::from(t.width) * u64::from(t.height))
+                .sum();
+            let total = held + u64::from(t.width) * u64::from(t.height);
+            if total > MAX_TOTAL_TEXELS {
+                return Err(SceneError::Gltf {
+                    path: self.path.to_path_buf(),
+                    message: format!(
+                        "{element}: the textures reach {total} texels, more than the {MAX_TOTAL_TEXELS} \
+                         scanlux holds (each material keeps its own copy); use fewer or smaller images"
+                    ),
+                });
+            }
         }
         let texture = texture.map(|t| {
             self.tex_coords.insert(i, t.tex_coord);
