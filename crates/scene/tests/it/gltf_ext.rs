@@ -1156,3 +1156,25 @@ fn images_without_mime_type_or_source_are_errors_not_panics() {
         );
     }
 }
+
+#[test]
+fn gltf_camera_eye_follows_the_scene_scale() {
+    let d = tempfile::tempdir().unwrap();
+    let f = with_cameras().write(d.path(), "cams");
+    // [scene] scale applies to the camera's node transform like to meshes.
+    let c = load(d.path(), &f, "scale = 2.0").unwrap().value.camera;
+    assert!((c.eye - DVec3::new(2., 4., 6.)).length() < 1e-6, "{c:?}");
+    assert!(((c.look_at - c.eye).normalize() - DVec3::NEG_X).length() < 1e-6);
+}
+
+#[test]
+fn texture_transform_tex_coord_overrides_the_texture_reference() {
+    let d = tempfile::tempdir().unwrap();
+    // texCoord 0 on the reference (the all-zero set), 1 in the transform:
+    // KHR_texture_transform's texCoord wins, so the mesh gets set 1.
+    let m = r#"{"name":"t","pbrMetallicRoughness":{"baseColorFactor":[1,1,1,1],"metallicFactor":0,"baseColorTexture":{"index":0,"texCoord":0,"extensions":{"KHR_texture_transform":{"texCoord":1}}}}}"#;
+    let f = textured(ImageAt::View, m).write(d.path(), "over");
+    let s = load(d.path(), &f, "").unwrap().value;
+    assert_eq!(s.textures[0].tex_coord, 1);
+    assert_eq!(s.meshes[0].uvs.as_ref().unwrap()[2], [1.0, 1.0]);
+}
