@@ -156,6 +156,7 @@ mod tests {
                 DVec3::new(0.0, 1.0, 0.0),
                 DVec3::new(0.0, 1.0, 0.0),
             ],
+            uvs: None,
             polygons: faces
                 .iter()
                 .map(|f| Polygon {

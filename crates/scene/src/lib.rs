@@ -38,6 +38,23 @@
 //! [`Scene::faces`] iterates the faces in world space with a face id (their
 //! position in that order), vertices and material.
 //!
+//! # glTF
+//! Beyond the core: KHR_mesh_quantization, sparse accessors,
+//! EXT_mesh_gpu_instancing, KHR_lights_punctual, KHR_texture_transform,
+//! KHR_materials_emissive_strength ([`HANDLED_EXTENSIONS`]); a scene other
+//! than the default (`[scene] gltf_scene`) and the file's perspective
+//! cameras (`[camera] gltf`, or the first when there is no `[camera]`).
+//! Draco and meshopt compression are refused with the command that writes
+//! the file uncompressed ([`refusal`]): there is no maintained Rust Draco
+//! decoder, and the maintained meshopt binding needs a newer Rust than the
+//! workspace's `rust-version` and a C++ compiler, which CI does not have. Materials: ρ =
+//! baseColor·(1 − metallic), the diffuse lobe of the glTF BRDF; a channel
+//! above 1 is an error, ρ ≥ [`HIGH_REFLECTANCE`] a warning; metallic,
+//! roughness and emission are kept in [`Scene::material_pbr`]. Base-colour
+//! textures ([`texture::Texture`]) hold linear ρ per texel; meshes carry the
+//! UV set their material names ([`Mesh::uvs`]); see
+//! [`Scene::face_texture`], [`Scene::face_uvs`], [`Scene::face_mean_rho`].
+//!
 //! # Lights
 //! [`Scene::lights`] are [`SceneLight`]s: a `scanlux_photometry::Light` plus
 //! colour (images only), name, origin, and for photometric files the header
@@ -80,7 +97,9 @@ mod dedup;
 mod error;
 mod file;
 mod geometry;
+mod gltf_accessor;
 mod gltf_file;
+mod gltf_texture;
 pub mod ies;
 pub mod ldt;
 mod light;
@@ -93,12 +112,15 @@ pub mod photometric;
 mod report;
 mod scene;
 mod tessellate;
+pub mod texture;
 
 pub use camera::{
     Camera, DEFAULT_FOV_Y_DEG, DEFAULT_HEIGHT, DEFAULT_WIDTH, MAX_IMAGE_SIDE, MIN_UP_SINE,
     NEAR_FAR_RATIO, Ray,
 };
 pub use error::{LoadWarning, Loaded, SceneError, WarningKind};
+pub use gltf_file::{HANDLED_EXTENSIONS, HIGH_REFLECTANCE, refusal};
+pub use gltf_texture::MAX_IMAGE_BYTES;
 pub use light::{
     DEFAULT_AXIS, FLUX_MISMATCH_TOLERANCE, LightOrigin, PhotometricSummary, SceneLight,
     to_distribution,
@@ -109,6 +131,9 @@ pub use limits::{
     MAX_SCENE_FILE_BYTES, MAX_VERTICES, read_capped,
 };
 pub use mesh::{DEFAULT_REFLECTANCE, Face, Material, MaterialId, Mesh, Polygon};
-pub use report::{CameraReport, GeometryReport, LightReport, MaterialReport, SceneReport};
+pub use report::{
+    CameraReport, GeometryReport, LightReport, MaterialReport, PbrReport, SceneReport,
+    TextureReport,
+};
 pub use scanlux_geom::{AREA_TOLERANCE, CONVEXITY_TOLERANCE, PLANARITY_TOLERANCE};
 pub use scene::{DEFAULT_TOLERANCE, Exposure, RenderSettings, Scene, Shading};

@@ -7,13 +7,13 @@ use serde::{Deserialize, Serialize};
 use scanlux_geom::{Bounds3, DVec3};
 use scanlux_photometry::Light;
 
-use crate::camera::{Camera, DEFAULT_FOV_Y_DEG, DEFAULT_HEIGHT, DEFAULT_WIDTH};
+use crate::camera::{Camera, DEFAULT_FOV_Y_DEG, DEFAULT_HEIGHT, DEFAULT_WIDTH, MAX_IMAGE_SIDE};
 use crate::dedup::remove_duplicate_faces;
 use crate::error::{LoadWarning, Loaded, SceneError, WarningKind};
 use crate::file::{DistributionEntry, LightEntry};
 use crate::file::{ExposureEntry, SceneFile, Source};
-use crate::geometry::Geometry;
-use crate::gltf_file::parse_gltf;
+use crate::geometry::{Geometry, GltfCamera, GltfProjection};
+use crate::gltf_file::{GltfOptions, GltfRef, parse_gltf};
 use crate::light::LightOrigin;
 use crate::light::{SceneLight, lights_from_file, lights_from_gltf};
 use crate::limits::{
@@ -24,6 +24,7 @@ use crate::limits::{
 use crate::mesh::{Face, Material, Mesh};
 use crate::num::{Num, Num3};
 use crate::obj::parse_obj;
+use crate::texture::{MaterialPbr, Texture};
 
 /// Default relative tolerance of adaptive Gouraud refinement.
 pub const DEFAULT_TOLERANCE: f64 = 0.01;
@@ -106,6 +107,11 @@ pub struct Scene {
     pub meshes: Vec<Mesh>,
     /// Materials; polygons index them.
     pub materials: Vec<Material>,
+    /// glTF metallic-roughness parameters per material id (None: the
+    /// material did not come from a glTF, or is the grey default).
+    pub material_pbr: Vec<Option<MaterialPbr>>,
+    /// Base-colour textures (glTF); [`MaterialPbr::texture`] indexes them.
+    pub textures: Vec<Texture>,
     /// Lights of the scene file, then those of the glTF.
     pub lights: Vec<SceneLight>,
     /// The camera.
@@ -157,7 +163,19 @@ impl Scene {
         let render = render_settings(&src, &file)?;
         check_light_tables(&src, &file, &mut warnings)?;
         let geometry_path = src.resolve(file.scene.geometry.get_ref());
-        let mut geometry = load_geometry(&geometry_path, scale, &mut warnings)?;
+        let options = GltfOptions {
+            scene: file.scene.gltf_scene.as_ref().map(|s| s.get_ref().clone()),
+        };
+        if let Some(s) = &file.scene.gltf_scene
+            && !is_gltf(&geometry_path)
+        {
+            return Err(src.invalid(
+                s.span(),
+                "gltf_scene applies to .gltf/.glb geometry only",
+                "remove gltf_scene or give a glTF file",
+            ));
+        }
+        let mut geometry = load_geometry(&geometry_path, scale, &options, &mut warnings)?;
         let gltf_lights = geometry.lights.len();
         if file.light.len() + gltf_lights > MAX_LIGHTS {
             return Err(SceneError::Geometry {
@@ -184,8 +202,17 @@ impl Scene {
             });
         }
         let Geometry {
-            meshes, materials, ..
+            meshes,
+            materials,
+            cameras,
+            textures,
+            material_pbr: pbr_list,
+            ..
         } = geometry;
+        let mut material_pbr = vec![None; materials.len()];
+        for (id, p) in pbr_list {
+            material_pbr[id as usize] = Some(p);
+        }
         if meshes.iter().all(|m| m.polygons.is_empty()) {
             warnings.push(LoadWarning::new(
                 WarningKind::EmptyGeometry,
@@ -196,9 +223,11 @@ impl Scene {
         let geometry_bounds = meshes
             .iter()
             .fold(Bounds3::EMPTY, |b, m| b.union(m.bounds()));
+        let gltf_camera = gltf_camera(&src, &file, &geometry_path, &cameras, &mut warnings)?;
         let camera = camera(
             &src,
             &file,
+            gltf_camera,
             geometry_bounds,
             lights_bounds(geometry_bounds, &lights),
         )?;
@@ -208,6 +237,8 @@ impl Scene {
             scale,
             meshes,
             materials,
+            material_pbr,
+            textures,
             lights,
             camera,
             render,
@@ -248,6 +279,55 @@ impl Scene {
             })
     }
 
+    /// The base-colour texture of a face's material, if it has one and the
+    /// face's mesh has the texture coordinates it reads.
+    pub fn face_texture(&self, face: &Face<'_>) -> Option<&Texture> {
+        self.meshes[face.mesh].uvs.as_ref()?;
+        let id = self.material_pbr[face.polygon.material as usize]
+            .as_ref()?
+            .texture?;
+        self.textures.get(id as usize)
+    }
+
+    /// The texture coordinates of a face's vertices, in winding order
+    /// (None: the face's mesh has none).
+    pub fn face_uvs(&self, face: &Face<'_>) -> Option<Vec<[f64; 2]>> {
+        let uvs = self.meshes[face.mesh].uvs.as_ref()?;
+        Some(
+            face.polygon
+                .indices
+                .iter()
+                .map(|&i| uvs[i as usize])
+                .collect(),
+        )
+    }
+
+    /// The face's ρ averaged over its area: with a texture, the exact mean
+    /// of the texture over each fan triangle of the face
+    /// ([`Texture::mean_over_triangle`]) weighted by the triangle's world
+    /// area (UVs are affine on a triangle, so the UV average is the area
+    /// average); otherwise the material's ρ.
+    pub fn face_mean_rho(&self, face: &Face<'_>) -> [f64; 3] {
+        let (Some(t), Some(uv)) = (self.face_texture(face), self.face_uvs(face)) else {
+            return face.rho();
+        };
+        let v = face.vertex_vec();
+        let (mut sum, mut total) = ([0.0; 3], 0.0);
+        for k in 1..v.len() - 1 {
+            let a = (v[k] - v[0]).cross(v[k + 1] - v[0]).length() / 2.0;
+            let m = t.mean_over_triangle(uv[0], uv[k], uv[k + 1]);
+            for c in 0..3 {
+                sum[c] += a * m[c];
+            }
+            total += a;
+        }
+        if total > 0.0 {
+            sum.map(|s| s / total)
+        } else {
+            face.rho()
+        }
+    }
+
     /// Number of faces (= one past the largest face id).
     pub fn face_count(&self) -> usize {
         self.meshes.iter().map(|m| m.polygons.len()).sum()
@@ -265,9 +345,17 @@ impl Scene {
     }
 }
 
+/// Whether `path` names a glTF file (.gltf or .glb).
+fn is_gltf(path: &Path) -> bool {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("gltf") || e.eq_ignore_ascii_case("glb"))
+}
+
 fn load_geometry(
     path: &Path,
     scale: f64,
+    options: &GltfOptions,
     warnings: &mut Vec<LoadWarning>,
 ) -> Result<Geometry, SceneError> {
     let ext = path
@@ -285,7 +373,7 @@ fn load_geometry(
     if ext == "obj" {
         parse_obj(path, &bytes, scale, base, warnings)
     } else {
-        parse_gltf(path, &bytes, Some(base), scale, warnings)
+        parse_gltf(path, &bytes, Some(base), scale, options, warnings)
     }
 }
 
@@ -385,25 +473,104 @@ fn lights_bounds(mut b: Bounds3, lights: &[SceneLight]) -> Bounds3 {
     b
 }
 
-/// The camera: given values, the rest framing the geometry (or, without
-/// geometry, the lights); the clip range encloses geometry and lights.
+/// The glTF camera to start from: the one `[camera] gltf` names (an error
+/// if there is none such, or it is orthographic), else, without a `[camera]`
+/// section, the first perspective camera of the loaded glTF scene.
+fn gltf_camera<'c>(
+    src: &Source<'_>,
+    file: &SceneFile,
+    geometry_path: &Path,
+    cameras: &'c [GltfCamera],
+    warnings: &mut Vec<LoadWarning>,
+) -> Result<Option<&'c GltfCamera>, SceneError> {
+    let perspective = |c: &&GltfCamera| matches!(c.projection, GltfProjection::Perspective { .. });
+    let Some(sec) = file.camera.as_ref() else {
+        let first = cameras.iter().find(perspective);
+        if first.is_none() && !cameras.is_empty() {
+            warnings.push(LoadWarning::new(
+                WarningKind::GltfCameraIgnored,
+                geometry_path.display().to_string(),
+                "the glTF's cameras are orthographic, which scanlux does not render; \
+                 the view frames the geometry instead",
+            ));
+        }
+        return Ok(first);
+    };
+    let Some(wanted) = &sec.gltf else {
+        return Ok(None);
+    };
+    let found = cameras.iter().find(|c| match wanted.get_ref() {
+        GltfRef::Index(i) => c.index == *i,
+        GltfRef::Name(n) => c.name.as_deref() == Some(n.as_str()) || c.node_name == *n,
+    });
+    let Some(found) = found else {
+        let list: Vec<String> = cameras
+            .iter()
+            .map(|c| match &c.name {
+                Some(n) => format!("{} \"{n}\" (node {} \"{}\")", c.index, c.node, c.node_name),
+                None => format!("{} (node {} \"{}\")", c.index, c.node, c.node_name),
+            })
+            .collect();
+        return Err(src.invalid(
+            wanted.span(),
+            format!(
+                "camera gltf = {}: {} has no such camera on a node of the loaded scene; its cameras are: {}",
+                wanted.get_ref(),
+                geometry_path.display(),
+                if list.is_empty() { "none".to_owned() } else { list.join(", ") }
+            ),
+            "give a camera index or a camera or node name from that list",
+        ));
+    };
+    if !perspective(&found) {
+        return Err(src.invalid(
+            wanted.span(),
+            format!(
+                "camera gltf = {}: camera {} is orthographic, which scanlux does not render",
+                wanted.get_ref(),
+                found.index
+            ),
+            "pick a perspective camera, or give eye, look_at and fov_y_deg instead",
+        ));
+    }
+    Ok(Some(found))
+}
+
+/// The camera: given values, then the glTF camera's, the rest framing the
+/// geometry (or, without geometry, the lights); the clip range encloses
+/// geometry and lights.
 fn camera(
     src: &Source<'_>,
     file: &SceneFile,
+    gltf: Option<&GltfCamera>,
     geometry_bounds: Bounds3,
     bounds: Bounds3,
 ) -> Result<Camera, SceneError> {
     let sec = file.camera.as_ref();
+    let (gltf_fov, gltf_aspect) = match gltf.map(|c| c.projection) {
+        Some(GltfProjection::Perspective {
+            yfov_rad,
+            aspect_ratio,
+        }) => (Some(yfov_rad.to_degrees()), aspect_ratio),
+        _ => (None, None),
+    };
     let get3 =
         |f: fn(&crate::file::CameraSection) -> Option<&toml::Spanned<[f64; 3]>>| sec.and_then(f);
     let fov = sec.and_then(|c| c.fov_y_deg.as_ref());
-    let fov_y_deg = fov.map_or(DEFAULT_FOV_Y_DEG, |f| *f.get_ref());
-    let width = sec
-        .and_then(|c| c.width.as_ref())
-        .map_or(DEFAULT_WIDTH, |w| *w.get_ref());
-    let height = sec
-        .and_then(|c| c.height.as_ref())
-        .map_or(DEFAULT_HEIGHT, |h| *h.get_ref());
+    let fov_y_deg = fov.map_or(gltf_fov.unwrap_or(DEFAULT_FOV_Y_DEG), |f| *f.get_ref());
+    let given_height = sec.and_then(|c| c.height.as_ref()).map(|h| *h.get_ref());
+    let height = given_height.unwrap_or(DEFAULT_HEIGHT);
+    let width = sec.and_then(|c| c.width.as_ref()).map_or_else(
+        || match gltf_aspect {
+            // The glTF camera's aspect ratio at the given (or default) height.
+            Some(a) if a.is_finite() && a > 0.0 => (f64::from(height) * a)
+                .round()
+                .clamp(1.0, f64::from(MAX_IMAGE_SIDE))
+                as u32,
+            _ => DEFAULT_WIDTH,
+        },
+        |w| *w.get_ref(),
+    );
     let aspect = f64::from(width.max(1)) / f64::from(height.max(1));
     let (frame_eye, frame_at) = Camera::framing(
         if geometry_bounds.is_empty() {
@@ -420,13 +587,25 @@ fn camera(
     );
     let eye_e = get3(|c| c.eye.as_ref());
     let at_e = get3(|c| c.look_at.as_ref());
-    let look_at = at_e.map_or(frame_at, |v| DVec3::from_array(*v.get_ref()));
-    let eye = eye_e.map_or(look_at + (frame_eye - frame_at), |v| {
-        DVec3::from_array(*v.get_ref())
-    });
-    let up = get3(|c| c.up.as_ref()).map_or(DVec3::Y, |v| DVec3::from_array(*v.get_ref()));
-    for (given, value, key) in [(eye_e, eye, "eye"), (at_e, look_at, "look_at")] {
-        if let Some(g) = given
+    let given = |e: Option<&toml::Spanned<[f64; 3]>>| e.map(|v| DVec3::from_array(*v.get_ref()));
+    let (eye, look_at, default_up) = match gltf {
+        Some(c) => {
+            let eye = given(eye_e).unwrap_or(c.eye);
+            let at = given(at_e).unwrap_or(eye + c.forward.normalize_or_zero());
+            (eye, at, c.up.normalize_or_zero())
+        }
+        None => {
+            let at = given(at_e).unwrap_or(frame_at);
+            (
+                given(eye_e).unwrap_or(at + (frame_eye - frame_at)),
+                at,
+                DVec3::Y,
+            )
+        }
+    };
+    let up = given(get3(|c| c.up.as_ref())).unwrap_or(default_up);
+    for (entry, value, key) in [(eye_e, eye, "eye"), (at_e, look_at, "look_at")] {
+        if let Some(g) = entry
             && !(value.abs().max_element() <= MAX_COORDINATE_M)
         {
             return Err(src.invalid(
@@ -467,6 +646,7 @@ fn camera(
             "height" => c.height.as_ref().map(|s| s.span()),
             _ => None,
         });
+        let span = span.or_else(|| sec.and_then(|c| c.gltf.as_ref()).map(|s| s.span()));
         src.invalid(
             span.unwrap_or(0..0),
             format!("camera {field}: {message}"),

@@ -4,9 +4,11 @@
 mod generate;
 
 mod bad_inputs;
+mod corpus;
 mod fixtures;
 mod fuzz;
 mod geometry;
+mod gltf_ext;
 mod hostile;
 mod photometry_files;
 mod report;
