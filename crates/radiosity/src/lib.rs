@@ -94,7 +94,7 @@ pub mod surface;
 pub use error::RadiosityError;
 pub use kernel::form_factor;
 pub use settings::Settings;
-pub use solution::{Solution, SolveStats};
+pub use solution::{Patch, Solution, SolveStats};
 pub use solve::solve;
 pub use surface::{DirectField, Surface};
 

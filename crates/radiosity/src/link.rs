@@ -1,9 +1,8 @@
 //! Links: the kernel from an emitter element to a receiver element.
 //!
 //! A link r ← s stores ḡ, the unit-luminance kernel G(x, s) averaged over
-//! r's quadrature points, its spread (max − min over those points), the
-//! difference between ḡ and G at r's vertex average (the estimate of ḡ's
-//! quadrature error) and how s is seen from r: *clear* when no
+//! the quadrature points of the smaller of the two (reciprocity), the
+//! difference from a cruder rule (the estimate of ḡ's quadrature error) and how s is seen from r: *clear* when no
 //! occluder face cuts the convex hull of r and s (then no segment between
 //! them is blocked and the unoccluded kernel is exact everywhere, in the
 //! solve and in the gather), else *partial*, with the visible fraction of
@@ -33,8 +32,6 @@ pub(crate) struct Link {
     pub emitter: u32,
     /// Mean of G over the receiver's samples (lux per cd/m²).
     pub g: f64,
-    /// Max − min of G over the receiver's samples.
-    pub spread: f64,
     /// Max of G over the samples.
     pub g_max: f64,
     /// |ḡ − G(centre)|: the fan rule against the one-point rule at r's
@@ -44,8 +41,14 @@ pub(crate) struct Link {
     pub clear: bool,
     /// Visible share of the unoccluded kernel at the samples (1 when clear).
     pub fraction: f64,
-    /// One element lies partly behind the other's plane: the samples may
-    /// miss where the kernel is non-zero, so the whole value is uncertain.
+    /// Relative variation of the point kernel over the emitter, seen from
+    /// the receiver (≤ 1): min(1, 2·radius(s) / (distance of the centres −
+    /// radius(r))), the 1/d² change across s. It turns the emitter's
+    /// non-uniformity ΔL_s into an error bound: ∫(L − L̄)K = ∫(L − L̄)(K − K̄),
+    /// so the error is at most ḡ·ΔL_s·(ΔK/K̄). 1 when s lies partly behind
+    /// r's plane.
+    pub kernel_variation: f64,
+    /// One element lies partly behind the other's plane.
     pub straddle: bool,
 }
 
@@ -94,15 +97,17 @@ pub(crate) fn evaluate(
         };
         (gu, gv)
     };
-    let (mut mean, mut g_min, mut g_max, mut gu_sum) = (0.0, f64::INFINITY, 0.0f64, 0.0);
+    let (mut mean, mut g_max, mut gu_sum) = (0.0, 0.0f64, 0.0);
     for &(x, w) in &from.samples {
         let (gu, gv) = kernel_at(x);
         mean += w * gv;
         gu_sum += w * gu;
-        g_min = g_min.min(gv);
         g_max = g_max.max(gv);
     }
-    if g_max == 0.0 && !straddle {
+    // Nothing at any sample: dropped. (A pair that straddles each other's
+    // planes could still exchange light between the samples; the samples
+    // of the smaller element decide, a documented limit.)
+    if g_max == 0.0 {
         return None;
     }
     // The error estimate compares the fan rule with a cruder rule (the
@@ -142,19 +147,25 @@ pub(crate) fn evaluate(
     } else {
         g / gu_sum
     };
-    // The spread over r is known only when sampled on r; sampled on s, the
-    // receiver-side variation shows up later as the children's difference.
-    let (spread, g_max) = if on_emitter {
-        (0.0, g)
-    } else {
-        (g_max - g_min.min(g_max), g_max)
-    };
+    let g_max = if on_emitter { g } else { g_max };
     Some(Link {
         emitter: 0, // set by the caller
         g,
-        spread,
         g_max,
         quadrature: scale * error,
+        // An emitter partly behind the receiver's plane is seen only in
+        // part, so even a linear variation of its luminance no longer
+        // cancels: no reduction then.
+        kernel_variation: if s_behind {
+            1.0
+        } else {
+            let gap = rc.distance(sc) - radius(&r.poly, rc);
+            if gap > 0.0 {
+                (2.0 * radius(&s.poly, sc) / gap).min(1.0)
+            } else {
+                1.0
+            }
+        },
         clear,
         fraction,
         straddle,

@@ -4,11 +4,13 @@ use crate::RadiosityError;
 
 /// Default [`Settings::tolerance`].
 ///
-/// Reason: measured on the closed box and the furnished room of the tests and
-/// bench, a per-link bound of 2 % of the local total illuminance gives a
-/// gathered indirect within about 1 % of a converged (tolerance 0.25 %)
-/// reference; see the crate README's convergence table.
-pub const DEFAULT_TOLERANCE: f64 = 0.02;
+/// Reason: measured (crate README): at 0.005 the closed boxes balance
+/// energy to 0.01 %, the uniformly lit box is uniform to 1e-4, and the
+/// Monte-Carlo probes of the shadowed room agree within their 3σ plus 1 %
+/// of the local total except the two documented limits; at 0.01 and 0.02
+/// the partly refined hierarchy left interior errors of 2 % in the
+/// uniformly lit box.
+pub const DEFAULT_TOLERANCE: f64 = 0.005;
 
 /// Illuminance below this fraction of the area-mean total illuminance (over
 /// the sides that receive light) counts as dark: tolerances relative to the

@@ -66,6 +66,23 @@ pub struct SolveStats {
     pub seconds_iterate: f64,
 }
 
+/// One leaf element of the solution (for inspection and drawing the mesh).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Patch {
+    /// Occluder face id.
+    pub face: u32,
+    /// Unit normal of the side it belongs to (± the face normal).
+    pub normal: DVec3,
+    /// Vertices (m), counter-clockwise about `normal`.
+    pub vertices: Vec<DVec3>,
+    /// Mean direct illuminance over its samples, RGB lux.
+    pub direct: [f64; 3],
+    /// The solve's indirect illuminance (element average), RGB lux.
+    pub indirect: [f64; 3],
+    /// Luminance ρ(E_d + E_i)/π, RGB cd/m².
+    pub luminance: [f64; 3],
+}
+
 /// The solved interreflection: answers the indirect illuminance anywhere on
 /// a surface, with the exact kernel.
 pub struct Solution<'o> {
@@ -126,6 +143,28 @@ impl<'o> Solution<'o> {
     /// What the solve did.
     pub fn stats(&self) -> &SolveStats {
         &self.stats
+    }
+
+    /// The leaf elements (patches) of every side that has light, in a
+    /// fixed order.
+    pub fn patches(&self) -> Vec<Patch> {
+        self.h
+            .elems
+            .iter()
+            .enumerate()
+            .filter(|(i, e)| e.children.is_none() && lux(self.h.lum[*i]) > 0.0)
+            .map(|(i, e)| {
+                let side = &self.h.sides[e.side as usize];
+                Patch {
+                    face: side.info.face,
+                    normal: side.info.normal,
+                    vertices: e.poly.clone(),
+                    direct: e.direct,
+                    indirect: self.h.e_ind[i],
+                    luminance: self.h.lum[i],
+                }
+            })
+            .collect()
     }
 
     /// E_indirect (RGB lux) at `p` on occluder face `face`, on the side of

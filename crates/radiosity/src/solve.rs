@@ -280,12 +280,11 @@ impl Hierarchy {
     /// emitter) error bounds of a link (lux).
     pub fn link_errors(&self, l: &Link) -> (f64, f64) {
         let ls = lux(self.lum[l.emitter as usize]);
-        let quadrature = if l.straddle {
-            l.quadrature.max(l.g_max)
-        } else {
-            l.quadrature
-        };
-        (ls * quadrature, l.g * self.emitter_variation(l.emitter))
+        let quadrature = l.quadrature;
+        (
+            ls * quadrature,
+            l.g * self.emitter_variation(l.emitter) * l.kernel_variation,
+        )
     }
 
     /// The error allowance for receiver `r` (lux): the tolerance times its
