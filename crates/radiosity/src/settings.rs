@@ -64,9 +64,12 @@ pub const MAX_DEPTH: u16 = 20;
 /// How the solve trades time for accuracy.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Settings {
-    /// Per-link error bound relative to the local total illuminance (direct
-    /// plus indirect, lux) of the receiving element, never below the dark
-    /// floor ([`DARK_FLOOR_REL`]). In (0, 1).
+    /// Relative accuracy asked of each link: its error estimates must stay
+    /// below tolerance × (1 − ρ_max) × the link's own illuminance, or
+    /// [`LINK_FLOOR_REL`] × tolerance × the receiver's total illuminance
+    /// (at least the dark floor, [`DARK_FLOOR_REL`]) if that is larger. In
+    /// (0, 1). The default is measured to give gathered values within about
+    /// 1 % of converged away from the documented limits (crate README).
     pub tolerance: f64,
     /// Refinement rounds (each splits elements one level where a link's
     /// bound exceeds the tolerance, then re-solves).

@@ -50,15 +50,14 @@ fn closed_box_default_settings_within_half_a_percent() {
 #[ignore]
 fn closed_box_convergence_table() {
     println!(
-        "| input quads per wall | tolerance | patches | links | rounds | iterations | mean E_i error | est. error (max) |"
+        "| ρ | tolerance | patches | links | rounds | iterations | mean E_i error | est. error (max) |"
     );
     println!("|---|---|---|---|---|---|---|---|");
-    for k in [1, 2, 4] {
-        for tol in [0.08, 0.04, 0.02, 0.01, 0.005] {
-            let (err, s) = closed_box(k, 0.7, &Settings::with_tolerance(tol));
+    for rho in [0.5, 0.8] {
+        for tol in [0.02, 0.01, 0.005] {
+            let (err, s) = closed_box(1, rho, &Settings::with_tolerance(tol));
             println!(
-                "| {} | {tol} | {} | {} | {} | {} | {:+.3} % | {:.3} |",
-                k * k,
+                "| {rho} | {tol} | {} | {} | {} | {} | {:+.3} % | {:.3} |",
                 s.patches,
                 s.links,
                 s.rounds,
@@ -68,17 +67,4 @@ fn closed_box_convergence_table() {
             );
         }
     }
-}
-
-#[test]
-#[ignore]
-fn closed_box_debug() {
-    let tol: f64 = std::env::var("TOL")
-        .map(|s| s.parse().unwrap())
-        .unwrap_or(0.005);
-    let rho: f64 = std::env::var("RHO")
-        .map(|s| s.parse().unwrap())
-        .unwrap_or(0.7);
-    let (err, s) = closed_box(1, rho, &Settings::with_tolerance(tol));
-    println!("err {err:+.5} {s:?}");
 }
