@@ -14,7 +14,7 @@
 //! Each surface has two *sides* (front: the side its counter-clockwise
 //! winding's normal points to; back: the other), each with its own
 //! radiosity: a side receives from and emits into its own half-space only.
-//! A side is a binary tree of convex *elements* ([`element`] rules). An
+//! A side is a binary tree of convex *elements* (module `element`). An
 //! element s of constant luminance L_s contributes L_s·G(x, s) at x, where
 //! G is the unit-luminance polygon kernel (Lambert's contour formula,
 //! [`kernel`]) over the parts of s that x sees. The point-to-polygon form
