@@ -77,7 +77,7 @@
 //! | [`settings`] | [`Settings`] and the named tolerances |
 //! | [`kernel`] | G unoccluded and visible, [`form_factor`] (polygon to polygon by quadrature) |
 //! | `element` | elements, their subdivision and quadrature points |
-//! | `link` | link evaluation (kernel average, spread, visibility class) |
+//! | `link` | link evaluation (kernel average by reciprocity, error estimates, visibility class) |
 //! | `solve` | [`solve`]: root links, refinement rounds, Jacobi with push–pull |
 //! | [`solution`] | [`Solution`] (the final gather) and [`SolveStats`] |
 //! | [`error`] | [`RadiosityError`] |

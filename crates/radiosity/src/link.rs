@@ -1,9 +1,11 @@
 //! Links: the kernel from an emitter element to a receiver element.
 //!
 //! A link r ← s stores ḡ, the unit-luminance kernel G(x, s) averaged over
-//! the quadrature points of the smaller of the two (reciprocity), the
-//! difference from a cruder rule (the estimate of ḡ's quadrature error) and how s is seen from r: *clear* when no
-//! occluder face cuts the convex hull of r and s (then no segment between
+//! r, computed on the quadrature points of the smaller of the two
+//! (reciprocity), the difference from a cruder rule (the estimate of ḡ's
+//! quadrature error), the kernel's relative variation over s (which turns
+//! the emitter's non-uniformity into an error) and how s is seen from r:
+//! *clear* when no occluder face cuts the convex hull of r and s (then no segment between
 //! them is blocked and the unoccluded kernel is exact everywhere, in the
 //! solve and in the gather), else *partial*, with the visible fraction of
 //! the unoccluded kernel at the samples (used, within a bound, by the
