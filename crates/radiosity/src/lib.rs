@@ -14,7 +14,7 @@
 //! Each surface has two *sides* (front: the side its counter-clockwise
 //! winding's normal points to; back: the other), each with its own
 //! radiosity: a side receives from and emits into its own half-space only.
-//! A side is a binary tree of convex *elements* ([`element`] rules). An
+//! A side is a binary tree of convex *elements* (module `element`). An
 //! element s of constant luminance L_s contributes L_s·G(x, s) at x, where
 //! G is the unit-luminance polygon kernel (Lambert's contour formula,
 //! [`kernel`]) over the parts of s that x sees. The point-to-polygon form
@@ -77,7 +77,7 @@
 //! | [`settings`] | [`Settings`] and the named tolerances |
 //! | [`kernel`] | G unoccluded and visible, [`form_factor`] (polygon to polygon by quadrature) |
 //! | `element` | elements, their subdivision and quadrature points |
-//! | `link` | link evaluation (kernel average, spread, visibility class) |
+//! | `link` | link evaluation (kernel average by reciprocity, error estimates, visibility class) |
 //! | `solve` | [`solve`]: root links, refinement rounds, Jacobi with push–pull |
 //! | [`solution`] | [`Solution`] (the final gather) and [`SolveStats`] |
 //! | [`error`] | [`RadiosityError`] |
@@ -94,7 +94,7 @@ pub mod surface;
 pub use error::RadiosityError;
 pub use kernel::form_factor;
 pub use settings::Settings;
-pub use solution::{Solution, SolveStats};
+pub use solution::{Patch, Solution, SolveStats};
 pub use solve::solve;
 pub use surface::{DirectField, Surface};
 
