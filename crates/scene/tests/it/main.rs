@@ -6,6 +6,7 @@ mod generate;
 mod bad_inputs;
 mod fixtures;
 mod geometry;
+mod office_asset;
 mod photometry_files;
 mod report;
 mod robustness;
