@@ -54,6 +54,14 @@ pub fn lit_cone(source: &PointSource) -> Option<LitCone> {
     })
 }
 
+/// The lit cone of a point light (None for other kinds).
+fn cone_of(light: &Light) -> Option<LitCone> {
+    match light {
+        Light::Point(s) => lit_cone(s),
+        _ => None,
+    }
+}
+
 /// For key angles `angles` (radians, increasing) with linear interpolation
 /// and zero outside the table, the angle beyond which the intensity is 0.
 fn zero_beyond(angles: &[f64], lit: impl Fn(usize) -> bool) -> f64 {
@@ -113,14 +121,34 @@ impl<'a> LightPlan<'a> {
     /// Plans `light` over the faces of `occluders`; `face_normals[i]` is the
     /// lit side of face `i` (see [`SourcePlan::new`]).
     pub fn new(occluders: &'a Occluders, light: &'a Light, face_normals: &[DVec3]) -> Self {
-        let cone = match light {
-            Light::Point(s) => lit_cone(s),
-            _ => None,
-        };
         Self {
             light,
-            plan: SourcePlan::new(occluders, source_geometry(light), face_normals, cone),
+            plan: SourcePlan::new(
+                occluders,
+                source_geometry(light),
+                face_normals,
+                cone_of(light),
+            ),
         }
+    }
+
+    /// Plans every light of `lights` over the faces of `occluders` in one
+    /// parallel pass (see [`SourcePlan::new_many`]); the plans come back in
+    /// the order of `lights`, each equal to [`LightPlan::new`]'s.
+    pub fn new_many(
+        occluders: &'a Occluders,
+        lights: &'a [Light],
+        face_normals: &[DVec3],
+    ) -> Vec<Self> {
+        let sources = lights
+            .iter()
+            .map(|light| (source_geometry(light), cone_of(light)))
+            .collect();
+        lights
+            .iter()
+            .zip(SourcePlan::new_many(occluders, sources, face_normals))
+            .map(|(light, plan)| Self { light, plan })
+            .collect()
     }
 
     /// Illuminance (lux) at `p` on face `face` with unit normal `n`: equal

@@ -3,7 +3,7 @@
 use scanlux_geom::{Bounds3, DVec3};
 
 use crate::bvh::Bvh;
-use crate::primitive::{Primitives, convex_pieces};
+use crate::primitive::{Primitive, Primitives, convex_pieces};
 use crate::source::{SourceGeometry, VisiblePart};
 use crate::tolerance::{COINCIDENCE_REL, scale_of};
 use crate::volume::ConvexVolume;
@@ -98,23 +98,50 @@ impl Occluders {
         COINCIDENCE_REL * scale_of(points.iter().copied(), self.scale)
     }
 
+    /// The coordinate scale of the scene (metres): its largest absolute
+    /// coordinate or extent.
+    pub(crate) fn scale(&self) -> f64 {
+        self.scale
+    }
+
     /// Primitive indices (ascending) that may meet the convex hull of
     /// `points`, never those of face `ignore`. Brute force: all of them.
     pub(crate) fn candidates(&self, points: &[DVec3], ignore: Option<u32>, tol: f64) -> Vec<u32> {
-        let keep = |i: u32| Some(self.prims.get(i).face) != ignore;
+        let mut out = Vec::new();
+        self.candidates_into(points, ignore, tol, &mut out, |_| true);
+        out
+    }
+
+    /// As [`Occluders::candidates`], keeping only the primitives `keep`
+    /// accepts, appended (ascending) to `out`: no list per call, and the
+    /// filter runs before anything is stored.
+    pub(crate) fn candidates_into(
+        &self,
+        points: &[DVec3],
+        ignore: Option<u32>,
+        tol: f64,
+        out: &mut Vec<u32>,
+        mut keep: impl FnMut(&Primitive<'_>) -> bool,
+    ) {
+        let start = out.len();
         let Some(bvh) = &self.bvh else {
-            return (0..self.prims.len() as u32).filter(|&i| keep(i)).collect();
+            out.extend((0..self.prims.len() as u32).filter(|&i| {
+                let prim = self.prims.get(i);
+                Some(prim.face) != ignore && keep(&prim)
+            }));
+            return;
         };
         let volume = ConvexVolume::from_points(points, tol);
-        let mut out = Vec::new();
         bvh.for_each_in_volume(&volume, |i| {
             let prim = self.prims.get(i);
-            if keep(i) && volume.may_overlap_polygon(prim.vertices, prim.normal, points) {
+            if Some(prim.face) != ignore
+                && volume.may_overlap_polygon(prim.vertices, prim.normal, points)
+                && keep(&prim)
+            {
                 out.push(i);
             }
         });
-        out.sort_unstable();
-        out
+        out[start..].sort_unstable();
     }
 
     /// Is the open segment from receiver `p` (normal `n`) to the point `s`

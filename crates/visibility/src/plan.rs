@@ -22,6 +22,8 @@
 //! planned one, point not on the face within the tolerance) falls back to
 //! the unplanned path, so a plan can never change an answer, only skip work.
 
+use std::sync::Arc;
+
 use rayon::prelude::*;
 use scanlux_geom::{Bounds3, DVec3, polygon};
 
@@ -30,6 +32,7 @@ use crate::linear;
 use crate::occluders::Occluders;
 use crate::source::{LitCone, SourceGeometry, VisiblePart};
 use crate::stats::{PlanStats, QueryCounters};
+use crate::tolerance::{COINCIDENCE_REL, scale_of};
 use crate::volume::ConvexVolume;
 
 /// Largest distance between a query's unit normal and the face's planned
@@ -49,36 +52,48 @@ const NORMAL_MATCH: f64 = 1e-12;
 /// instead (same answer, fewer primitives for big faces under clutter).
 const LIST_SCAN_MAX: usize = 48;
 
-/// What the plan knows about one face, for receivers on it whose normal is
-/// on the planned side.
-#[derive(Clone, Debug)]
-enum FacePlan {
-    /// Degenerate face: every query takes the unplanned path.
-    Unplanned,
-    /// A planned face.
-    Planned {
-        /// The lit side's unit normal the plan assumed.
-        normal: DVec3,
-        /// Coincidence tolerance of the face's plan (metres).
-        tol: f64,
-        /// What was decided.
-        status: Status,
-    },
-}
+/// Faces per block: the unit of parallel work and of storage of a plan.
+///
+/// Blocks are cut at fixed face indices (never by thread count), built
+/// independently over (source, block) pairs and kept in face order, so a
+/// plan's contents do not depend on how many threads built it. 1024 faces
+/// keep a block's work (milliseconds) well above rayon's scheduling cost
+/// and give a 100k-face scene about a hundred blocks per source to spread.
+const BLOCK_FACES: usize = 1024;
 
-/// The decision for a planned face.
-#[derive(Clone, Debug)]
-enum Status {
+/// A lit face's reach that is the whole source (see [`Reach`]).
+const WHOLE_SOURCE: u32 = u32::MAX;
+
+/// What the plan decided for one face (8 bytes).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Decision {
+    /// Degenerate face (no usable normal, no primitive) or degenerate
+    /// source: every query takes the unplanned path.
+    Unplanned,
     /// No part of the source can light the face.
     Unlit,
     /// One convex occluder hides the whole source from the whole face.
     Umbra,
-    /// Lit; `candidates` may shadow it (empty: never shadowed).
-    Lit {
-        candidates: Vec<u32>,
-        /// The source's extent as the candidates were found with it.
-        reach: Reach,
-    },
+    /// Lit; its `count` candidates (possibly none) may shadow it. `reach`
+    /// indexes the block's reaches, or is [`WHOLE_SOURCE`].
+    Lit { reach: u32, count: u32 },
+}
+
+/// The plans of [`BLOCK_FACES`] consecutive faces for one source.
+#[derive(Debug)]
+struct Block {
+    decisions: Vec<Decision>,
+    /// Face k of the block has its candidates (ascending primitive indices)
+    /// in `bytes[offsets[k]..offsets[k + 1]]`, delta-encoded (see
+    /// `encode_candidates`): one allocation per block instead of one per
+    /// face, and about a byte per candidate instead of four, since the BVH
+    /// stores nearby primitives at nearby indices.
+    offsets: Vec<usize>,
+    bytes: Vec<u8>,
+    /// Reaches of lit faces that are not the whole source (split sources,
+    /// directional translations).
+    reaches: Vec<Reach>,
+    stats: PlanStats,
 }
 
 /// The far end of the rays from a face to its source, as the plan's hull
@@ -88,6 +103,78 @@ enum Status {
 enum Reach {
     Points(Vec<DVec3>),
     Translate(DVec3),
+}
+
+/// One face's plan as a query sees it.
+struct FaceView<'p> {
+    normal: DVec3,
+    tol: f64,
+    decision: Decision,
+    candidates: Candidates<'p>,
+    reach: Option<&'p Reach>,
+}
+
+/// A face's delta-encoded candidate list.
+#[derive(Clone, Copy)]
+struct Candidates<'p> {
+    bytes: &'p [u8],
+    count: usize,
+}
+
+impl<'p> Candidates<'p> {
+    fn len(&self) -> usize {
+        self.count
+    }
+
+    fn is_empty(&self) -> bool {
+        self.count == 0
+    }
+
+    /// The primitive indices, ascending.
+    fn iter(&self) -> impl Iterator<Item = u32> + 'p {
+        let mut bytes = self.bytes.iter();
+        let mut last: Option<u32> = None;
+        std::iter::from_fn(move || {
+            let mut value: u32 = 0;
+            let mut shift = 0;
+            loop {
+                let b = *bytes.next()?;
+                value |= u32::from(b & 0x7f).checked_shl(shift)?;
+                if b & 0x80 == 0 {
+                    break;
+                }
+                shift += 7;
+            }
+            let next = match last {
+                None => value,
+                Some(l) => l.checked_add(value)?,
+            };
+            last = Some(next);
+            Some(next)
+        })
+    }
+}
+
+/// Appends ascending `list` to `out`: the first index, then each gap to the
+/// previous one, as LEB128 (7 bits a byte, high bit = more bytes follow).
+fn encode_candidates(list: &[u32], out: &mut Vec<u8>) {
+    let mut last = None;
+    for &i in list {
+        let mut v = match last {
+            None => i,
+            Some(l) => i - l,
+        };
+        last = Some(i);
+        loop {
+            let low = (v & 0x7f) as u8;
+            v >>= 7;
+            if v == 0 {
+                out.push(low);
+                break;
+            }
+            out.push(low | 0x80);
+        }
+    }
 }
 
 /// What a plan can say about a convex region of a face toward its source
@@ -112,7 +199,17 @@ pub enum RegionShadow {
 pub struct SourcePlan<'a> {
     occluders: &'a Occluders,
     source: SourceGeometry,
-    faces: Vec<FacePlan>,
+    /// The source's defining points (see `source_points`).
+    source_points: Vec<DVec3>,
+    /// `scale_of(source_points, occluders.scale)`: a face's tolerance is
+    /// `COINCIDENCE_REL × scale_of(face vertices, source_scale)`, the same
+    /// number as the tolerance of the face and source points together (a
+    /// maximum), recomputed per query instead of stored per face.
+    source_scale: f64,
+    /// Unit planned normal per face, shared by every plan built together
+    /// (None: no usable normal).
+    normals: Arc<[Option<DVec3>]>,
+    blocks: Vec<Block>,
     built: PlanStats,
     counters: QueryCounters,
 }
@@ -128,31 +225,51 @@ impl<'a> SourcePlan<'a> {
         face_normals: &[DVec3],
         lit_cone: Option<LitCone>,
     ) -> Self {
-        // Faces are planned in parallel; results are collected in face
-        // order and the counts summed in that order, so the plan does not
-        // depend on the thread count.
-        let planned: Vec<(FacePlan, PlanStats)> = (0..occluders.face_count())
-            .into_par_iter()
-            .map(|i| {
-                let normal = face_normals
-                    .get(i)
-                    .copied()
-                    .or_else(|| polygon::unit_normal(&occluders.faces[i]));
-                let mut stats = PlanStats::default();
-                let plan = plan_face(occluders, i as u32, normal, &source, lit_cone, &mut stats);
-                (plan, stats)
+        let (normals, mut blocks) = build_blocks(occluders, &[(&source, lit_cone)], face_normals);
+        let blocks = blocks.pop().unwrap_or_default();
+        Self::assemble(occluders, source, normals, blocks)
+    }
+
+    /// Plans every `(source, lit_cone)` of `sources` (see [`SourcePlan::new`])
+    /// in one parallel pass over (source, block of faces) pairs, so many
+    /// small plans keep every thread busy as well as one large one does.
+    /// Plans come back in the order of `sources`; each equals what
+    /// [`SourcePlan::new`] builds for it, whatever the thread count.
+    pub fn new_many(
+        occluders: &'a Occluders,
+        sources: Vec<(SourceGeometry, Option<LitCone>)>,
+        face_normals: &[DVec3],
+    ) -> Vec<Self> {
+        let refs: Vec<(&SourceGeometry, Option<LitCone>)> =
+            sources.iter().map(|(s, c)| (s, *c)).collect();
+        let (normals, blocks) = build_blocks(occluders, &refs, face_normals);
+        sources
+            .into_iter()
+            .zip(blocks)
+            .map(|((source, _), blocks)| {
+                Self::assemble(occluders, source, Arc::clone(&normals), blocks)
             })
-            .collect();
-        let mut built = PlanStats::default();
-        let mut faces = Vec::with_capacity(planned.len());
-        for (plan, stats) in planned {
-            built = built.merged(stats);
-            faces.push(plan);
-        }
+            .collect()
+    }
+
+    fn assemble(
+        occluders: &'a Occluders,
+        source: SourceGeometry,
+        normals: Arc<[Option<DVec3>]>,
+        blocks: Vec<Block>,
+    ) -> Self {
+        let built = blocks
+            .iter()
+            .fold(PlanStats::default(), |acc, b| acc.merged(b.stats));
+        let source_points = source_points(&source);
+        let source_scale = scale_of(source_points.iter().copied(), occluders.scale());
         Self {
             occluders,
             source,
-            faces,
+            source_points,
+            source_scale,
+            normals,
+            blocks,
             built,
             counters: QueryCounters::default(),
         }
@@ -163,27 +280,55 @@ impl<'a> SourcePlan<'a> {
         &self.source
     }
 
+    /// Face `face`'s plan, None for a face out of range, an unplanned face
+    /// or one without a usable normal.
+    fn face(&self, face: u32) -> Option<FaceView<'_>> {
+        let i = face as usize;
+        let block = self.blocks.get(i / BLOCK_FACES)?;
+        let k = i % BLOCK_FACES;
+        let decision = *block.decisions.get(k)?;
+        if decision == Decision::Unplanned {
+            return None;
+        }
+        let normal = (*self.normals.get(i)?)?;
+        let verts = self.occluders.faces.get(i)?;
+        let tol = COINCIDENCE_REL * scale_of(verts.iter().copied(), self.source_scale);
+        let range = *block.offsets.get(k)?..*block.offsets.get(k + 1)?;
+        let count = match decision {
+            Decision::Lit { count, .. } => count as usize,
+            _ => 0,
+        };
+        let candidates = Candidates {
+            bytes: block.bytes.get(range)?,
+            count,
+        };
+        let reach = match decision {
+            Decision::Lit { reach, .. } if reach != WHOLE_SOURCE => {
+                Some(block.reaches.get(reach as usize)?)
+            }
+            _ => None,
+        };
+        Some(FaceView {
+            normal,
+            tol,
+            decision,
+            candidates,
+            reach,
+        })
+    }
+
     /// True when the plan found that no part of the source can light `face`
     /// (on its planned side).
     pub fn face_unlit(&self, face: u32) -> bool {
-        matches!(
-            self.faces.get(face as usize),
-            Some(FacePlan::Planned {
-                status: Status::Unlit,
-                ..
-            })
-        )
+        self.face(face)
+            .is_some_and(|f| f.decision == Decision::Unlit)
     }
 
     /// The candidate occluders (convex primitives) of `face`, if it is lit.
     pub fn candidate_count(&self, face: u32) -> Option<usize> {
-        match self.faces.get(face as usize) {
-            Some(FacePlan::Planned {
-                status: Status::Lit { candidates, .. },
-                ..
-            }) => Some(candidates.len()),
-            _ => None,
-        }
+        self.face(face)
+            .filter(|f| matches!(f.decision, Decision::Lit { .. }))
+            .map(|f| f.candidates.len())
     }
 
     /// Whether shadows of this source can fall on the convex polygon
@@ -198,23 +343,26 @@ impl<'a> SourcePlan<'a> {
     /// conservative, so an answer other than `Partial` is certain; a region
     /// not on the face within the plan's tolerance is `Partial`.
     pub fn region_shadow(&self, face: u32, region: &[DVec3]) -> RegionShadow {
-        let Some(FacePlan::Planned { tol, status, .. }) = self.faces.get(face as usize) else {
+        let Some(plan) = self.face(face) else {
             return RegionShadow::Partial;
         };
+        let tol = plan.tol;
         let occ = self.occluders;
-        if region.len() < 3 || !region.iter().all(|&p| occ.face_contains(face, p, *tol)) {
+        if region.len() < 3 || !region.iter().all(|&p| occ.face_contains(face, p, tol)) {
             return RegionShadow::Partial;
         }
-        let (candidates, reach) = match status {
-            Status::Unlit | Status::Umbra => return RegionShadow::Dark,
-            Status::Lit { candidates, reach } => (candidates, reach),
+        let candidates = match plan.decision {
+            Decision::Unplanned => return RegionShadow::Partial,
+            Decision::Unlit | Decision::Umbra => return RegionShadow::Dark,
+            Decision::Lit { .. } => plan.candidates,
         };
         if candidates.is_empty() {
             return RegionShadow::Unoccluded;
         }
-        let far: Vec<DVec3> = match reach {
-            Reach::Points(p) => p.clone(),
-            Reach::Translate(d) => region.iter().map(|&x| x + *d).collect(),
+        let (far, finite): (Vec<DVec3>, bool) = match plan.reach {
+            None => (self.source_points.clone(), true),
+            Some(Reach::Points(p)) => (p.clone(), true),
+            Some(Reach::Translate(d)) => (region.iter().map(|&x| x + *d).collect(), false),
         };
         let mut hull = region.to_vec();
         hull.extend_from_slice(&far);
@@ -222,7 +370,7 @@ impl<'a> SourcePlan<'a> {
         let touch = occ.tolerance(&[]);
         let mut crossing = candidates
             .iter()
-            .map(|&i| occ.prims.get(i))
+            .map(|i| occ.prims.get(i))
             .filter(|prim| straddles(prim, &hull, touch))
             .peekable();
         if crossing.peek().is_none() {
@@ -230,8 +378,8 @@ impl<'a> SourcePlan<'a> {
         }
         let b = Bounds3::from_points(hull.iter().copied());
         let bounds = Bounds3 {
-            min: b.min - DVec3::splat(*tol),
-            max: b.max + DVec3::splat(*tol),
+            min: b.min - DVec3::splat(tol),
+            max: b.max + DVec3::splat(tol),
         };
         let mut boxed = crossing
             .filter(|prim| bounds.overlaps(&Bounds3::from_points(prim.vertices.iter().copied())))
@@ -239,7 +387,7 @@ impl<'a> SourcePlan<'a> {
         if boxed.peek().is_none() {
             return RegionShadow::Unoccluded;
         }
-        let volume = ConvexVolume::from_points(&hull, *tol);
+        let volume = ConvexVolume::from_points(&hull, tol);
         let mut meets = boxed
             .filter(|prim| volume.may_overlap_polygon(prim.vertices, prim.normal, &hull))
             .peekable();
@@ -247,8 +395,7 @@ impl<'a> SourcePlan<'a> {
             return RegionShadow::Unoccluded;
         }
         // `hides_all` is for sources of finite extent (not directional).
-        let finite = matches!(reach, Reach::Points(_));
-        if finite && meets.any(|prim| hides_all(&prim, region, &far, *tol)) {
+        if finite && meets.any(|prim| hides_all(&prim, region, &far, tol)) {
             RegionShadow::Dark
         } else {
             RegionShadow::Partial
@@ -268,35 +415,38 @@ impl<'a> SourcePlan<'a> {
             QueryCounters::bump(&self.counters.fallback);
             occ.visible_part(p, n, &self.source, Some(face))
         };
-        let Some(plan) = self.faces.get(face as usize) else {
+        let Some(plan) = self.face(face) else {
             return fallback();
         };
-        let FacePlan::Planned {
-            normal,
-            tol,
-            status,
-        } = plan
-        else {
-            return fallback();
-        };
-        if (*normal - n).length() > NORMAL_MATCH || !occ.face_contains(face, p, *tol) {
+        if (plan.normal - n).length() > NORMAL_MATCH || !occ.face_contains(face, p, plan.tol) {
             return fallback();
         }
-        match status {
-            Status::Unlit => {
+        match plan.decision {
+            Decision::Unplanned => fallback(),
+            Decision::Unlit => {
                 QueryCounters::bump(&self.counters.unlit);
                 dark(&self.source)
             }
-            Status::Umbra => {
+            Decision::Umbra => {
                 QueryCounters::bump(&self.counters.umbra_face);
                 dark(&self.source)
             }
-            Status::Lit { candidates, .. } => {
+            Decision::Lit { .. } => {
+                let candidates = plan.candidates;
                 if candidates.is_empty() {
                     QueryCounters::bump(&self.counters.unoccluded);
                     return unoccluded(p, n, &self.source);
                 }
-                let list = (candidates.len() <= LIST_SCAN_MAX).then_some(candidates.as_slice());
+                // Short lists are decoded onto the stack and scanned.
+                let mut buf = [0u32; LIST_SCAN_MAX];
+                let list = (candidates.len() <= LIST_SCAN_MAX).then(|| {
+                    let mut k = 0;
+                    for (slot, i) in buf.iter_mut().zip(candidates.iter()) {
+                        *slot = i;
+                        k += 1;
+                    }
+                    &buf[..k]
+                });
                 let (part, umbra) = occ.visible_part_from(p, n, &self.source, Some(face), list);
                 if umbra {
                     QueryCounters::bump(&self.counters.umbra);
@@ -347,44 +497,147 @@ fn unoccluded(p: DVec3, n: DVec3, source: &SourceGeometry) -> VisiblePart {
     }
 }
 
+/// What every face's plan of one source shares, computed once per source.
+struct SourceContext<'s> {
+    source: &'s SourceGeometry,
+    lit_cone: Option<LitCone>,
+    /// The source's defining points (see `source_points`).
+    points: Vec<DVec3>,
+    /// `scale_of(points, occluders.scale)` (see `SourcePlan::source_scale`).
+    scale: f64,
+    /// An area source's unit normal and a point of its plane.
+    area_plane: Option<(DVec3, DVec3)>,
+    /// A directional source's unit direction.
+    direction: Option<DVec3>,
+    /// The smallest tolerance any query uses (`straddles`).
+    touch: f64,
+}
+
+impl<'s> SourceContext<'s> {
+    fn new(occ: &Occluders, source: &'s SourceGeometry, lit_cone: Option<LitCone>) -> Self {
+        let points = source_points(source);
+        let scale = scale_of(points.iter().copied(), occ.scale());
+        let area_plane = match source {
+            SourceGeometry::Area(v) => polygon::unit_normal(v).map(|ns| (ns, v[0])),
+            _ => None,
+        };
+        let direction = match source {
+            SourceGeometry::Directional(d) => d.try_normalize(),
+            _ => None,
+        };
+        Self {
+            source,
+            lit_cone,
+            points,
+            scale,
+            area_plane,
+            direction,
+            touch: occ.tolerance(&[]),
+        }
+    }
+}
+
+/// The unit planned normal of every face (shared by the plans) and, per
+/// source, its blocks in face order, built in parallel over (source, block)
+/// pairs and collected in that fixed order.
+fn build_blocks(
+    occ: &Occluders,
+    sources: &[(&SourceGeometry, Option<LitCone>)],
+    face_normals: &[DVec3],
+) -> (Arc<[Option<DVec3>]>, Vec<Vec<Block>>) {
+    let face_count = occ.face_count();
+    let normals: Arc<[Option<DVec3>]> = (0..face_count)
+        .map(|i| {
+            face_normals
+                .get(i)
+                .copied()
+                .or_else(|| polygon::unit_normal(&occ.faces[i]))
+                .and_then(|n| n.try_normalize())
+        })
+        .collect();
+    let block_count = face_count.div_ceil(BLOCK_FACES);
+    let contexts: Vec<SourceContext> = sources
+        .iter()
+        .map(|&(source, cone)| SourceContext::new(occ, source, cone))
+        .collect();
+    let jobs: Vec<(usize, usize)> = (0..sources.len())
+        .flat_map(|s| (0..block_count).map(move |b| (s, b)))
+        .collect();
+    let built: Vec<Block> = jobs
+        .into_par_iter()
+        .map(|(s, b)| {
+            let faces = b * BLOCK_FACES..((b + 1) * BLOCK_FACES).min(face_count);
+            build_block(occ, &contexts[s], &normals, faces)
+        })
+        .collect();
+    let mut built = built.into_iter();
+    let per_source = (0..sources.len())
+        .map(|_| built.by_ref().take(block_count).collect())
+        .collect();
+    (normals, per_source)
+}
+
+/// Plans the faces `faces` (one block) of one source.
+fn build_block(
+    occ: &Occluders,
+    ctx: &SourceContext<'_>,
+    normals: &[Option<DVec3>],
+    faces: std::ops::Range<usize>,
+) -> Block {
+    let mut block = Block {
+        decisions: Vec::with_capacity(faces.len()),
+        offsets: Vec::with_capacity(faces.len() + 1),
+        bytes: Vec::new(),
+        reaches: Vec::new(),
+        stats: PlanStats::default(),
+    };
+    block.offsets.push(0);
+    let mut scratch = Vec::new();
+    for i in faces {
+        let normal = normals.get(i).copied().flatten();
+        let decision = plan_face(occ, ctx, i as u32, normal, &mut block, &mut scratch);
+        block.decisions.push(decision);
+        block.offsets.push(block.bytes.len());
+    }
+    block.bytes.shrink_to_fit();
+    block
+}
+
+/// Plans one face: returns its decision; a lit face's candidates are
+/// appended to `block.bytes` (nothing is appended otherwise) and a
+/// reach other than the whole source to `block.reaches`.
 fn plan_face(
     occ: &Occluders,
+    ctx: &SourceContext<'_>,
     face: u32,
     normal: Option<DVec3>,
-    source: &SourceGeometry,
-    lit_cone: Option<LitCone>,
-    stats: &mut PlanStats,
-) -> FacePlan {
+    block: &mut Block,
+    scratch: &mut Vec<u32>,
+) -> Decision {
+    let stats = &mut block.stats;
     stats.faces += 1;
     let verts = &occ.faces[face as usize];
-    let Some(normal) = normal.and_then(|n| n.try_normalize()) else {
-        return FacePlan::Unplanned;
+    let Some(normal) = normal else {
+        return Decision::Unplanned;
     };
     if occ.face_prims[face as usize].is_empty() {
-        return FacePlan::Unplanned;
+        return Decision::Unplanned;
     }
     let f0 = verts[0];
-    let mut points: Vec<DVec3> = verts.clone();
-    points.extend(source_points(source));
-    let tol = occ.tolerance(&points);
-    let planned = |status| FacePlan::Planned {
-        normal,
-        tol,
-        status,
-    };
+    let tol = COINCIDENCE_REL * scale_of(verts.iter().copied(), ctx.scale);
     let face_dist = |x: DVec3| normal.dot(x - f0);
     let mut reach_translate = None;
-    let hull_source: Vec<DVec3> = match source {
+    let hull_source: Vec<DVec3> = match ctx.source {
         SourceGeometry::Point(s) => {
             // Strict, like the kernel: a source a hair in front still lights.
             if face_dist(*s) <= 0.0 {
                 stats.faces_source_behind += 1;
-                return planned(Status::Unlit);
+                return Decision::Unlit;
             }
-            if let Some(cone) = lit_cone {
+            if let Some(cone) = ctx.lit_cone {
                 if outside_cone(verts, *s, cone) {
                     stats.faces_outside_cone += 1;
-                    return planned(Status::Unlit);
+                    return Decision::Unlit;
                 }
             }
             vec![*s]
@@ -393,7 +646,7 @@ fn plan_face(
             let (da, db) = (face_dist(*a), face_dist(*b));
             if da <= 0.0 && db <= 0.0 {
                 stats.faces_source_behind += 1;
-                return planned(Status::Unlit);
+                return Decision::Unlit;
             }
             if (da > 0.0) != (db > 0.0) {
                 stats.faces_source_split += 1;
@@ -406,16 +659,16 @@ fn plan_face(
             }
         }
         SourceGeometry::Area(v) => {
-            let Some(ns) = polygon::unit_normal(v) else {
-                return FacePlan::Unplanned;
+            let Some((ns, _)) = ctx.area_plane else {
+                return Decision::Unplanned;
             };
             if verts.iter().all(|&x| ns.dot(x - v[0]) <= 0.0) {
                 stats.faces_behind_source += 1;
-                return planned(Status::Unlit);
+                return Decision::Unlit;
             }
             if v.iter().all(|&x| face_dist(x) <= 0.0) {
                 stats.faces_source_behind += 1;
-                return planned(Status::Unlit);
+                return Decision::Unlit;
             }
             let front = polygon::clip_to_front(v, f0 - normal * tol, normal);
             if front.len() < v.len() || front != *v {
@@ -423,13 +676,13 @@ fn plan_face(
             }
             if front.len() >= 3 { front } else { v.clone() }
         }
-        SourceGeometry::Directional(d) => {
-            let Some(dir) = d.try_normalize() else {
-                return FacePlan::Unplanned;
+        SourceGeometry::Directional(_) => {
+            let Some(dir) = ctx.direction else {
+                return Decision::Unplanned;
             };
             if normal.dot(dir) <= 0.0 {
                 stats.faces_source_behind += 1;
-                return planned(Status::Unlit);
+                return Decision::Unlit;
             }
             match occ.far_point(f0, dir) {
                 Some(far) => {
@@ -442,42 +695,62 @@ fn plan_face(
     };
     let mut hull = verts.clone();
     hull.extend_from_slice(&hull_source);
-    let area_plane = match source {
-        SourceGeometry::Area(v) => polygon::unit_normal(v).map(|ns| (ns, v[0])),
-        _ => None,
-    };
-    let touch = occ.tolerance(&[]);
-    let candidates: Vec<u32> = occ
-        .candidates(&hull, Some(face), tol)
-        .into_iter()
-        .filter(|&i| {
-            let prim = occ.prims.get(i);
-            // On or behind the face's plane: cannot meet the open hull.
-            let in_front = prim.vertices.iter().any(|&x| face_dist(x) > tol);
-            // On or behind an area source's plane: beyond every ray.
-            let before_source = area_plane
-                .is_none_or(|(ns, s0)| prim.vertices.iter().any(|&x| ns.dot(x - s0) > tol));
-            // Its plane with the whole hull on one side: no ray crosses it.
-            in_front && before_source && straddles(&prim, &hull, touch)
-        })
-        .collect();
-    stats.candidate_occluders += candidates.len() as u64;
-    if candidates.is_empty() {
+    let touch = ctx.touch;
+    scratch.clear();
+    occ.candidates_into(&hull, Some(face), tol, scratch, |prim| {
+        // On or behind the face's plane: cannot meet the open hull.
+        let in_front = prim.vertices.iter().any(|&x| face_dist(x) > tol);
+        // On or behind an area source's plane: beyond every ray.
+        let before_source = ctx
+            .area_plane
+            .is_none_or(|(ns, s0)| prim.vertices.iter().any(|&x| ns.dot(x - s0) > tol));
+        // Its plane with the whole hull on one side: no ray crosses it.
+        in_front && before_source && straddles(prim, &hull, touch)
+    });
+    let found = scratch.as_slice();
+    stats.candidate_occluders += found.len() as u64;
+    if found.is_empty() {
         stats.faces_without_occluders += 1;
     }
-    if !matches!(source, SourceGeometry::Directional(_))
-        && candidates
+    if !matches!(ctx.source, SourceGeometry::Directional(_))
+        && found
             .iter()
             .any(|&i| hides_all(&occ.prims.get(i), verts, &hull_source, tol))
     {
         stats.faces_in_umbra += 1;
-        return planned(Status::Umbra);
+        return Decision::Umbra;
     }
     let reach = match reach_translate {
-        Some(d) => Reach::Translate(d),
-        None => Reach::Points(hull_source),
+        Some(d) => Some(Reach::Translate(d)),
+        None if same_points(&hull_source, &ctx.points) => None,
+        None => Some(Reach::Points(hull_source)),
     };
-    planned(Status::Lit { candidates, reach })
+    // A count beyond u32 cannot happen (primitive indices are u32 and
+    // distinct), nor a block with u32::MAX reaches (it has BLOCK_FACES
+    // faces); such a face would take the unplanned path, which gives the
+    // same answers.
+    let Ok(count) = u32::try_from(found.len()) else {
+        return Decision::Unplanned;
+    };
+    let reach = match reach {
+        None => WHOLE_SOURCE,
+        Some(r) => match u32::try_from(block.reaches.len()) {
+            Ok(k) if k != WHOLE_SOURCE => {
+                block.reaches.push(r);
+                k
+            }
+            _ => return Decision::Unplanned,
+        },
+    };
+    encode_candidates(found, &mut block.bytes);
+    Decision::Lit { reach, count }
+}
+
+/// Bit-identical point lists (so a stored reach may be replaced by the
+/// source's own points without changing any later arithmetic).
+fn same_points(a: &[DVec3], b: &[DVec3]) -> bool {
+    let bits = |v: &DVec3| v.to_array().map(f64::to_bits);
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| bits(x) == bits(y))
 }
 
 /// Whether the primitive's plane has points of `hull` strictly on both

@@ -206,6 +206,74 @@ fn plans_do_not_depend_on_the_thread_count() {
     assert_eq!(run(1), run(2));
 }
 
+/// Everything a plan tells about every face (decisions, candidate counts,
+/// answers at receivers, region answers) and its counts, as text.
+fn describe(
+    plan: &SourcePlan<'_>,
+    faces: &[Vec<DVec3>],
+    probes: &[(u32, DVec3)],
+    normals: &[DVec3],
+) -> Vec<String> {
+    let mut out: Vec<String> = (0..faces.len() as u32)
+        .map(|f| {
+            format!(
+                "{f}: unlit {} candidates {:?} region {:?}",
+                plan.face_unlit(f),
+                plan.candidate_count(f),
+                plan.region_shadow(f, &faces[f as usize])
+            )
+        })
+        .collect();
+    for &(f, p) in probes {
+        out.push(format!(
+            "{:?}",
+            plan.visible_part(f, p, normals[f as usize])
+        ));
+    }
+    out.push(format!("{:?}", plan.stats()));
+    out
+}
+
+#[test]
+fn plans_built_together_do_not_depend_on_the_thread_count() {
+    // More faces than one block, so several (source, block) jobs run at once;
+    // every plan of `new_many` equals the one `new` builds alone, for 1 and
+    // 2 threads.
+    let mut rng = Rng::new(321);
+    let faces = room(&mut rng, DVec3::new(12.0, 3.0, 9.0), 0.5, 200);
+    assert!(faces.len() > 2048, "{} faces", faces.len());
+    let occ = Occluders::new(faces.clone());
+    let normals: Vec<DVec3> = faces.iter().map(|f| normal_of(f)).collect();
+    let probes: Vec<(u32, DVec3)> = (0..300)
+        .map(|_| {
+            let f = (rng.next_u64() as usize % faces.len()) as u32;
+            (f, point_on(&mut rng, &faces[f as usize]))
+        })
+        .collect();
+    let mut all = sources();
+    all.push((SourceGeometry::Directional(DVec3::new(0.3, 1.0, 0.2)), None));
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let together = SourcePlan::new_many(&occ, all.clone(), &normals);
+            assert_eq!(together.len(), all.len());
+            let mut out = Vec::new();
+            for (plan, (source, cone)) in together.iter().zip(&all) {
+                let alone = SourcePlan::new(&occ, source.clone(), &normals, *cone);
+                let a = describe(plan, &faces, &probes, &normals);
+                let b = describe(&alone, &faces, &probes, &normals);
+                assert_eq!(a, b, "new_many vs new, {threads} threads");
+                out.extend(a);
+            }
+            out
+        })
+    };
+    assert_eq!(run(1), run(2));
+}
+
 #[test]
 fn a_tilted_receiver_normal_is_not_answered_from_the_face_plan() {
     // A floor square (normal +y) and a point source just below the floor's
