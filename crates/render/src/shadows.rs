@@ -28,11 +28,9 @@ impl<'a> ShadowedLights<'a> {
         occluders: &'a Occluders,
         face_normals: &[DVec3],
     ) -> Self {
-        let plans = base
-            .lights()
-            .iter()
-            .map(|l| LightPlan::new(occluders, l, face_normals))
-            .collect();
+        // One parallel pass over (light, block of faces); the plans are
+        // identical for any thread count.
+        let plans = LightPlan::new_many(occluders, base.lights(), face_normals);
         ShadowedLights {
             base,
             occluders,
