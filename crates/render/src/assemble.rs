@@ -195,6 +195,7 @@ mod tests {
             width: 4,
             height: 5,
             no_shadows: false,
+            interreflection: None,
             camera: TileCamera {
                 eye: [0.0; 3],
                 forward: [0.0, 0.0, -1.0],
