@@ -57,9 +57,18 @@ pub fn curve_from_photometric_file(path: &Path) -> Result<Curve, PlotError> {
             });
         }
     };
-    let bytes = std::fs::read(path).map_err(|source| PlotError::Read {
-        path: path.to_path_buf(),
-        source,
+    // The scene crate's capped read: a huge file or /dev/zero stops at the
+    // photometry cap instead of filling memory.
+    let bytes = scanlux_scene::read_capped(
+        path,
+        scanlux_scene::MAX_PHOTOMETRY_FILE_BYTES,
+        "photometric file",
+    )
+    .map_err(|e| match e {
+        scanlux_scene::SceneError::Io { path, source } => PlotError::Read { path, source },
+        other => PlotError::Photometric {
+            message: other.to_string(),
+        },
     })?;
     let file = parse(path, &bytes).map_err(|e| PlotError::Photometric {
         message: e.to_string(),
