@@ -58,7 +58,10 @@
 //! exact kernel at x (Hanrahan's final gather): the receiver-side error of
 //! the solve disappears and only the emitter-side one (s taken as uniform)
 //! remains; [`SolveStats::estimated_error`] sums those bounds along each
-//! leaf's path.
+//! leaf's path. Points on no surface (probes in mid-air) are gathered by
+//! [`PointGather`]: every lit side's tree walked down to elements whose
+//! luminance is uniform enough for the tolerance, each with its exact
+//! visible kernel ([`free`]).
 //!
 //! # Conventions
 //! Metres, lux, cd/m², RGB `[f64; 3]`, f64 throughout. A receiver on a
@@ -80,10 +83,12 @@
 //! | `link` | link evaluation (kernel average by reciprocity, error estimates, visibility class) |
 //! | `solve` | [`solve`]: root links, refinement rounds, Jacobi with push–pull |
 //! | [`solution`] | [`Solution`] (the final gather) and [`SolveStats`] |
+//! | [`free`] | [`PointGather`]: the indirect at free points (probes off the surfaces) |
 //! | [`error`] | [`RadiosityError`] |
 
 mod element;
 pub mod error;
+pub mod free;
 pub mod kernel;
 mod link;
 pub mod settings;
@@ -92,6 +97,7 @@ mod solve;
 pub mod surface;
 
 pub use error::RadiosityError;
+pub use free::PointGather;
 pub use kernel::form_factor;
 pub use settings::Settings;
 pub use solution::{Patch, Solution, SolveStats};

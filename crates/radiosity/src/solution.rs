@@ -87,10 +87,10 @@ pub struct Patch {
 /// a surface, with the exact kernel.
 pub struct Solution<'o> {
     pub(crate) h: Hierarchy,
-    occluders: &'o Occluders,
+    pub(crate) occluders: &'o Occluders,
     /// For each occluder face, its surfaces (index, vertex average).
     by_face: Vec<Vec<(u32, DVec3, Vec<DVec3>)>>,
-    tolerance: f64,
+    pub(crate) tolerance: f64,
     stats: SolveStats,
 }
 

@@ -189,5 +189,47 @@ fn scanlux_agrees_with_an_independent_path_tracer() {
             ));
         }
     }
+    // Free points (no surface: probes of `PointGather`, a work plane at
+    // 0.8 m and a meter held in mid-air), by the same path tracer from a
+    // point on no polygon. (point, normal, known limit). The two points
+    // under the table are the known limit of the table's underside (crate
+    // README) seen from the other side: the one facing up sees the
+    // underside (+11 %), the one facing down the shadowed floor under it,
+    // whose leaves are coarse (+5 %, +29 % before the emitters were
+    // re-gathered).
+    let free = [
+        (DVec3::new(1.75, 0.8, 2.5), DVec3::Y, true),
+        (DVec3::new(3.2, 0.8, 1.0), DVec3::Y, false),
+        (DVec3::new(2.0, 1.5, 4.0), DVec3::X, false),
+        (DVec3::new(3.0, 2.0, 2.0), -DVec3::Y, false),
+        (DVec3::new(1.75, 0.5, 2.5), -DVec3::Y, true),
+    ];
+    let gather = sol.point_gather();
+    for (p, n, known_limit) in free {
+        let (mut sum, mut sum2) = (0.0, 0.0);
+        for _ in 0..paths {
+            let x = path(&mc_polys, usize::MAX, p, n, &mut rng);
+            sum += x;
+            sum2 += x * x;
+        }
+        let mean = sum / paths as f64;
+        let sigma = ((sum2 / paths as f64 - mean * mean) / paths as f64).sqrt();
+        // u32::MAX names no face: nothing is ignored.
+        let ed = lux(light.direct(u32::MAX, p, n));
+        let ours = lux(gather.indirect(p, n, None));
+        let allowed = 3.0 * sigma + STATED * (ed + mean);
+        println!(
+            "| free {p:?} n {n:?}{} | {ed:.3} | {ours:.4} | {mean:.4} | {:.4} | {:.4} | {allowed:.4} |",
+            if known_limit { " (known limit)" } else { "" },
+            3.0 * sigma,
+            (ours - mean).abs()
+        );
+        assert!(ours.is_finite());
+        if (ours - mean).abs() > allowed && !known_limit {
+            failures.push(format!(
+                "free probe {p:?}: scanlux {ours} vs MC {mean} ± {sigma}"
+            ));
+        }
+    }
     assert!(failures.is_empty(), "{failures:#?}");
 }

@@ -27,15 +27,14 @@ fn uniformly_lit_box_has_uniform_indirect() {
     let polys = box_walls(size, 1);
     let occ = Occluders::new(polys.clone());
     let rho = std::env::var("RHO").map_or(0.5, |s| s.parse().unwrap());
+    let tol = std::env::var("TOL").map_or(scanlux_radiosity::settings::DEFAULT_TOLERANCE, |s| {
+        s.parse().unwrap()
+    });
     let sol = solve(
         &surfaces(&polys, [rho; 3]),
         &occ,
         &Uniform,
-        &Settings::with_tolerance(
-            std::env::var("TOL").map_or(scanlux_radiosity::settings::DEFAULT_TOLERANCE, |s| {
-                s.parse().unwrap()
-            }),
-        ),
+        &Settings::with_tolerance(tol),
         &|_, _| {},
     )
     .unwrap();
@@ -67,7 +66,32 @@ fn uniformly_lit_box_has_uniform_indirect() {
             }
         }
     }
-    println!("worst interior {worst_inner:.5}, worst at edges {worst_edge:.5}");
+    // Free points inside the box see uniform luminance ρ(E0 + E_i)/π in
+    // every direction: E_i there is the same, whatever the normal. They
+    // are held to the solve's tolerance (measured: 2e-5 at the default,
+    // 1.7 % before the emitters' luminances were re-gathered).
+    let gather = sol.point_gather();
+    let mut worst_free: f64 = 0.0;
+    for (p, n) in [
+        (DVec3::new(2.0, 1.5, 2.5), DVec3::Y),
+        (
+            DVec3::new(0.5, 0.8, 4.0),
+            DVec3::new(1.0, 2.0, -0.5).normalize(),
+        ),
+        (DVec3::new(3.9, 2.9, 0.1), -DVec3::X),
+        (DVec3::new(1.0, 0.01, 1.0), DVec3::Y),
+    ] {
+        let e = lux(gather.indirect(p, n, None));
+        println!("free {p:?} n {n:?}: {e:.4}");
+        worst_free = worst_free.max((e - expected).abs() / expected);
+    }
+    println!(
+        "worst interior {worst_inner:.5}, worst at edges {worst_edge:.5}, free {worst_free:.5}"
+    );
+    assert!(
+        worst_free < 0.01,
+        "free points: worst relative error {worst_free}"
+    );
     assert!(
         worst_inner < 0.01,
         "interior: worst relative error {worst_inner}"
