@@ -5,11 +5,16 @@ use std::process::ExitCode;
 
 use anyhow::Result;
 use clap::Args;
-use scanlux_render::probes::{Grid, evaluate, read_probes, summarize, write_csv};
+use scanlux_render::interreflection;
+use scanlux_render::probes::{Grid, evaluate, read_probes, summarize, totals, write_csv};
 use scanlux_render::shading::LightField;
 use scanlux_render::shadows::ShadowedLights;
 
-use crate::args::{MemoryBudget, load_scene, parse_vec3, set_threads};
+use crate::args::{
+    InterreflectionArgs, MemoryBudget, OnOff, ProgressArg, load_scene, parse_vec3, set_threads,
+};
+use crate::progress::Reporter;
+use crate::render::print_solve_stats;
 use scanlux_render::limits::{check_budget, probe_bytes};
 
 #[derive(Args)]
@@ -41,12 +46,26 @@ pub(crate) struct IlluminanceArgs {
     /// edge-u × edge-v otherwise).
     #[arg(long, value_name = "X,Y,Z")]
     pub(crate) normal: Option<String>,
-    /// Add one column per light (`light0`, `light1`, … in definition order).
+    /// Add one column per light (`light0`, `light1`, … in definition order)
+    /// and, with interreflection, an `indirect` column.
     #[arg(long)]
     pub(crate) per_light: bool,
-    /// Ignore occlusion.
+    /// Ignore occlusion (no shadows of the lights; the interreflection's
+    /// own visibility between surfaces stays exact).
     #[arg(long)]
     pub(crate) no_shadows: bool,
+    #[command(flatten)]
+    pub(crate) interreflection: InterreflectionArgs,
+    /// Direct light only, whatever the scene says (same as
+    /// `--interreflection off`).
+    #[arg(long, conflicts_with_all = ["interreflection", "indirect_tolerance"])]
+    pub(crate) direct_only: bool,
+    /// Print the interreflection solve's statistics on stderr.
+    #[arg(long)]
+    pub(crate) stats: bool,
+    /// Progress display (shown while the interreflection is solved).
+    #[arg(long, value_enum, default_value = "bar")]
+    pub(crate) progress: ProgressArg,
     /// With --grid: print only the summary, as JSON.
     #[arg(long)]
     pub(crate) json: bool,
@@ -118,7 +137,53 @@ pub(crate) fn run(args: IlluminanceArgs) -> Result<ExitCode> {
             .map(|l| lights.illuminance(l, pr.p, pr.n, None))
             .collect()
     });
-    if !scene.lights.is_empty() && values.iter().flatten().all(|&e| e == 0.0) {
+    let mut ir = args.interreflection;
+    if args.direct_only {
+        ir.interreflection = Some(OnOff::Off);
+    }
+    let indirect = match ir.resolve(&scene)? {
+        Some(tolerance) => {
+            let reporter = Reporter::new(
+                args.progress,
+                "{spinner} {msg} {bar:30} {pos}/{len} rounds [{elapsed}]",
+            );
+            let t0 = std::time::Instant::now();
+            // The solve sees both sides of every surface: its lights are
+            // shadowed by the scene (also with --no-shadows, which is about
+            // the probes' direct light only).
+            let built = occluders
+                .is_none()
+                .then(|| scanlux_render::occluders(&scene));
+            let o = occluders
+                .as_ref()
+                .or(built.as_ref())
+                .expect("one of the two is built");
+            let unplanned = ShadowedLights::unplanned(&scene.lights, o);
+            let solution =
+                interreflection::solve(&scene.surfaces, o, &unplanned, tolerance, reporter.sink())?;
+            let t_solve = t0.elapsed();
+            reporter.stage("gathering");
+            let indirect = interreflection::probe_indirect(&solution, &probes);
+            reporter.finish();
+            if args.stats {
+                print_solve_stats(solution.stats(), t_solve.as_secs_f64());
+                eprintln!(
+                    "indirect    gathered at {} probes in {:.3} s",
+                    probes.len(),
+                    (t0.elapsed() - t_solve).as_secs_f64()
+                );
+            }
+            Some(indirect)
+        }
+        None => {
+            if args.stats {
+                eprintln!("indirect    off (direct light only)");
+            }
+            None
+        }
+    };
+    let lux = totals(&values, indirect.as_deref());
+    if !scene.lights.is_empty() && lux.iter().all(|&e| e == 0.0) {
         eprintln!(
             "warning: every probe reads 0 lux: no light reaches the side their normal faces; check --normal{}",
             grid.as_ref().map_or_else(String::new, |g| {
@@ -131,15 +196,17 @@ pub(crate) fn run(args: IlluminanceArgs) -> Result<ExitCode> {
     let mut out = std::io::BufWriter::new(stdout.lock());
     use std::io::Write;
     if grid.is_some() {
-        let lux: Vec<f64> = values
-            .iter()
-            .map(|v| scanlux_render::probes::total(v))
-            .collect();
         let s = summarize(&lux);
         if args.json {
             writeln!(out, "{}", serde_json::to_string_pretty(&s)?)?;
         } else {
-            write_csv(&mut out, &probes, &values, args.per_light)?;
+            write_csv(
+                &mut out,
+                &probes,
+                &values,
+                indirect.as_deref(),
+                args.per_light,
+            )?;
             writeln!(
                 out,
                 "# points={} Emin={} Eavg={} Emax={} U0={}",
@@ -147,7 +214,13 @@ pub(crate) fn run(args: IlluminanceArgs) -> Result<ExitCode> {
             )?;
         }
     } else {
-        write_csv(&mut out, &probes, &values, args.per_light)?;
+        write_csv(
+            &mut out,
+            &probes,
+            &values,
+            indirect.as_deref(),
+            args.per_light,
+        )?;
     }
     out.flush()?;
     Ok(ExitCode::SUCCESS)

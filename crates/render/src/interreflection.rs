@@ -11,12 +11,14 @@
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
+use rayon::prelude::*;
 use scanlux_geom::DVec3;
 use scanlux_radiosity::DirectField;
 pub use scanlux_radiosity::{Settings, Solution, SolveStats};
 use scanlux_visibility::Occluders;
 
 use crate::error::RenderError;
+use crate::probes::Probe;
 use crate::progress::Progress;
 use crate::shading::{Indirect, LightField, Surface};
 
@@ -83,4 +85,17 @@ pub fn solve<'o>(
         &settings,
         &report,
     )?)
+}
+
+/// E_indirect (lux: the luminance-weighted sum of the RGB) at each probe,
+/// in probe order, computed in parallel (each value on its own: the same
+/// for any thread count). Probes are free points: every lit element is
+/// gathered with its exact visible kernel, no face ignored, as the direct
+/// light of probes is (`scanlux_radiosity::free`).
+pub fn probe_indirect(solution: &Solution, probes: &[Probe]) -> Vec<f64> {
+    let gather = solution.point_gather();
+    probes
+        .par_iter()
+        .map(|pr| scanlux_radiosity::lux(gather.indirect(pr.p, pr.n, None)))
+        .collect()
 }

@@ -3,10 +3,13 @@
 //!
 //! Input CSV: header `x,y,z,nx,ny,nz` (metres; the normal need not be unit
 //! length but must not be zero). Output: the same columns, then `lux`, then
-//! with per-light output `light0`, `light1`, … Numbers are printed in Rust's
-//! shortest round-trip form, never rounded. Probes report the direct
-//! illuminance of the scene's lights on the front side of their normal; the
-//! scene's `ambient` term is an image-model constant and is not included.
+//! with per-light output `light0`, `light1`, … and, with interreflection,
+//! `indirect`. Numbers are printed in Rust's shortest round-trip form, never
+//! rounded. Probes report the illuminance on the front side of their
+//! normal: the direct light of the scene's lights, plus with interreflection
+//! the indirect light (lux, the luminance-weighted sum of its RGB; see
+//! [`crate::interreflection::probe_indirect`]); the scene's `ambient` term
+//! is an image-model constant and is not included.
 
 use std::io::Write;
 use std::path::Path;
@@ -131,11 +134,24 @@ pub fn total(values: &[f64]) -> f64 {
     values.iter().sum()
 }
 
-/// Writes the probe results as CSV (module docs).
+/// The total lux of each probe: its lights' direct values summed in light
+/// order, plus its indirect value if there is one.
+pub fn totals(values: &[Vec<f64>], indirect: Option<&[f64]>) -> Vec<f64> {
+    values
+        .iter()
+        .enumerate()
+        .map(|(k, v)| total(v) + indirect.map_or(0.0, |i| i[k]))
+        .collect()
+}
+
+/// Writes the probe results as CSV (module docs): `values` the direct lux
+/// per light of each probe, `indirect` (with interreflection) the indirect
+/// lux of each probe, in probe order.
 pub fn write_csv(
     out: &mut impl Write,
     probes: &[Probe],
     values: &[Vec<f64>],
+    indirect: Option<&[f64]>,
     per_light: bool,
 ) -> std::io::Result<()> {
     let lights = values.first().map_or(0, Vec::len);
@@ -144,24 +160,25 @@ pub fn write_csv(
         for l in 0..lights {
             write!(out, ",light{l}")?;
         }
+        if indirect.is_some() {
+            write!(out, ",indirect")?;
+        }
     }
     writeln!(out)?;
-    for (pr, v) in probes.iter().zip(values) {
+    let lux = totals(values, indirect);
+    for (k, (pr, v)) in probes.iter().zip(values).enumerate() {
         let n = pr.n_given;
         write!(
             out,
             "{},{},{},{},{},{},{}",
-            pr.p.x,
-            pr.p.y,
-            pr.p.z,
-            n.x,
-            n.y,
-            n.z,
-            total(v)
+            pr.p.x, pr.p.y, pr.p.z, n.x, n.y, n.z, lux[k]
         )?;
         if per_light {
             for e in v {
                 write!(out, ",{e}")?;
+            }
+            if let Some(i) = indirect {
+                write!(out, ",{}", i[k])?;
             }
         }
         writeln!(out)?;
@@ -361,7 +378,7 @@ mod tests {
         }];
         let v = vec![vec![1.0 / 3.0, 2.0]];
         let mut out = Vec::new();
-        write_csv(&mut out, &probes, &v, true).unwrap();
+        write_csv(&mut out, &probes, &v, None, true).unwrap();
         let s = String::from_utf8(out).unwrap();
         let lines: Vec<&str> = s.lines().collect();
         assert_eq!(lines[0], "x,y,z,nx,ny,nz,lux,light0,light1");
@@ -369,6 +386,28 @@ mod tests {
         assert_eq!(fields[6].parse::<f64>().unwrap(), 1.0 / 3.0 + 2.0);
         assert_eq!(fields[7].parse::<f64>().unwrap(), 1.0 / 3.0);
         assert_eq!(fields[0], "0.1");
+    }
+
+    #[test]
+    fn indirect_is_added_to_the_total_and_gets_its_own_column() {
+        let probes = [Probe {
+            p: DVec3::ZERO,
+            n: DVec3::Y,
+            n_given: DVec3::Y,
+        }];
+        let v = vec![vec![1.0, 2.0]];
+        let mut out = Vec::new();
+        write_csv(&mut out, &probes, &v, Some(&[0.5]), true).unwrap();
+        let s = String::from_utf8(out).unwrap();
+        let lines: Vec<&str> = s.lines().collect();
+        assert_eq!(lines[0], "x,y,z,nx,ny,nz,lux,light0,light1,indirect");
+        assert_eq!(lines[1], "0,0,0,0,1,0,3.5,1,2,0.5");
+        let mut out = Vec::new();
+        write_csv(&mut out, &probes, &v, Some(&[0.5]), false).unwrap();
+        assert_eq!(
+            String::from_utf8(out).unwrap(),
+            "x,y,z,nx,ny,nz,lux\n0,0,0,0,1,0,3.5\n"
+        );
     }
 
     #[test]

@@ -8,5 +8,6 @@ mod cli_diff;
 mod cli_render;
 mod cli_tiles;
 mod hostile;
+mod interreflection;
 mod room_obj_vs_gltf;
 mod shadowed_probes;

@@ -1,0 +1,156 @@
+//! `render --interreflection on` end to end on a closed box: the solve runs,
+//! `--stats` reports it, and light bounced between the walls only ever adds
+//! to the direct light (the numbers of the solve itself are checked against
+//! energy balance and closed forms in `scanlux-radiosity`).
+
+use std::path::Path;
+use std::process::Command;
+
+/// A closed 4 × 3 × 5 m box, faces wound counter-clockwise seen from inside,
+/// ρ = 0.5 grey, lit by one isotropic point source below the ceiling.
+fn write_box(dir: &Path) -> std::path::PathBuf {
+    let obj = "mtllib box.mtl\nusemtl grey\n\
+        v 0 0 0\nv 4 0 0\nv 4 3 0\nv 0 3 0\nv 0 0 5\nv 4 0 5\nv 4 3 5\nv 0 3 5\n\
+        f 1 2 6 5\nf 4 8 7 3\nf 1 4 3 2\nf 5 6 7 8\nf 1 5 8 4\nf 2 3 7 6\n";
+    std::fs::write(dir.join("box.obj"), obj).unwrap();
+    std::fs::write(dir.join("box.mtl"), "newmtl grey\nKd 0.5 0.5 0.5\n").unwrap();
+    let toml = "[scene]\ngeometry = \"box.obj\"\n\
+        [camera]\neye = [2, 1.5, 4.9]\nlook_at = [2, 1.4, 0]\nfov_y_deg = 70\nwidth = 24\nheight = 18\n\
+        [render]\nshading = \"exact\"\nexposure = 30.0\n\
+        [[light]]\nkind = \"point\"\nposition = [2, 2.5, 2.5]\nintensity = 100\ndistribution = \"isotropic\"\n";
+    let scene = dir.join("box.toml");
+    std::fs::write(&scene, toml).unwrap();
+    scene
+}
+
+/// The RGB floats of a PFM file (rows bottom to top, as written).
+fn read_pfm(path: &Path) -> Vec<f32> {
+    let bytes = std::fs::read(path).unwrap();
+    let mut lines = 0;
+    let mut start = 0;
+    for (k, b) in bytes.iter().enumerate() {
+        if *b == b'\n' {
+            lines += 1;
+            if lines == 3 {
+                start = k + 1;
+                break;
+            }
+        }
+    }
+    bytes[start..]
+        .chunks_exact(4)
+        .map(|c| f32::from_le_bytes(c.try_into().unwrap()))
+        .collect()
+}
+
+fn render(scene: &Path, out: &Path, on: &str) -> String {
+    let o = Command::new(env!("CARGO_BIN_EXE_scanlux"))
+        .arg("render")
+        .arg(scene)
+        .args(["-o", out.with_extension("png").to_str().unwrap()])
+        .args(["--hdr", out.to_str().unwrap()])
+        .args(["--interreflection", on, "--stats", "--progress", "lines"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert!(o.status.success(), "{err}");
+    err
+}
+
+#[test]
+fn bounced_light_is_solved_reported_and_only_adds() {
+    let d = tempfile::tempdir().unwrap();
+    let scene = write_box(d.path());
+    let off = d.path().join("off.pfm");
+    let on = d.path().join("on.pfm");
+    let stats_off = render(&scene, &off, "off");
+    let stats_on = render(&scene, &on, "on");
+    assert!(stats_off.contains("indirect    off"), "{stats_off}");
+    assert!(stats_on.contains("indirect    solved in"), "{stats_on}");
+    assert!(
+        stats_on.contains("progress stage=interreflection"),
+        "{stats_on}"
+    );
+    let (a, b) = (read_pfm(&off), read_pfm(&on));
+    assert_eq!(a.len(), 24 * 18 * 3);
+    assert_eq!(a.len(), b.len());
+    for (x, y) in a.iter().zip(&b) {
+        assert!(
+            y.is_finite() && *y >= *x,
+            "indirect light is never negative: {x} -> {y}"
+        );
+    }
+    let gain: f64 = a.iter().zip(&b).map(|(x, y)| f64::from(y - x)).sum::<f64>() / a.len() as f64;
+    let mean: f64 = a.iter().map(|x| f64::from(*x)).sum::<f64>() / a.len() as f64;
+    // A closed grey box (ρ = 0.5) returns a large share of the light: the
+    // indirect raises the mean luminance by well over 10 % of the direct.
+    assert!(gain > 0.1 * mean, "gain {gain} over mean {mean}");
+}
+
+fn illuminance(scene: &Path, probes: &Path, extra: &[&str]) -> (String, String) {
+    let o = Command::new(env!("CARGO_BIN_EXE_scanlux"))
+        .arg("illuminance")
+        .arg(scene)
+        .arg("--points")
+        .arg(probes)
+        .args(["--progress", "lines"])
+        .args(extra)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert!(o.status.success(), "{err}");
+    (String::from_utf8(o.stdout).unwrap(), err)
+}
+
+#[test]
+fn probes_report_total_lux_with_an_indirect_column_and_direct_only_is_todays_numbers() {
+    let d = tempfile::tempdir().unwrap();
+    let scene = write_box(d.path());
+    let probes = d.path().join("p.csv");
+    // A work-plane point in mid-air, one on the floor, one on a wall.
+    std::fs::write(
+        &probes,
+        "x,y,z,nx,ny,nz\n2,0.8,2.5,0,1,0\n1,0,1,0,1,0\n0,1.5,2.5,1,0,0\n",
+    )
+    .unwrap();
+    let (plain, _) = illuminance(&scene, &probes, &["--per-light"]);
+    let (direct_only, _) = illuminance(&scene, &probes, &["--per-light", "--direct-only"]);
+    let (off, _) = illuminance(
+        &scene,
+        &probes,
+        &["--per-light", "--interreflection", "off"],
+    );
+    // The box's scene file leaves interreflection off: all three are the
+    // direct light, byte for byte.
+    assert_eq!(plain, direct_only);
+    assert_eq!(plain, off);
+    assert_eq!(plain.lines().next(), Some("x,y,z,nx,ny,nz,lux,light0"));
+    let (on, err) = illuminance(
+        &scene,
+        &probes,
+        &["--per-light", "--interreflection", "on", "--stats"],
+    );
+    assert!(err.contains("indirect    solved in"), "{err}");
+    assert!(err.contains("progress stage=interreflection"), "{err}");
+    let mut lines = on.lines();
+    assert_eq!(lines.next(), Some("x,y,z,nx,ny,nz,lux,light0,indirect"));
+    for (row, before) in lines.zip(plain.lines().skip(1)) {
+        let f: Vec<f64> = row.split(',').map(|t| t.parse().unwrap()).collect();
+        let b: Vec<f64> = before.split(',').map(|t| t.parse().unwrap()).collect();
+        // The direct column is unchanged, the total is direct + indirect,
+        // and a closed grey box returns a good share of the light.
+        assert_eq!(f[7], b[7], "{row}");
+        assert_eq!(f[6], f[7] + f[8], "{row}");
+        assert!(f[8] > 0.1 * f[7], "{row}");
+    }
+    // --direct-only cannot be combined with --interreflection.
+    let o = Command::new(env!("CARGO_BIN_EXE_scanlux"))
+        .arg("illuminance")
+        .arg(&scene)
+        .arg("--points")
+        .arg(&probes)
+        .args(["--direct-only", "--interreflection", "on"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+}
