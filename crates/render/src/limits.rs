@@ -20,12 +20,39 @@ pub const MAX_IMAGE_SIDE: u32 = scanlux_scene::MAX_IMAGE_SIDE;
 /// of this project's 24 GiB machines, so two renders and a build fit.
 pub const DEFAULT_MEMORY_BUDGET_BYTES: u64 = 4 << 30;
 
-/// Bytes a frame holds per (super)sample while it is rendered: luminance
-/// (3 × f64), illuminance (f64), face id (`Option<u32>`, 8 bytes), the
-/// rasteriser's depth and id per pixel of a row band (f64 + u32, rounded to
-/// 16), exact-mode points and normals of a row (2 × 24), and the 8-bit
-/// output (4). 40 + 16 + 48 + 4 = 108, rounded up to 128.
+/// Bytes a frame holds per (super)sample of the band being rendered:
+/// luminance (3 × f64), illuminance (f64), face id (`Option<u32>`, 8
+/// bytes), the rasteriser's depth and id per sample (f64 + u32, rounded to
+/// 16), exact-mode points and normals of a row (2 × 24), and the
+/// interpolated values of the hit (4 × f64, counted in the 8-byte
+/// rounding of the rest): 40 + 16 + 48 = 104, rounded up to 128.
 pub const FRAME_BYTES_PER_SAMPLE: u64 = 128;
+
+/// Bytes the finished frame holds per output pixel: luminance,
+/// illuminance and face id (40), the 8-bit image (4) and a linear HDR copy
+/// (3 × f32), 56 rounded up to 64.
+pub const OUTPUT_BYTES_PER_PIXEL: u64 = 64;
+
+/// Most samples a frame renders at once: the window is rendered in bands
+/// of whole output rows of at most this many samples (but at least one
+/// row), each band rasterised, shaded and box-filtered before the next.
+///
+/// Reason: supersampling holds its samples only while a band is shaded, so
+/// `--samples 16` costs the output frame plus one band (2²¹ samples × 128
+/// bytes = 256 MiB) instead of 256 samples per pixel. Ordinary frames
+/// (up to 2²¹ pixels without supersampling, e.g. 1920 × 1080) are one band.
+/// Every band rasterises the whole image and keeps its own rows, as tiles
+/// do, so the pixels are the same bits whatever the banding.
+pub const BAND_SAMPLES: u64 = 1 << 21;
+
+/// Output rows per band of a frame whose rasterised sample rows are
+/// `sample_width` samples wide (the whole supersampled image's width) with
+/// `samples × samples` samples per pixel: as many as fit in
+/// [`BAND_SAMPLES`], at least one.
+pub fn band_rows(sample_width: u32, samples: u32) -> u32 {
+    let per_row = u64::from(sample_width) * u64::from(samples.max(1));
+    (BAND_SAMPLES / per_row.max(1)).clamp(1, u64::from(u32::MAX)) as u32
+}
 
 /// Bytes per probe: position, normal and the normal as given (3 × 24), its
 /// `Vec` of per-light values (24 + 8 per light, counted separately) and the
@@ -56,10 +83,14 @@ pub fn check_image_side(what: &'static str, side: u32) -> Result<(), RenderError
 }
 
 /// Memory (bytes) a `width × height` frame with `samples × samples`
-/// supersampling plans to hold.
+/// supersampling plans to hold: the output pixels and one band of samples
+/// ([`BAND_SAMPLES`]; the band's sample rows span the whole image width,
+/// taken here as `width`).
 pub fn frame_bytes(width: u32, height: u32, samples: u32) -> u64 {
-    let s = u64::from(samples);
-    u64::from(width) * u64::from(height) * s * s * FRAME_BYTES_PER_SAMPLE
+    let s = u64::from(samples.max(1));
+    let pixels = u64::from(width) * u64::from(height);
+    let band = u64::from(band_rows(width.saturating_mul(samples.max(1)), samples).min(height));
+    pixels * OUTPUT_BYTES_PER_PIXEL + band * u64::from(width) * s * s * FRAME_BYTES_PER_SAMPLE
 }
 
 /// Memory (bytes) `probes` probes of `lights` lights plan to hold.
@@ -159,10 +190,23 @@ mod tests {
         let e = check_budget("a 20000x20000 image", 51_200_000_000, 4 << 30).unwrap_err();
         let m = e.to_string();
         assert!(m.contains("47.68 GiB") && m.contains("4.00 GiB"), "{m}");
+        // 4 × 4: a sample row is 2560 wide, an output row 10 240 samples,
+        // so a band is ⌊2²¹ / 10 240⌋ = 204 rows.
+        assert_eq!(band_rows(2560, 4), 204);
         assert_eq!(
             frame_bytes(640, 480, 4),
-            640 * 480 * 16 * FRAME_BYTES_PER_SAMPLE
+            640 * 480 * OUTPUT_BYTES_PER_PIXEL + 204 * 640 * 16 * FRAME_BYTES_PER_SAMPLE
         );
+        // 16 × 16 at 640 × 480 holds one band of 12 rows: about 272 MB, not
+        // the 10 GB of all its samples at once.
+        assert_eq!(band_rows(640 * 16, 16), 12);
+        assert_eq!(
+            frame_bytes(640, 480, 16),
+            640 * 480 * OUTPUT_BYTES_PER_PIXEL + 12 * 640 * 256 * FRAME_BYTES_PER_SAMPLE
+        );
+        // Without supersampling a 1920 × 1080 frame is one band.
+        assert!(band_rows(1920, 1) >= 1080);
+        assert_eq!(band_rows(u32::MAX, 16), 1);
         assert!(check_image_side("--width", 65_537).is_err());
         assert!(check_image_side("--width", 0).is_err());
         assert!(check_image_side("--width", 65_536).is_ok());

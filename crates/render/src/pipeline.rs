@@ -283,83 +283,156 @@ pub fn render_window(
     stats.time_subdivide_s = secs(t0.elapsed());
     stats.raster_polygons = polys.len();
 
-    // 2. Rasterise.
-    let t1 = Instant::now();
-    progress.set_message("rasterising");
-    let win = window.scaled(samples);
-    let (hits, raster_stats) = raster_pass(&view, near, far, &polys, win.y0..win.y1);
-    stats.raster_pixels = raster_stats.pixels;
-    stats.raster_dropped = raster_stats.dropped();
-    stats.time_raster_s = secs(t1.elapsed());
-
-    // 3. Shade, row by row.
-    let t2 = Instant::now();
-    progress.set_message("shading");
-    progress.set_length(u64::from(win.height()));
-    let w = view.width as usize;
-    let ambient = job.settings.ambient;
+    // 2–3. Rasterise and shade, band by band of whole output rows
+    // (`limits::BAND_SAMPLES`): each band's samples are box-filtered into
+    // the frame before the next band is rasterised. Every band's raster pass
+    // walks the whole image (the same as for one band) and keeps its rows.
+    let band = crate::limits::band_rows(view.width, samples);
+    let mut frame = Frame::new(window.width(), window.height());
     let exact_pixels = std::sync::atomic::AtomicU64::new(0);
-    let rows: Vec<Vec<ShadedPixel>> = (win.y0 as usize..win.y1 as usize)
-        .into_par_iter()
-        .map(|j| {
-            let row = (win.x0 as usize..win.x1 as usize)
-                .map(|i| {
-                    let Some((raw, attrs)) = hits[(j - win.y0 as usize) * w + i] else {
-                        return ([0.0; 3], 0.0, None);
-                    };
-                    let flagged = raw & EXACT_FLAG != 0;
-                    let (id, known): (u32, &[RegionShadow]) = if flagged {
-                        let (face, known) = &exact_tris[(raw & !EXACT_FLAG) as usize];
-                        (*face, known)
-                    } else {
-                        (raw, &[])
-                    };
-                    if id >= n_surf {
-                        return ([attrs[0], attrs[1], attrs[2]], 0.0, Some(id));
-                    }
-                    let s = &job.surfaces[id as usize];
-                    let e = match job.settings.shading {
-                        Shading::Gouraud if !flagged => attrs,
-                        _ => {
-                            if flagged {
-                                exact_pixels.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                            }
-                            let dir = view.pixel_ray(i as u32, j as u32);
-                            let n = normal_toward(s, eye);
-                            match ray_surface(eye, dir, s) {
-                                // Lights known dark or unoccluded over a
-                                // flagged triangle skip their shadow queries
-                                // (`known` is empty otherwise).
-                                Some(p) => with_indirect(
-                                    irradiance_known(job.lights, p, n, Some(id), known, &counter),
-                                    job.indirect,
-                                    id,
-                                    p,
-                                    n,
-                                ),
-                                // Edge-on face: the rasteriser drew a sliver.
-                                None => [0.0; 4],
-                            }
-                        }
-                    };
-                    let (l, lux) = surface_pixel(s.rho, &e, ambient);
-                    (l, lux, Some(id))
-                })
-                .collect();
-            progress.inc(1);
-            row
-        })
-        .collect();
-    let mut frame = Frame::new(win.width(), win.height());
-    for (k, (l, lux, id)) in rows.into_iter().flatten().enumerate() {
-        frame.luminance[k] = l;
-        frame.illuminance[k] = lux;
-        frame.face[k] = id;
+    let (mut t_raster, mut t_shade) = (Duration::ZERO, Duration::ZERO);
+    let mut y = window.y0;
+    while y < window.y1 {
+        let rows = PixelBounds {
+            y0: y,
+            y1: window.y1.min(y.saturating_add(band)),
+            ..window
+        };
+        let t1 = Instant::now();
+        progress.set_message("rasterising");
+        let win = rows.scaled(samples);
+        let (hits, raster_stats) = raster_pass(&view, near, far, &polys, win.y0..win.y1);
+        if y == window.y0 {
+            // Every band's pass walks the same whole image.
+            stats.raster_pixels = raster_stats.pixels;
+            stats.raster_dropped = raster_stats.dropped();
+        }
+        t_raster += t1.elapsed();
+        let t2 = Instant::now();
+        progress.set_message("shading");
+        if y == window.y0 {
+            progress.set_length(u64::from(window.scaled(samples).height()));
+        }
+        let shader = BandShader {
+            job,
+            view: &view,
+            exact_tris: &exact_tris,
+            counter: &counter,
+            exact_pixels: &exact_pixels,
+        };
+        let part = shader.shade(&hits, win, progress).downsample(samples);
+        let offset = (rows.y0 - window.y0) as usize * frame.width as usize;
+        let n = part.luminance.len();
+        frame.luminance[offset..offset + n].copy_from_slice(&part.luminance);
+        frame.illuminance[offset..offset + n].copy_from_slice(&part.illuminance);
+        frame.face[offset..offset + n].copy_from_slice(&part.face);
+        t_shade += t2.elapsed();
+        y = rows.y1;
     }
-    stats.time_shade_s = secs(t2.elapsed());
-    let frame = frame.downsample(samples);
+    stats.time_raster_s = secs(t_raster);
+    stats.time_shade_s = secs(t_shade);
     stats.covered_pixels = frame.face.iter().filter(|f| f.is_some()).count();
     stats.evaluations = counter.get();
     stats.exact_fallback_pixels = exact_pixels.into_inner();
     (frame, stats)
+}
+
+/// What shading a band needs besides its hits: the job, the supersampled
+/// view, the Gouraud triangles shaded exactly (raster ids with
+/// `EXACT_FLAG`), and the counters of evaluations and exact pixels.
+struct BandShader<'a> {
+    job: &'a Job<'a>,
+    view: &'a View,
+    exact_tris: &'a [(u32, Box<[RegionShadow]>)],
+    counter: &'a EvalCounter,
+    exact_pixels: &'a std::sync::atomic::AtomicU64,
+}
+
+impl BandShader<'_> {
+    /// Shades the sample window `win` (rows of the supersampled image) from
+    /// its raster `hits` (full-width rows, the first for row `win.y0`): the
+    /// band's frame of samples, rows in parallel and collected in order.
+    fn shade(
+        &self,
+        hits: &crate::raster_pass::Hits,
+        win: PixelBounds,
+        progress: &dyn Progress,
+    ) -> Frame {
+        let BandShader {
+            job,
+            view,
+            exact_tris,
+            counter,
+            exact_pixels,
+        } = *self;
+        let w = view.width as usize;
+        let n_surf = job.surfaces.len() as u32;
+        let eye = job.view.eye;
+        let ambient = job.settings.ambient;
+        let rows: Vec<Vec<ShadedPixel>> = (win.y0 as usize..win.y1 as usize)
+            .into_par_iter()
+            .map(|j| {
+                let row = (win.x0 as usize..win.x1 as usize)
+                    .map(|i| {
+                        let Some((raw, attrs)) = hits[(j - win.y0 as usize) * w + i] else {
+                            return ([0.0; 3], 0.0, None);
+                        };
+                        let flagged = raw & EXACT_FLAG != 0;
+                        let (id, known): (u32, &[RegionShadow]) = if flagged {
+                            let (face, known) = &exact_tris[(raw & !EXACT_FLAG) as usize];
+                            (*face, known)
+                        } else {
+                            (raw, &[])
+                        };
+                        if id >= n_surf {
+                            return ([attrs[0], attrs[1], attrs[2]], 0.0, Some(id));
+                        }
+                        let s = &job.surfaces[id as usize];
+                        let e = match job.settings.shading {
+                            Shading::Gouraud if !flagged => attrs,
+                            _ => {
+                                if flagged {
+                                    exact_pixels.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                                }
+                                let dir = view.pixel_ray(i as u32, j as u32);
+                                let n = normal_toward(s, eye);
+                                match ray_surface(eye, dir, s) {
+                                    // Lights known dark or unoccluded over a
+                                    // flagged triangle skip their shadow queries
+                                    // (`known` is empty otherwise).
+                                    Some(p) => with_indirect(
+                                        irradiance_known(
+                                            job.lights,
+                                            p,
+                                            n,
+                                            Some(id),
+                                            known,
+                                            counter,
+                                        ),
+                                        job.indirect,
+                                        id,
+                                        p,
+                                        n,
+                                    ),
+                                    // Edge-on face: the rasteriser drew a sliver.
+                                    None => [0.0; 4],
+                                }
+                            }
+                        };
+                        let (l, lux) = surface_pixel(s.rho, &e, ambient);
+                        (l, lux, Some(id))
+                    })
+                    .collect();
+                progress.inc(1);
+                row
+            })
+            .collect();
+        let mut frame = Frame::new(win.width(), win.height());
+        for (k, (l, lux, id)) in rows.into_iter().flatten().enumerate() {
+            frame.luminance[k] = l;
+            frame.illuminance[k] = lux;
+            frame.face[k] = id;
+        }
+        frame
+    }
 }

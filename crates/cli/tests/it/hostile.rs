@@ -83,8 +83,19 @@ fn image_sizes_beyond_the_limits_are_refused_before_work() {
         ],
         "raise the budget with --memory-budget",
     );
+    // 16 × 16 samples hold one band of rows at a time (about 272 MB at
+    // 640 × 480, within the default budget); a budget below that refuses.
     refused(
-        &["render", FIG, "-o", &out, "--samples", "16"],
+        &[
+            "render",
+            FIG,
+            "-o",
+            &out,
+            "--samples",
+            "16",
+            "--memory-budget",
+            "0.1",
+        ],
         "with 16x16 samples each needs about",
     );
     assert!(!Path::new(&out).exists());

@@ -228,3 +228,88 @@ fn the_oracles_agree_with_textbook_values() {
     );
     assert!((e - PI * 100.0 / 4.0).abs() / e < 1e-5, "{e}");
 }
+
+/// Supersampled frames are rendered in bands of output rows
+/// (`limits::BAND_SAMPLES`): 16 × 16 samples on a 128 × 96 image make
+/// bands of ⌊2²¹ / (128·16·16)⌋ = 64 rows, so the frame is two bands (64,
+/// 32). Each pixel is the box filter of its 256 samples, checked against the
+/// closed form at every sample's floor point, and a window whose rows
+/// straddle the band boundary of the whole frame (rows 48..80, one band of
+/// its own) has the same bits as those rows of the whole frame.
+#[test]
+fn supersampled_frames_render_in_bands_with_the_same_bits() {
+    const BW: u32 = 128;
+    const BH: u32 = 96;
+    const S: u32 = 16;
+    assert_eq!(scanlux_render::limits::band_rows(BW * S, S), 64);
+    let s = DVec3::new(0.4, 2.5, -0.7);
+    let axis = DVec3::new(0.2, -1.0, 0.1).normalize();
+    let i0 = 800.0;
+    let dist = ph::Distribution::Nishita(ph::Nishita::new(i0).unwrap());
+    let lights = Lights(vec![ph::Light::Point(
+        ph::PointSource::new(s, axis, None, dist).unwrap(),
+    )]);
+    let surfaces = [floor()];
+    let view = View::new(EYE, LOOK, DVec3::Y, FOV, BW, BH);
+    let job = Job {
+        surfaces: &surfaces,
+        emitters: &[],
+        lights: &lights,
+        indirect: None,
+        view,
+        settings: Settings {
+            shading: Shading::Exact,
+            tolerance: 0.01,
+            ambient: 0.0,
+            samples: S,
+        },
+    };
+    let quiet = &scanlux_render::progress::Quiet;
+    let (frame, _) = render(&job, quiet);
+    // The oracle: the design's pixel ray through each sample centre of the
+    // 16× image, met with the floor, Eq. (7.6)–(7.8) there, box-filtered.
+    let (ws, hs) = (BW * S, BH * S);
+    let f = (LOOK - EYE).normalize();
+    let r = f.cross(DVec3::Y).normalize();
+    let u = r.cross(f);
+    let t = (FOV.to_radians() / 2.0).tan();
+    let e_at = |i: u32, j: u32| {
+        let x =
+            (2.0 * (f64::from(i) + 0.5) / f64::from(ws) - 1.0) * t * f64::from(ws) / f64::from(hs);
+        let y = (1.0 - 2.0 * (f64::from(j) + 0.5) / f64::from(hs)) * t;
+        let d = f + x * r + y * u;
+        let p = EYE + (-EYE.y / d.y) * d;
+        assert!(
+            d.y < 0.0 && p.x.abs() < HALF && p.z.abs() < HALF,
+            "every sample sees the floor"
+        );
+        let d = s - p;
+        let rr = d.length();
+        i0 * (1.0 + (-axis.dot(d) / rr)) / 2.0 * d.y / (rr * rr * rr)
+    };
+    for (j, i) in [(0, 0), (63, 127), (64, 5), (95, 64), (30, 100)] {
+        let mut sum = 0.0;
+        for sj in 0..S {
+            for si in 0..S {
+                sum += e_at(i * S + si, j * S + sj);
+            }
+        }
+        let e = sum / f64::from(S * S);
+        let got = frame.illuminance[(j * BW + i) as usize];
+        assert!(
+            (got - e).abs() <= PIXEL_REL_TOL * e,
+            "pixel ({i},{j}): {got} vs {e}"
+        );
+    }
+    let window = scanlux_render::window::PixelBounds {
+        x0: 0,
+        x1: BW,
+        y0: 48,
+        y1: 80,
+    };
+    let (part, _) = scanlux_render::pipeline::render_window(&job, window, quiet);
+    let rows = 48 * BW as usize..80 * BW as usize;
+    assert_eq!(part.luminance, frame.luminance[rows.clone()]);
+    assert_eq!(part.illuminance, frame.illuminance[rows.clone()]);
+    assert_eq!(part.face, frame.face[rows]);
+}
