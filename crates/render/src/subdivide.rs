@@ -263,10 +263,105 @@ impl<const N: usize> FaceWork<N> {
     }
 }
 
+/// Slack (radians) around a triangle's angular range from a cone kink's
+/// source when looking up the key angles that can cross it.
+///
+/// Reason: a key angle θk separates two vertices only when
+/// |d|·sin(θk − θ) exceeds [`STRADDLE_REL`] × the longest edge on both
+/// sides, i.e. when θk lies strictly between the vertices' angles; atan2
+/// and the side values round at 1e-16, so 1e-9 rad keeps every such key
+/// (the lookup only narrows which kinks get the exact straddle test).
+const KINK_ANGLE_SLACK: f64 = 1e-9;
+
+/// The kinks arranged for the straddle test: runs of consecutive cones of
+/// one source (the same apex and axis) with increasing angles, so that a
+/// triangle visits only the key angles between its vertices' angles (a
+/// binary search) instead of every key of a long table (issue 16: a table
+/// of 18,001 keys made every triangle test 18,001 cones). The kinks visited
+/// are the ones the full scan would find straddling, in the same order.
+struct KinkIndex<'a> {
+    kinks: &'a [Kink],
+    runs: Vec<KinkRun>,
+}
+
+/// Kinks `start..start + angles.len()` of a [`KinkIndex`]; a plane, or a
+/// run of cones of one source with `angles` (θk, radians) increasing.
+struct KinkRun {
+    start: usize,
+    cone: Option<(DVec3, DVec3)>,
+    angles: Vec<f64>,
+}
+
+impl<'a> KinkIndex<'a> {
+    fn new(kinks: &'a [Kink]) -> Self {
+        let mut runs: Vec<KinkRun> = Vec::new();
+        for (k, kink) in kinks.iter().enumerate() {
+            match *kink {
+                Kink::Plane(_) => runs.push(KinkRun {
+                    start: k,
+                    cone: None,
+                    angles: vec![0.0],
+                }),
+                Kink::Cone {
+                    apex,
+                    axis,
+                    cos,
+                    sin,
+                } => {
+                    let theta = sin.atan2(cos);
+                    match runs.last_mut() {
+                        Some(run)
+                            if run.cone == Some((apex, axis))
+                                && run.angles.last().is_some_and(|&t| t < theta) =>
+                        {
+                            run.angles.push(theta)
+                        }
+                        _ => runs.push(KinkRun {
+                            start: k,
+                            cone: Some((apex, axis)),
+                            angles: vec![theta],
+                        }),
+                    }
+                }
+            }
+        }
+        Self { kinks, runs }
+    }
+
+    /// Indices of the kinks that can straddle triangle `t`, increasing.
+    fn candidates(&self, t: &[DVec3; 3], out: &mut Vec<usize>) {
+        out.clear();
+        for run in &self.runs {
+            let range = match run.cone {
+                None => 0..1,
+                Some((apex, axis)) => {
+                    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+                    for p in t {
+                        let d = *p - apex;
+                        let theta = axis.cross(d).length().atan2(axis.dot(d));
+                        lo = lo.min(theta);
+                        hi = hi.max(theta);
+                    }
+                    if lo > hi {
+                        // No angle (non-finite vertices): test the whole
+                        // run, as the full scan would.
+                        0..run.angles.len()
+                    } else {
+                        let a = run.angles.partition_point(|&x| x < lo - KINK_ANGLE_SLACK);
+                        let b = run.angles.partition_point(|&x| x <= hi + KINK_ANGLE_SLACK);
+                        a..b
+                    }
+                }
+            };
+            out.extend(range.map(|i| run.start + i));
+        }
+    }
+}
+
 struct Refiner<'a, const N: usize, F, S> {
     face: usize,
     params: &'a SubdivParams,
-    kinks: &'a [Kink],
+    kinks: &'a KinkIndex<'a>,
     eval: &'a F,
     shadows: &'a Shadows<'a, S>,
     work: FaceWork<N>,
@@ -304,8 +399,10 @@ where
         eps: f64,
         known: &[RegionShadow],
     ) -> bool {
-        for k in 0..self.kinks.len() {
-            let kink = self.kinks[k];
+        let mut candidates = Vec::new();
+        self.kinks.candidates(&t, &mut candidates);
+        for k in candidates {
+            let kink = self.kinks.kinks[k];
             let d = t.map(|p| kink.side(p));
             if !(d.iter().any(|&x| x > eps) && d.iter().any(|&x| x < -eps)) {
                 continue;
@@ -466,6 +563,7 @@ where
     S: Fn(usize, u32, &[DVec3; 3]) -> RegionShadow + Sync,
 {
     let unknown = vec![RegionShadow::Partial; shadows.lights as usize];
+    let kinks = &KinkIndex::new(kinks);
     let works: Vec<FaceWork<N>> = faces
         .par_iter()
         .enumerate()
@@ -845,6 +943,60 @@ mod tests {
         assert!(!seen.is_empty());
         assert!(seen.iter().all(|&k| k != RegionShadow::Partial));
         assert!(seen.contains(&RegionShadow::Dark));
+    }
+
+    #[test]
+    fn kink_lookup_keeps_every_straddling_key_of_a_long_table() {
+        // 18,001 keys every 0.01° from a source above the unit square, in
+        // two runs (two sources), and a plane between them.
+        let mut kinks = Vec::new();
+        let apex = DVec3::new(0.5, 0.5, 0.6);
+        for (axis, _) in [(-DVec3::Z, 0), (DVec3::new(0.6, 0.0, -0.8), 1)] {
+            for k in 1..18_000 {
+                let (sin, cos) = (f64::from(k) * 0.01).to_radians().sin_cos();
+                kinks.push(Kink::Cone {
+                    apex,
+                    axis,
+                    cos,
+                    sin,
+                });
+            }
+            kinks.push(Kink::Plane(
+                Plane::from_point_normal(DVec3::new(0.3, 0.0, 0.0), DVec3::X).unwrap(),
+            ));
+        }
+        let index = KinkIndex::new(&kinks);
+        assert_eq!(index.runs.len(), 4);
+        let mut seed = 0x2545_F491_4F6C_DD1Du64;
+        let mut rnd = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut out = Vec::new();
+        for _ in 0..300 {
+            let c = DVec3::new(rnd(), rnd(), 0.0);
+            let r = 10f64.powf(-4.0 * rnd());
+            let t = [0, 1, 2].map(|_| c + DVec3::new(rnd() - 0.5, rnd() - 0.5, 0.0) * r);
+            let longest = (t[0] - t[1])
+                .length()
+                .max((t[1] - t[2]).length())
+                .max((t[2] - t[0]).length());
+            let eps = STRADDLE_REL * longest;
+            index.candidates(&t, &mut out);
+            assert!(out.windows(2).all(|w| w[0] < w[1]));
+            for (k, kink) in kinks.iter().enumerate() {
+                let d = t.map(|p| kink.side(p));
+                if d.iter().any(|&x| x > eps) && d.iter().any(|&x| x < -eps) {
+                    assert!(out.binary_search(&k).is_ok(), "kink {k} straddles {t:?}");
+                }
+            }
+            // Small triangles see a few keys, not the whole table.
+            if r < 1e-3 {
+                assert!(out.len() < 200, "{} candidates for r = {r}", out.len());
+            }
+        }
     }
 
     #[test]
