@@ -149,21 +149,25 @@ pub(crate) fn print_scaling(scene: &SceneInput, rows: &[ScalingRow], repeat: u32
         "scaling: median of {repeat} renders per row, repeats round-robin over the rows; gouraud at the scene's tolerance {tolerance}; direct light only; plan_s = shadow plan of that scene, not in time_s; ratio = time_s / the first row of its sweep and mode"
     );
     println!(
-        "  pixels: the camera's aspect at 1/4, 1/2, 1, 2 x {}x{} ({} faces); faces: every face split into 4^k coplanar pieces (split x1, x4, x16, x64) at {}x{}",
+        "  pixels: the camera's aspect at 1/4, 1/2, 1, 2 x {}x{} ({} faces); faces: every face split into 4^k coplanar pieces (split x1, x4, x16, x64) at {}x{}; lights: the scene's first 1, 2, 4, ... of {} lights at {}x{}",
         scene.view.width,
         scene.view.height,
         scene.surfaces.len(),
         scene.view.width,
+        scene.view.height,
+        scene.lights.len(),
+        scene.view.width,
         scene.view.height
     );
     println!(
-        "{:<7} {:<8} {:>9} {:>6} {:>8} {:>7} {:>8} {:>9} {:>12} {:>9} {:>9} {:>7}",
+        "{:<7} {:<8} {:>9} {:>6} {:>8} {:>7} {:>6} {:>8} {:>9} {:>12} {:>9} {:>9} {:>7}",
         "sweep",
         "mode",
         "size",
         "split",
         "pixels",
         "faces",
+        "lights",
         "plan_s",
         "time_s",
         "evaluations",
@@ -182,7 +186,7 @@ pub(crate) fn print_scaling(scene: &SceneInput, rows: &[ScalingRow], repeat: u32
         };
         let pixels = u64::from(r.width) * u64::from(r.height);
         println!(
-            "{:<7} {:<8} {:>9} {:>6} {:>8} {:>7} {:>8.5} {:>9.5} {:>12} {:>9} {:>9.3} {:>6.2}x",
+            "{:<7} {:<8} {:>9} {:>6} {:>8} {:>7} {:>6} {:>8.5} {:>9.5} {:>12} {:>9} {:>9.3} {:>6.2}x",
             r.sweep,
             match r.shading {
                 Shading::Exact => "exact",
@@ -192,6 +196,7 @@ pub(crate) fn print_scaling(scene: &SceneInput, rows: &[ScalingRow], repeat: u32
             format!("x{}", r.split),
             pixels,
             r.faces,
+            r.lights,
             r.plan_s,
             r.time_s,
             r.evaluations,

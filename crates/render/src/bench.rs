@@ -1,19 +1,19 @@
 //! The measuring behind `scanlux bench`: timed renders (median of repeats),
 //! the Gouraud tolerance ladder against exact shading, and the scaling
-//! sweeps (pixels and polygon count). Returns rows; the command line prints
+//! sweeps (pixels, polygon count and lights). Returns rows; the command line prints
 //! them. Every render here is direct light only (ambient 0), so errors are
 //! those of the illuminance the lights give, not diluted by a constant.
 
 use scanlux_geom::DVec3;
 
 use crate::frame::Frame;
-use crate::input::SceneInput;
+use crate::input::{SceneInput, SceneLights};
 use crate::pipeline::{Job, RenderStats, render};
 use crate::progress::Quiet;
 use crate::report::{ErrorSummary, relative_error};
 use crate::scaling::{Split, split_surfaces};
 use crate::settings::{Settings, Shading};
-use crate::shading::normal_toward;
+use crate::shading::{LightField, normal_toward};
 use crate::shadows::ShadowedLights;
 
 /// Median of a non-empty list of times.
@@ -134,10 +134,22 @@ pub const SCALING_SIZES: [(u32, u32); 4] = [(1, 4), (1, 2), (1, 1), (2, 1)];
 /// pieces (×1, ×4, ×16, ×64 for triangles and quadrilaterals).
 pub const SCALING_LEVELS: std::ops::RangeInclusive<u32> = 0..=3;
 
+/// The light counts of the lights sweep for a scene of `n` lights: 1, 2,
+/// 4, … while below `n`, then `n` (×16 in lights from 1 to 16, and so on).
+pub fn light_counts(n: usize) -> Vec<usize> {
+    let mut out: Vec<usize> = std::iter::successors(Some(1usize), |k| k.checked_mul(2))
+        .take_while(|&k| k < n)
+        .collect();
+    if n > 0 {
+        out.push(n);
+    }
+    out
+}
+
 /// One row of the scaling table.
 #[derive(Debug, Clone)]
 pub struct ScalingRow {
-    /// `pixels` or `faces`.
+    /// `pixels`, `faces` or `lights`.
     pub sweep: &'static str,
     /// Shading mode.
     pub shading: Shading,
@@ -149,6 +161,8 @@ pub struct ScalingRow {
     pub split: u32,
     /// Faces rendered.
     pub faces: usize,
+    /// Lights rendered.
+    pub lights: usize,
     /// Shadow-plan time of that scene, seconds (not in `time_s`).
     pub plan_s: f64,
     /// Median render time, seconds.
@@ -159,9 +173,11 @@ pub struct ScalingRow {
     pub vertices: Option<usize>,
 }
 
-/// `bench --scaling`: rows of time against pixels at the scene's polygon count, and
-/// against polygon count at the bench's image size, each for exact and for
-/// gouraud at the scene's tolerance; `lights` are the unsplit scene's
+/// `bench --scaling`: rows of time against pixels at the scene's polygon count,
+/// against polygon count at the bench's image size, and against the number
+/// of lights (the first 1, 2, 4, … of the scene's, [`light_counts`]) at the
+/// scene's geometry and image size, each for exact and for gouraud at the
+/// scene's tolerance; `lights` are the unsplit scene's
 /// planned lights (planned in `t_plan` s). The repeats run round-robin over
 /// all rows (every row once, then again), so a slow spell of a shared
 /// machine slows every row alike instead of a few.
@@ -204,6 +220,25 @@ pub fn scaling_rows(
             (l, t_occluders + t0.elapsed().as_secs_f64())
         })
         .collect();
+    // The lights sweep's subsets, planned on the unsplit scene (timed).
+    let subsets: Vec<SceneLights> = light_counts(scene.lights.len())
+        .into_iter()
+        .map(|k| scene.lights.first(k))
+        .collect();
+    let (unsplit, t_unsplit) = &occluders[0];
+    let normals: Vec<DVec3> = scene
+        .surfaces
+        .iter()
+        .map(|s| normal_toward(s, scene.view.eye))
+        .collect();
+    let subset_plans: Vec<(ShadowedLights, f64)> = subsets
+        .iter()
+        .map(|l| {
+            let t0 = std::time::Instant::now();
+            let planned = ShadowedLights::planned(l, unsplit, &normals);
+            (planned, t_unsplit + t0.elapsed().as_secs_f64())
+        })
+        .collect();
     // Every row's job: (sweep, split factor, plan time, job).
     let mut jobs: Vec<(&'static str, u32, f64, Job)> = Vec::new();
     for shading in modes {
@@ -235,6 +270,19 @@ pub fn scaling_rows(
             jobs.push(("faces", *factor, *plan_s, job));
         }
     }
+    for shading in modes {
+        for (lights, plan_s) in &subset_plans {
+            let job = Job {
+                surfaces: &scene.surfaces,
+                emitters: &scene.emitters,
+                lights,
+                indirect: None,
+                view: scene.view,
+                settings: bench_settings(shading, tolerance),
+            };
+            jobs.push(("lights", 1, *plan_s, job));
+        }
+    }
     let mut times: Vec<Vec<f64>> = vec![Vec::new(); jobs.len()];
     let mut stats = vec![None; jobs.len()];
     for _ in 0..repeat {
@@ -257,6 +305,7 @@ pub fn scaling_rows(
                 height: job.view.height,
                 split: *split,
                 faces: st.faces,
+                lights: job.lights.len(),
                 plan_s: *plan_s,
                 time_s: median(t),
                 evaluations: st.evaluations,

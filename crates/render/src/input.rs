@@ -110,6 +110,16 @@ impl SceneLights {
     pub fn lights(&self) -> &[Light] {
         &self.lights
     }
+
+    /// The first `count` lights (all of them if there are fewer), with their
+    /// colours: the lights axis of `bench --scaling`.
+    pub fn first(&self, count: usize) -> SceneLights {
+        let k = count.min(self.lights.len());
+        SceneLights {
+            lights: self.lights[..k].to_vec(),
+            colors: self.colors[..k].to_vec(),
+        }
+    }
 }
 
 impl LightField for SceneLights {

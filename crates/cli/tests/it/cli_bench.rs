@@ -77,6 +77,7 @@ struct ScalingRow {
     split: u64,
     pixels: u64,
     faces: u64,
+    lights: u64,
     plan_s: f64,
     time_s: f64,
     evaluations: u64,
@@ -87,8 +88,8 @@ struct ScalingRow {
 
 fn parse_scaling_row(line: &str) -> ScalingRow {
     let c: Vec<&str> = line.split_whitespace().collect();
-    // sweep mode size split pixels faces plan_s time_s evaluations vertices us_per_px ratio
-    assert_eq!(c.len(), 12, "{line}");
+    // sweep mode size split pixels faces lights plan_s time_s evaluations vertices us_per_px ratio
+    assert_eq!(c.len(), 13, "{line}");
     let (w, h) = c[2].split_once('x').expect("size WxH");
     let num = |s: &str| -> f64 { s.parse().unwrap_or_else(|_| panic!("{s:?} in {line}")) };
     ScalingRow {
@@ -98,12 +99,13 @@ fn parse_scaling_row(line: &str) -> ScalingRow {
         split: c[3].strip_prefix('x').expect("split xN").parse().unwrap(),
         pixels: c[4].parse().unwrap(),
         faces: c[5].parse().unwrap(),
-        plan_s: num(c[6]),
-        time_s: num(c[7]),
-        evaluations: c[8].parse().unwrap(),
-        vertices: (c[9] != "-").then(|| c[9].parse().unwrap()),
-        us_per_px: num(c[10]),
-        ratio: num(c[11].strip_suffix('x').expect("ratio Nx")),
+        lights: c[6].parse().unwrap(),
+        plan_s: num(c[7]),
+        time_s: num(c[8]),
+        evaluations: c[9].parse().unwrap(),
+        vertices: (c[10] != "-").then(|| c[10].parse().unwrap()),
+        us_per_px: num(c[11]),
+        ratio: num(c[12].strip_suffix('x').expect("ratio Nx")),
     }
 }
 
@@ -135,7 +137,8 @@ fn bench_scaling_table_grows_pixels_and_faces_by_four_per_step() {
         .skip(header + 1)
         .map(parse_scaling_row)
         .collect();
-    assert_eq!(rows.len(), 16, "{out}");
+    // Two modes × (4 sizes + 4 splits + 3 light counts: fig7_6 has 4).
+    assert_eq!(rows.len(), 22, "{out}");
     // fig7_6's room: 5 quadrilaterals.
     let base_faces = 5;
     for (sweep, mode) in [
@@ -198,4 +201,35 @@ fn bench_scaling_table_grows_pixels_and_faces_by_four_per_step() {
         .map(|r| r.evaluations)
         .collect();
     assert!(exact_faces.iter().all(|&e| e == exact_faces[0]), "{out}");
+    // The lights sweep: the first 1, 2 and 4 lights, same geometry and
+    // image; exact mode evaluates every light at every covered pixel.
+    for mode in ["exact", "gouraud"] {
+        let group: Vec<&ScalingRow> = rows
+            .iter()
+            .filter(|r| r.sweep == "lights" && r.mode == mode)
+            .collect();
+        let lights: Vec<u64> = group.iter().map(|r| r.lights).collect();
+        assert_eq!(lights, [1, 2, 4], "{out}");
+        for r in &group {
+            assert_eq!(
+                (r.size, r.split, r.faces),
+                ((40, 32), 1, base_faces),
+                "{out}"
+            );
+            assert!(r.time_s > 0.0 && r.plan_s >= 0.0, "{out}");
+            if mode == "exact" {
+                assert_eq!(
+                    r.evaluations * group[0].lights,
+                    group[0].evaluations * r.lights,
+                    "{out}"
+                );
+            }
+        }
+    }
+    assert!(
+        rows.iter()
+            .filter(|r| r.sweep != "lights")
+            .all(|r| r.lights == 4),
+        "{out}"
+    );
 }

@@ -3,7 +3,9 @@
 
 use std::path::Path;
 
-use scanlux_render::bench::{SCALING_LEVELS, SCALING_SIZES, ladder, plan_lights, scaling_rows};
+use scanlux_render::bench::{
+    SCALING_LEVELS, SCALING_SIZES, ladder, light_counts, plan_lights, scaling_rows,
+};
 use scanlux_render::settings::Shading;
 
 const FIG: &str = concat!(
@@ -50,8 +52,19 @@ fn scaling_rows_grow_pixels_and_faces_by_four_per_step() {
     let occluders = scanlux_render::occluders(&scene);
     let lights = plan_lights(&scene, &occluders);
     let rows = scaling_rows(&scene, &lights, 0.0, 1);
-    let per_sweep = SCALING_SIZES.len() + SCALING_LEVELS.count();
-    assert_eq!(rows.len(), 2 * per_sweep, "two modes, two sweeps");
+    // fig7_6 has 4 lights: the lights sweep renders the first 1, 2 and 4.
+    assert_eq!(light_counts(4), [1, 2, 4]);
+    assert_eq!(light_counts(72), [1, 2, 4, 8, 16, 32, 64, 72]);
+    assert_eq!(light_counts(1), [1]);
+    assert!(light_counts(0).is_empty());
+    let per_mode = SCALING_SIZES.len() + SCALING_LEVELS.count() + 3;
+    assert_eq!(rows.len(), 2 * per_mode, "two modes, three sweeps");
+    let lights: Vec<usize> = rows
+        .iter()
+        .filter(|r| r.sweep == "lights" && r.shading == Shading::Exact)
+        .map(|r| r.lights)
+        .collect();
+    assert_eq!(lights, [1, 2, 4]);
     let pixels: Vec<u64> = rows
         .iter()
         .filter(|r| r.sweep == "pixels" && r.shading == Shading::Exact)
