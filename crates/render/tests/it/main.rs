@@ -6,3 +6,4 @@ mod common;
 mod exact_closed_forms;
 mod golden;
 mod gouraud_vs_exact;
+mod interreflection;

@@ -1,0 +1,112 @@
+//! Gouraud with interreflection against exact mode with interreflection:
+//! the indirect light is gathered at the Gouraud vertices (and refined on,
+//! as the direct is) and at every exact pixel; the measured relative error
+//! of the total illuminance stays within the tolerance, and the frame is
+//! the same bytes for one and two threads.
+
+use scanlux_render::frame::Frame;
+use scanlux_render::interreflection;
+use scanlux_render::pipeline::{Job, RenderStats, render};
+use scanlux_render::report::relative_error;
+use scanlux_render::settings::{Settings, Shading};
+use scanlux_render::shading::{Indirect, normal_toward};
+use scanlux_render::shadows::ShadowedLights;
+
+/// A closed 4 × 3 × 5 m grey box (ρ = 0.5) with a table top floating at
+/// 1 m, lit by a point source: the floor under the table gets indirect
+/// light only.
+const OBJ: &str = "mtllib box.mtl\nusemtl grey\n\
+    v 0 0 0\nv 4 0 0\nv 4 3 0\nv 0 3 0\nv 0 0 5\nv 4 0 5\nv 4 3 5\nv 0 3 5\n\
+    v 1 1 1.5\nv 1 1 3.5\nv 2.5 1 3.5\nv 2.5 1 1.5\n\
+    f 1 2 6 5\nf 4 8 7 3\nf 1 4 3 2\nf 5 6 7 8\nf 1 5 8 4\nf 2 3 7 6\nf 9 10 11 12\n";
+const TOML: &str = "[scene]\ngeometry = \"box.obj\"\n\
+    [camera]\neye = [2, 2.2, 4.9]\nlook_at = [2, 0.6, 1.5]\nfov_y_deg = 70\nwidth = 32\nheight = 24\n\
+    [[light]]\nkind = \"point\"\nposition = [1.8, 2.6, 2.5]\nintensity = 150\ndistribution = \"isotropic\"\n";
+
+/// The solve's tolerance: coarser than the default to keep the test quick
+/// (the comparison is Gouraud against exact on the same solution, so the
+/// solve's own accuracy does not enter it).
+const INDIRECT_TOLERANCE: f64 = 0.02;
+
+fn frames(tolerances: &[f64], threads: usize) -> Vec<(Frame, RenderStats)> {
+    let d = tempfile::tempdir().unwrap();
+    std::fs::write(d.path().join("box.obj"), OBJ).unwrap();
+    std::fs::write(d.path().join("box.mtl"), "newmtl grey\nKd 0.5 0.5 0.5\n").unwrap();
+    std::fs::write(d.path().join("box.toml"), TOML).unwrap();
+    let scene = scanlux_render::load_scene(&d.path().join("box.toml")).unwrap();
+    let occluders = scanlux_render::occluders(&scene);
+    let quiet = &scanlux_render::progress::Quiet;
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(|| {
+            let unplanned = ShadowedLights::unplanned(&scene.lights, &occluders);
+            let solution = interreflection::solve(
+                &scene.surfaces,
+                &occluders,
+                &unplanned,
+                Some(INDIRECT_TOLERANCE),
+                quiet,
+            )
+            .unwrap();
+            let normals: Vec<_> = scene
+                .surfaces
+                .iter()
+                .map(|s| normal_toward(s, scene.view.eye))
+                .collect();
+            let lights = ShadowedLights::planned(&scene.lights, &occluders, &normals);
+            let render_with = |shading, tolerance| {
+                let job = Job {
+                    surfaces: &scene.surfaces,
+                    emitters: &scene.emitters,
+                    lights: &lights,
+                    indirect: Some(&solution as &dyn Indirect),
+                    view: scene.view,
+                    settings: Settings {
+                        shading,
+                        tolerance,
+                        ambient: 0.0,
+                        samples: 1,
+                    },
+                };
+                render(&job, quiet)
+            };
+            let mut out = vec![render_with(Shading::Exact, 0.01)];
+            for &t in tolerances {
+                out.push(render_with(Shading::Gouraud, t));
+            }
+            out
+        })
+}
+
+#[test]
+fn gouraud_with_interreflection_is_within_tolerance_of_exact() {
+    // 0.05 only: at 0.01 the subdivision gathers the indirect at so many
+    // vertices that Gouraud took 36 times the exact frame (47 s against
+    // 1.3 s on a loaded machine; measured 3.6e-3 worst error there).
+    let tolerances = [0.05];
+    let f = frames(&tolerances, 2);
+    let exact = &f[0].0;
+    // Light bounces: under the table (no direct light) pixels are lit.
+    assert!(exact.illuminance.iter().all(|e| e.is_finite() && *e > 0.0));
+    for (k, tol) in tolerances.iter().enumerate() {
+        let (g, stats) = &f[k + 1];
+        let err = relative_error(exact, g, stats.error_floor_lux);
+        eprintln!(
+            "tolerance {tol}: worst relative error {:.3e} over {} pixels",
+            err.max_rel, err.pixels
+        );
+        assert!(err.pixels > exact.face.len() / 2);
+        assert!(err.max_rel <= *tol, "tolerance {tol}: {}", err.max_rel);
+    }
+}
+
+#[test]
+fn interreflection_frames_are_the_same_for_one_and_two_threads() {
+    let a = frames(&[0.05], 1);
+    let b = frames(&[0.05], 2);
+    for ((fa, _), (fb, _)) in a.iter().zip(&b) {
+        assert!(fa == fb, "frames differ between 1 and 2 threads");
+    }
+}
