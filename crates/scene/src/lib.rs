@@ -103,6 +103,9 @@ mod gltf_texture;
 pub mod ies;
 pub mod ldt;
 mod light;
+mod light_gltf;
+mod light_photometric;
+mod light_toml;
 mod limits;
 mod mesh;
 mod num;
@@ -121,10 +124,8 @@ pub use camera::{
 pub use error::{LoadWarning, Loaded, SceneError, WarningKind};
 pub use gltf_file::{HANDLED_EXTENSIONS, HIGH_REFLECTANCE, refusal};
 pub use gltf_texture::MAX_IMAGE_BYTES;
-pub use light::{
-    DEFAULT_AXIS, FLUX_MISMATCH_TOLERANCE, LightOrigin, PhotometricSummary, SceneLight,
-    to_distribution,
-};
+pub use light::{DEFAULT_AXIS, LightOrigin, PhotometricSummary, SceneLight};
+pub use light_photometric::{FLUX_MISMATCH_TOLERANCE, to_distribution};
 pub use limits::{
     LONG_CURVE_VALUES, MAX_COORDINATE_M, MAX_FACE_CORNERS, MAX_FACE_VERTICES, MAX_FACES,
     MAX_GEOMETRY_FILE_BYTES, MAX_LIGHTS, MAX_MTL_FILE_BYTES, MAX_PHOTOMETRY_FILE_BYTES, MAX_PIXELS,

@@ -14,8 +14,9 @@ use crate::file::{DistributionEntry, LightEntry};
 use crate::file::{ExposureEntry, SceneFile, Source};
 use crate::geometry::{Geometry, GltfCamera, GltfProjection};
 use crate::gltf_file::{GltfOptions, GltfRef, parse_gltf};
-use crate::light::LightOrigin;
-use crate::light::{SceneLight, lights_from_file, lights_from_gltf};
+use crate::light::{LightOrigin, SceneLight};
+use crate::light_gltf::lights_from_gltf;
+use crate::light_toml::lights_from_file;
 use crate::limits::{
     LONG_CURVE_VALUES, MAX_COORDINATE_M, MAX_GEOMETRY_FILE_BYTES, MAX_LIGHTS,
     MAX_PHOTOMETRY_FILE_BYTES, MAX_PIXELS, MAX_SCENE_FILE_BYTES, check_readable_capped,
