@@ -8,9 +8,10 @@ use anyhow::Result;
 use clap::Args;
 use scanlux_render::falsecolor::{Scale, default_max, even_levels, render_false_color};
 use scanlux_render::frame::Frame;
-use scanlux_render::output::{ImageFormat, parent_dir, stage_hdr, stage_png};
+use scanlux_render::output::{ImageFormat, stage_hdr, stage_png};
 use scanlux_render::settings::Exposure;
 use scanlux_render::tonemap::{to_srgb8, white_level};
+use scanlux_scene::parent_dir;
 use std::path::PathBuf;
 
 /// The linear and false-colour outputs `render` and `assemble` share.

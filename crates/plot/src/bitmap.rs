@@ -1,6 +1,5 @@
 //! RGB pixel buffers, PNG encoding and the all-or-nothing file write.
 
-use std::io::Write;
 use std::path::Path;
 
 use image::ImageEncoder;
@@ -55,28 +54,12 @@ impl Bitmap {
     }
 }
 
-/// Writes `bytes` to `path` through a temporary file in the same folder
-/// and a rename, so a failed write never leaves a partial file at `path`.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), PlotError> {
-    let io = |source| PlotError::Io {
+/// Writes `bytes` to `path` all or nothing ([`scanlux_scene::write_atomic`]:
+/// a temporary file in the same folder and a rename; a replaced file keeps
+/// its permissions, a new one gets 0644 on Unix).
+pub(crate) fn write_file(path: &Path, bytes: &[u8]) -> Result<(), PlotError> {
+    scanlux_scene::write_atomic(path, bytes).map_err(|source| PlotError::Io {
         path: path.to_path_buf(),
         source,
-    };
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let mut builder = tempfile::Builder::new();
-    builder.prefix(".scanlux-plot-").suffix(".tmp");
-    // tempfile creates 0600 files; an image is an ordinary readable file.
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        builder.permissions(std::fs::Permissions::from_mode(0o644));
-    }
-    let mut tmp = builder.tempfile_in(dir).map_err(io)?;
-    tmp.write_all(bytes).map_err(io)?;
-    tmp.as_file().sync_all().map_err(io)?;
-    tmp.persist(path).map_err(|e| io(e.error))?;
-    Ok(())
+    })
 }

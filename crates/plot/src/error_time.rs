@@ -11,7 +11,7 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::bitmap::{Bitmap, write_atomic};
+use crate::bitmap::{Bitmap, write_file};
 use crate::error::{PlotError, draw_error};
 use crate::font::{FAMILY, ensure_font};
 use crate::palette::colour;
@@ -151,7 +151,7 @@ pub fn write_error_time_png(
     points: &[ErrorPoint],
     opts: &ErrorPlotOptions,
 ) -> Result<(), PlotError> {
-    write_atomic(path, &error_time_png(points, opts)?)
+    write_file(path, &error_time_png(points, opts)?)
 }
 
 /// Tick label for a log axis: plain decimals in [0.001, 10⁴), else

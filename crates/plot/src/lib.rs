@@ -34,8 +34,8 @@
 //! Charts are drawn with `plotters` (bitmap backend) and text with its
 //! `ab_glyph` backend using DejaVu Sans from the `dejavu` crate, so no
 //! system font library is needed. The same input gives the same bytes.
-//! Files are written through a temporary file in the same folder and a
-//! rename, so a failure leaves no partial PNG.
+//! Files are written with `scanlux_scene::write_atomic` (a temporary file in
+//! the same folder and a rename), so a failure leaves no partial PNG.
 
 mod bitmap;
 mod error;
@@ -45,7 +45,7 @@ mod palette;
 mod polar;
 mod source;
 
-pub use bitmap::{Bitmap, write_atomic};
+pub use bitmap::Bitmap;
 pub use error::PlotError;
 pub use error_time::{
     AXIS_PAD_FACTOR, ErrorPlotOptions, ErrorPoint, error_time_png, render_error_time, validate,

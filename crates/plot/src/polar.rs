@@ -16,7 +16,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use scanlux_geom::DVec3;
 use scanlux_photometry::Distribution;
 
-use crate::bitmap::{Bitmap, write_atomic};
+use crate::bitmap::{Bitmap, write_file};
 use crate::error::{PlotError, draw_error};
 use crate::font::{FAMILY, ensure_font};
 use crate::palette::colour;
@@ -289,7 +289,7 @@ pub fn write_polar_png(
     curves: &[Curve],
     opts: &PolarOptions,
 ) -> Result<(), PlotError> {
-    write_atomic(path, &polar_png(curves, opts)?)
+    write_file(path, &polar_png(curves, opts)?)
 }
 
 pub(crate) fn check_size(width: u32, height: u32) -> Result<(), PlotError> {

@@ -1,13 +1,16 @@
 //! Writing images: 8-bit sRGB PNG, linear EXR and PFM.
 //!
-//! Every writer goes through [`write_atomic`]: the bytes go to a temporary
-//! file in the destination's directory, which is renamed over the destination
-//! only once it is complete, so an error never leaves a partial or truncated
-//! file behind (the temporary is removed when dropped).
+//! Every writer goes through [`stage`] (or [`write_atomic`], stage and
+//! commit), the render-error face of `scanlux_scene::AtomicFile`: the bytes
+//! go to a temporary file in the destination's directory, which is renamed
+//! over the destination only once it is complete, so an error never leaves a
+//! partial or truncated file behind (the temporary is removed when dropped).
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
-use std::path::{Path, PathBuf};
+use std::path::Path;
+
+use scanlux_scene::AtomicFile;
 
 use crate::error::RenderError;
 use crate::frame::Frame;
@@ -41,68 +44,39 @@ impl ImageFormat {
     }
 }
 
-/// The directory a file path lies in: its parent, or `.` for a bare name.
-pub fn parent_dir(path: &Path) -> &Path {
-    match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    }
-}
-
 /// A complete output in a temporary file beside its destination, not yet
 /// renamed into place: several outputs of one command are all staged first
 /// and committed only when every one was written, so a failure leaves none
 /// of them replaced. Dropping it removes the temporary.
 #[derive(Debug)]
 pub struct Staged {
-    tmp: tempfile::NamedTempFile,
-    path: PathBuf,
+    file: AtomicFile,
 }
 
 impl Staged {
     /// Renames the temporary over the destination.
     pub fn commit(self) -> Result<(), RenderError> {
-        let path = self.path;
-        self.tmp
-            .persist(&path)
-            .map_err(|e| RenderError::io(&path, e.error))?;
-        Ok(())
+        let path = self.file.path().to_path_buf();
+        self.file.commit().map_err(|e| RenderError::io(&path, e))
     }
 }
 
 /// Writes a temporary file in `path`'s directory with `write` and syncs it;
 /// [`Staged::commit`] renames it to `path`. On error nothing is left behind.
+/// The temporary and its permissions are [`AtomicFile`]'s: a replaced file
+/// keeps its permissions, a new one gets 0644 on Unix.
 pub fn stage(
     path: &Path,
     write: impl FnOnce(&mut BufWriter<&File>) -> Result<(), String>,
 ) -> Result<Staged, RenderError> {
-    let dir = parent_dir(path);
-    let mut builder = tempfile::Builder::new();
-    builder.prefix(".scanlux-").suffix(".partial");
-    // Temporaries are created private (0600); the result should have the
-    // permissions of the file it replaces, or the usual 0644 for a new one.
-    let permissions = match std::fs::metadata(path) {
-        Ok(m) => Some(m.permissions()),
-        Err(_) => default_permissions(),
-    };
-    if let Some(p) = permissions {
-        builder.permissions(p);
-    }
-    let tmp = builder
-        .tempfile_in(dir)
-        .map_err(|e| RenderError::io(path, e))?;
+    let file = AtomicFile::create(path).map_err(|e| RenderError::io(path, e))?;
     {
-        let mut w = BufWriter::new(tmp.as_file());
+        let mut w = BufWriter::new(file.file());
         write(&mut w).map_err(|m| RenderError::image(path, m))?;
         w.flush().map_err(|e| RenderError::io(path, e))?;
     }
-    tmp.as_file()
-        .sync_all()
-        .map_err(|e| RenderError::io(path, e))?;
-    Ok(Staged {
-        tmp,
-        path: path.to_path_buf(),
-    })
+    file.sync().map_err(|e| RenderError::io(path, e))?;
+    Ok(Staged { file })
 }
 
 /// Writes `path` through a temporary file in the same directory and renames
@@ -113,17 +87,6 @@ pub fn write_atomic(
     write: impl FnOnce(&mut BufWriter<&File>) -> Result<(), String>,
 ) -> Result<(), RenderError> {
     stage(path, write)?.commit()
-}
-
-#[cfg(unix)]
-fn default_permissions() -> Option<std::fs::Permissions> {
-    use std::os::unix::fs::PermissionsExt;
-    Some(std::fs::Permissions::from_mode(0o644))
-}
-
-#[cfg(not(unix))]
-fn default_permissions() -> Option<std::fs::Permissions> {
-    None
 }
 
 /// Writes 8-bit RGB bytes (row 0 at the top) as a PNG.

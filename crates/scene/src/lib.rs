@@ -75,6 +75,13 @@
 //! compared with the header: EULUMDAT lamp flux × LOR must agree within
 //! 3 %; an IES table may not exceed its lamp lumens.
 //!
+//! # Writing files
+//! [`write_atomic`] and [`AtomicFile`] write outputs all or nothing (a
+//! temporary beside the destination, renamed into place once complete; a
+//! replaced file keeps its permissions, a new one gets 0644 on Unix), for
+//! every crate that writes files (render's images and tiles, plot's charts);
+//! [`parent_dir`] is the folder a path lies in (`.` for a bare name).
+//!
 //! # Camera
 //! [`Camera`]: eye, look-at, up, vertical fov, image size, clip range.
 //! `clip_from_world()` is the OpenGL-style view-projection for the
@@ -92,6 +99,7 @@
 // the out-of-range values, which `x <= 0.0` would let through.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+mod atomic;
 mod camera;
 mod dedup;
 mod error;
@@ -117,6 +125,7 @@ mod scene;
 mod tessellate;
 pub mod texture;
 
+pub use atomic::{AtomicFile, parent_dir, write_atomic};
 pub use camera::{
     Camera, DEFAULT_FOV_Y_DEG, DEFAULT_HEIGHT, DEFAULT_WIDTH, MAX_IMAGE_SIDE, MIN_UP_SINE,
     NEAR_FAR_RATIO, Ray,
