@@ -55,8 +55,8 @@ mod stats;
 pub mod tolerance;
 mod volume;
 
-pub use illuminance::{CONE_MARGIN_RAD, LightPlan, lit_cone, source_geometry};
+pub use illuminance::{CONE_MARGIN_RAD, LightPlan, lit_cone};
 pub use occluders::{Acceleration, Occluders};
 pub use plan::{RegionShadow, SourcePlan};
-pub use source::{LitCone, SourceGeometry, VisiblePart};
+pub use source::{LitCone, SourceGeometry, VisiblePart, source_geometry};
 pub use stats::PlanStats;

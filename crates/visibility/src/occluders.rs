@@ -1,10 +1,13 @@
-//! The occluder set: convex primitives, their BVH, and the public queries.
+//! The occluder set: convex primitives, their BVH, and every query on it
+//! (the whole inherent impl of [`Occluders`]): visibility of points,
+//! directions, segments and polygons, and the illuminance through it.
 
 use scanlux_geom::{Bounds3, DVec3};
+use scanlux_photometry::Light;
 
 use crate::bvh::Bvh;
 use crate::primitive::{Primitive, Primitives, convex_pieces};
-use crate::source::{SourceGeometry, VisiblePart};
+use crate::source::{SourceGeometry, VisiblePart, source_geometry};
 use crate::tolerance::{COINCIDENCE_REL, scale_of};
 use crate::volume::ConvexVolume;
 use crate::{area, linear, segment};
@@ -293,6 +296,19 @@ impl Occluders {
         ignore: Option<u32>,
     ) -> VisiblePart {
         self.visible_part_from(p, n, source, ignore, None).0
+    }
+
+    /// Illuminance (lux) at `p` (unit normal `n`) from `light`, with exact
+    /// shadows of every face except `ignore` (the receiver's own).
+    pub fn visible_illuminance(
+        &self,
+        p: DVec3,
+        n: DVec3,
+        light: &Light,
+        ignore: Option<u32>,
+    ) -> f64 {
+        self.visible_part(p, n, &source_geometry(light), ignore)
+            .illuminance(light, p, n)
     }
 
     /// As [`Occluders::visible_part`], testing only the primitives in

@@ -1,6 +1,17 @@
-//! What a source is, geometrically, and what part of it a receiver sees.
+//! What a source is, geometrically, what part of it a receiver sees, and
+//! the illuminance through that part: exact visibility times the exact
+//! kernels (`VisiblePart::illuminance`).
+//!
+//! - Point source: `E` of the kernel when the open segment P→S is free.
+//! - Linear source: Σ over visible intervals of
+//!   `LinearSource::illuminance_interval(p, n, t0, t1)`.
+//! - Area source: Σ over visible pieces of `polygon_illuminance_signed`
+//!   (pieces keep the source's winding, counter-clockwise seen from P on the
+//!   lit side, so each term is positive).
+//! - Directional: `E⊥·cos α` when the ray toward the light is free.
 
 use scanlux_geom::DVec3;
+use scanlux_photometry::{Light, polygon_illuminance_signed};
 
 /// The shape of a light source as far as shadows are concerned (metres).
 #[derive(Clone, Debug, PartialEq)]
@@ -19,6 +30,16 @@ pub enum SourceGeometry {
     /// A light at infinity in this direction (from the receiver toward the
     /// light; any length).
     Directional(DVec3),
+}
+
+/// The shadow geometry of a light.
+pub fn source_geometry(light: &Light) -> SourceGeometry {
+    match light {
+        Light::Point(s) => SourceGeometry::Point(s.position()),
+        Light::Linear(s) => SourceGeometry::Linear { a: s.a(), b: s.b() },
+        Light::Area(s) => SourceGeometry::Area(s.vertices().to_vec()),
+        Light::Directional(s) => SourceGeometry::Directional(-s.direction()),
+    }
 }
 
 /// The part of a source a receiver sees.
@@ -40,6 +61,29 @@ impl VisiblePart {
             Self::Whole(seen) => !seen,
             Self::Intervals(v) => v.is_empty(),
             Self::Pieces(v) => v.is_empty(),
+        }
+    }
+
+    /// Illuminance (lux) from `light` through this part of it (computed
+    /// from [`source_geometry`]`(light)`) at `p` with unit normal `n`.
+    pub(crate) fn illuminance(&self, light: &Light, p: DVec3, n: DVec3) -> f64 {
+        match (light, self) {
+            (_, VisiblePart::Whole(false)) => 0.0,
+            (Light::Point(_) | Light::Directional(_), VisiblePart::Whole(true)) => {
+                light.illuminance(p, n)
+            }
+            (Light::Linear(s), VisiblePart::Intervals(iv)) => iv
+                .iter()
+                .map(|&(t0, t1)| s.illuminance_interval(p, n, t0, t1))
+                .sum(),
+            (Light::Area(s), VisiblePart::Pieces(pieces)) => pieces
+                .iter()
+                .map(|piece| polygon_illuminance_signed(piece, p, n, s.luminance()))
+                .sum::<f64>()
+                .max(0.0),
+            // A part of another shape than the light cannot arise (the part is
+            // computed from the light's own geometry); nothing is lit.
+            _ => 0.0,
         }
     }
 }
