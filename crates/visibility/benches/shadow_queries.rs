@@ -9,7 +9,7 @@
 //! really cross the light triangle or pyramid. Run with
 //! `cargo bench -p scanlux-visibility --bench shadow_queries`.
 
-#[path = "../tests/common/mod.rs"]
+#[path = "../tests/it/common/mod.rs"]
 mod common;
 
 use std::hint::black_box;

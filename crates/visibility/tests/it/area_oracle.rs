@@ -1,8 +1,6 @@
 //! Area-source visible region against 2-D adaptive sampling with ray casts.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use scanlux_geom::DVec3;
 use scanlux_visibility::{Acceleration, Occluders};
 

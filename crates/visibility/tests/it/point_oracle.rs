@@ -1,9 +1,7 @@
 //! Point visibility against brute-force ray casting, and robustness far
 //! from the origin.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use scanlux_geom::{DVec3, polygon};
 use scanlux_visibility::{Acceleration, Occluders};
 

@@ -1,9 +1,7 @@
 //! Visible illuminance against independent quadrature over brute-force
 //! visibility, and plans against the unplanned path for every light kind.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use scanlux_geom::DVec3;
 use scanlux_photometry::{
     AreaSource, CosinePower, DirectionalSource, Distribution, Isotropic, Light, LinearSource,

@@ -1,9 +1,7 @@
 //! Culling never changes the answer: plans against the unplanned path,
 //! BVH against brute force, in rooms with clutter.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use scanlux_geom::{DVec3, polygon};
 use scanlux_visibility::{
     Acceleration, LitCone, Occluders, RegionShadow, SourceGeometry, SourcePlan, VisiblePart,

@@ -1,8 +1,6 @@
 //! Linear-source visibility against 10⁵ ray samples with bisection.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use scanlux_geom::DVec3;
 use scanlux_visibility::{Acceleration, Occluders};
 
