@@ -1,11 +1,12 @@
 //! `scanlux curve`: polar luminous-intensity plots of scene lights and
 //! photometric files.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use clap::Args;
+use scanlux_scene::photometric::{PhotometricFile, PhotometricFormat};
 
 #[derive(Args)]
 pub(crate) struct CurveArgs {
@@ -37,7 +38,8 @@ pub(crate) fn run(args: CurveArgs) -> Result<ExitCode> {
             .extension()
             .is_some_and(|e| e.eq_ignore_ascii_case("toml"));
         if !is_scene {
-            curves.push(scanlux_plot::curve_from_photometric_file(source)?);
+            let file = load_photometric(source)?;
+            curves.push(scanlux_plot::curve_from_photometric(source, &file)?);
             continue;
         }
         let scene = scanlux_scene::Scene::load(source)?.value;
@@ -74,4 +76,17 @@ pub(crate) fn run(args: CurveArgs) -> Result<ExitCode> {
     scanlux_plot::write_polar_png(&args.output, &curves, &opts)
         .with_context(|| format!("writing {}", args.output.display()))?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// Reads an IES (`.ies`) or EULUMDAT (`.ldt`) file named on the command
+/// line; the format is the extension's.
+fn load_photometric(path: &Path) -> Result<PhotometricFile> {
+    let format = PhotometricFormat::from_path(path).with_context(|| {
+        format!(
+            "{}: not a photometric file; give an IES (.ies) or EULUMDAT (.ldt) file",
+            path.display()
+        )
+    })?;
+    let bytes = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
+    Ok(scanlux_scene::parse_photometric(format, path, &bytes)?)
 }

@@ -4,9 +4,18 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use scanlux_photometry::{Distribution, Nishita, Tabulated};
 use scanlux_plot::{
-    Curve, ErrorPlotOptions, ErrorPoint, PolarOptions, curve_from_photometric_file, polar_png,
+    Curve, ErrorPlotOptions, ErrorPoint, PolarOptions, curve_from_photometric, polar_png,
     render_error_time, render_polar,
 };
+use scanlux_scene::parse_photometric;
+use scanlux_scene::photometric::PhotometricFormat;
+
+/// An IES or LDT file as a curve, loaded the way `scanlux curve` loads it.
+fn file_curve(path: &std::path::Path) -> Result<Curve, Box<dyn std::error::Error>> {
+    let format = PhotometricFormat::from_path(path).ok_or("not .ies or .ldt")?;
+    let file = parse_photometric(format, path, &std::fs::read(path)?)?;
+    Ok(curve_from_photometric(path, &file)?)
+}
 
 fn curves() -> Vec<Curve> {
     let asset = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -22,7 +31,7 @@ fn curves() -> Vec<Curve> {
                 Tabulated::uniform(5.0, vec![1000.0, 500.0, 100.0, 0.0]).unwrap(),
             ),
         ),
-        curve_from_photometric_file(&asset).unwrap(),
+        file_curve(&asset).unwrap(),
     ]
 }
 

@@ -3,9 +3,18 @@
 
 use scanlux_photometry::{CGammaTable, Distribution, Nishita, Spot, Tabulated};
 use scanlux_plot::{
-    Curve, ErrorPlotOptions, ErrorPoint, PolarOptions, curve_from_photometric_file,
+    Curve, ErrorPlotOptions, ErrorPoint, PolarOptions, curve_from_photometric,
     write_error_time_png, write_polar_png,
 };
+use scanlux_scene::parse_photometric;
+use scanlux_scene::photometric::PhotometricFormat;
+
+/// An IES or LDT file as a curve, loaded the way `scanlux curve` loads it.
+fn file_curve(path: &std::path::Path) -> Result<Curve, Box<dyn std::error::Error>> {
+    let format = PhotometricFormat::from_path(path).ok_or("not .ies or .ldt")?;
+    let file = parse_photometric(format, path, &std::fs::read(path)?)?;
+    Ok(curve_from_photometric(path, &file)?)
+}
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("doc");
@@ -53,7 +62,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let assets = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/photometry");
     let files = ["downlight.ies", "wallwasher.ies", "batwing.ldt"]
         .iter()
-        .map(|f| curve_from_photometric_file(&assets.join(f)))
+        .map(|f| file_curve(&assets.join(f)))
         .collect::<Result<Vec<_>, _>>()?;
     let polar_files = PolarOptions {
         title: "assets/photometry (cd)".to_owned(),

@@ -90,25 +90,11 @@ pub enum PlotError {
         /// How many lights the scene has.
         count: usize,
     },
-    /// A file that is neither `.ies` nor `.ldt`.
-    #[error("{}: not a photometric file; give an IES (.ies) or EULUMDAT (.ldt) file", path.display())]
-    UnknownExtension {
-        /// The file.
-        path: PathBuf,
-    },
-    /// A photometric file could not be read.
-    #[error("cannot read {}: {source}", path.display())]
-    Read {
-        /// The file.
-        path: PathBuf,
-        /// The underlying error.
-        source: std::io::Error,
-    },
-    /// A photometric file did not parse or gave an invalid table (the
-    /// scene crate's message names the file and line).
+    /// A photometric file's table is not a valid distribution (the message
+    /// names the file).
     #[error("{message}")]
     Photometric {
-        /// The scene or photometry crate's message.
+        /// The file and the photometry crate's message.
         message: String,
     },
     /// The plotting library failed to draw (including font problems).

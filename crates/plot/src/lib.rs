@@ -56,4 +56,4 @@ pub use polar::{
     CConvention, Curve, MAX_SIDE, MIN_SIZE, PolarLayout, PolarOptions, SAME_PLANE_TOLERANCE,
     THETA_STEP_DEG, Trace, polar_png, render_polar, ring_scale, traces, write_polar_png,
 };
-pub use source::{curve_from_photometric_file, curve_from_scene, curve_from_scene_light};
+pub use source::{curve_from_photometric, curve_from_scene, curve_from_scene_light};

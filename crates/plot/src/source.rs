@@ -1,10 +1,12 @@
 //! Curves from what `scanlux curve` is given: a light of a loaded scene, or
-//! an IES / EULUMDAT file read on its own.
+//! an IES / EULUMDAT file loaded on its own by `scanlux_scene` (this crate
+//! reads no input files).
 
 use std::path::Path;
 
 use scanlux_photometry::Light;
-use scanlux_scene::{Scene, SceneLight, ies, ldt, to_distribution};
+use scanlux_scene::photometric::PhotometricFile;
+use scanlux_scene::{Scene, SceneLight, to_distribution};
 
 use crate::error::PlotError;
 use crate::polar::Curve;
@@ -40,31 +42,12 @@ pub fn curve_from_scene(scene: &Scene, index: usize) -> Result<Curve, PlotError>
     curve_from_scene_light(light)
 }
 
-/// The curve of an IES (`.ies`) or EULUMDAT (`.ldt`) file, read and parsed
-/// by `scanlux_scene`, candela as in the file (multipliers applied, no
-/// tilt), labelled with the file name, planes named as in the file.
-pub fn curve_from_photometric_file(path: &Path) -> Result<Curve, PlotError> {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    let parse = match ext.as_deref() {
-        Some("ies") => ies::parse_ies,
-        Some("ldt") => ldt::parse_ldt,
-        _ => {
-            return Err(PlotError::UnknownExtension {
-                path: path.to_path_buf(),
-            });
-        }
-    };
-    let bytes = std::fs::read(path).map_err(|source| PlotError::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let file = parse(path, &bytes).map_err(|e| PlotError::Photometric {
-        message: e.to_string(),
-    })?;
-    let distribution = to_distribution(&file, 1.0).map_err(|e| PlotError::Photometric {
+/// The curve of a photometric file loaded from `path` (e.g. with
+/// `scanlux_scene::parse_photometric`), candela as in the file
+/// (multipliers applied, no tilt), labelled with the file name, planes
+/// named as in the file.
+pub fn curve_from_photometric(path: &Path, file: &PhotometricFile) -> Result<Curve, PlotError> {
+    let distribution = to_distribution(file, 1.0).map_err(|e| PlotError::Photometric {
         message: format!("{}: {e}", path.display()),
     })?;
     let label = path

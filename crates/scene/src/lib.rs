@@ -64,7 +64,9 @@
 //! (cos θi − cos θo), 0, 1)²; directional: lux along −Z).
 //!
 //! # Photometric files
-//! [`ies::parse_ies`] and [`ldt::parse_ldt`] parse into a
+//! [`ies::parse_ies`] and [`ldt::parse_ldt`] (or [`parse_photometric`] with a
+//! [`photometric::PhotometricFormat`], which `PhotometricFormat::from_path`
+//! reads off a file name) parse into a
 //! [`photometric::PhotometricFile`]: absolute candela on the file's own
 //! C–γ grid with the symmetry unfolded. A rotationally symmetric type C file
 //! becomes a `Tabulated` distribution on its γ grid (no resampling); any
@@ -134,7 +136,7 @@ pub use error::{LoadWarning, Loaded, SceneError, WarningKind};
 pub use gltf_file::{HANDLED_EXTENSIONS, HIGH_REFLECTANCE, refusal};
 pub use gltf_texture::MAX_IMAGE_BYTES;
 pub use light::{DEFAULT_AXIS, LightOrigin, PhotometricSummary, SceneLight};
-pub use light_photometric::{FLUX_MISMATCH_TOLERANCE, to_distribution};
+pub use light_photometric::{FLUX_MISMATCH_TOLERANCE, parse_photometric, to_distribution};
 pub use limits::{
     LONG_CURVE_VALUES, MAX_COORDINATE_M, MAX_FACE_CORNERS, MAX_FACE_VERTICES, MAX_FACES,
     MAX_GEOMETRY_FILE_BYTES, MAX_LIGHTS, MAX_MTL_FILE_BYTES, MAX_PHOTOMETRY_FILE_BYTES, MAX_PIXELS,

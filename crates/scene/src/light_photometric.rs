@@ -41,7 +41,7 @@ pub(crate) fn read_photometric(
 
 /// Parses the bytes of a photometric file of the given format
 /// ([`parse_ies`] or [`parse_ldt`]); errors name the file and line.
-pub(crate) fn parse_photometric(
+pub fn parse_photometric(
     format: PhotometricFormat,
     path: &Path,
     bytes: &[u8],

@@ -15,6 +15,8 @@
 //!   luminaire's lateral axis: C = V (vertical angle) and γ = 90° − H; see
 //!   [`PhotometricType::B`].
 
+use std::path::Path;
+
 use serde::Serialize;
 
 /// The file format a grid came from.
@@ -24,6 +26,18 @@ pub enum PhotometricFormat {
     Ies,
     /// EULUMDAT.
     Eulumdat,
+}
+
+impl PhotometricFormat {
+    /// The format a file name says: `.ies` or `.ldt` (any case), else None.
+    pub fn from_path(path: &Path) -> Option<Self> {
+        let ext = path.extension()?.to_str()?.to_ascii_lowercase();
+        match ext.as_str() {
+            "ies" => Some(Self::Ies),
+            "ldt" => Some(Self::Eulumdat),
+            _ => None,
+        }
+    }
 }
 
 /// How the grid's polar axis relates to the luminaire.
@@ -161,6 +175,20 @@ mod tests {
         assert_eq!(c, vec![0.0, 45.0, 90.0, 135.0, 180.0, 225.0, 270.0, 315.0]);
         let v: Vec<f64> = rows.iter().map(|r| r[0]).collect();
         assert_eq!(v, vec![1.0, 2.0, 3.0, 2.0, 1.0, 2.0, 3.0, 2.0]);
+    }
+
+    #[test]
+    fn the_format_is_the_extension_in_any_case() {
+        assert_eq!(
+            PhotometricFormat::from_path(Path::new("a/lamp.IES")),
+            Some(PhotometricFormat::Ies)
+        );
+        assert_eq!(
+            PhotometricFormat::from_path(Path::new("lamp.ldt")),
+            Some(PhotometricFormat::Eulumdat)
+        );
+        assert_eq!(PhotometricFormat::from_path(Path::new("lamp.txt")), None);
+        assert_eq!(PhotometricFormat::from_path(Path::new("ies")), None);
     }
 
     #[test]

@@ -3,10 +3,11 @@
 use std::path::{Path, PathBuf};
 
 use scanlux_plot::{
-    CConvention, PlotError, curve_from_photometric_file, curve_from_scene, curve_from_scene_light,
-    traces,
+    CConvention, Curve, PlotError, curve_from_photometric, curve_from_scene,
+    curve_from_scene_light, traces,
 };
-use scanlux_scene::Scene;
+use scanlux_scene::photometric::PhotometricFormat;
+use scanlux_scene::{Scene, parse_photometric};
 
 /// Relative agreement between the plotted samples and the file's own
 /// numbers: both are the same decimal values, only the bilinear table
@@ -17,6 +18,14 @@ fn asset(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../assets/photometry")
         .join(name)
+}
+
+/// An IES or LDT file loaded the way `scanlux curve` loads it (format from
+/// the extension, parsed by `scanlux_scene`), then plotted.
+fn file_curve(path: &Path) -> Curve {
+    let format = PhotometricFormat::from_path(path).unwrap();
+    let file = parse_photometric(format, path, &std::fs::read(path).unwrap()).unwrap();
+    curve_from_photometric(path, &file).unwrap()
 }
 
 /// The wall-washer IES's candela rows, read here straight from its
@@ -48,7 +57,7 @@ fn ies_rows(path: &Path) -> (Vec<f64>, Vec<f64>, Vec<Vec<f64>>) {
 #[test]
 fn ies_file_planes_are_named_as_in_the_file() {
     let path = asset("wallwasher.ies");
-    let curve = curve_from_photometric_file(&path).unwrap();
+    let curve = file_curve(&path);
     assert_eq!(curve.label, "wallwasher.ies");
     assert_eq!(curve.convention, CConvention::Luminaire);
     let (v, h, rows) = ies_rows(&path);
@@ -72,24 +81,20 @@ fn ies_file_planes_are_named_as_in_the_file() {
 
 #[test]
 fn ldt_files_load_and_other_files_are_refused() {
-    let curve = curve_from_photometric_file(&asset("downlight.ldt")).unwrap();
+    let curve = file_curve(&asset("downlight.ldt"));
     assert_eq!(curve.label, "downlight.ldt");
     assert!(curve.distribution.peak() > 0.0);
-    assert!(matches!(
-        curve_from_photometric_file(Path::new("lamp.txt")),
-        Err(PlotError::UnknownExtension { .. })
-    ));
-    assert!(matches!(
-        curve_from_photometric_file(Path::new("/no/such/lamp.ies")),
-        Err(PlotError::Read { .. })
-    ));
+    // Which files are photometric, and refusing a broken one with its name,
+    // is the scene crate's part (the CLI reads the file; plot gets it parsed).
+    assert_eq!(PhotometricFormat::from_path(Path::new("lamp.txt")), None);
     let bad = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scene/tests/bad/short.ldt");
-    match curve_from_photometric_file(&bad) {
-        Err(PlotError::Photometric { message }) => {
-            assert!(message.contains("short.ldt"), "{message}")
-        }
-        other => panic!("expected a Photometric error, got {other:?}"),
-    }
+    let e = parse_photometric(
+        PhotometricFormat::Eulumdat,
+        &bad,
+        &std::fs::read(&bad).unwrap(),
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("short.ldt"), "{e}");
 }
 
 #[test]
@@ -151,7 +156,7 @@ distribution = {{ ies = "{}" }}
     let washer = curve_from_scene_light(&scene.lights[2]).unwrap();
     assert_eq!(washer.convention, CConvention::Luminaire);
     // Same numbers as the file read on its own (multiplier 1, no tilt).
-    let file = curve_from_photometric_file(&ies).unwrap();
+    let file = file_curve(&ies);
     for c in [0.0, 90.0, 180.0, 270.0] {
         for theta in [0.1, 0.5, 1.2] {
             assert_eq!(washer.intensity_at(c, theta), file.intensity_at(c, theta));
