@@ -114,6 +114,7 @@ pub mod ies;
 pub mod ldt;
 mod light;
 mod light_gltf;
+mod light_kinds;
 mod light_photometric;
 mod light_toml;
 mod limits;
