@@ -15,7 +15,7 @@ use scanlux_photometry::{
 };
 
 use crate::error::{LoadWarning, SceneError};
-use crate::file::{DistributionEntry, LightEntry, Source, Vec3};
+use crate::file::{DistributionEntry, DistributionTable, LightEntry, Source, Vec3};
 use crate::light::{DEFAULT_AXIS, LightOrigin, PhotometricSummary, SceneLight};
 use crate::light_kinds::{LightKind, checked_kind};
 use crate::light_photometric::{photometric_point, read_photometric};
@@ -207,6 +207,9 @@ fn directional_light(ctx: &Ctx<'_, '_>, e: &LightEntry) -> Result<Light, SceneEr
         .into())
 }
 
+/// The hint for a distribution table with no form or several.
+const ONE_FORM_HINT: &str = "give exactly one of cosine_power, step_deg (+ relative), angles_deg (+ relative), ies, ldt, spot";
+
 /// The point light of a `[[light]]` table, or a photometry error to place at
 /// the table.
 fn build_point(
@@ -261,53 +264,18 @@ fn build_point(
         t.ldt.is_some(),
         t.spot.is_some(),
     ];
-    let one_form_hint = "give exactly one of cosine_power, step_deg (+ relative), angles_deg (+ relative), ies, ldt, spot";
     if forms.iter().filter(|f| **f).count() != 1
         || (t.relative.is_some() != (t.step_deg.is_some() || t.angles_deg.is_some()))
     {
         return Err(src.invalid(
             s,
             "the distribution table mixes or lacks forms",
-            one_form_hint,
+            ONE_FORM_HINT,
         ));
     }
-    if let Some(file) = t.ies.as_ref().or(t.ldt.as_ref()) {
-        let multiplier = match &e.intensity {
-            None => 1.0,
-            Some(i) => *i.get_ref(),
-        };
-        if !(multiplier.is_finite() && multiplier >= 0.0) {
-            let span = e.intensity.as_ref().map_or(s.clone(), |i| i.span());
-            return Err(src.invalid(
-                span,
-                format!("intensity multiplier {multiplier} must be a finite number ≥ 0"),
-                "for photometric files `intensity` scales the file's candela; omit it for 1.0",
-            ));
-        }
-        let format = if t.ies.is_some() {
-            PhotometricFormat::Ies
-        } else {
-            PhotometricFormat::Eulumdat
-        };
-        let path = src.resolve(file);
-        let parsed = read_photometric(&path, format)?;
-        let up = match &e.up {
-            Some(u) => Some(finite(src, u, "up")?),
-            None => None,
-        };
-        let built = photometric_point(&path, &parsed, position, axis, up, multiplier, warnings);
-        *label = Some(format!(
-            "{} ({})",
-            match format {
-                PhotometricFormat::Ies => "ies",
-                PhotometricFormat::Eulumdat => "ldt",
-            },
-            if parsed.is_symmetric() {
-                format!("symmetric, {} angles", parsed.gamma_deg.len())
-            } else {
-                format!("C–γ {}×{}", parsed.c_deg.len(), parsed.gamma_deg.len())
-            }
-        ));
+    if t.ies.is_some() || t.ldt.is_some() {
+        let (built, file_label) = file_point(src, e, t, s, position, axis, warnings)?;
+        *label = Some(file_label);
         return Ok(built.map(|(p, summary)| {
             *photometric = Some(summary);
             p
@@ -331,7 +299,7 @@ fn build_point(
         let sp = t
             .spot
             .as_ref()
-            .ok_or_else(|| src.invalid(s.clone(), "no distribution form", one_form_hint))?;
+            .ok_or_else(|| src.invalid(s.clone(), "no distribution form", ONE_FORM_HINT))?;
         *label = Some(format!("spot {}°/{}°", sp.inner_deg, sp.outer_deg));
         Spot::new(
             intensity,
@@ -342,6 +310,61 @@ fn build_point(
     };
     Ok(dist.and_then(|d| PointSource::new(position, axis, None, d)))
 }
+
+/// A point light from a photometric file (`{ ies = … }` or `{ ldt = … }`,
+/// the table `t` written at `s`): `intensity` is a multiplier, `up` the C0
+/// direction. Also returns the light's distribution label.
+fn file_point(
+    src: &Source<'_>,
+    e: &LightEntry,
+    t: &DistributionTable,
+    s: Range<usize>,
+    position: DVec3,
+    axis: DVec3,
+    warnings: &mut Vec<LoadWarning>,
+) -> Result<(PhotometricPoint, String), SceneError> {
+    let (file, format) = match (&t.ies, &t.ldt) {
+        (Some(f), _) => (f, PhotometricFormat::Ies),
+        (None, Some(f)) => (f, PhotometricFormat::Eulumdat),
+        (None, None) => return Err(src.invalid(s, "no distribution form", ONE_FORM_HINT)),
+    };
+    let multiplier = match &e.intensity {
+        None => 1.0,
+        Some(i) => *i.get_ref(),
+    };
+    if !(multiplier.is_finite() && multiplier >= 0.0) {
+        let span = e.intensity.as_ref().map_or(s, |i| i.span());
+        return Err(src.invalid(
+            span,
+            format!("intensity multiplier {multiplier} must be a finite number ≥ 0"),
+            "for photometric files `intensity` scales the file's candela; omit it for 1.0",
+        ));
+    }
+    let path = src.resolve(file);
+    let parsed = read_photometric(&path, format)?;
+    let up = match &e.up {
+        Some(u) => Some(finite(src, u, "up")?),
+        None => None,
+    };
+    let built = photometric_point(&path, &parsed, position, axis, up, multiplier, warnings);
+    let label = format!(
+        "{} ({})",
+        match format {
+            PhotometricFormat::Ies => "ies",
+            PhotometricFormat::Eulumdat => "ldt",
+        },
+        if parsed.is_symmetric() {
+            format!("symmetric, {} angles", parsed.gamma_deg.len())
+        } else {
+            format!("C–γ {}×{}", parsed.c_deg.len(), parsed.gamma_deg.len())
+        }
+    );
+    Ok((built, label))
+}
+
+/// A photometric-file point source with its summary, or a photometry error
+/// to place at the table.
+type PhotometricPoint = Result<(PointSource, PhotometricSummary), PhotometryError>;
 
 fn required_intensity(src: &Source<'_>, e: &LightEntry) -> Result<f64, SceneError> {
     e.intensity.as_ref().map(|i| *i.get_ref()).ok_or_else(|| {
