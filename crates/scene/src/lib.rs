@@ -64,7 +64,9 @@
 //! (cos θi − cos θo), 0, 1)²; directional: lux along −Z).
 //!
 //! # Photometric files
-//! [`ies::parse_ies`] and [`ldt::parse_ldt`] parse into a
+//! [`ies::parse_ies`] and [`ldt::parse_ldt`] (or [`parse_photometric`] with a
+//! [`photometric::PhotometricFormat`], which `PhotometricFormat::from_path`
+//! reads off a file name) parse into a
 //! [`photometric::PhotometricFile`]: absolute candela on the file's own
 //! C–γ grid with the symmetry unfolded. A rotationally symmetric type C file
 //! becomes a `Tabulated` distribution on its γ grid (no resampling); any
@@ -74,6 +76,13 @@
 //! angle C becomes 360° − C ([`to_distribution`]). The table's flux is
 //! compared with the header: EULUMDAT lamp flux × LOR must agree within
 //! 3 %; an IES table may not exceed its lamp lumens.
+//!
+//! # Writing files
+//! [`write_atomic`] and [`AtomicFile`] write outputs all or nothing (a
+//! temporary beside the destination, renamed into place once complete; a
+//! replaced file keeps its permissions, a new one gets 0644 on Unix), for
+//! every crate that writes files (render's images and tiles, plot's charts);
+//! [`parent_dir`] is the folder a path lies in (`.` for a bare name).
 //!
 //! # Camera
 //! [`Camera`]: eye, look-at, up, vertical fov, image size, clip range.
@@ -92,6 +101,7 @@
 // the out-of-range values, which `x <= 0.0` would let through.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+mod atomic;
 mod camera;
 mod dedup;
 mod error;
@@ -103,6 +113,10 @@ mod gltf_texture;
 pub mod ies;
 pub mod ldt;
 mod light;
+mod light_gltf;
+mod light_kinds;
+mod light_photometric;
+mod light_toml;
 mod limits;
 mod mesh;
 mod num;
@@ -114,6 +128,7 @@ mod scene;
 mod tessellate;
 pub mod texture;
 
+pub use atomic::{AtomicFile, parent_dir, write_atomic};
 pub use camera::{
     Camera, DEFAULT_FOV_Y_DEG, DEFAULT_HEIGHT, DEFAULT_WIDTH, MAX_IMAGE_SIDE, MIN_UP_SINE,
     NEAR_FAR_RATIO, Ray,
@@ -121,10 +136,8 @@ pub use camera::{
 pub use error::{LoadWarning, Loaded, SceneError, WarningKind};
 pub use gltf_file::{HANDLED_EXTENSIONS, HIGH_REFLECTANCE, refusal};
 pub use gltf_texture::MAX_IMAGE_BYTES;
-pub use light::{
-    DEFAULT_AXIS, FLUX_MISMATCH_TOLERANCE, LightOrigin, PhotometricSummary, SceneLight,
-    to_distribution,
-};
+pub use light::{DEFAULT_AXIS, LightOrigin, PhotometricSummary, SceneLight};
+pub use light_photometric::{FLUX_MISMATCH_TOLERANCE, parse_photometric, to_distribution};
 pub use limits::{
     LONG_CURVE_VALUES, MAX_COORDINATE_M, MAX_FACE_CORNERS, MAX_FACE_VERTICES, MAX_FACES,
     MAX_GEOMETRY_FILE_BYTES, MAX_LIGHTS, MAX_MTL_FILE_BYTES, MAX_PHOTOMETRY_FILE_BYTES, MAX_PIXELS,
