@@ -7,10 +7,10 @@ use scanlux_photometry::Light;
 use scanlux_scene::{Loaded, Scene};
 
 use crate::camera::View;
+use crate::kink::Kink;
 use crate::settings::Exposure;
 use crate::settings::Shading;
 use crate::shading::{Emitter, LightField, RegionShadow, Surface};
-use crate::subdivide::Kink;
 
 /// A scene ready to render or probe.
 pub struct SceneInput {

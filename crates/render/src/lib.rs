@@ -30,6 +30,8 @@
 //! - [`report`]: Gouraud-against-exact error on pixels away from silhouettes.
 //! - [`scaling`]: faces split into 4^k coplanar pieces, for the polygon-count
 //!   sweep of `scanlux bench --scaling`.
+//! - [`kink`]: the surfaces where a light's illuminance has a slope jump,
+//!   indexed by angle for the subdivision's straddle test.
 //! - [`interreflection`]: the radiosity solve of the scene's surfaces
 //!   (`scanlux-radiosity`) as the pipeline's indirect light.
 //! - [`limits`]: image sizes, memory budgets and file-size caps, checked
@@ -58,6 +60,7 @@ pub mod falsecolor;
 pub mod frame;
 pub mod input;
 pub mod interreflection;
+pub mod kink;
 pub mod limits;
 pub mod output;
 pub mod pipeline;

@@ -13,7 +13,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use scanlux_geom::{DVec3, Plane};
 pub use scanlux_visibility::RegionShadow;
 
-use crate::subdivide::Kink;
+use crate::kink::Kink;
 
 /// Values carried per vertex in Gouraud mode and computed per pixel in exact
 /// mode: the colour-weighted illuminance (R, G, B) and the photometric

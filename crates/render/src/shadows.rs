@@ -10,8 +10,8 @@ use scanlux_geom::DVec3;
 use scanlux_visibility::{LightPlan, Occluders, PlanStats};
 
 use crate::input::SceneLights;
+use crate::kink::Kink;
 use crate::shading::{LightField, RegionShadow};
-use crate::subdivide::Kink;
 
 /// The scene's lights with exact occlusion by its surfaces.
 pub struct ShadowedLights<'a> {

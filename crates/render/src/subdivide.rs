@@ -42,8 +42,10 @@
 use std::collections::{HashMap, HashSet};
 
 use rayon::prelude::*;
-use scanlux_geom::{DVec3, Plane};
+use scanlux_geom::DVec3;
 use scanlux_visibility::RegionShadow;
+
+use crate::kink::{Kink, KinkIndex};
 
 /// The refinement test asks for this fraction of the tolerance at its sample
 /// points, because linear interpolation's error peaks between them (for a
@@ -70,74 +72,6 @@ pub const PARTIAL_STOP_PIXELS: f64 = 32.0;
 /// neighbour; a neighbour is at most `max_depth` levels finer, so this only
 /// guards against malformed input.
 const EDGE_WALK_SLACK: u32 = 4;
-
-/// Bisection steps that place a kink cone's crossing on an edge: 2⁻⁶⁰ of
-/// the edge, below the rounding of the edge's own coordinates.
-const CROSSING_BISECTIONS: u32 = 60;
-
-/// A surface across which some light's illuminance has a kink (its slope
-/// jumps), which the four sample points of a triangle can straddle unseen:
-/// refinement adds test points where it crosses a triangle.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Kink {
-    /// A plane: an area source's, where the source sets below a receiver's
-    /// horizon.
-    Plane(Plane),
-    /// The cone of directions θ = θk about `axis` from a point source at
-    /// `apex`: a spot's inner or outer edge, a key angle of a table (linear
-    /// in θ between keys).
-    Cone {
-        /// Source position, metres.
-        apex: DVec3,
-        /// Unit axis.
-        axis: DVec3,
-        /// cos θk.
-        cos: f64,
-        /// sin θk.
-        sin: f64,
-    },
-}
-
-impl Kink {
-    /// A signed distance-like value (metres), positive on one side: the
-    /// plane's signed distance, or |d|·sin(θk − θ) for the cone (positive
-    /// inside it), in the atan2-free form sin θk·(axis·d) − cos θk·|axis × d|.
-    pub fn side(&self, p: DVec3) -> f64 {
-        match *self {
-            Kink::Plane(pl) => pl.signed_distance(p),
-            Kink::Cone {
-                apex,
-                axis,
-                cos,
-                sin,
-            } => {
-                let d = p - apex;
-                sin * axis.dot(d) - cos * axis.cross(d).length()
-            }
-        }
-    }
-
-    /// Where on the edge a→b (whose ends have side values `da`, `db` of
-    /// opposite signs) the surface crosses, as a fraction of the edge:
-    /// linear for a plane, by bisection on [`Kink::side`] for a cone.
-    fn crossing(&self, a: DVec3, b: DVec3, da: f64, db: f64) -> f64 {
-        match self {
-            Kink::Plane(_) => da / (da - db),
-            Kink::Cone { .. } => {
-                let (mut lo, mut hi) = (0.0, 1.0);
-                for _ in 0..CROSSING_BISECTIONS {
-                    let m = 0.5 * (lo + hi);
-                    if (self.side(a + (b - a) * m) > 0.0) == (da > 0.0) {
-                        lo = m;
-                    } else {
-                        hi = m;
-                    }
-                }
-                0.5 * (lo + hi)
-            }
-        }
-    }
-}
 
 /// What the subdivision aims for.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -260,101 +194,6 @@ impl<const N: usize> FaceWork<N> {
         self.evaluations += 1;
         self.cache.insert(key(p), v);
         v
-    }
-}
-
-/// Slack (radians) around a triangle's angular range from a cone kink's
-/// source when looking up the key angles that can cross it.
-///
-/// Reason: a key angle θk separates two vertices only when
-/// |d|·sin(θk − θ) exceeds [`STRADDLE_REL`] × the longest edge on both
-/// sides, i.e. when θk lies strictly between the vertices' angles; atan2
-/// and the side values round at 1e-16, so 1e-9 rad keeps every such key
-/// (the lookup only narrows which kinks get the exact straddle test).
-const KINK_ANGLE_SLACK: f64 = 1e-9;
-
-/// The kinks arranged for the straddle test: runs of consecutive cones of
-/// one source (the same apex and axis) with increasing angles, so that a
-/// triangle visits only the key angles between its vertices' angles (a
-/// binary search) instead of every key of a long table (issue 16: a table
-/// of 18,001 keys made every triangle test 18,001 cones). The kinks visited
-/// are the ones the full scan would find straddling, in the same order.
-struct KinkIndex<'a> {
-    kinks: &'a [Kink],
-    runs: Vec<KinkRun>,
-}
-
-/// Kinks `start..start + angles.len()` of a [`KinkIndex`]; a plane, or a
-/// run of cones of one source with `angles` (θk, radians) increasing.
-struct KinkRun {
-    start: usize,
-    cone: Option<(DVec3, DVec3)>,
-    angles: Vec<f64>,
-}
-
-impl<'a> KinkIndex<'a> {
-    fn new(kinks: &'a [Kink]) -> Self {
-        let mut runs: Vec<KinkRun> = Vec::new();
-        for (k, kink) in kinks.iter().enumerate() {
-            match *kink {
-                Kink::Plane(_) => runs.push(KinkRun {
-                    start: k,
-                    cone: None,
-                    angles: vec![0.0],
-                }),
-                Kink::Cone {
-                    apex,
-                    axis,
-                    cos,
-                    sin,
-                } => {
-                    let theta = sin.atan2(cos);
-                    match runs.last_mut() {
-                        Some(run)
-                            if run.cone == Some((apex, axis))
-                                && run.angles.last().is_some_and(|&t| t < theta) =>
-                        {
-                            run.angles.push(theta)
-                        }
-                        _ => runs.push(KinkRun {
-                            start: k,
-                            cone: Some((apex, axis)),
-                            angles: vec![theta],
-                        }),
-                    }
-                }
-            }
-        }
-        Self { kinks, runs }
-    }
-
-    /// Indices of the kinks that can straddle triangle `t`, increasing.
-    fn candidates(&self, t: &[DVec3; 3], out: &mut Vec<usize>) {
-        out.clear();
-        for run in &self.runs {
-            let range = match run.cone {
-                None => 0..1,
-                Some((apex, axis)) => {
-                    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-                    for p in t {
-                        let d = *p - apex;
-                        let theta = axis.cross(d).length().atan2(axis.dot(d));
-                        lo = lo.min(theta);
-                        hi = hi.max(theta);
-                    }
-                    if lo > hi {
-                        // No angle (non-finite vertices): test the whole
-                        // run, as the full scan would.
-                        0..run.angles.len()
-                    } else {
-                        let a = run.angles.partition_point(|&x| x < lo - KINK_ANGLE_SLACK);
-                        let b = run.angles.partition_point(|&x| x <= hi + KINK_ANGLE_SLACK);
-                        a..b
-                    }
-                }
-            };
-            out.extend(range.map(|i| run.start + i));
-        }
     }
 }
 
@@ -665,6 +504,7 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
+    use scanlux_geom::Plane;
 
     fn params(tolerance: f64) -> SubdivParams {
         SubdivParams {
