@@ -15,11 +15,13 @@
 //! linked at a coarse level gets the whole floor's indirect average), which
 //! the final gather removes for points on surfaces but a free point would
 //! see directly. So [`Solution::point_gather`] first re-gathers every lit
-//! leaf: L_l = ρ(E_d + Ē_i)/π with Ē_i the final gather
-//! ([`Solution::indirect`]) averaged over the leaf's quadrature points
-//! (4–6, weights as the direct light's), in parallel; inner elements take
-//! the area average of their children. This costs one final gather per
-//! leaf sample, once per solution (measured in the crate README).
+//! leaf: L_l = ρ(E_d + E_i(c_l))/π with E_i(c_l) the final gather
+//! ([`Solution::indirect`]) at the leaf's centroid c_l (the weighted mean
+//! of its quadrature points), in parallel; inner elements take the area
+//! average of their children. This costs one final gather per lit leaf,
+//! once per solution. (Averaging the gather over the leaf's 4–6 quadrature
+//! points instead cost five times as much and was no closer to the
+//! Monte-Carlo oracle: +5 % against +2.7 % under the table.)
 //!
 //! # Error
 //! Using L̄_s instead of the leaves' own luminances changes the result by
@@ -81,13 +83,8 @@ impl<'o> Solution<'o> {
             .map(|&e| {
                 let el = &h.elems[e];
                 let side = &h.sides[el.side as usize];
-                let mut ei = [0.0; 3];
-                for &(x, w) in &el.samples {
-                    let g = self.indirect(side.info.face, x, side.info.normal);
-                    for c in 0..3 {
-                        ei[c] += w * g[c];
-                    }
-                }
+                let x = el.samples.iter().fold(DVec3::ZERO, |a, &(x, w)| a + x * w);
+                let ei = self.indirect(side.info.face, x, side.info.normal);
                 std::array::from_fn(|c| side.rho[c] * (el.direct[c] + ei[c]) / PI)
             })
             .collect();

@@ -191,18 +191,17 @@ fn scanlux_agrees_with_an_independent_path_tracer() {
     }
     // Free points (no surface: probes of `PointGather`, a work plane at
     // 0.8 m and a meter held in mid-air), by the same path tracer from a
-    // point on no polygon. (point, normal, known limit). The two points
-    // under the table are the known limit of the table's underside (crate
-    // README) seen from the other side: the one facing up sees the
-    // underside (+11 %), the one facing down the shadowed floor under it,
-    // whose leaves are coarse (+5 %, +29 % before the emitters were
-    // re-gathered).
+    // point on no polygon. (point, normal, known limit). The point under
+    // the table facing up is the known limit of the table's underside
+    // (crate README) seen from the other side (+11 %); the one facing down
+    // sees the shadowed floor under it (+2.7 %, within the allowance; +29 %
+    // before the emitters' luminances were re-gathered).
     let free = [
         (DVec3::new(1.75, 0.8, 2.5), DVec3::Y, true),
         (DVec3::new(3.2, 0.8, 1.0), DVec3::Y, false),
         (DVec3::new(2.0, 1.5, 4.0), DVec3::X, false),
         (DVec3::new(3.0, 2.0, 2.0), -DVec3::Y, false),
-        (DVec3::new(1.75, 0.5, 2.5), -DVec3::Y, true),
+        (DVec3::new(1.75, 0.5, 2.5), -DVec3::Y, false),
     ];
     let gather = sol.point_gather();
     for (p, n, known_limit) in free {
