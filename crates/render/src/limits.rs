@@ -64,6 +64,12 @@ pub const PROBE_BYTES: u64 = 72 + 24 + 200;
 /// filling memory.
 pub const MAX_PROBE_FILE_BYTES: u64 = 1 << 30;
 
+/// Longest line of a probe CSV: 64 KiB (a probe line is six numbers, at
+/// most about 150 characters). A file without line breaks (`/dev/zero`)
+/// stops here instead of growing one CSV record to the file cap (it held
+/// 1 GiB of memory before failing).
+pub const MAX_PROBE_LINE_BYTES: u64 = 64 << 10;
+
 /// `bytes` as GiB with two decimals, for messages.
 fn gib(bytes: u64) -> String {
     format!("{:.2} GiB", bytes as f64 / f64::from(1u32 << 30))
@@ -152,6 +158,45 @@ impl<R: Read> Read for Capped<R> {
     }
 }
 
+/// A reader that fails with a clear error once a line (bytes between line
+/// feeds) is longer than `cap` bytes.
+pub struct LineCapped<R> {
+    inner: R,
+    line: u64,
+    cap: u64,
+}
+
+impl<R: Read> LineCapped<R> {
+    /// `inner`, allowed lines of `cap` bytes.
+    pub fn new(inner: R, cap: u64) -> Self {
+        LineCapped {
+            inner,
+            line: 0,
+            cap,
+        }
+    }
+}
+
+impl<R: Read> Read for LineCapped<R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let got = self.inner.read(buf)?;
+        for &b in &buf[..got] {
+            if b == b'\n' {
+                self.line = 0;
+            } else {
+                self.line += 1;
+                if self.line > self.cap {
+                    return Err(std::io::Error::other(format!(
+                        "a line is longer than {} bytes, the most scanlux reads in one line",
+                        self.cap
+                    )));
+                }
+            }
+        }
+        Ok(got)
+    }
+}
+
 /// Reads a whole file of at most `cap` bytes (tile files, scene files for
 /// hashing); a longer one is an error naming the file and the cap.
 pub fn read_capped(path: &Path, cap: u64) -> Result<Vec<u8>, RenderError> {
@@ -182,6 +227,26 @@ mod tests {
             .read_to_end(&mut out)
             .unwrap();
         assert_eq!(out, [1, 2, 3]);
+    }
+
+    #[test]
+    fn line_capped_reads_stop_at_a_long_line_and_pass_short_ones() {
+        let mut out = Vec::new();
+        let r = LineCapped::new(std::io::repeat(0), 100).read_to_end(&mut out);
+        assert!(r.unwrap_err().to_string().contains("longer than 100 bytes"));
+        // Lines of exactly the cap pass, however many there are.
+        let text = format!("{}\n", "x".repeat(100)).repeat(50);
+        let mut out = Vec::new();
+        LineCapped::new(text.as_bytes(), 100)
+            .read_to_end(&mut out)
+            .unwrap();
+        assert_eq!(out, text.as_bytes());
+        let mut out = Vec::new();
+        assert!(
+            LineCapped::new(format!("{}\n", "x".repeat(101)).as_bytes(), 100)
+                .read_to_end(&mut out)
+                .is_err()
+        );
     }
 
     #[test]

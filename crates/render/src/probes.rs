@@ -19,7 +19,7 @@ use scanlux_geom::DVec3;
 use serde::Serialize;
 
 use crate::error::RenderError;
-use crate::limits::{Capped, MAX_PROBE_FILE_BYTES};
+use crate::limits::{Capped, LineCapped, MAX_PROBE_FILE_BYTES, MAX_PROBE_LINE_BYTES};
 
 /// The CSV header probes are read with.
 pub const PROBE_HEADER: [&str; 6] = ["x", "y", "z", "nx", "ny", "nz"];
@@ -39,7 +39,8 @@ pub struct Probe {
 /// errors naming the row (1-based, after the header).
 pub fn read_probes(path: &Path) -> Result<Vec<Probe>, RenderError> {
     let file = std::fs::File::open(path).map_err(|e| RenderError::io(path, e))?;
-    read_probes_from(Capped::new(file, MAX_PROBE_FILE_BYTES), path)
+    let capped = Capped::new(file, MAX_PROBE_FILE_BYTES);
+    read_probes_from(LineCapped::new(capped, MAX_PROBE_LINE_BYTES), path)
 }
 
 fn row_err(path: &Path, row: usize, message: impl Into<String>) -> RenderError {

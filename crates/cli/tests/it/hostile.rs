@@ -130,10 +130,11 @@ fn grids_too_large_for_memory_are_refused() {
 
 #[test]
 fn a_probe_file_that_never_ends_stops_at_the_cap() {
-    // /dev/zero: one endless field of NUL bytes.
+    // /dev/zero: one endless field of NUL bytes, stopped at the line cap
+    // (it used to grow one CSV record to the 1 GiB file cap).
     refused(
         &["illuminance", FIG, "--points", "/dev/zero"],
-        "larger than 1073741824 bytes",
+        "a line is longer than 65536 bytes",
     );
 }
 
