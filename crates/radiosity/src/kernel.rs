@@ -41,6 +41,24 @@ pub fn visible(
         .max(0.0)
 }
 
+/// G(x, P) over the parts of P that x sees past the occluder primitives in
+/// `list` (which must hold every primitive that can hide part of P from x,
+/// and none of x's own face: a link's cached list), exactly, as [`visible`].
+pub(crate) fn visible_among(
+    occluders: &Occluders,
+    x: DVec3,
+    n: DVec3,
+    poly: &[DVec3],
+    list: &[u32],
+) -> f64 {
+    occluders
+        .area_visible_pieces_among(x, n, poly, list)
+        .iter()
+        .map(|piece| polygon_illuminance_signed(piece, x, n, 1.0))
+        .sum::<f64>()
+        .max(0.0)
+}
+
 /// The polygon-to-polygon form factor F(R → P) = (1/(π·A_R)) ∫_R G(x, P) dA:
 /// the fraction of the Lambertian flux leaving R's front side that lands on
 /// P's front side (both convex, counter-clockwise about the normal of the

@@ -39,8 +39,10 @@ pub(crate) struct Link {
     /// |ḡ − G(centre)|: the fan rule against the one-point rule at r's
     /// vertex average, the estimate of ḡ's quadrature error.
     pub quadrature: f64,
-    /// No occluder can block any segment between the two elements.
-    pub clear: bool,
+    /// The occluder primitives that may cut the convex hull of the two
+    /// elements: an index into the hierarchy's table of interned lists
+    /// ([`CLEAR`] when none can, so no segment between them is blocked).
+    pub occluders: u32,
     /// Visible share of the unoccluded kernel at the samples (1 when clear).
     pub fraction: f64,
     /// Relative variation of the point kernel over the emitter, seen from
@@ -54,9 +56,26 @@ pub(crate) struct Link {
     pub straddle: bool,
 }
 
-/// The link r ← s, or None when they cannot exchange light (neither is
-/// strictly in front of the other) or the kernel vanishes at every sample
-/// and cannot be non-zero elsewhere.
+/// The index of the empty occluder list: a link with it is clear.
+pub(crate) const CLEAR: u32 = 0;
+
+impl Link {
+    /// No occluder can block any segment between the two elements.
+    #[inline]
+    pub fn clear(&self) -> bool {
+        self.occluders == CLEAR
+    }
+}
+
+/// The link r ← s and the occluder primitives that may cut the hull of r
+/// and s (its `occluders` field is left for the caller to set), or None when
+/// they cannot exchange light (neither is strictly in front of the other)
+/// or the kernel vanishes at every sample and cannot be non-zero elsewhere.
+///
+/// `within` is the list of a link whose elements contain r and s (the
+/// parent link being refined): the candidates are a subset of it (module
+/// docs of `scanlux_visibility`'s `primitives_crossing_hull`), so no BVH
+/// query is needed, and a clear parent has clear children.
 pub(crate) fn evaluate(
     occluders: &Occluders,
     r: &Element,
@@ -64,7 +83,8 @@ pub(crate) fn evaluate(
     s: &Element,
     ss: SideInfo,
     tol: f64,
-) -> Option<Link> {
+    within: Option<&[u32]>,
+) -> Option<(Link, Vec<u32>)> {
     if rs.face == ss.face && rs.normal.dot(ss.normal) > 0.0 {
         return None; // coplanar pieces of one face (or the same element)
     }
@@ -77,9 +97,8 @@ pub(crate) fn evaluate(
     let mut hull = Vec::with_capacity(r.poly.len() + s.poly.len());
     hull.extend_from_slice(&r.poly);
     hull.extend_from_slice(&s.poly);
-    let clear = occluders
-        .faces_crossing_hull(&hull, &[rs.face, ss.face])
-        .is_empty();
+    let list = occluders.primitives_crossing_hull(&hull, &[rs.face, ss.face], within);
+    let clear = list.is_empty();
     // Reciprocity: ∫_r G(x, s) dA_x = ∫_s G(y, r) dA_y, so the average over
     // r can be taken on the smaller of the two, where the kernel varies
     // least (a small bright emitter near a large receiver is a peak the
@@ -95,7 +114,7 @@ pub(crate) fn evaluate(
         let gv = if clear || gu == 0.0 {
             gu
         } else {
-            kernel::visible(occluders, x, from_side.normal, to, Some(from_side.face)).min(gu)
+            kernel::visible_among(occluders, x, from_side.normal, to, &list).min(gu)
         };
         (gu, gv)
     };
@@ -150,28 +169,31 @@ pub(crate) fn evaluate(
         g / gu_sum
     };
     let g_max = if on_emitter { g } else { g_max };
-    Some(Link {
-        emitter: 0, // set by the caller
-        g,
-        g_max,
-        quadrature: scale * error,
-        // An emitter partly behind the receiver's plane is seen only in
-        // part, so even a linear variation of its luminance no longer
-        // cancels: no reduction then.
-        kernel_variation: if s_behind {
-            1.0
-        } else {
-            let gap = rc.distance(sc) - radius(&r.poly, rc);
-            if gap > 0.0 {
-                (2.0 * radius(&s.poly, sc) / gap).min(1.0)
-            } else {
+    Some((
+        Link {
+            emitter: 0, // set by the caller
+            g,
+            g_max,
+            quadrature: scale * error,
+            // An emitter partly behind the receiver's plane is seen only in
+            // part, so even a linear variation of its luminance no longer
+            // cancels: no reduction then.
+            kernel_variation: if s_behind {
                 1.0
-            }
+            } else {
+                let gap = rc.distance(sc) - radius(&r.poly, rc);
+                if gap > 0.0 {
+                    (2.0 * radius(&s.poly, sc) / gap).min(1.0)
+                } else {
+                    1.0
+                }
+            },
+            occluders: CLEAR, // set by the caller
+            fraction,
+            straddle,
         },
-        clear,
-        fraction,
-        straddle,
-    })
+        list,
+    ))
 }
 /// Gauss–Legendre points per direction on each fan triangle of a near
 /// pair's sampled element.
@@ -260,7 +282,7 @@ mod tests {
             face: 1,
             normal: DVec3::X,
         };
-        let l = evaluate(&occ, &r, ri, &s, si, 1e-12).unwrap();
+        let (l, _) = evaluate(&occ, &r, ri, &s, si, 1e-12, None).unwrap();
         let f = l.g / std::f64::consts::PI;
         println!(
             "F = {f}, error estimate {}",
@@ -309,7 +331,7 @@ mod reciprocity_tests {
         for (s_poly, n, face) in [(ceil_ccw, -DVec3::Y, 1), (wall, DVec3::X, 2)] {
             let s = Element::new(1, s_poly.clone(), 0);
             let si = SideInfo { face, normal: n };
-            let l = evaluate(&occ, &r, ri, &s, si, 1e-12).unwrap();
+            let (l, _) = evaluate(&occ, &r, ri, &s, si, 1e-12, None).unwrap();
             // The reference from the small side, by reciprocity (the floor's
             // integrand is singular at the contact).
             let a = scanlux_geom::area(&s_poly) / scanlux_geom::area(&floor);

@@ -114,7 +114,7 @@ impl<'o> Solution<'o> {
         stats.elements = h.elems.len();
         stats.patches = h.elems.iter().filter(|e| e.children.is_none()).count();
         stats.links = h.link_count();
-        stats.clear_links = h.in_links.iter().flatten().filter(|l| l.clear).count();
+        stats.clear_links = h.in_links.iter().flatten().filter(|l| l.clear()).count();
         stats.lit_sides = h
             .sides
             .iter()
@@ -219,7 +219,7 @@ impl<'o> Solution<'o> {
                 if gu == 0.0 {
                     continue;
                 }
-                let g = if l.clear {
+                let g = if l.clear() {
                     gu
                 } else {
                     let cheap_bound = lux(ls) * gu * l.fraction.max(1.0 - l.fraction);
@@ -227,8 +227,8 @@ impl<'o> Solution<'o> {
                         spent += cheap_bound;
                         gu * l.fraction
                     } else {
-                        kernel::visible(self.occluders, x, normal, &s.poly, Some(side.info.face))
-                            .min(gu)
+                        let list = &self.h.lists[l.occluders as usize];
+                        kernel::visible_among(self.occluders, x, normal, &s.poly, list).min(gu)
                     }
                 };
                 for c in 0..3 {

@@ -1,7 +1,7 @@
 //! The hierarchical solve: elements, links, refinement rounds and the
 //! Jacobi iteration with push–pull.
 
-use std::collections::BTreeSet;
+use std::collections::{BTreeSet, HashMap};
 use std::time::Instant;
 
 use rayon::prelude::*;
@@ -60,6 +60,13 @@ pub(crate) struct Hierarchy {
     pub min_area: f64,
     /// Largest reflectance of any channel.
     pub rho_max: f64,
+    /// Interned occluder lists of the links (ascending primitive ids), by
+    /// `Link::occluders`; entry [`link::CLEAR`] is the empty list. Children
+    /// of a link mostly keep its list (or lose entries), so interning keeps
+    /// one copy per distinct list.
+    pub lists: Vec<Box<[u32]>>,
+    /// Where each list is in `lists` (used while links are added).
+    list_ids: HashMap<Box<[u32]>, u32>,
 }
 
 /// Solves for the indirect illuminance.
@@ -122,6 +129,8 @@ pub fn solve<'o>(
         tol: COINCIDENCE_REL * scale.max(f64::MIN_POSITIVE),
         min_area: (MIN_ELEMENT_REL * diameter).powi(2),
         rho_max,
+        lists: vec![Box::from([])],
+        list_ids: HashMap::from([(Box::from([]), link::CLEAR)]),
     };
     let ids: Vec<u32> = (0..n as u32).collect();
     h.sample_direct(&ids, direct);
@@ -168,6 +177,7 @@ pub fn solve<'o>(
     stats.seconds_link = t_link;
     stats.seconds_refine = t_refine;
     stats.seconds_iterate = t_iterate;
+    h.list_ids = HashMap::new(); // only needed while links are added
     Ok(Solution::new(
         h,
         surfaces,
@@ -223,35 +233,53 @@ impl Hierarchy {
             self.sides[s].linked = true;
             for r in 0..self.sides.len() {
                 if r != s {
-                    jobs.push((self.sides[r].root, root));
+                    jobs.push((self.sides[r].root, root, None));
                 }
             }
         }
         self.add_links(occluders, &jobs);
     }
 
-    /// Evaluates the links (receiver, emitter) in parallel and files them
-    /// in job order.
-    fn add_links(&mut self, occluders: &Occluders, jobs: &[(u32, u32)]) {
-        let links: Vec<Option<Link>> = jobs
+    /// Evaluates the links (receiver, emitter, occluder list of the parent
+    /// link if any) in parallel and files them in job order (the lists are
+    /// interned in that order too: deterministic).
+    fn add_links(&mut self, occluders: &Occluders, jobs: &[(u32, u32, Option<u32>)]) {
+        let links: Vec<Option<(Link, Vec<u32>)>> = jobs
             .par_iter()
-            .map(|&(r, s)| {
+            .map(|&(r, s, parent)| {
                 let (re, se) = (&self.elems[r as usize], &self.elems[s as usize]);
                 let (ri, si) = (
                     self.sides[re.side as usize].info,
                     self.sides[se.side as usize].info,
                 );
-                link::evaluate(occluders, re, ri, se, si, self.tol).map(|mut l| {
+                let within = parent.map(|i| &*self.lists[i as usize]);
+                link::evaluate(occluders, re, ri, se, si, self.tol, within).map(|(mut l, list)| {
                     l.emitter = s;
-                    l
+                    (l, list)
                 })
             })
             .collect();
-        for (&(r, _), l) in jobs.iter().zip(links) {
-            if let Some(l) = l {
+        for (&(r, _, _), l) in jobs.iter().zip(links) {
+            if let Some((mut l, list)) = l {
+                l.occluders = self.intern(list);
                 self.in_links[r as usize].push(l);
             }
         }
+    }
+
+    /// The index of `list` in the table of occluder lists (added if new).
+    fn intern(&mut self, list: Vec<u32>) -> u32 {
+        if list.is_empty() {
+            return link::CLEAR;
+        }
+        let list = list.into_boxed_slice();
+        if let Some(&i) = self.list_ids.get(&list) {
+            return i;
+        }
+        let i = self.lists.len() as u32;
+        self.lists.push(list.clone());
+        self.list_ids.insert(list, i);
+        i
     }
 
     /// Can element `e` be split further?
@@ -398,10 +426,11 @@ impl Hierarchy {
                 match self.elems.get(target as usize).and_then(|el| el.children) {
                     Some([a, b]) => {
                         refined += 1;
+                        let parent = Some(l.occluders);
                         if d == Decision::SplitReceiver {
-                            jobs.extend([(a, l.emitter), (b, l.emitter)]);
+                            jobs.extend([(a, l.emitter, parent), (b, l.emitter, parent)]);
                         } else {
-                            jobs.extend([(r as u32, a), (r as u32, b)]);
+                            jobs.extend([(r as u32, a, parent), (r as u32, b, parent)]);
                         }
                     }
                     None => kept.push(l),
