@@ -43,21 +43,49 @@ pub fn visible(
 
 /// G(x, P) over the parts of P that x sees past the occluder primitives in
 /// `list` (which must hold every primitive that can hide part of P from x,
-/// and none of x's own face: a link's cached list), exactly, as [`visible`].
+/// and none of x's own face: a link's cached list), exactly, as [`visible`];
+/// `unoccluded` is G(x, P) without occluders, returned as is when no
+/// primitive of the list can hide anything of P from x (a few dot
+/// products per primitive decide it, `Occluders::primitives_shadowing`);
+/// otherwise the kernel of the hidden pieces is taken from it.
 pub(crate) fn visible_among(
     occluders: &Occluders,
     x: DVec3,
     n: DVec3,
     poly: &[DVec3],
     list: &[u32],
+    unoccluded: f64,
 ) -> f64 {
-    occluders
-        .area_visible_pieces_among(x, n, poly, list)
+    let mut shadowing = Vec::new();
+    occluders.primitives_shadowing(x, poly, list, &mut shadowing);
+    if shadowing.is_empty() {
+        return unoccluded;
+    }
+    // G(visible) = G(front) − G(hidden): the hidden part is one convex
+    // piece per shadow, the visible part up to one per shadow edge.
+    let hidden = occluders.area_hidden_pieces_among(x, n, poly, &shadowing);
+    if hidden.umbra || hidden.front.is_none() {
+        return 0.0;
+    }
+    let g: f64 = hidden
+        .pieces
         .iter()
         .map(|piece| polygon_illuminance_signed(piece, x, n, 1.0))
-        .sum::<f64>()
-        .max(0.0)
+        .sum();
+    if g >= unoccluded * (1.0 - HIDDEN_ROUNDING_REL) {
+        return 0.0;
+    }
+    (unoccluded - g).clamp(0.0, unoccluded)
 }
+
+/// A visible remainder G(front) − G(hidden) below this fraction of
+/// G(front) is taken as 0 (all hidden).
+///
+/// Reason: when several shadows together cover the source, the kernels of
+/// the hidden pieces add up to the front's only to rounding (about 1e-15
+/// relative per piece), and the remainder would be noise, not light; a
+/// visible part this small is far below any tolerance.
+pub const HIDDEN_ROUNDING_REL: f64 = 1e-12;
 
 /// The polygon-to-polygon form factor F(R → P) = (1/(π·A_R)) ∫_R G(x, P) dA:
 /// the fraction of the Lambertian flux leaving R's front side that lands on

@@ -114,7 +114,7 @@ pub(crate) fn evaluate(
         let gv = if clear || gu == 0.0 {
             gu
         } else {
-            kernel::visible_among(occluders, x, from_side.normal, to, &list).min(gu)
+            kernel::visible_among(occluders, x, from_side.normal, to, &list, gu)
         };
         (gu, gv)
     };

@@ -228,7 +228,7 @@ impl<'o> Solution<'o> {
                         gu * l.fraction
                     } else {
                         let list = &self.h.lists[l.occluders as usize];
-                        kernel::visible_among(self.occluders, x, normal, &s.poly, list).min(gu)
+                        kernel::visible_among(self.occluders, x, normal, &s.poly, list, gu)
                     }
                 };
                 for c in 0..3 {

@@ -46,7 +46,7 @@ mod area;
 mod bvh;
 mod illuminance;
 mod linear;
-mod listed;
+pub mod listed;
 mod occluders;
 mod plan;
 mod primitive;

@@ -16,7 +16,8 @@ use scanlux_geom::{Bounds3, DVec3};
 
 use crate::area;
 use crate::occluders::Occluders;
-use crate::tolerance::{COINCIDENCE_REL, scale_of};
+use crate::primitive::Primitive;
+use crate::tolerance::{COINCIDENCE_REL, SLIVER_AREA_REL, scale_of};
 use crate::volume::ConvexVolume;
 
 impl Occluders {
@@ -83,6 +84,167 @@ impl Occluders {
         }
     }
 
+    /// Appends to `out` the primitives of `list` (in their order) that may
+    /// hide part of the convex polygon `source` from the point `p`: a
+    /// primitive is left out when a plane separates it from the pyramid of
+    /// `p` over the source (a side plane through `p` and a source edge, or
+    /// the source's plane), when `p` lies in its plane (seen edge-on; the
+    /// exact query skips it too), when no source vertex lies beyond its
+    /// plane as seen from `p`, or when the source lies outside a side
+    /// plane of its own cone from `p`. Every test keeps what is within the
+    /// coincidence tolerance, so what is left out hides nothing (or a
+    /// sliver of that width). Costs a few dot products per primitive; an
+    /// empty answer means `p` sees all of the source.
+    pub fn primitives_shadowing(
+        &self,
+        p: DVec3,
+        source: &[DVec3],
+        list: &[u32],
+        out: &mut Vec<u32>,
+    ) {
+        if list.is_empty() || source.len() < 3 {
+            return;
+        }
+        let tol = COINCIDENCE_REL
+            * scale_of(
+                std::iter::once(p).chain(source.iter().copied()),
+                self.scale(),
+            );
+        let k = source.len();
+        let centre = source.iter().copied().sum::<DVec3>() / k as f64;
+        let source_normal = scanlux_geom::polygon::newell_normal(source);
+        // Outward unit side planes of the pyramid (p over the source); a
+        // degenerate one (p on an edge's line) is skipped.
+        let side_planes: Vec<DVec3> = (0..k)
+            .filter_map(|i| {
+                let m = (source[i] - p)
+                    .cross(source[(i + 1) % k] - p)
+                    .try_normalize()?;
+                Some(if m.dot(centre - p) > 0.0 { -m } else { m })
+            })
+            .collect();
+        let ns = source_normal
+            .try_normalize()
+            .filter(|ns| ns.dot(p - source[0]) > tol);
+        for &i in list {
+            let prim = self.prims.get(i);
+            let dp = prim.distance(p);
+            if dp.abs() <= tol {
+                continue;
+            }
+            let sign = dp.signum();
+            // No source vertex strictly beyond the primitive's plane.
+            if source.iter().all(|&v| sign * prim.distance(v) >= -tol) {
+                continue;
+            }
+            // Nothing of the primitive strictly between p's side and the
+            // source's plane.
+            if ns.is_some_and(|ns| prim.vertices.iter().all(|&v| ns.dot(v - source[0]) <= tol)) {
+                continue;
+            }
+            // Outside a side plane of the pyramid.
+            if side_planes
+                .iter()
+                .any(|&m| prim.vertices.iter().all(|&v| m.dot(v - p) > tol))
+            {
+                continue;
+            }
+            // The source outside a side plane of the primitive's cone.
+            let v = prim.vertices;
+            let c = v.iter().copied().sum::<DVec3>() / v.len() as f64;
+            let outside_cone = (0..v.len()).any(|j| {
+                let Some(m) = (v[j] - p).cross(v[(j + 1) % v.len()] - p).try_normalize() else {
+                    return false;
+                };
+                let m = if m.dot(c - p) > 0.0 { -m } else { m };
+                source.iter().all(|&y| m.dot(y - p) > tol)
+            });
+            if outside_cone {
+                continue;
+            }
+            out.push(i);
+        }
+    }
+
+    /// The hidden part of the area source `source` (planar convex polygon,
+    /// counter-clockwise seen from its lit side) from receiver `p` (normal
+    /// `n`), testing only the primitives in `list` (complete as for
+    /// [`Occluders::area_visible_pieces_among`]): returns the source clipped
+    /// to `p`'s front half-space (None when `p` sees none of it, as there)
+    /// and disjoint convex pieces of it, wound like it, whose union is what
+    /// the primitives hide. The complement of the visible pieces: the same
+    /// exact half-space clipping (the shadow of a convex primitive is the
+    /// front part clipped by the planes through `p` and its edges and by its
+    /// own plane), but a shadow is one convex piece where the visible part
+    /// around it takes up to one piece per half-space, so a kernel summed
+    /// over the pieces costs a fraction (`G(visible) = G(front) −
+    /// G(hidden)`, the kernel being additive over disjoint regions).
+    /// `umbra` in the answer: one primitive hides all of the front part
+    /// (then the pieces are just that part).
+    pub fn area_hidden_pieces_among(
+        &self,
+        p: DVec3,
+        n: DVec3,
+        source: &[DVec3],
+        list: &[u32],
+    ) -> HiddenPieces {
+        let Some(front) = area::front_part(p, n, source) else {
+            return HiddenPieces::default();
+        };
+        let tol = COINCIDENCE_REL
+            * scale_of(
+                std::iter::once(p).chain(source.iter().copied()),
+                self.scale(),
+            );
+        let min_area = SLIVER_AREA_REL * scanlux_geom::polygon::area(&front);
+        let mut pieces: Vec<Vec<DVec3>> = Vec::new();
+        let mut earlier: Vec<Vec<(DVec3, DVec3)>> = Vec::new();
+        for &i in list {
+            let Some(spaces) = shadow_spaces(&self.prims.get(i), p, tol) else {
+                continue;
+            };
+            if spaces
+                .iter()
+                .all(|&(m, q)| front.iter().all(|&v| m.dot(v - q) >= 0.0))
+            {
+                return HiddenPieces {
+                    pieces: vec![front.clone()],
+                    front: Some(front),
+                    umbra: true,
+                };
+            }
+            let mut shadow = front.clone();
+            for &(m, q) in &spaces {
+                shadow = clip(&shadow, m, q);
+                if shadow.len() < 3 {
+                    break;
+                }
+            }
+            if shadow.len() < 3 || scanlux_geom::polygon::area(&shadow) <= min_area {
+                continue;
+            }
+            // Disjoint from the earlier shadows: remove each from it.
+            let mut new = vec![shadow];
+            for h in &earlier {
+                let mut next = Vec::with_capacity(new.len());
+                for piece in new {
+                    subtract(piece, h, min_area, &mut next);
+                }
+                new = next;
+                if new.is_empty() {
+                    break;
+                }
+            }
+            pieces.extend(new);
+            earlier.push(spaces);
+        }
+        HiddenPieces {
+            front: Some(front),
+            pieces,
+            umbra: false,
+        }
+    }
+
     /// The visible part of the area source `source` (planar convex polygon,
     /// counter-clockwise seen from its lit side) from receiver `p` (normal
     /// `n`), as [`Occluders::area_visible_pieces`] (pieces all of sign +1),
@@ -109,6 +271,77 @@ impl Occluders {
                 self.scale(),
             );
         area::visible_pieces(&self.prims, list, p, &front, tol).pieces
+    }
+}
+
+/// The answer of [`Occluders::area_hidden_pieces_among`].
+#[derive(Clone, Debug, Default)]
+pub struct HiddenPieces {
+    /// The source clipped to the receiver's front half-space (None when the
+    /// receiver sees none of it).
+    pub front: Option<Vec<DVec3>>,
+    /// Disjoint convex pieces of `front`, wound like it: the hidden part.
+    pub pieces: Vec<Vec<DVec3>>,
+    /// One primitive hides all of `front`.
+    pub umbra: bool,
+}
+
+/// Half-space `m·(y − q) ≥ 0`.
+type HalfSpace = (DVec3, DVec3);
+
+/// The half-spaces whose intersection holds exactly the points y for which
+/// the segment p → y crosses the convex primitive (the cone from `p` over
+/// it, beyond its plane); None when `p` is in its plane (seen edge-on,
+/// hides nothing) or the cone is degenerate.
+fn shadow_spaces(prim: &Primitive<'_>, p: DVec3, tol: f64) -> Option<Vec<HalfSpace>> {
+    let dp = prim.distance(p);
+    if dp.abs() <= tol {
+        return None;
+    }
+    let v = prim.vertices;
+    let k = v.len();
+    let inside = v.iter().copied().sum::<DVec3>() / k as f64 - p;
+    let mut out = Vec::with_capacity(k + 1);
+    for i in 0..k {
+        let m = (v[i] - p).cross(v[(i + 1) % k] - p);
+        let s = m.dot(inside);
+        if s == 0.0 {
+            return None;
+        }
+        out.push((if s > 0.0 { m } else { -m }, p));
+    }
+    out.push((if dp > 0.0 { -prim.normal } else { prim.normal }, v[0]));
+    Some(out)
+}
+
+/// Sutherland–Hodgman: the part of the convex polygon with `m·(y − q) ≥ 0`.
+fn clip(poly: &[DVec3], m: DVec3, q: DVec3) -> Vec<DVec3> {
+    let d: Vec<f64> = poly.iter().map(|&v| m.dot(v - q)).collect();
+    scanlux_geom::polygon::clip_by_distances(poly, &d)
+}
+
+/// Appends `piece` minus the convex region `∩ spaces` to `out` as convex
+/// pieces (dropping slivers of `min_area` m² or less).
+fn subtract(piece: Vec<DVec3>, spaces: &[HalfSpace], min_area: f64, out: &mut Vec<Vec<DVec3>>) {
+    let mut rest = piece;
+    for &(m, q) in spaces {
+        let d: Vec<f64> = rest.iter().map(|&v| m.dot(v - q)).collect();
+        if d.iter().all(|&x| x >= 0.0) {
+            continue;
+        }
+        if d.iter().all(|&x| x <= 0.0) {
+            out.push(rest);
+            return;
+        }
+        let neg: Vec<f64> = d.iter().map(|&x| -x).collect();
+        let outside = scanlux_geom::polygon::clip_by_distances(&rest, &neg);
+        if outside.len() >= 3 && scanlux_geom::polygon::area(&outside) > min_area {
+            out.push(outside);
+        }
+        rest = scanlux_geom::polygon::clip_by_distances(&rest, &d);
+        if rest.len() < 3 {
+            return;
+        }
     }
 }
 
@@ -166,5 +399,37 @@ mod tests {
             assert_eq!(pa, pb);
         }
         assert!(b.len() > 1);
+        // The hidden pieces are the complement: same area in total.
+        let h = occ.area_hidden_pieces_among(p, DVec3::Y, &ceiling, &all);
+        let front = scanlux_geom::polygon::area(h.front.as_ref().unwrap());
+        let seen: f64 = b.iter().map(|q| scanlux_geom::polygon::area(q)).sum();
+        let hidden: f64 = h
+            .pieces
+            .iter()
+            .map(|q| scanlux_geom::polygon::area(q))
+            .sum();
+        assert!(!h.umbra && h.pieces.len() == 1);
+        assert!(
+            (seen + hidden - front).abs() < 1e-12 * front,
+            "{seen} {hidden} {front}"
+        );
+        // Right under the blocker: umbra for a small ceiling patch above it.
+        let mut small = quad(3.0, 0.9, 1.1);
+        small.reverse();
+        let u = occ.area_hidden_pieces_among(DVec3::new(1.0, 0.0, 1.0), DVec3::Y, &small, &all);
+        assert!(u.umbra);
+        // Pruning per point: the blocker shadows the ceiling from p, and
+        // nothing of a ceiling corner patch far from it.
+        let mut out = Vec::new();
+        occ.primitives_shadowing(p, &ceiling, &all, &mut out);
+        assert_eq!(out, all);
+        out.clear();
+        let mut corner = quad(3.0, 3.5, 4.0);
+        corner.reverse();
+        occ.primitives_shadowing(DVec3::new(3.8, 0.0, 0.2), &corner, &all, &mut out);
+        assert!(out.is_empty());
+        // Behind the receiver: the blocker seen from above it.
+        occ.primitives_shadowing(DVec3::new(1.0, 2.0, 1.0), &ceiling, &all, &mut out);
+        assert!(out.is_empty());
     }
 }
