@@ -6,7 +6,7 @@
 use std::time::Instant;
 
 use scanlux_geom::DVec3;
-use scanlux_radiosity::{Settings, solve};
+use scanlux_radiosity::{Settings, Surface, solve};
 use scanlux_visibility::Occluders;
 
 #[path = "../benches/common/scenes.rs"]
@@ -15,6 +15,74 @@ mod scenes;
 fn main() {
     let filter = std::env::args().nth(1).unwrap_or_default();
     let settings = Settings::default();
+    if "shipped_room".contains(&filter) {
+        if let Some((polys, rho, lights)) = scenes::shipped_room() {
+            let occ = Occluders::new(polys.clone());
+            let direct = scenes::DownLights {
+                at: lights,
+                occ: &occ,
+            };
+            let surfaces: Vec<Surface> = polys
+                .iter()
+                .zip(&rho)
+                .enumerate()
+                .map(|(i, (v, &rho))| Surface {
+                    face: i as u32,
+                    vertices: v.clone(),
+                    rho,
+                })
+                .collect();
+            for tolerance in [0.01, 0.005] {
+                let t = Instant::now();
+                let sol = solve(
+                    &surfaces,
+                    &occ,
+                    &direct,
+                    &Settings::with_tolerance(tolerance),
+                    &|_, _| {},
+                )
+                .unwrap();
+                let secs = t.elapsed().as_secs_f64();
+                let s = sol.stats();
+                println!(
+                    "shipped_room/{}_faces tolerance {tolerance}: solve {secs:.3}s patches {} links {} (clear {}) rounds {} | link {:.3}s refine {:.3}s iterate {:.3}s",
+                    polys.len(),
+                    s.patches,
+                    s.links,
+                    s.clear_links,
+                    s.rounds,
+                    s.seconds_link,
+                    s.seconds_refine,
+                    s.seconds_iterate
+                );
+                // Floor points (the floor is y = 0, faces found by containment).
+                let pts: Vec<(u32, DVec3)> = (0..32 * 32)
+                    .filter_map(|i| {
+                        let p = DVec3::new(
+                            5.0 * ((i % 32) as f64 + 0.5) / 32.0,
+                            0.0,
+                            6.0 * ((i / 32) as f64 + 0.5) / 32.0,
+                        );
+                        let f = polys
+                            .iter()
+                            .position(|v| v.iter().all(|q| q.y == 0.0) && inside(v, p))?;
+                        Some((f as u32, p))
+                    })
+                    .collect();
+                let t = Instant::now();
+                let sum: f64 = pts
+                    .iter()
+                    .map(|&(f, p)| sol.indirect(f, p, DVec3::Y)[1])
+                    .sum();
+                println!(
+                    "  gather: {:.1} µs per floor point over {} (one thread), mean E_i(G) {:.4} lx",
+                    t.elapsed().as_secs_f64() * 1e6 / pts.len() as f64,
+                    pts.len(),
+                    sum / pts.len() as f64
+                );
+            }
+        }
+    }
     for (name, polys, lights) in scenes::cases() {
         if !name.contains(&filter) {
             continue;
@@ -46,17 +114,34 @@ fn main() {
         );
         if name.starts_with("furnished") {
             let floor = scenes::floor_points(&polys);
-            let t = Instant::now();
-            let sum: f64 = floor
-                .iter()
-                .map(|&(f, p)| sol.indirect(f, p, DVec3::Y)[1])
-                .sum();
-            let per = t.elapsed().as_secs_f64() / floor.len() as f64;
+            let mut best = f64::INFINITY;
+            let mut sum = 0.0;
+            for _ in 0..5 {
+                let t = Instant::now();
+                sum = floor
+                    .iter()
+                    .map(|&(f, p)| sol.indirect(f, p, DVec3::Y)[1])
+                    .sum::<f64>();
+                best = best.min(t.elapsed().as_secs_f64());
+            }
+            let per = best / floor.len() as f64;
             println!(
-                "  gather: {:.1} µs per floor point (one thread), mean E_i(G) {:.4} lx",
+                "  gather: {:.1} µs per floor point (one thread, best of 5), mean E_i(G) {:.4} lx",
                 per * 1e6,
                 sum / floor.len() as f64
             );
         }
     }
+}
+
+/// Is `p` inside the triangle (or convex polygon) `v` in the xz plane?
+fn inside(v: &[DVec3], p: DVec3) -> bool {
+    let k = v.len();
+    let s: Vec<f64> = (0..k)
+        .map(|i| {
+            let (a, b) = (v[i], v[(i + 1) % k]);
+            (b.x - a.x) * (p.z - a.z) - (b.z - a.z) * (p.x - a.x)
+        })
+        .collect();
+    s.iter().all(|&x| x >= 0.0) || s.iter().all(|&x| x <= 0.0)
 }

@@ -61,6 +61,14 @@ pub(crate) fn visible_among(
     if shadowing.is_empty() {
         return unoccluded;
     }
+    if shadowing.len() > HIDDEN_PIECES_MAX {
+        return occluders
+            .area_visible_pieces_among(x, n, poly, &shadowing)
+            .iter()
+            .map(|piece| polygon_illuminance_signed(piece, x, n, 1.0))
+            .sum::<f64>()
+            .clamp(0.0, unoccluded);
+    }
     // G(visible) = G(front) − G(hidden): the hidden part is one convex
     // piece per shadow, the visible part up to one per shadow edge.
     let hidden = occluders.area_hidden_pieces_among(x, n, poly, &shadowing);
@@ -77,6 +85,17 @@ pub(crate) fn visible_among(
     }
     (unoccluded - g).clamp(0.0, unoccluded)
 }
+
+/// With more shadowing primitives than this, the visible pieces are summed
+/// instead of taking the hidden ones from the unoccluded kernel.
+///
+/// Reason: the hidden pieces are made disjoint by removing every earlier
+/// shadow from each new one (k² subtractions for k shadows), while the
+/// visible pieces shrink as shadows cover them. Under a table in the
+/// shipped room a point sees a wall past dozens of leg and chair triangles,
+/// and the hidden form spent minutes there; for one to three shadows (the
+/// common case) it is the cheaper one.
+pub const HIDDEN_PIECES_MAX: usize = 3;
 
 /// A visible remainder G(front) − G(hidden) below this fraction of
 /// G(front) is taken as 0 (all hidden).

@@ -2,6 +2,7 @@
 
 use scanlux_geom::DVec3;
 use scanlux_visibility::Occluders;
+use scanlux_visibility::listed::{ConeSide, ShadowCone};
 
 use crate::settings::GATHER_SHARE;
 use crate::solve::{Hierarchy, leaf_path};
@@ -171,7 +172,10 @@ impl<'o> Solution<'o> {
     /// unit normal `n` (± the face normal): the sum over the links of the
     /// leaf holding `p` and its ancestors of L_s·G(p, s), with the exact
     /// kernel at `p`. A clear link uses the unoccluded kernel (exact); a
-    /// partly occluded one the exact visible pieces, or — while the sum of
+    /// partly occluded one tests s against the shadow cone from `p` of each
+    /// occluder on its list (seen whole or hidden whole by one: exact with
+    /// no clipping), and where that does not decide, the exact visible
+    /// pieces, or — while the sum of
     /// their bounds stays within [`GATHER_SHARE`] of the allowance — the
     /// unoccluded kernel times the link's visible fraction f (error at most
     /// max(f, 1 − f) times the unoccluded value). Zero for an unknown face.
@@ -207,6 +211,8 @@ impl<'o> Solution<'o> {
         let budget = GATHER_SHARE * self.h.allowance(leaf, self.tolerance);
         let mut spent = 0.0;
         let mut e = [0.0; 3];
+        let mut cones = PointCones::default();
+        let mut partial = Vec::new();
         for &r in &path {
             for l in &self.h.in_links[r as usize] {
                 let ls = self.h.lum[l.emitter as usize];
@@ -214,12 +220,33 @@ impl<'o> Solution<'o> {
                     continue;
                 }
                 let s = &self.h.elems[l.emitter as usize];
+                // Each listed occluder's shadow cone from x (built once per
+                // point) decides most links with a few dot products: all of
+                // s outside every cone (seen whole), or inside one (hidden).
+                partial.clear();
+                if !l.clear() {
+                    let list = &self.h.lists[l.occluders as usize];
+                    let mut hidden = false;
+                    for &i in list.iter() {
+                        match cones.classify(self.occluders, i, x, &s.poly) {
+                            ConeSide::Outside => {}
+                            ConeSide::Inside => {
+                                hidden = true;
+                                break;
+                            }
+                            ConeSide::Partial => partial.push(i),
+                        }
+                    }
+                    if hidden {
+                        continue;
+                    }
+                }
                 let ns = self.h.sides[s.side as usize].info.normal;
                 let gu = kernel::unoccluded(x, normal, &s.poly, ns);
                 if gu == 0.0 {
                     continue;
                 }
-                let g = if l.clear() {
+                let g = if partial.is_empty() {
                     gu
                 } else {
                     let cheap_bound = lux(ls) * gu * l.fraction.max(1.0 - l.fraction);
@@ -227,8 +254,7 @@ impl<'o> Solution<'o> {
                         spent += cheap_bound;
                         gu * l.fraction
                     } else {
-                        let list = &self.h.lists[l.occluders as usize];
-                        kernel::visible_among(self.occluders, x, normal, &s.poly, list, gu)
+                        kernel::visible_among(self.occluders, x, normal, &s.poly, &partial, gu)
                     }
                 };
                 for c in 0..3 {
@@ -237,6 +263,30 @@ impl<'o> Solution<'o> {
             }
         }
         e
+    }
+}
+
+/// The shadow cones of occluder primitives from one gather point, built
+/// when first asked for (ids sorted for lookup).
+#[derive(Default)]
+struct PointCones {
+    cones: Vec<(u32, Option<ShadowCone>)>,
+}
+
+impl PointCones {
+    /// Where `source` lies against primitive `prim`'s shadow cone from `x`.
+    fn classify(&mut self, occ: &Occluders, prim: u32, x: DVec3, source: &[DVec3]) -> ConeSide {
+        let at = match self.cones.binary_search_by_key(&prim, |c| c.0) {
+            Ok(at) => at,
+            Err(at) => {
+                self.cones.insert(at, (prim, occ.shadow_cone(prim, x)));
+                at
+            }
+        };
+        self.cones[at]
+            .1
+            .as_ref()
+            .map_or(ConeSide::Outside, |c| c.classify(source))
     }
 }
 

@@ -274,6 +274,72 @@ impl Occluders {
     }
 }
 
+impl Occluders {
+    /// The shadow cone of primitive `prim` from the point `p`: the points y
+    /// for which the segment p → y crosses the primitive, as half-spaces,
+    /// built once per point and tested against many sources
+    /// ([`ShadowCone::classify`]). None when `p` lies in the primitive's
+    /// plane (seen edge-on, it hides nothing) or the cone is degenerate.
+    pub fn shadow_cone(&self, prim: u32, p: DVec3) -> Option<ShadowCone> {
+        let tol = COINCIDENCE_REL * scale_of([p], self.scale());
+        shadow_spaces(&self.prims.get(prim), p, tol).map(|spaces| ShadowCone {
+            spaces: spaces
+                .into_iter()
+                .filter_map(|(m, q)| m.try_normalize().map(|m| (m, q)))
+                .collect(),
+            tol,
+        })
+    }
+}
+
+/// How a source polygon lies against a [`ShadowCone`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ConeSide {
+    /// No point of the source is hidden by the primitive (some half-space
+    /// has every source vertex outside it by more than the coincidence
+    /// tolerance).
+    Outside,
+    /// The whole source is hidden by the primitive (every vertex inside
+    /// every half-space).
+    Inside,
+    /// Neither could be shown: part may be hidden.
+    Partial,
+}
+
+/// The shadow cone of one primitive from one point (see
+/// [`Occluders::shadow_cone`]).
+#[derive(Clone, Debug)]
+pub struct ShadowCone {
+    /// Unit inward normals and points: y is hidden when inside all.
+    spaces: Vec<(DVec3, DVec3)>,
+    tol: f64,
+}
+
+impl ShadowCone {
+    /// Where the convex polygon `source` lies against the cone (a few dot
+    /// products per vertex and half-space).
+    pub fn classify(&self, source: &[DVec3]) -> ConeSide {
+        let mut inside = true;
+        for &(m, q) in &self.spaces {
+            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+            for &v in source {
+                let d = m.dot(v - q);
+                lo = lo.min(d);
+                hi = hi.max(d);
+            }
+            if hi < -self.tol {
+                return ConeSide::Outside;
+            }
+            inside &= lo >= 0.0;
+        }
+        if inside {
+            ConeSide::Inside
+        } else {
+            ConeSide::Partial
+        }
+    }
+}
+
 /// The answer of [`Occluders::area_hidden_pieces_among`].
 #[derive(Clone, Debug, Default)]
 pub struct HiddenPieces {
@@ -418,6 +484,13 @@ mod tests {
         small.reverse();
         let u = occ.area_hidden_pieces_among(DVec3::new(1.0, 0.0, 1.0), DVec3::Y, &small, &all);
         assert!(u.umbra);
+        // The same from the shadow cone, per point.
+        let cone = occ.shadow_cone(all[0], DVec3::new(1.0, 0.0, 1.0)).unwrap();
+        assert_eq!(cone.classify(&small), ConeSide::Inside);
+        assert_eq!(cone.classify(&ceiling), ConeSide::Partial);
+        let mut corner = quad(3.0, 3.5, 4.0);
+        corner.reverse();
+        assert_eq!(cone.classify(&corner), ConeSide::Outside);
         // Pruning per point: the blocker shadows the ceiling from p, and
         // nothing of a ceiling corner patch far from it.
         let mut out = Vec::new();

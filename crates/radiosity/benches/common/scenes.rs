@@ -139,3 +139,78 @@ pub fn floor_points(polys: &[Vec<DVec3>]) -> Vec<(u32, DVec3)> {
         })
         .collect()
 }
+
+/// Polygons, their reflectances and the point lights (position, cd).
+pub type ShippedRoom = (Vec<Vec<DVec3>>, Vec<[f64; 3]>, Vec<(DVec3, f64)>);
+
+/// The shipped room (`assets/room/room.obj`, 230 triangles, ρ from
+/// `room.mtl`) as surfaces, and its four lights as point sources of about
+/// the same flux (a proxy: the tube and the panel as points at their
+/// centres, the spots without their cones), for timing the solve.
+pub fn shipped_room() -> Option<ShippedRoom> {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/room");
+    let obj = std::fs::read_to_string(dir.join("room.obj")).ok()?;
+    let mtl = std::fs::read_to_string(dir.join("room.mtl")).ok()?;
+    let mut kd = std::collections::HashMap::new();
+    let mut name = String::new();
+    for line in mtl.lines() {
+        let w: Vec<&str> = line.split_whitespace().collect();
+        match w.as_slice() {
+            ["newmtl", n] => name = (*n).to_string(),
+            ["Kd", r, g, b] => {
+                kd.insert(name.clone(), [r, g, b].map(|x| x.parse::<f64>().unwrap()));
+            }
+            _ => {}
+        }
+    }
+    let (mut v, mut polys, mut rho) = (Vec::new(), Vec::new(), Vec::new());
+    let mut current = [0.5; 3];
+    for line in obj.lines() {
+        let w: Vec<&str> = line.split_whitespace().collect();
+        match w.first() {
+            Some(&"v") => v.push(DVec3::new(
+                w[1].parse().unwrap(),
+                w[2].parse().unwrap(),
+                w[3].parse().unwrap(),
+            )),
+            Some(&"usemtl") => current = kd[w[1]],
+            Some(&"f") => {
+                polys.push(
+                    w[1..]
+                        .iter()
+                        .map(|i| v[i.split('/').next().unwrap().parse::<usize>().unwrap() - 1])
+                        .collect(),
+                );
+                rho.push(current);
+            }
+            _ => {}
+        }
+    }
+    let lights = vec![
+        (DVec3::new(2.5, 2.7, 3.0), 300.0),
+        (DVec3::new(3.6, 2.78, 2.0), 1080.0),
+        (DVec3::new(1.25, 2.75, 0.5), 500.0),
+        (DVec3::new(3.75, 2.75, 0.5), 500.0),
+    ];
+    Some((polys, rho, lights))
+}
+
+/// Point lights of given intensities (cd), lighting only what is below
+/// them (the proxy for the shipped room's downward lights).
+pub struct DownLights<'a> {
+    pub at: Vec<(DVec3, f64)>,
+    pub occ: &'a Occluders,
+}
+
+impl DirectField for DownLights<'_> {
+    fn direct(&self, face: u32, p: DVec3, n: DVec3) -> [f64; 3] {
+        let mut e = 0.0;
+        for &(s, i) in &self.at {
+            let d = s - p;
+            if d.y > 0.0 && n.dot(d) > 0.0 && self.occ.point_visible(p, n, s, Some(face)) {
+                e += i * n.dot(d) / d.length().powi(3);
+            }
+        }
+        [e; 3]
+    }
+}
