@@ -33,7 +33,7 @@ fn main() {
                 })
                 .collect();
             for tolerance in [0.01, 0.005] {
-                let t = Instant::now();
+                let (t, cpu) = (Instant::now(), cpu_seconds());
                 let sol = solve(
                     &surfaces,
                     &occ,
@@ -43,9 +43,10 @@ fn main() {
                 )
                 .unwrap();
                 let secs = t.elapsed().as_secs_f64();
+                let cpu = cpu_seconds() - cpu;
                 let s = sol.stats();
                 println!(
-                    "shipped_room/{}_faces tolerance {tolerance}: solve {secs:.3}s patches {} links {} (clear {}) rounds {} | link {:.3}s refine {:.3}s iterate {:.3}s",
+                    "shipped_room/{}_faces tolerance {tolerance}: solve {secs:.3}s (cpu {cpu:.2}s) patches {} links {} (clear {}) rounds {} | link {:.3}s refine {:.3}s iterate {:.3}s",
                     polys.len(),
                     s.patches,
                     s.links,
@@ -93,12 +94,13 @@ fn main() {
             occ: &occ,
         };
         let surfaces = scenes::scene(&polys);
-        let t = Instant::now();
+        let (t, cpu) = (Instant::now(), cpu_seconds());
         let sol = solve(&surfaces, &occ, &direct, &settings, &|_, _| {}).unwrap();
         let secs = t.elapsed().as_secs_f64();
+        let cpu = cpu_seconds() - cpu;
         let s = sol.stats();
         println!(
-            "{name}: solve {secs:.3}s patches {} links {} (clear {}) rounds {} iterations {} est. error {:.4} | setup {:.3}s link {:.3}s refine {:.3}s iterate {:.3}s | direct {:.1} lm indirect {:.3} lm",
+            "{name}: solve {secs:.3}s (cpu {cpu:.2}s) patches {} links {} (clear {}) rounds {} iterations {} est. error {:.4} | setup {:.3}s link {:.3}s refine {:.3}s iterate {:.3}s | direct {:.1} lm indirect {:.3} lm",
             s.patches,
             s.links,
             s.clear_links,
@@ -144,4 +146,19 @@ fn inside(v: &[DVec3], p: DVec3) -> bool {
         })
         .collect();
     s.iter().all(|&x| x >= 0.0) || s.iter().all(|&x| x <= 0.0)
+}
+
+/// CPU seconds used by this process so far (user + system, all threads),
+/// from /proc/self/stat (0 where that is not available): wall times on a
+/// shared machine vary with its load, CPU times much less.
+fn cpu_seconds() -> f64 {
+    std::fs::read_to_string("/proc/self/stat")
+        .ok()
+        .and_then(|s| {
+            let rest = &s[s.rfind(')')? + 2..];
+            let f: Vec<&str> = rest.split_whitespace().collect();
+            // Fields 14 and 15 of stat (utime, stime), in clock ticks.
+            Some((f[11].parse::<f64>().ok()? + f[12].parse::<f64>().ok()?) / 100.0)
+        })
+        .unwrap_or(0.0)
 }

@@ -25,9 +25,17 @@
 //! an emitter element s at any levels. A link stores ḡ, G averaged over
 //! the smaller of the two elements' quadrature points (by reciprocity,
 //! ∫_r G(x, s) dA = ∫_s G(y, r) dA), a Gauss rule when the two touch, and
-//! whether any occluder face cuts the convex hull of r and s
-//! (`Occluders::faces_crossing_hull`; if none, the unoccluded kernel is
-//! exact for every pair of points). Each link has two error estimates:
+//! its *visibility cache*: the occluder primitives that may cut the convex
+//! hull of r and s (`Occluders::primitives_crossing_hull`; if none, the
+//! link is clear and the unoccluded kernel is exact for every pair of
+//! points). A child link's hull lies inside its parent's, so its list is
+//! found among the parent's (no BVH query; a clear parent has clear
+//! children), and the lists are interned (children mostly share one).
+//! Exact visibility at a sample or gather point tests only that list,
+//! after dropping the primitives a plane separates from the point's
+//! pyramid over the emitter; with one to three left, the hidden pieces'
+//! kernel is taken from the unoccluded one (one convex piece per shadow).
+//! Each link has two error estimates:
 //! quadrature, L_s·|ḡ − ḡ'| with ḡ' a cruder rule, and emitter
 //! non-uniformity, ḡ·ΔL_s (ΔL_s: ρ times the spread of the direct light over
 //! s's samples, or the difference of its children's luminances). A link
@@ -58,7 +66,19 @@
 //! exact kernel at x (Hanrahan's final gather): the receiver-side error of
 //! the solve disappears and only the emitter-side one (s taken as uniform)
 //! remains; [`SolveStats::estimated_error`] sums those bounds along each
-//! leaf's path.
+//! leaf's path. For a partly occluded link, the shadow cone from x of each
+//! occluder on the link's list (built once per point) settles most links
+//! exactly with a few dot products: s outside every cone is seen whole,
+//! s inside one is hidden; only the rest clip (or take the budgeted cheap
+//! form, unoccluded kernel × the link's visible fraction).
+//!
+//! # Cost
+//! Measured in the crate README. The gather costs one polygon kernel per
+//! link on the point's path, and the emitter-side criterion links a large
+//! receiver to every fine piece of a bright emitter (thousands of links on
+//! a floor's root under point lights near the ceiling), so the gather is
+//! far from tens of microseconds per point; and without clusters the root
+//! links are O(S²).
 //!
 //! # Conventions
 //! Metres, lux, cd/m², RGB `[f64; 3]`, f64 throughout. A receiver on a
@@ -77,7 +97,7 @@
 //! | [`settings`] | [`Settings`] and the named tolerances |
 //! | [`kernel`] | G unoccluded and visible, [`form_factor`] (polygon to polygon by quadrature) |
 //! | `element` | elements, their subdivision and quadrature points |
-//! | `link` | link evaluation (kernel average by reciprocity, error estimates, visibility class) |
+//! | `link` | link evaluation (kernel average by reciprocity, error estimates, occluder list) |
 //! | `solve` | [`solve`]: root links, refinement rounds, Jacobi with push–pull |
 //! | [`solution`] | [`Solution`] (the final gather) and [`SolveStats`] |
 //! | [`error`] | [`RadiosityError`] |

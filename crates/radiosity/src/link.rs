@@ -5,11 +5,13 @@
 //! (reciprocity), the difference from a cruder rule (the estimate of ḡ's
 //! quadrature error), the kernel's relative variation over s (which turns
 //! the emitter's non-uniformity into an error) and how s is seen from r:
-//! *clear* when no occluder face cuts the convex hull of r and s (then no segment between
-//! them is blocked and the unoccluded kernel is exact everywhere, in the
-//! solve and in the gather), else *partial*, with the visible fraction of
-//! the unoccluded kernel at the samples (used, within a bound, by the
-//! gather's cheap form).
+//! the occluder primitives that may cut the convex hull of r and s (its
+//! visibility cache, interned by the solve; found within the parent
+//! link's list when refining). With none the link is *clear* (no segment
+//! between them is blocked and the unoccluded kernel is exact everywhere,
+//! in the solve and in the gather), else *partial*, with the visible
+//! fraction of the unoccluded kernel at the samples (used, within a bound,
+//! by the gather's cheap form).
 
 use scanlux_geom::DVec3;
 use scanlux_visibility::Occluders;
