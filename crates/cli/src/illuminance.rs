@@ -148,9 +148,9 @@ pub(crate) fn run(args: IlluminanceArgs) -> Result<ExitCode> {
                 "{spinner} {msg} {bar:30} {pos}/{len} rounds [{elapsed}]",
             );
             let t0 = std::time::Instant::now();
-            // The solve sees both sides of every surface: its lights are
-            // shadowed by the scene (also with --no-shadows, which is about
-            // the probes' direct light only).
+            // The solve's direct light is the probes' (unplanned: both
+            // sides of every surface; unshadowed with --no-shadows, as in
+            // `render`); its own visibility between surfaces stays exact.
             let built = occluders
                 .is_none()
                 .then(|| scanlux_render::occluders(&scene));
@@ -158,9 +158,8 @@ pub(crate) fn run(args: IlluminanceArgs) -> Result<ExitCode> {
                 .as_ref()
                 .or(built.as_ref())
                 .expect("one of the two is built");
-            let unplanned = ShadowedLights::unplanned(&scene.lights, o);
             let solution =
-                interreflection::solve(&scene.surfaces, o, &unplanned, tolerance, reporter.sink())?;
+                interreflection::solve(&scene.surfaces, o, lights, tolerance, reporter.sink())?;
             let t_solve = t0.elapsed();
             reporter.stage("gathering");
             let indirect = interreflection::probe_indirect(&solution, &probes);

@@ -9,8 +9,8 @@
 //!
 //! the first when a stage begins, the second as a counted stage (rows being
 //! shaded) advances, at most once per whole percent. Stage names are single
-//! words (`loading`, `shadows`, `subdividing`, `rasterising`, `shading`,
-//! `writing`, `reading`, `done`).
+//! words (`loading`, `shadows`, `interreflection`, `gathering`,
+//! `subdividing`, `rasterising`, `shading`, `writing`, `reading`, `done`).
 
 use std::sync::Mutex;
 
