@@ -290,6 +290,13 @@ pub fn render_window(
     let band = crate::limits::band_rows(view.width, samples);
     let mut frame = Frame::new(window.width(), window.height());
     let exact_pixels = std::sync::atomic::AtomicU64::new(0);
+    let shader = BandShader {
+        job,
+        view: &view,
+        exact_tris: &exact_tris,
+        counter: &counter,
+        exact_pixels: &exact_pixels,
+    };
     let (mut t_raster, mut t_shade) = (Duration::ZERO, Duration::ZERO);
     let mut y = window.y0;
     while y < window.y1 {
@@ -313,13 +320,6 @@ pub fn render_window(
         if y == window.y0 {
             progress.set_length(u64::from(window.scaled(samples).height()));
         }
-        let shader = BandShader {
-            job,
-            view: &view,
-            exact_tris: &exact_tris,
-            counter: &counter,
-            exact_pixels: &exact_pixels,
-        };
         let part = shader.shade(&hits, win, progress).downsample(samples);
         let offset = (rows.y0 - window.y0) as usize * frame.width as usize;
         let n = part.luminance.len();
