@@ -194,11 +194,11 @@ pub(crate) fn run(args: IlluminanceArgs) -> Result<ExitCode> {
     let stdout = std::io::stdout();
     let mut out = std::io::BufWriter::new(stdout.lock());
     use std::io::Write;
-    if grid.is_some() {
-        let s = summarize(&lux);
-        if args.json {
-            writeln!(out, "{}", serde_json::to_string_pretty(&s)?)?;
-        } else {
+    // A grid gets its summary: alone as JSON with --json, else after the CSV.
+    let summary = grid.is_some().then(|| summarize(&lux));
+    match &summary {
+        Some(s) if args.json => writeln!(out, "{}", serde_json::to_string_pretty(s)?)?,
+        _ => {
             write_csv(
                 &mut out,
                 &probes,
@@ -206,20 +206,14 @@ pub(crate) fn run(args: IlluminanceArgs) -> Result<ExitCode> {
                 indirect.as_deref(),
                 args.per_light,
             )?;
-            writeln!(
-                out,
-                "# points={} Emin={} Eavg={} Emax={} U0={}",
-                s.points, s.e_min, s.e_avg, s.e_max, s.u0
-            )?;
+            if let Some(s) = &summary {
+                writeln!(
+                    out,
+                    "# points={} Emin={} Eavg={} Emax={} U0={}",
+                    s.points, s.e_min, s.e_avg, s.e_max, s.u0
+                )?;
+            }
         }
-    } else {
-        write_csv(
-            &mut out,
-            &probes,
-            &values,
-            indirect.as_deref(),
-            args.per_light,
-        )?;
     }
     out.flush()?;
     Ok(ExitCode::SUCCESS)

@@ -147,78 +147,56 @@ fn scanlux_agrees_with_an_independent_path_tracer() {
         .collect();
     // (face, point, normal, known limit): floor under the table, the
     // table's underside, the wall x = 0 high and low, the ceiling, the table
-    // top, the lit floor, 1 mm from a floor corner. The two marked probes
-    // are known limits (see the crate README): they are printed, not
-    // asserted.
+    // top, the lit floor, 1 mm from a floor corner; then free points (face
+    // None). The marked probes are known limits (see the crate README):
+    // they are printed, not asserted.
     let probes = [
-        (0usize, DVec3::new(1.75, 0.0, 2.5), DVec3::Y, false),
-        (6, DVec3::new(1.5, 1.0, 2.0), -DVec3::Y, true),
-        (2, DVec3::new(0.0, 1.5, 2.5), DVec3::X, false),
-        (2, DVec3::new(0.0, 0.5, 2.5), DVec3::X, false),
-        (1, DVec3::new(3.0, 3.0, 4.0), -DVec3::Y, false),
-        (6, DVec3::new(2.0, 1.0, 2.0), DVec3::Y, false),
-        (0, DVec3::new(3.5, 0.0, 2.5), DVec3::Y, false),
-        (0, DVec3::new(1e-3, 0.0, 1e-3), DVec3::Y, true),
+        (Some(0), DVec3::new(1.75, 0.0, 2.5), DVec3::Y, false),
+        (Some(6), DVec3::new(1.5, 1.0, 2.0), -DVec3::Y, true),
+        (Some(2), DVec3::new(0.0, 1.5, 2.5), DVec3::X, false),
+        (Some(2), DVec3::new(0.0, 0.5, 2.5), DVec3::X, false),
+        (Some(1), DVec3::new(3.0, 3.0, 4.0), -DVec3::Y, false),
+        (Some(6), DVec3::new(2.0, 1.0, 2.0), DVec3::Y, false),
+        (Some(0), DVec3::new(3.5, 0.0, 2.5), DVec3::Y, false),
+        (Some(0), DVec3::new(1e-3, 0.0, 1e-3), DVec3::Y, true),
+        // Free points (no surface: probes of `PointGather`, a work plane at
+        // 0.8 m and a meter held in mid-air), by the same path tracer from a
+        // point on no polygon. The point under
+        // the table facing up is the known limit of the table's underside
+        // (crate README) seen from the other side (+11 %); the one facing down
+        // sees the shadowed floor under it (+2.7 %, within the allowance; +29 %
+        // before the emitters' luminances were re-gathered).
+        (None, DVec3::new(1.75, 0.8, 2.5), DVec3::Y, true),
+        (None, DVec3::new(3.2, 0.8, 1.0), DVec3::Y, false),
+        (None, DVec3::new(2.0, 1.5, 4.0), DVec3::X, false),
+        (None, DVec3::new(3.0, 2.0, 2.0), -DVec3::Y, false),
+        (None, DVec3::new(1.75, 0.5, 2.5), -DVec3::Y, false),
     ];
     let mut failures: Vec<String> = Vec::new();
     let paths: usize = std::env::var("PATHS").map_or(100_000, |s| s.parse().unwrap());
     let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
+    let gather = sol.point_gather();
     println!("| probe | E_d | scanlux E_i | MC E_i | 3σ | \\|diff\\| | allowed |");
     for (face, p, n, known_limit) in probes {
         let (mut sum, mut sum2) = (0.0, 0.0);
         for _ in 0..paths {
-            let x = path(&mc_polys, face, p, n, &mut rng);
-            sum += x;
-            sum2 += x * x;
-        }
-        let mean = sum / paths as f64;
-        let sigma = ((sum2 / paths as f64 - mean * mean) / paths as f64).sqrt();
-        let ed = lux(light.direct(face as u32, p, n));
-        let ours = lux(sol.indirect(face as u32, p, n));
-        let allowed = 3.0 * sigma + STATED * (ed + mean);
-        println!(
-            "| {p:?} n {n:?}{} | {ed:.3} | {ours:.4} | {mean:.4} | {:.4} | {:.4} | {allowed:.4} |",
-            if known_limit { " (known limit)" } else { "" },
-            3.0 * sigma,
-            (ours - mean).abs()
-        );
-        assert!(ours.is_finite());
-        if (ours - mean).abs() > allowed && !known_limit {
-            failures.push(format!(
-                "probe {p:?}: scanlux {ours} vs MC {mean} ± {sigma}"
-            ));
-        }
-    }
-    // Free points (no surface: probes of `PointGather`, a work plane at
-    // 0.8 m and a meter held in mid-air), by the same path tracer from a
-    // point on no polygon. (point, normal, known limit). The point under
-    // the table facing up is the known limit of the table's underside
-    // (crate README) seen from the other side (+11 %); the one facing down
-    // sees the shadowed floor under it (+2.7 %, within the allowance; +29 %
-    // before the emitters' luminances were re-gathered).
-    let free = [
-        (DVec3::new(1.75, 0.8, 2.5), DVec3::Y, true),
-        (DVec3::new(3.2, 0.8, 1.0), DVec3::Y, false),
-        (DVec3::new(2.0, 1.5, 4.0), DVec3::X, false),
-        (DVec3::new(3.0, 2.0, 2.0), -DVec3::Y, false),
-        (DVec3::new(1.75, 0.5, 2.5), -DVec3::Y, false),
-    ];
-    let gather = sol.point_gather();
-    for (p, n, known_limit) in free {
-        let (mut sum, mut sum2) = (0.0, 0.0);
-        for _ in 0..paths {
-            let x = path(&mc_polys, usize::MAX, p, n, &mut rng);
+            // usize::MAX names no polygon: a free point skips none.
+            let x = path(&mc_polys, face.unwrap_or(usize::MAX), p, n, &mut rng);
             sum += x;
             sum2 += x * x;
         }
         let mean = sum / paths as f64;
         let sigma = ((sum2 / paths as f64 - mean * mean) / paths as f64).sqrt();
         // u32::MAX names no face: nothing is ignored.
-        let ed = lux(light.direct(u32::MAX, p, n));
-        let ours = lux(gather.indirect(p, n, None));
+        let ed = lux(light.direct(face.map_or(u32::MAX, |f| f as u32), p, n));
+        let ours = lux(match face {
+            Some(f) => sol.indirect(f as u32, p, n),
+            None => gather.indirect(p, n, None),
+        });
         let allowed = 3.0 * sigma + STATED * (ed + mean);
+        let kind = if face.is_some() { "" } else { "free " };
         println!(
-            "| free {p:?} n {n:?}{} | {ed:.3} | {ours:.4} | {mean:.4} | {:.4} | {:.4} | {allowed:.4} |",
+            "| {kind}{p:?} n {n:?}{} | {ed:.3} | {ours:.4} | {mean:.4} | {:.4} | {:.4} | {allowed:.4} |",
             if known_limit { " (known limit)" } else { "" },
             3.0 * sigma,
             (ours - mean).abs()
@@ -226,7 +204,7 @@ fn scanlux_agrees_with_an_independent_path_tracer() {
         assert!(ours.is_finite());
         if (ours - mean).abs() > allowed && !known_limit {
             failures.push(format!(
-                "free probe {p:?}: scanlux {ours} vs MC {mean} ± {sigma}"
+                "{kind}probe {p:?}: scanlux {ours} vs MC {mean} ± {sigma}"
             ));
         }
     }
