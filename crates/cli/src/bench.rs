@@ -138,7 +138,23 @@ pub(crate) fn run(args: BenchArgs) -> Result<ExitCode> {
         let rows = bench::scaling_rows(&scene, &lights, t_plan, args.repeat);
         print_scaling(&scene, &rows, args.repeat);
     }
+    match peak_resident_bytes() {
+        Some(b) => eprintln!(
+            "peak resident memory: {:.1} MB (VmHWM of this process, every render above)",
+            b as f64 / 1e6
+        ),
+        None => eprintln!("peak resident memory: unknown on this system (no /proc/self/status)"),
+    }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The process's peak resident set (bytes), from Linux's
+/// `/proc/self/status` (`VmHWM: N kB`); `None` elsewhere.
+fn peak_resident_bytes() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024)
 }
 
 /// Prints the `--scaling` table of [`bench::scaling_rows`].

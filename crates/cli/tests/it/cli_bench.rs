@@ -233,3 +233,28 @@ fn bench_scaling_table_grows_pixels_and_faces_by_four_per_step() {
         "{out}"
     );
 }
+
+#[test]
+fn bench_reports_its_peak_resident_memory() {
+    let o = Command::new(env!("CARGO_BIN_EXE_scanlux"))
+        .args(["bench", FIG, "--width", "16", "--height", "12"])
+        .args(["--repeat", "1", "--tolerances", "0.05"])
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    let line = err
+        .lines()
+        .find(|l| l.starts_with("peak resident memory: "))
+        .unwrap_or_else(|| panic!("no peak memory line:\n{err}"));
+    if cfg!(target_os = "linux") {
+        // A few MB at least (the binary and the scene), far below the budget.
+        let mb: f64 = line["peak resident memory: ".len()..]
+            .split_whitespace()
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        assert!(mb > 1.0 && mb < 4096.0, "{line}");
+    }
+}
