@@ -6,6 +6,7 @@
 
 use scanlux_geom::DVec3;
 
+use crate::camera::View;
 use crate::frame::Frame;
 use crate::input::{SceneInput, SceneLights};
 use crate::pipeline::{Job, RenderStats, render};
@@ -13,7 +14,7 @@ use crate::progress::Quiet;
 use crate::report::{ErrorSummary, relative_error};
 use crate::scaling::{Split, split_surfaces};
 use crate::settings::{Settings, Shading};
-use crate::shading::{LightField, normal_toward};
+use crate::shading::{LightField, Surface, normal_toward};
 use crate::shadows::ShadowedLights;
 
 /// Median of a non-empty list of times.
@@ -36,6 +37,26 @@ pub fn bench_settings(shading: Shading, tolerance: f64) -> Settings {
         tolerance,
         ambient: 0.0,
         samples: 1,
+    }
+}
+
+/// A bench job: `scene`'s emitters and `view`, the given surfaces and lights,
+/// direct light only ([`bench_settings`]).
+fn bench_job<'a>(
+    scene: &'a SceneInput,
+    surfaces: &'a [Surface],
+    lights: &'a dyn LightField,
+    view: View,
+    shading: Shading,
+    tolerance: f64,
+) -> Job<'a> {
+    Job {
+        surfaces,
+        emitters: &scene.emitters,
+        lights,
+        indirect: None,
+        view,
+        settings: bench_settings(shading, tolerance),
     }
 }
 
@@ -80,14 +101,14 @@ pub fn ladder(
     repeat: u32,
 ) -> Vec<LadderRow> {
     let run = |shading: Shading, tolerance: f64| {
-        let job = Job {
-            surfaces: &scene.surfaces,
-            emitters: &scene.emitters,
+        let job = bench_job(
+            scene,
+            &scene.surfaces,
             lights,
-            indirect: None,
-            view: scene.view,
-            settings: bench_settings(shading, tolerance),
-        };
+            scene.view,
+            shading,
+            tolerance,
+        );
         timed_render(&job, repeat)
     };
     let (t_exact, exact, xs) = run(Shading::Exact, 0.01);
@@ -246,40 +267,33 @@ pub fn scaling_rows(
             let mut view = scene.view;
             view.width = (scene.view.width * num).div_ceil(den).max(1);
             view.height = (scene.view.height * num).div_ceil(den).max(1);
-            let job = Job {
-                surfaces: &scene.surfaces,
-                emitters: &scene.emitters,
-                lights,
-                indirect: None,
-                view,
-                settings: bench_settings(shading, tolerance),
-            };
+            let job = bench_job(scene, &scene.surfaces, lights, view, shading, tolerance);
             jobs.push(("pixels", 1, t_plan, job));
         }
     }
     for shading in modes {
         for ((factor, split), (split_lights, plan_s)) in splits.iter().zip(&planned) {
-            let job = Job {
-                surfaces: &split.surfaces,
-                emitters: &scene.emitters,
-                lights: split_lights,
-                indirect: None,
-                view: scene.view,
-                settings: bench_settings(shading, tolerance),
-            };
+            let job = bench_job(
+                scene,
+                &split.surfaces,
+                split_lights,
+                scene.view,
+                shading,
+                tolerance,
+            );
             jobs.push(("faces", *factor, *plan_s, job));
         }
     }
     for shading in modes {
         for (lights, plan_s) in &subset_plans {
-            let job = Job {
-                surfaces: &scene.surfaces,
-                emitters: &scene.emitters,
+            let job = bench_job(
+                scene,
+                &scene.surfaces,
                 lights,
-                indirect: None,
-                view: scene.view,
-                settings: bench_settings(shading, tolerance),
-            };
+                scene.view,
+                shading,
+                tolerance,
+            );
             jobs.push(("lights", 1, *plan_s, job));
         }
     }
