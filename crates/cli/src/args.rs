@@ -30,12 +30,12 @@ pub(crate) fn override_size(
 ) -> Result<()> {
     if let Some(w) = width {
         check_image_side("--width", w)?;
-        scene.view.width = w;
     }
     if let Some(h) = height {
         check_image_side("--height", h)?;
-        scene.view.height = h;
     }
+    let c = scene.camera;
+    scene.camera = c.with_size(width.unwrap_or(c.width()), height.unwrap_or(c.height()))?;
     Ok(())
 }
 

@@ -70,8 +70,8 @@ pub(crate) fn run(args: BenchArgs) -> Result<ExitCode> {
     println!(
         "scene {}: {}x{}, {} faces, {} lights; median of {} renders per mode; shadow plan {:.3} s (not included)",
         args.scene.display(),
-        scene.view.width,
-        scene.view.height,
+        scene.camera.width(),
+        scene.camera.height(),
         scene.surfaces.len(),
         scene.lights.len(),
         args.repeat,
@@ -135,7 +135,7 @@ pub(crate) fn run(args: BenchArgs) -> Result<ExitCode> {
             .with_context(|| format!("writing {}", p.display()))?;
     }
     if args.scaling {
-        let rows = bench::scaling_rows(&scene, &lights, t_plan, args.repeat);
+        let rows = bench::scaling_rows(&scene, &lights, t_plan, args.repeat)?;
         print_scaling(&scene, &rows, args.repeat);
     }
     match peak_resident_bytes() {
@@ -166,14 +166,14 @@ pub(crate) fn print_scaling(scene: &SceneInput, rows: &[ScalingRow], repeat: u32
     );
     println!(
         "  pixels: the camera's aspect at 1/4, 1/2, 1, 2 x {}x{} ({} faces); faces: every face split into 4^k coplanar pieces (split x1, x4, x16, x64) at {}x{}; lights: the scene's first 1, 2, 4, ... of {} lights at {}x{}",
-        scene.view.width,
-        scene.view.height,
+        scene.camera.width(),
+        scene.camera.height(),
         scene.surfaces.len(),
-        scene.view.width,
-        scene.view.height,
+        scene.camera.width(),
+        scene.camera.height(),
         scene.lights.len(),
-        scene.view.width,
-        scene.view.height
+        scene.camera.width(),
+        scene.camera.height()
     );
     println!(
         "{:<7} {:<8} {:>9} {:>6} {:>8} {:>7} {:>6} {:>8} {:>9} {:>12} {:>9} {:>9} {:>7}",

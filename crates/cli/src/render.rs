@@ -204,7 +204,7 @@ pub(crate) fn run(args: RenderArgs) -> Result<ExitCode> {
         anyhow::bail!("--ambient must be a finite number >= 0, not {ambient}");
     }
     override_size(&mut scene, args.width, args.height)?;
-    let (width, height) = (scene.view.width, scene.view.height);
+    let (width, height) = (scene.camera.width(), scene.camera.height());
     let window = tile_window(&args, width, height)?;
     let bounds = window.map_or(PixelBounds::full(width, height), |(b, _)| b);
     check_budget(
@@ -239,7 +239,7 @@ pub(crate) fn run(args: RenderArgs) -> Result<ExitCode> {
     let normals: Vec<DVec3> = scene
         .surfaces
         .iter()
-        .map(|s| normal_toward(s, scene.view.eye))
+        .map(|s| normal_toward(s, scene.camera.eye()))
         .collect();
     let shadowed = occluders
         .as_ref()
@@ -286,7 +286,7 @@ pub(crate) fn run(args: RenderArgs) -> Result<ExitCode> {
         emitters: &scene.emitters,
         lights,
         indirect: solution.as_ref().map(|s| s as &dyn Indirect),
-        view: scene.view,
+        camera: scene.camera,
         settings,
     };
     let (frame, stats) = render_window(&job, bounds, reporter.sink());
@@ -296,7 +296,7 @@ pub(crate) fn run(args: RenderArgs) -> Result<ExitCode> {
     let n_surf = scene.surfaces.len() as u32;
     let white = match (window, scene_hash) {
         (Some((bounds, index)), Some(hash)) => {
-            let v = scene.view;
+            let v = scene.camera;
             let tile_settings = TileSettings {
                 scanlux: env!("CARGO_PKG_VERSION").into(),
                 shading,
@@ -313,11 +313,11 @@ pub(crate) fn run(args: RenderArgs) -> Result<ExitCode> {
                 interreflection: indirect_tolerance
                     .map(|t| t.unwrap_or(interreflection::Settings::default().tolerance)),
                 camera: TileCamera {
-                    eye: v.eye.to_array(),
-                    forward: v.forward.to_array(),
-                    right: v.right.to_array(),
-                    up: v.up.to_array(),
-                    tan_half_fov: v.tan_half_fov,
+                    eye: v.eye().to_array(),
+                    forward: v.forward().to_array(),
+                    right: v.right().to_array(),
+                    up: v.up().to_array(),
+                    tan_half_fov: v.tan_half_fov(),
                 },
             };
             Tile::new(bounds, index, n_surf, hash, tile_settings, frame)

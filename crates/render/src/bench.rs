@@ -6,7 +6,7 @@
 
 use scanlux_geom::DVec3;
 
-use crate::camera::View;
+use crate::RenderError;
 use crate::frame::Frame;
 use crate::input::{SceneInput, SceneLights};
 use crate::pipeline::{Job, RenderStats, render};
@@ -16,6 +16,7 @@ use crate::scaling::{Split, split_surfaces};
 use crate::settings::{Settings, Shading};
 use crate::shading::{LightField, Surface, normal_toward};
 use crate::shadows::ShadowedLights;
+use scanlux_scene::Camera;
 
 /// Median of a non-empty list of times.
 pub fn median(mut t: Vec<f64>) -> f64 {
@@ -40,13 +41,13 @@ pub fn bench_settings(shading: Shading, tolerance: f64) -> Settings {
     }
 }
 
-/// A bench job: `scene`'s emitters and `view`, the given surfaces and lights,
+/// A bench job: `scene`'s emitters and `camera`, the given surfaces and lights,
 /// direct light only ([`bench_settings`]).
 fn bench_job<'a>(
     scene: &'a SceneInput,
     surfaces: &'a [Surface],
     lights: &'a dyn LightField,
-    view: View,
+    camera: Camera,
     shading: Shading,
     tolerance: f64,
 ) -> Job<'a> {
@@ -55,7 +56,7 @@ fn bench_job<'a>(
         emitters: &scene.emitters,
         lights,
         indirect: None,
-        view,
+        camera,
         settings: bench_settings(shading, tolerance),
     }
 }
@@ -105,7 +106,7 @@ pub fn ladder(
             scene,
             &scene.surfaces,
             lights,
-            scene.view,
+            scene.camera,
             shading,
             tolerance,
         );
@@ -141,7 +142,7 @@ pub fn plan_lights<'a>(
     let normals: Vec<DVec3> = scene
         .surfaces
         .iter()
-        .map(|s| normal_toward(s, scene.view.eye))
+        .map(|s| normal_toward(s, scene.camera.eye()))
         .collect();
     ShadowedLights::planned(&scene.lights, occluders, &normals)
 }
@@ -207,7 +208,7 @@ pub fn scaling_rows(
     lights: &ShadowedLights,
     t_plan: f64,
     repeat: u32,
-) -> Vec<ScalingRow> {
+) -> Result<Vec<ScalingRow>, RenderError> {
     let tolerance = scene.tolerance;
     let modes = [Shading::Exact, Shading::Gouraud];
     // The split scenes, their occluders, and the shadow plans (timed).
@@ -235,7 +236,7 @@ pub fn scaling_rows(
             let normals: Vec<DVec3> = split
                 .surfaces
                 .iter()
-                .map(|s| normal_toward(s, scene.view.eye))
+                .map(|s| normal_toward(s, scene.camera.eye()))
                 .collect();
             let l = ShadowedLights::planned(&scene.lights, o, &normals);
             (l, t_occluders + t0.elapsed().as_secs_f64())
@@ -250,7 +251,7 @@ pub fn scaling_rows(
     let normals: Vec<DVec3> = scene
         .surfaces
         .iter()
-        .map(|s| normal_toward(s, scene.view.eye))
+        .map(|s| normal_toward(s, scene.camera.eye()))
         .collect();
     let subset_plans: Vec<(ShadowedLights, f64)> = subsets
         .iter()
@@ -264,10 +265,13 @@ pub fn scaling_rows(
     let mut jobs: Vec<(&'static str, u32, f64, Job)> = Vec::new();
     for shading in modes {
         for (num, den) in SCALING_SIZES {
-            let mut view = scene.view;
-            view.width = (scene.view.width * num).div_ceil(den).max(1);
-            view.height = (scene.view.height * num).div_ceil(den).max(1);
-            let job = bench_job(scene, &scene.surfaces, lights, view, shading, tolerance);
+            let c = scene.camera;
+            // The ×2 row of a camera wider than 32768 px is refused.
+            let camera = c.with_size(
+                (c.width() * num).div_ceil(den).max(1),
+                (c.height() * num).div_ceil(den).max(1),
+            )?;
+            let job = bench_job(scene, &scene.surfaces, lights, camera, shading, tolerance);
             jobs.push(("pixels", 1, t_plan, job));
         }
     }
@@ -277,7 +281,7 @@ pub fn scaling_rows(
                 scene,
                 &split.surfaces,
                 split_lights,
-                scene.view,
+                scene.camera,
                 shading,
                 tolerance,
             );
@@ -290,7 +294,7 @@ pub fn scaling_rows(
                 scene,
                 &scene.surfaces,
                 lights,
-                scene.view,
+                scene.camera,
                 shading,
                 tolerance,
             );
@@ -307,7 +311,8 @@ pub fn scaling_rows(
             stats[k] = Some(st);
         }
     }
-    jobs.iter()
+    Ok(jobs
+        .iter()
         .zip(times)
         .zip(stats)
         .map(|(((sweep, split, plan_s, job), t), st)| {
@@ -315,8 +320,8 @@ pub fn scaling_rows(
             ScalingRow {
                 sweep,
                 shading: job.settings.shading,
-                width: job.view.width,
-                height: job.view.height,
+                width: job.camera.width(),
+                height: job.camera.height(),
                 split: *split,
                 faces: st.faces,
                 lights: job.lights.len(),
@@ -326,5 +331,5 @@ pub fn scaling_rows(
                 vertices: st.subdivision.map(|s| s.vertices),
             }
         })
-        .collect()
+        .collect())
 }

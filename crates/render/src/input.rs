@@ -6,11 +6,11 @@ use scanlux_photometry::Light;
 
 use scanlux_scene::{Loaded, Scene};
 
-use crate::camera::View;
 use crate::kink::Kink;
 use crate::settings::Exposure;
 use crate::settings::Shading;
 use crate::shading::{Emitter, LightField, RegionShadow, Surface};
+use scanlux_scene::Camera;
 
 /// A scene ready to render or probe.
 pub struct SceneInput {
@@ -21,7 +21,7 @@ pub struct SceneInput {
     /// The lights.
     pub lights: SceneLights,
     /// The camera.
-    pub view: View,
+    pub camera: Camera,
     /// The scene's shading mode.
     pub shading: Shading,
     /// The scene's Gouraud tolerance.
@@ -75,13 +75,12 @@ impl SceneInput {
             scene.lights.iter().map(|l| l.light.clone()).collect(),
             scene.lights.iter().map(|l| l.color).collect(),
         );
-        let c = &scene.camera;
         let r = &scene.render;
         SceneInput {
             surfaces,
             emitters,
             lights,
-            view: View::new(c.eye, c.look_at, c.up, c.fov_y_deg, c.width, c.height),
+            camera: scene.camera,
             shading: r.shading,
             tolerance: r.tolerance,
             exposure: r.exposure,

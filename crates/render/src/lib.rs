@@ -18,6 +18,8 @@
 //! L = ρ·(E + ambient)/π per RGB channel ([`shading`]). Area sources are drawn
 //! at their own luminance. Shadows are exact ([`shadows`], on the
 //! visibility crate): every surface occludes, sources do not.
+//! The camera is the scene's [`scanlux_scene::Camera`], the one camera model:
+//! its pixel rays, clip transform and clip range are written there once.
 //!
 //! # Modules
 //! - [`frame::Frame`]: per-pixel linear luminance (cd/m², RGB), illuminance
@@ -53,7 +55,6 @@ use std::path::{Path, PathBuf};
 
 pub mod assemble;
 pub mod bench;
-pub mod camera;
 pub mod diff;
 mod error;
 pub mod falsecolor;

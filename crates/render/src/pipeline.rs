@@ -20,7 +20,6 @@ use rayon::prelude::*;
 use scanlux_geom::{Bounds3, DVec3};
 use serde::Serialize;
 
-use crate::camera::View;
 use crate::frame::Frame;
 use crate::progress::Progress;
 use crate::raster_pass::{RasterPoly, raster_pass};
@@ -31,6 +30,7 @@ use crate::shading::{
 };
 use crate::subdivide::{Footprint, Shadows, SubdivParams, SubdivStats, subdivide};
 use crate::window::PixelBounds;
+use scanlux_scene::Camera;
 
 /// Fraction of the scene's illuminance scale below which Gouraud refinement
 /// measures error absolutely: errors are relative to
@@ -55,9 +55,6 @@ pub const MAX_SUBDIVISION_DEPTH: u32 = 7;
 /// Marks a raster polygon id as an unresolved Gouraud triangle, whose
 /// pixels are shaded exactly (face ids stay below this bit).
 const EXACT_FLAG: u32 = 1 << 31;
-
-/// Near clipping distance as a fraction of the scene's diagonal.
-const NEAR_FRACTION: f64 = 1e-4;
 
 /// One shaded pixel: luminance (cd/m², RGB), illuminance (lux), what it shows.
 type ShadedPixel = ([f64; 3], f64, Option<u32>);
@@ -105,7 +102,7 @@ pub struct Job<'a> {
     /// only.
     pub indirect: Option<&'a dyn Indirect>,
     /// The camera.
-    pub view: View,
+    pub camera: Camera,
     /// Settings.
     pub settings: Settings,
 }
@@ -114,7 +111,7 @@ fn secs(d: Duration) -> f64 {
     d.as_secs_f64()
 }
 
-fn scene_bounds(job: &Job) -> Bounds3 {
+fn drawn_bounds(job: &Job) -> Bounds3 {
     let pts = job
         .surfaces
         .iter()
@@ -129,7 +126,7 @@ fn scene_bounds(job: &Job) -> Bounds3 {
 
 /// The illuminance scale E_scale of [`ERROR_FLOOR_FRACTION`].
 fn illuminance_scale(job: &Job, counter: &EvalCounter) -> f64 {
-    let eye = job.view.eye;
+    let eye = job.camera.eye();
     let per_face: Vec<f64> = job
         .surfaces
         .par_iter()
@@ -153,7 +150,7 @@ fn illuminance_scale(job: &Job, counter: &EvalCounter) -> f64 {
 pub fn render(job: &Job, progress: &dyn Progress) -> (Frame, RenderStats) {
     render_window(
         job,
-        PixelBounds::full(job.view.width, job.view.height),
+        PixelBounds::full(job.camera.width(), job.camera.height()),
         progress,
     )
 }
@@ -176,28 +173,27 @@ pub fn render_window(
 ) -> (Frame, RenderStats) {
     assert!(
         window.x0 < window.x1
-            && window.x1 <= job.view.width
+            && window.x1 <= job.camera.width()
             && window.y0 < window.y1
-            && window.y1 <= job.view.height,
+            && window.y1 <= job.camera.height(),
         "the window lies inside the image"
     );
     let samples = job.settings.samples.max(1);
-    let view = job.view.scaled(samples);
+    let view = job.camera.supersampled(samples);
     let counter = EvalCounter::default();
     let mut stats = RenderStats {
         faces: job.surfaces.len(),
         ..RenderStats::default()
     };
-    let bounds = scene_bounds(job);
+    let bounds = drawn_bounds(job);
+    let (near, far) = job.camera.clip_range(bounds);
     let diag = if bounds.is_empty() {
         1.0
     } else {
         bounds.extent().length().max(1e-9)
     };
-    let far = (job.view.eye - bounds.center()).length() + 2.0 * diag;
-    let near = NEAR_FRACTION * diag;
     let n_surf = job.surfaces.len() as u32;
-    let eye = job.view.eye;
+    let eye = job.camera.eye();
 
     // 1. Polygons with per-vertex values. Gouraud triangles shaded exactly
     // get raster id EXACT_FLAG | k, k indexing `exact_tris` (their face and
@@ -224,7 +220,7 @@ pub fn render_window(
                 max_depth: MAX_SUBDIVISION_DEPTH,
                 footprint: Some(Footprint {
                     eye,
-                    pixel_at_unit_distance: 2.0 * view.tan_half_fov / f64::from(view.height),
+                    pixel_at_unit_distance: 2.0 * view.tan_half_fov() / f64::from(view.height()),
                 }),
             };
             stats.error_floor_lux = params.floor;
@@ -287,7 +283,7 @@ pub fn render_window(
     // (`limits::BAND_SAMPLES`): each band's samples are box-filtered into
     // the frame before the next band is rasterised. Every band's raster pass
     // walks the whole image (the same as for one band) and keeps its rows.
-    let band = crate::limits::band_rows(view.width, samples);
+    let band = crate::limits::band_rows(view.width(), samples);
     let mut frame = Frame::new(window.width(), window.height());
     let exact_pixels = std::sync::atomic::AtomicU64::new(0);
     let shader = BandShader {
@@ -342,7 +338,7 @@ pub fn render_window(
 /// `EXACT_FLAG`), and the counters of evaluations and exact pixels.
 struct BandShader<'a> {
     job: &'a Job<'a>,
-    view: &'a View,
+    view: &'a Camera,
     exact_tris: &'a [(u32, Box<[RegionShadow]>)],
     counter: &'a EvalCounter,
     exact_pixels: &'a std::sync::atomic::AtomicU64,
@@ -365,9 +361,9 @@ impl BandShader<'_> {
             counter,
             exact_pixels,
         } = *self;
-        let w = view.width as usize;
+        let w = view.width() as usize;
         let n_surf = job.surfaces.len() as u32;
-        let eye = job.view.eye;
+        let eye = job.camera.eye();
         let ambient = job.settings.ambient;
         let rows: Vec<Vec<ShadedPixel>> = (win.y0 as usize..win.y1 as usize)
             .into_par_iter()

@@ -5,8 +5,8 @@ use std::ops::Range;
 
 use scanlux_raster::{FaceDepthBuffer, Polygon, RasterStats, Rasterizer, Span, SpanSink, Vertex};
 
-use crate::camera::View;
 use crate::shading::Irradiance;
+use scanlux_scene::Camera;
 
 /// A world-space polygon with a value per vertex.
 #[derive(Debug, Clone, PartialEq)]
@@ -47,7 +47,7 @@ impl<S: SpanSink<4>> SpanSink<4> for RowWindow<'_, S> {
 /// the hits of rows `rows` only (`(rows.len() × width)` entries, the first
 /// for row `rows.start`).
 pub fn raster_pass(
-    view: &View,
+    view: &Camera,
     near: f64,
     far: f64,
     polys: &[RasterPoly],
@@ -69,8 +69,8 @@ pub fn raster_pass(
         .zip(polys)
         .map(|(v, p)| Polygon::new(v, p.id))
         .collect();
-    let mut raster = Rasterizer::new(view.width, view.height);
-    let mut sink = FaceDepthBuffer::<4>::new(view.width, rows.end - rows.start);
+    let mut raster = Rasterizer::new(view.width(), view.height());
+    let mut sink = FaceDepthBuffer::<4>::new(view.width(), rows.end - rows.start);
     let stats = raster.rasterize(
         &polygons,
         &mut RowWindow {

@@ -116,7 +116,6 @@ pub fn split_surfaces(surfaces: &[Surface], levels: u32) -> Split {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::camera::View;
     use crate::frame::Frame;
     use crate::input::SceneLights;
     use crate::pipeline::{Job, RenderStats, render};
@@ -126,6 +125,7 @@ mod tests {
     use crate::shadows::ShadowedLights;
     use scanlux_geom::{Plane, area, newell_normal};
     use scanlux_photometry as ph;
+    use scanlux_scene::Camera;
     use scanlux_visibility::Occluders;
 
     /// Relative tolerance on sums of piece areas and on lengths: a few
@@ -442,7 +442,7 @@ mod tests {
             emitters: &emitters,
             lights: &lights,
             indirect: None,
-            view: View::new(eye, DVec3::new(1.5, 0.6, 0.8), DVec3::Y, 75.0, 64, 48),
+            camera: Camera::new(eye, DVec3::new(1.5, 0.6, 0.8), DVec3::Y, 75.0, (64, 48)).unwrap(),
             settings: Settings {
                 shading,
                 tolerance: 0.01,

@@ -72,7 +72,7 @@ const MAX_HEADER_BYTES: u64 = 1 << 20;
 /// The face id written for background pixels.
 const NO_FACE: u32 = u32::MAX;
 
-/// The camera as the pixels depend on it (the render's [`crate::camera::View`]
+/// The camera as the pixels depend on it (the frame of the scene's [`scanlux_scene::Camera`]
 /// without the size, which [`TileSettings`] holds).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct TileCamera {

@@ -1,7 +1,9 @@
-//! The pinhole camera: view and projection matrices and the pixel → ray
-//! mapping of design §2, implemented once in [`Camera::ndc_from_pixel`].
+//! The pinhole camera, the one model the loader validates, the renderer
+//! projects with and the tests use: its frame, the pixel → ray mapping of
+//! design §2 ([`Camera::pixel_ray`]) and the matching OpenGL-style clip
+//! transform ([`Camera::clip_from_world`]), each written once, here.
 
-use scanlux_geom::{Bounds3, DMat4, DVec2, DVec3, DVec4};
+use scanlux_geom::{Bounds3, DMat4, DVec3, DVec4};
 
 use crate::error::SceneError;
 
@@ -14,55 +16,41 @@ pub const DEFAULT_HEIGHT: u32 = 480;
 /// Largest accepted image side, pixels (a typo guard: 65536² RGB f32 is 48 GiB).
 pub const MAX_IMAGE_SIDE: u32 = 65_536;
 
-/// Ratio near/far of the clip planes. Depth is f64 in scanlux, so a wide
-/// range costs nothing; 1e-6 puts the near plane at 1 µm for a 1 m far plane.
-pub const NEAR_FAR_RATIO: f64 = 1e-6;
+/// Near clip distance as a fraction of the drawn geometry's diagonal. Depth
+/// is f64 in scanlux, so a wide range costs nothing; 1e-4 of a 10 m room is
+/// 1 mm, nearer than any camera is placed to a surface it renders.
+pub const NEAR_FRACTION: f64 = 1e-4;
 
 /// Smallest accepted sine of the angle between the view direction and `up`:
 /// below it (≈0.006°) the camera's roll is undefined in practice.
 pub const MIN_UP_SINE: f64 = 1e-4;
 
-/// A ray in world metres; `direction` is unit length.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Ray {
-    /// Start point.
-    pub origin: DVec3,
-    /// Unit direction.
-    pub direction: DVec3,
-}
-
-/// A validated pinhole camera. Right-handed, looking down its −z view axis.
+/// A validated pinhole camera (metres, degrees, pixels). Right-handed,
+/// looking down its −z view axis; the frame (forward, right, up) is derived
+/// once, when the camera is made, so every pixel ray uses the same vectors.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Camera {
-    /// Eye position, metres.
-    pub eye: DVec3,
-    /// Point looked at, metres.
-    pub look_at: DVec3,
-    /// Approximate up direction (made orthogonal to the view direction).
-    pub up: DVec3,
-    /// Vertical field of view, degrees, in (0, 180).
-    pub fov_y_deg: f64,
-    /// Image width, pixels.
-    pub width: u32,
-    /// Image height, pixels.
-    pub height: u32,
-    /// Near clip distance, metres (> 0).
-    pub near: f64,
-    /// Far clip distance, metres (> near).
-    pub far: f64,
+    eye: DVec3,
+    look_at: DVec3,
+    up_given: DVec3,
+    fov_y_deg: f64,
+    width: u32,
+    height: u32,
+    forward: DVec3,
+    right: DVec3,
+    up: DVec3,
+    tan_half_fov: f64,
 }
 
 impl Camera {
     /// A camera, checked: finite values, eye ≠ look_at, `up` not parallel to
-    /// the view direction, fov in (0°, 180°), image sides in 1..=65536,
-    /// 0 < near < far.
+    /// the view direction, fov in (0°, 180°), image sides in 1..=65536.
     pub fn new(
         eye: DVec3,
         look_at: DVec3,
         up: DVec3,
         fov_y_deg: f64,
         (width, height): (u32, u32),
-        (near, far): (f64, f64),
     ) -> Result<Self, SceneError> {
         let bad = |field: &'static str, message: String| Err(SceneError::Camera { field, message });
         if !(eye.is_finite() && look_at.is_finite() && up.is_finite()) {
@@ -97,34 +85,43 @@ impl Camera {
                 format!("fov_y_deg = {fov_y_deg} must lie strictly between 0 and 180"),
             );
         }
-        if width == 0 || height == 0 || width > MAX_IMAGE_SIDE || height > MAX_IMAGE_SIDE {
-            return bad(
-                if width == 0 || width > MAX_IMAGE_SIDE {
-                    "width"
-                } else {
-                    "height"
-                },
-                format!(
-                    "image size {width}×{height} must have sides between 1 and {MAX_IMAGE_SIDE}"
-                ),
-            );
-        }
-        if !(near > 0.0 && far > near && far.is_finite()) {
-            return bad(
-                "near",
-                format!("clip range near = {near}, far = {far} needs 0 < near < far"),
-            );
-        }
+        check_size(width, height)?;
+        let forward = view.normalize();
+        let right = forward.cross(up).normalize();
         Ok(Self {
             eye,
             look_at,
-            up,
+            up_given: up,
             fov_y_deg,
             width,
             height,
-            near,
-            far,
+            forward,
+            right,
+            up: right.cross(forward),
+            tan_half_fov: (fov_y_deg.to_radians() * 0.5).tan(),
         })
+    }
+
+    /// The same camera with another image size (sides in 1..=65536); the
+    /// frame and the vertical field of view stay, the aspect follows.
+    pub fn with_size(&self, width: u32, height: u32) -> Result<Self, SceneError> {
+        check_size(width, height)?;
+        Ok(Self {
+            width,
+            height,
+            ..*self
+        })
+    }
+
+    /// The sample grid of `factor`² samples per pixel: the same camera at
+    /// `factor` times the resolution. Its sides may pass [`MAX_IMAGE_SIDE`]:
+    /// it is a grid of samples, not an image (the renderer bounds its memory).
+    pub fn supersampled(&self, factor: u32) -> Self {
+        Self {
+            width: self.width * factor,
+            height: self.height * factor,
+            ..*self
+        }
     }
 
     /// Eye and look-at point that frame `bounds`: look at the centre from +z
@@ -144,16 +141,70 @@ impl Camera {
         (center + dir * distance, center)
     }
 
-    /// Clip distances that enclose `bounds` seen from `eye`.
-    pub fn clip_range(eye: DVec3, bounds: Bounds3) -> (f64, f64) {
-        let far = if bounds.is_empty() {
-            1.0
+    /// The clip range, metres, for drawing what lies in `drawn`: near =
+    /// [`NEAR_FRACTION`] × the diagonal d, far = the eye's distance to the
+    /// centre + 2d, so everything drawn lies nearer than far from any eye.
+    /// Nothing drawn gives (1e-4, 2).
+    pub fn clip_range(&self, drawn: Bounds3) -> (f64, f64) {
+        let (diag, center) = if drawn.is_empty() {
+            (1.0, self.eye)
         } else {
-            let c = bounds.center();
-            ((c - eye).length() + 0.5 * bounds.extent().length()) * 1.01
-        }
-        .max(1e-3);
-        (far * NEAR_FAR_RATIO, far)
+            (drawn.extent().length().max(1e-9), drawn.center())
+        };
+        (
+            NEAR_FRACTION * diag,
+            (self.eye - center).length() + 2.0 * diag,
+        )
+    }
+
+    /// Eye position, metres.
+    pub fn eye(&self) -> DVec3 {
+        self.eye
+    }
+
+    /// Point looked at, metres.
+    pub fn look_at(&self) -> DVec3 {
+        self.look_at
+    }
+
+    /// The up direction as given (not orthogonalised; see [`Camera::up`]).
+    pub fn up_given(&self) -> DVec3 {
+        self.up_given
+    }
+
+    /// Vertical field of view, degrees, in (0, 180).
+    pub fn fov_y_deg(&self) -> f64 {
+        self.fov_y_deg
+    }
+
+    /// Image width, pixels.
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    /// Image height, pixels.
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// Unit viewing direction.
+    pub fn forward(&self) -> DVec3 {
+        self.forward
+    }
+
+    /// Unit right vector, forward × up.
+    pub fn right(&self) -> DVec3 {
+        self.right
+    }
+
+    /// Unit up vector of the frame, right × forward (orthogonal to both).
+    pub fn up(&self) -> DVec3 {
+        self.up
+    }
+
+    /// tan(fov_y / 2).
+    pub fn tan_half_fov(&self) -> f64 {
+        self.tan_half_fov
     }
 
     /// Width / height.
@@ -161,132 +212,115 @@ impl Camera {
         f64::from(self.width) / f64::from(self.height)
     }
 
-    /// Orthonormal camera basis (right, up, forward) in world space.
-    pub fn basis(&self) -> (DVec3, DVec3, DVec3) {
-        let forward = (self.look_at - self.eye).normalize();
-        let right = forward.cross(self.up).normalize();
-        (right, right.cross(forward), forward)
+    /// Direction (not normalised) of the ray from the eye through the
+    /// centre of pixel (i, j), row 0 at the top: forward + x·right + y·up
+    /// with x = (2(i+½)/W − 1)·tan(fov/2)·W/H, y = (1 − 2(j+½)/H)·tan(fov/2).
+    /// This is the only place the pixel mapping is written.
+    pub fn pixel_ray(&self, i: u32, j: u32) -> DVec3 {
+        let x = (2.0 * (f64::from(i) + 0.5) / f64::from(self.width) - 1.0)
+            * self.tan_half_fov
+            * self.aspect();
+        let y = (1.0 - 2.0 * (f64::from(j) + 0.5) / f64::from(self.height)) * self.tan_half_fov;
+        self.forward + x * self.right + y * self.up
     }
 
-    /// World → view (right-handed, camera looks down −z, y up): rows are
-    /// the basis vectors (right, up, −forward), then the eye moved to the
-    /// origin.
-    pub fn view_from_world(&self) -> DMat4 {
-        let (r, u, f) = self.basis();
-        DMat4::from_cols(
+    /// OpenGL-style clip-from-world transform (w > 0 in front of the eye,
+    /// NDC y up, z in [−1, 1] between `near` and `far`, metres), consistent
+    /// with [`Camera::pixel_ray`]: the view matrix has rows (right, up,
+    /// −forward) and the eye at the origin, then the `gluPerspective` matrix.
+    pub fn clip_from_world(&self, near: f64, far: f64) -> DMat4 {
+        let (r, u, f, e) = (self.right, self.up, self.forward, self.eye);
+        let view = DMat4::from_cols(
             DVec4::new(r.x, u.x, -f.x, 0.0),
             DVec4::new(r.y, u.y, -f.y, 0.0),
             DVec4::new(r.z, u.z, -f.z, 0.0),
-            DVec4::new(-r.dot(self.eye), -u.dot(self.eye), f.dot(self.eye), 1.0),
-        )
+            DVec4::new(-r.dot(e), -u.dot(e), f.dot(e), 1.0),
+        );
+        let sy = 1.0 / self.tan_half_fov;
+        let sx = sy / self.aspect();
+        let proj = DMat4::from_cols(
+            DVec4::new(sx, 0.0, 0.0, 0.0),
+            DVec4::new(0.0, sy, 0.0, 0.0),
+            DVec4::new(0.0, 0.0, (far + near) / (near - far), -1.0),
+            DVec4::new(0.0, 0.0, 2.0 * far * near / (near - far), 0.0),
+        );
+        proj * view
     }
+}
 
-    /// View → OpenGL clip space (w = −z_view > 0 in front, NDC x, y, z ∈
-    /// [−1, 1], y up, z = −1 on the near plane): the standard `gluPerspective`
-    /// matrix with t = tan(fov_y/2).
-    pub fn clip_from_view(&self) -> DMat4 {
-        let t = (0.5 * self.fov_y_deg.to_radians()).tan();
-        let (n, f) = (self.near, self.far);
-        DMat4::from_cols(
-            DVec4::new(1.0 / (t * self.aspect()), 0.0, 0.0, 0.0),
-            DVec4::new(0.0, 1.0 / t, 0.0, 0.0),
-            DVec4::new(0.0, 0.0, (f + n) / (n - f), -1.0),
-            DVec4::new(0.0, 0.0, 2.0 * f * n / (n - f), 0.0),
-        )
+/// Image sides in 1..=[`MAX_IMAGE_SIDE`].
+fn check_size(width: u32, height: u32) -> Result<(), SceneError> {
+    if width == 0 || height == 0 || width > MAX_IMAGE_SIDE || height > MAX_IMAGE_SIDE {
+        return Err(SceneError::Camera {
+            field: if width == 0 || width > MAX_IMAGE_SIDE {
+                "width"
+            } else {
+                "height"
+            },
+            message: format!(
+                "image size {width}×{height} must have sides between 1 and {MAX_IMAGE_SIDE}"
+            ),
+        });
     }
-
-    /// World → clip space: the view-projection handed to the rasterizer.
-    pub fn clip_from_world(&self) -> DMat4 {
-        self.clip_from_view() * self.view_from_world()
-    }
-
-    /// NDC of an image point given in pixel units (x right, y down, (0, 0)
-    /// the image's top-left corner): x_ndc = 2x/W − 1, y_ndc = 1 − 2y/H.
-    /// Pixel (i, j) has its centre at (i + ½, j + ½). This is the only place
-    /// the mapping is written.
-    pub fn ndc_from_pixel(&self, x: f64, y: f64) -> DVec2 {
-        DVec2::new(
-            2.0 * x / f64::from(self.width) - 1.0,
-            1.0 - 2.0 * y / f64::from(self.height),
-        )
-    }
-
-    /// The unit world direction through image point (x, y) in pixel units:
-    /// view-space (x_ndc·tan(fov/2)·W/H, y_ndc·tan(fov/2), −1), normalised.
-    pub fn direction_through(&self, x: f64, y: f64) -> DVec3 {
-        let ndc = self.ndc_from_pixel(x, y);
-        let t = (0.5 * self.fov_y_deg.to_radians()).tan();
-        let (right, up, forward) = self.basis();
-        (right * (ndc.x * t * self.aspect()) + up * (ndc.y * t) + forward).normalize()
-    }
-
-    /// The primary ray through the centre of pixel (i, j), j = 0 the top row.
-    pub fn pixel_ray(&self, i: u32, j: u32) -> Ray {
-        Ray {
-            origin: self.eye,
-            direction: self.direction_through(f64::from(i) + 0.5, f64::from(j) + 0.5),
-        }
-    }
+    Ok(())
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    /// Round-off allowed when comparing projected and mapped NDC: products of
-    /// a few 4×4 f64 matrices, relative 1e-12.
-    const NDC_TOLERANCE: f64 = 1e-12;
+    /// Round-off allowed when comparing projected and mapped pixel
+    /// positions: products of a few 4×4 f64 matrices, 1e-9 pixel.
+    const PIXEL_TOLERANCE: f64 = 1e-9;
 
     fn cam() -> Camera {
         Camera::new(
-            DVec3::new(2.5, 1.5, 6.0),
-            DVec3::new(2.5, 1.3, 0.0),
+            DVec3::new(1.0, 2.0, 5.0),
+            DVec3::new(0.5, 1.0, 0.0),
             DVec3::Y,
             50.0,
             (64, 48),
-            (0.01, 100.0),
         )
         .unwrap()
     }
 
+    /// The clip transform maps every point of a pixel ray to that pixel's
+    /// centre (design §2: x_ndc = 2(i+½)/W − 1, y_ndc = 1 − 2(j+½)/H).
     #[test]
-    fn pixel_ray_projects_to_pixel_centre_ndc() {
+    fn pixel_rays_project_to_their_pixel_centres() {
         let c = cam();
-        let m = c.clip_from_world();
-        for (i, j) in [(0, 0), (63, 0), (0, 47), (31, 24), (63, 47)] {
-            let r = c.pixel_ray(i, j);
-            let p = m * (r.origin + r.direction * 3.0).extend(1.0);
-            assert!(p.w > 0.0);
-            let ndc = DVec2::new(p.x / p.w, p.y / p.w);
-            let want = DVec2::new(
-                (2.0 * (f64::from(i) + 0.5)) / 64.0 - 1.0,
-                1.0 - (2.0 * (f64::from(j) + 0.5)) / 48.0,
-            );
-            assert!(
-                (ndc - want).length() < NDC_TOLERANCE,
-                "pixel ({i},{j}): {ndc} vs {want}"
-            );
+        let m = c.clip_from_world(0.1, 100.0);
+        for (i, j) in [(0, 0), (63, 0), (0, 47), (63, 47), (10, 30), (32, 24)] {
+            let p = c.eye() + 3.7 * c.pixel_ray(i, j);
+            let q = m * p.extend(1.0);
+            assert!(q.w > 0.0);
+            let px = (q.x / q.w + 1.0) * 0.5 * 64.0;
+            let py = (1.0 - q.y / q.w) * 0.5 * 48.0;
+            assert!((px - (f64::from(i) + 0.5)).abs() < PIXEL_TOLERANCE, "{px}");
+            assert!((py - (f64::from(j) + 0.5)).abs() < PIXEL_TOLERANCE, "{py}");
         }
     }
 
+    /// The top-left pixel looks up and left, and the top row's vertical
+    /// slope is (1 − 1/H)·tan(fov/2) from the definition of the mapping.
     #[test]
     fn top_left_pixel_looks_up_and_left() {
         let c = cam();
-        let d = c.pixel_ray(0, 0).direction;
-        let (right, up, _) = c.basis();
-        assert!(d.dot(right) < 0.0 && d.dot(up) > 0.0);
-        // Vertical half-angle of the top row centre is just under fov/2.
-        let centre_top = c.direction_through(32.0, 0.0);
-        let angle = centre_top
-            .angle_between((c.look_at - c.eye).normalize())
-            .to_degrees();
-        assert!((angle - 25.0).abs() < 1e-9, "{angle}");
+        let d = c.pixel_ray(0, 0);
+        assert!(d.dot(c.right()) < 0.0 && d.dot(c.up()) > 0.0);
+        let slope = d.dot(c.up()) / d.dot(c.forward());
+        let want = (1.0 - 1.0 / 48.0) * (25f64).to_radians().tan();
+        assert!((slope - want).abs() < 1e-12, "{slope} vs {want}");
+        for v in [c.forward(), c.right(), c.up()] {
+            assert!((v.length() - 1.0).abs() < 1e-12);
+        }
+        assert!(c.forward().dot(c.up()).abs() < 1e-12);
     }
 
     #[test]
     fn degenerate_cameras_are_rejected() {
         let ok = |eye: DVec3, at: DVec3, up: DVec3, fov: f64, wh: (u32, u32)| {
-            Camera::new(eye, at, up, fov, wh, (0.1, 10.0)).is_ok()
+            Camera::new(eye, at, up, fov, wh).is_ok()
         };
         assert!(!ok(DVec3::ONE, DVec3::ONE, DVec3::Y, 50.0, (4, 4)));
         assert!(!ok(DVec3::ZERO, DVec3::Y, DVec3::Y, 50.0, (4, 4)));
@@ -301,15 +335,19 @@ mod tests {
             (4, 4)
         ));
         assert!(ok(DVec3::ZERO, DVec3::Z, DVec3::Y, 50.0, (4, 4)));
+        let c = cam();
+        assert!(c.with_size(0, 4).is_err());
+        assert!(c.with_size(MAX_IMAGE_SIDE + 1, 4).is_err());
+        assert_eq!(c.with_size(8, 4).unwrap().aspect(), 2.0);
     }
 
     #[test]
-    fn framing_sees_every_bounds_corner() {
+    fn framing_and_clip_range_see_every_bounds_corner() {
         let b = Bounds3::from_points([DVec3::ZERO, DVec3::new(5.0, 3.0, 6.0)]);
         let (eye, at) = Camera::framing(b, 50.0, 4.0 / 3.0);
-        let (near, far) = Camera::clip_range(eye, b);
-        let c = Camera::new(eye, at, DVec3::Y, 50.0, (640, 480), (near, far)).unwrap();
-        let m = c.clip_from_world();
+        let c = Camera::new(eye, at, DVec3::Y, 50.0, (640, 480)).unwrap();
+        let (near, far) = c.clip_range(b);
+        let m = c.clip_from_world(near, far);
         for k in 0..8 {
             let p = DVec3::new(
                 if k & 1 == 0 { 0.0 } else { 5.0 },

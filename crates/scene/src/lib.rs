@@ -85,12 +85,16 @@
 //! [`parent_dir`] is the folder a path lies in (`.` for a bare name).
 //!
 //! # Camera
-//! [`Camera`]: eye, look-at, up, vertical fov, image size, clip range.
-//! `clip_from_world()` is the OpenGL-style view-projection for the
-//! rasterizer; the pixel → NDC mapping of design §2 (x = 2(i+½)/W − 1,
-//! y = 1 − 2(j+½)/H, j = 0 the top row) is written once, in
-//! [`Camera::ndc_from_pixel`]; [`Camera::pixel_ray`] uses it. Without a
-//! `[camera]` the view frames the geometry's bounds from +z.
+//! [`Camera`]: eye, look-at, up, vertical fov, image size, validated once
+//! and its frame (forward, right, up) derived once; it is the one camera
+//! model: the renderer and every test project with it. The pixel mapping of
+//! design §2 (pixel (i, j), j = 0 the top row, looks along forward +
+//! x·right + y·up with x = (2(i+½)/W − 1)·tan(fov/2)·W/H, y = (1 −
+//! 2(j+½)/H)·tan(fov/2)) is written once, in [`Camera::pixel_ray`];
+//! [`Camera::clip_from_world`] is the matching OpenGL-style view-projection
+//! for the rasterizer, with the clip range of [`Camera::clip_range`] (the
+//! one rule, from the bounds of what is drawn). Without a `[camera]` the
+//! view frames the geometry's bounds from +z.
 //!
 //! Hand-written parts and why: the IES and EULUMDAT parsers (the crates found
 //! either skip IES records by line counts, which breaks real files, or are
@@ -131,7 +135,7 @@ pub mod texture;
 pub use atomic::{AtomicFile, parent_dir, write_atomic};
 pub use camera::{
     Camera, DEFAULT_FOV_Y_DEG, DEFAULT_HEIGHT, DEFAULT_WIDTH, MAX_IMAGE_SIDE, MIN_UP_SINE,
-    NEAR_FAR_RATIO, Ray,
+    NEAR_FRACTION,
 };
 pub use error::{LoadWarning, Loaded, SceneError, WarningKind};
 pub use gltf_file::{HANDLED_EXTENSIONS, HIGH_REFLECTANCE, refusal};

@@ -126,9 +126,9 @@ pub struct CameraReport {
     pub width: u32,
     /// Height, pixels.
     pub height: u32,
-    /// Near clip distance, m.
+    /// Near clip distance the renderer uses, m ([`crate::Camera::clip_range`]).
     pub near: f64,
-    /// Far clip distance, m.
+    /// Far clip distance the renderer uses, m.
     pub far: f64,
 }
 
@@ -195,6 +195,7 @@ impl SceneReport {
             })
             .collect();
         let c = &scene.camera;
+        let (near, far) = c.clip_range(scene.drawn_bounds());
         Self {
             scene: scene.path.display().to_string(),
             geometry: GeometryReport {
@@ -243,14 +244,14 @@ impl SceneReport {
             total_flux_lm: lights.iter().filter_map(|l| l.flux_lm).sum(),
             lights,
             camera: CameraReport {
-                eye: arr(c.eye),
-                look_at: arr(c.look_at),
-                up: arr(c.up),
-                fov_y_deg: c.fov_y_deg,
-                width: c.width,
-                height: c.height,
-                near: c.near,
-                far: c.far,
+                eye: arr(c.eye()),
+                look_at: arr(c.look_at()),
+                up: arr(c.up_given()),
+                fov_y_deg: c.fov_y_deg(),
+                width: c.width(),
+                height: c.height(),
+                near,
+                far,
             },
             render: scene.render,
             warnings: warnings.to_vec(),

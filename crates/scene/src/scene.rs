@@ -257,6 +257,18 @@ impl Scene {
             .fold(Bounds3::EMPTY, |b, m| b.union(m.bounds()))
     }
 
+    /// Bounds of what the renderer draws, metres: the faces and the area
+    /// lights' polygons. [`Camera::clip_range`] of it is the render's clip
+    /// range (the one `info` reports).
+    pub fn drawn_bounds(&self) -> Bounds3 {
+        self.lights
+            .iter()
+            .fold(self.bounds(), |b, l| match &l.light {
+                Light::Area(a) => a.vertices().iter().fold(b, |b, &v| b.include(v)),
+                _ => b,
+            })
+    }
+
     /// Bounds of the faces and of every light with a position (area light
     /// vertices, segment ends, points): what the camera must see.
     pub fn bounds_with_lights(&self) -> Bounds3 {
@@ -538,8 +550,7 @@ fn gltf_camera<'c>(
 }
 
 /// The camera: given values, then the glTF camera's, the rest framing the
-/// geometry (or, without geometry, the lights); the clip range encloses
-/// geometry and lights.
+/// geometry (or, without geometry, the lights).
 fn camera(
     src: &Source<'_>,
     file: &SceneFile,
@@ -633,8 +644,7 @@ fn camera(
             "render a smaller image (e.g. 16384 × 16384 at most)",
         ));
     }
-    let (near, far) = Camera::clip_range(eye, bounds);
-    Camera::new(eye, look_at, up, fov_y_deg, (width, height), (near, far)).map_err(|e| {
+    Camera::new(eye, look_at, up, fov_y_deg, (width, height)).map_err(|e| {
         let SceneError::Camera { field, message } = e else {
             return e;
         };

@@ -15,8 +15,7 @@ const FIG: &str = concat!(
 
 fn small_fig() -> scanlux_render::input::SceneInput {
     let mut scene = scanlux_render::load_scene(Path::new(FIG)).unwrap();
-    scene.view.width = 64;
-    scene.view.height = 48;
+    scene.camera = scene.camera.with_size(64, 48).unwrap();
     scene
 }
 
@@ -51,7 +50,7 @@ fn scaling_rows_grow_pixels_and_faces_by_four_per_step() {
     let scene = small_fig();
     let occluders = scanlux_render::occluders(&scene);
     let lights = plan_lights(&scene, &occluders);
-    let rows = scaling_rows(&scene, &lights, 0.0, 1);
+    let rows = scaling_rows(&scene, &lights, 0.0, 1).unwrap();
     // fig7_6 has 4 lights: the lights sweep renders the first 1, 2 and 4.
     assert_eq!(light_counts(4), [1, 2, 4]);
     assert_eq!(light_counts(72), [1, 2, 4, 8, 16, 32, 64, 72]);

@@ -7,10 +7,10 @@ use std::f64::consts::PI;
 
 use scanlux_geom::{DVec3, Plane};
 use scanlux_photometry as ph;
-use scanlux_render::camera::View;
 use scanlux_render::pipeline::{Job, render};
 use scanlux_render::settings::{Settings, Shading};
 use scanlux_render::shading::{LightField, RegionShadow, Surface};
+use scanlux_scene::Camera;
 
 /// Agreement asked of every pixel: the kernels are closed forms in f64, the
 /// oracles are closed forms or converged quadrature, so only rounding and
@@ -83,7 +83,7 @@ fn check(lights: Vec<ph::Light>, oracle: impl Fn(DVec3) -> f64) {
         emitters: &[],
         lights: &lights,
         indirect: None,
-        view: View::new(EYE, LOOK, DVec3::Y, FOV, W, H),
+        camera: Camera::new(EYE, LOOK, DVec3::Y, FOV, (W, H)).unwrap(),
         settings: Settings {
             shading: Shading::Exact,
             tolerance: 0.01,
@@ -250,13 +250,13 @@ fn supersampled_frames_render_in_bands_with_the_same_bits() {
         ph::PointSource::new(s, axis, None, dist).unwrap(),
     )]);
     let surfaces = [floor()];
-    let view = View::new(EYE, LOOK, DVec3::Y, FOV, BW, BH);
+    let camera = Camera::new(EYE, LOOK, DVec3::Y, FOV, (BW, BH)).unwrap();
     let job = Job {
         surfaces: &surfaces,
         emitters: &[],
         lights: &lights,
         indirect: None,
-        view,
+        camera,
         settings: Settings {
             shading: Shading::Exact,
             tolerance: 0.01,

@@ -33,14 +33,13 @@ const GOLDEN_MAX_FLIP: f64 = 0.005;
 
 fn render_png(scene_path: &str, shading: Shading) -> Vec<u8> {
     let mut scene = scanlux_render::load_scene(Path::new(scene_path)).unwrap();
-    scene.view.width = W;
-    scene.view.height = H;
+    scene.camera = scene.camera.with_size(W, H).unwrap();
     let job = Job {
         surfaces: &scene.surfaces,
         emitters: &scene.emitters,
         lights: &scene.lights,
         indirect: None,
-        view: scene.view,
+        camera: scene.camera,
         settings: Settings {
             shading,
             tolerance: scene.tolerance,

@@ -35,14 +35,13 @@ fn scene_frame(
     threads: usize,
 ) -> (Frame, RenderStats) {
     let mut scene = scanlux_render::load_scene(Path::new(path)).unwrap();
-    scene.view.width = w;
-    scene.view.height = h;
+    scene.camera = scene.camera.with_size(w, h).unwrap();
     let job = Job {
         surfaces: &scene.surfaces,
         emitters: &scene.emitters,
         lights: &scene.lights,
         indirect: None,
-        view: scene.view,
+        camera: scene.camera,
         settings: Settings {
             shading,
             tolerance,

@@ -53,7 +53,7 @@ fn frames(tolerances: &[f64], threads: usize) -> Vec<(Frame, RenderStats)> {
             let normals: Vec<_> = scene
                 .surfaces
                 .iter()
-                .map(|s| normal_toward(s, scene.view.eye))
+                .map(|s| normal_toward(s, scene.camera.eye()))
                 .collect();
             let lights = ShadowedLights::planned(&scene.lights, &occluders, &normals);
             let render_with = |shading, tolerance| {
@@ -62,7 +62,7 @@ fn frames(tolerances: &[f64], threads: usize) -> Vec<(Frame, RenderStats)> {
                     emitters: &scene.emitters,
                     lights: &lights,
                     indirect: Some(&solution as &dyn Indirect),
-                    view: scene.view,
+                    camera: scene.camera,
                     settings: Settings {
                         shading,
                         tolerance,

@@ -703,15 +703,22 @@ fn the_gltf_camera_is_used_when_the_scene_file_gives_none() {
     ] {
         let c = load(d.path(), &f, extra).unwrap().value.camera;
         assert!(
-            (c.eye - DVec3::new(1., 2., 3.)).length() < 1e-6,
+            (c.eye() - DVec3::new(1., 2., 3.)).length() < 1e-6,
             "{extra}: {c:?}"
         );
-        let dir = (c.look_at - c.eye).normalize();
+        let dir = (c.look_at() - c.eye()).normalize();
         assert!((dir - DVec3::NEG_X).length() < 1e-6, "{extra}: {dir}");
-        assert!((c.up - DVec3::Y).length() < 1e-6, "{extra}: {}", c.up);
-        assert!((c.fov_y_deg - 0.8f64.to_degrees()).abs() < 1e-5, "{extra}");
+        assert!(
+            (c.up_given() - DVec3::Y).length() < 1e-6,
+            "{extra}: {}",
+            c.up_given()
+        );
+        assert!(
+            (c.fov_y_deg() - 0.8f64.to_degrees()).abs() < 1e-5,
+            "{extra}"
+        );
         // aspectRatio 2 at the default height of 480 px.
-        assert_eq!((c.width, c.height), (960, 480), "{extra}");
+        assert_eq!((c.width(), c.height()), (960, 480), "{extra}");
     }
     // Keys given in [camera] override the glTF's.
     let c = load(
@@ -722,7 +729,7 @@ fn the_gltf_camera_is_used_when_the_scene_file_gives_none() {
     .unwrap()
     .value
     .camera;
-    assert_eq!((c.width, c.height, c.fov_y_deg), (200, 100, 30.0));
+    assert_eq!((c.width(), c.height(), c.fov_y_deg()), (200, 100, 30.0));
 }
 
 #[test]
@@ -760,7 +767,7 @@ fn orthographic_only_gltf_cameras_are_skipped_with_a_warning() {
         "{:?}",
         l.warnings
     );
-    assert_eq!(l.value.camera.fov_y_deg, scanlux_scene::DEFAULT_FOV_Y_DEG);
+    assert_eq!(l.value.camera.fov_y_deg(), scanlux_scene::DEFAULT_FOV_Y_DEG);
 }
 
 /// The sRGB bytes of the 2 × 2 test image, row-major from the top row.
@@ -1163,8 +1170,8 @@ fn gltf_camera_eye_follows_the_scene_scale() {
     let f = with_cameras().write(d.path(), "cams");
     // [scene] scale applies to the camera's node transform like to meshes.
     let c = load(d.path(), &f, "scale = 2.0").unwrap().value.camera;
-    assert!((c.eye - DVec3::new(2., 4., 6.)).length() < 1e-6, "{c:?}");
-    assert!(((c.look_at - c.eye).normalize() - DVec3::NEG_X).length() < 1e-6);
+    assert!((c.eye() - DVec3::new(2., 4., 6.)).length() < 1e-6, "{c:?}");
+    assert!(((c.look_at() - c.eye()).normalize() - DVec3::NEG_X).length() < 1e-6);
 }
 
 #[test]

@@ -90,7 +90,7 @@ fn offices_load_with_the_documented_counts() {
             "{name}: everything is triangles"
         );
         assert_eq!(s.lights.len(), lights, "{name} lights");
-        assert_eq!((s.camera.width, s.camera.height), (640, 480), "{name}");
+        assert_eq!((s.camera.width(), s.camera.height()), (640, 480), "{name}");
     }
 }
 
@@ -152,11 +152,11 @@ fn camera_and_furniture_stay_inside_the_room() {
         );
         assert_eq!((shell.min, shell.max), (b.min, b.max), "{name}");
         let inside = |p: DVec3| p.cmpgt(b.min).all() && p.cmplt(b.max).all();
-        assert!(inside(s.camera.eye), "{name}: eye {}", s.camera.eye);
+        assert!(inside(s.camera.eye()), "{name}: eye {}", s.camera.eye());
         assert!(
-            inside(s.camera.look_at),
+            inside(s.camera.look_at()),
             "{name}: look_at {}",
-            s.camera.look_at
+            s.camera.look_at()
         );
     }
 }

@@ -190,15 +190,31 @@ fn obj_and_gltf_rooms_are_the_same_model() {
     }
     let (ca, cb) = (&obj.camera, &gltf.camera);
     assert_eq!(
-        (ca.eye, ca.look_at, ca.up, ca.fov_y_deg, ca.width, ca.height),
-        (cb.eye, cb.look_at, cb.up, cb.fov_y_deg, cb.width, cb.height)
+        (
+            ca.eye(),
+            ca.look_at(),
+            ca.up_given(),
+            ca.fov_y_deg(),
+            ca.width(),
+            ca.height()
+        ),
+        (
+            cb.eye(),
+            cb.look_at(),
+            cb.up_given(),
+            cb.fov_y_deg(),
+            cb.width(),
+            cb.height()
+        )
     );
     // The clip range comes from the bounds, which carry the f32 rounding.
+    let (far_a, far_b) = (
+        ca.clip_range(obj.drawn_bounds()).1,
+        cb.clip_range(gltf.drawn_bounds()).1,
+    );
     assert!(
-        (ca.far - cb.far).abs() < VERTEX_TOLERANCE_M * 10.0,
-        "{} vs {}",
-        ca.far,
-        cb.far
+        (far_a - far_b).abs() < VERTEX_TOLERANCE_M * 10.0,
+        "{far_a} vs {far_b}"
     );
     assert_eq!(obj.render, gltf.render);
 }
@@ -398,8 +414,8 @@ fn room_meshes_are_conforming_and_wound_as_documented() {
 fn camera_stands_inside_the_room_looking_at_the_interior() {
     let s = load(&room_dir().join("scene.toml")).value;
     let inside = |p: DVec3| p.cmpgt(DVec3::ZERO).all() && p.cmplt(DVec3::new(5.0, 2.8, 6.0)).all();
-    assert!(inside(s.camera.eye), "{}", s.camera.eye);
-    assert!(inside(s.camera.look_at), "{}", s.camera.look_at);
+    assert!(inside(s.camera.eye()), "{}", s.camera.eye());
+    assert!(inside(s.camera.look_at()), "{}", s.camera.look_at());
 }
 
 /// Does the open segment p → s cross triangle or convex polygon `f`?

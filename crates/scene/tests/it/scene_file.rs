@@ -191,14 +191,14 @@ fn camera_and_render_settings_round_trip() {
     let s = load("box_room.toml");
     let c = &s.camera;
     assert_eq!(
-        (c.eye, c.look_at, c.up),
+        (c.eye(), c.look_at(), c.up_given()),
         (
             DVec3::new(2.5, 1.5, 5.9),
             DVec3::new(2.5, 1.3, 0.0),
             DVec3::Y
         )
     );
-    assert_eq!((c.fov_y_deg, c.width, c.height), (60.0, 320, 240));
+    assert_eq!((c.fov_y_deg(), c.width(), c.height()), (60.0, 320, 240));
     assert_eq!(
         s.render,
         RenderSettings {
@@ -235,16 +235,17 @@ fn missing_sections_take_documented_defaults() {
     assert_eq!(s.scale, 1.0);
     let c = &s.camera;
     assert_eq!(
-        (c.fov_y_deg, c.width, c.height, c.up),
+        (c.fov_y_deg(), c.width(), c.height(), c.up_given()),
         (50.0, 640, 480, DVec3::Y)
     );
     assert_eq!(
-        c.look_at,
+        c.look_at(),
         DVec3::new(2.5, 1.5, 3.0),
         "looks at the bounds' centre"
     );
     // The default view frames the room: every corner projects inside the image.
-    let m = c.clip_from_world();
+    let (near, far) = c.clip_range(s.drawn_bounds());
+    let m = c.clip_from_world(near, far);
     for k in 0..8 {
         let p = DVec3::new(
             if k & 1 == 0 { 0.0 } else { 5.0 },

@@ -4,13 +4,13 @@
 
 use scanlux_geom::{DVec3, Plane};
 use scanlux_photometry as ph;
-use scanlux_render::camera::View;
 use scanlux_render::frame::Frame;
 use scanlux_render::input::SceneLights;
 use scanlux_render::pipeline::{Job, RenderStats, render};
 use scanlux_render::settings::{Settings, Shading};
 use scanlux_render::shading::{Emitter, Surface, normal_toward};
 use scanlux_render::shadows::ShadowedLights;
+use scanlux_scene::Camera;
 use scanlux_visibility::Occluders;
 
 fn quad(a: DVec3, u: DVec3, v: DVec3, rho: [f64; 3]) -> Surface {
@@ -137,14 +137,14 @@ pub fn render_room(
         emitters: &e,
         lights: &lights,
         indirect: None,
-        view: View::new(
+        camera: Camera::new(
             eye,
             DVec3::new(3.0, 1.0, 0.0),
             DVec3::Y,
             65.0,
-            width,
-            height,
-        ),
+            (width, height),
+        )
+        .unwrap(),
         settings: Settings {
             shading,
             tolerance,
