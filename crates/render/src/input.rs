@@ -4,12 +4,16 @@ use scanlux_geom::{DVec3, Plane};
 
 use scanlux_photometry::Light;
 
+use std::sync::Arc;
+
+use scanlux_scene::texture::Texture;
 use scanlux_scene::{Loaded, Scene};
 
 use crate::kink::Kink;
 use crate::settings::Exposure;
 use crate::settings::Shading;
 use crate::shading::{Emitter, LightField, RegionShadow, Surface};
+use crate::surface_texture::FaceTexture;
 use scanlux_scene::Camera;
 
 /// A scene ready to render or probe.
@@ -48,14 +52,22 @@ impl SceneInput {
         let scene = &loaded.value;
         let mut warnings: Vec<String> = loaded.warnings.iter().map(|w| w.to_string()).collect();
         let mut surfaces = Vec::with_capacity(scene.face_count());
+        let textures: Vec<Arc<Texture>> = scene.textures.iter().cloned().map(Arc::new).collect();
         for face in scene.faces() {
             let vertices = face.vertex_vec();
+            let texture = scene
+                .face_texture_id(&face)
+                .zip(scene.face_uvs(&face))
+                .and_then(|(id, uvs)| {
+                    FaceTexture::new(textures[id as usize].clone(), &vertices, &uvs)
+                });
             // The loader has dropped degenerate faces; a plane always exists.
             match Plane::from_polygon(&vertices) {
                 Some(plane) => surfaces.push(Surface {
                     vertices,
                     plane,
-                    rho: face.material.rho,
+                    rho: scene.face_mean_rho(&face),
+                    texture,
                 }),
                 None => warnings.push(format!("face {}: no plane, not drawn", face.id)),
             }

@@ -32,6 +32,9 @@
 //! - [`report`]: Gouraud-against-exact error on pixels away from silhouettes.
 //! - [`scaling`]: faces split into 4^k coplanar pieces, for the polygon-count
 //!   sweep of `scanlux bench --scaling`.
+//! - [`surface_texture`]: a face's base-colour texture and its plane → UV
+//!   map; images multiply ρ(uv) per pixel sample, interreflection uses each
+//!   face's mean ρ.
 //! - [`kink`]: the surfaces where a light's illuminance has a slope jump,
 //!   indexed by angle for the subdivision's straddle test.
 //! - [`interreflection`]: the radiosity solve of the scene's surfaces
@@ -74,6 +77,7 @@ pub mod settings;
 pub mod shading;
 pub mod shadows;
 pub mod subdivide;
+pub mod surface_texture;
 pub mod tile;
 pub mod tonemap;
 pub mod window;

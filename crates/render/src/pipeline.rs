@@ -384,38 +384,37 @@ impl BandShader<'_> {
                             return ([attrs[0], attrs[1], attrs[2]], 0.0, Some(id));
                         }
                         let s = &job.surfaces[id as usize];
-                        let e = match job.settings.shading {
-                            Shading::Gouraud if !flagged => attrs,
-                            _ => {
-                                if flagged {
-                                    exact_pixels.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                                }
-                                let dir = view.pixel_ray(i as u32, j as u32);
-                                let n = normal_toward(s, eye);
-                                match ray_surface(eye, dir, s) {
-                                    // Lights known dark or unoccluded over a
-                                    // flagged triangle skip their shadow queries
-                                    // (`known` is empty otherwise).
-                                    Some(p) => with_indirect(
-                                        irradiance_known(
-                                            job.lights,
-                                            p,
-                                            n,
-                                            Some(id),
-                                            known,
-                                            counter,
-                                        ),
-                                        job.indirect,
-                                        id,
-                                        p,
-                                        n,
-                                    ),
-                                    // Edge-on face: the rasteriser drew a sliver.
-                                    None => [0.0; 4],
-                                }
+                        let interpolated =
+                            matches!(job.settings.shading, Shading::Gouraud) && !flagged;
+                        // The sample's point on the face: for exact shading,
+                        // and for a texture's ρ(uv) under interpolated E.
+                        let point = (!interpolated || s.texture.is_some())
+                            .then(|| ray_surface(eye, view.pixel_ray(i as u32, j as u32), s))
+                            .flatten();
+                        let e = if interpolated {
+                            attrs
+                        } else {
+                            if flagged {
+                                exact_pixels.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                            }
+                            let n = normal_toward(s, eye);
+                            match point {
+                                // Lights known dark or unoccluded over a
+                                // flagged triangle skip their shadow queries
+                                // (`known` is empty otherwise).
+                                Some(p) => with_indirect(
+                                    irradiance_known(job.lights, p, n, Some(id), known, counter),
+                                    job.indirect,
+                                    id,
+                                    p,
+                                    n,
+                                ),
+                                // Edge-on face: the rasteriser drew a sliver.
+                                None => [0.0; 4],
                             }
                         };
-                        let (l, lux) = surface_pixel(s.rho, &e, ambient);
+                        let rho = point.map_or(s.rho, |p| s.rho_at(p));
+                        let (l, lux) = surface_pixel(rho, &e, ambient);
                         (l, lux, Some(id))
                     })
                     .collect();

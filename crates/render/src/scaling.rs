@@ -106,6 +106,7 @@ pub fn split_surfaces(surfaces: &[Surface], levels: u32) -> Split {
                 vertices: piece,
                 plane: s.plane,
                 rho: s.rho,
+                texture: s.texture.clone(),
             });
             out.parent.push(f as u32);
         }
@@ -145,11 +146,7 @@ mod tests {
     const SAME_FACE_FRACTION: f64 = 0.99;
 
     fn surface(vertices: Vec<DVec3>, rho: [f64; 3]) -> Surface {
-        Surface {
-            plane: Plane::from_polygon(&vertices).unwrap(),
-            vertices,
-            rho,
-        }
+        Surface::new(vertices, rho).unwrap()
     }
 
     /// A triangle, a convex quadrilateral that is no parallelogram and a

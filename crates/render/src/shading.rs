@@ -14,6 +14,7 @@ use scanlux_geom::{DVec3, Plane};
 pub use scanlux_visibility::RegionShadow;
 
 use crate::kink::Kink;
+use crate::surface_texture::FaceTexture;
 
 /// Values carried per vertex in Gouraud mode and computed per pixel in exact
 /// mode: the colour-weighted illuminance (R, G, B) and the photometric
@@ -88,8 +89,32 @@ pub struct Surface {
     pub vertices: Vec<DVec3>,
     /// Its plane (normal from the vertex winding).
     pub plane: Plane,
-    /// Diffuse reflectance ρ, linear RGB in [0, 1].
+    /// Diffuse reflectance ρ, linear RGB in [0, 1]; for a textured face
+    /// the texture's mean over the face
+    /// ([`scanlux_scene::Scene::face_mean_rho`]).
     pub rho: [f64; 3],
+    /// The face's base-colour texture, if any: images take ρ from it per
+    /// pixel sample ([`Surface::rho_at`]).
+    pub texture: Option<FaceTexture>,
+}
+
+impl Surface {
+    /// An untextured surface of reflectance `rho` (linear RGB); `None` when
+    /// the polygon has no plane.
+    pub fn new(vertices: Vec<DVec3>, rho: [f64; 3]) -> Option<Self> {
+        Some(Self {
+            plane: Plane::from_polygon(&vertices)?,
+            vertices,
+            rho,
+            texture: None,
+        })
+    }
+
+    /// ρ (linear RGB) at `p` on the surface: the texture's there, else the
+    /// face's uniform ρ.
+    pub fn rho_at(&self, p: DVec3) -> [f64; 3] {
+        self.texture.as_ref().map_or(self.rho, |t| t.rho_at(p))
+    }
 }
 
 /// An area source as drawn: its polygon and the luminance it shows.

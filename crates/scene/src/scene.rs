@@ -295,11 +295,16 @@ impl Scene {
     /// The base-colour texture of a face's material, if it has one and the
     /// face's mesh has the texture coordinates it reads.
     pub fn face_texture(&self, face: &Face<'_>) -> Option<&Texture> {
+        self.textures.get(self.face_texture_id(face)? as usize)
+    }
+
+    /// The index in [`Scene::textures`] of [`Scene::face_texture`].
+    pub fn face_texture_id(&self, face: &Face<'_>) -> Option<u32> {
         self.meshes[face.mesh].uvs.as_ref()?;
-        let id = self.material_pbr[face.polygon.material as usize]
+        self.material_pbr[face.polygon.material as usize]
             .as_ref()?
-            .texture?;
-        self.textures.get(id as usize)
+            .texture
+            .filter(|&id| (id as usize) < self.textures.len())
     }
 
     /// The texture coordinates of a face's vertices, in winding order

@@ -5,7 +5,7 @@
 
 use std::f64::consts::PI;
 
-use scanlux_geom::{DVec3, Plane};
+use scanlux_geom::DVec3;
 use scanlux_photometry as ph;
 use scanlux_render::pipeline::{Job, render};
 use scanlux_render::settings::{Settings, Shading};
@@ -17,11 +17,11 @@ use scanlux_scene::Camera;
 /// the quadrature's own error (< 1e-12 relative here) separate them.
 const PIXEL_REL_TOL: f64 = 1e-9;
 
-const W: u32 = 48;
-const H: u32 = 36;
+pub(crate) const W: u32 = 48;
+pub(crate) const H: u32 = 36;
 const RHO: [f64; 3] = [0.5, 0.6, 0.7];
 
-struct Lights(Vec<ph::Light>);
+pub(crate) struct Lights(pub(crate) Vec<ph::Light>);
 
 impl LightField for Lights {
     fn len(&self) -> usize {
@@ -48,21 +48,17 @@ fn floor() -> Surface {
         DVec3::new(HALF, 0.0, -HALF),
         DVec3::new(-HALF, 0.0, -HALF),
     ];
-    Surface {
-        plane: Plane::from_polygon(&v).unwrap(),
-        vertices: v,
-        rho: RHO,
-    }
+    Surface::new(v, RHO).unwrap()
 }
 
 /// Half the floor's side: large enough that every pixel sees the floor.
-const HALF: f64 = 100.0;
-const EYE: DVec3 = DVec3::new(0.3, 4.0, 5.0);
-const LOOK: DVec3 = DVec3::new(0.0, 0.0, 0.0);
-const FOV: f64 = 70.0;
+pub(crate) const HALF: f64 = 100.0;
+pub(crate) const EYE: DVec3 = DVec3::new(0.3, 4.0, 5.0);
+pub(crate) const LOOK: DVec3 = DVec3::new(0.0, 0.0, 0.0);
+pub(crate) const FOV: f64 = 70.0;
 
 /// Ray–floor intersection through pixel (i, j) from the design's formula.
-fn floor_point(i: u32, j: u32) -> Option<DVec3> {
+pub(crate) fn floor_point(i: u32, j: u32) -> Option<DVec3> {
     let f = (LOOK - EYE).normalize();
     let r = f.cross(DVec3::Y).normalize();
     let u = r.cross(f);

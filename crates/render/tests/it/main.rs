@@ -7,3 +7,4 @@ mod exact_closed_forms;
 mod golden;
 mod gouraud_vs_exact;
 mod interreflection;
+mod textured;

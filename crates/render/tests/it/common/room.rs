@@ -2,7 +2,7 @@
 //! a tube, three point sources (Nishita, glTF spot, 10° table) and a ceiling
 //! panel. Built in code so the bench needs no scene file.
 
-use scanlux_geom::{DVec3, Plane};
+use scanlux_geom::DVec3;
 use scanlux_photometry as ph;
 use scanlux_render::frame::Frame;
 use scanlux_render::input::SceneLights;
@@ -15,11 +15,7 @@ use scanlux_visibility::Occluders;
 
 fn quad(a: DVec3, u: DVec3, v: DVec3, rho: [f64; 3]) -> Surface {
     let vertices = vec![a, a + u, a + u + v, a + v];
-    Surface {
-        plane: Plane::from_polygon(&vertices).unwrap(),
-        vertices,
-        rho,
-    }
+    Surface::new(vertices, rho).unwrap()
 }
 
 /// Six faces of an axis-aligned box, outward.

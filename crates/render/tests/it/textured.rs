@@ -1,0 +1,285 @@
+//! Base-colour textures in images: ρ(uv) multiplies E per pixel sample, in
+//! exact mode at the pixel's floor point and in Gouraud mode under the
+//! interpolated E, without refining the mesh. The expected ρ of each pixel
+//! is computed here from the texel bytes (the IEC 61966-2-1 decode written
+//! out), the floor point of the design's pixel ray and the UV layout, not
+//! by the renderer's texture code.
+
+use std::f64::consts::PI;
+use std::sync::Arc;
+
+use scanlux_geom::DVec3;
+use scanlux_photometry as ph;
+use scanlux_render::pipeline::{Job, RenderStats, render};
+use scanlux_render::settings::{Settings, Shading};
+use scanlux_render::shading::Surface;
+use scanlux_render::surface_texture::FaceTexture;
+use scanlux_scene::Camera;
+use scanlux_scene::texture::{Filter, Sampler, Texture, UvTransform};
+
+use crate::exact_closed_forms::{EYE, FOV, H, HALF, LOOK, Lights, W, floor_point};
+
+/// Agreement asked of a pixel: closed-form E and a table look-up of ρ in
+/// f64 (texels are stored as f32, so ρ carries up to 6e-8 relative).
+const PIXEL_REL_TOL: f64 = 1e-6;
+
+/// Texels per side of the test texture.
+const N: usize = 4;
+/// Metres of floor per texture period.
+const PERIOD_M: f64 = 0.75;
+/// Pixels whose floor point lies within this many texels of a texel edge
+/// are not compared for ρ (which side rounding puts them on is arbitrary).
+const EDGE_MARGIN_TEXELS: f64 = 1e-6;
+
+/// The texel bytes: sRGB (r, g, b) varying per texel.
+fn texel_bytes() -> Vec<u8> {
+    (0..N * N)
+        .flat_map(|k| {
+            [
+                (k * 16 + 10) as u8,
+                (250 - k * 13) as u8,
+                (k * 7 + 90) as u8,
+            ]
+        })
+        .collect()
+}
+
+/// IEC 61966-2-1 decode, written out independently of the loader.
+fn srgb_decode(byte: u8) -> f64 {
+    let c = f64::from(byte) / 255.0;
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// UV of a floor point: u = x / period, v = −z / period (repeating).
+fn uv_of(p: DVec3) -> [f64; 2] {
+    [p.x / PERIOD_M, -p.z / PERIOD_M]
+}
+
+/// The expected ρ at floor point `p` (nearest filter, repeat wrap), or
+/// `None` near a texel edge.
+fn rho_oracle(p: DVec3) -> Option<[f64; 3]> {
+    let [u, v] = uv_of(p);
+    let (x, y) = (u.rem_euclid(1.0) * N as f64, v.rem_euclid(1.0) * N as f64);
+    let near_edge = |c: f64| (c - c.round()).abs() < EDGE_MARGIN_TEXELS;
+    if near_edge(x) || near_edge(y) {
+        return None;
+    }
+    let k = (y.floor() as usize) * N + x.floor() as usize;
+    let b = texel_bytes();
+    Some([0, 1, 2].map(|c| srgb_decode(b[3 * k + c])))
+}
+
+fn floor_vertices() -> Vec<DVec3> {
+    vec![
+        DVec3::new(-HALF, 0.0, HALF),
+        DVec3::new(HALF, 0.0, HALF),
+        DVec3::new(HALF, 0.0, -HALF),
+        DVec3::new(-HALF, 0.0, -HALF),
+    ]
+}
+
+fn textured_floor() -> Surface {
+    let v = floor_vertices();
+    let texture = Texture::from_srgb8(
+        "test".into(),
+        (N as u32, N as u32),
+        &texel_bytes(),
+        [1.0; 3],
+        Sampler {
+            mag_filter: Filter::Nearest,
+            min_filter: Filter::Nearest,
+            ..Sampler::default()
+        },
+        UvTransform::default(),
+        0,
+    )
+    .unwrap();
+    let uvs: Vec<[f64; 2]> = v.iter().map(|&p| uv_of(p)).collect();
+    let mut s = Surface::new(v.clone(), [0.5; 3]).unwrap();
+    s.texture = Some(FaceTexture::new(Arc::new(texture), &v, &uvs).unwrap());
+    s
+}
+
+fn nishita() -> (ph::Light, impl Fn(DVec3) -> f64) {
+    let s = DVec3::new(0.4, 2.5, -0.7);
+    let axis = DVec3::new(0.2, -1.0, 0.1).normalize();
+    let i0 = 800.0;
+    let dist = ph::Distribution::Nishita(ph::Nishita::new(i0).unwrap());
+    let light = ph::Light::Point(ph::PointSource::new(s, axis, None, dist).unwrap());
+    // Eq. (7.6)–(7.8): I(θ) = I0 (1 + cos θ)/2, E = I(θ) d / r³.
+    (light, move |p: DVec3| {
+        let d = s - p;
+        let r = d.length();
+        i0 * (1.0 - axis.dot(d) / r) / 2.0 * d.y / (r * r * r)
+    })
+}
+
+fn render_floor(surface: Surface, shading: Shading) -> (scanlux_render::frame::Frame, RenderStats) {
+    let (light, _) = nishita();
+    let lights = Lights(vec![light]);
+    let surfaces = [surface];
+    let job = Job {
+        surfaces: &surfaces,
+        emitters: &[],
+        lights: &lights,
+        indirect: None,
+        camera: Camera::new(EYE, LOOK, DVec3::Y, FOV, (W, H)).unwrap(),
+        settings: Settings {
+            shading,
+            tolerance: 0.01,
+            ambient: 0.0,
+            samples: 1,
+        },
+    };
+    render(&job, &scanlux_render::progress::Quiet)
+}
+
+fn assert_close(got: f64, want: f64, what: &str) {
+    assert!(
+        (got - want).abs() <= PIXEL_REL_TOL * want.abs().max(1e-12),
+        "{what}: {got} vs {want}"
+    );
+}
+
+#[test]
+fn exact_mode_multiplies_the_exact_illuminance_by_the_texel_at_each_pixel() {
+    let (_, e_oracle) = nishita();
+    let (frame, _) = render_floor(textured_floor(), Shading::Exact);
+    let mut compared = 0;
+    let mut texels_seen = std::collections::BTreeSet::new();
+    for j in 0..H {
+        for i in 0..W {
+            let k = (j * W + i) as usize;
+            let p = floor_point(i, j).expect("every pixel sees the floor");
+            let e = e_oracle(p);
+            assert_close(frame.illuminance[k], e, &format!("E at ({i},{j})"));
+            let Some(rho) = rho_oracle(p) else { continue };
+            texels_seen.insert(format!("{rho:?}"));
+            for c in 0..3 {
+                assert_close(
+                    frame.luminance[k][c],
+                    rho[c] * e / PI,
+                    &format!("L at ({i},{j}) channel {c}"),
+                );
+            }
+            compared += 1;
+        }
+    }
+    assert!(
+        compared > (W * H) as usize * 9 / 10,
+        "{compared} pixels compared"
+    );
+    assert_eq!(texels_seen.len(), N * N, "every texel shows somewhere");
+}
+
+#[test]
+fn gouraud_interpolates_e_and_takes_rho_per_pixel_without_refining_for_texture() {
+    let plain = Surface::new(floor_vertices(), [0.5; 3]).unwrap();
+    let (f_plain, st_plain) = render_floor(plain, Shading::Gouraud);
+    let (f_tex, st_tex) = render_floor(textured_floor(), Shading::Gouraud);
+    // The texture changes neither the mesh nor the illuminance.
+    let verts = |st: &RenderStats| st.subdivision.as_ref().map(|s| s.vertices);
+    assert_eq!(verts(&st_plain), verts(&st_tex));
+    assert!(verts(&st_tex).is_some_and(|v| v > 0));
+    assert_eq!(f_plain.illuminance, f_tex.illuminance);
+    let mut compared = 0;
+    for j in 0..H {
+        for i in 0..W {
+            let k = (j * W + i) as usize;
+            let p = floor_point(i, j).expect("every pixel sees the floor");
+            let Some(rho) = rho_oracle(p) else { continue };
+            // White light: L_c = ρ_c(uv) · E / π with E the interpolated lux.
+            for c in 0..3 {
+                assert_close(
+                    f_tex.luminance[k][c],
+                    rho[c] * f_tex.illuminance[k] / PI,
+                    &format!("L at ({i},{j}) channel {c}"),
+                );
+            }
+            compared += 1;
+        }
+    }
+    assert!(
+        compared > (W * H) as usize * 9 / 10,
+        "{compared} pixels compared"
+    );
+}
+
+/// The shipped example `assets/textured` end to end (glTF + PNG through the
+/// loader into the image): every floor pixel's luminance over E/π is the
+/// sRGB-decoded checker colour of the texel under its floor point, with the
+/// floor point from the design's pixel ray for the scene file's camera and
+/// the UV layout generate.py writes (u = x / 4 m, v = z / 4 m, 8 × 8 texels).
+#[test]
+fn the_textured_example_shows_its_checker_texel_by_texel() {
+    const SCENE: &str = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../assets/textured/scene.toml"
+    );
+    // The scene file's camera and generate.py's layout and colours.
+    let (eye, look, fov) = (DVec3::new(2.0, 2.6, 6.5), DVec3::new(2.0, 0.0, 1.6), 50.0);
+    let (w, h) = (96u32, 72u32);
+    let (side, n) = (4.0, 8.0);
+    let colours = [[200u8, 90, 60], [235, 225, 200]];
+
+    let mut scene = scanlux_render::load_scene(std::path::Path::new(SCENE)).unwrap();
+    scene.camera = scene.camera.with_size(w, h).unwrap();
+    assert!(scene.surfaces.iter().all(|s| s.texture.is_some()));
+    let job = Job {
+        surfaces: &scene.surfaces,
+        emitters: &scene.emitters,
+        lights: &scene.lights,
+        indirect: None,
+        camera: scene.camera,
+        settings: Settings {
+            shading: Shading::Exact,
+            tolerance: 0.01,
+            ambient: 0.0,
+            samples: 1,
+        },
+    };
+    let (frame, _) = render(&job, &scanlux_render::progress::Quiet);
+
+    let f = (look - eye).normalize();
+    let r = f.cross(DVec3::Y).normalize();
+    let u = r.cross(f);
+    let t = (f64::to_radians(fov) / 2.0).tan();
+    let (mut compared, mut lit_colours) = (0, std::collections::BTreeSet::new());
+    for j in 0..h {
+        for i in 0..w {
+            let x =
+                (2.0 * (f64::from(i) + 0.5) / f64::from(w) - 1.0) * t * f64::from(w) / f64::from(h);
+            let y = (1.0 - 2.0 * (f64::from(j) + 0.5) / f64::from(h)) * t;
+            let d = f + x * r + y * u;
+            let s = -eye.y / d.y;
+            let p = eye + s * d;
+            let k = (j * w + i) as usize;
+            let inside = s > 0.0 && (0.0..side).contains(&p.x) && (0.0..side).contains(&p.z);
+            let (tu, tv) = (p.x / side * n, p.z / side * n);
+            let near_edge = |c: f64| (c - c.round()).abs() < EDGE_MARGIN_TEXELS;
+            if !inside || near_edge(tu) || near_edge(tv) || frame.illuminance[k] <= 0.0 {
+                continue;
+            }
+            let colour = colours[(tu.floor() as usize + tv.floor() as usize) % 2];
+            lit_colours.insert(colour);
+            for c in 0..3 {
+                assert_close(
+                    frame.luminance[k][c] * PI / frame.illuminance[k],
+                    srgb_decode(colour[c]),
+                    &format!("ρ at ({i},{j}) channel {c}"),
+                );
+            }
+            compared += 1;
+        }
+    }
+    // The floor covers about a third of the image (2216 of 6912 pixels).
+    assert!(
+        compared > (w * h) as usize / 4,
+        "{compared} pixels compared"
+    );
+    assert_eq!(lit_colours.len(), 2, "both checker colours are seen");
+}
