@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """Writes the textured-floor example: floor.gltf (a 4 m x 4 m floor, two
-triangles, TEXCOORD_0 u = x / 4 m, v = z / 4 m), checker.png (8 x 8 texels,
-two sRGB colours) and nothing else; scene.toml is hand-written.
+triangles, TEXCOORD_0 u = x / 4 m, v = z / 4 m), the same floor as
+floor.obj + floor.mtl (map_Kd; OBJ's v runs up, so vt = (x / 4, 1 - z / 4)),
+and checker.png (8 x 8 texels, two sRGB colours); the scene files are
+hand-written.
 Standard library only; the output is deterministic."""
 import base64
 import json
@@ -64,6 +66,15 @@ def main():
                      "uri": "data:application/octet-stream;base64," + base64.b64encode(buf).decode()}],
     }
     (HERE / "floor.gltf").write_text(json.dumps(gltf, indent=1) + "\n")
+    obj = ["# assets/textured/generate.py", "mtllib floor.mtl", "o floor"]
+    obj += ["v %g %g %g" % p for p in pos]
+    obj += ["vt %g %g" % (u, 1 - v) for u, v in uv]
+    obj += ["usemtl tiles"]
+    obj += ["f %d/%d %d/%d %d/%d" % tuple(k + 1 for i in idx[t:t + 3] for k in (i, i))
+            for t in (0, 3)]
+    (HERE / "floor.obj").write_text("\n".join(obj) + "\n")
+    (HERE / "floor.mtl").write_text(
+        "# assets/textured/generate.py\nnewmtl tiles\nKd 1 1 1\nmap_Kd checker.png\n")
 
 
 if __name__ == "__main__":

@@ -198,8 +198,11 @@ pub enum WarningKind {
     MetallicMaterial,
     /// A glTF material is emissive; scanlux does not emit light from surfaces.
     EmissiveMaterial,
-    /// A textured glTF primitive lacks the texture coordinates its material names.
+    /// A textured glTF primitive lacks the texture coordinates its material
+    /// names, or OBJ faces under a `map_Kd` material name no `vt`.
     MissingTexCoords,
+    /// An OBJ `map_Kd` image cannot be read or decoded; ρ = Kd is used.
+    TextureUnread,
 }
 
 /// A problem that did not stop the load. Warnings are data: the loader

@@ -2,24 +2,17 @@
 //! bufferView, a data URI or a file, decoded with size caps), its sampler
 //! and KHR_texture_transform; metallic, roughness and emission.
 
-use std::io::Cursor;
 use std::path::Path;
 
 use crate::gltf_accessor::view_bytes;
-use crate::texture::{Filter, MAX_TEXTURE_TEXELS, Sampler, Texture, UvTransform, Wrap};
+use crate::texture::{
+    Filter, MAX_TEXTURE_TEXELS, Sampler, Texture, UvTransform, Wrap, decode_image as decode,
+};
 
 /// Largest encoded image file or data accepted, bytes (64 MiB): a 4096²
 /// PNG of real content is well below it; anything larger is refused before
 /// it is read.
 pub const MAX_IMAGE_BYTES: u64 = 64 << 20;
-
-/// Largest image side the decoder accepts, texels (the texel count is also
-/// capped by [`MAX_TEXTURE_TEXELS`]).
-const MAX_IMAGE_SIDE: u32 = 16_384;
-
-/// Decoder allocation cap, bytes: a 16-bit RGBA image at
-/// [`MAX_TEXTURE_TEXELS`] (8 bytes per texel) and its conversion.
-const MAX_DECODE_ALLOC: u64 = 2 * 8 * MAX_TEXTURE_TEXELS;
 
 /// The sampler of a glTF texture (defaults: repeat, linear).
 pub(crate) fn sampler(s: &gltf::texture::Sampler<'_>) -> Sampler {
@@ -159,31 +152,4 @@ fn short(uri: &str) -> &str {
         Some(i) if uri.starts_with("data:") => &uri[..i],
         _ => uri,
     }
-}
-
-/// Decodes PNG or JPEG bytes to 8-bit RGB (alpha dropped: surfaces are
-/// opaque), within the caps.
-fn decode(bytes: &[u8]) -> Result<image::RgbImage, String> {
-    let mut reader = image::ImageReader::new(Cursor::new(bytes))
-        .with_guessed_format()
-        .map_err(|e| e.to_string())?;
-    let mut limits = image::Limits::default();
-    limits.max_image_width = Some(MAX_IMAGE_SIDE);
-    limits.max_image_height = Some(MAX_IMAGE_SIDE);
-    limits.max_alloc = Some(MAX_DECODE_ALLOC);
-    reader.limits(limits);
-    let format = reader.format();
-    if !matches!(
-        format,
-        Some(image::ImageFormat::Png | image::ImageFormat::Jpeg)
-    ) {
-        return Err(format!(
-            "the image is {}, not PNG or JPEG; convert it to PNG",
-            format.map_or("of an unknown format".to_owned(), |f| format!("{f:?}"))
-        ));
-    }
-    let img = reader
-        .decode()
-        .map_err(|e| format!("cannot decode the image ({e}); re-export it as PNG"))?;
-    Ok(img.into_rgb8())
 }

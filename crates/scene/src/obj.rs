@@ -7,6 +7,17 @@
 //! (object/group × material) becomes one [`Mesh`]. `Kd` becomes ρ; a
 //! missing MTL file, a missing material, or a material without `Kd` is a
 //! warning and ρ = 0.8 grey.
+//!
+//! `map_Kd`: the image (PNG or JPEG, beside the MTL file, within
+//! [`MAX_IMAGE_BYTES`]) is decoded from sRGB and multiplied by `Kd` (white
+//! when absent), as the MTL specification says; the material's ρ is its
+//! mean. Faces take their `vt` coordinates; OBJ's v runs up from the
+//! image's bottom row, so a corner's stored UV is (u·s_u + o_u, 1 − (v·s_v +
+//! o_v)) with `-s` and `-o` applied first (exact: the map is affine). A
+//! textured mesh gets one vertex per distinct (position, vt) pair, so UV
+//! seams split vertices as in glTF. The material is reported as a PBR
+//! material with metallic 0 and roughness 1 (OBJ has neither). An image
+//! that cannot be read or decoded is a warning and ρ = Kd.
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -15,9 +26,13 @@ use scanlux_geom::DVec3;
 
 use crate::error::{LoadWarning, SceneError, WarningKind};
 use crate::geometry::Geometry;
+use crate::gltf_file::MAX_TOTAL_TEXELS;
+use crate::gltf_texture::MAX_IMAGE_BYTES;
 use crate::limits::{MAX_MTL_FILE_BYTES, read_capped};
+use crate::mesh::MaterialId;
 use crate::mesh::{Material, RawFace, build_mesh};
-use crate::obj_check::{check_mtl, check_obj};
+use crate::obj_check::{DiffuseMap, check_mtl, check_obj};
+use crate::texture::{MaterialPbr, Sampler, Texture, TextureId, UvTransform, Wrap, decode_image};
 
 /// Parses OBJ bytes; each `mtllib` is read relative to `mtl_base` (a file
 /// that cannot be opened is a warning, one over its size cap or malformed
@@ -31,6 +46,8 @@ pub(crate) fn parse_obj(
 ) -> Result<Geometry, SceneError> {
     let checked = check_obj(path, bytes, scale, warnings)?;
     let mut libraries: HashMap<String, String> = HashMap::new();
+    // Material name → its map_Kd and the MTL file it was read from.
+    let mut maps: HashMap<String, (DiffuseMap, std::path::PathBuf)> = HashMap::new();
     let mut missing_mtl = Vec::new();
     for name in &checked.mtllibs {
         if libraries.contains_key(name) {
@@ -39,7 +56,11 @@ pub(crate) fn parse_obj(
         let mtl_path = mtl_base.join(name);
         match read_capped(&mtl_path, MAX_MTL_FILE_BYTES, "MTL file") {
             Ok(b) => {
-                let text = check_mtl(&mtl_path, &b, warnings)?;
+                let (text, found) = check_mtl(&mtl_path, &b, warnings)?;
+                for m in found {
+                    maps.entry(m.material.clone())
+                        .or_insert((m, mtl_path.clone()));
+                }
                 libraries.insert(name.clone(), text);
             }
             Err(SceneError::Io { .. }) => missing_mtl.push(name.clone()),
@@ -87,6 +108,8 @@ pub(crate) fn parse_obj(
     // tobj material index -> scene material id (lazily added).
     let mut ids: Vec<Option<u32>> = vec![None; materials.len()];
     let mut unmaterialled = 0usize;
+    // Textured material id → (its -s/-o, its name).
+    let mut uv_maps: HashMap<MaterialId, (UvOptions, String)> = HashMap::new();
     for model in models {
         let mesh = &model.mesh;
         if mesh.indices.is_empty() {
@@ -97,8 +120,10 @@ pub(crate) fn parse_obj(
                 Some(id) => id,
                 None => {
                     let m = &materials[i];
+                    let map = maps.get(&m.name);
                     let rho = match m.diffuse {
                         Some(kd) => kd,
+                        None if map.is_some() => [1.0; 3],
                         None => {
                             warnings.push(LoadWarning::new(
                                 WarningKind::MissingMaterial,
@@ -108,14 +133,30 @@ pub(crate) fn parse_obj(
                             [0.8; 3]
                         }
                     };
+                    let texture =
+                        map.and_then(|(map, mtl)| load_map(map, mtl, rho, &geometry, warnings));
                     let id = geometry.add_material(
                         Material {
                             name: m.name.clone(),
-                            rho,
+                            rho: texture.as_ref().map_or(rho, |(t, _)| t.mean()),
                         },
                         &loc,
                         warnings,
                     );
+                    if let Some((t, uv_map)) = texture {
+                        geometry.textures.push(t);
+                        geometry.material_pbr.push((
+                            id,
+                            MaterialPbr {
+                                base_color: rho,
+                                metallic: 0.0,
+                                roughness: 1.0,
+                                emissive: [0.0; 3],
+                                texture: Some((geometry.textures.len() - 1) as TextureId),
+                            },
+                        ));
+                        uv_maps.insert(id, (uv_map, m.name.clone()));
+                    }
                     ids[i] = Some(id);
                     id
                 }
@@ -125,11 +166,29 @@ pub(crate) fn parse_obj(
                 geometry.default_material()
             }
         };
-        let positions: Vec<DVec3> = mesh
+        let mut positions: Vec<DVec3> = mesh
             .positions
             .chunks_exact(3)
             .map(|c| DVec3::new(c[0], c[1], c[2]) * scale)
             .collect();
+        let mut indices = mesh.indices.clone();
+        let mut uvs = None;
+        if let Some((options, name)) = uv_maps.get(&material) {
+            if checked.uvless_materials.contains(name)
+                || mesh.texcoord_indices.len() != mesh.indices.len()
+            {
+                warnings.push(LoadWarning::new(
+                    WarningKind::MissingTexCoords,
+                    format!("{loc}: mesh \"{}\"", model.name),
+                    format!(
+                        "material \"{name}\" has a map_Kd but faces of this mesh name no texture vertex (vt); they use the texture's mean ρ"
+                    ),
+                ));
+            } else {
+                let (p, i, u) = split_by_uv(&positions, mesh, *options);
+                (positions, indices, uvs) = (p, i, Some(u));
+            }
+        }
         let mut faces = Vec::new();
         let mut start = 0usize;
         let arities: Vec<usize> = if mesh.face_arities.is_empty() {
@@ -138,14 +197,15 @@ pub(crate) fn parse_obj(
             mesh.face_arities.iter().map(|&a| a as usize).collect()
         };
         for a in arities {
-            let end = (start + a).min(mesh.indices.len());
+            let end = (start + a).min(indices.len());
             faces.push(RawFace {
-                indices: mesh.indices[start..end].to_vec(),
+                indices: indices[start..end].to_vec(),
                 material,
             });
             start = end;
         }
-        let built = build_mesh(path, model.name.clone(), positions, faces, warnings)?;
+        let mut built = build_mesh(path, model.name.clone(), positions, faces, warnings)?;
+        built.uvs = uvs;
         geometry.push_mesh(built);
     }
     if unmaterialled > 0 {
@@ -158,4 +218,128 @@ pub(crate) fn parse_obj(
         ));
     }
     Ok(geometry)
+}
+
+/// `map_Kd`'s `-s` (scale) and `-o` (offset) on the OBJ texture coordinates.
+#[derive(Debug, Clone, Copy)]
+struct UvOptions {
+    scale: [f64; 2],
+    offset: [f64; 2],
+}
+
+/// The texture of a `map_Kd` read from `mtl` (texels × `kd`), or `None` with
+/// a warning naming the MTL line when the image cannot be used.
+fn load_map(
+    map: &DiffuseMap,
+    mtl: &Path,
+    kd: [f64; 3],
+    geometry: &Geometry,
+    warnings: &mut Vec<LoadWarning>,
+) -> Option<(Texture, UvOptions)> {
+    // Exports from Windows tools write `\` between folders.
+    let file = map.file.replace('\\', "/");
+    let image_path = crate::atomic::parent_dir(mtl).join(&file);
+    let at = format!("{}:{}", mtl.display(), map.line);
+    let warn = |warnings: &mut Vec<LoadWarning>, why: String| {
+        warnings.push(LoadWarning::new(
+            WarningKind::TextureUnread,
+            at.clone(),
+            format!(
+                "material \"{}\": map_Kd \"{file}\" {why}; ρ = Kd is used",
+                map.material
+            ),
+        ));
+    };
+    let bytes = match read_capped(&image_path, MAX_IMAGE_BYTES, "texture image") {
+        Ok(b) => b,
+        Err(e) => {
+            warn(warnings, format!("cannot be read ({e})"));
+            return None;
+        }
+    };
+    let decoded = match decode_image(&bytes) {
+        Ok(d) => d,
+        Err(m) => {
+            warn(warnings, m);
+            return None;
+        }
+    };
+    let (w, h) = decoded.dimensions();
+    let held: u64 = geometry
+        .textures
+        .iter()
+        .map(|t| u64::from(t.width) * u64::from(t.height))
+        .sum();
+    if held + u64::from(w) * u64::from(h) > MAX_TOTAL_TEXELS {
+        warn(
+            warnings,
+            format!("would bring the textures past the {MAX_TOTAL_TEXELS} texels scanlux holds"),
+        );
+        return None;
+    }
+    let wrap = if map.clamp {
+        Wrap::ClampToEdge
+    } else {
+        Wrap::Repeat
+    };
+    let sampler = Sampler {
+        wrap_s: wrap,
+        wrap_t: wrap,
+        ..Sampler::default()
+    };
+    let Some(texture) = Texture::from_srgb8(
+        file.clone(),
+        (w, h),
+        decoded.as_raw(),
+        kd,
+        sampler,
+        UvTransform::default(),
+        0,
+    ) else {
+        warn(
+            warnings,
+            format!("has {w} × {h} texels, more than scanlux accepts"),
+        );
+        return None;
+    };
+    Some((
+        texture,
+        UvOptions {
+            scale: map.scale,
+            offset: map.offset,
+        },
+    ))
+}
+
+/// One vertex per distinct (position, texture vertex) pair of `mesh`'s
+/// corners: the new positions, the corner indices into them, and each new
+/// vertex's stored UV (see the module docs for the v flip and the options).
+fn split_by_uv(
+    positions: &[DVec3],
+    mesh: &tobj::Mesh,
+    o: UvOptions,
+) -> (Vec<DVec3>, Vec<u32>, Vec<[f64; 2]>) {
+    let mut index: HashMap<(u32, u32), u32> = HashMap::new();
+    let (mut p, mut i, mut uv) = (
+        Vec::new(),
+        Vec::with_capacity(mesh.indices.len()),
+        Vec::new(),
+    );
+    for (&pi, &ti) in mesh.indices.iter().zip(&mesh.texcoord_indices) {
+        let k = *index.entry((pi, ti)).or_insert_with(|| {
+            p.push(positions[pi as usize]);
+            let t = ti as usize * 2;
+            let (u, v) = (
+                mesh.texcoords.get(t).copied().unwrap_or(0.0),
+                mesh.texcoords.get(t + 1).copied().unwrap_or(0.0),
+            );
+            uv.push([
+                u * o.scale[0] + o.offset[0],
+                1.0 - (v * o.scale[1] + o.offset[1]),
+            ]);
+            (p.len() - 1) as u32
+        });
+        i.push(k);
+    }
+    (p, i, uv)
 }

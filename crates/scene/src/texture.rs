@@ -16,6 +16,8 @@
 //! filters (the texel function is piecewise constant or piecewise bilinear,
 //! integrated over the triangle clipped to each cell).
 
+use std::io::Cursor;
+
 use serde::Serialize;
 
 /// Largest image accepted, texels (width × height): 4096 × 4096. Texels are
@@ -407,6 +409,41 @@ fn clip_to_cell(p: &[[f64; 2]], i: f64, j: f64) -> Vec<[f64; 2]> {
         poly = out;
     }
     poly
+}
+
+/// Largest image side the decoder accepts, texels (the texel count is also
+/// capped by [`MAX_TEXTURE_TEXELS`]).
+const MAX_IMAGE_SIDE: u32 = 16_384;
+
+/// Decoder allocation cap, bytes: a 16-bit RGBA image at
+/// [`MAX_TEXTURE_TEXELS`] (8 bytes per texel) and its conversion.
+const MAX_DECODE_ALLOC: u64 = 2 * 8 * MAX_TEXTURE_TEXELS;
+
+/// Decodes PNG or JPEG bytes to 8-bit RGB (alpha dropped: surfaces are
+/// opaque), within the caps.
+pub(crate) fn decode_image(bytes: &[u8]) -> Result<image::RgbImage, String> {
+    let mut reader = image::ImageReader::new(Cursor::new(bytes))
+        .with_guessed_format()
+        .map_err(|e| e.to_string())?;
+    let mut limits = image::Limits::default();
+    limits.max_image_width = Some(MAX_IMAGE_SIDE);
+    limits.max_image_height = Some(MAX_IMAGE_SIDE);
+    limits.max_alloc = Some(MAX_DECODE_ALLOC);
+    reader.limits(limits);
+    let format = reader.format();
+    if !matches!(
+        format,
+        Some(image::ImageFormat::Png | image::ImageFormat::Jpeg)
+    ) {
+        return Err(format!(
+            "the image is {}, not PNG or JPEG; convert it to PNG",
+            format.map_or("of an unknown format".to_owned(), |f| format!("{f:?}"))
+        ));
+    }
+    let img = reader
+        .decode()
+        .map_err(|e| format!("cannot decode the image ({e}); re-export it as PNG"))?;
+    Ok(img.into_rgb8())
 }
 
 #[cfg(test)]

@@ -209,24 +209,29 @@ fn gouraud_interpolates_e_and_takes_rho_per_pixel_without_refining_for_texture()
     );
 }
 
-/// The shipped example `assets/textured` end to end (glTF + PNG through the
-/// loader into the image): every floor pixel's luminance over E/π is the
-/// sRGB-decoded checker colour of the texel under its floor point, with the
-/// floor point from the design's pixel ray for the scene file's camera and
-/// the UV layout generate.py writes (u = x / 4 m, v = z / 4 m, 8 × 8 texels).
-#[test]
-fn the_textured_example_shows_its_checker_texel_by_texel() {
-    const SCENE: &str = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../assets/textured/scene.toml"
+/// The shipped example `assets/textured` end to end (glTF or OBJ + PNG
+/// through the loader into the image): every floor pixel's luminance over
+/// E/π is the sRGB-decoded checker under its floor point, with the floor
+/// point from the design's pixel ray for the scene file's camera and the UV
+/// layout generate.py writes (u = x / 4 m, v = z / 4 m from the image's top,
+/// 8 × 8 texels, repeat): nearest texel for the glTF (its sampler says so),
+/// bilinear between texel centres for the OBJ (MTL names no filter).
+fn check_textured_example(scene_file: &str, bilinear: bool) {
+    let path = format!(
+        "{}/../../assets/textured/{scene_file}",
+        env!("CARGO_MANIFEST_DIR")
     );
     // The scene file's camera and generate.py's layout and colours.
     let (eye, look, fov) = (DVec3::new(2.0, 2.6, 6.5), DVec3::new(2.0, 0.0, 1.6), 50.0);
     let (w, h) = (96u32, 72u32);
     let (side, n) = (4.0, 8.0);
     let colours = [[200u8, 90, 60], [235, 225, 200]];
+    let texel = |i: f64, j: f64| {
+        let k = (i.rem_euclid(n) as usize + j.rem_euclid(n) as usize) % 2;
+        colours[k].map(srgb_decode)
+    };
 
-    let mut scene = scanlux_render::load_scene(std::path::Path::new(SCENE)).unwrap();
+    let mut scene = scanlux_render::load_scene(std::path::Path::new(&path)).unwrap();
     scene.camera = scene.camera.with_size(w, h).unwrap();
     assert!(scene.surfaces.iter().all(|s| s.texture.is_some()));
     let job = Job {
@@ -248,7 +253,7 @@ fn the_textured_example_shows_its_checker_texel_by_texel() {
     let r = f.cross(DVec3::Y).normalize();
     let u = r.cross(f);
     let t = (f64::to_radians(fov) / 2.0).tan();
-    let (mut compared, mut lit_colours) = (0, std::collections::BTreeSet::new());
+    let mut compared = 0;
     for j in 0..h {
         for i in 0..w {
             let x =
@@ -261,16 +266,29 @@ fn the_textured_example_shows_its_checker_texel_by_texel() {
             let inside = s > 0.0 && (0.0..side).contains(&p.x) && (0.0..side).contains(&p.z);
             let (tu, tv) = (p.x / side * n, p.z / side * n);
             let near_edge = |c: f64| (c - c.round()).abs() < EDGE_MARGIN_TEXELS;
-            if !inside || near_edge(tu) || near_edge(tv) || frame.illuminance[k] <= 0.0 {
+            if !inside || frame.illuminance[k] <= 0.0 {
                 continue;
             }
-            let colour = colours[(tu.floor() as usize + tv.floor() as usize) % 2];
-            lit_colours.insert(colour);
+            let rho = if bilinear {
+                let (x, y) = (tu - 0.5, tv - 0.5);
+                let (i0, j0) = (x.floor(), y.floor());
+                let (fx, fy) = (x - i0, y - j0);
+                let (a, b) = (texel(i0, j0), texel(i0 + 1.0, j0));
+                let (c, e) = (texel(i0, j0 + 1.0), texel(i0 + 1.0, j0 + 1.0));
+                [0, 1, 2].map(|q| {
+                    (1.0 - fy) * ((1.0 - fx) * a[q] + fx * b[q])
+                        + fy * ((1.0 - fx) * c[q] + fx * e[q])
+                })
+            } else if near_edge(tu) || near_edge(tv) {
+                continue;
+            } else {
+                texel(tu.floor(), tv.floor())
+            };
             for c in 0..3 {
                 assert_close(
                     frame.luminance[k][c] * PI / frame.illuminance[k],
-                    srgb_decode(colour[c]),
-                    &format!("ρ at ({i},{j}) channel {c}"),
+                    rho[c],
+                    &format!("{scene_file}: ρ at ({i},{j}) channel {c}"),
                 );
             }
             compared += 1;
@@ -281,5 +299,14 @@ fn the_textured_example_shows_its_checker_texel_by_texel() {
         compared > (w * h) as usize / 4,
         "{compared} pixels compared"
     );
-    assert_eq!(lit_colours.len(), 2, "both checker colours are seen");
+}
+
+#[test]
+fn the_textured_gltf_example_shows_its_checker_texel_by_texel() {
+    check_textured_example("scene.toml", false);
+}
+
+#[test]
+fn the_textured_obj_example_shows_its_checker_bilinearly() {
+    check_textured_example("scene_obj.toml", true);
 }

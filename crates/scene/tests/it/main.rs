@@ -10,6 +10,7 @@ mod fuzz;
 mod geometry;
 mod gltf_ext;
 mod hostile;
+mod obj_textures;
 mod office_asset;
 mod photometry_files;
 mod report;
