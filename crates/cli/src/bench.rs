@@ -11,7 +11,7 @@ use scanlux_render::input::SceneInput;
 use scanlux_render::settings::Shading;
 use scanlux_render::shading::LightField;
 
-use crate::args::{load_scene, override_size, set_threads};
+use crate::args::{OnOff, load_scene, override_size, set_threads};
 use crate::outputs::check_png_path;
 
 #[derive(Args)]
@@ -41,6 +41,14 @@ pub(crate) struct BenchArgs {
     /// gouraud at the scene's tolerance.
     #[arg(long)]
     pub(crate) scaling: bool,
+    /// Also print the interreflection table: solve and exact render at each
+    /// of --indirect-tolerances against a reference solved 4x tighter
+    /// (default: the scene's `[render] interreflection`).
+    #[arg(long, value_enum, value_name = "on|off")]
+    pub(crate) interreflection: Option<OnOff>,
+    /// Interreflection tolerances to measure, comma-separated, each in (0, 1).
+    #[arg(long, default_value = "0.1,0.05,0.02", value_name = "T1,T2,...")]
+    pub(crate) indirect_tolerances: String,
 }
 
 pub(crate) fn parse_tolerances(s: &str) -> Result<Vec<f64>> {
@@ -54,6 +62,10 @@ pub(crate) fn parse_tolerances(s: &str) -> Result<Vec<f64>> {
 pub(crate) fn run(args: BenchArgs) -> Result<ExitCode> {
     set_threads(args.threads)?;
     let tolerances = parse_tolerances(&args.tolerances)?;
+    let indirect_tolerances = parse_tolerances(&args.indirect_tolerances)?;
+    if let Some(t) = indirect_tolerances.iter().find(|&&t| t >= 1.0) {
+        anyhow::bail!("--indirect-tolerances: {t} is not below 1; write tolerances in (0, 1)");
+    }
     if args.repeat == 0 {
         anyhow::bail!("--repeat must be at least 1");
     }
@@ -138,6 +150,21 @@ pub(crate) fn run(args: BenchArgs) -> Result<ExitCode> {
         let rows = bench::scaling_rows(&scene, &lights, t_plan, args.repeat)?;
         print_scaling(&scene, &rows, args.repeat);
     }
+    let interreflection = match args.interreflection {
+        Some(OnOff::On) => true,
+        Some(OnOff::Off) => false,
+        None => scene.interreflection,
+    };
+    if interreflection {
+        let rows = bench::indirect_ladder(
+            &scene,
+            &occluders,
+            &lights,
+            &indirect_tolerances,
+            args.repeat,
+        )?;
+        print_indirect(&rows, args.repeat);
+    }
     match peak_resident_bytes() {
         Some(b) => eprintln!(
             "peak resident memory: {:.1} MB (VmHWM of this process, every render above)",
@@ -219,6 +246,45 @@ pub(crate) fn print_scaling(scene: &SceneInput, rows: &[ScalingRow], repeat: u32
             r.vertices.map_or_else(|| "-".to_owned(), |v| v.to_string()),
             r.time_s * 1e6 / pixels as f64,
             r.time_s / t_first
+        );
+    }
+}
+
+/// Prints the interreflection table of [`bench::indirect_ladder`].
+fn print_indirect(rows: &[bench::IndirectRow], repeat: u32) {
+    println!();
+    println!(
+        "interreflection: median of {repeat} solves and exact renders per tolerance; reference = solved at the tightest / {}; errors of the total (direct + indirect) illuminance against the reference render, pixels whose 3x3 neighbourhood shows one face",
+        bench::INDIRECT_REFERENCE_FACTOR
+    );
+    println!(
+        "{:<11} {:>9} {:>9} {:>8} {:>9} {:>8} {:>10} {:>10} {:>10}",
+        "tolerance",
+        "solve_s",
+        "render_s",
+        "patches",
+        "links",
+        "rounds",
+        "est_err",
+        "max_rel",
+        "rms_rel"
+    );
+    for r in rows {
+        let (max, rms) = match &r.error {
+            Some(e) => (format!("{:.2e}", e.max_rel), format!("{:.2e}", e.rms_rel)),
+            None => ("reference".to_owned(), "reference".to_owned()),
+        };
+        println!(
+            "{:<11} {:>9.3} {:>9.3} {:>8} {:>9} {:>8} {:>10.2e} {:>10} {:>10}",
+            r.tolerance,
+            r.solve_s,
+            r.render_s,
+            r.stats.patches,
+            r.stats.links,
+            r.stats.rounds,
+            r.stats.estimated_error,
+            max,
+            rms
         );
     }
 }

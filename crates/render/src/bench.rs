@@ -333,3 +333,87 @@ pub fn scaling_rows(
         })
         .collect())
 }
+
+/// The interreflection reference of [`indirect_ladder`] is solved this many
+/// times tighter than the tightest tolerance measured: its own error (about
+/// the tolerance, crate `scanlux-radiosity` README) is then a quarter of the
+/// smallest error the table can show.
+pub const INDIRECT_REFERENCE_FACTOR: f64 = 4.0;
+
+/// One interreflection tolerance of [`indirect_ladder`]: the solve's median
+/// time and stats, the exact render with it, and the error of that render
+/// against the reference.
+#[derive(Debug, Clone)]
+pub struct IndirectRow {
+    /// Interreflection tolerance (`indirect_tolerance`).
+    pub tolerance: f64,
+    /// Median solve time, seconds.
+    pub solve_s: f64,
+    /// Median exact render time with the solution (the gather), seconds.
+    pub render_s: f64,
+    /// The solve's counters.
+    pub stats: crate::interreflection::SolveStats,
+    /// Error of the total illuminance against the reference render (`None`
+    /// for the reference itself).
+    pub error: Option<ErrorSummary>,
+}
+
+/// Time against error of interreflection: solves `scene`'s interreflection
+/// at each of `tolerances` and at the reference (the tightest divided by
+/// [`INDIRECT_REFERENCE_FACTOR`], the first row), `repeat` times each,
+/// and renders each exactly with `lights` (planned for the camera); the
+/// solve's direct light is unplanned over `occluders` (both sides of every
+/// surface). Errors are of the total (direct + indirect) illuminance.
+pub fn indirect_ladder(
+    scene: &SceneInput,
+    occluders: &scanlux_visibility::Occluders,
+    lights: &ShadowedLights,
+    tolerances: &[f64],
+    repeat: u32,
+) -> Result<Vec<IndirectRow>, RenderError> {
+    let direct = ShadowedLights::unplanned(&scene.lights, occluders);
+    let tightest = tolerances.iter().copied().fold(f64::INFINITY, f64::min);
+    let mut all = vec![tightest / INDIRECT_REFERENCE_FACTOR];
+    all.extend_from_slice(tolerances);
+    let mut rows = Vec::new();
+    let mut reference: Option<Frame> = None;
+    for tol in all {
+        let mut solve_times = Vec::new();
+        let mut solution = None;
+        for _ in 0..repeat.max(1) {
+            let t = std::time::Instant::now();
+            let s = crate::interreflection::solve(
+                &scene.surfaces,
+                occluders,
+                &direct,
+                Some(tol),
+                &Quiet,
+            )?;
+            solve_times.push(t.elapsed().as_secs_f64());
+            solution = Some(s);
+        }
+        let solution = solution.expect("at least one solve");
+        let mut job = bench_job(
+            scene,
+            &scene.surfaces,
+            lights,
+            scene.camera,
+            Shading::Exact,
+            scene.tolerance,
+        );
+        job.indirect = Some(&solution);
+        let (render_s, frame, st) = timed_render(&job, repeat.max(1));
+        let error = reference
+            .as_ref()
+            .map(|r| relative_error(r, &frame, st.error_floor_lux));
+        rows.push(IndirectRow {
+            tolerance: tol,
+            solve_s: median(solve_times),
+            render_s,
+            stats: solution.stats().clone(),
+            error,
+        });
+        reference.get_or_insert(frame);
+    }
+    Ok(rows)
+}

@@ -258,3 +258,74 @@ fn bench_reports_its_peak_resident_memory() {
         assert!(mb > 1.0 && mb < 4096.0, "{line}");
     }
 }
+
+/// `--interreflection on`: a row per interreflection tolerance after a
+/// reference solved 4× tighter than the tightest; tighter solves refine
+/// more, and each row's RMS error against the reference is within its
+/// tolerance. `off` (the Fig 7.6 scene's own setting) prints no such table.
+#[test]
+fn bench_interreflection_prints_time_against_error() {
+    let base = [
+        "--width",
+        "40",
+        "--height",
+        "30",
+        "--repeat",
+        "1",
+        "--tolerances",
+        "0.05",
+    ];
+    let out = bench(
+        &[
+            &base[..],
+            &[
+                "--interreflection",
+                "on",
+                "--indirect-tolerances",
+                "0.2,0.1",
+            ],
+        ]
+        .concat(),
+    );
+    let row = |tol: &str| -> Vec<String> {
+        out.lines()
+            .skip_while(|l| !l.starts_with("interreflection:"))
+            .find(|l| l.split_whitespace().next() == Some(tol))
+            .unwrap_or_else(|| panic!("no interreflection row {tol}:\n{out}"))
+            .split_whitespace()
+            .map(str::to_owned)
+            .collect()
+    };
+    // tolerance solve_s render_s patches links rounds est_err max_rel rms_rel
+    let reference = row("0.025");
+    assert_eq!(reference[7], "reference", "{reference:?}");
+    let links = |r: &[String]| r[4].parse::<usize>().unwrap();
+    let (loose, tight) = (row("0.2"), row("0.1"));
+    assert!(links(&loose) > 0 && links(&loose) <= links(&tight), "{out}");
+    assert!(links(&tight) <= links(&reference), "{out}");
+    for (r, tol) in [(&loose, 0.2), (&tight, 0.1)] {
+        assert_eq!(r.len(), 9, "{r:?}");
+        let rms: f64 = r[8].parse().unwrap();
+        assert!(rms.is_finite() && rms <= tol, "{r:?}");
+    }
+    let off = bench(&base);
+    assert!(!off.contains("interreflection:"), "{off}");
+}
+
+#[test]
+fn bench_refuses_an_indirect_tolerance_of_one() {
+    let o = Command::new(env!("CARGO_BIN_EXE_scanlux"))
+        .args([
+            "bench",
+            FIG,
+            "--interreflection",
+            "on",
+            "--indirect-tolerances",
+            "0.1,1",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("--indirect-tolerances"), "{err}");
+}

@@ -4,7 +4,8 @@
 use std::path::Path;
 
 use scanlux_render::bench::{
-    SCALING_LEVELS, SCALING_SIZES, ladder, light_counts, plan_lights, scaling_rows,
+    INDIRECT_REFERENCE_FACTOR, SCALING_LEVELS, SCALING_SIZES, indirect_ladder, ladder,
+    light_counts, plan_lights, scaling_rows,
 };
 use scanlux_render::settings::Shading;
 
@@ -42,6 +43,25 @@ fn ladder_has_the_exact_reference_first_and_gouraud_within_each_tolerance() {
             err.max_rel
         );
         assert!(row.vertices.unwrap() > 0 && row.time_s > 0.0);
+    }
+}
+
+#[test]
+fn indirect_ladder_has_its_tighter_reference_first_and_errors_against_it() {
+    let mut scene = small_fig();
+    scene.camera = scene.camera.with_size(32, 24).unwrap();
+    let occluders = scanlux_render::occluders(&scene);
+    let lights = plan_lights(&scene, &occluders);
+    let rows = indirect_ladder(&scene, &occluders, &lights, &[0.2, 0.1], 1).unwrap();
+    assert_eq!(rows.len(), 3);
+    assert_eq!(rows[0].tolerance, 0.1 / INDIRECT_REFERENCE_FACTOR);
+    assert!(rows[0].error.is_none());
+    for (row, tol) in rows[1..].iter().zip([0.2, 0.1]) {
+        assert_eq!(row.tolerance, tol);
+        let err = row.error.as_ref().unwrap();
+        assert!(err.pixels > 0 && err.rms_rel <= tol, "{tol}: {err:?}");
+        assert!(row.stats.links > 0 && row.stats.links <= rows[0].stats.links);
+        assert!(row.solve_s > 0.0 && row.render_s > 0.0);
     }
 }
 
