@@ -2,9 +2,7 @@
 //! (1 − ρ)·Σ(E_d + E_i)·A = Φ and, with Σ E_d·A = Φ, the area-weighted mean
 //! indirect illuminance is ρΦ / (A(1 − ρ)).
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use scanlux_geom::DVec3;
 use scanlux_radiosity::{Settings, lux, solve};
 use scanlux_visibility::Occluders;

@@ -2,9 +2,7 @@
 //! receivers on edges and corners, coincident planes, a room that reflects
 //! nothing, a scene without light, bad input rejected.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use scanlux_geom::DVec3;
 use scanlux_radiosity::{RadiosityError, Settings, Surface, lux, solve};
 use scanlux_visibility::Occluders;

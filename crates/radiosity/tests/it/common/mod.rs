@@ -1,5 +1,4 @@
 //! Scenes and direct fields shared by the tests (not by the solver).
-#![allow(dead_code)]
 
 use scanlux_geom::DVec3;
 use scanlux_radiosity::{DirectField, Surface};

@@ -7,9 +7,7 @@
 //! (ρ = 0.4) floating at 1 m, and a point light above it, so the floor
 //! under the table and the table's underside get indirect light only.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use scanlux_geom::DVec3;
 use scanlux_radiosity::{DirectField, Settings, lux, solve};
 use scanlux_visibility::Occluders;

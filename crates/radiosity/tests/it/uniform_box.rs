@@ -2,9 +2,7 @@
 //! the exact indirect is ρE0/(1 − ρ) at every point (literature §9: a
 //! closed box whose every surface emits M has radiosity M/(1 − ρ)).
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use scanlux_geom::DVec3;
 use scanlux_radiosity::{DirectField, Settings, lux, solve};
 use scanlux_visibility::Occluders;
