@@ -2,11 +2,19 @@
 //! the largest furnished room, for profiling and the README table (criterion
 //! is too slow for the large scenes). Run:
 //! `cargo run --release -p scanlux-radiosity --example speed -- [filter]`.
+//!
+//! Environment: `TOL` sets the tolerance (default: the crate's; the shipped
+//! room runs 0.01 and 0.005 without it); `VALUES=dir` writes each furnished
+//! room's floor-grid E_i (green channel, lux, one per line) to
+//! `dir/<scene>.txt`; `REFERENCE=dir` reads such files (written by a
+//! tighter-tolerance run) and prints the achieved error against them,
+//! |E_i − E_i,ref| / (E_d + E_i,ref) at each floor point (max and mean), the
+//! measure the tolerance is stated in.
 
 use std::time::Instant;
 
 use scanlux_geom::DVec3;
-use scanlux_radiosity::{Settings, Surface, solve};
+use scanlux_radiosity::{DirectField, Settings, Surface, solve};
 use scanlux_visibility::Occluders;
 
 #[path = "../benches/common/scenes.rs"]
@@ -14,7 +22,10 @@ mod scenes;
 
 fn main() {
     let filter = std::env::args().nth(1).unwrap_or_default();
-    let settings = Settings::default();
+    let tol = std::env::var("TOL").ok().map(|t| t.parse::<f64>().unwrap());
+    let settings = tol.map_or_else(Settings::default, Settings::with_tolerance);
+    let values = std::env::var("VALUES").ok();
+    let reference = std::env::var("REFERENCE").ok();
     if "shipped_room".contains(&filter) {
         if let Some((polys, rho, lights)) = scenes::shipped_room() {
             let occ = Occluders::new(polys.clone());
@@ -32,7 +43,8 @@ fn main() {
                     rho,
                 })
                 .collect();
-            for tolerance in [0.01, 0.005] {
+            let tolerances = tol.map_or(vec![0.01, 0.005], |t| vec![t]);
+            for tolerance in tolerances {
                 let (t, cpu) = (Instant::now(), cpu_seconds());
                 let sol = solve(
                     &surfaces,
@@ -117,21 +129,40 @@ fn main() {
         if name.starts_with("furnished") {
             let floor = scenes::floor_points(&polys);
             let mut best = f64::INFINITY;
-            let mut sum = 0.0;
+            let mut e_i = Vec::new();
             for _ in 0..5 {
                 let t = Instant::now();
-                sum = floor
+                e_i = floor
                     .iter()
                     .map(|&(f, p)| sol.indirect(f, p, DVec3::Y)[1])
-                    .sum::<f64>();
+                    .collect::<Vec<f64>>();
                 best = best.min(t.elapsed().as_secs_f64());
             }
             let per = best / floor.len() as f64;
             println!(
                 "  gather: {:.1} µs per floor point (one thread, best of 5), mean E_i(G) {:.4} lx",
                 per * 1e6,
-                sum / floor.len() as f64
+                e_i.iter().sum::<f64>() / floor.len() as f64
             );
+            let file = format!("{}.txt", name.replace('/', "_"));
+            if let Some(dir) = &values {
+                let text: String = e_i.iter().map(|v| format!("{v:e}\n")).collect();
+                std::fs::write(std::path::Path::new(dir).join(&file), text).unwrap();
+            }
+            if let Some(dir) = &reference {
+                let text = std::fs::read_to_string(std::path::Path::new(dir).join(&file)).unwrap();
+                let (mut max, mut sum) = (0.0f64, 0.0);
+                for ((&(f, p), &v), r) in floor.iter().zip(&e_i).zip(text.lines()) {
+                    let r: f64 = r.parse().unwrap();
+                    let rel = (v - r).abs() / (direct.direct(f, p, DVec3::Y)[1] + r);
+                    max = max.max(rel);
+                    sum += rel;
+                }
+                println!(
+                    "  error against {dir}: max {max:.2e}, mean {:.2e} of E_d + E_i,ref",
+                    sum / floor.len() as f64
+                );
+            }
         }
     }
 }
