@@ -37,8 +37,11 @@
 //! kernel is taken from the unoccluded one (one convex piece per shadow).
 //! Each link has two error estimates:
 //! quadrature, L_s·|ḡ − ḡ'| with ḡ' a cruder rule, and emitter
-//! non-uniformity, ḡ·ΔL_s (ΔL_s: ρ times the spread of the direct light over
-//! s's samples, or the difference of its children's luminances). A link
+//! non-uniformity, ḡ·ΔL_s·min(1, 2ϱ/d) (ΔL_s: ρ times the spread of the
+//! direct light over s's samples, or the difference of its children's
+//! luminances; ϱ: s's radius; d: the distance from s's centroid to the
+//! nearest point of r; the factor is the kernel's relative variation over
+//! s, see `link::Link::kernel_variation`). A link
 //! whose larger estimate exceeds `tolerance × (1 − ρ_max) × L_s·ḡ` (at least
 //! [`settings::LINK_FLOOR_REL`] of `tolerance × local total illuminance`,
 //! itself at least the dark floor) is replaced by links to the two halves

@@ -47,12 +47,20 @@ pub(crate) struct Link {
     pub occluders: u32,
     /// Visible share of the unoccluded kernel at the samples (1 when clear).
     pub fraction: f64,
-    /// Relative variation of the point kernel over the emitter, seen from
-    /// the receiver (≤ 1): min(1, 2·radius(s) / (distance of the centres −
-    /// radius(r))), the 1/d² change across s. It turns the emitter's
-    /// non-uniformity ΔL_s into an error bound: ∫(L − L̄)K = ∫(L − L̄)(K − K̄),
-    /// so the error is at most ḡ·ΔL_s·(ΔK/K̄). 1 when s lies partly behind
-    /// r's plane.
+    /// The factor (≤ 1, dimensionless) that turns the emitter's
+    /// non-uniformity ΔL_s into its error estimate ḡ·ΔL_s·factor:
+    /// min(1, 2ϱ/d), with ϱ the radius of s about its centroid and d the
+    /// distance from that centroid to the nearest point of r. At a
+    /// receiver point x the error of taking s as uniform is
+    /// ∫(L − L̄)K = ∫(L − m)(K − K̄) for any constant m; with m the
+    /// mid-range of L, |L − m| ≤ ΔL_s/2 and the mean of |K − K̄| over s is
+    /// at most half the range of K, so the error is at most G(x, s)·ΔL_s·κ/4
+    /// with κ the range of K over s relative to its mean, and never more
+    /// than G(x, s)·ΔL_s (mean |K − K̄| ≤ 2K̄). The 1/|x − y|² factor of K
+    /// alone gives κ ≤ 4dϱ/(d − ϱ)² ≈ 4ϱ/d; 2ϱ/d leaves a factor 2 for the
+    /// cosines, whose variation is not bounded here (an estimate). 1 when s
+    /// lies partly behind r's plane (even a linear variation of L no longer
+    /// cancels).
     pub kernel_variation: f64,
     /// One element lies partly behind the other's plane.
     pub straddle: bool,
@@ -183,9 +191,10 @@ pub(crate) fn evaluate(
             kernel_variation: if s_behind {
                 1.0
             } else {
-                let gap = rc.distance(sc) - radius(&r.poly, rc);
-                if gap > 0.0 {
-                    (2.0 * radius(&s.poly, sc) / gap).min(1.0)
+                let d = distance_to_polygon(sc, &r.poly, rs.normal);
+                let rad = radius(&s.poly, sc);
+                if d > 0.0 {
+                    (2.0 * rad / d).min(1.0)
                 } else {
                     1.0
                 }
@@ -209,6 +218,28 @@ pub(crate) const NEAR_ORDER: usize = 4;
 /// The largest distance from `c` to a vertex.
 fn radius(poly: &[DVec3], c: DVec3) -> f64 {
     poly.iter().map(|&v| v.distance(c)).fold(0.0, f64::max)
+}
+
+/// The distance (m) from `c` to the nearest point of the convex polygon
+/// `poly` (counter-clockwise about the unit `normal`): the height over its
+/// plane when `c` projects inside it, else the distance to the nearest edge.
+fn distance_to_polygon(c: DVec3, poly: &[DVec3], normal: DVec3) -> f64 {
+    let k = poly.len();
+    let inside = (0..k).all(|i| {
+        let (a, b) = (poly[i], poly[(i + 1) % k]);
+        (b - a).cross(c - a).dot(normal) >= 0.0
+    });
+    if inside {
+        return normal.dot(c - poly[0]).abs();
+    }
+    (0..k)
+        .map(|i| {
+            let (a, b) = (poly[i], poly[(i + 1) % k]);
+            let ab = b - a;
+            let t = (ab.dot(c - a) / ab.length_squared().max(f64::MIN_POSITIVE)).clamp(0.0, 1.0);
+            c.distance(a + ab * t)
+        })
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// Gauss points (weights summing to 1) over a convex polygon: a fan from
