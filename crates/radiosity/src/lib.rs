@@ -45,7 +45,11 @@
 //! whose larger estimate exceeds `tolerance × (1 − ρ_max) × L_s·ḡ` (at least
 //! [`settings::LINK_FLOOR_REL`] of `tolerance × local total illuminance`,
 //! itself at least the dark floor) is replaced by links to the two halves
-//! of the element responsible. Links start between the root elements of
+//! of the element responsible (for a quadrature excess the receiver, or,
+//! when it cannot be split, the emitter only if the rule would then sample
+//! it: halves that leave the samples where they were carry the same total
+//! error and are not made; the link is kept, its estimate over the
+//! allowance, as at any element too small to split). Links start between the root elements of
 //! every pair of sides that face each other, only from sides that carry
 //! light (a side that gets no light costs nothing), and refinement runs in
 //! rounds, one level per round, re-solving in between (links are refined

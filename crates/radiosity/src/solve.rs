@@ -347,9 +347,18 @@ impl Hierarchy {
         // Split the side whose bound is exceeded more.
         let r_first =
             err_r / allow_r.max(f64::MIN_POSITIVE) >= err_s / allow_r.max(f64::MIN_POSITIVE);
+        // Splitting the emitter lowers the quadrature estimate only if the
+        // rule then samples it (the smaller element, module `link`): while
+        // the samples stay on the receiver, the halves' errors add up to the
+        // parent's and would only pass the link floor one by one.
+        let (r_area, s_area) = (
+            self.elems[r as usize].area,
+            self.elems[l.emitter as usize].area,
+        );
+        let s_helps = over_s || s_area < 2.0 * r_area;
         match (r_first, can_r, can_s) {
             (true, true, _) | (false, true, false) => Decision::SplitReceiver,
-            (_, _, true) => Decision::SplitEmitter,
+            (_, _, true) if s_helps => Decision::SplitEmitter,
             _ => Decision::Keep,
         }
     }
