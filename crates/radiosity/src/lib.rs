@@ -84,11 +84,11 @@
 //!
 //! # Cost
 //! Measured in the crate README. The gather costs one polygon kernel per
-//! link on the point's path, and the emitter-side criterion links a large
-//! receiver to every fine piece of a bright emitter (thousands of links on
-//! a floor's root under point lights near the ceiling), so the gather is
-//! far from tens of microseconds per point; and without clusters the root
-//! links are O(S²).
+//! link on the point's path, and a large receiver is linked to the fine
+//! pieces of a bright emitter (about 1 500 links on a floor's root under
+//! point lights near the ceiling, most of them partly occluded and under
+//! the link floor), so the gather is far from tens of microseconds per
+//! point; and without clusters the root links are O(S²).
 //!
 //! # Conventions
 //! Metres, lux, cd/m², RGB `[f64; 3]`, f64 throughout. A receiver on a

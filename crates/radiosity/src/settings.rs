@@ -27,7 +27,9 @@ pub const DARK_FLOOR_REL: f64 = 0.05;
 ///
 /// Reason: links carrying under 1 % of the receiver's light need not be
 /// accurate to the tolerance of their own value; a hundred of them still
-/// add at most the tolerance.
+/// add at most the tolerance. That is not a bound on their sum: a floor
+/// point of the furnished bench rooms has over a thousand links on its
+/// path, most of them under this floor (crate README, second round).
 pub const LINK_FLOOR_REL: f64 = 0.01;
 
 /// Share of the tolerance given to stopping the iteration: the iteration
