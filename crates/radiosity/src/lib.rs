@@ -37,12 +37,19 @@
 //! kernel is taken from the unoccluded one (one convex piece per shadow).
 //! Each link has two error estimates:
 //! quadrature, L_s·|ḡ − ḡ'| with ḡ' a cruder rule, and emitter
-//! non-uniformity, ḡ·ΔL_s (ΔL_s: ρ times the spread of the direct light over
-//! s's samples, or the difference of its children's luminances). A link
+//! non-uniformity, ḡ·ΔL_s·min(1, 2ϱ/d) (ΔL_s: ρ times the spread of the
+//! direct light over s's samples, or the difference of its children's
+//! luminances; ϱ: s's radius; d: the distance from s's centroid to the
+//! nearest point of r; the factor is the kernel's relative variation over
+//! s, see `link::Link::kernel_variation`). A link
 //! whose larger estimate exceeds `tolerance × (1 − ρ_max) × L_s·ḡ` (at least
 //! [`settings::LINK_FLOOR_REL`] of `tolerance × local total illuminance`,
 //! itself at least the dark floor) is replaced by links to the two halves
-//! of the element responsible. Links start between the root elements of
+//! of the element responsible (for a quadrature excess the receiver, or,
+//! when it cannot be split, the emitter only if the rule would then sample
+//! it: halves that leave the samples where they were carry the same total
+//! error and are not made; the link is kept, its estimate over the
+//! allowance, as at any element too small to split). Links start between the root elements of
 //! every pair of sides that face each other, only from sides that carry
 //! light (a side that gets no light costs nothing), and refinement runs in
 //! rounds, one level per round, re-solving in between (links are refined
@@ -77,11 +84,11 @@
 //!
 //! # Cost
 //! Measured in the crate README. The gather costs one polygon kernel per
-//! link on the point's path, and the emitter-side criterion links a large
-//! receiver to every fine piece of a bright emitter (thousands of links on
-//! a floor's root under point lights near the ceiling), so the gather is
-//! far from tens of microseconds per point; and without clusters the root
-//! links are O(S²).
+//! link on the point's path, and a large receiver is linked to the fine
+//! pieces of a bright emitter (about 1 500 links on a floor's root under
+//! point lights near the ceiling, most of them partly occluded and under
+//! the link floor), so the gather is far from tens of microseconds per
+//! point; and without clusters the root links are O(S²).
 //!
 //! # Conventions
 //! Metres, lux, cd/m², RGB `[f64; 3]`, f64 throughout. A receiver on a
