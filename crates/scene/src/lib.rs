@@ -123,6 +123,7 @@ mod light_photometric;
 mod light_toml;
 mod limits;
 mod mesh;
+mod mtl_check;
 mod num;
 mod obj;
 mod obj_check;

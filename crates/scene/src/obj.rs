@@ -31,7 +31,8 @@ use crate::gltf_texture::MAX_IMAGE_BYTES;
 use crate::limits::{MAX_MTL_FILE_BYTES, read_capped};
 use crate::mesh::MaterialId;
 use crate::mesh::{Material, RawFace, build_mesh};
-use crate::obj_check::{DiffuseMap, check_mtl, check_obj};
+use crate::mtl_check::{DiffuseMap, check_mtl};
+use crate::obj_check::check_obj;
 use crate::texture::{MaterialPbr, Sampler, Texture, TextureId, UvTransform, Wrap, decode_image};
 
 /// Parses OBJ bytes; each `mtllib` is read relative to `mtl_base` (a file
@@ -120,42 +121,10 @@ pub(crate) fn parse_obj(
                 Some(id) => id,
                 None => {
                     let m = &materials[i];
-                    let map = maps.get(&m.name);
-                    let rho = match m.diffuse {
-                        Some(kd) => kd,
-                        None if map.is_some() => [1.0; 3],
-                        None => {
-                            warnings.push(LoadWarning::new(
-                                WarningKind::MissingMaterial,
-                                loc.clone(),
-                                format!("material \"{}\" has no Kd; ρ = 0.8 grey used", m.name),
-                            ));
-                            [0.8; 3]
-                        }
-                    };
-                    let texture =
-                        map.and_then(|(map, mtl)| load_map(map, mtl, rho, &geometry, warnings));
-                    let id = geometry.add_material(
-                        Material {
-                            name: m.name.clone(),
-                            rho: texture.as_ref().map_or(rho, |(t, _)| t.mean()),
-                        },
-                        &loc,
-                        warnings,
-                    );
-                    if let Some((t, uv_map)) = texture {
-                        geometry.textures.push(t);
-                        geometry.material_pbr.push((
-                            id,
-                            MaterialPbr {
-                                base_color: rho,
-                                metallic: 0.0,
-                                roughness: 1.0,
-                                emissive: [0.0; 3],
-                                texture: Some((geometry.textures.len() - 1) as TextureId),
-                            },
-                        ));
-                        uv_maps.insert(id, (uv_map, m.name.clone()));
+                    let (id, uv) =
+                        add_material(m, maps.get(&m.name), &mut geometry, &loc, warnings);
+                    if let Some(uv) = uv {
+                        uv_maps.insert(id, (uv, m.name.clone()));
                     }
                     ids[i] = Some(id);
                     id
@@ -342,4 +311,53 @@ fn split_by_uv(
         i.push(k);
     }
     (p, i, uv)
+}
+
+/// Adds the scene material of tobj material `m` (with its `map_Kd`, if
+/// any): ρ = Kd (white under a map, 0.8 grey with a warning otherwise),
+/// and with a readable map the texture × ρ, its mean as the material's ρ
+/// and the map's UV options.
+fn add_material(
+    m: &tobj::Material,
+    map: Option<&(DiffuseMap, std::path::PathBuf)>,
+    geometry: &mut Geometry,
+    loc: &str,
+    warnings: &mut Vec<LoadWarning>,
+) -> (MaterialId, Option<UvOptions>) {
+    let rho = match m.diffuse {
+        Some(kd) => kd,
+        None if map.is_some() => [1.0; 3],
+        None => {
+            warnings.push(LoadWarning::new(
+                WarningKind::MissingMaterial,
+                loc.to_owned(),
+                format!("material \"{}\" has no Kd; ρ = 0.8 grey used", m.name),
+            ));
+            [0.8; 3]
+        }
+    };
+    let texture = map.and_then(|(map, mtl)| load_map(map, mtl, rho, geometry, warnings));
+    let id = geometry.add_material(
+        Material {
+            name: m.name.clone(),
+            rho: texture.as_ref().map_or(rho, |(t, _)| t.mean()),
+        },
+        loc,
+        warnings,
+    );
+    let Some((t, uv)) = texture else {
+        return (id, None);
+    };
+    geometry.textures.push(t);
+    geometry.material_pbr.push((
+        id,
+        MaterialPbr {
+            base_color: rho,
+            metallic: 0.0,
+            roughness: 1.0,
+            emissive: [0.0; 3],
+            texture: Some((geometry.textures.len() - 1) as TextureId),
+        },
+    ));
+    (id, Some(uv))
 }
