@@ -6,13 +6,16 @@ use std::process::ExitCode;
 use anyhow::Result;
 use clap::Args;
 use scanlux_geom::DVec3;
-use scanlux_render::pipeline::{Job, render_window};
+use scanlux_render::frame::Frame;
+use scanlux_render::input::SceneInput;
+use scanlux_render::pipeline::{Job, RenderStats, render_window};
 use scanlux_render::settings::Exposure;
 use scanlux_render::settings::{Settings, Shading};
 use scanlux_render::shading::{LightField, normal_toward};
 use scanlux_render::shadows::ShadowedLights;
 use scanlux_render::tile::{Tile, TileCamera, TileSettings};
 use scanlux_render::window::{PixelBounds, TileIndex};
+use scanlux_visibility::Occluders;
 
 use scanlux_render::interreflection;
 use scanlux_render::shading::Indirect;
@@ -22,8 +25,8 @@ use crate::args::{
     set_threads,
 };
 use crate::outputs::{
-    ExtraOutputs, check_distinct, check_image_outputs, check_output_dir, check_tile_path, failed,
-    write_outputs,
+    ExtraOutputs, Isolux, check_distinct, check_image_outputs, check_output_dir, check_tile_path,
+    failed, write_outputs,
 };
 use crate::progress::Reporter;
 use scanlux_render::limits::{check_budget, frame_bytes};
@@ -150,9 +153,69 @@ pub(crate) fn tile_window(
     }
 }
 
+/// A render's inputs once every option is checked: the scene (camera
+/// resized), what it is rendered with, and which pixels.
+struct Validated {
+    scene: SceneInput,
+    exposure: Exposure,
+    settings: Settings,
+    /// The pixel window and tile index of a tile or `--pixel-bounds` render.
+    window: Option<(PixelBounds, Option<TileIndex>)>,
+    /// The pixels rendered (the window, or the whole image).
+    bounds: PixelBounds,
+    /// The scene files' hash, for a tile's header.
+    scene_hash: Option<String>,
+    /// The solve's tolerance (`Some(None)`: the solver's default), or
+    /// `None` without interreflection.
+    indirect_tolerance: Option<Option<f64>>,
+}
+
+/// Shadows and interreflection for a [`Validated`] render (the occluders
+/// they borrow are built first, by [`occluders`]).
+struct Planned<'a> {
+    shadowed: Option<ShadowedLights<'a>>,
+    solution: Option<interreflection::Solution<'a>>,
+    t_plan: std::time::Duration,
+    t_solve: std::time::Duration,
+}
+
 pub(crate) fn run(args: RenderArgs) -> Result<ExitCode> {
     set_threads(args.threads)?;
-    // Check every option before the (possibly long) render.
+    let reporter = Reporter::new(
+        args.progress,
+        "{spinner} {msg} {bar:30} {pos}/{len} rows [{elapsed}]",
+    );
+    let (v, levels) = validate(&args, &reporter)?;
+    reporter.stage("shadows");
+    let t0 = std::time::Instant::now();
+    let (occluders, solve_occluders) = occluders(&args, &v);
+    let planned = plan(&v, &occluders, &solve_occluders, t0, &reporter)?;
+    let job = Job {
+        surfaces: &v.scene.surfaces,
+        emitters: &v.scene.emitters,
+        lights: match &planned.shadowed {
+            Some(s) => s,
+            None => &v.scene.lights,
+        },
+        indirect: planned.solution.as_ref().map(|s| s as &dyn Indirect),
+        camera: v.scene.camera,
+        settings: v.settings,
+    };
+    let (frame, stats) = render_window(&job, v.bounds, reporter.sink());
+    let t_render = t0.elapsed();
+    reporter.stage("writing");
+    let white = write(&args, &v, frame, levels)?;
+    reporter.finish();
+    if args.stats {
+        report(&v, &planned, &stats, white, t_render);
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Checks every option before the (possibly long) render, loads the scene
+/// and applies the options over its settings; also returns the isolux
+/// levels of `--false-color`.
+fn validate(args: &RenderArgs, reporter: &Reporter) -> Result<(Validated, Option<Isolux>)> {
     let tiled = args.tile.is_some() || args.tiles.is_some() || args.pixel_bounds.is_some();
     if tiled {
         check_tile_path(&args.output)?;
@@ -174,11 +237,7 @@ pub(crate) fn run(args: RenderArgs) -> Result<ExitCode> {
     if args.samples == 0 || args.samples > 16 {
         anyhow::bail!("--samples must be between 1 and 16, not {}", args.samples);
     }
-    let levels_arg = args.extra.false_color_levels()?;
-    let reporter = Reporter::new(
-        args.progress,
-        "{spinner} {msg} {bar:30} {pos}/{len} rows [{elapsed}]",
-    );
+    let levels = args.extra.false_color_levels()?;
     reporter.stage("loading");
     let (mut scene, files) = scanlux_render::load_scene_and_files(&args.scene)?;
     for w in &scene.warnings {
@@ -205,7 +264,7 @@ pub(crate) fn run(args: RenderArgs) -> Result<ExitCode> {
     }
     override_size(&mut scene, args.width, args.height)?;
     let (width, height) = (scene.camera.width(), scene.camera.height());
-    let window = tile_window(&args, width, height)?;
+    let window = tile_window(args, width, height)?;
     let bounds = window.map_or(PixelBounds::full(width, height), |(b, _)| b);
     check_budget(
         &format!(
@@ -223,19 +282,51 @@ pub(crate) fn run(args: RenderArgs) -> Result<ExitCode> {
         Some(ShadingArg::Exact) => Shading::Exact,
         None => scene.shading,
     };
-    let settings = Settings {
-        shading,
-        tolerance,
-        ambient,
-        samples: args.samples,
-    };
     let scene_hash = match window {
         Some(_) => Some(scanlux_render::tile::scene_sha256(&files, &scene)?),
         None => None,
     };
-    reporter.stage("shadows");
-    let t0 = std::time::Instant::now();
-    let occluders = (!args.no_shadows).then(|| scanlux_render::occluders(&scene));
+    let indirect_tolerance = args.interreflection.resolve(&scene)?;
+    let v = Validated {
+        settings: Settings {
+            shading,
+            tolerance,
+            ambient,
+            samples: args.samples,
+        },
+        scene,
+        exposure,
+        window,
+        bounds,
+        scene_hash,
+        indirect_tolerance,
+    };
+    Ok((v, levels))
+}
+
+/// The occluders of the camera's shadow plan (none with `--no-shadows`),
+/// and the solve's own when interreflection is on without shadows.
+fn occluders(args: &RenderArgs, v: &Validated) -> (Option<Occluders>, Option<Occluders>) {
+    let occluders = (!args.no_shadows).then(|| scanlux_render::occluders(&v.scene));
+    // The solve sees both sides of every surface: its direct light is not
+    // planned for the camera's side.
+    let solve = match (&occluders, v.indirect_tolerance) {
+        (None, Some(_)) => Some(scanlux_render::occluders(&v.scene)),
+        _ => None,
+    };
+    (occluders, solve)
+}
+
+/// The camera's shadow plan and the interreflection solve; `t0` is when the
+/// occluders' construction began (the plan's time counts it).
+fn plan<'a>(
+    v: &'a Validated,
+    occluders: &'a Option<Occluders>,
+    solve_occluders: &'a Option<Occluders>,
+    t0: std::time::Instant,
+    reporter: &Reporter,
+) -> Result<Planned<'a>> {
+    let scene = &v.scene;
     let normals: Vec<DVec3> = scene
         .surfaces
         .iter()
@@ -244,25 +335,14 @@ pub(crate) fn run(args: RenderArgs) -> Result<ExitCode> {
     let shadowed = occluders
         .as_ref()
         .map(|o| ShadowedLights::planned(&scene.lights, o, &normals));
-    let lights: &dyn LightField = match &shadowed {
-        Some(s) => s,
-        None => &scene.lights,
-    };
     let t_plan = t0.elapsed();
-    let indirect_tolerance = args.interreflection.resolve(&scene)?;
-    // The solve sees both sides of every surface: its direct light is not
-    // planned for the camera's side.
-    let solve_occluders = match (&occluders, indirect_tolerance) {
-        (None, Some(_)) => Some(scanlux_render::occluders(&scene)),
-        _ => None,
-    };
     let t_solve0 = std::time::Instant::now();
-    let solution = match indirect_tolerance {
+    let solution = match v.indirect_tolerance {
         Some(tol) => {
             let o = occluders
                 .as_ref()
                 .or(solve_occluders.as_ref())
-                .expect("built above");
+                .expect("built by `occluders`");
             let unplanned = occluders
                 .as_ref()
                 .map(|o| ShadowedLights::unplanned(&scene.lights, o));
@@ -280,114 +360,127 @@ pub(crate) fn run(args: RenderArgs) -> Result<ExitCode> {
         }
         None => None,
     };
-    let t_solve = t_solve0.elapsed();
-    let job = Job {
-        surfaces: &scene.surfaces,
-        emitters: &scene.emitters,
-        lights,
-        indirect: solution.as_ref().map(|s| s as &dyn Indirect),
-        camera: scene.camera,
-        settings,
-    };
-    let (frame, stats) = render_window(&job, bounds, reporter.sink());
-    let t_render = t0.elapsed();
+    Ok(Planned {
+        shadowed,
+        solution,
+        t_plan,
+        t_solve: t_solve0.elapsed(),
+    })
+}
 
-    reporter.stage("writing");
-    let n_surf = scene.surfaces.len() as u32;
-    let white = match (window, scene_hash) {
+/// Writes the tile, or the images (PNG and the extra outputs); returns the
+/// white level of the images (`None` for a tile: `assemble` decides it).
+fn write(
+    args: &RenderArgs,
+    v: &Validated,
+    frame: Frame,
+    levels: Option<Isolux>,
+) -> Result<Option<f64>> {
+    let n_surf = v.scene.surfaces.len() as u32;
+    let s = &v.settings;
+    Ok(match (v.window, &v.scene_hash) {
         (Some((bounds, index)), Some(hash)) => {
-            let v = scene.camera;
+            let c = v.scene.camera;
             let tile_settings = TileSettings {
                 scanlux: env!("CARGO_PKG_VERSION").into(),
-                shading,
-                tolerance,
-                ambient,
-                samples: args.samples,
-                exposure: match exposure {
+                shading: s.shading,
+                tolerance: s.tolerance,
+                ambient: s.ambient,
+                samples: s.samples,
+                exposure: match v.exposure {
                     Exposure::Auto => None,
                     Exposure::Luminance(w) => Some(w),
                 },
-                width,
-                height,
+                width: c.width(),
+                height: c.height(),
                 no_shadows: args.no_shadows,
-                interreflection: indirect_tolerance
+                interreflection: v
+                    .indirect_tolerance
                     .map(|t| t.unwrap_or(interreflection::Settings::default().tolerance)),
                 camera: TileCamera {
-                    eye: v.eye().to_array(),
-                    forward: v.forward().to_array(),
-                    right: v.right().to_array(),
-                    up: v.up().to_array(),
-                    tan_half_fov: v.tan_half_fov(),
+                    eye: c.eye().to_array(),
+                    forward: c.forward().to_array(),
+                    right: c.right().to_array(),
+                    up: c.up().to_array(),
+                    tan_half_fov: c.tan_half_fov(),
                 },
             };
-            Tile::new(bounds, index, n_surf, hash, tile_settings, frame)
+            Tile::new(bounds, index, n_surf, hash.clone(), tile_settings, frame)
                 .write(&args.output)
                 .map_err(failed)?;
             None
         }
         _ => Some(write_outputs(
             &frame,
-            exposure,
+            v.exposure,
             n_surf,
             &args.output,
             args.extra.hdr.as_deref(),
-            args.extra.false_color_out(levels_arg),
+            args.extra.false_color_out(levels),
         )?),
-    };
-    reporter.finish();
-    if args.stats {
-        eprintln!(
-            "render      {:.3} s total ({:?} shading, tolerance {tolerance})",
-            t_render.as_secs_f64(),
-            shading
-        );
-        if let Some((b, index)) = window {
-            match index {
-                Some(i) => eprintln!("tile        {i}: pixels {b} (x0,x1,y0,y1)"),
-                None => eprintln!("tile        pixels {b} (x0,x1,y0,y1)"),
-            }
-        }
-        eprintln!("faces       {}", stats.faces);
-        if let Some(s) = &stats.subdivision {
-            eprintln!(
-                "subdivided  {} triangles, {} vertices, {} re-fanned for T-junctions",
-                s.triangles, s.vertices, s.conformed
-            );
-            eprintln!(
-                "exact tris  {} ({} may hold a shadow boundary, of {} tested)",
-                s.unresolved, s.shadowed_leaves, s.shadow_tests
-            );
-            eprintln!("error floor {} lux", stats.error_floor_lux);
-        }
-        eprintln!("evaluations {} (points x lights)", stats.evaluations);
-        eprintln!(
-            "raster      {} polygons, {} dropped, {} span pixels; {} pixels covered",
-            stats.raster_polygons, stats.raster_dropped, stats.raster_pixels, stats.covered_pixels
-        );
-        eprintln!(
-            "time        subdivide {:.3} s, raster {:.3} s, shade {:.3} s",
-            stats.time_subdivide_s, stats.time_raster_s, stats.time_shade_s
-        );
-        match &solution {
-            Some(s) => print_solve_stats(s.stats(), t_solve.as_secs_f64()),
-            None => eprintln!("indirect    off (direct light only)"),
-        }
-        match white {
-            Some(white) => eprintln!("exposure    white = {white} cd/m²"),
-            None => eprintln!("exposure    decided by `scanlux assemble`"),
-        }
-        match shadowed.as_ref().and_then(ShadowedLights::stats) {
-            Some(p) => {
-                eprintln!(
-                    "shadows     planned in {:.3} s, over all lights:",
-                    t_plan.as_secs_f64()
-                );
-                eprintln!("{p}");
-            }
-            None => eprintln!("shadows     off"),
+    })
+}
+
+/// The `--stats` report on standard error.
+fn report(
+    v: &Validated,
+    planned: &Planned<'_>,
+    stats: &RenderStats,
+    white: Option<f64>,
+    t_render: std::time::Duration,
+) {
+    let s = &v.settings;
+    eprintln!(
+        "render      {:.3} s total ({:?} shading, tolerance {})",
+        t_render.as_secs_f64(),
+        s.shading,
+        s.tolerance
+    );
+    if let Some((b, index)) = v.window {
+        match index {
+            Some(i) => eprintln!("tile        {i}: pixels {b} (x0,x1,y0,y1)"),
+            None => eprintln!("tile        pixels {b} (x0,x1,y0,y1)"),
         }
     }
-    Ok(ExitCode::SUCCESS)
+    eprintln!("faces       {}", stats.faces);
+    if let Some(s) = &stats.subdivision {
+        eprintln!(
+            "subdivided  {} triangles, {} vertices, {} re-fanned for T-junctions",
+            s.triangles, s.vertices, s.conformed
+        );
+        eprintln!(
+            "exact tris  {} ({} may hold a shadow boundary, of {} tested)",
+            s.unresolved, s.shadowed_leaves, s.shadow_tests
+        );
+        eprintln!("error floor {} lux", stats.error_floor_lux);
+    }
+    eprintln!("evaluations {} (points x lights)", stats.evaluations);
+    eprintln!(
+        "raster      {} polygons, {} dropped, {} span pixels; {} pixels covered",
+        stats.raster_polygons, stats.raster_dropped, stats.raster_pixels, stats.covered_pixels
+    );
+    eprintln!(
+        "time        subdivide {:.3} s, raster {:.3} s, shade {:.3} s",
+        stats.time_subdivide_s, stats.time_raster_s, stats.time_shade_s
+    );
+    match &planned.solution {
+        Some(s) => print_solve_stats(s.stats(), planned.t_solve.as_secs_f64()),
+        None => eprintln!("indirect    off (direct light only)"),
+    }
+    match white {
+        Some(white) => eprintln!("exposure    white = {white} cd/m²"),
+        None => eprintln!("exposure    decided by `scanlux assemble`"),
+    }
+    match planned.shadowed.as_ref().and_then(ShadowedLights::stats) {
+        Some(p) => {
+            eprintln!(
+                "shadows     planned in {:.3} s, over all lights:",
+                planned.t_plan.as_secs_f64()
+            );
+            eprintln!("{p}");
+        }
+        None => eprintln!("shadows     off"),
+    }
 }
 
 /// `--stats` lines of the interreflection solve.
