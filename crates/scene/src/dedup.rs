@@ -14,10 +14,8 @@
 //! sorted with the face ids, and faces of equal hash are compared exactly:
 //! O(n log n) in the face count, 24 bytes per face of extra memory.
 //!
-//! Not handled: coplanar faces that overlap only partly (or a face covered
-//! by several smaller ones). Finding them needs plane grouping and polygon
-//! intersection tests whose cost depends on how faces tile a plane; they
-//! are rendered as given (the depth test picks one per pixel).
+//! Coplanar faces that overlap without being copies are the next pass's
+//! ([`crate::coplanar`]).
 
 use std::collections::hash_map::DefaultHasher;
 use std::hash::{Hash, Hasher};

@@ -187,6 +187,9 @@ pub enum WarningKind {
     /// Faces with the same vertices as an earlier face (any rotation, either
     /// winding) were removed.
     DuplicateFacesRemoved,
+    /// Faces inside a coplanar face of the same material were removed, or
+    /// coplanar faces overlap (counted).
+    CoplanarFaces,
     /// A tabulated intensity curve has more values than
     /// [`crate::LONG_CURVE_VALUES`]; accepted, but slow to render.
     LongCurve,

@@ -107,6 +107,7 @@
 
 mod atomic;
 mod camera;
+mod coplanar;
 mod dedup;
 mod error;
 mod file;

@@ -8,6 +8,7 @@ use scanlux_geom::{Bounds3, DVec3};
 use scanlux_photometry::Light;
 
 use crate::camera::{Camera, DEFAULT_FOV_Y_DEG, DEFAULT_HEIGHT, DEFAULT_WIDTH, MAX_IMAGE_SIDE};
+use crate::coplanar::remove_covered_faces;
 use crate::dedup::remove_duplicate_faces;
 use crate::error::{LoadWarning, Loaded, SceneError, WarningKind};
 use crate::file::{DistributionEntry, LightEntry};
@@ -197,6 +198,7 @@ impl Scene {
         check_light_positions(&src, &lights)?;
         long_photometric_tables(&lights, &mut warnings);
         remove_duplicate_faces(&geometry_path, &mut geometry.meshes, &mut warnings);
+        remove_covered_faces(&geometry_path, &mut geometry.meshes, &mut warnings);
         if lights.is_empty() {
             return Err(SceneError::NoLights {
                 path: path.to_path_buf(),

@@ -288,12 +288,15 @@ fn obj_faces_are_kept_split_or_dropped_and_counted() {
     let sizes: Vec<usize> = s.value.faces().map(|f| f.vertex_vec().len()).collect();
     // quad kept; twisted quad → 2 triangles; non-planar hexagon → 4, one of
     // which repeats a triangle of the twisted quad and is removed as a
-    // duplicate; line dropped; repeated vertex removed → triangle.
+    // duplicate; line dropped; repeated vertex removed → triangle (0,0),
+    // (1,0), (1,1), which lies inside the first quad on its plane with its
+    // material, so it is removed as covered.
     assert!(
         kinds.contains(&WarningKind::DuplicateFacesRemoved),
         "{kinds:?}"
     );
-    assert_eq!(sizes, vec![4, 3, 3, 3, 3, 3, 3]);
+    assert!(kinds.contains(&WarningKind::CoplanarFaces), "{kinds:?}");
+    assert_eq!(sizes, vec![4, 3, 3, 3, 3, 3]);
 }
 
 #[test]

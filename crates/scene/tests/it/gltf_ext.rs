@@ -489,14 +489,15 @@ fn one_mesh_under_several_nodes_is_placed_once_per_node() {
     let mut b = Builder::default();
     let pos = triangle(&mut b, "");
     b.mesh("tri", pos, None);
-    // A parent moved by (10, 0, 0) with two children using the mesh, and a
+    // A parent moved by (10, 0, 0) with two children using the mesh (b also
+    // moved 1 in z, so a's triangle is not inside b's on one plane), and a
     // third root node using it mirrored (scale −1 in x: winding reversed).
     b.nodes
         .push(r#"{"translation":[10,0,0],"children":[1,2]}"#.to_owned());
     b.nodes
         .push(r#"{"name":"a","mesh":0,"translation":[0,1,0]}"#.to_owned());
     b.nodes
-        .push(r#"{"name":"b","mesh":0,"scale":[2,2,2]}"#.to_owned());
+        .push(r#"{"name":"b","mesh":0,"translation":[0,0,1],"scale":[2,2,2]}"#.to_owned());
     b.nodes
         .push(r#"{"name":"c","mesh":0,"scale":[-1,1,1]}"#.to_owned());
     b.scenes.push(r#"{"nodes":[0,3]}"#.to_owned());
@@ -511,7 +512,7 @@ fn one_mesh_under_several_nodes_is_placed_once_per_node() {
     );
     assert_eq!(
         faces[1],
-        vec![v(10., 0., 0.), v(12., 0., 0.), v(10., 2., 0.)]
+        vec![v(10., 0., 1.), v(12., 0., 1.), v(10., 2., 1.)]
     );
     // Mirrored: the same three points, wound so the normal stays +z.
     let n = scanlux_geom::unit_normal(&faces[2]).unwrap();
