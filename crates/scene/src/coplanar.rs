@@ -30,7 +30,7 @@ use std::path::Path;
 use scanlux_geom::{DVec2, DVec3};
 
 use crate::error::{LoadWarning, WarningKind};
-use crate::mesh::Mesh;
+use crate::mesh::{Mesh, remove_polygons};
 
 /// Offset (and vertex-inside margin) within which faces count as coplanar,
 /// metres: 1 µm is above the f32 rounding of coordinates in a room-sized
@@ -237,13 +237,7 @@ pub(crate) fn remove_covered_faces(
     if removed == 0 && partial == 0 && !stopped {
         return;
     }
-    for (mesh, gone) in meshes.iter_mut().zip(&covered) {
-        let mut k = 0;
-        mesh.polygons.retain(|_| {
-            k += 1;
-            !gone[k - 1]
-        });
-    }
+    remove_polygons(meshes, &covered);
     warnings.push(LoadWarning::new(
         WarningKind::CoplanarFaces,
         file.display().to_string(),

@@ -24,7 +24,7 @@ use std::path::Path;
 use scanlux_geom::DVec3;
 
 use crate::error::{LoadWarning, WarningKind};
-use crate::mesh::Mesh;
+use crate::mesh::{Mesh, remove_polygons};
 
 /// Bit pattern of a position with −0 folded into +0.
 fn bits(p: DVec3) -> [u64; 3] {
@@ -114,13 +114,7 @@ pub(crate) fn remove_duplicate_faces(
     if removed == 0 {
         return;
     }
-    for (mesh, dup) in meshes.iter_mut().zip(&duplicate) {
-        let mut k = 0;
-        mesh.polygons.retain(|_| {
-            k += 1;
-            !dup[k - 1]
-        });
-    }
+    remove_polygons(meshes, &duplicate);
     let detail = example.map_or(String::new(), |((m0, p0), (m1, p1))| {
         format!(
             "; e.g. face {} of mesh \"{}\" repeats face {} of mesh \"{}\"",

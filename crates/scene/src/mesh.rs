@@ -112,6 +112,18 @@ impl Face<'_> {
     }
 }
 
+/// Removes polygon `p` of mesh `m` wherever `gone[m][p]` (one flag per
+/// polygon of each mesh), keeping the others in order.
+pub(crate) fn remove_polygons(meshes: &mut [Mesh], gone: &[Vec<bool>]) {
+    for (mesh, gone) in meshes.iter_mut().zip(gone) {
+        let mut k = 0;
+        mesh.polygons.retain(|_| {
+            k += 1;
+            !gone[k - 1]
+        });
+    }
+}
+
 /// A face as read from a file, before validation.
 pub(crate) struct RawFace {
     pub(crate) indices: Vec<u32>,

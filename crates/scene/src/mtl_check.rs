@@ -15,7 +15,7 @@ use std::path::Path;
 
 use crate::error::{LoadWarning, SceneError, WarningKind};
 use crate::num::Num;
-use crate::obj_check::{line_error, quote};
+use crate::obj_check::{Statement, line_error, quote, statements};
 
 /// The numbers of a colour statement (`Kd`, `Ka`…): `Ok` with r, g, b for
 /// one or three finite numbers, `Err` with what is wrong otherwise.
@@ -152,12 +152,14 @@ pub(crate) fn check_mtl(
     let mut maps = Vec::new();
     let mut material: Option<String> = None;
     let mut ignored_options: Option<usize> = None;
-    for (k, raw) in source.split('\n').enumerate() {
-        let n = k + 1;
-        let line = raw.trim_end_matches('\r');
-        let mut words = line.split_whitespace();
-        let keyword = words.next().unwrap_or("");
-        let rest = line.trim_start().get(keyword.len()..).unwrap_or("").trim();
+    for Statement {
+        n,
+        line,
+        keyword,
+        words,
+        rest,
+    } in statements(&source)
+    {
         match keyword {
             "newmtl" => {
                 if rest.is_empty() {

@@ -266,6 +266,33 @@ impl ObjPass {
     }
 }
 
+/// One statement of an OBJ or MTL text: its 1-based line number, the line
+/// (without `\r`), its keyword, the words after it and the rest trimmed.
+pub(crate) struct Statement<'a> {
+    pub(crate) n: usize,
+    pub(crate) line: &'a str,
+    pub(crate) keyword: &'a str,
+    pub(crate) words: std::str::SplitWhitespace<'a>,
+    pub(crate) rest: &'a str,
+}
+
+/// The statements of `source`, one per line (blank lines have keyword "").
+pub(crate) fn statements(source: &str) -> impl Iterator<Item = Statement<'_>> {
+    source.split('\n').enumerate().map(|(k, raw)| {
+        let line = raw.trim_end_matches('\r');
+        let mut words = line.split_whitespace();
+        let keyword = words.next().unwrap_or("");
+        let rest = line.trim_start().get(keyword.len()..).unwrap_or("").trim();
+        Statement {
+            n: k + 1,
+            line,
+            keyword,
+            words,
+            rest,
+        }
+    })
+}
+
 /// Validates and normalises OBJ bytes; `scale` is metres per model unit.
 pub(crate) fn check_obj(
     path: &Path,
@@ -279,12 +306,14 @@ pub(crate) fn check_obj(
         ..ObjPass::default()
     };
     let mut mtllibs = Vec::new();
-    for (k, raw) in source.split('\n').enumerate() {
-        let n = k + 1;
-        let line = raw.trim_end_matches('\r');
-        let mut words = line.split_whitespace();
-        let keyword = words.next().unwrap_or("");
-        let rest = line.trim_start().get(keyword.len()..).unwrap_or("").trim();
+    for Statement {
+        n,
+        line,
+        keyword,
+        words,
+        rest,
+    } in statements(&source)
+    {
         let err = |message: String| line_error(path, n, line, message);
         match keyword {
             "v" => pass.vertex(words, scale).map_err(err)?,

@@ -6,11 +6,11 @@
 //! On failure the new image and FLIP heat map are written next to the test
 //! binary's scratch directory (the path is printed).
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use scanlux_render::diff::{LoadedImage, diff_images, load_image};
-use scanlux_render::pipeline::{Job, render};
-use scanlux_render::settings::{Settings, Shading};
+use scanlux_render::pipeline::render;
+use scanlux_render::settings::Shading;
 use scanlux_render::tonemap::{to_srgb8, white_level};
 
 const FIG7_6: &str = concat!(
@@ -32,21 +32,8 @@ const GOLDEN_MAX_RMSE: f64 = 1.0 / 255.0;
 const GOLDEN_MAX_FLIP: f64 = 0.005;
 
 fn render_png(scene_path: &str, shading: Shading) -> Vec<u8> {
-    let mut scene = scanlux_render::load_scene(Path::new(scene_path)).unwrap();
-    scene.camera = scene.camera.with_size(W, H).unwrap();
-    let job = Job {
-        surfaces: &scene.surfaces,
-        emitters: &scene.emitters,
-        lights: &scene.lights,
-        indirect: None,
-        camera: scene.camera,
-        settings: Settings {
-            shading,
-            tolerance: scene.tolerance,
-            ambient: scene.ambient,
-            samples: 1,
-        },
-    };
+    let scene = crate::common::scene_at(scene_path, (W, H));
+    let job = crate::common::scene_job(&scene, shading, scene.tolerance, scene.ambient);
     let (frame, _) = render(&job, &scanlux_render::progress::Quiet);
     to_srgb8(&frame.luminance, white_level(&frame, scene.exposure))
 }

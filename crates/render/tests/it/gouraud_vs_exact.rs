@@ -8,12 +8,10 @@
 //! an 18 % error before shadow boundaries were found by the visibility plans.
 //! Also: the same bytes for one and two threads.
 
-use std::path::Path;
-
 use scanlux_render::frame::Frame;
-use scanlux_render::pipeline::{Job, RenderStats, render};
+use scanlux_render::pipeline::{RenderStats, render};
 use scanlux_render::report::relative_error;
-use scanlux_render::settings::{Settings, Shading};
+use scanlux_render::settings::Shading;
 
 const SCENE: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
@@ -34,21 +32,8 @@ fn scene_frame(
     tolerance: f64,
     threads: usize,
 ) -> (Frame, RenderStats) {
-    let mut scene = scanlux_render::load_scene(Path::new(path)).unwrap();
-    scene.camera = scene.camera.with_size(w, h).unwrap();
-    let job = Job {
-        surfaces: &scene.surfaces,
-        emitters: &scene.emitters,
-        lights: &scene.lights,
-        indirect: None,
-        camera: scene.camera,
-        settings: Settings {
-            shading,
-            tolerance,
-            ambient: 0.0,
-            samples: 1,
-        },
-    };
+    let scene = crate::common::scene_at(path, (w, h));
+    let job = crate::common::scene_job(&scene, shading, tolerance, 0.0);
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()

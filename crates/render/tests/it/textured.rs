@@ -231,22 +231,9 @@ fn check_textured_example(scene_file: &str, bilinear: bool) {
         colours[k].map(srgb_decode)
     };
 
-    let mut scene = scanlux_render::load_scene(std::path::Path::new(&path)).unwrap();
-    scene.camera = scene.camera.with_size(w, h).unwrap();
+    let scene = crate::common::scene_at(&path, (w, h));
     assert!(scene.surfaces.iter().all(|s| s.texture.is_some()));
-    let job = Job {
-        surfaces: &scene.surfaces,
-        emitters: &scene.emitters,
-        lights: &scene.lights,
-        indirect: None,
-        camera: scene.camera,
-        settings: Settings {
-            shading: Shading::Exact,
-            tolerance: 0.01,
-            ambient: 0.0,
-            samples: 1,
-        },
-    };
+    let job = crate::common::scene_job(&scene, Shading::Exact, 0.01, 0.0);
     let (frame, _) = render(&job, &scanlux_render::progress::Quiet);
 
     let f = (look - eye).normalize();

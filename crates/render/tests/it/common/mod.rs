@@ -1,3 +1,34 @@
 //! Shared test fixtures.
 
+use std::path::Path;
+
+use scanlux_render::input::SceneInput;
+use scanlux_render::pipeline::Job;
+use scanlux_render::settings::{Settings, Shading};
+
 pub mod room;
+
+/// The scene file at `path`, its camera resized to `w` × `h`.
+pub fn scene_at(path: &str, (w, h): (u32, u32)) -> SceneInput {
+    let mut scene = scanlux_render::load_scene(Path::new(path)).unwrap();
+    scene.camera = scene.camera.with_size(w, h).unwrap();
+    scene
+}
+
+/// A job for `scene` as loaded (its lights unplanned, direct light only, one
+/// sample per pixel).
+pub fn scene_job(scene: &SceneInput, shading: Shading, tolerance: f64, ambient: f64) -> Job<'_> {
+    Job {
+        surfaces: &scene.surfaces,
+        emitters: &scene.emitters,
+        lights: &scene.lights,
+        indirect: None,
+        camera: scene.camera,
+        settings: Settings {
+            shading,
+            tolerance,
+            ambient,
+            samples: 1,
+        },
+    }
+}
