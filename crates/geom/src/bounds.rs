@@ -31,12 +31,14 @@ impl Bounds3 {
     }
 
     /// True when the box holds no point.
+    #[inline]
     pub fn is_empty(&self) -> bool {
         self.min.x > self.max.x || self.min.y > self.max.y || self.min.z > self.max.z
     }
 
     /// This box grown to hold `p`.
     #[must_use]
+    #[inline]
     pub fn include(self, p: DVec3) -> Self {
         Self {
             min: self.min.min(p),
@@ -46,6 +48,7 @@ impl Bounds3 {
 
     /// The smallest box holding both boxes.
     #[must_use]
+    #[inline]
     pub fn union(self, other: Self) -> Self {
         Self {
             min: self.min.min(other.min),
@@ -55,6 +58,7 @@ impl Bounds3 {
 
     /// The common part of both boxes (possibly empty).
     #[must_use]
+    #[inline]
     pub fn intersection(self, other: Self) -> Self {
         Self {
             min: self.min.max(other.min),
@@ -63,11 +67,13 @@ impl Bounds3 {
     }
 
     /// True when the boxes share at least one point (touching counts).
+    #[inline]
     pub fn overlaps(&self, other: &Self) -> bool {
         !self.intersection(*other).is_empty()
     }
 
     /// Box centre (meaningless for an empty box).
+    #[inline]
     pub fn center(&self) -> DVec3 {
         0.5 * (self.min + self.max)
     }

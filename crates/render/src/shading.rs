@@ -34,6 +34,24 @@ pub trait LightField: Sync {
     /// normal `n`, with shadows unless they are turned off; `face` is the
     /// surface `p` lies on (which cannot shadow it), if any.
     fn illuminance(&self, light: usize, p: DVec3, n: DVec3, face: Option<u32>) -> f64;
+    /// [`LightField::illuminance`] of light `light` at each of `points` (on
+    /// surface `face`, unit normal `n`), appended to `out` in order. The
+    /// values must be those of `illuminance` bit for bit; an implementation
+    /// may share work between the points (neighbouring pixels of one face).
+    fn illuminance_region(
+        &self,
+        light: usize,
+        face: u32,
+        n: DVec3,
+        points: &[DVec3],
+        out: &mut Vec<f64>,
+    ) {
+        out.extend(
+            points
+                .iter()
+                .map(|&p| self.illuminance(light, p, n, Some(face))),
+        );
+    }
     /// Surfaces across which some light's illuminance has a kink; Gouraud
     /// refinement tests where they cross a triangle.
     fn kinks(&self) -> Vec<Kink> {
@@ -164,6 +182,41 @@ pub fn irradiance_known(
         out[3] += e;
     }
     counter.add(lights.len() as u64);
+    out
+}
+
+/// [`irradiance_known`] at each of `points` on surface `face` (normal `n`),
+/// in order, with each light's values found together
+/// ([`LightField::illuminance_region`]): the same values bit for bit, since
+/// every point sums the same terms in the same light order.
+pub fn irradiance_region(
+    lights: &dyn LightField,
+    points: &[DVec3],
+    n: DVec3,
+    face: u32,
+    known: &[RegionShadow],
+    counter: &EvalCounter,
+) -> Vec<Irradiance> {
+    let mut out = vec![[0.0; 4]; points.len()];
+    let mut values = Vec::with_capacity(points.len());
+    for l in 0..lights.len() {
+        values.clear();
+        match known.get(l) {
+            Some(RegionShadow::Dark) => values.resize(points.len(), 0.0),
+            Some(RegionShadow::Unoccluded) => {
+                values.extend(points.iter().map(|&p| lights.unshadowed(l, p, n)));
+            }
+            _ => lights.illuminance_region(l, face, n, points, &mut values),
+        }
+        let c = lights.color(l);
+        for (o, &e) in out.iter_mut().zip(&values) {
+            o[0] += c[0] * e;
+            o[1] += c[1] * e;
+            o[2] += c[2] * e;
+            o[3] += e;
+        }
+    }
+    counter.add(lights.len() as u64 * points.len() as u64);
     out
 }
 

@@ -73,6 +73,22 @@ impl LightField for ShadowedLights<'_> {
                 .visible_illuminance(p, n, &self.base.lights()[light], face),
         }
     }
+    fn illuminance_region(
+        &self,
+        light: usize,
+        face: u32,
+        n: DVec3,
+        points: &[DVec3],
+        out: &mut Vec<f64>,
+    ) {
+        match self.plans.get(light) {
+            Some(plan) => plan.illuminance_region(face, n, points, out),
+            None => out.extend(points.iter().map(|&p| {
+                self.occluders
+                    .visible_illuminance(p, n, &self.base.lights()[light], Some(face))
+            })),
+        }
+    }
     fn kinks(&self) -> Vec<Kink> {
         self.base.kinks()
     }

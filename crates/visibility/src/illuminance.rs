@@ -86,6 +86,20 @@ impl<'a> LightPlan<'a> {
         part.illuminance(self.light, p, n)
     }
 
+    /// Illuminance (lux) at each of `points` on face `face` with unit
+    /// normal `n`, appended to `out` in order: the values of
+    /// [`LightPlan::illuminance`] at each point, bit for bit, with the
+    /// points' candidate occluders found once for all of them where that
+    /// saves work ([`SourcePlan::region_candidates`]).
+    pub fn illuminance_region(&self, face: u32, n: DVec3, points: &[DVec3], out: &mut Vec<f64>) {
+        let region = self.plan.region_candidates(face, points);
+        out.extend(points.iter().map(|&p| {
+            self.plan
+                .visible_part_in(face, p, n, region.as_deref())
+                .illuminance(self.light, p, n)
+        }));
+    }
+
     /// The light.
     pub fn light(&self) -> &Light {
         self.light

@@ -1,8 +1,9 @@
 //! Per-source plans: which faces a source can light, and which occluders
 //! can shadow each of them.
 //!
-//! Built once per source (design §4 step 2), used for every receiver point
-//! on a face:
+//! Built per source (design §4 step 2) in blocks of faces, each block on
+//! the first query of one of its faces (so a frame plans only the faces it
+//! shows), and used for every receiver point on a face:
 //!
 //! - a face no part of the source can light is *unlit*: outside a point
 //!   source's lit cone (I(θ) = 0; tested with the face's bounding sphere),
@@ -22,9 +23,8 @@
 //! planned one, point not on the face within the tolerance) falls back to
 //! the unplanned path, so a plan can never change an answer, only skip work.
 
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
-use rayon::prelude::*;
 use scanlux_geom::{Bounds3, DVec3, polygon};
 
 use crate::area;
@@ -52,14 +52,26 @@ const NORMAL_MATCH: f64 = 1e-12;
 /// instead (same answer, fewer primitives for big faces under clutter).
 const LIST_SCAN_MAX: usize = 48;
 
-/// Faces per block: the unit of parallel work and of storage of a plan.
+/// Region lists ([`SourcePlan::region_candidates`]) longer than this are
+/// not used: each receiver asks the BVH for its own (shorter) list instead.
+/// Every receiver runs the exact computation over the whole list, so a
+/// region whose hull is much larger than one receiver's light triangle or
+/// pyramid (a pixel tile on a floor seen at a grazing angle spans metres)
+/// costs more per receiver than the query it saves; 128 primitives is
+/// about the cost of one BVH volume query at the offices' depth.
+const REGION_LIST_MAX: usize = 128;
+
+/// Faces per block: the unit of (lazy) planning and of storage of a plan.
 ///
-/// Blocks are cut at fixed face indices (never by thread count), built
-/// independently over (source, block) pairs and kept in face order, so a
-/// plan's contents do not depend on how many threads built it. 1024 faces
-/// keep a block's work (milliseconds) well above rayon's scheduling cost
-/// and give a 100k-face scene about a hundred blocks per source to spread.
-const BLOCK_FACES: usize = 1024;
+/// Blocks are cut at fixed face indices (never by thread count) and each is
+/// built, by whichever thread first queries one of its faces, from the
+/// block's faces alone, so a plan's contents do not depend on how many
+/// threads built it or in which order. A frame queries only the faces it
+/// shows (exact mode) and a block is planned only when one of its faces is
+/// asked about: 64 faces keep that granularity fine (a 100k-face office
+/// shows a fraction of its faces) while a block's work (tens of
+/// microseconds to milliseconds) stays above the cost of its lock.
+const BLOCK_FACES: usize = 64;
 
 /// A lit face's reach that is the whole source (see [`Reach`]).
 const WHOLE_SOURCE: u32 = u32::MAX;
@@ -209,8 +221,10 @@ pub struct SourcePlan<'a> {
     /// Unit planned normal per face, shared by every plan built together
     /// (None: no usable normal).
     normals: Arc<[Option<DVec3>]>,
-    blocks: Vec<Block>,
-    built: PlanStats,
+    /// Bounds where I(θ) > 0 (point sources).
+    lit_cone: Option<LitCone>,
+    /// The blocks of [`BLOCK_FACES`] faces, each planned on its first query.
+    blocks: Vec<OnceLock<Block>>,
     counters: QueryCounters,
 }
 
@@ -225,30 +239,22 @@ impl<'a> SourcePlan<'a> {
         face_normals: &[DVec3],
         lit_cone: Option<LitCone>,
     ) -> Self {
-        let (normals, mut blocks) = build_blocks(occluders, &[(&source, lit_cone)], face_normals);
-        let blocks = blocks.pop().unwrap_or_default();
-        Self::assemble(occluders, source, normals, blocks)
+        let normals = planned_normals(occluders, face_normals);
+        Self::assemble(occluders, source, normals, lit_cone)
     }
 
-    /// Plans every `(source, lit_cone)` of `sources` (see [`SourcePlan::new`])
-    /// in one parallel pass over (source, block of faces) pairs, so many
-    /// small plans keep every thread busy as well as one large one does.
-    /// Plans come back in the order of `sources`; each equals what
-    /// [`SourcePlan::new`] builds for it, whatever the thread count.
+    /// Plans every `(source, lit_cone)` of `sources` (see [`SourcePlan::new`]),
+    /// sharing the planned normals. Plans come back in the order of
+    /// `sources`; each equals what [`SourcePlan::new`] builds for it.
     pub fn new_many(
         occluders: &'a Occluders,
         sources: Vec<(SourceGeometry, Option<LitCone>)>,
         face_normals: &[DVec3],
     ) -> Vec<Self> {
-        let refs: Vec<(&SourceGeometry, Option<LitCone>)> =
-            sources.iter().map(|(s, c)| (s, *c)).collect();
-        let (normals, blocks) = build_blocks(occluders, &refs, face_normals);
+        let normals = planned_normals(occluders, face_normals);
         sources
             .into_iter()
-            .zip(blocks)
-            .map(|((source, _), blocks)| {
-                Self::assemble(occluders, source, Arc::clone(&normals), blocks)
-            })
+            .map(|(source, cone)| Self::assemble(occluders, source, Arc::clone(&normals), cone))
             .collect()
     }
 
@@ -256,23 +262,34 @@ impl<'a> SourcePlan<'a> {
         occluders: &'a Occluders,
         source: SourceGeometry,
         normals: Arc<[Option<DVec3>]>,
-        blocks: Vec<Block>,
+        lit_cone: Option<LitCone>,
     ) -> Self {
-        let built = blocks
-            .iter()
-            .fold(PlanStats::default(), |acc, b| acc.merged(b.stats));
         let source_points = source_points(&source);
         let source_scale = scale_of(source_points.iter().copied(), occluders.scale());
+        let blocks = (0..occluders.face_count().div_ceil(BLOCK_FACES))
+            .map(|_| OnceLock::new())
+            .collect();
         Self {
             occluders,
             source,
             source_points,
             source_scale,
             normals,
+            lit_cone,
             blocks,
-            built,
             counters: QueryCounters::default(),
         }
+    }
+
+    /// Block `b`, planned now if no query has planned it yet.
+    fn block(&self, b: usize) -> Option<&Block> {
+        let cell = self.blocks.get(b)?;
+        Some(cell.get_or_init(|| {
+            let occ = self.occluders;
+            let ctx = SourceContext::new(occ, &self.source, self.lit_cone);
+            let faces = b * BLOCK_FACES..((b + 1) * BLOCK_FACES).min(occ.face_count());
+            build_block(occ, &ctx, &self.normals, faces)
+        }))
     }
 
     /// The source this plan is for.
@@ -284,7 +301,7 @@ impl<'a> SourcePlan<'a> {
     /// or one without a usable normal.
     fn face(&self, face: u32) -> Option<FaceView<'_>> {
         let i = face as usize;
-        let block = self.blocks.get(i / BLOCK_FACES)?;
+        let block = self.block(i / BLOCK_FACES)?;
         let k = i % BLOCK_FACES;
         let decision = *block.decisions.get(k)?;
         if decision == Decision::Unplanned {
@@ -409,6 +426,86 @@ impl<'a> SourcePlan<'a> {
     /// a face outside a point source's lit cone is reported dark (no light
     /// arrives there, whatever the geometry).
     pub fn visible_part(&self, face: u32, p: DVec3, n: DVec3) -> VisiblePart {
+        self.visible_part_in(face, p, n, None)
+    }
+
+    /// The candidate occluders shared by receivers at `points` (metres, on
+    /// face `face`, more than one): the primitives that may shadow the convex
+    /// hull of the points' bounding box and the face's (front part of the)
+    /// source, found with one BVH query instead of one per receiver. Each
+    /// receiver's own light triangle or pyramid lies in that hull, so the
+    /// list holds every primitive its per-receiver query would find (and a
+    /// few more, which hide nothing from it: the same answer, as for a
+    /// face's own list). None when receivers of this face do not ask the BVH
+    /// (short face lists, unlit or umbra faces, point and directional
+    /// sources, whose segment queries stop at the first hit) or when the
+    /// region's list would be longer than [`REGION_LIST_MAX`].
+    pub fn region_candidates(&self, face: u32, points: &[DVec3]) -> Option<Vec<u32>> {
+        if points.len() < 2
+            || !matches!(
+                self.source,
+                SourceGeometry::Linear { .. } | SourceGeometry::Area(_)
+            )
+        {
+            return None;
+        }
+        let plan = self.face(face)?;
+        match plan.decision {
+            Decision::Lit { count, .. } if count as usize > LIST_SCAN_MAX => {}
+            _ => return None,
+        }
+        let far: &[DVec3] = match plan.reach {
+            None => &self.source_points,
+            Some(Reach::Points(p)) => p,
+            Some(Reach::Translate(_)) => return None,
+        };
+        let b = Bounds3::from_points(points.iter().copied());
+        if !(b.min.is_finite() && b.max.is_finite()) {
+            return None;
+        }
+        let mut hull: Vec<DVec3> = Vec::with_capacity(8 + far.len());
+        for k in 0..8 {
+            let pick = |bit: usize, lo: f64, hi: f64| if k & bit == 0 { lo } else { hi };
+            let corner = DVec3::new(
+                pick(1, b.min.x, b.max.x),
+                pick(2, b.min.y, b.max.y),
+                pick(4, b.min.z, b.max.z),
+            );
+            if !hull.contains(&corner) {
+                hull.push(corner);
+            }
+        }
+        hull.extend_from_slice(far);
+        let out = self.hull_candidates(face, &plan, &hull)?;
+        (out.len() <= REGION_LIST_MAX).then_some(out)
+    }
+
+    /// The primitives (ascending) that may shadow receivers of face `face`
+    /// (planned as `plan`) inside the convex hull `hull` of receiver points
+    /// and the source's points their rays reach: one BVH query with the
+    /// plan's own tests ([`may_shadow`]). None for a face without vertices
+    /// (never planned).
+    fn hull_candidates(&self, face: u32, plan: &FaceView<'_>, hull: &[DVec3]) -> Option<Vec<u32>> {
+        let occ = self.occluders;
+        let f0 = *occ.faces.get(face as usize)?.first()?;
+        let mut out = Vec::new();
+        let ctx = SourceContext::new(occ, &self.source, self.lit_cone);
+        occ.candidates_into(hull, Some(face), plan.tol, &mut out, |prim| {
+            may_shadow(prim, &ctx, plan.normal, f0, plan.tol, hull)
+        });
+        Some(out)
+    }
+
+    /// [`SourcePlan::visible_part`], scanning `region` (from
+    /// [`SourcePlan::region_candidates`] for points including `p`) instead
+    /// of asking the BVH when the face's own list is too long to scan.
+    pub fn visible_part_in(
+        &self,
+        face: u32,
+        p: DVec3,
+        n: DVec3,
+        region: Option<&[u32]>,
+    ) -> VisiblePart {
         QueryCounters::bump(&self.counters.queries);
         let occ = self.occluders;
         let fallback = || {
@@ -439,14 +536,16 @@ impl<'a> SourcePlan<'a> {
                 }
                 // Short lists are decoded onto the stack and scanned.
                 let mut buf = [0u32; LIST_SCAN_MAX];
-                let list = (candidates.len() <= LIST_SCAN_MAX).then(|| {
+                let list = if candidates.len() <= LIST_SCAN_MAX {
                     let mut k = 0;
                     for (slot, i) in buf.iter_mut().zip(candidates.iter()) {
                         *slot = i;
                         k += 1;
                     }
-                    &buf[..k]
-                });
+                    Some(&buf[..k])
+                } else {
+                    region
+                };
                 let (part, umbra) = occ.visible_part_from(p, n, &self.source, Some(face), list);
                 if umbra {
                     QueryCounters::bump(&self.counters.umbra);
@@ -469,7 +568,14 @@ impl<'a> SourcePlan<'a> {
             queries_exact: QueryCounters::read(&c.exact),
             queries_fallback: QueryCounters::read(&c.fallback),
             queries_umbra_face: QueryCounters::read(&c.umbra_face),
-            ..self.built
+            // Only the blocks queried so far are planned; their counts are
+            // fixed once built, and which blocks a frame queries does not
+            // depend on the thread count.
+            ..self
+                .blocks
+                .iter()
+                .filter_map(OnceLock::get)
+                .fold(PlanStats::default(), |acc, b| acc.merged(b.stats))
         }
     }
 }
@@ -537,16 +643,10 @@ impl<'s> SourceContext<'s> {
     }
 }
 
-/// The unit planned normal of every face (shared by the plans) and, per
-/// source, its blocks in face order, built in parallel over (source, block)
-/// pairs and collected in that fixed order.
-fn build_blocks(
-    occ: &Occluders,
-    sources: &[(&SourceGeometry, Option<LitCone>)],
-    face_normals: &[DVec3],
-) -> (Arc<[Option<DVec3>]>, Vec<Vec<Block>>) {
-    let face_count = occ.face_count();
-    let normals: Arc<[Option<DVec3>]> = (0..face_count)
+/// The unit planned normal of every face, shared by the plans of a frame:
+/// `face_normals[i]` when given, else the face's own (Newell) normal.
+fn planned_normals(occ: &Occluders, face_normals: &[DVec3]) -> Arc<[Option<DVec3>]> {
+    (0..occ.face_count())
         .map(|i| {
             face_normals
                 .get(i)
@@ -554,27 +654,7 @@ fn build_blocks(
                 .or_else(|| polygon::unit_normal(&occ.faces[i]))
                 .and_then(|n| n.try_normalize())
         })
-        .collect();
-    let block_count = face_count.div_ceil(BLOCK_FACES);
-    let contexts: Vec<SourceContext> = sources
-        .iter()
-        .map(|&(source, cone)| SourceContext::new(occ, source, cone))
-        .collect();
-    let jobs: Vec<(usize, usize)> = (0..sources.len())
-        .flat_map(|s| (0..block_count).map(move |b| (s, b)))
-        .collect();
-    let built: Vec<Block> = jobs
-        .into_par_iter()
-        .map(|(s, b)| {
-            let faces = b * BLOCK_FACES..((b + 1) * BLOCK_FACES).min(face_count);
-            build_block(occ, &contexts[s], &normals, faces)
-        })
-        .collect();
-    let mut built = built.into_iter();
-    let per_source = (0..sources.len())
-        .map(|_| built.by_ref().take(block_count).collect())
-        .collect();
-    (normals, per_source)
+        .collect()
 }
 
 /// Plans the faces `faces` (one block) of one source.
@@ -695,17 +775,9 @@ fn plan_face(
     };
     let mut hull = verts.clone();
     hull.extend_from_slice(&hull_source);
-    let touch = ctx.touch;
     scratch.clear();
     occ.candidates_into(&hull, Some(face), tol, scratch, |prim| {
-        // On or behind the face's plane: cannot meet the open hull.
-        let in_front = prim.vertices.iter().any(|&x| face_dist(x) > tol);
-        // On or behind an area source's plane: beyond every ray.
-        let before_source = ctx
-            .area_plane
-            .is_none_or(|(ns, s0)| prim.vertices.iter().any(|&x| ns.dot(x - s0) > tol));
-        // Its plane with the whole hull on one side: no ray crosses it.
-        in_front && before_source && straddles(prim, &hull, touch)
+        may_shadow(prim, ctx, normal, f0, tol, &hull)
     });
     let found = scratch.as_slice();
     stats.candidate_occluders += found.len() as u64;
@@ -744,6 +816,29 @@ fn plan_face(
     };
     encode_candidates(found, &mut block.bytes);
     Decision::Lit { reach, count }
+}
+
+/// Whether a primitive the BVH found near `hull` (receivers on the face
+/// through `f0` with unit normal `normal`, and the rays from them to the
+/// source) may shadow any of those receivers: it must reach in front of
+/// the face's plane (beyond `tol`), in front of an area source's plane, and
+/// its own plane must cut the hull (see [`straddles`]).
+fn may_shadow(
+    prim: &crate::primitive::Primitive<'_>,
+    ctx: &SourceContext<'_>,
+    normal: DVec3,
+    f0: DVec3,
+    tol: f64,
+    hull: &[DVec3],
+) -> bool {
+    // On or behind the face's plane: cannot meet the open hull.
+    let in_front = prim.vertices.iter().any(|&x| normal.dot(x - f0) > tol);
+    // On or behind an area source's plane: beyond every ray.
+    let before_source = ctx
+        .area_plane
+        .is_none_or(|(ns, s0)| prim.vertices.iter().any(|&x| ns.dot(x - s0) > tol));
+    // Its plane with the whole hull on one side: no ray crosses it.
+    in_front && before_source && straddles(prim, hull, ctx.touch)
 }
 
 /// Bit-identical point lists (so a stored reach may be replaced by the
@@ -791,15 +886,27 @@ fn hides_all(
     source: &[DVec3],
     tol: f64,
 ) -> bool {
-    let df: Vec<f64> = face.iter().map(|&v| prim.distance(v)).collect();
-    let ds: Vec<f64> = source.iter().map(|&v| prim.distance(v)).collect();
-    let opposite = (df.iter().all(|&d| d > tol) && ds.iter().all(|&d| d < -tol))
-        || (df.iter().all(|&d| d < -tol) && ds.iter().all(|&d| d > tol));
+    // Distances are recomputed where needed rather than collected: this runs
+    // for every candidate of every (face, source) pair of a plan, and most
+    // candidates fail the first test.
+    let side = |pts: &[DVec3], above: bool| {
+        pts.iter().all(|&v| {
+            let d = prim.distance(v);
+            if above { d > tol } else { d < -tol }
+        })
+    };
+    let Some(&f0) = face.first() else {
+        return false;
+    };
+    let face_above = prim.distance(f0) > tol;
+    let opposite = side(face, face_above) && side(source, !face_above);
     if !opposite || source.is_empty() {
         return false;
     }
-    face.iter().zip(&df).all(|(&f, &d_f)| {
-        source.iter().zip(&ds).all(|(&s, &d_s)| {
+    face.iter().all(|&f| {
+        let d_f = prim.distance(f);
+        source.iter().all(|&s| {
+            let d_s = prim.distance(s);
             let x = f + (s - f) * (d_f / (d_f - d_s));
             crate::segment::contains(prim, x, -tol)
         })

@@ -467,3 +467,43 @@ fn faces_crossing_hull_lists_blockers_only() {
         assert!(!occ.faces_crossing_hull(&hull, &[]).contains(&0));
     }
 }
+
+#[test]
+fn region_lists_give_the_per_receiver_answers_bit_for_bit() {
+    // Large untiled faces under heavy clutter, so their plans list far more
+    // candidates than a query scans, and clusters of receivers (as a pixel
+    // tile sees them) that share one region list.
+    let mut rng = Rng::new(77);
+    let faces = room(&mut rng, DVec3::new(10.0, 3.0, 8.0), 20.0, 60);
+    let occ = Occluders::new(faces.clone());
+    let normals: Vec<DVec3> = faces.iter().map(|f| normal_of(f)).collect();
+    let mut used = 0;
+    for (k, (source, cone)) in sources().into_iter().enumerate() {
+        let plan = SourcePlan::new(&occ, source.clone(), &normals, cone);
+        for q in 0..200 {
+            // The room's shell (floor, ceiling, walls) first, then any face.
+            let face = if q % 2 == 0 {
+                (q / 2 % 6) as u32
+            } else {
+                (rng.next_u64() as usize % faces.len()) as u32
+            };
+            let poly = &faces[face as usize];
+            let centre = point_on(&mut rng, poly);
+            let spread = rng.range(0.01, 0.5);
+            let points: Vec<DVec3> = (0..9)
+                .map(|_| centre + (point_on(&mut rng, poly) - centre) * spread)
+                .collect();
+            let n = normals[face as usize];
+            let region = plan.region_candidates(face, &points);
+            used += usize::from(region.is_some());
+            for (i, &p) in points.iter().enumerate() {
+                assert_eq!(
+                    plan.visible_part_in(face, p, n, region.as_deref()),
+                    plan.visible_part(face, p, n),
+                    "source {k} cluster {q} point {i} face {face}"
+                );
+            }
+        }
+    }
+    assert!(used > 50, "region lists were used {used} times");
+}
