@@ -383,6 +383,34 @@ impl<'a> SourcePlan<'a> {
         };
         let mut hull = region.to_vec();
         hull.extend_from_slice(&far);
+        if candidates.len() > LIST_SCAN_MAX {
+            // A long list (a big face under clutter) is not tested member by
+            // member for every small region of the face: the BVH finds the
+            // few primitives near this region's hull with the same tests
+            // (the BVH finds exactly the primitives `may_overlap_polygon`
+            // keeps), and only those also on the face's list count, so the
+            // answer is the scan's. Both lists ascend: one merge.
+            let Some(near) = self.hull_candidates(face, &plan, &hull) else {
+                return RegionShadow::Partial;
+            };
+            let mut listed = candidates.iter().peekable();
+            let meets: Vec<u32> = near
+                .into_iter()
+                .filter(|&i| {
+                    while listed.next_if(|&c| c < i).is_some() {}
+                    listed.next_if_eq(&i).is_some()
+                })
+                .collect();
+            if meets.is_empty() {
+                return RegionShadow::Unoccluded;
+            }
+            let hides = |&i: &u32| hides_all(&occ.prims.get(i), region, &far, tol);
+            return if finite && meets.iter().any(hides) {
+                RegionShadow::Dark
+            } else {
+                RegionShadow::Partial
+            };
+        }
         // Cheap plane-side test first (see `straddles`), then the hull.
         let touch = occ.tolerance(&[]);
         let mut crossing = candidates
