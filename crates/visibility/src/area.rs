@@ -59,21 +59,13 @@ pub(crate) fn visible_pieces(
     front: &[DVec3],
     tol: f64,
 ) -> AreaVisibility {
-    let source_normal = polygon::newell_normal(front);
+    let source_unit = polygon::newell_normal(front).normalize();
     let min_area = SLIVER_AREA_REL * polygon::area(front);
     let mut pieces = vec![front.to_vec()];
     let mut spaces: Vec<HalfSpace> = Vec::new();
     for &i in candidates {
         let prim = &prims.get(i);
-        if !shadow_half_spaces(prim, p, front, source_normal, tol, &mut spaces) {
-            continue;
-        }
-        // A half-space with the whole source strictly outside: no shadow on
-        // it (the clip below would come out empty), without clipping.
-        if spaces
-            .iter()
-            .any(|&(m, q)| front.iter().all(|&v| m.dot(v - q) < 0.0))
-        {
+        if !shadow_half_spaces(prim, p, front, source_unit, tol, &mut spaces) {
             continue;
         }
         // The shadow on the whole source; skip occluders that cast none.
@@ -117,13 +109,16 @@ pub(crate) fn visible_pieces(
 }
 
 /// Fills `out` with the half-spaces whose intersection, within the source's
-/// plane, is the shadow of `prim`; false when it casts none (P in its plane,
-/// or the primitive not between P and the source plane).
+/// plane, is the shadow of `prim`; false when it casts none on `front`: P in
+/// its plane, the primitive not between P and the source plane (unit normal
+/// `ns`), or one half-space with the whole of `front` strictly outside (the
+/// clip would come out empty; checked as each is made, so most primitives
+/// beside the pyramid from P stop after one or two).
 fn shadow_half_spaces(
     prim: &Primitive<'_>,
     p: DVec3,
     front: &[DVec3],
-    source_normal: DVec3,
+    ns: DVec3,
     tol: f64,
     out: &mut Vec<HalfSpace>,
 ) -> bool {
@@ -133,7 +128,6 @@ fn shadow_half_spaces(
         return false; // receiver in the occluder's plane: seen edge-on
     }
     // Nothing of the primitive strictly on P's side of the source plane.
-    let ns = source_normal.normalize();
     if prim.vertices.iter().all(|&v| ns.dot(v - front[0]) <= tol) {
         return false;
     }
@@ -146,12 +140,25 @@ fn shadow_half_spaces(
         if s == 0.0 {
             return false; // degenerate cone (P on an edge's line within the plane)
         }
-        out.push((if s > 0.0 { m } else { -m }, p));
+        let space = (if s > 0.0 { m } else { -m }, p);
+        if outside(front, space) {
+            return false;
+        }
+        out.push(space);
     }
     // Beyond the occluder: the side of its plane away from P.
     let away = if dp > 0.0 { -prim.normal } else { prim.normal };
-    out.push((away, v[0]));
+    let space = (away, v[0]);
+    if outside(front, space) {
+        return false;
+    }
+    out.push(space);
     true
+}
+
+/// True when every vertex of `poly` is strictly outside the half-space.
+fn outside(poly: &[DVec3], (m, q): HalfSpace) -> bool {
+    poly.iter().all(|&v| m.dot(v - q) < 0.0)
 }
 
 /// Sutherland–Hodgman: the part of the convex polygon with `m·(y − q) ≥ 0`.
