@@ -90,14 +90,15 @@ impl<'a> LightPlan<'a> {
     /// normal `n`, appended to `out` in order: the values of
     /// [`LightPlan::illuminance`] at each point, bit for bit, with the
     /// points' candidate occluders found once for all of them where that
-    /// saves work ([`SourcePlan::region_candidates`]).
+    /// saves work ([`SourcePlan::visible_parts`]).
     pub fn illuminance_region(&self, face: u32, n: DVec3, points: &[DVec3], out: &mut Vec<f64>) {
-        let region = self.plan.region_candidates(face, points);
-        out.extend(points.iter().map(|&p| {
-            self.plan
-                .visible_part_in(face, p, n, region.as_deref())
-                .illuminance(self.light, p, n)
-        }));
+        let parts = self.plan.visible_parts(face, n, points);
+        out.extend(
+            parts
+                .iter()
+                .zip(points)
+                .map(|(part, &p)| part.illuminance(self.light, p, n)),
+        );
     }
 
     /// The light.

@@ -61,6 +61,13 @@ const LIST_SCAN_MAX: usize = 48;
 /// about the cost of one BVH volume query at the offices' depth.
 const REGION_LIST_MAX: usize = 128;
 
+/// Region lists are shared only over faces whose plane has every source
+/// point more than this many times the face's tolerance in front of it: a
+/// receiver counts as on the face within one tolerance of its plane, so it
+/// then has the whole source strictly in front (its front part is the
+/// source, bit for bit), with a tolerance to spare for rounding.
+const REGION_FRONT_TOLERANCES: f64 = 2.0;
+
 /// Faces per block: the unit of (lazy) planning and of storage of a plan.
 ///
 /// Blocks are cut at fixed face indices (never by thread count) and each is
@@ -466,8 +473,10 @@ impl<'a> SourcePlan<'a> {
     /// few more, which hide nothing from it: the same answer, as for a
     /// face's own list). None when receivers of this face do not ask the BVH
     /// (short face lists, unlit or umbra faces, point and directional
-    /// sources, whose segment queries stop at the first hit) or when the
-    /// region's list would be longer than [`REGION_LIST_MAX`].
+    /// sources, whose segment queries stop at the first hit), for faces
+    /// whose plane cuts the source or passes within
+    /// [`REGION_FRONT_TOLERANCES`] of it, and when the region's list would be
+    /// longer than [`REGION_LIST_MAX`].
     pub fn region_candidates(&self, face: u32, points: &[DVec3]) -> Option<Vec<u32>> {
         if points.len() < 2
             || !matches!(
@@ -482,11 +491,21 @@ impl<'a> SourcePlan<'a> {
             Decision::Lit { count, .. } if count as usize > LIST_SCAN_MAX => {}
             _ => return None,
         }
-        let far: &[DVec3] = match plan.reach {
-            None => &self.source_points,
-            Some(Reach::Points(p)) => p,
-            Some(Reach::Translate(_)) => return None,
-        };
+        // Only faces that see the whole source: then every receiver on the
+        // face (within `tol` of its plane) sees all of it in front of its
+        // own plane, so its light triangle or pyramid reaches the source's
+        // own points. Where the face's plane cuts the source, a receiver's
+        // front part ends at its own cut, and a primitive just beyond that
+        // cut (which its own query leaves out) can hide a sliver of an ulp.
+        if plan.reach.is_some() {
+            return None;
+        }
+        let far: &[DVec3] = &self.source_points;
+        let f0 = *self.occluders.faces.get(face as usize)?.first()?;
+        let margin = REGION_FRONT_TOLERANCES * plan.tol;
+        if !far.iter().all(|&x| plan.normal.dot(x - f0) > margin) {
+            return None;
+        }
         let b = Bounds3::from_points(points.iter().copied());
         if !(b.min.is_finite() && b.max.is_finite()) {
             return None;
@@ -522,6 +541,18 @@ impl<'a> SourcePlan<'a> {
             may_shadow(prim, &ctx, plan.normal, f0, plan.tol, hull)
         });
         Some(out)
+    }
+
+    /// [`SourcePlan::visible_part`] at each of `points` (on face `face`,
+    /// unit normal `n`), in order and bit for bit, with the points sharing
+    /// one candidate list ([`SourcePlan::region_candidates`]) where that
+    /// saves work.
+    pub fn visible_parts(&self, face: u32, n: DVec3, points: &[DVec3]) -> Vec<VisiblePart> {
+        let region = self.region_candidates(face, points);
+        points
+            .iter()
+            .map(|&p| self.visible_part_in(face, p, n, region.as_deref()))
+            .collect()
     }
 
     /// [`SourcePlan::visible_part`], scanning `region` (from

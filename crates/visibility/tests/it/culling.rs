@@ -490,18 +490,22 @@ fn region_lists_give_the_per_receiver_answers_bit_for_bit() {
             let poly = &faces[face as usize];
             let centre = point_on(&mut rng, poly);
             let spread = rng.range(0.01, 0.5);
-            let points: Vec<DVec3> = (0..9)
+            let points: Vec<DVec3> = (0..32)
                 .map(|_| centre + (point_on(&mut rng, poly) - centre) * spread)
                 .collect();
             let n = normals[face as usize];
             let region = plan.region_candidates(face, &points);
             used += usize::from(region.is_some());
+            let parts = plan.visible_parts(face, n, &points);
             for (i, &p) in points.iter().enumerate() {
+                let own = plan.visible_part(face, p, n);
+                let what = format!("source {k} cluster {q} point {i} face {face}");
                 assert_eq!(
                     plan.visible_part_in(face, p, n, region.as_deref()),
-                    plan.visible_part(face, p, n),
-                    "source {k} cluster {q} point {i} face {face}"
+                    own,
+                    "{what}"
                 );
+                assert_eq!(parts[i], own, "{what} (visible_parts)");
             }
         }
     }
