@@ -474,9 +474,9 @@ impl<'a> SourcePlan<'a> {
     /// face's own list). None when receivers of this face do not ask the BVH
     /// (short face lists, unlit or umbra faces, point and directional
     /// sources, whose segment queries stop at the first hit), for faces
-    /// whose plane cuts the source or passes within
-    /// [`REGION_FRONT_TOLERANCES`] of it, and when the region's list would be
-    /// longer than [`REGION_LIST_MAX`].
+    /// whose plane cuts the source or passes within two of the face's
+    /// tolerances of it (`REGION_FRONT_TOLERANCES`), and when the region's
+    /// list would be longer than 128 entries (`REGION_LIST_MAX`).
     pub fn region_candidates(&self, face: u32, points: &[DVec3]) -> Option<Vec<u32>> {
         if points.len() < 2
             || !matches!(
