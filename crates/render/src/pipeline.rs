@@ -26,7 +26,7 @@ use crate::raster_pass::{RasterPoly, raster_pass};
 use crate::settings::{Settings, Shading};
 use crate::shading::{
     Emitter, EvalCounter, Indirect, Irradiance, LightField, RegionShadow, Surface, irradiance,
-    irradiance_known, normal_toward, ray_surface, surface_pixel, with_indirect,
+    irradiance_known, irradiance_region, normal_toward, ray_surface, surface_pixel, with_indirect,
 };
 use crate::subdivide::{Footprint, Shadows, SubdivParams, SubdivStats, subdivide};
 use crate::window::PixelBounds;
@@ -55,6 +55,14 @@ pub const MAX_SUBDIVISION_DEPTH: u32 = 7;
 /// Marks a raster polygon id as an unresolved Gouraud triangle, whose
 /// pixels are shaded exactly (face ids stay below this bit).
 const EXACT_FLAG: u32 = 1 << 31;
+
+/// Exact pixels are shaded in square tiles of this many pixels a side: the
+/// points of one tile on one face share one candidate-occluder query per
+/// light (`LightField::illuminance_region`). 8 pixels keep a tile's points
+/// close together on a face (its query's hull a little larger than one
+/// pixel's light triangle or pyramid) while one query serves up to 64
+/// pixels.
+const SHADE_TILE: usize = 8;
 
 /// One shaded pixel: luminance (cd/m², RGB), illuminance (lux), what it shows.
 type ShadedPixel = ([f64; 3], f64, Option<u32>);
@@ -124,25 +132,62 @@ fn drawn_bounds(job: &Job) -> Bounds3 {
     b
 }
 
-/// The illuminance scale E_scale of [`ERROR_FLOOR_FRACTION`].
+/// Slack on the unshadowed upper bound of a point's illuminance when
+/// [`illuminance_scale`] decides that no remaining point can hold the
+/// maximum: a point is skipped only when its bound times (1 + this) is below
+/// the maximum found. The exact shadowed sum is at most the unshadowed one
+/// (visibility only removes parts of a source); the two are computed by
+/// different routes whose rounding differs by about 1e-13 relative, far
+/// below this, so the maximum found is the maximum over all points.
+const SCALE_BOUND_MARGIN: f64 = 1e-6;
+
+/// Points evaluated together (in parallel) by [`illuminance_scale`] before
+/// it checks whether the rest can be skipped.
+const SCALE_CHUNK: usize = 256;
+
+/// The illuminance scale E_scale of [`ERROR_FLOOR_FRACTION`]: the largest
+/// shadowed illuminance at the faces' vertices and centroids.
+///
+/// Branch and bound: every point's unshadowed illuminance (closed forms
+/// only) bounds its shadowed one, so points are evaluated in decreasing
+/// order of that bound until the next bound is below the maximum found
+/// ([`SCALE_BOUND_MARGIN`]); the result is the maximum over all points.
 fn illuminance_scale(job: &Job, counter: &EvalCounter) -> f64 {
     let eye = job.camera.eye();
-    let per_face: Vec<f64> = job
+    let lights = job.lights;
+    let mut points: Vec<(u32, DVec3, DVec3, f64)> = job
         .surfaces
         .par_iter()
         .enumerate()
-        .map(|(f, s)| {
+        .flat_map_iter(|(f, s)| {
             let n = normal_toward(s, eye);
             let centroid = scanlux_geom::centroid(&s.vertices);
             s.vertices
                 .iter()
                 .copied()
                 .chain(std::iter::once(centroid))
-                .map(|p| irradiance(job.lights, p, n, Some(f as u32), counter)[3])
-                .fold(0.0, f64::max)
+                .map(move |p| {
+                    let bound = (0..lights.len())
+                        .map(|l| lights.unshadowed(l, p, n))
+                        .fold(0.0, |acc, e| acc + e);
+                    (f as u32, p, n, bound)
+                })
         })
         .collect();
-    let m = per_face.into_iter().fold(0.0, f64::max);
+    // Decreasing bounds (NaN first, so it is evaluated), ties in face order.
+    points.sort_by(|a, b| b.3.total_cmp(&a.3));
+    let mut m = 0.0f64;
+    for chunk in points.chunks(SCALE_CHUNK) {
+        let next = chunk[0].3;
+        if next <= 0.0 || next * (1.0 + SCALE_BOUND_MARGIN) < m {
+            break;
+        }
+        let found = chunk
+            .par_iter()
+            .map(|&(f, p, n, _)| irradiance(lights, p, n, Some(f), counter)[3])
+            .reduce(|| 0.0, f64::max);
+        m = m.max(found);
+    }
     if m > 0.0 { m } else { 1.0 }
 }
 
@@ -361,69 +406,105 @@ impl BandShader<'_> {
             counter,
             exact_pixels,
         } = *self;
-        let w = view.width() as usize;
         let n_surf = job.surfaces.len() as u32;
         let eye = job.camera.eye();
         let ambient = job.settings.ambient;
-        let rows: Vec<Vec<ShadedPixel>> = (win.y0 as usize..win.y1 as usize)
+        let width = win.width() as usize;
+        let (x0, x1) = (win.x0 as usize, win.x1 as usize);
+        let rows = (win.y1 - win.y0) as usize;
+        // Strips of SHADE_TILE rows in parallel, collected in order; each
+        // strip is shaded tile by tile.
+        let strips: Vec<Vec<ShadedPixel>> = (0..rows.div_ceil(SHADE_TILE))
             .into_par_iter()
-            .map(|j| {
-                let row = (win.x0 as usize..win.x1 as usize)
-                    .map(|i| {
-                        let Some((raw, attrs)) = hits[(j - win.y0 as usize) * w + i] else {
-                            return ([0.0; 3], 0.0, None);
-                        };
-                        let flagged = raw & EXACT_FLAG != 0;
-                        let (id, known): (u32, &[RegionShadow]) = if flagged {
-                            let (face, known) = &exact_tris[(raw & !EXACT_FLAG) as usize];
-                            (*face, known)
-                        } else {
-                            (raw, &[])
-                        };
-                        if id >= n_surf {
-                            return ([attrs[0], attrs[1], attrs[2]], 0.0, Some(id));
-                        }
-                        let s = &job.surfaces[id as usize];
-                        let interpolated =
-                            matches!(job.settings.shading, Shading::Gouraud) && !flagged;
-                        // The sample's point on the face: for exact shading,
-                        // and for a texture's ρ(uv) under interpolated E.
-                        let point = (!interpolated || s.texture.is_some())
-                            .then(|| ray_surface(eye, view.pixel_ray(i as u32, j as u32), s))
-                            .flatten();
-                        let e = if interpolated {
-                            attrs
-                        } else {
+            .map(|strip| {
+                let r0 = strip * SHADE_TILE;
+                let r1 = (r0 + SHADE_TILE).min(rows);
+                let mut out = vec![([0.0; 3], 0.0, None); (r1 - r0) * width];
+                // The tile's exact points, grouped by raster id: (raster id,
+                // [(index in `out`, point)]).
+                let mut groups: Vec<(u32, Vec<(usize, DVec3)>)> = Vec::new();
+                for t0 in (x0..x1).step_by(SHADE_TILE) {
+                    let t1 = (t0 + SHADE_TILE).min(x1);
+                    groups.iter_mut().for_each(|g| g.1.clear());
+                    for r in r0..r1 {
+                        let j = win.y0 as usize + r;
+                        for i in t0..t1 {
+                            let k = (r - r0) * width + (i - x0);
+                            let Some((raw, attrs)) = hits[r * view.width() as usize + i] else {
+                                continue;
+                            };
+                            let flagged = raw & EXACT_FLAG != 0;
+                            let id = if flagged {
+                                exact_tris[(raw & !EXACT_FLAG) as usize].0
+                            } else {
+                                raw
+                            };
+                            if id >= n_surf {
+                                out[k] = ([attrs[0], attrs[1], attrs[2]], 0.0, Some(id));
+                                continue;
+                            }
+                            let s = &job.surfaces[id as usize];
+                            if job.settings.shading == Shading::Gouraud && !flagged {
+                                // A texture's ρ(uv) at the pixel's point on
+                                // the face, under the interpolated E.
+                                let rho = match &s.texture {
+                                    Some(_) => {
+                                        ray_surface(eye, view.pixel_ray(i as u32, j as u32), s)
+                                            .map_or(s.rho, |p| s.rho_at(p))
+                                    }
+                                    None => s.rho,
+                                };
+                                let (l, lux) = surface_pixel(rho, &attrs, ambient);
+                                out[k] = (l, lux, Some(id));
+                                continue;
+                            }
                             if flagged {
                                 exact_pixels.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
                             }
-                            let n = normal_toward(s, eye);
-                            match point {
-                                // Lights known dark or unoccluded over a
-                                // flagged triangle skip their shadow queries
-                                // (`known` is empty otherwise).
-                                Some(p) => with_indirect(
-                                    irradiance_known(job.lights, p, n, Some(id), known, counter),
-                                    job.indirect,
-                                    id,
-                                    p,
-                                    n,
-                                ),
+                            let dir = view.pixel_ray(i as u32, j as u32);
+                            match ray_surface(eye, dir, s) {
+                                Some(p) => match groups.iter_mut().find(|g| g.0 == raw) {
+                                    Some(g) => g.1.push((k, p)),
+                                    None => groups.push((raw, vec![(k, p)])),
+                                },
                                 // Edge-on face: the rasteriser drew a sliver.
-                                None => [0.0; 4],
+                                None => {
+                                    let (l, lux) = surface_pixel(s.rho, &[0.0; 4], ambient);
+                                    out[k] = (l, lux, Some(id));
+                                }
                             }
+                        }
+                    }
+                    for (raw, pixels) in &groups {
+                        if pixels.is_empty() {
+                            continue;
+                        }
+                        // Lights known dark or unoccluded over a flagged
+                        // triangle skip their shadow queries (`known` is
+                        // empty otherwise).
+                        let (id, known): (u32, &[RegionShadow]) = if raw & EXACT_FLAG != 0 {
+                            let (face, known) = &exact_tris[(raw & !EXACT_FLAG) as usize];
+                            (*face, known)
+                        } else {
+                            (*raw, &[])
                         };
-                        let rho = point.map_or(s.rho, |p| s.rho_at(p));
-                        let (l, lux) = surface_pixel(rho, &e, ambient);
-                        (l, lux, Some(id))
-                    })
-                    .collect();
-                progress.inc(1);
-                row
+                        let s = &job.surfaces[id as usize];
+                        let n = normal_toward(s, eye);
+                        let points: Vec<DVec3> = pixels.iter().map(|&(_, p)| p).collect();
+                        let values = irradiance_region(job.lights, &points, n, id, known, counter);
+                        for (&(k, p), e) in pixels.iter().zip(values) {
+                            let e = with_indirect(e, job.indirect, id, p, n);
+                            let (l, lux) = surface_pixel(s.rho_at(p), &e, ambient);
+                            out[k] = (l, lux, Some(id));
+                        }
+                    }
+                }
+                progress.inc((r1 - r0) as u64);
+                out
             })
             .collect();
         let mut frame = Frame::new(win.width(), win.height());
-        for (k, (l, lux, id)) in rows.into_iter().flatten().enumerate() {
+        for (k, (l, lux, id)) in strips.into_iter().flatten().enumerate() {
             frame.luminance[k] = l;
             frame.illuminance[k] = lux;
             frame.face[k] = id;

@@ -86,6 +86,21 @@ impl<'a> LightPlan<'a> {
         part.illuminance(self.light, p, n)
     }
 
+    /// Illuminance (lux) at each of `points` on face `face` with unit
+    /// normal `n`, appended to `out` in order: the values of
+    /// [`LightPlan::illuminance`] at each point, bit for bit, with the
+    /// points' candidate occluders found once for all of them where that
+    /// saves work ([`SourcePlan::visible_parts`]).
+    pub fn illuminance_region(&self, face: u32, n: DVec3, points: &[DVec3], out: &mut Vec<f64>) {
+        let parts = self.plan.visible_parts(face, n, points);
+        out.extend(
+            parts
+                .iter()
+                .zip(points)
+                .map(|(part, &p)| part.illuminance(self.light, p, n)),
+        );
+    }
+
     /// The light.
     pub fn light(&self) -> &Light {
         self.light
