@@ -297,3 +297,23 @@ fn the_textured_gltf_example_shows_its_checker_texel_by_texel() {
 fn the_textured_obj_example_shows_its_checker_bilinearly() {
     check_textured_example("scene_obj.toml", true);
 }
+
+/// The OBJ example converted by a real tool (obj2gltf 3.2.0, texture and
+/// buffer embedded): the same texel-by-texel check, and the very same
+/// frame as the OBJ (its f32 positions and UVs are exact here: 0, 1, 4).
+#[test]
+fn the_obj2gltf_conversion_renders_the_same_frame_as_the_obj() {
+    check_textured_example("scene_obj2gltf.toml", true);
+    let frame = |name: &str| {
+        let path = format!(
+            "{}/../../assets/textured/{name}",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let scene = crate::common::scene_at(&path, (64, 48));
+        let job = crate::common::scene_job(&scene, Shading::Exact, 0.01, 0.0);
+        render(&job, &scanlux_render::progress::Quiet).0
+    };
+    let (obj, gltf) = (frame("scene_obj.toml"), frame("scene_obj2gltf.toml"));
+    assert_eq!(obj.luminance, gltf.luminance);
+    assert_eq!(obj.illuminance, gltf.illuminance);
+}
