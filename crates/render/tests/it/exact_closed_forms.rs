@@ -71,22 +71,32 @@ pub(crate) fn floor_point(i: u32, j: u32) -> Option<DVec3> {
     (s > 0.0 && p.x.abs() < HALF && p.z.abs() < HALF).then_some(p)
 }
 
-fn check(lights: Vec<ph::Light>, oracle: impl Fn(DVec3) -> f64) {
-    let surfaces = [floor()];
-    let lights = Lights(lights);
-    let job = Job {
-        surfaces: &surfaces,
+/// `surfaces` under `lights` seen by the floor camera (EYE, LOOK, FOV, W × H),
+/// tolerance 0.01, no ambient, one sample per pixel.
+pub(crate) fn floor_job<'a>(
+    surfaces: &'a [Surface],
+    lights: &'a Lights,
+    shading: Shading,
+) -> Job<'a> {
+    Job {
+        surfaces,
         emitters: &[],
-        lights: &lights,
+        lights,
         indirect: None,
         camera: Camera::new(EYE, LOOK, DVec3::Y, FOV, (W, H)).unwrap(),
         settings: Settings {
-            shading: Shading::Exact,
+            shading,
             tolerance: 0.01,
             ambient: 0.0,
             samples: 1,
         },
-    };
+    }
+}
+
+fn check(lights: Vec<ph::Light>, oracle: impl Fn(DVec3) -> f64) {
+    let surfaces = [floor()];
+    let lights = Lights(lights);
+    let job = floor_job(&surfaces, &lights, Shading::Exact);
     let (frame, _) = render(&job, &scanlux_render::progress::Quiet);
     let mut checked = 0;
     for j in 0..H {

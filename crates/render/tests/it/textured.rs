@@ -10,14 +10,13 @@ use std::sync::Arc;
 
 use scanlux_geom::DVec3;
 use scanlux_photometry as ph;
-use scanlux_render::pipeline::{Job, RenderStats, render};
-use scanlux_render::settings::{Settings, Shading};
+use scanlux_render::pipeline::{RenderStats, render};
+use scanlux_render::settings::Shading;
 use scanlux_render::shading::Surface;
 use scanlux_render::surface_texture::FaceTexture;
-use scanlux_scene::Camera;
 use scanlux_scene::texture::{Filter, Sampler, Texture, UvTransform};
 
-use crate::exact_closed_forms::{EYE, FOV, H, HALF, LOOK, Lights, W, floor_point};
+use crate::exact_closed_forms::{H, HALF, Lights, W, floor_job, floor_point};
 
 /// Agreement asked of a pixel: closed-form E and a table look-up of ρ in
 /// f64 (texels are stored as f32, so ρ carries up to 6e-8 relative).
@@ -122,20 +121,10 @@ fn render_floor(surface: Surface, shading: Shading) -> (scanlux_render::frame::F
     let (light, _) = nishita();
     let lights = Lights(vec![light]);
     let surfaces = [surface];
-    let job = Job {
-        surfaces: &surfaces,
-        emitters: &[],
-        lights: &lights,
-        indirect: None,
-        camera: Camera::new(EYE, LOOK, DVec3::Y, FOV, (W, H)).unwrap(),
-        settings: Settings {
-            shading,
-            tolerance: 0.01,
-            ambient: 0.0,
-            samples: 1,
-        },
-    };
-    render(&job, &scanlux_render::progress::Quiet)
+    render(
+        &floor_job(&surfaces, &lights, shading),
+        &scanlux_render::progress::Quiet,
+    )
 }
 
 fn assert_close(got: f64, want: f64, what: &str) {
