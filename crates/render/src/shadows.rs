@@ -83,10 +83,12 @@ impl LightField for ShadowedLights<'_> {
     ) {
         match self.plans.get(light) {
             Some(plan) => plan.illuminance_region(face, n, points, out),
-            None => out.extend(points.iter().map(|&p| {
-                self.occluders
-                    .visible_illuminance(p, n, &self.base.lights()[light], Some(face))
-            })),
+            // Unplanned: each point as `illuminance` computes it.
+            None => out.extend(
+                points
+                    .iter()
+                    .map(|&p| self.illuminance(light, p, n, Some(face))),
+            ),
         }
     }
     fn kinks(&self) -> Vec<Kink> {
