@@ -199,8 +199,11 @@ pub enum WarningKind {
     HighReflectance,
     /// A glTF material is partly metallic: its diffuse ρ is reduced by (1 − metallic).
     MetallicMaterial,
-    /// A glTF material is emissive; scanlux does not emit light from surfaces.
+    /// A glTF material is emissive, and the scene file gives no
+    /// `emissive_luminance`: its faces do not emit light.
     EmissiveMaterial,
+    /// The scene file gives `emissive_luminance` but no face is emissive.
+    UnusedEmissiveLuminance,
     /// A textured glTF primitive lacks the texture coordinates its material
     /// names, or OBJ faces under a `map_Kd` material name no `vt`.
     MissingTexCoords,

@@ -39,6 +39,9 @@ pub(crate) struct SceneSection {
     pub(crate) scale: Option<Spanned<f64>>,
     /// glTF only: the scene to load, by index or name.
     pub(crate) gltf_scene: Option<Spanned<GltfRef>>,
+    /// Luminance (cd/m²) per unit of glTF emissive: emissive faces become
+    /// area sources (module `emissive`).
+    pub(crate) emissive_luminance: Option<Spanned<f64>>,
 }
 
 /// `[camera]`; every key optional.

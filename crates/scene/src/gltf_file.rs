@@ -83,6 +83,9 @@ pub(crate) struct GltfOptions {
     /// `[scene] gltf_scene`: the scene to load (default: the file's default
     /// scene, or its first).
     pub(crate) scene: Option<GltfRef>,
+    /// `[scene] emissive_luminance` is given: emissive materials become
+    /// sources, so they are not warned about.
+    pub(crate) emissive_sources: bool,
 }
 
 /// Parses glTF JSON or GLB bytes; external buffers are read relative to
@@ -122,6 +125,7 @@ pub(crate) fn parse_gltf(
         material_ids: HashMap::new(),
         tex_coords: HashMap::new(),
         counted: (0, 0),
+        emissive_sources: options.emissive_sources,
         geometry: &mut geometry,
         warnings,
     };
@@ -202,6 +206,8 @@ struct Walk<'a, 'w> {
     tex_coords: HashMap<usize, u32>,
     /// Vertices and triangles read so far, against the file's limits.
     counted: (usize, usize),
+    /// Emissive materials become sources (no warning).
+    emissive_sources: bool,
     geometry: &'a mut Geometry,
     warnings: &'w mut Vec<LoadWarning>,
 }
@@ -404,18 +410,21 @@ impl Walk<'_, '_> {
                 ),
             ));
         }
-        if emissive.iter().any(|&e| e > 0.0) {
+        if !self.emissive_sources && emissive.iter().any(|&e| e > 0.0) {
             self.warnings.push(LoadWarning::new(
                 WarningKind::EmissiveMaterial,
                 at.clone(),
                 format!(
-                    "emissive {emissive:.3?}: surfaces do not emit light in scanlux; add an area \
-                     [[light]] in the scene file where this surface should shine"
+                    "emissive {emissive:.3?}: its faces do not emit light; set [scene] \
+                     emissive_luminance (cd/m² per unit of emissive) to make them area sources, or \
+                     add an area [[light]] where it should shine"
                 ),
             ));
         }
         let rho = texture.as_ref().map_or(diffuse, Texture::mean);
-        if rho.iter().any(|&r| r >= HIGH_REFLECTANCE) {
+        // A material whose faces become sources reflects nothing.
+        let source = self.emissive_sources && emissive.iter().any(|&e| e > 0.0);
+        if !source && rho.iter().any(|&r| r >= HIGH_REFLECTANCE) {
             self.warnings.push(LoadWarning::new(
                 WarningKind::HighReflectance,
                 at,

@@ -44,6 +44,9 @@
 //! KHR_materials_emissive_strength ([`HANDLED_EXTENSIONS`]); a scene other
 //! than the default (`[scene] gltf_scene`) and the file's perspective
 //! cameras (`[camera] gltf`, or the first when there is no `[camera]`).
+//! Emissive materials become area sources with `[scene]
+//! emissive_luminance` (module `emissive`: luminance L·Y(emissive), the
+//! faces leave the geometry); without it they are a warning.
 //! Draco and meshopt compression are refused with the command that writes
 //! the file uncompressed ([`refusal`]): there is no maintained Rust Draco
 //! decoder, and the maintained meshopt binding needs a newer Rust than the
@@ -109,6 +112,7 @@ mod atomic;
 mod camera;
 mod coplanar;
 mod dedup;
+mod emissive;
 mod error;
 mod file;
 mod geometry;

@@ -36,6 +36,16 @@ pub enum LightOrigin {
         /// The node index.
         node: usize,
     },
+    /// Face `face` of mesh `mesh` in the geometry file, of an emissive
+    /// material turned into an area source by `[scene] emissive_luminance`.
+    Emissive {
+        /// The geometry file.
+        file: PathBuf,
+        /// The mesh's name.
+        mesh: String,
+        /// The face's index among the mesh's faces as loaded.
+        face: usize,
+    },
 }
 
 /// What a photometric file said and what scanlux computed from it.

@@ -59,8 +59,12 @@ pub struct PbrReport {
     pub metallic: f64,
     /// `roughnessFactor` (not used by the diffuse model).
     pub roughness: f64,
-    /// `emissiveFactor` × emissive strength (not emitted).
+    /// `emissiveFactor` × emissive strength.
     pub emissive: [f64; 3],
+    /// With `[scene] emissive_luminance` and a non-zero emissive: the
+    /// luminance of the area sources its faces became, cd/m² (None: its
+    /// faces do not emit).
+    pub source_luminance: Option<f64>,
     /// The base-colour texture.
     pub texture: Option<TextureReport>,
 }
@@ -227,6 +231,10 @@ impl SceneReport {
                             metallic: p.metallic,
                             roughness: p.roughness,
                             emissive: p.emissive,
+                            source_luminance: scene
+                                .emissive_luminance
+                                .filter(|_| p.emissive.iter().any(|&e| e > 0.0))
+                                .map(|l| l * crate::emissive::luminance_of(p.emissive)),
                             texture: p.texture.and_then(|t| scene.textures.get(t as usize)).map(
                                 |t| TextureReport {
                                     name: t.name.clone(),
@@ -326,7 +334,11 @@ impl fmt::Display for SceneReport {
                     p.roughness
                 )?;
                 if p.emissive.iter().any(|&e| e > 0.0) {
-                    write!(f, ", emissive {} (not a light source)", V3(p.emissive))?;
+                    write!(f, ", emissive {}", V3(p.emissive))?;
+                    match p.source_luminance {
+                        Some(l) => write!(f, " (faces are area sources of {} cd/m²)", Fixed(l, 1))?,
+                        None => write!(f, " (not a light source)")?,
+                    }
                 }
                 writeln!(f)?;
                 if let Some(t) = &p.texture {
@@ -355,6 +367,9 @@ impl fmt::Display for SceneReport {
             let origin = match &l.origin {
                 LightOrigin::SceneFile { line, .. } => format!("scene file line {line}"),
                 LightOrigin::Gltf { node, .. } => format!("glTF node {node}"),
+                LightOrigin::Emissive { mesh, face, .. } => {
+                    format!("emissive face {face} of mesh \"{mesh}\"")
+                }
             };
             write!(f, "  {:<12} {:<11}", l.name, l.kind)?;
             if let Some(p) = l.position {

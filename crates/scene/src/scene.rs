@@ -10,6 +10,7 @@ use scanlux_photometry::Light;
 use crate::camera::{Camera, DEFAULT_FOV_Y_DEG, DEFAULT_HEIGHT, DEFAULT_WIDTH, MAX_IMAGE_SIDE};
 use crate::coplanar::remove_covered_faces;
 use crate::dedup::remove_duplicate_faces;
+use crate::emissive::emissive_lights;
 use crate::error::{LoadWarning, Loaded, SceneError, WarningKind};
 use crate::file::{DistributionEntry, LightEntry};
 use crate::file::{ExposureEntry, SceneFile, Source};
@@ -114,8 +115,12 @@ pub struct Scene {
     pub material_pbr: Vec<Option<MaterialPbr>>,
     /// Base-colour textures (glTF); [`MaterialPbr::texture`] indexes them.
     pub textures: Vec<Texture>,
-    /// Lights of the scene file, then those of the glTF.
+    /// Lights of the scene file, then those of the glTF, then the emissive
+    /// faces made sources.
     pub lights: Vec<SceneLight>,
+    /// `[scene] emissive_luminance` (cd/m² per unit of glTF emissive), if
+    /// given: emissive faces are area sources (module `emissive`).
+    pub emissive_luminance: Option<f64>,
     /// The camera.
     pub camera: Camera,
     /// Render settings.
@@ -165,8 +170,10 @@ impl Scene {
         let render = render_settings(&src, &file)?;
         check_light_tables(&src, &file, &mut warnings)?;
         let geometry_path = src.resolve(file.scene.geometry.get_ref());
+        let emissive_luminance = emissive_luminance(&src, &file)?;
         let options = GltfOptions {
             scene: file.scene.gltf_scene.as_ref().map(|s| s.get_ref().clone()),
+            emissive_sources: emissive_luminance.is_some(),
         };
         if let Some(s) = &file.scene.gltf_scene
             && !is_gltf(&geometry_path)
@@ -199,6 +206,25 @@ impl Scene {
         long_photometric_tables(&lights, &mut warnings);
         remove_duplicate_faces(&geometry_path, &mut geometry.meshes, &mut warnings);
         remove_covered_faces(&geometry_path, &mut geometry.meshes, &mut warnings);
+        if let Some(scale) = emissive_luminance {
+            let emitting = emissive_lights(
+                &geometry_path,
+                &mut geometry.meshes,
+                &geometry.materials,
+                &geometry.material_pbr,
+                scale,
+                lights.len(),
+            )?;
+            if emitting.is_empty() {
+                warnings.push(LoadWarning::new(
+                    WarningKind::UnusedEmissiveLuminance,
+                    geometry_path.display().to_string(),
+                    "emissive_luminance is set but no material of the geometry is emissive; \
+                     remove it or give the materials an emissiveFactor",
+                ));
+            }
+            lights.extend(emitting);
+        }
         if lights.is_empty() {
             return Err(SceneError::NoLights {
                 path: path.to_path_buf(),
@@ -243,6 +269,7 @@ impl Scene {
             material_pbr,
             textures,
             lights,
+            emissive_luminance,
             camera,
             render,
         };
@@ -740,6 +767,23 @@ fn long_photometric_tables(lights: &[SceneLight], warnings: &mut Vec<LoadWarning
     }
 }
 
+/// `[scene] emissive_luminance`, if given: finite and positive (cd/m²).
+fn emissive_luminance(src: &Source<'_>, file: &SceneFile) -> Result<Option<f64>, SceneError> {
+    let Some(l) = &file.scene.emissive_luminance else {
+        return Ok(None);
+    };
+    let v = *l.get_ref();
+    if v.is_finite() && v > 0.0 {
+        Ok(Some(v))
+    } else {
+        Err(src.invalid(
+            l.span(),
+            format!("emissive_luminance = {} must be a positive finite number", Num(v)),
+            "write the luminance in cd/m² of an emissive factor of 1, e.g. emissive_luminance = 1000.0",
+        ))
+    }
+}
+
 /// Every light position (points, segment ends, polygon vertices) must lie
 /// within [`MAX_COORDINATE_M`]; the error names the light's line (scene
 /// file) or node (glTF).
@@ -768,6 +812,11 @@ fn check_light_positions(src: &Source<'_>, lights: &[SceneLight]) -> Result<(), 
                 path: file.clone(),
                 element: format!("node {node}"),
                 message: format!("{message}; fix the node's transform or the scale"),
+            },
+            LightOrigin::Emissive { file, mesh, face } => SceneError::Geometry {
+                path: file.clone(),
+                element: format!("mesh \"{mesh}\" face {face}"),
+                message: format!("{message}; fix the face or the scale"),
             },
         });
     }

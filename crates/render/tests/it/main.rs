@@ -3,6 +3,7 @@
 
 mod bench;
 mod common;
+mod emissive;
 mod exact_closed_forms;
 mod golden;
 mod gouraud_vs_exact;

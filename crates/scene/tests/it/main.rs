@@ -5,6 +5,7 @@ mod generate;
 
 mod bad_inputs;
 mod corpus;
+mod emissive;
 mod fixtures;
 mod fuzz;
 mod geometry;

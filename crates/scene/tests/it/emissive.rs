@@ -1,0 +1,168 @@
+//! Emissive glTF materials as area sources (`[scene] emissive_luminance`):
+//! the sources' luminance, tint, orientation and polygons, checked against
+//! the closed form of a rectangle's illuminance, and the warnings and errors
+//! around the key.
+
+use scanlux_geom::DVec3;
+use scanlux_photometry::Light;
+use scanlux_scene::{LightOrigin, WarningKind};
+
+use super::gltf_ext::{Builder, load};
+
+const FLOAT: u32 = 5126;
+
+/// Appends a non-indexed TRIANGLES mesh of `tris` (f32 positions) with
+/// material `material` under its own node.
+fn mesh(b: &mut Builder, name: &str, tris: &[[[f32; 3]; 3]], material: usize) {
+    let pts: Vec<[f32; 3]> = tris.iter().flatten().copied().collect();
+    let bytes: Vec<u8> = pts.iter().flatten().flat_map(|c| c.to_le_bytes()).collect();
+    let v = b.view(&bytes, None);
+    let lo = (0..3).map(|k| pts.iter().map(|p| p[k]).fold(f32::INFINITY, f32::min));
+    let hi = (0..3).map(|k| pts.iter().map(|p| p[k]).fold(f32::NEG_INFINITY, f32::max));
+    let list =
+        |it: &mut dyn Iterator<Item = f32>| it.map(|x| x.to_string()).collect::<Vec<_>>().join(",");
+    let acc = b.accessor(format!(
+        r#"{{"bufferView":{v},"componentType":{FLOAT},"count":{},"type":"VEC3","min":[{}],"max":[{}]}}"#,
+        pts.len(),
+        list(&mut lo.into_iter()),
+        list(&mut hi.into_iter())
+    ));
+    b.meshes.push(format!(
+        r#"{{"name":"{name}","primitives":[{{"attributes":{{"POSITION":{acc}}},"material":{material},"mode":4}}]}}"#
+    ));
+    b.nodes
+        .push(format!(r#"{{"mesh":{}}}"#, b.meshes.len() - 1));
+}
+
+/// A 4 × 4 m floor (material 0, grey) and a 1 × 2 m panel 3 m above its
+/// corner facing down (material 1: emissiveFactor [1, 0.5, 0] × strength 4).
+fn floor_and_panel() -> Builder {
+    let mut b = Builder::default();
+    let (a, c, d, e) = (
+        [0.0, 0.0, 0.0],
+        [4.0, 0.0, 0.0],
+        [4.0, 0.0, 4.0],
+        [0.0, 0.0, 4.0],
+    );
+    // Counter-clockwise seen from above: normal +y.
+    mesh(&mut b, "floor", &[[a, e, d], [a, d, c]], 0);
+    // Counter-clockwise seen from below: normal −y.
+    let p = |x: f32, z: f32| [x, 3.0, z];
+    mesh(
+        &mut b,
+        "panel",
+        &[
+            [p(0.0, 0.0), p(1.0, 0.0), p(1.0, 2.0)],
+            [p(0.0, 0.0), p(1.0, 2.0), p(0.0, 2.0)],
+        ],
+        1,
+    );
+    b.required.push("KHR_materials_emissive_strength");
+    b.top.push(
+        r#""materials":[{"name":"grey","pbrMetallicRoughness":{"baseColorFactor":[0.5,0.5,0.5,1],"metallicFactor":0}},{"name":"sign","emissiveFactor":[1,0.5,0],"extensions":{"KHR_materials_emissive_strength":{"emissiveStrength":4}},"pbrMetallicRoughness":{"metallicFactor":0}}]"#
+            .to_owned(),
+    );
+    b
+}
+
+/// Illuminance (lux) at a point at height `h` below a corner of an a × b
+/// rectangle of luminance `l` facing it, on a plane parallel to the
+/// rectangle: the closed form of the differential-to-rectangle form factor.
+fn below_corner(l: f64, a: f64, b: f64, h: f64) -> f64 {
+    let (x, y) = (a / h, b / h);
+    let (sx, sy) = ((1.0 + x * x).sqrt(), (1.0 + y * y).sqrt());
+    0.5 * l * (x / sx * (y / sx).atan() + y / sy * (x / sy).atan())
+}
+
+#[test]
+fn emissive_faces_become_area_sources_of_the_stated_luminance() {
+    let d = tempfile::tempdir().unwrap();
+    let f = floor_and_panel().write(d.path(), "panel");
+    let loaded = load(d.path(), &f, "emissive_luminance = 250.0").unwrap();
+    let kinds: Vec<WarningKind> = loaded.warnings.iter().map(|w| w.kind).collect();
+    assert!(!kinds.contains(&WarningKind::EmissiveMaterial), "{kinds:?}");
+    let s = loaded.value;
+    // The panel's two triangles left the geometry; the floor's stay.
+    assert_eq!(s.faces().count(), 2);
+    assert!(s.faces().all(|f| f.material.name == "grey"));
+    // The scene file's point light, then one source per emissive triangle.
+    assert_eq!(s.lights.len(), 3);
+    // Y([4, 2, 0]) = 0.2126·4 + 0.7152·2 = 2.2808; × 250 cd/m².
+    let luminance = 250.0 * 2.2808;
+    let mut total = 0.0;
+    for l in &s.lights[1..] {
+        let Light::Area(a) = &l.light else {
+            panic!("{:?} is not an area source", l.light)
+        };
+        assert!((a.luminance() - luminance).abs() < 1e-9 * luminance);
+        // The tint carries the colour at luminance 1.
+        let y: f64 = 0.2126 * l.color[0] + 0.7152 * l.color[1] + 0.0722 * l.color[2];
+        assert!(
+            (y - 1.0).abs() < 1e-12 && l.color[2] == 0.0,
+            "{:?}",
+            l.color
+        );
+        assert!(
+            matches!(&l.origin, LightOrigin::Emissive { mesh, .. } if mesh.contains("panel")),
+            "{:?}",
+            l.origin
+        );
+        total += l.light.illuminance(DVec3::ZERO, DVec3::Y);
+        // The back of the panel (above it) gets nothing.
+        assert_eq!(
+            l.light.illuminance(DVec3::new(0.5, 4.0, 1.0), DVec3::NEG_Y),
+            0.0
+        );
+    }
+    let expected = below_corner(luminance, 1.0, 2.0, 3.0);
+    assert!(
+        (total - expected).abs() < 1e-9 * expected,
+        "{total} lx from the two triangles against {expected} lx for the rectangle"
+    );
+}
+
+#[test]
+fn without_the_key_emissive_faces_stay_geometry_with_a_warning() {
+    let d = tempfile::tempdir().unwrap();
+    let f = floor_and_panel().write(d.path(), "panel");
+    let loaded = load(d.path(), &f, "").unwrap();
+    let w = loaded
+        .warnings
+        .iter()
+        .find(|w| w.kind == WarningKind::EmissiveMaterial)
+        .expect("an emissive warning");
+    assert!(w.to_string().contains("emissive_luminance"), "{w}");
+    assert_eq!(loaded.value.faces().count(), 4);
+    assert_eq!(loaded.value.lights.len(), 1);
+}
+
+#[test]
+fn the_key_must_be_positive_and_is_warned_about_when_nothing_emits() {
+    let d = tempfile::tempdir().unwrap();
+    let f = floor_and_panel().write(d.path(), "panel");
+    for bad in ["0.0", "-5.0", "inf", "nan"] {
+        let e = load(d.path(), &f, &format!("emissive_luminance = {bad}"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("emissive_luminance") && e.contains("positive finite"),
+            "{bad}: {e}"
+        );
+    }
+    let mut plain = Builder::default();
+    let (a, c, e) = ([0.0, 0.0, 0.0], [4.0, 0.0, 0.0], [0.0, 0.0, 4.0]);
+    mesh(&mut plain, "floor", &[[a, e, c]], 0);
+    plain
+        .top
+        .push(r#""materials":[{"name":"grey"}]"#.to_owned());
+    let f = plain.write(d.path(), "plain");
+    let loaded = load(d.path(), &f, "emissive_luminance = 100.0").unwrap();
+    assert!(
+        loaded
+            .warnings
+            .iter()
+            .any(|w| w.kind == WarningKind::UnusedEmissiveLuminance),
+        "{:?}",
+        loaded.warnings
+    );
+}
