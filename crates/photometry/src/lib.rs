@@ -76,6 +76,7 @@
 
 mod area;
 mod cgamma;
+mod colour;
 mod directional;
 mod distribution;
 mod error;
@@ -86,6 +87,7 @@ mod tabulated;
 
 pub use area::{AreaSource, polygon_illuminance_signed};
 pub use cgamma::CGammaTable;
+pub use colour::{LUMINANCE_WEIGHTS, luminance};
 pub use directional::DirectionalSource;
 pub use distribution::{CosinePower, Distribution, Isotropic, Nishita, SPOT_MIN_COS_GAP, Spot};
 pub use error::PhotometryError;

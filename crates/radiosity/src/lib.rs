@@ -132,10 +132,7 @@ pub use solve::solve;
 pub use surface::{DirectField, Surface};
 
 /// Weights of linear sRGB R, G, B in luminance (lux from RGB lux).
-pub const LUX_WEIGHTS: [f64; 3] = [0.2126, 0.7152, 0.0722];
+pub use scanlux_photometry::LUMINANCE_WEIGHTS as LUX_WEIGHTS;
 
 /// Lux of an RGB illuminance (or cd/m² of an RGB luminance).
-#[inline]
-pub fn lux(rgb: [f64; 3]) -> f64 {
-    LUX_WEIGHTS[0] * rgb[0] + LUX_WEIGHTS[1] * rgb[1] + LUX_WEIGHTS[2] * rgb[2]
-}
+pub use scanlux_photometry::luminance as lux;

@@ -88,9 +88,7 @@ impl Frame {
 }
 
 /// Photometric luminance Y of a linear Rec. 709 / sRGB triple.
-pub fn luma(rgb: [f64; 3]) -> f64 {
-    0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2]
-}
+pub use scanlux_photometry::luminance as luma;
 
 #[cfg(test)]
 mod tests {

@@ -76,9 +76,9 @@ pub trait Indirect: Sync {
     fn indirect(&self, face: u32, p: DVec3, n: DVec3) -> [f64; 3];
 }
 
-/// Weights of linear-sRGB R, G, B in luminance (ITU-R BT.709 / sRGB
-/// primaries, D65): lux of an RGB illuminance is their weighted sum.
-pub const LUMINANCE_WEIGHTS: [f64; 3] = [0.2126, 0.7152, 0.0722];
+/// Weights of linear-sRGB R, G, B in luminance: lux of an RGB illuminance
+/// is their weighted sum.
+pub use scanlux_photometry::LUMINANCE_WEIGHTS;
 
 /// `e` plus the indirect light at `p` (surface `face`, normal `n`), if any:
 /// the RGB channels add channel by channel, the photometric channel adds

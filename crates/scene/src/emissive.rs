@@ -21,22 +21,13 @@
 use std::path::Path;
 
 use scanlux_geom::DVec3;
-use scanlux_photometry::{AreaSource, Light};
+use scanlux_photometry::{AreaSource, Light, luminance};
 
 use crate::error::SceneError;
 use crate::light::{LightOrigin, SceneLight};
 use crate::limits::MAX_LIGHTS;
 use crate::mesh::{Material, MaterialId, Mesh, remove_polygons};
 use crate::texture::MaterialPbr;
-
-/// Weights of linear RGB in luminance (ITU-R BT.709), as the renderer and the
-/// interreflection use them for lux of RGB light.
-const LUMINANCE_WEIGHTS: [f64; 3] = [0.2126, 0.7152, 0.0722];
-
-/// Y of linear RGB: [`LUMINANCE_WEIGHTS`] · rgb.
-pub(crate) fn luminance_of(rgb: [f64; 3]) -> f64 {
-    LUMINANCE_WEIGHTS[0] * rgb[0] + LUMINANCE_WEIGHTS[1] * rgb[1] + LUMINANCE_WEIGHTS[2] * rgb[2]
-}
 
 /// Turns the faces of emissive materials into area sources of luminance
 /// `scale` × Y(emissive) cd/m² (module docs) and removes them from `meshes`.
@@ -89,10 +80,10 @@ pub(crate) fn emissive_lights(
             };
             flags.push(true);
             let material = &materials[poly.material as usize].name;
-            let y = luminance_of(e);
+            let y = luminance(e);
             let element = || format!("mesh \"{}\" face {k} (material \"{material}\")", mesh.name);
-            let luminance = scale * y;
-            if !(y > 0.0 && luminance.is_finite()) {
+            let face_luminance = scale * y;
+            if !(y > 0.0 && face_luminance.is_finite()) {
                 return Err(SceneError::Geometry {
                     path: path.to_path_buf(),
                     element: element(),
@@ -108,7 +99,7 @@ pub(crate) fn emissive_lights(
                 .map(|&i| mesh.positions[i as usize])
                 .collect();
             let source =
-                AreaSource::new(vertices, luminance).map_err(|err| SceneError::Geometry {
+                AreaSource::new(vertices, face_luminance).map_err(|err| SceneError::Geometry {
                     path: path.to_path_buf(),
                     element: element(),
                     message: format!("cannot be an area source: {err}"),

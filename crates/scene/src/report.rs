@@ -234,7 +234,7 @@ impl SceneReport {
                             source_luminance: scene
                                 .emissive_luminance
                                 .filter(|_| p.emissive.iter().any(|&e| e > 0.0))
-                                .map(|l| l * crate::emissive::luminance_of(p.emissive)),
+                                .map(|l| l * scanlux_photometry::luminance(p.emissive)),
                             texture: p.texture.and_then(|t| scene.textures.get(t as usize)).map(
                                 |t| TextureReport {
                                     name: t.name.clone(),
