@@ -71,20 +71,42 @@ impl Distribution {
         }
     }
 
-    /// Angles θ from the axis (radians, strictly inside (0, π), increasing)
-    /// where the intensity has a corner, i.e. I(θ) is not smooth across the
-    /// cone θ = const: a spot's inner and outer cone, a table's key angles
-    /// (linear in θ between keys, zero beyond its last). Adaptive refinement
-    /// tests where these cones cross a surface.
+    /// The corners of I(θ), in increasing θ strictly inside (0, π): the
+    /// cones θ = const across which the intensity is not smooth, a spot's
+    /// inner and outer cone and a table's key angles (linear in θ between
+    /// keys, zero beyond its last). Adaptive refinement tests where these
+    /// cones cross a surface, unless a corner's [`Corner::bend_cd`] is too
+    /// small to matter there.
     ///
     /// Empty for the smooth analytic curves (isotropic, Nishita), for
     /// cosⁿ (whose cut-off at θ = π/2 is left to sample tests) and for C–γ
     /// tables, which vary about the axis too and are left to sampling.
-    pub fn corner_angles(&self) -> Vec<f64> {
-        let inside = |t: &f64| *t > 0.0 && *t < PI;
+    pub fn corners(&self) -> Vec<Corner> {
+        let inside = |c: &Corner| c.theta > 0.0 && c.theta < PI;
         match self {
-            Self::Spot(s) => [s.inner(), s.outer()].into_iter().filter(inside).collect(),
-            Self::Tabulated(t) => t.angles().iter().copied().filter(inside).collect(),
+            Self::Spot(s) => [s.inner(), s.outer()]
+                .into_iter()
+                .map(|theta| Corner {
+                    theta,
+                    bend_cd: f64::INFINITY,
+                })
+                .filter(inside)
+                .collect(),
+            Self::Tabulated(t) => {
+                let (a, v) = (t.angles(), t.values());
+                (0..a.len())
+                    .map(|k| Corner {
+                        theta: a[k],
+                        bend_cd: if k == 0 || k + 1 == a.len() {
+                            f64::INFINITY
+                        } else {
+                            let (h0, h1) = (a[k] - a[k - 1], a[k + 1] - a[k]);
+                            (v[k] - (v[k - 1] * h1 + v[k + 1] * h0) / (h0 + h1)).abs()
+                        },
+                    })
+                    .filter(inside)
+                    .collect()
+            }
             Self::Isotropic(_) | Self::Nishita(_) | Self::CosinePower(_) | Self::CGamma(_) => {
                 Vec::new()
             }
@@ -111,6 +133,20 @@ impl Distribution {
         };
         (cutoff < PI).then_some(cutoff)
     }
+}
+
+/// A corner of a rotationally symmetric intensity curve
+/// ([`Distribution::corners`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Corner {
+    /// Angle from the axis, radians.
+    pub theta: f64,
+    /// How far the intensity at `theta` lies off the straight line (in θ)
+    /// through the neighbouring keys, cd: the most the corner alone moves
+    /// the curve from a smooth one through its neighbours. Infinite for a
+    /// spot's cone edges and for a table's first and last keys (a step to
+    /// zero, or no neighbour to compare with).
+    pub bend_cd: f64,
 }
 
 /// For key angles `angles` (radians, increasing) with linear interpolation

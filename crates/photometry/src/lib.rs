@@ -89,7 +89,9 @@ pub use area::{AreaSource, polygon_illuminance_signed};
 pub use cgamma::CGammaTable;
 pub use colour::{LUMINANCE_WEIGHTS, luminance};
 pub use directional::DirectionalSource;
-pub use distribution::{CosinePower, Distribution, Isotropic, Nishita, SPOT_MIN_COS_GAP, Spot};
+pub use distribution::{
+    Corner, CosinePower, Distribution, Isotropic, Nishita, SPOT_MIN_COS_GAP, Spot,
+};
 pub use error::PhotometryError;
 pub use light::Light;
 pub use linear::{LinearSource, TUBE_RADIUS};

@@ -145,17 +145,20 @@ impl LightField for SceneLights {
     }
     fn kinks(&self) -> Vec<Kink> {
         let mut out = Vec::new();
-        for light in &self.lights {
+        for (light, color) in self.lights.iter().zip(&self.colors) {
             match light {
                 Light::Area(a) => out.push(Kink::Plane(a.plane())),
                 Light::Point(s) => {
-                    for theta in s.distribution().corner_angles() {
-                        let (sin, cos) = theta.sin_cos();
+                    // The image channels are the colour times E.
+                    let tint = color.iter().fold(1.0f64, |m, &c| m.max(c));
+                    for corner in s.distribution().corners() {
+                        let (sin, cos) = corner.theta.sin_cos();
                         out.push(Kink::Cone {
                             apex: s.position(),
                             axis: s.axis(),
                             cos,
                             sin,
+                            bend: corner.bend_cd * tint,
                         });
                     }
                 }

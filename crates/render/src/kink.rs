@@ -29,6 +29,11 @@ pub enum Kink {
         cos: f64,
         /// sin θk.
         sin: f64,
+        /// How far the corner alone moves the intensity (in any image
+        /// channel) from a smooth curve through the neighbouring keys,
+        /// cd ([`scanlux_photometry::Corner::bend_cd`] × the largest colour
+        /// channel, at least 1); infinite where it is a step or a spot edge.
+        bend: f64,
     },
 }
 
@@ -44,6 +49,7 @@ impl Kink {
                 axis,
                 cos,
                 sin,
+                ..
             } => {
                 let d = p - apex;
                 sin * axis.dot(d) - cos * axis.cross(d).length()
@@ -95,56 +101,113 @@ pub(crate) struct KinkIndex<'a> {
 }
 
 /// Kinks `start..start + angles.len()` of a [`KinkIndex`]; a plane, or a
-/// run of cones of one source with `angles` (θk, radians) increasing.
+/// run of cones of one source with `angles` (θk, radians) increasing and
+/// their bends ([`Kink::Cone`]) in a range-maximum table.
 pub(crate) struct KinkRun {
     start: usize,
     cone: Option<(DVec3, DVec3)>,
     angles: Vec<f64>,
+    bends: RangeMax,
+}
+
+/// Largest value over any index range in O(1): `levels[j][i]` is the
+/// maximum of `values[i .. i + 2^j]` (a sparse table, n·log n values).
+struct RangeMax {
+    levels: Vec<Vec<f64>>,
+}
+
+impl RangeMax {
+    fn new(values: Vec<f64>) -> Self {
+        let mut levels = vec![values];
+        let mut width = 1;
+        while 2 * width <= levels[0].len() {
+            let prev = &levels[levels.len() - 1];
+            let next = (0..prev.len() - width)
+                .map(|i| prev[i].max(prev[i + width]))
+                .collect();
+            levels.push(next);
+            width *= 2;
+        }
+        Self { levels }
+    }
+
+    /// The value at `i`.
+    fn get(&self, i: usize) -> f64 {
+        self.levels[0][i]
+    }
+
+    /// The maximum over `range` (non-empty).
+    fn max(&self, range: std::ops::Range<usize>) -> f64 {
+        let j = (range.len().ilog2()) as usize;
+        let level = &self.levels[j];
+        level[range.start].max(level[range.end - (1 << j)])
+    }
 }
 
 impl<'a> KinkIndex<'a> {
     pub(crate) fn new(kinks: &'a [Kink]) -> Self {
-        let mut runs: Vec<KinkRun> = Vec::new();
+        // (start, cone, angles, bends) of each run.
+        type Run = (usize, Option<(DVec3, DVec3)>, Vec<f64>, Vec<f64>);
+        let mut runs: Vec<Run> = Vec::new();
         for (k, kink) in kinks.iter().enumerate() {
             match *kink {
-                Kink::Plane(_) => runs.push(KinkRun {
-                    start: k,
-                    cone: None,
-                    angles: vec![0.0],
-                }),
+                Kink::Plane(_) => runs.push((k, None, vec![0.0], vec![f64::INFINITY])),
                 Kink::Cone {
                     apex,
                     axis,
                     cos,
                     sin,
+                    bend,
                 } => {
                     let theta = sin.atan2(cos);
                     match runs.last_mut() {
-                        Some(run)
-                            if run.cone == Some((apex, axis))
-                                && run.angles.last().is_some_and(|&t| t < theta) =>
+                        Some((_, cone, angles, bends))
+                            if *cone == Some((apex, axis))
+                                && angles.last().is_some_and(|&t| t < theta) =>
                         {
-                            run.angles.push(theta)
+                            angles.push(theta);
+                            bends.push(bend);
                         }
-                        _ => runs.push(KinkRun {
-                            start: k,
-                            cone: Some((apex, axis)),
-                            angles: vec![theta],
-                        }),
+                        _ => runs.push((k, Some((apex, axis)), vec![theta], vec![bend])),
                     }
                 }
             }
         }
+        let runs = runs
+            .into_iter()
+            .map(|(start, cone, angles, bends)| KinkRun {
+                start,
+                cone,
+                angles,
+                bends: RangeMax::new(bends),
+            })
+            .collect();
         Self { kinks, runs }
     }
 
-    /// Indices of the kinks that can straddle triangle `t`, increasing.
-    pub(crate) fn candidates(&self, t: &[DVec3; 3], out: &mut Vec<usize>) {
+    /// Indices of the kinks that can straddle triangle `t`, increasing,
+    /// leaving out the cones whose bend moves the illuminance by at most
+    /// `smooth` (lux) anywhere on `t` (bend / r², r ≥ the distance of the
+    /// nearest vertex less the longest edge, since E = I·cos/r² ≤ I/r²).
+    pub(crate) fn candidates(&self, t: &[DVec3; 3], smooth: f64, out: &mut Vec<usize>) {
         out.clear();
+        let longest = (t[1] - t[0])
+            .length()
+            .max((t[2] - t[1]).length())
+            .max((t[0] - t[2]).length());
         for run in &self.runs {
+            let mut limit = f64::NEG_INFINITY;
             let range = match run.cone {
                 None => 0..1,
                 Some((apex, axis)) => {
+                    let near = t
+                        .iter()
+                        .map(|p| (*p - apex).length())
+                        .fold(f64::INFINITY, f64::min)
+                        - longest;
+                    if near > 0.0 {
+                        limit = smooth * near * near;
+                    }
                     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
                     for p in t {
                         let d = *p - apex;
@@ -163,7 +226,14 @@ impl<'a> KinkIndex<'a> {
                     }
                 }
             };
-            out.extend(range.map(|i| run.start + i));
+            if range.is_empty() || run.bends.max(range.clone()) <= limit {
+                continue;
+            }
+            out.extend(
+                range
+                    .filter(|&i| run.bends.get(i) > limit)
+                    .map(|i| run.start + i),
+            );
         }
     }
 }

@@ -54,6 +54,19 @@ use crate::kink::{Kink, KinkIndex};
 /// reach 1.06 × tolerance on the bench room at 640×480; 0.4 keeps it below.
 pub const REFINE_SAFETY: f64 = 0.4;
 
+/// A key angle of a table whose bend moves the illuminance by at most this
+/// share of the refinement allowance anywhere on a triangle (bend / r²,
+/// [`Kink::Cone`]) is left to the sample points, as the smooth curves and
+/// C–γ tables are, instead of being tested where it crosses the triangle.
+///
+/// Reason: the kink probes exist for corners the four samples can step
+/// over (a downlight's 10° keys bend by hundreds of cd). A densely tabulated
+/// smooth curve (issue 16: 18,001 keys every 0.01°) has corners of 1e-6 cd
+/// whose sum is its curvature, which the samples see; probing each made
+/// refinement cost linear in the key count. A tenth keeps a lone corner's
+/// own error an order below what the test flags.
+pub const SMOOTH_BEND_SHARE: f64 = 0.1;
+
 /// A triangle straddles a plane when its vertices lie farther than this
 /// (relative to the triangle's longest edge) on both sides.
 pub const STRADDLE_REL: f64 = 1e-9;
@@ -239,7 +252,10 @@ where
         known: &[RegionShadow],
     ) -> bool {
         let mut candidates = Vec::new();
-        self.kinks.candidates(&t, &mut candidates);
+        // The smallest error the test can flag anywhere on the triangle.
+        let allowance = REFINE_SAFETY * self.params.tolerance * self.params.floor;
+        self.kinks
+            .candidates(&t, SMOOTH_BEND_SHARE * allowance, &mut candidates);
         for k in candidates {
             let kink = self.kinks.kinks[k];
             let d = t.map(|p| kink.side(p));
@@ -795,6 +811,7 @@ mod tests {
             for k in 1..18_000 {
                 let (sin, cos) = (f64::from(k) * 0.01).to_radians().sin_cos();
                 kinks.push(Kink::Cone {
+                    bend: f64::INFINITY,
                     apex,
                     axis,
                     cos,
@@ -824,7 +841,7 @@ mod tests {
                 .max((t[1] - t[2]).length())
                 .max((t[2] - t[0]).length());
             let eps = STRADDLE_REL * longest;
-            index.candidates(&t, &mut out);
+            index.candidates(&t, 0.0, &mut out);
             assert!(out.windows(2).all(|w| w[0] < w[1]));
             for (k, kink) in kinks.iter().enumerate() {
                 let d = t.map(|p| kink.side(p));
@@ -855,6 +872,7 @@ mod tests {
             axis: DVec3::NEG_Z,
             cos: cos30,
             sin: 0.5,
+            bend: f64::INFINITY,
         };
         // The crossing lies on the cone.
         let (a, b) = (DVec3::new(0.5, 0.5, 0.0), DVec3::new(1.0, 0.5, 0.0));

@@ -741,7 +741,7 @@ fn check_light_tables(
                 WarningKind::LongCurve,
                 format!("{}:{line}", src.path.display()),
                 format!(
-                    "the intensity table has {} values (more than {LONG_CURVE_VALUES}); accepted, but rendering does work per kink, so a coarser table renders faster",
+                    "the intensity table has {} values (more than {LONG_CURVE_VALUES}); accepted; each key angle that bends the curve by more than the refinement can ignore is refined around, so a smooth table renders like its curve but a noisy one (rounded values) costs work per key",
                     r.len()
                 ),
             ));

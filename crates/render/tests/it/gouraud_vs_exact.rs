@@ -86,3 +86,53 @@ fn one_and_two_threads_give_the_same_frame() {
         assert!(a == b, "{shading:?} differs between 1 and 2 threads");
     }
 }
+
+/// The Fig 7.6 room lit by one source with `distribution` (TOML), as a
+/// scene file in `dir`.
+fn room_with(dir: &std::path::Path, name: &str, distribution: &str) -> String {
+    let room = concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/fig7_6/room.obj");
+    let path = dir.join(name);
+    std::fs::write(
+        &path,
+        format!(
+            "[scene]\ngeometry = {room:?}\n[camera]\neye = [3.0, 1.5, 4.8]\nlook_at = [3.0, 1.4, 0.0]\n\
+             [[light]]\nkind = \"point\"\nposition = [3.0, 2.6, 0.5]\naxis = [0.0, -1.0, 0.0]\n\
+             intensity = 200.0\ndistribution = {distribution}\n"
+        ),
+    )
+    .unwrap();
+    path.to_str().unwrap().to_owned()
+}
+
+/// Issue 16: a smooth curve tabulated every 0.01° (18,001 keys) refines like
+/// the same curve given analytically: its key angles bend by about 1e-6 cd,
+/// far below what the refinement can flag, so they are left to the sample
+/// points instead of being probed where each crosses a triangle (10.6 M
+/// evaluations against 80 k at 32 × 24 before), and the error stays within
+/// the tolerance.
+#[test]
+fn a_densely_tabulated_smooth_curve_refines_like_the_analytic_one() {
+    let d = tempfile::tempdir().unwrap();
+    let values: Vec<String> = (0..=18_000)
+        .map(|k| {
+            format!(
+                "{:?}",
+                0.5 * (1.0 + (f64::from(k) * 0.01).to_radians().cos())
+            )
+        })
+        .collect();
+    let table = room_with(
+        d.path(),
+        "table.toml",
+        &format!("{{ step_deg = 0.01, relative = [{}] }}", values.join(", ")),
+    );
+    let analytic = room_with(d.path(), "nishita.toml", "\"nishita\"");
+    let (_, a) = scene_frame(&analytic, (64, 48), Shading::Gouraud, 0.01, 2);
+    let (_, t) = scene_frame(&table, (64, 48), Shading::Gouraud, 0.01, 2);
+    let (ea, et) = (a.evaluations as f64, t.evaluations as f64);
+    assert!(
+        et <= 1.2 * ea,
+        "the table took {et} evaluations, the analytic curve {ea}"
+    );
+    check_tolerances(|s, tol| scene_frame(&table, (64, 48), s, tol, 2));
+}
