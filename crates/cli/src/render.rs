@@ -449,8 +449,12 @@ fn report(
             s.triangles, s.vertices, s.conformed
         );
         eprintln!(
-            "exact tris  {} ({} may hold a shadow boundary, of {} tested)",
-            s.unresolved, s.shadowed_leaves, s.shadow_tests
+            "exact tris  {} ({} may hold a shadow boundary, of {} tested; {} small on screen); {} pixels shaded exactly",
+            s.unresolved,
+            s.shadowed_leaves,
+            s.shadow_tests,
+            s.small_leaves,
+            stats.exact_fallback_pixels
         );
         eprintln!("error floor {} lux", stats.error_floor_lux);
     }

@@ -11,7 +11,10 @@
 //!    from the linearly interpolated one by at most
 //!    `REFINE_SAFETY × tolerance × max(|exact|, floor)` in every channel,
 //!
-//! or until `max_depth` splits. A triangle that may hold a shadow boundary is
+//! or until `max_depth` splits. A triangle that covers at most
+//! [`SMALL_ON_SCREEN_PIXELS`] pixels is not classified, sampled or split:
+//! it is marked [`Tri::exact`] as it is (shading its few pixels exactly
+//! costs less than interpolating them). A triangle that may hold a shadow boundary is
 //! split without sampling (samples can step over a sliver of light or shadow
 //! between them) until it is smaller than [`PARTIAL_STOP_PIXELS`] on screen
 //! or at the depth limit, and is then marked [`Tri::exact`]: the caller
@@ -81,6 +84,19 @@ pub const STRADDLE_REL: f64 = 1e-9;
 /// 64 px no fewer evaluations; the error is the same (exact either way).
 pub const PARTIAL_STOP_PIXELS: f64 = 32.0;
 
+/// A triangle covering at most this many pixels on screen (estimated at
+/// its vertex nearest to the eye) is shaded exactly per pixel as it is: no
+/// shadow classification per light, no samples, no further splits.
+///
+/// Reason: interpolating needs its three vertices, three edge midpoints and
+/// the centroid evaluated plus one shadow classification per light, more
+/// than exact shading of a few pixels costs; and refinement that follows a
+/// field's jumps (the indirect light at the radiosity elements' edges)
+/// would otherwise split to the depth limit. Measured (release, this
+/// machine): Fig 7.6 with interreflection at 160×120, 20,059 → 5,333
+/// vertices and 23.7 → 6.5 s (exact mode 5.2 s).
+pub const SMALL_ON_SCREEN_PIXELS: f64 = 8.0;
+
 /// Extra levels allowed when walking an edge for the vertices of a finer
 /// neighbour; a neighbour is at most `max_depth` levels finer, so this only
 /// guards against malformed input.
@@ -114,6 +130,21 @@ pub struct Footprint {
 }
 
 impl Footprint {
+    /// An upper estimate of triangle `t`'s area in pixels (`area` in m²),
+    /// taken at the distance of its vertex nearest to the eye.
+    fn area_pixels(&self, t: &[DVec3; 3], area: f64) -> f64 {
+        let d = t
+            .iter()
+            .map(|p| (*p - self.eye).length())
+            .fold(f64::INFINITY, f64::min);
+        let pixel = d * self.pixel_at_unit_distance;
+        if pixel > 0.0 {
+            area / (pixel * pixel)
+        } else {
+            f64::INFINITY
+        }
+    }
+
     /// An upper estimate of triangle `t`'s longest edge in pixels, taken at
     /// the distance of its vertex nearest to the eye.
     fn pixels(&self, t: &[DVec3; 3], longest: f64) -> f64 {
@@ -167,6 +198,9 @@ pub struct SubdivStats {
     pub shadow_tests: usize,
     /// Leaves marked exact because a shadow boundary may cross them.
     pub shadowed_leaves: usize,
+    /// Leaves marked exact because they cover at most
+    /// [`SMALL_ON_SCREEN_PIXELS`] pixels.
+    pub small_leaves: usize,
 }
 
 type Key = [u64; 3];
@@ -191,6 +225,7 @@ struct FaceWork<const N: usize> {
     evaluations: usize,
     shadow_tests: usize,
     shadowed_leaves: usize,
+    small_leaves: usize,
 }
 
 impl<const N: usize> FaceWork<N> {
@@ -301,6 +336,14 @@ where
         let [a, b, c] = t;
         let longest = (b - a).length().max((c - b).length()).max((a - c).length());
         let can_split = depth < self.params.max_depth;
+        if let Some(f) = self.params.footprint {
+            let area = 0.5 * (b - a).cross(c - a).length();
+            if f.area_pixels(&t, area) <= SMALL_ON_SCREEN_PIXELS {
+                self.work.small_leaves += 1;
+                self.work.leaves.push((t, true, known.into()));
+                return;
+            }
+        }
         if longest > self.params.min_edge && can_split {
             self.split(t, depth, known);
             return;
@@ -435,6 +478,7 @@ where
                     evaluations: 0,
                     shadow_tests: 0,
                     shadowed_leaves: 0,
+                    small_leaves: 0,
                 },
             };
             for t in fan(poly) {
@@ -503,6 +547,7 @@ where
         stats.evaluations += w.evaluations;
         stats.shadow_tests += w.shadow_tests;
         stats.shadowed_leaves += w.shadowed_leaves;
+        stats.small_leaves += w.small_leaves;
         stats.conformed += conformed;
         for t in &tris {
             for p in t.p {
@@ -585,6 +630,44 @@ mod tests {
                 assert!(!t.exact);
             }
         }
+    }
+
+    #[test]
+    fn steps_stop_at_triangles_small_on_screen() {
+        // The same step seen from 10 m with 1 cm pixels at unit distance
+        // (10 cm at the square): the unit square covers 100 pixels, so
+        // splits stop at triangles of 100 / 2 / 4ᵏ ≤ 8 pixels, before the
+        // depth limit, and nothing that small is sampled or classified.
+        let f = |_: usize, p: DVec3, _: &[RegionShadow]| [if p.y < 0.37 { 1.0 } else { 2.0 }];
+        let mut p = params(0.01);
+        p.max_depth = 6;
+        p.footprint = Some(Footprint {
+            eye: DVec3::new(0.5, 0.5, 10.0),
+            pixel_at_unit_distance: 0.01,
+        });
+        let counted = std::sync::atomic::AtomicUsize::new(0);
+        let classify = |_: usize, _: u32, _: &[DVec3; 3]| {
+            counted.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            RegionShadow::Unoccluded
+        };
+        let shadows = Shadows {
+            lights: 1,
+            classify: &classify,
+        };
+        let (tris, stats) = subdivide(&[square(0.0, 1.0)], &p, &[], &f, &shadows);
+        assert!(stats.small_leaves > 0 && stats.small_leaves == stats.unresolved);
+        for t in tris.iter().filter(|t| t.exact) {
+            let area = 0.5 * (t.p[1] - t.p[0]).cross(t.p[2] - t.p[0]).length();
+            // 8 pixels of (0.1 m)² at most, seen from about 10 m.
+            assert!(area <= 8.0 * 0.1 * 0.1 && area > 8.0 * 0.1 * 0.1 / 4.0 * 0.9);
+        }
+        // Classified: the triangles bigger than that, none of the small ones.
+        assert_eq!(
+            counted.into_inner(),
+            stats.shadow_tests,
+            "every classification is counted"
+        );
+        assert!(stats.shadow_tests < stats.triangles);
     }
 
     #[test]

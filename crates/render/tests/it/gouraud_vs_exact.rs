@@ -18,8 +18,8 @@ const SCENE: &str = concat!(
     "/../../assets/fig7_6/scene.toml"
 );
 const ROOM: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/room/scene.toml");
-const W: u32 = 160;
-const H: u32 = 120;
+const W: u32 = 320;
+const H: u32 = 240;
 
 fn frame(shading: Shading, tolerance: f64, threads: usize) -> (Frame, RenderStats) {
     scene_frame(SCENE, (W, H), shading, tolerance, threads)
@@ -68,9 +68,21 @@ fn check_tolerances(frame: impl Fn(Shading, f64) -> (Frame, RenderStats)) {
         assert!(floor > 0.0);
         let err = relative_error(&exact, &g, floor);
         let (worst, n) = (err.max_rel, err.pixels);
-        eprintln!("tolerance {tol}: worst relative error {worst:.3e} over {n} pixels");
+        let exact_pixels = stats.exact_fallback_pixels as usize;
+        eprintln!(
+            "tolerance {tol}: worst relative error {worst:.3e} over {n} pixels, {exact_pixels} of {} shaded exactly",
+            stats.covered_pixels
+        );
         let all = exact.face.len();
         assert!(n > all / 2, "{n} interior pixels of {all}");
+        // The comparison is about interpolation: a tenth of the pixels at
+        // least must have it (triangles under `SMALL_ON_SCREEN_PIXELS` are
+        // shaded exactly, most of the frame at the tightest tolerance).
+        assert!(
+            10 * exact_pixels < 9 * stats.covered_pixels,
+            "tolerance {tol}: {exact_pixels} of {} pixels shaded exactly",
+            stats.covered_pixels
+        );
         assert!(
             worst <= tol,
             "tolerance {tol}: worst relative error {worst} over {n} pixels"
@@ -127,12 +139,12 @@ fn a_densely_tabulated_smooth_curve_refines_like_the_analytic_one() {
         &format!("{{ step_deg = 0.01, relative = [{}] }}", values.join(", ")),
     );
     let analytic = room_with(d.path(), "nishita.toml", "\"nishita\"");
-    let (_, a) = scene_frame(&analytic, (64, 48), Shading::Gouraud, 0.01, 2);
-    let (_, t) = scene_frame(&table, (64, 48), Shading::Gouraud, 0.01, 2);
+    let (_, a) = scene_frame(&analytic, (320, 240), Shading::Gouraud, 0.01, 2);
+    let (_, t) = scene_frame(&table, (320, 240), Shading::Gouraud, 0.01, 2);
     let (ea, et) = (a.evaluations as f64, t.evaluations as f64);
     assert!(
         et <= 1.2 * ea,
         "the table took {et} evaluations, the analytic curve {ea}"
     );
-    check_tolerances(|s, tol| scene_frame(&table, (64, 48), s, tol, 2));
+    check_tolerances(|s, tol| scene_frame(&table, (320, 240), s, tol, 2));
 }

@@ -20,7 +20,7 @@ const OBJ: &str = "mtllib box.mtl\nusemtl grey\n\
     v 1 1 1.5\nv 1 1 3.5\nv 2.5 1 3.5\nv 2.5 1 1.5\n\
     f 1 2 6 5\nf 4 8 7 3\nf 1 4 3 2\nf 5 6 7 8\nf 1 5 8 4\nf 2 3 7 6\nf 9 10 11 12\n";
 const TOML: &str = "[scene]\ngeometry = \"box.obj\"\n\
-    [camera]\neye = [2, 2.2, 4.9]\nlook_at = [2, 0.6, 1.5]\nfov_y_deg = 70\nwidth = 32\nheight = 24\n\
+    [camera]\neye = [2, 2.2, 4.9]\nlook_at = [2, 0.6, 1.5]\nfov_y_deg = 70\nwidth = 128\nheight = 96\n\
     [[light]]\nkind = \"point\"\nposition = [1.8, 2.6, 2.5]\nintensity = 150\ndistribution = \"isotropic\"\n";
 
 /// The solve's tolerance: coarser than the default to keep the test quick
@@ -82,10 +82,12 @@ fn frames(tolerances: &[f64], threads: usize) -> Vec<(Frame, RenderStats)> {
 
 #[test]
 fn gouraud_with_interreflection_is_within_tolerance_of_exact() {
-    // 0.05 only: at 0.01 the subdivision gathers the indirect at so many
-    // vertices that Gouraud took 36 times the exact frame (47 s against
-    // 1.3 s on a loaded machine; measured 3.6e-3 worst error there).
-    let tolerances = [0.05];
+    // 128 × 96, so that most of the frame is interpolated (at 32 × 24
+    // every triangle is under `SMALL_ON_SCREEN_PIXELS` and shaded exactly).
+    // Before triangles that small stopped splitting, 0.01 was left out: the
+    // subdivision followed the indirect's steps at the radiosity elements'
+    // edges to the depth limit and Gouraud took 36 times the exact frame.
+    let tolerances = [0.05, 0.01];
     let f = frames(&tolerances, 2);
     let exact = &f[0].0;
     // Light bounces: under the table (no direct light) pixels are lit.
@@ -98,6 +100,13 @@ fn gouraud_with_interreflection_is_within_tolerance_of_exact() {
             err.max_rel, err.pixels
         );
         assert!(err.pixels > exact.face.len() / 2);
+        let exact_pixels = stats.exact_fallback_pixels as usize;
+        // At 0.01 the indirect's steps leave about a fifth interpolated.
+        assert!(
+            10 * exact_pixels < 9 * stats.covered_pixels,
+            "tolerance {tol}: {exact_pixels} of {} pixels shaded exactly; the comparison needs interpolated ones",
+            stats.covered_pixels
+        );
         assert!(err.max_rel <= *tol, "tolerance {tol}: {}", err.max_rel);
     }
 }
