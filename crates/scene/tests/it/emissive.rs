@@ -166,3 +166,42 @@ fn the_key_must_be_positive_and_is_warned_about_when_nothing_emits() {
         loaded.warnings
     );
 }
+
+#[test]
+fn the_shipped_emissive_room_is_lit_by_its_panel_as_the_closed_form_says() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../assets/emissive/scene.toml"
+    );
+    let loaded = scanlux_scene::Scene::load(path).unwrap();
+    assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
+    let s = loaded.value;
+    assert_eq!(s.lights.len(), 2, "the panel's two triangles");
+    // The panel as the file stores it (f32), 2.8 m above the floor point
+    // below its centre: four rectangles meeting at the point.
+    let f = |x: f32| f64::from(x);
+    let (x0, x1, z0, z1, h) = (f(1.7), f(2.3), f(1.9), f(3.1), f(2.8));
+    let (px, pz) = (2.0, 2.5);
+    // emissiveFactor [1, 0.95, 0.85] as f32, × strength 2.
+    let e = [f(1.0) * 2.0, f(0.95) * 2.0, f(0.85) * 2.0];
+    let luminance = 1500.0 * (0.2126 * e[0] + 0.7152 * e[1] + 0.0722 * e[2]);
+    let expected: f64 = [
+        (px - x0, pz - z0),
+        (x1 - px, pz - z0),
+        (px - x0, z1 - pz),
+        (x1 - px, z1 - pz),
+    ]
+    .iter()
+    .map(|&(a, b)| below_corner(luminance, a, b, h))
+    .sum();
+    let p = DVec3::new(px, 0.0, pz);
+    let total: f64 = s
+        .lights
+        .iter()
+        .map(|l| l.light.illuminance(p, DVec3::Y))
+        .sum();
+    assert!(
+        (total - expected).abs() < 1e-9 * expected,
+        "{total} lx against the closed form {expected} lx"
+    );
+}
