@@ -65,11 +65,21 @@ pub fn clip_to_front(vertices: &[DVec3], origin: DVec3, normal: DVec3) -> Vec<DV
 /// `distances[i]` belongs to `vertices[i]`; the two slices must have equal
 /// length (extra entries of the longer one are ignored).
 pub fn clip_by_distances(vertices: &[DVec3], distances: &[f64]) -> Vec<DVec3> {
+    let mut out = Vec::new();
+    clip_by_distances_into(vertices, distances, &mut out);
+    out
+}
+
+/// [`clip_by_distances`] into `out` (cleared first), so a caller clipping
+/// in a loop reuses one buffer instead of allocating per clip.
+pub fn clip_by_distances_into(vertices: &[DVec3], distances: &[f64], out: &mut Vec<DVec3>) {
+    out.clear();
     let n = vertices.len().min(distances.len());
     if distances[..n].iter().all(|&d| d >= 0.0) {
-        return vertices[..n].to_vec();
+        out.extend_from_slice(&vertices[..n]);
+        return;
     }
-    let mut out = Vec::with_capacity(n + 1);
+    out.reserve(n + 1);
     for i in 0..n {
         let j = (i + 1) % n;
         let (a, b) = (vertices[i], vertices[j]);
@@ -83,7 +93,6 @@ pub fn clip_by_distances(vertices: &[DVec3], distances: &[f64]) -> Vec<DVec3> {
             out.push(a + (b - a) * t);
         }
     }
-    out
 }
 
 #[cfg(test)]

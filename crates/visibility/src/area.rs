@@ -63,15 +63,22 @@ pub(crate) fn visible_pieces(
     let min_area = SLIVER_AREA_REL * polygon::area(front);
     let mut pieces = vec![front.to_vec()];
     let mut spaces: Vec<HalfSpace> = Vec::new();
+    // Scratch buffers of the shadow clip, reused over the candidates.
+    let (mut shadow, mut clipped) = (Vec::new(), Vec::new());
+    let (mut distances, mut negated) = (Vec::new(), Vec::new());
     for &i in candidates {
         let prim = &prims.get(i);
         if !shadow_half_spaces(prim, p, front, source_unit, tol, &mut spaces) {
             continue;
         }
         // The shadow on the whole source; skip occluders that cast none.
-        let mut shadow = front.to_vec();
+        shadow.clear();
+        shadow.extend_from_slice(front);
         for &(m, q) in &spaces {
-            shadow = clip(&shadow, m, q);
+            distances.clear();
+            distances.extend(shadow.iter().map(|&v| m.dot(v - q)));
+            polygon::clip_by_distances_into(&shadow, &distances, &mut clipped);
+            std::mem::swap(&mut shadow, &mut clipped);
             if shadow.len() < 3 {
                 break;
             }
@@ -95,7 +102,13 @@ pub(crate) fn visible_pieces(
                 next.push(piece);
                 continue;
             }
-            subtract(piece, &spaces, min_area, &mut next);
+            subtract(
+                piece,
+                &spaces,
+                min_area,
+                &mut next,
+                (&mut distances, &mut negated),
+            );
         }
         pieces = next;
         if pieces.is_empty() {
@@ -162,17 +175,20 @@ fn outside(poly: &[DVec3], (m, q): HalfSpace) -> bool {
 }
 
 /// Sutherland–Hodgman: the part of the convex polygon with `m·(y − q) ≥ 0`.
-fn clip(poly: &[DVec3], m: DVec3, q: DVec3) -> Vec<DVec3> {
-    let d: Vec<f64> = poly.iter().map(|&v| m.dot(v - q)).collect();
-    polygon::clip_by_distances(poly, &d)
-}
-
 /// Appends `piece` minus the convex region `∩ spaces` to `out` as convex
 /// pieces (dropping slivers below `min_area` m²).
-fn subtract(piece: Vec<DVec3>, spaces: &[HalfSpace], min_area: f64, out: &mut Vec<Vec<DVec3>>) {
+/// `d` and `neg` are scratch buffers (signed distances and their negations).
+fn subtract(
+    piece: Vec<DVec3>,
+    spaces: &[HalfSpace],
+    min_area: f64,
+    out: &mut Vec<Vec<DVec3>>,
+    (d, neg): (&mut Vec<f64>, &mut Vec<f64>),
+) {
     let mut rest = piece;
     for &(m, q) in spaces {
-        let d: Vec<f64> = rest.iter().map(|&v| m.dot(v - q)).collect();
+        d.clear();
+        d.extend(rest.iter().map(|&v| m.dot(v - q)));
         if d.iter().all(|&x| x >= 0.0) {
             continue; // wholly inside this half-space
         }
@@ -180,12 +196,13 @@ fn subtract(piece: Vec<DVec3>, spaces: &[HalfSpace], min_area: f64, out: &mut Ve
             out.push(rest); // wholly outside: untouched by the shadow
             return;
         }
-        let neg: Vec<f64> = d.iter().map(|&x| -x).collect();
-        let outside = polygon::clip_by_distances(&rest, &neg);
+        neg.clear();
+        neg.extend(d.iter().map(|&x| -x));
+        let outside = polygon::clip_by_distances(&rest, neg);
         if outside.len() >= 3 && polygon::area(&outside) > min_area {
             out.push(outside);
         }
-        rest = polygon::clip_by_distances(&rest, &d);
+        rest = polygon::clip_by_distances(&rest, d);
         if rest.len() < 3 {
             return;
         }
