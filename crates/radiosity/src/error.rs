@@ -53,6 +53,25 @@ pub enum RadiosityError {
         /// Number of occluder faces.
         faces: usize,
     },
+    /// The surfaces are too many for the link budget: with no clusters, the
+    /// root links join every pair of sides that face each other, so the
+    /// solve could need up to S(S − 1) of them for S = 2 × surfaces sides
+    /// before any refinement (refused before any is made).
+    #[error(
+        "{surfaces} surfaces could need {root_links} root links (one per pair of their {sides} sides), more than the link budget of {max_links}: without clustering the solve grows with the square of the surface count and handles up to about {most} surfaces; render without interreflection, or simplify the geometry"
+    )]
+    TooManySurfaces {
+        /// Surfaces given.
+        surfaces: usize,
+        /// Their sides (two per surface).
+        sides: u64,
+        /// S(S − 1): the root links they could need.
+        root_links: u64,
+        /// [`crate::Settings::max_links`].
+        max_links: usize,
+        /// The largest surface count within the budget.
+        most: u64,
+    },
     /// A setting is out of range.
     #[error("setting {name} = {value} is out of range ({expected})")]
     Setting {

@@ -83,6 +83,7 @@ pub fn solve<'o>(
     progress: &dyn Fn(u64, u64),
 ) -> Result<Solution<'o>, RadiosityError> {
     settings.check()?;
+    check_root_links(surfaces.len(), settings.max_links)?;
     let t0 = Instant::now();
     let faces = occluders.face_count();
     let mut sides = Vec::with_capacity(2 * surfaces.len());
@@ -185,6 +186,31 @@ pub fn solve<'o>(
         settings.tolerance,
         stats,
     ))
+}
+
+/// Refuses `surfaces` surfaces whose root links alone could exceed
+/// `max_links` ([`RadiosityError::TooManySurfaces`]): every lit side links
+/// to every other side, and a side lit by no source at first is lit by the
+/// indirect light after a round, so S(S − 1) for S sides is what the rounds
+/// can reach. Checked before anything is allocated.
+fn check_root_links(surfaces: usize, max_links: usize) -> Result<(), RadiosityError> {
+    let sides = (surfaces as u64).saturating_mul(2);
+    let root_links = sides.saturating_mul(sides.saturating_sub(1));
+    if root_links <= max_links as u64 {
+        return Ok(());
+    }
+    // The largest n with 2n(2n − 1) ≤ max_links.
+    let mut most = ((max_links as f64).sqrt() / 2.0) as u64 + 1;
+    while most > 0 && (2 * most).saturating_mul(2 * most - 1) > max_links as u64 {
+        most -= 1;
+    }
+    Err(RadiosityError::TooManySurfaces {
+        surfaces,
+        sides,
+        root_links,
+        max_links,
+        most,
+    })
 }
 
 impl Hierarchy {
@@ -573,5 +599,43 @@ pub(crate) fn leaf_path(elems: &[Element], root: u32, p: DVec3, mut visit: impl 
                 e = if n.dot(p - o) >= 0.0 { a } else { b };
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn root_links_are_checked_against_the_budget_before_anything_is_made() {
+        // 3 surfaces: 6 sides, 30 ordered pairs.
+        assert_eq!(check_root_links(3, 30), Ok(()));
+        let e = check_root_links(4, 30).unwrap_err();
+        assert_eq!(
+            e,
+            RadiosityError::TooManySurfaces {
+                surfaces: 4,
+                sides: 8,
+                root_links: 56,
+                max_links: 30,
+                most: 3,
+            }
+        );
+        let text = e.to_string();
+        assert!(
+            text.contains("up to about 3 surfaces") && text.contains("without interreflection")
+        );
+        // The default budget: 1000 surfaces (2000 sides, 3 998 000 pairs).
+        let most = match check_root_links(1001, Settings::default().max_links) {
+            Err(RadiosityError::TooManySurfaces { most, .. }) => most,
+            other => panic!("{other:?}"),
+        };
+        assert_eq!(most, 1000);
+        assert_eq!(
+            check_root_links(1000, Settings::default().max_links),
+            Ok(())
+        );
+        // Counts that would overflow are refused, not wrapped.
+        assert!(check_root_links(usize::MAX, 4_000_000).is_err());
     }
 }

@@ -154,3 +154,38 @@ fn probes_report_total_lux_with_an_indirect_column_and_direct_only_is_todays_num
         .unwrap();
     assert_eq!(o.status.code(), Some(2));
 }
+
+/// A scene with more surfaces than the solve's link budget can pair up (the
+/// small office, 2,892 faces) is refused at once with exit 2 and what to do,
+/// instead of building tens of millions of root links.
+#[test]
+fn too_many_surfaces_for_the_link_budget_are_refused_up_front() {
+    let scene = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../assets/office/small.toml"
+    );
+    let d = tempfile::tempdir().unwrap();
+    let out = d.path().join("office.png");
+    let o = Command::new(env!("CARGO_BIN_EXE_scanlux"))
+        .arg("render")
+        .arg(scene)
+        .args([
+            "--interreflection",
+            "on",
+            "--width",
+            "32",
+            "--height",
+            "24",
+            "-o",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("2892 surfaces") && err.contains("up to about 1000 surfaces"),
+        "{err}"
+    );
+    assert!(!out.exists(), "no image for a refused solve");
+}
