@@ -17,10 +17,18 @@
 //!   within [`COPLANAR_DISTANCE_M`] of it) is removed: it can only show the
 //!   same material the covering face shows, and the covering face occludes
 //!   everything it occluded;
-//! - faces whose interiors overlap otherwise (the separating-axis test finds
-//!   no axis with a gap wider than [`COPLANAR_DISTANCE_M`]) are counted.
+//! - of two faces whose interiors overlap otherwise (the separating-axis
+//!   test finds no axis with a gap wider than [`COPLANAR_DISTANCE_M`]), the
+//!   smaller stays whole and the larger is cut around it into convex pieces
+//!   (a rug on a floor, a decal on a wall: the overlay is the smaller face;
+//!   equal areas keep the later face). Every point of the plane is then
+//!   covered by one face, the one a depth test could not have chosen
+//!   deterministically, and no area is counted twice by the
+//!   interreflection. Pieces thinner than [`COPLANAR_DISTANCE_M`] are
+//!   dropped. Faces of meshes with texture coordinates are not cut (their
+//!   overlaps are counted), nor beyond [`MAX_COPLANAR_PIECES`] new pieces.
 //!
-//! Both go into one warning. Faces that only share an edge or a corner are
+//! All of it goes into one warning. Faces that only share an edge or a corner are
 //! not overlaps. The sweep tests at most [`MAX_COPLANAR_PAIR_TESTS`] pairs
 //! of overlapping boxes (the warning says when it stopped), so a plane of
 //! thousands of mutually overlapping faces costs bounded time.
@@ -47,6 +55,14 @@ pub const COPLANAR_NORMAL_TOLERANCE: f64 = 1e-6;
 /// 10⁷ is a few seconds at worst and far more than any real export needs.
 pub const MAX_COPLANAR_PAIR_TESTS: u64 = 10_000_000;
 
+/// Most convex pieces the cutting of larger coplanar faces around smaller
+/// ones may add in one load; overlaps beyond are counted only.
+///
+/// Reason: a piece per edge of every overlay bounds real exports far below
+/// this; crafted planes of thousands of mutually overlapping faces must
+/// not multiply the face count without bound.
+pub const MAX_COPLANAR_PIECES: usize = 1_000_000;
+
 /// One face on its plane, in 2-D.
 struct Flat {
     mesh: u32,
@@ -56,6 +72,33 @@ struct Flat {
     pts: Vec<DVec2>,
     min: DVec2,
     max: DVec2,
+    /// Area, m² (of the projection: the same order for faces of one plane).
+    area: f64,
+    /// How to lift a 2-D point back onto the face's plane.
+    lift: Lift,
+}
+
+/// The plane of a flattened face and the axes its 2-D points keep.
+#[derive(Clone, Copy)]
+struct Lift {
+    normal: DVec3,
+    offset: f64,
+    /// The dropped axis and the kept ones (u, w).
+    axes: (usize, usize, usize),
+    /// The 2-D winding was reversed to make it counter-clockwise.
+    reversed: bool,
+}
+
+impl Lift {
+    /// The point of the plane whose kept coordinates are `p`.
+    fn point(&self, p: DVec2) -> DVec3 {
+        let (axis, u, w) = self.axes;
+        let mut out = DVec3::ZERO;
+        out[u] = p.x;
+        out[w] = p.y;
+        out[axis] = (self.offset - self.normal[u] * p.x - self.normal[w] * p.y) / self.normal[axis];
+        out
+    }
 }
 
 /// The plane key and the 2-D face of polygon `p` of `mesh`.
@@ -67,14 +110,6 @@ fn flatten(mesh: &Mesh, m: usize, p: usize) -> Option<((i64, i64, i64, i64), Fla
         .map(|&i| mesh.positions[i as usize])
         .collect();
     let n = scanlux_geom::unit_normal(&v)?;
-    let a = n.abs();
-    let axis = if a.x >= a.y && a.x >= a.z {
-        0
-    } else if a.y >= a.z {
-        1
-    } else {
-        2
-    };
     let centroid = v.iter().copied().sum::<DVec3>() / v.len() as f64;
     let d = n.dot(centroid);
     let q = |x: f64, step: f64| (x / step).round() as i64;
@@ -84,6 +119,22 @@ fn flatten(mesh: &Mesh, m: usize, p: usize) -> Option<((i64, i64, i64, i64), Fla
         q(n.z, COPLANAR_NORMAL_TOLERANCE),
         q(d, COPLANAR_DISTANCE_M),
     );
+    // The dominant axis of the quantised normal, so every face of a plane
+    // group drops the same one (the faces' own normals can tie-break apart
+    // on a plane like x + y + z = 1, and 2-D shapes on different axes do
+    // not compare).
+    let a = (
+        key.0.unsigned_abs(),
+        key.1.unsigned_abs(),
+        key.2.unsigned_abs(),
+    );
+    let axis = if a.0 >= a.1 && a.0 >= a.2 {
+        0
+    } else if a.1 >= a.2 {
+        1
+    } else {
+        2
+    };
     // Drop the dominant axis (the winding is made counter-clockwise below).
     let (u, w) = match axis {
         0 => (1, 2),
@@ -91,9 +142,11 @@ fn flatten(mesh: &Mesh, m: usize, p: usize) -> Option<((i64, i64, i64, i64), Fla
         _ => (0, 1),
     };
     let mut pts: Vec<DVec2> = v.iter().map(|p| DVec2::new(p[u], p[w])).collect();
-    if signed_area(&pts) < 0.0 {
+    let reversed = signed_area(&pts) < 0.0;
+    if reversed {
         pts.reverse();
     }
+    let area = signed_area(&pts);
     let (min, max) = pts.iter().fold(
         (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
         |(lo, hi), p| (lo.min(*p), hi.max(*p)),
@@ -107,6 +160,13 @@ fn flatten(mesh: &Mesh, m: usize, p: usize) -> Option<((i64, i64, i64, i64), Fla
             pts,
             min,
             max,
+            area,
+            lift: Lift {
+                normal: n,
+                offset: d,
+                axes: (axis, u, w),
+                reversed,
+            },
         },
     ))
 }
@@ -116,6 +176,68 @@ fn signed_area(p: &[DVec2]) -> f64 {
         .map(|k| p[k].perp_dot(p[(k + 1) % p.len()]))
         .sum::<f64>()
         / 2.0
+}
+
+/// The part of convex `poly` where `dist` ≥ 0 (`dist` negated: ≤ 0).
+fn clip2(poly: &[DVec2], dist: &[f64]) -> Vec<DVec2> {
+    let n = poly.len();
+    let mut out = Vec::with_capacity(n + 1);
+    for i in 0..n {
+        let j = (i + 1) % n;
+        let (da, db) = (dist[i], dist[j]);
+        if da >= 0.0 {
+            out.push(poly[i]);
+        }
+        if (da > 0.0 && db < 0.0) || (da < 0.0 && db > 0.0) {
+            let t = da / (da - db);
+            out.push(poly[i] + (poly[j] - poly[i]) * t);
+        }
+    }
+    out
+}
+
+/// Whether a 2-D piece is a face worth keeping: at least three vertices
+/// and wider than [`COPLANAR_DISTANCE_M`] (area over its longest extent).
+fn substantial(piece: &[DVec2]) -> bool {
+    if piece.len() < 3 {
+        return false;
+    }
+    let (lo, hi) = piece.iter().fold(
+        (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+        |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+    );
+    signed_area(piece) > COPLANAR_DISTANCE_M * (hi - lo).max_element()
+}
+
+/// Convex pieces of counter-clockwise convex `poly` outside the
+/// counter-clockwise convex `cutter` (one per cutter edge at most).
+fn subtract2(poly: Vec<DVec2>, cutter: &[DVec2], out: &mut Vec<Vec<DVec2>>) {
+    let mut rest = poly;
+    for k in 0..cutter.len() {
+        let (a, b) = (cutter[k], cutter[(k + 1) % cutter.len()]);
+        let e = b - a;
+        let len = e.length();
+        if len == 0.0 {
+            continue;
+        }
+        let d: Vec<f64> = rest.iter().map(|&p| e.perp_dot(p - a) / len).collect();
+        if d.iter().all(|&x| x >= 0.0) {
+            continue;
+        }
+        if d.iter().all(|&x| x <= 0.0) {
+            out.push(rest);
+            return;
+        }
+        let neg: Vec<f64> = d.iter().map(|&x| -x).collect();
+        let outside = clip2(&rest, &neg);
+        if substantial(&outside) {
+            out.push(outside);
+        }
+        rest = clip2(&rest, &d);
+        if rest.len() < 3 {
+            return;
+        }
+    }
 }
 
 /// Whether every vertex of `inner` lies inside the convex counter-clockwise
@@ -181,6 +303,8 @@ pub(crate) fn remove_covered_faces(
         .map(|m| vec![false; m.polygons.len()])
         .collect();
     let (mut removed, mut partial, mut tests) = (0usize, 0usize, 0u64);
+    // (face index in `faces` to cut, index of the face it is cut around).
+    let mut cuts: Vec<(usize, usize)> = Vec::new();
     let mut stopped = false;
     let mut start = 0;
     'groups: while start < faces.len() {
@@ -209,10 +333,10 @@ pub(crate) fn remove_covered_faces(
                     continue;
                 }
                 // The later face (higher id) goes when both contain each other.
-                let (first, second) = if (a.mesh, a.polygon) < (b.mesh, b.polygon) {
-                    (a, b)
+                let ((first, fi), (second, si)) = if (a.mesh, a.polygon) < (b.mesh, b.polygon) {
+                    ((a, i), (b, j))
                 } else {
-                    (b, a)
+                    ((b, j), (a, i))
                 };
                 let gone = if a.material != b.material {
                     None
@@ -228,21 +352,107 @@ pub(crate) fn remove_covered_faces(
                         covered[f.mesh as usize][f.polygon as usize] = true;
                         removed += 1;
                     }
-                    None => partial += 1,
+                    None => {
+                        // The smaller stays whole; equal areas keep the later.
+                        let (cut, around) = if second.area <= first.area {
+                            (fi, si)
+                        } else {
+                            (si, fi)
+                        };
+                        let f = &faces[cut].1;
+                        if meshes[f.mesh as usize].uvs.is_some() {
+                            partial += 1;
+                        } else {
+                            cuts.push((cut, around));
+                        }
+                    }
                 }
             }
         }
         start = end;
     }
-    if removed == 0 && partial == 0 && !stopped {
+    if removed == 0 && partial == 0 && cuts.is_empty() && !stopped {
         return;
     }
+    // Cut each face around every face it must leave uncovered, in order.
+    cuts.sort_unstable();
+    let mut added: Vec<(usize, Vec<Vec<DVec3>>, u32)> = Vec::new();
+    let (mut cut_faces, mut pieces_added) = (0usize, 0usize);
+    let mut k = 0;
+    while k < cuts.len() {
+        let face = cuts[k].0;
+        let end = cuts[k..]
+            .iter()
+            .position(|c| c.0 != face)
+            .map_or(cuts.len(), |n| k + n);
+        let f = &faces[face].1;
+        if covered[f.mesh as usize][f.polygon as usize] {
+            k = end;
+            continue;
+        }
+        let cutters = end - k;
+        let mut pieces = vec![f.pts.clone()];
+        for &(_, around) in &cuts[k..end] {
+            let mut next = Vec::new();
+            for piece in pieces {
+                subtract2(piece, &faces[around].1.pts, &mut next);
+            }
+            pieces = next;
+        }
+        k = end;
+        if pieces_added + pieces.len() > MAX_COPLANAR_PIECES {
+            partial += cutters;
+            continue;
+        }
+        pieces_added += pieces.len();
+        cut_faces += 1;
+        covered[f.mesh as usize][f.polygon as usize] = true;
+        // Back to 3-D on the face's plane, in the face's own winding, with
+        // the face's own vertices wherever a piece keeps one.
+        let mesh = &meshes[f.mesh as usize];
+        let own: Vec<DVec3> = mesh.polygons[f.polygon as usize]
+            .indices
+            .iter()
+            .map(|&i| mesh.positions[i as usize])
+            .collect();
+        let (_, u, w) = f.lift.axes;
+        let lifted = pieces
+            .into_iter()
+            .map(|piece| {
+                let mut v: Vec<DVec3> = piece
+                    .iter()
+                    .map(|&p| {
+                        own.iter()
+                            .copied()
+                            .find(|q| q[u] == p.x && q[w] == p.y)
+                            .unwrap_or_else(|| f.lift.point(p))
+                    })
+                    .collect();
+                if f.lift.reversed {
+                    v.reverse();
+                }
+                v
+            })
+            .collect();
+        added.push((f.mesh as usize, lifted, f.material));
+    }
     remove_polygons(meshes, &covered);
+    for (m, pieces, material) in added {
+        let mesh = &mut meshes[m];
+        for piece in pieces {
+            let start = mesh.positions.len() as u32;
+            mesh.positions.extend_from_slice(&piece);
+            mesh.polygons.push(crate::mesh::Polygon {
+                indices: (start..start + piece.len() as u32).collect(),
+                material,
+            });
+        }
+    }
     warnings.push(LoadWarning::new(
         WarningKind::CoplanarFaces,
         file.display().to_string(),
         format!(
-            "{removed} face(s) inside a coplanar face of the same material removed; {partial} pair(s) of coplanar faces overlap partly or differ in material (the depth test shows one per pixel){}",
+            "{removed} face(s) inside a coplanar face of the same material removed; {cut_faces} face(s) cut into {pieces_added} piece(s) around smaller coplanar faces lying on them (which stay whole; a depth test would show them alternately); {partial} overlapping pair(s) left as they are (textured meshes, or beyond MAX_COPLANAR_PIECES){}",
             if stopped {
                 format!("; checking stopped after {MAX_COPLANAR_PAIR_TESTS} pairs (MAX_COPLANAR_PAIR_TESTS), so there may be more")
             } else {
@@ -290,10 +500,20 @@ mod tests {
         w
     }
 
+    /// Areas (m²) of the polygons of `m`, and of those of `material`.
+    fn areas(m: &Mesh, material: u32) -> (f64, f64) {
+        m.polygons.iter().fold((0.0, 0.0), |(all, mat), p| {
+            let v: Vec<DVec3> = p.indices.iter().map(|&i| m.positions[i as usize]).collect();
+            let a = scanlux_geom::polygon::area(&v);
+            (all + a, mat + if p.material == material { a } else { 0.0 })
+        })
+    }
+
     #[test]
-    fn a_covered_face_of_the_same_material_goes_and_partial_overlaps_are_counted() {
+    fn covered_faces_go_and_larger_faces_are_cut_around_smaller_ones() {
         // 0: a 2 m square; 1: inside it (same material): removed; 2: inside
-        // it but another material: counted; 3: half over its edge: counted.
+        // it but another material (a rug): 0 is cut around it; 3: half over
+        // 0's edge: the larger 0 is cut around it.
         let mut m = [squares(
             0.0,
             false,
@@ -305,18 +525,33 @@ mod tests {
             ],
         )];
         let w = run(&mut m);
-        assert_eq!(m[0].polygons.len(), 3);
-        assert_eq!(m[0].polygons[1].material, 1, "the covered face 1 went");
         assert_eq!(w.len(), 1);
         assert_eq!(w[0].kind, WarningKind::CoplanarFaces);
         assert!(
-            w[0].message.starts_with("1 face(s) inside"),
+            w[0].message.starts_with("1 face(s) inside")
+                && w[0].message.contains("; 1 face(s) cut into")
+                && w[0].message.contains("; 0 overlapping pair(s) left"),
             "{}",
             w[0].message
         );
-        // 0–2 (material) and 0–3 (partial); 1–2 overlap, but 1 is gone by
-        // then; 2–3 do not meet.
-        assert!(w[0].message.contains("; 2 pair(s)"), "{}", w[0].message);
+        // Every point is covered once: the faces' areas add up to the union,
+        // 2 × 2 plus the part of square 3 beyond x = 2 (0.5 × 1).
+        let (all, rug) = areas(&m[0], 1);
+        assert!((all - 4.5).abs() < 1e-12, "{all}");
+        assert!((rug - 0.25).abs() < 1e-12, "the rug stays whole: {rug}");
+        // Faces 2 and 3 are untouched, first in order; the pieces of 0 follow.
+        assert_eq!(m[0].polygons[0].material, 1);
+        assert_eq!(m[0].polygons[1].indices, vec![12, 13, 14, 15]);
+        for p in &m[0].polygons {
+            let v: Vec<DVec3> = p
+                .indices
+                .iter()
+                .map(|&i| m[0].positions[i as usize])
+                .collect();
+            let n = scanlux_geom::unit_normal(&v).unwrap();
+            assert!((n - DVec3::Z).length() < 1e-12, "winding kept: {n:?}");
+            assert!(v.iter().all(|q| q.z == 0.0), "on the plane: {v:?}");
+        }
     }
 
     #[test]
@@ -340,19 +575,87 @@ mod tests {
     }
 
     #[test]
-    fn many_mutually_overlapping_faces_are_all_counted() {
-        // 1000 unit squares shifted by 0.5 mm each: every pair overlaps.
+    fn many_mutually_overlapping_faces_are_cut_to_one_cover() {
+        // 1000 unit squares shifted by 0.5 mm each: every pair overlaps, so
+        // all but the one that wins every comparison (smallest area as
+        // rounded, then latest) are cut, and what is left covers the union
+        // once.
         let sq: Vec<_> = (0..1000)
             .map(|k| (f64::from(k) * 5e-4, 0.0, 1.0, 0))
             .collect();
         let mut m = [squares(0.0, false, &sq)];
         let w = run(&mut m);
-        assert_eq!(m[0].polygons.len(), 1000);
         assert!(
-            w[0].message.contains("; 499500 pair(s)"),
+            w[0].message.contains("; 999 face(s) cut into"),
             "{}",
             w[0].message
         );
         assert!(!w[0].message.contains("stopped"), "{}", w[0].message);
+        let (all, _) = areas(&m[0], 0);
+        assert!((all - (999.0 * 5e-4 + 1.0)).abs() < 1e-9, "{all}");
+    }
+
+    #[test]
+    fn cut_pieces_stay_on_a_tilted_plane_in_the_face_winding() {
+        // A 2 m square and a 1 m square half over its corner, on the plane
+        // x + y + z = 1 (basis e1, e2; normal (1, 1, 1)/√3), two materials.
+        let (e1, e2) = (
+            DVec3::new(1.0, -1.0, 0.0) / 2f64.sqrt(),
+            DVec3::new(1.0, 1.0, -2.0) / 6f64.sqrt(),
+        );
+        let o = DVec3::splat(1.0 / 3.0);
+        let at = |s: f64, t: f64| o + s * e1 + t * e2;
+        let quad = |s: f64, t: f64, side: f64| {
+            vec![
+                at(s, t),
+                at(s + side, t),
+                at(s + side, t + side),
+                at(s, t + side),
+            ]
+        };
+        let mut positions = quad(0.0, 0.0, 2.0);
+        positions.extend(quad(1.5, 1.5, 1.0));
+        let mut m = [Mesh {
+            name: "tilted".into(),
+            positions,
+            polygons: vec![
+                Polygon {
+                    indices: vec![0, 1, 2, 3],
+                    material: 0,
+                },
+                Polygon {
+                    indices: vec![4, 5, 6, 7],
+                    material: 1,
+                },
+            ],
+            uvs: None,
+        }];
+        let normal = scanlux_geom::unit_normal(&quad(0.0, 0.0, 2.0)).unwrap();
+        let w = run(&mut m);
+        assert!(
+            w[0].message.contains("; 1 face(s) cut into 2 piece(s)"),
+            "{}",
+            w[0].message
+        );
+        // Union: 4 + 1 − 0.25 of overlap.
+        let (all, small) = areas(&m[0], 1);
+        assert!(
+            (all - 4.75).abs() < 1e-12 && (small - 1.0).abs() < 1e-12,
+            "{all} {small}"
+        );
+        for p in &m[0].polygons {
+            let v: Vec<DVec3> = p
+                .indices
+                .iter()
+                .map(|&i| m[0].positions[i as usize])
+                .collect();
+            assert!(
+                v.iter()
+                    .all(|q| (q.dot(normal) - o.dot(normal)).abs() < 1e-12),
+                "{v:?}"
+            );
+            let n = scanlux_geom::unit_normal(&v).unwrap();
+            assert!((n - normal).length() < 1e-12, "winding kept: {n:?}");
+        }
     }
 }

@@ -286,17 +286,30 @@ fn obj_faces_are_kept_split_or_dropped_and_counted() {
         "{kinds:?}"
     );
     let sizes: Vec<usize> = s.value.faces().map(|f| f.vertex_vec().len()).collect();
-    // quad kept; twisted quad → 2 triangles; non-planar hexagon → 4, one of
-    // which repeats a triangle of the twisted quad and is removed as a
-    // duplicate; line dropped; repeated vertex removed → triangle (0,0),
-    // (1,0), (1,1), which lies inside the first quad on its plane with its
-    // material, so it is removed as covered.
+    // twisted quad → 2 triangles; non-planar hexagon → 4, one of which
+    // repeats a triangle of the twisted quad and is removed as a duplicate;
+    // line dropped; repeated vertex removed → triangle (0,0), (1,0), (1,1),
+    // which lies inside the first quad on its plane with its material, so
+    // it is removed as covered. Two of the hexagon's triangles lie on the
+    // quad's plane z = 0 and cover the unit quad between them: (0,1),
+    // (0,0), (2,0) of the same area 1 and later, and (0,1), (2,0), (1,1)
+    // of area 0.5; the quad is cut around both and nothing of it is left.
     assert!(
         kinds.contains(&WarningKind::DuplicateFacesRemoved),
         "{kinds:?}"
     );
     assert!(kinds.contains(&WarningKind::CoplanarFaces), "{kinds:?}");
-    assert_eq!(sizes, vec![4, 3, 3, 3, 3, 3]);
+    assert_eq!(sizes, vec![3, 3, 3, 3, 3]);
+    // What is left on z = 0 covers the union of the faces there once: the
+    // three triangles (0,1),(0,0),(2,0); (0,1),(2,0),(1,1); (1,1),(1,2),(0,1).
+    let flat: f64 = s
+        .value
+        .faces()
+        .map(|f| f.vertex_vec())
+        .filter(|v| v.iter().all(|p| p.z == 0.0))
+        .map(|v| scanlux_geom::polygon::area(&v))
+        .sum();
+    assert!((flat - 2.0).abs() < 1e-12, "{flat}");
 }
 
 #[test]
