@@ -1,8 +1,8 @@
-//! Emissive glTF materials as area sources (`[scene] emissive_luminance`).
+//! Emissive materials as area sources (`[scene] emissive_luminance`).
 //!
-//! glTF's `emissiveFactor` (× `KHR_materials_emissive_strength`) is a
-//! relative linear RGB without a photometric unit, so scanlux emits nothing
-//! from it unless the scene file gives the scale. With
+//! glTF's `emissiveFactor` (× `KHR_materials_emissive_strength`) and OBJ's
+//! `Ke` are relative linear RGB without a photometric unit, so scanlux
+//! emits nothing from them unless the scene file gives the scale. With
 //! `emissive_luminance = L` (cd/m²), every face of a material whose emissive
 //! e is non-zero becomes a Lambertian area source of luminance
 //!

@@ -79,7 +79,7 @@ impl std::fmt::Display for GltfRef {
 
 /// Loader options from the scene file.
 #[derive(Debug, Clone, Default)]
-pub(crate) struct GltfOptions {
+pub(crate) struct GeometryOptions {
     /// `[scene] gltf_scene`: the scene to load (default: the file's default
     /// scene, or its first).
     pub(crate) scene: Option<GltfRef>,
@@ -96,7 +96,7 @@ pub(crate) fn parse_gltf(
     bytes: &[u8],
     base: Option<&Path>,
     scale: f64,
-    options: &GltfOptions,
+    options: &GeometryOptions,
     warnings: &mut Vec<LoadWarning>,
 ) -> Result<Geometry, SceneError> {
     let err = |message: String| SceneError::Gltf {

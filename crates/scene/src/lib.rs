@@ -44,7 +44,7 @@
 //! KHR_materials_emissive_strength ([`HANDLED_EXTENSIONS`]); a scene other
 //! than the default (`[scene] gltf_scene`) and the file's perspective
 //! cameras (`[camera] gltf`, or the first when there is no `[camera]`).
-//! Emissive materials become area sources with `[scene]
+//! Emissive materials (glTF emissiveFactor, OBJ Ke) become area sources with `[scene]
 //! emissive_luminance` (module `emissive`: luminance L·Y(emissive), the
 //! faces leave the geometry); without it they are a warning.
 //! Draco and meshopt compression are refused with the command that writes

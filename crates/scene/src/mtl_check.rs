@@ -7,9 +7,10 @@
 //! `map_Kd [-o u [v [w]]] [-s u [v [w]]] [-clamp on|off] FILE` is read into
 //! a [`DiffuseMap`] per material (options that change colours are refused
 //! with the line: scanlux would draw the texture wrongly without them).
-//! Malformed `Ka`, `Ks`, `Ke` and `Tf` lines are harmless (scanlux reads
-//! only Kd), so they are dropped with one warning per file; everything else
-//! becomes a blank line.
+//! `Ke r g b` (emission, for `[scene] emissive_luminance`; negative
+//! channels read as 0) is kept too. Malformed `Ka`, `Ks`, `Ke` and `Tf`
+//! lines are harmless (scanlux reads only Kd and Ke), so they are dropped
+//! with one warning per file; everything else becomes a blank line.
 
 use std::path::Path;
 
@@ -186,7 +187,16 @@ pub(crate) fn check_mtl(
                 })?;
                 out.push_str(&format!("Kd {r:e} {g:e} {b:e}"));
             }
-            "Ka" | "Ks" | "Ke" | "Tf" if colour(words.clone()).is_err() => ignored.push(n),
+            "Ke" => match colour(words) {
+                // Emission, read for `[scene] emissive_luminance`; negative
+                // values emit nothing.
+                Ok([r, g, b]) => {
+                    let [r, g, b] = [r, g, b].map(|c| c.max(0.0));
+                    out.push_str(&format!("Ke {r:e} {g:e} {b:e}"));
+                }
+                Err(_) => ignored.push(n),
+            },
+            "Ka" | "Ks" | "Tf" if colour(words.clone()).is_err() => ignored.push(n),
             "map_Kd" => {
                 let Some(m) = &material else {
                     return Err(line_error(
@@ -234,7 +244,7 @@ pub(crate) fn check_mtl(
             WarningKind::MalformedLineIgnored,
             format!("{}:{first}", path.display()),
             format!(
-                "{} malformed Ka/Ks/Ke/Tf line(s) ignored (scanlux reads only Kd; write three numbers `Ka r g b`), first at line {first}",
+                "{} malformed Ka/Ks/Ke/Tf line(s) ignored (scanlux reads only Kd and Ke; write three numbers `Ke r g b`), first at line {first}",
                 ignored.len()
             ),
         ));

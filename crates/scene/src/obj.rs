@@ -43,6 +43,7 @@ pub(crate) fn parse_obj(
     bytes: &[u8],
     scale: f64,
     mtl_base: &Path,
+    emissive_sources: bool,
     warnings: &mut Vec<LoadWarning>,
 ) -> Result<Geometry, SceneError> {
     let checked = check_obj(path, bytes, scale, warnings)?;
@@ -121,8 +122,14 @@ pub(crate) fn parse_obj(
                 Some(id) => id,
                 None => {
                     let m = &materials[i];
-                    let (id, uv) =
-                        add_material(m, maps.get(&m.name), &mut geometry, &loc, warnings);
+                    let (id, uv) = add_material(
+                        m,
+                        maps.get(&m.name),
+                        emissive_sources,
+                        &mut geometry,
+                        &loc,
+                        warnings,
+                    );
                     if let Some(uv) = uv {
                         uv_maps.insert(id, (uv, m.name.clone()));
                     }
@@ -316,10 +323,12 @@ fn split_by_uv(
 /// Adds the scene material of tobj material `m` (with its `map_Kd`, if
 /// any): ρ = Kd (white under a map, 0.8 grey with a warning otherwise),
 /// and with a readable map the texture × ρ, its mean as the material's ρ
-/// and the map's UV options.
+/// and the map's UV options. A non-zero `Ke` is recorded as the material's
+/// emission (warned about unless `emissive_sources`).
 fn add_material(
     m: &tobj::Material,
     map: Option<&(DiffuseMap, std::path::PathBuf)>,
+    emissive_sources: bool,
     geometry: &mut Geometry,
     loc: &str,
     warnings: &mut Vec<LoadWarning>,
@@ -345,19 +354,39 @@ fn add_material(
         loc,
         warnings,
     );
-    let Some((t, uv)) = texture else {
+    let emissive = m.emissive.unwrap_or([0.0; 3]);
+    let emits = emissive.iter().any(|&e| e > 0.0);
+    if emits && !emissive_sources {
+        warnings.push(LoadWarning::new(
+            WarningKind::EmissiveMaterial,
+            loc.to_owned(),
+            format!(
+                "material \"{}\": Ke {emissive:.3?}: its faces do not emit light; set [scene] \
+                 emissive_luminance (cd/m² per unit of Ke) to make them area sources, or add an \
+                 area [[light]] where it should shine",
+                m.name
+            ),
+        ));
+    }
+    if texture.is_none() && !emits {
         return (id, None);
+    }
+    let (texture, uv) = match texture {
+        Some((t, uv)) => {
+            geometry.textures.push(t);
+            (Some((geometry.textures.len() - 1) as TextureId), Some(uv))
+        }
+        None => (None, None),
     };
-    geometry.textures.push(t);
     geometry.material_pbr.push((
         id,
         MaterialPbr {
             base_color: rho,
             metallic: 0.0,
             roughness: 1.0,
-            emissive: [0.0; 3],
-            texture: Some((geometry.textures.len() - 1) as TextureId),
+            emissive,
+            texture,
         },
     ));
-    (id, Some(uv))
+    (id, uv)
 }

@@ -15,7 +15,7 @@ use crate::error::{LoadWarning, Loaded, SceneError, WarningKind};
 use crate::file::{DistributionEntry, LightEntry};
 use crate::file::{ExposureEntry, SceneFile, Source};
 use crate::geometry::{Geometry, GltfCamera, GltfProjection};
-use crate::gltf_file::{GltfOptions, GltfRef, parse_gltf};
+use crate::gltf_file::{GeometryOptions, GltfRef, parse_gltf};
 use crate::light::{LightOrigin, SceneLight};
 use crate::light_gltf::lights_from_gltf;
 use crate::light_toml::lights_from_file;
@@ -171,7 +171,7 @@ impl Scene {
         check_light_tables(&src, &file, &mut warnings)?;
         let geometry_path = src.resolve(file.scene.geometry.get_ref());
         let emissive_luminance = emissive_luminance(&src, &file)?;
-        let options = GltfOptions {
+        let options = GeometryOptions {
             scene: file.scene.gltf_scene.as_ref().map(|s| s.get_ref().clone()),
             emissive_sources: emissive_luminance.is_some(),
         };
@@ -402,7 +402,7 @@ fn is_gltf(path: &Path) -> bool {
 fn load_geometry(
     path: &Path,
     scale: f64,
-    options: &GltfOptions,
+    options: &GeometryOptions,
     warnings: &mut Vec<LoadWarning>,
 ) -> Result<Geometry, SceneError> {
     let ext = path
@@ -418,7 +418,14 @@ fn load_geometry(
     let bytes = read_capped(path, MAX_GEOMETRY_FILE_BYTES, "geometry file")?;
     let base = path.parent().unwrap_or(Path::new(""));
     if ext == "obj" {
-        parse_obj(path, &bytes, scale, base, warnings)
+        parse_obj(
+            path,
+            &bytes,
+            scale,
+            base,
+            options.emissive_sources,
+            warnings,
+        )
     } else {
         parse_gltf(path, &bytes, Some(base), scale, options, warnings)
     }

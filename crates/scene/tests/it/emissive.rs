@@ -205,3 +205,54 @@ fn the_shipped_emissive_room_is_lit_by_its_panel_as_the_closed_form_says() {
         "{total} lx against the closed form {expected} lx"
     );
 }
+
+/// The floor and panel of [`floor_and_panel`] as OBJ + MTL, the panel's
+/// material with `Ke 4 2 0` (as written: OBJ has no emission strength).
+fn obj_floor_and_panel(dir: &std::path::Path) -> String {
+    std::fs::write(
+        dir.join("p.mtl"),
+        "newmtl grey\nKd 0.5 0.5 0.5\nKe 0 0 0\nnewmtl sign\nKd 0.8 0.8 0.8\nKe 4 2 0\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("p.obj"),
+        "mtllib p.mtl\n\
+         v 0 0 0\nv 4 0 0\nv 4 0 4\nv 0 0 4\n\
+         v 0 3 0\nv 1 3 0\nv 1 3 2\nv 0 3 2\n\
+         o floor\nusemtl grey\nf 1 4 3 2\n\
+         o panel\nusemtl sign\nf 5 6 7 8\n",
+    )
+    .unwrap();
+    "p.obj".to_owned()
+}
+
+#[test]
+fn obj_ke_makes_sources_too() {
+    let d = tempfile::tempdir().unwrap();
+    let f = obj_floor_and_panel(d.path());
+    let loaded = load(d.path(), &f, "emissive_luminance = 250.0").unwrap();
+    assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
+    let s = loaded.value;
+    assert_eq!(s.faces().count(), 1, "the floor; the panel is a source");
+    assert_eq!(s.lights.len(), 2, "the point light and the panel quad");
+    let luminance = 250.0 * 2.2808;
+    let total = s.lights[1].light.illuminance(DVec3::ZERO, DVec3::Y);
+    let expected = below_corner(luminance, 1.0, 2.0, 3.0);
+    assert!(
+        (total - expected).abs() < 1e-9 * expected,
+        "{total} {expected}"
+    );
+    // Without the key: a warning that names it; the panel stays a face.
+    let loaded = load(d.path(), &f, "").unwrap();
+    let w: Vec<String> = loaded
+        .warnings
+        .iter()
+        .filter(|w| w.kind == WarningKind::EmissiveMaterial)
+        .map(|w| w.to_string())
+        .collect();
+    assert!(
+        w.len() == 1 && w[0].contains("\"sign\"") && w[0].contains("emissive_luminance"),
+        "{w:?}"
+    );
+    assert_eq!(loaded.value.faces().count(), 2);
+}
