@@ -70,6 +70,44 @@ pub fn clip_by_distances(vertices: &[DVec3], distances: &[f64]) -> Vec<DVec3> {
     out
 }
 
+/// A half-space `m·(y − q) ≥ 0` (`m` need not be a unit vector).
+pub type HalfSpace = (DVec3, DVec3);
+
+/// Appends convex `piece` minus the convex region `∩ spaces` to `out` as
+/// convex pieces (at most one per half-space), dropping pieces of
+/// `min_area` m² or less. `scratch` holds the signed distances and their
+/// negations between calls (no allocation per half-space for them).
+pub fn subtract_convex(
+    piece: Vec<DVec3>,
+    spaces: &[HalfSpace],
+    min_area: f64,
+    out: &mut Vec<Vec<DVec3>>,
+    (d, neg): (&mut Vec<f64>, &mut Vec<f64>),
+) {
+    let mut rest = piece;
+    for &(m, q) in spaces {
+        d.clear();
+        d.extend(rest.iter().map(|&v| m.dot(v - q)));
+        if d.iter().all(|&x| x >= 0.0) {
+            continue; // wholly inside this half-space
+        }
+        if d.iter().all(|&x| x <= 0.0) {
+            out.push(rest); // wholly outside: untouched by the region
+            return;
+        }
+        neg.clear();
+        neg.extend(d.iter().map(|&x| -x));
+        let outside = clip_by_distances(&rest, neg);
+        if outside.len() >= 3 && area(&outside) > min_area {
+            out.push(outside);
+        }
+        rest = clip_by_distances(&rest, d);
+        if rest.len() < 3 {
+            return;
+        }
+    }
+}
+
 /// [`clip_by_distances`] into `out` (cleared first), so a caller clipping
 /// in a loop reuses one buffer instead of allocating per clip.
 pub fn clip_by_distances_into(vertices: &[DVec3], distances: &[f64], out: &mut Vec<DVec3>) {

@@ -24,8 +24,10 @@
 //!   equal areas keep the later face). Every point of the plane is then
 //!   covered by one face, the one a depth test could not have chosen
 //!   deterministically, and no area is counted twice by the
-//!   interreflection. Pieces thinner than [`COPLANAR_DISTANCE_M`] are
-//!   dropped. Faces of meshes with texture coordinates are not cut (their
+//!   interreflection. The cut is made in 3-D on the larger face's plane
+//!   (`scanlux_geom::polygon::subtract_convex`), so the pieces keep its
+//!   vertices and winding; pieces thinner than [`COPLANAR_DISTANCE_M`]
+//!   across the face are dropped. Faces of meshes with texture coordinates are not cut (their
 //!   overlaps are counted), nor beyond [`MAX_COPLANAR_PIECES`] new pieces.
 //!
 //! All of it goes into one warning. Faces that only share an edge or a corner are
@@ -74,31 +76,8 @@ struct Flat {
     max: DVec2,
     /// Area, m² (of the projection: the same order for faces of one plane).
     area: f64,
-    /// How to lift a 2-D point back onto the face's plane.
-    lift: Lift,
-}
-
-/// The plane of a flattened face and the axes its 2-D points keep.
-#[derive(Clone, Copy)]
-struct Lift {
+    /// The face's own unit normal.
     normal: DVec3,
-    offset: f64,
-    /// The dropped axis and the kept ones (u, w).
-    axes: (usize, usize, usize),
-    /// The 2-D winding was reversed to make it counter-clockwise.
-    reversed: bool,
-}
-
-impl Lift {
-    /// The point of the plane whose kept coordinates are `p`.
-    fn point(&self, p: DVec2) -> DVec3 {
-        let (axis, u, w) = self.axes;
-        let mut out = DVec3::ZERO;
-        out[u] = p.x;
-        out[w] = p.y;
-        out[axis] = (self.offset - self.normal[u] * p.x - self.normal[w] * p.y) / self.normal[axis];
-        out
-    }
 }
 
 /// The plane key and the 2-D face of polygon `p` of `mesh`.
@@ -142,8 +121,7 @@ fn flatten(mesh: &Mesh, m: usize, p: usize) -> Option<((i64, i64, i64, i64), Fla
         _ => (0, 1),
     };
     let mut pts: Vec<DVec2> = v.iter().map(|p| DVec2::new(p[u], p[w])).collect();
-    let reversed = signed_area(&pts) < 0.0;
-    if reversed {
+    if signed_area(&pts) < 0.0 {
         pts.reverse();
     }
     let area = signed_area(&pts);
@@ -161,12 +139,7 @@ fn flatten(mesh: &Mesh, m: usize, p: usize) -> Option<((i64, i64, i64, i64), Fla
             min,
             max,
             area,
-            lift: Lift {
-                normal: n,
-                offset: d,
-                axes: (axis, u, w),
-                reversed,
-            },
+            normal: n,
         },
     ))
 }
@@ -176,68 +149,6 @@ fn signed_area(p: &[DVec2]) -> f64 {
         .map(|k| p[k].perp_dot(p[(k + 1) % p.len()]))
         .sum::<f64>()
         / 2.0
-}
-
-/// The part of convex `poly` where `dist` ≥ 0 (`dist` negated: ≤ 0).
-fn clip2(poly: &[DVec2], dist: &[f64]) -> Vec<DVec2> {
-    let n = poly.len();
-    let mut out = Vec::with_capacity(n + 1);
-    for i in 0..n {
-        let j = (i + 1) % n;
-        let (da, db) = (dist[i], dist[j]);
-        if da >= 0.0 {
-            out.push(poly[i]);
-        }
-        if (da > 0.0 && db < 0.0) || (da < 0.0 && db > 0.0) {
-            let t = da / (da - db);
-            out.push(poly[i] + (poly[j] - poly[i]) * t);
-        }
-    }
-    out
-}
-
-/// Whether a 2-D piece is a face worth keeping: at least three vertices
-/// and wider than [`COPLANAR_DISTANCE_M`] (area over its longest extent).
-fn substantial(piece: &[DVec2]) -> bool {
-    if piece.len() < 3 {
-        return false;
-    }
-    let (lo, hi) = piece.iter().fold(
-        (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
-        |(lo, hi), p| (lo.min(*p), hi.max(*p)),
-    );
-    signed_area(piece) > COPLANAR_DISTANCE_M * (hi - lo).max_element()
-}
-
-/// Convex pieces of counter-clockwise convex `poly` outside the
-/// counter-clockwise convex `cutter` (one per cutter edge at most).
-fn subtract2(poly: Vec<DVec2>, cutter: &[DVec2], out: &mut Vec<Vec<DVec2>>) {
-    let mut rest = poly;
-    for k in 0..cutter.len() {
-        let (a, b) = (cutter[k], cutter[(k + 1) % cutter.len()]);
-        let e = b - a;
-        let len = e.length();
-        if len == 0.0 {
-            continue;
-        }
-        let d: Vec<f64> = rest.iter().map(|&p| e.perp_dot(p - a) / len).collect();
-        if d.iter().all(|&x| x >= 0.0) {
-            continue;
-        }
-        if d.iter().all(|&x| x <= 0.0) {
-            out.push(rest);
-            return;
-        }
-        let neg: Vec<f64> = d.iter().map(|&x| -x).collect();
-        let outside = clip2(&rest, &neg);
-        if substantial(&outside) {
-            out.push(outside);
-        }
-        rest = clip2(&rest, &d);
-        if rest.len() < 3 {
-            return;
-        }
-    }
 }
 
 /// Whether every vertex of `inner` lies inside the convex counter-clockwise
@@ -391,11 +302,37 @@ pub(crate) fn remove_covered_faces(
             continue;
         }
         let cutters = end - k;
-        let mut pieces = vec![f.pts.clone()];
+        // In 3-D on the face's plane: each cutter is the intersection of the
+        // half-spaces left of its edges (counter-clockwise about the face's
+        // normal), and the pieces keep the face's vertices and winding.
+        let vertices = |g: &Flat| -> Vec<DVec3> {
+            let mesh = &meshes[g.mesh as usize];
+            mesh.polygons[g.polygon as usize]
+                .indices
+                .iter()
+                .map(|&i| mesh.positions[i as usize])
+                .collect()
+        };
+        let own = vertices(f);
+        let b = scanlux_geom::Bounds3::from_points(own.iter().copied());
+        // Pieces thinner than COPLANAR_DISTANCE_M across the face go.
+        let min_area = COPLANAR_DISTANCE_M * b.extent().max_element();
+        let mut pieces = vec![own];
+        let (mut d, mut neg) = (Vec::new(), Vec::new());
         for &(_, around) in &cuts[k..end] {
+            let c = vertices(&faces[around].1);
+            let spaces: Vec<(DVec3, DVec3)> = (0..c.len())
+                .map(|i| (f.normal.cross(c[(i + 1) % c.len()] - c[i]), c[i]))
+                .collect();
             let mut next = Vec::new();
             for piece in pieces {
-                subtract2(piece, &faces[around].1.pts, &mut next);
+                scanlux_geom::polygon::subtract_convex(
+                    piece,
+                    &spaces,
+                    min_area,
+                    &mut next,
+                    (&mut d, &mut neg),
+                );
             }
             pieces = next;
         }
@@ -407,34 +344,7 @@ pub(crate) fn remove_covered_faces(
         pieces_added += pieces.len();
         cut_faces += 1;
         covered[f.mesh as usize][f.polygon as usize] = true;
-        // Back to 3-D on the face's plane, in the face's own winding, with
-        // the face's own vertices wherever a piece keeps one.
-        let mesh = &meshes[f.mesh as usize];
-        let own: Vec<DVec3> = mesh.polygons[f.polygon as usize]
-            .indices
-            .iter()
-            .map(|&i| mesh.positions[i as usize])
-            .collect();
-        let (_, u, w) = f.lift.axes;
-        let lifted = pieces
-            .into_iter()
-            .map(|piece| {
-                let mut v: Vec<DVec3> = piece
-                    .iter()
-                    .map(|&p| {
-                        own.iter()
-                            .copied()
-                            .find(|q| q[u] == p.x && q[w] == p.y)
-                            .unwrap_or_else(|| f.lift.point(p))
-                    })
-                    .collect();
-                if f.lift.reversed {
-                    v.reverse();
-                }
-                v
-            })
-            .collect();
-        added.push((f.mesh as usize, lifted, f.material));
+        added.push((f.mesh as usize, pieces, f.material));
     }
     remove_polygons(meshes, &covered);
     for (m, pieces, material) in added {

@@ -102,7 +102,7 @@ pub(crate) fn visible_pieces(
                 next.push(piece);
                 continue;
             }
-            subtract(
+            polygon::subtract_convex(
                 piece,
                 &spaces,
                 min_area,
@@ -175,40 +175,6 @@ fn outside(poly: &[DVec3], (m, q): HalfSpace) -> bool {
 }
 
 /// Sutherland–Hodgman: the part of the convex polygon with `m·(y − q) ≥ 0`.
-/// Appends `piece` minus the convex region `∩ spaces` to `out` as convex
-/// pieces (dropping slivers below `min_area` m²).
-/// `d` and `neg` are scratch buffers (signed distances and their negations).
-fn subtract(
-    piece: Vec<DVec3>,
-    spaces: &[HalfSpace],
-    min_area: f64,
-    out: &mut Vec<Vec<DVec3>>,
-    (d, neg): (&mut Vec<f64>, &mut Vec<f64>),
-) {
-    let mut rest = piece;
-    for &(m, q) in spaces {
-        d.clear();
-        d.extend(rest.iter().map(|&v| m.dot(v - q)));
-        if d.iter().all(|&x| x >= 0.0) {
-            continue; // wholly inside this half-space
-        }
-        if d.iter().all(|&x| x <= 0.0) {
-            out.push(rest); // wholly outside: untouched by the shadow
-            return;
-        }
-        neg.clear();
-        neg.extend(d.iter().map(|&x| -x));
-        let outside = polygon::clip_by_distances(&rest, neg);
-        if outside.len() >= 3 && polygon::area(&outside) > min_area {
-            out.push(outside);
-        }
-        rest = polygon::clip_by_distances(&rest, d);
-        if rest.len() < 3 {
-            return;
-        }
-    }
-}
-
 fn padded_bounds(poly: &[DVec3], pad: f64) -> Bounds3 {
     let b = Bounds3::from_points(poly.iter().copied());
     Bounds3 {

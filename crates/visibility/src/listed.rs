@@ -199,6 +199,7 @@ impl Occluders {
         let min_area = SLIVER_AREA_REL * scanlux_geom::polygon::area(&front);
         let mut pieces: Vec<Vec<DVec3>> = Vec::new();
         let mut earlier: Vec<Vec<(DVec3, DVec3)>> = Vec::new();
+        let (mut distances, mut negated) = (Vec::new(), Vec::new());
         for &i in list {
             let Some(spaces) = shadow_spaces(&self.prims.get(i), p, tol) else {
                 continue;
@@ -228,7 +229,13 @@ impl Occluders {
             for h in &earlier {
                 let mut next = Vec::with_capacity(new.len());
                 for piece in new {
-                    subtract(piece, h, min_area, &mut next);
+                    scanlux_geom::polygon::subtract_convex(
+                        piece,
+                        h,
+                        min_area,
+                        &mut next,
+                        (&mut distances, &mut negated),
+                    );
                 }
                 new = next;
                 if new.is_empty() {
@@ -384,31 +391,6 @@ fn shadow_spaces(prim: &Primitive<'_>, p: DVec3, tol: f64) -> Option<Vec<HalfSpa
 fn clip(poly: &[DVec3], m: DVec3, q: DVec3) -> Vec<DVec3> {
     let d: Vec<f64> = poly.iter().map(|&v| m.dot(v - q)).collect();
     scanlux_geom::polygon::clip_by_distances(poly, &d)
-}
-
-/// Appends `piece` minus the convex region `∩ spaces` to `out` as convex
-/// pieces (dropping slivers of `min_area` m² or less).
-fn subtract(piece: Vec<DVec3>, spaces: &[HalfSpace], min_area: f64, out: &mut Vec<Vec<DVec3>>) {
-    let mut rest = piece;
-    for &(m, q) in spaces {
-        let d: Vec<f64> = rest.iter().map(|&v| m.dot(v - q)).collect();
-        if d.iter().all(|&x| x >= 0.0) {
-            continue;
-        }
-        if d.iter().all(|&x| x <= 0.0) {
-            out.push(rest);
-            return;
-        }
-        let neg: Vec<f64> = d.iter().map(|&x| -x).collect();
-        let outside = scanlux_geom::polygon::clip_by_distances(&rest, &neg);
-        if outside.len() >= 3 && scanlux_geom::polygon::area(&outside) > min_area {
-            out.push(outside);
-        }
-        rest = scanlux_geom::polygon::clip_by_distances(&rest, &d);
-        if rest.len() < 3 {
-            return;
-        }
-    }
 }
 
 #[cfg(test)]
