@@ -410,12 +410,22 @@ mod tests {
         w
     }
 
+    /// The polygons of `m` as vertex lists, with their materials.
+    fn polygons(m: &Mesh) -> Vec<(Vec<DVec3>, u32)> {
+        m.polygons
+            .iter()
+            .map(|p| {
+                let v = p.indices.iter().map(|&i| m.positions[i as usize]).collect();
+                (v, p.material)
+            })
+            .collect()
+    }
+
     /// Areas (m²) of the polygons of `m`, and of those of `material`.
     fn areas(m: &Mesh, material: u32) -> (f64, f64) {
-        m.polygons.iter().fold((0.0, 0.0), |(all, mat), p| {
-            let v: Vec<DVec3> = p.indices.iter().map(|&i| m.positions[i as usize]).collect();
-            let a = scanlux_geom::polygon::area(&v);
-            (all + a, mat + if p.material == material { a } else { 0.0 })
+        polygons(m).iter().fold((0.0, 0.0), |(all, mat), (v, k)| {
+            let a = scanlux_geom::polygon::area(v);
+            (all + a, mat + if *k == material { a } else { 0.0 })
         })
     }
 
@@ -452,12 +462,7 @@ mod tests {
         // Faces 2 and 3 are untouched, first in order; the pieces of 0 follow.
         assert_eq!(m[0].polygons[0].material, 1);
         assert_eq!(m[0].polygons[1].indices, vec![12, 13, 14, 15]);
-        for p in &m[0].polygons {
-            let v: Vec<DVec3> = p
-                .indices
-                .iter()
-                .map(|&i| m[0].positions[i as usize])
-                .collect();
+        for (v, _) in polygons(&m[0]) {
             let n = scanlux_geom::unit_normal(&v).unwrap();
             assert!((n - DVec3::Z).length() < 1e-12, "winding kept: {n:?}");
             assert!(v.iter().all(|q| q.z == 0.0), "on the plane: {v:?}");
@@ -553,12 +558,7 @@ mod tests {
             (all - 4.75).abs() < 1e-12 && (small - 1.0).abs() < 1e-12,
             "{all} {small}"
         );
-        for p in &m[0].polygons {
-            let v: Vec<DVec3> = p
-                .indices
-                .iter()
-                .map(|&i| m[0].positions[i as usize])
-                .collect();
+        for (v, _) in polygons(&m[0]) {
             assert!(
                 v.iter()
                     .all(|q| (q.dot(normal) - o.dot(normal)).abs() < 1e-12),
