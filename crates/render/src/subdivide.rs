@@ -130,14 +130,20 @@ pub struct Footprint {
 }
 
 impl Footprint {
-    /// An upper estimate of triangle `t`'s area in pixels (`area` in m²),
-    /// taken at the distance of its vertex nearest to the eye.
-    fn area_pixels(&self, t: &[DVec3; 3], area: f64) -> f64 {
+    /// The size of one pixel (metres) at the distance of `t`'s vertex
+    /// nearest to the eye: an upper estimate of the triangle's sizes on
+    /// screen divides by it. Zero when a vertex is at the eye.
+    fn pixel_size(&self, t: &[DVec3; 3]) -> f64 {
         let d = t
             .iter()
             .map(|p| (*p - self.eye).length())
             .fold(f64::INFINITY, f64::min);
-        let pixel = d * self.pixel_at_unit_distance;
+        d * self.pixel_at_unit_distance
+    }
+
+    /// An upper estimate of triangle `t`'s area in pixels (`area` in m²).
+    fn area_pixels(&self, t: &[DVec3; 3], area: f64) -> f64 {
+        let pixel = self.pixel_size(t);
         if pixel > 0.0 {
             area / (pixel * pixel)
         } else {
@@ -145,15 +151,11 @@ impl Footprint {
         }
     }
 
-    /// An upper estimate of triangle `t`'s longest edge in pixels, taken at
-    /// the distance of its vertex nearest to the eye.
+    /// An upper estimate of triangle `t`'s longest edge in pixels.
     fn pixels(&self, t: &[DVec3; 3], longest: f64) -> f64 {
-        let d = t
-            .iter()
-            .map(|p| (*p - self.eye).length())
-            .fold(f64::INFINITY, f64::min);
-        if d > 0.0 {
-            longest / (d * self.pixel_at_unit_distance)
+        let pixel = self.pixel_size(t);
+        if pixel > 0.0 {
+            longest / pixel
         } else {
             f64::INFINITY
         }
