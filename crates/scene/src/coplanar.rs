@@ -286,7 +286,13 @@ pub(crate) fn remove_covered_faces(
         return;
     }
     // Cut each face around every face it must leave uncovered, in order.
+    // Faces removed above take no part: the face that covers them is
+    // compared with the rest itself. A face cut into pieces still cuts
+    // others with its whole shape (each point keeps the least face, in the
+    // order smaller area then later face, of those containing it).
     cuts.sort_unstable();
+    let removed_here = covered.clone();
+    let gone = |g: &Flat| removed_here[g.mesh as usize][g.polygon as usize];
     let mut added: Vec<(usize, Vec<Vec<DVec3>>, u32)> = Vec::new();
     let (mut cut_faces, mut pieces_added) = (0usize, 0usize);
     let mut k = 0;
@@ -297,7 +303,7 @@ pub(crate) fn remove_covered_faces(
             .position(|c| c.0 != face)
             .map_or(cuts.len(), |n| k + n);
         let f = &faces[face].1;
-        if covered[f.mesh as usize][f.polygon as usize] {
+        if gone(f) {
             k = end;
             continue;
         }
@@ -320,6 +326,9 @@ pub(crate) fn remove_covered_faces(
         let mut pieces = vec![own];
         let (mut d, mut neg) = (Vec::new(), Vec::new());
         for &(_, around) in &cuts[k..end] {
+            if gone(&faces[around].1) {
+                continue;
+            }
             let c = vertices(&faces[around].1);
             let spaces: Vec<(DVec3, DVec3)> = (0..c.len())
                 .map(|i| (f.normal.cross(c[(i + 1) % c.len()] - c[i]), c[i]))
@@ -567,5 +576,28 @@ mod tests {
             let n = scanlux_geom::unit_normal(&v).unwrap();
             assert!((n - normal).length() < 1e-12, "winding kept: {n:?}");
         }
+    }
+
+    #[test]
+    fn a_face_removed_as_covered_cuts_nothing() {
+        // X (0, 1, side 1.5) lies inside Z (0, 0, side 4), the same
+        // material, and goes; before it went, Y (0, 2, side 2, another
+        // material) was to be cut around it. Y stays whole and Z is cut
+        // around Y: the union, Z's 16 m², is covered once, with no hole
+        // where X was.
+        let mut m = [squares(
+            0.0,
+            false,
+            &[(0.0, 1.0, 1.5, 0), (0.0, 2.0, 2.0, 1), (0.0, 0.0, 4.0, 0)],
+        )];
+        let w = run(&mut m);
+        assert!(
+            w[0].message.starts_with("1 face(s) inside"),
+            "{}",
+            w[0].message
+        );
+        let (all, y) = areas(&m[0], 1);
+        assert!((all - 16.0).abs() < 1e-12, "{all}");
+        assert!((y - 4.0).abs() < 1e-12, "Y whole: {y}");
     }
 }
