@@ -144,6 +144,15 @@ fn flatten(mesh: &Mesh, m: usize, p: usize) -> Option<((i64, i64, i64, i64), Fla
     ))
 }
 
+/// `b` grown by [`COPLANAR_DISTANCE_M`] on every side.
+fn padded(b: scanlux_geom::Bounds3) -> scanlux_geom::Bounds3 {
+    let pad = DVec3::splat(COPLANAR_DISTANCE_M);
+    scanlux_geom::Bounds3 {
+        min: b.min - pad,
+        max: b.max + pad,
+    }
+}
+
 fn signed_area(p: &[DVec2]) -> f64 {
     (0..p.len())
         .map(|k| p[k].perp_dot(p[(k + 1) % p.len()]))
@@ -325,6 +334,7 @@ pub(crate) fn remove_covered_faces(
         let min_area = COPLANAR_DISTANCE_M * b.extent().max_element();
         let mut pieces = vec![own];
         let (mut d, mut neg) = (Vec::new(), Vec::new());
+        let budget = MAX_COPLANAR_PIECES - pieces_added;
         for &(_, around) in &cuts[k..end] {
             if gone(&faces[around].1) {
                 continue;
@@ -333,8 +343,15 @@ pub(crate) fn remove_covered_faces(
             let spaces: Vec<(DVec3, DVec3)> = (0..c.len())
                 .map(|i| (f.normal.cross(c[(i + 1) % c.len()] - c[i]), c[i]))
                 .collect();
-            let mut next = Vec::new();
+            // Only pieces whose bounds meet the cutter's are tested; the
+            // others pass whole (a large face under many small ones).
+            let cb = padded(scanlux_geom::Bounds3::from_points(c.iter().copied()));
+            let mut next = Vec::with_capacity(pieces.len() + spaces.len());
             for piece in pieces {
+                if !cb.overlaps(&scanlux_geom::Bounds3::from_points(piece.iter().copied())) {
+                    next.push(piece);
+                    continue;
+                }
                 scanlux_geom::polygon::subtract_convex(
                     piece,
                     &spaces,
@@ -344,9 +361,12 @@ pub(crate) fn remove_covered_faces(
                 );
             }
             pieces = next;
+            if pieces.len() > budget {
+                break;
+            }
         }
         k = end;
-        if pieces_added + pieces.len() > MAX_COPLANAR_PIECES {
+        if pieces.len() > budget {
             partial += cutters;
             continue;
         }
@@ -599,5 +619,32 @@ mod tests {
         let (all, y) = areas(&m[0], 1);
         assert!((all - 16.0).abs() < 1e-12, "{all}");
         assert!((y - 4.0).abs() < 1e-12, "Y whole: {y}");
+    }
+
+    #[test]
+    fn many_small_faces_on_a_large_one_cut_it_into_few_pieces() {
+        // A 10 m square under a 20 × 20 grid of 0.2 m tiles of another
+        // material (0.5 m apart): the square becomes at most 3 more pieces
+        // per tile (821 here), covering the rest once.
+        let mut sq = vec![(0.0, 0.0, 10.0, 0)];
+        for i in 0..20 {
+            for j in 0..20 {
+                sq.push((0.15 + 0.5 * f64::from(i), 0.15 + 0.5 * f64::from(j), 0.2, 1));
+            }
+        }
+        let mut m = [squares(0.0, false, &sq)];
+        let w = run(&mut m);
+        assert!(
+            w[0].message.contains("; 1 face(s) cut into"),
+            "{}",
+            w[0].message
+        );
+        let pieces = m[0].polygons.iter().filter(|p| p.material == 0).count();
+        assert!(pieces <= 4 * 400 + 1, "{pieces} pieces");
+        let (all, tiles) = areas(&m[0], 1);
+        assert!(
+            (all - 100.0).abs() < 1e-9 && (tiles - 16.0).abs() < 1e-9,
+            "{all} {tiles}"
+        );
     }
 }
