@@ -224,7 +224,9 @@ pub(crate) fn remove_covered_faces(
         .collect();
     let (mut removed, mut partial, mut tests) = (0usize, 0usize, 0u64);
     // (face index in `faces` to cut, index of the face it is cut around).
-    let mut cuts: Vec<(usize, usize)> = Vec::new();
+    // u32: faces are fewer than 2³² (the load's face cap), and the pair
+    // budget allows 10⁷ entries.
+    let mut cuts: Vec<(u32, u32)> = Vec::new();
     let mut stopped = false;
     let mut start = 0;
     'groups: while start < faces.len() {
@@ -283,7 +285,7 @@ pub(crate) fn remove_covered_faces(
                         if meshes[f.mesh as usize].uvs.is_some() {
                             partial += 1;
                         } else {
-                            cuts.push((cut, around));
+                            cuts.push((cut as u32, around as u32));
                         }
                     }
                 }
@@ -306,10 +308,10 @@ pub(crate) fn remove_covered_faces(
     let (mut cut_faces, mut pieces_added) = (0usize, 0usize);
     let mut k = 0;
     while k < cuts.len() {
-        let face = cuts[k].0;
+        let face = cuts[k].0 as usize;
         let end = cuts[k..]
             .iter()
-            .position(|c| c.0 != face)
+            .position(|c| c.0 as usize != face)
             .map_or(cuts.len(), |n| k + n);
         let f = &faces[face].1;
         if gone(f) {
@@ -336,10 +338,11 @@ pub(crate) fn remove_covered_faces(
         let (mut d, mut neg) = (Vec::new(), Vec::new());
         let budget = MAX_COPLANAR_PIECES - pieces_added;
         for &(_, around) in &cuts[k..end] {
-            if gone(&faces[around].1) {
+            let cutter = &faces[around as usize].1;
+            if gone(cutter) {
                 continue;
             }
-            let c = vertices(&faces[around].1);
+            let c = vertices(cutter);
             let spaces: Vec<(DVec3, DVec3)> = (0..c.len())
                 .map(|i| (f.normal.cross(c[(i + 1) % c.len()] - c[i]), c[i]))
                 .collect();
