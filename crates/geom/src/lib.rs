@@ -15,6 +15,8 @@
 //!   possibly concave polygon into triangles — shared by scene (what is drawn)
 //!   and visibility (what casts shadows) so both split the same faces the same
 //!   way.
+//! - [`hull`]: the convex hull of points on a plane (Andrew's monotone chain),
+//!   as a subset of the points.
 //! - [`Bounds3`]: axis-aligned boxes that know when they are empty.
 //! - [`angle`]: numerically stable angle forms (`atan2` of cross and dot, never
 //!   `acos` near ±1).
@@ -28,6 +30,7 @@
 
 pub mod angle;
 mod bounds;
+pub mod hull;
 mod plane;
 pub mod polygon;
 pub mod triangulate;
@@ -35,6 +38,7 @@ pub mod triangulate;
 pub use angle::angle_between;
 pub use bounds::Bounds3;
 pub use glam::{DMat3, DMat4, DVec2, DVec3, DVec4};
+pub use hull::convex_hull_in_plane;
 pub use plane::Plane;
 pub use polygon::{area, centroid, clip_to_front, newell_normal, unit_normal};
 pub use triangulate::{
