@@ -68,6 +68,13 @@ const REGION_LIST_MAX: usize = 128;
 /// source, bit for bit), with a tolerance to spare for rounding.
 const REGION_FRONT_TOLERANCES: f64 = 2.0;
 
+/// Receivers of one face in one pixel tile are settled by one region test
+/// ([`SourcePlan::visible_parts`]) only when there are at least this many:
+/// the test costs about what a few receivers' own queries do (a convex hull,
+/// one scan or BVH query over the hull of region and source), so for one to
+/// three receivers it is not worth trying.
+const REGION_SHADOW_MIN_POINTS: usize = 4;
+
 /// Faces per block: the unit of (lazy) planning and of storage of a plan.
 ///
 /// Blocks are cut at fixed face indices (never by thread count) and each is
@@ -491,21 +498,10 @@ impl<'a> SourcePlan<'a> {
             Decision::Lit { count, .. } if count as usize > LIST_SCAN_MAX => {}
             _ => return None,
         }
-        // Only faces that see the whole source: then every receiver on the
-        // face (within `tol` of its plane) sees all of it in front of its
-        // own plane, so its light triangle or pyramid reaches the source's
-        // own points. Where the face's plane cuts the source, a receiver's
-        // front part ends at its own cut, and a primitive just beyond that
-        // cut (which its own query leaves out) can hide a sliver of an ulp.
-        if plan.reach.is_some() {
+        if !self.sees_whole_source(face, &plan) {
             return None;
         }
         let far: &[DVec3] = &self.source_points;
-        let f0 = *self.occluders.faces.get(face as usize)?.first()?;
-        let margin = REGION_FRONT_TOLERANCES * plan.tol;
-        if !far.iter().all(|&x| plan.normal.dot(x - f0) > margin) {
-            return None;
-        }
         let b = Bounds3::from_points(points.iter().copied());
         if !(b.min.is_finite() && b.max.is_finite()) {
             return None;
@@ -547,12 +543,95 @@ impl<'a> SourcePlan<'a> {
     /// unit normal `n`), in order and bit for bit, with the points sharing
     /// one candidate list ([`SourcePlan::region_candidates`]) where that
     /// saves work.
+    ///
+    /// First, one [`SourcePlan::region_shadow`] test over the convex hull of
+    /// the points (at least `REGION_SHADOW_MIN_POINTS`, all on a lit face
+    /// that sees the whole source) may settle all of them: no occluder meets
+    /// the hull of the region and the source (each point sees the source
+    /// unoccluded, the same parts its own query finds) or one occluder hides
+    /// the source from the whole region (each point's query would find it
+    /// dark). Counted as "unoccluded region" and "umbra region".
     pub fn visible_parts(&self, face: u32, n: DVec3, points: &[DVec3]) -> Vec<VisiblePart> {
+        if let Some(shared) = self.shared_shadow(face, n, points) {
+            let c = &self.counters;
+            return points
+                .iter()
+                .map(|&p| {
+                    QueryCounters::bump(&c.queries);
+                    if shared == RegionShadow::Dark {
+                        QueryCounters::bump(&c.umbra_region);
+                        dark(&self.source)
+                    } else {
+                        QueryCounters::bump(&c.unoccluded_region);
+                        unoccluded(p, n, &self.source)
+                    }
+                })
+                .collect();
+        }
         let region = self.region_candidates(face, points);
         points
             .iter()
             .map(|&p| self.visible_part_in(face, p, n, region.as_deref()))
             .collect()
+    }
+
+    /// [`RegionShadow::Dark`] or [`RegionShadow::Unoccluded`] when one
+    /// region test settles every receiver at `points` (on face `face`, unit
+    /// normal `n`) as its own query would; None when it does not or cannot:
+    /// too few points, another normal than the planned one, a point off the
+    /// face, a face that is not lit with candidates (its queries are cheap
+    /// already) or does not see the whole source (`sees_whole_source`).
+    fn shared_shadow(&self, face: u32, n: DVec3, points: &[DVec3]) -> Option<RegionShadow> {
+        if points.len() < REGION_SHADOW_MIN_POINTS {
+            return None;
+        }
+        let plan = self.face(face)?;
+        if !matches!(plan.decision, Decision::Lit { .. })
+            || plan.candidates.is_empty()
+            || (plan.normal - n).length() > NORMAL_MATCH
+            || !self.sees_whole_source(face, &plan)
+            || !points
+                .iter()
+                .all(|&p| self.occluders.face_contains(face, p, plan.tol))
+        {
+            return None;
+        }
+        // Every point lies in the hull of its vertices, and so every ray
+        // from a point to the source lies in the hull that `region_shadow`
+        // tests.
+        let hull = scanlux_geom::convex_hull_in_plane(points, plan.normal);
+        match self.region_shadow(face, &hull) {
+            RegionShadow::Partial => None,
+            settled => Some(settled),
+        }
+    }
+
+    /// Whether every receiver on `face` (planned as `plan`) has the whole
+    /// source strictly in front of its own plane: the face's plan keeps the
+    /// whole source and every source point lies more than
+    /// `REGION_FRONT_TOLERANCES` face tolerances in front of the face. Then
+    /// each receiver's front part is the source itself and its light
+    /// triangle or pyramid reaches the source's own points, so what holds
+    /// for the hull of receivers and source holds for each receiver. Where
+    /// the face's plane cuts the source, a receiver's front part ends at its
+    /// own cut, and a primitive just beyond the face's cut (which the region
+    /// test leaves out) can hide a sliver of an ulp from it.
+    fn sees_whole_source(&self, face: u32, plan: &FaceView<'_>) -> bool {
+        if plan.reach.is_some() {
+            return false;
+        }
+        let Some(&f0) = self
+            .occluders
+            .faces
+            .get(face as usize)
+            .and_then(|f| f.first())
+        else {
+            return false;
+        };
+        let margin = REGION_FRONT_TOLERANCES * plan.tol;
+        self.source_points
+            .iter()
+            .all(|&x| plan.normal.dot(x - f0) > margin)
     }
 
     /// [`SourcePlan::visible_part`], scanning `region` (from
@@ -627,6 +706,8 @@ impl<'a> SourcePlan<'a> {
             queries_exact: QueryCounters::read(&c.exact),
             queries_fallback: QueryCounters::read(&c.fallback),
             queries_umbra_face: QueryCounters::read(&c.umbra_face),
+            queries_unoccluded_region: QueryCounters::read(&c.unoccluded_region),
+            queries_umbra_region: QueryCounters::read(&c.umbra_region),
             // Only the blocks queried so far are planned; their counts are
             // fixed once built, and which blocks a frame queries does not
             // depend on the thread count.

@@ -37,6 +37,13 @@ pub struct PlanStats {
     pub queries_umbra_face: u64,
     /// Queries found dark by one occluder hiding the whole source (umbra).
     pub queries_umbra: u64,
+    /// Queries answered "fully visible" together with the other receivers
+    /// of their region (one region test found no occluder near the hull of
+    /// region and source).
+    pub queries_unoccluded_region: u64,
+    /// Queries answered "dark" together with the other receivers of their
+    /// region (one occluder hides the source from the whole region).
+    pub queries_umbra_region: u64,
     /// Queries that ran the exact interval or polygon computation.
     pub queries_exact: u64,
     /// Queries not on their face's plan (another normal, point not on the
@@ -46,12 +53,17 @@ pub struct PlanStats {
 
 impl PlanStats {
     /// Fraction of queries that needed no shadow computation at all
-    /// (unlit, unoccluded or umbra face), in [0, 1] (0 with no queries).
+    /// (unlit, unoccluded or umbra face, unoccluded or umbra region), in
+    /// [0, 1] (0 with no queries).
     pub fn fraction_culled(&self) -> f64 {
         if self.queries == 0 {
             0.0
         } else {
-            (self.queries_unlit + self.queries_unoccluded + self.queries_umbra_face) as f64
+            (self.queries_unlit
+                + self.queries_unoccluded
+                + self.queries_umbra_face
+                + self.queries_unoccluded_region
+                + self.queries_umbra_region) as f64
                 / self.queries as f64
         }
     }
@@ -73,6 +85,8 @@ impl PlanStats {
             queries_unoccluded: self.queries_unoccluded + o.queries_unoccluded,
             queries_umbra_face: self.queries_umbra_face + o.queries_umbra_face,
             queries_umbra: self.queries_umbra + o.queries_umbra,
+            queries_unoccluded_region: self.queries_unoccluded_region + o.queries_unoccluded_region,
+            queries_umbra_region: self.queries_umbra_region + o.queries_umbra_region,
             queries_exact: self.queries_exact + o.queries_exact,
             queries_fallback: self.queries_fallback + o.queries_fallback,
         }
@@ -97,6 +111,12 @@ impl fmt::Display for PlanStats {
         writeln!(f, "  unlit face             {}", self.queries_unlit)?;
         writeln!(f, "  unoccluded face        {}", self.queries_unoccluded)?;
         writeln!(f, "  umbra face             {}", self.queries_umbra_face)?;
+        writeln!(
+            f,
+            "  unoccluded region      {}",
+            self.queries_unoccluded_region
+        )?;
+        writeln!(f, "  umbra region           {}", self.queries_umbra_region)?;
         writeln!(f, "  umbra (one occluder)   {}", self.queries_umbra)?;
         writeln!(f, "  exact computation      {}", self.queries_exact)?;
         writeln!(f, "  off-plan fallback      {}", self.queries_fallback)?;
@@ -114,6 +134,8 @@ pub(crate) struct QueryCounters {
     pub exact: AtomicU64,
     pub fallback: AtomicU64,
     pub umbra_face: AtomicU64,
+    pub unoccluded_region: AtomicU64,
+    pub umbra_region: AtomicU64,
 }
 
 impl QueryCounters {

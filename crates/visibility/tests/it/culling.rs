@@ -469,7 +469,7 @@ fn faces_crossing_hull_lists_blockers_only() {
 }
 
 #[test]
-fn region_lists_give_the_per_receiver_answers_bit_for_bit() {
+fn region_lists_and_region_tests_give_the_per_receiver_answers_bit_for_bit() {
     // Large untiled faces under heavy clutter, so their plans list far more
     // candidates than a query scans, and clusters of receivers (as a pixel
     // tile sees them) that share one region list.
@@ -478,6 +478,7 @@ fn region_lists_give_the_per_receiver_answers_bit_for_bit() {
     let occ = Occluders::new(faces.clone());
     let normals: Vec<DVec3> = faces.iter().map(|f| normal_of(f)).collect();
     let mut used = 0;
+    let mut settled = [0u64; 2];
     for (k, (source, cone)) in sources().into_iter().enumerate() {
         let plan = SourcePlan::new(&occ, source.clone(), &normals, cone);
         for q in 0..200 {
@@ -508,6 +509,15 @@ fn region_lists_give_the_per_receiver_answers_bit_for_bit() {
                 assert_eq!(parts[i], own, "{what} (visible_parts)");
             }
         }
+        let stats = plan.stats();
+        settled[0] += stats.queries_unoccluded_region;
+        settled[1] += stats.queries_umbra_region;
     }
     assert!(used > 50, "region lists were used {used} times");
+    // Whole clusters were settled by one region test, both ways, and still
+    // gave every receiver its own answer.
+    assert!(
+        settled.iter().all(|&c| c >= 32),
+        "receivers settled by region tests (unoccluded, umbra): {settled:?}"
+    );
 }
