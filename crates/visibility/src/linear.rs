@@ -170,8 +170,13 @@ fn clip_chord(c1: (f64, f64), c2: (f64, f64), s_min: f64) -> Option<(f64, f64)> 
         (1.0 - c1.0 - c1.1, -(da + db)),
         (c1.0 + c1.1 - s_min, da + db),
     ];
-    let (mut lo, mut hi) = (0.0f64, 1.0f64);
-    for (g0, g1) in constraints {
+    // The chord's ends, and which constraint cut each (None: the chord's own
+    // end). An end cut by β = 0 lies on the ray to A (t = 0 exactly), one
+    // cut by α = 0 on the ray to B (t = 1 exactly): computed as β / (α + β)
+    // from the interpolated end they would come out an ulp off, and an
+    // occluder covering a source end would leave a sliver of it lit.
+    let (mut lo, mut hi) = ((0.0f64, None), (1.0f64, None));
+    for (k, (g0, g1)) in constraints.into_iter().enumerate() {
         if g1 == 0.0 {
             if g0 < 0.0 {
                 return None;
@@ -179,18 +184,24 @@ fn clip_chord(c1: (f64, f64), c2: (f64, f64), s_min: f64) -> Option<(f64, f64)> 
         } else {
             let mu = -g0 / g1;
             if g1 > 0.0 {
-                lo = lo.max(mu);
-            } else {
-                hi = hi.min(mu);
+                if mu > lo.0 {
+                    lo = (mu, Some(k));
+                }
+            } else if mu < hi.0 {
+                hi = (mu, Some(k));
             }
         }
     }
-    if lo > hi {
+    if lo.0 > hi.0 {
         return None;
     }
-    let t_at = |mu: f64| {
-        let (al, be) = (c1.0 + mu * da, c1.1 + mu * db);
-        (be / (al + be)).clamp(0.0, 1.0)
+    let t_at = |(mu, cut): (f64, Option<usize>)| match cut {
+        Some(1) => 0.0,
+        Some(0) => 1.0,
+        _ => {
+            let (al, be) = (c1.0 + mu * da, c1.1 + mu * db);
+            (be / (al + be)).clamp(0.0, 1.0)
+        }
     };
     let (t0, t1) = (t_at(lo), t_at(hi));
     Some((t0.min(t1), t0.max(t1)))
@@ -222,6 +233,25 @@ mod tests {
         let v = complement(vec![(0.5, 0.6), (0.1, 0.2), (0.15, 0.3)], (0.0, 1.0));
         assert_eq!(v, vec![(0.0, 0.1), (0.3, 0.5), (0.6, 1.0)]);
         assert!(complement(vec![(0.0, 1.0)], (0.2, 0.8)).is_empty());
+    }
+
+    #[test]
+    fn a_chord_cut_by_a_ray_to_an_end_hides_from_that_end_exactly() {
+        // A chord from β < 0 to β > 0: interpolated at its cut, β comes out
+        // 1.7e-18 here, and β / (α + β) = 1.4e-17 would leave a sliver of
+        // the source's end A lit behind an occluder that covers it.
+        let (c1, c2) = (
+            (0.11806170355753104, -0.011929039570391098),
+            (0.16257146438058, 0.06834869649323333),
+        );
+        let (t0, t1) = clip_chord(c1, c2, 0.0).unwrap();
+        assert_eq!(t0, 0.0);
+        assert!(t1 > 0.2 && t1 < 0.4, "{t1}");
+        // The same with the roles of α and β swapped: cut by the ray to B.
+        let swap = |(a, b): (f64, f64)| (b, a);
+        let (t0, t1) = clip_chord(swap(c1), swap(c2), 0.0).unwrap();
+        assert_eq!(t1, 1.0);
+        assert!(t0 > 0.6 && t0 < 0.8, "{t0}");
     }
 
     #[test]

@@ -309,59 +309,82 @@ fn region_answers_hold_at_every_point_of_the_region() {
     // Random triangles inside random faces of a cluttered room: wherever the
     // plan says `Dark` or `Unoccluded`, the brute-force path must agree at
     // every sample point of the triangle (`Partial` promises nothing).
+    // Tiled faces (short candidate lists, scanned) and large untiled faces
+    // under heavy clutter (lists longer than a query scans: the region test
+    // asks the BVH instead).
     let mut rng = Rng::new(77);
-    let faces = room(&mut rng, DVec3::new(10.0, 3.0, 8.0), 1.0, 25);
-    let occ = Occluders::new(faces.clone());
-    let brute = Occluders::with_acceleration(faces.clone(), Acceleration::BruteForce);
-    let nothing = Occluders::new(Vec::new());
-    let normals: Vec<DVec3> = faces.iter().map(|f| normal_of(f)).collect();
-    let mut all = sources();
-    all.push((SourceGeometry::Directional(DVec3::new(0.3, 1.0, 0.2)), None));
     let mut counts = [0usize; 3];
-    for (k, (source, cone)) in all.into_iter().enumerate() {
-        let plan = SourcePlan::new(&occ, source.clone(), &normals, cone);
-        for q in 0..150 {
-            let face = (rng.next_u64() as usize % faces.len()) as u32;
-            let poly = &faces[face as usize];
-            // Small and large regions alike.
-            let shrink = [1.0, 0.3, 0.05][q % 3];
-            let c = point_on(&mut rng, poly);
-            let region: Vec<DVec3> = (0..3)
-                .map(|_| c + (point_on(&mut rng, poly) - c) * shrink)
-                .collect();
-            let n = normals[face as usize];
-            let answer = plan.region_shadow(face, &region);
-            counts[answer as usize] += 1;
-            for s in 0..30 {
-                let (mut u, mut v) = (rng.f(), rng.f());
-                if u + v > 1.0 {
-                    (u, v) = (1.0 - u, 1.0 - v);
+    let mut long_settled = 0;
+    for (tile, clutter) in [(1.0, 25), (20.0, 60)] {
+        let faces = room(&mut rng, DVec3::new(10.0, 3.0, 8.0), tile, clutter);
+        let occ = Occluders::new(faces.clone());
+        let brute = Occluders::with_acceleration(faces.clone(), Acceleration::BruteForce);
+        let nothing = Occluders::new(Vec::new());
+        let normals: Vec<DVec3> = faces.iter().map(|f| normal_of(f)).collect();
+        let mut all = sources();
+        all.push((SourceGeometry::Directional(DVec3::new(0.3, 1.0, 0.2)), None));
+        for (k, (source, cone)) in all.into_iter().enumerate() {
+            let plan = SourcePlan::new(&occ, source.clone(), &normals, cone);
+            for q in 0..150 {
+                // With untiled faces, the room's shell (floor, ceiling,
+                // walls: the long lists) every other region.
+                let face = if tile > 1.0 && q % 2 == 0 {
+                    (q / 2 % 6) as u32
+                } else {
+                    (rng.next_u64() as usize % faces.len()) as u32
+                };
+                let poly = &faces[face as usize];
+                // Small and large regions alike.
+                let shrink = [1.0, 0.3, 0.05][q % 3];
+                let c = point_on(&mut rng, poly);
+                let region: Vec<DVec3> = (0..3)
+                    .map(|_| c + (point_on(&mut rng, poly) - c) * shrink)
+                    .collect();
+                let n = normals[face as usize];
+                let answer = plan.region_shadow(face, &region);
+                counts[answer as usize] += 1;
+                if answer != RegionShadow::Partial
+                    && plan.candidate_count(face).is_some_and(|c| c > 48)
+                {
+                    long_settled += 1;
                 }
-                let p = region[0] + (region[1] - region[0]) * u + (region[2] - region[0]) * v;
-                let what = format!("source {k} region {q} face {face} sample {s}: {answer:?}");
-                let truth = brute.visible_part(p, n, &source, Some(face));
-                match answer {
-                    RegionShadow::Dark => {
-                        let outside_cone = match (cone, &source) {
-                            (Some(c), SourceGeometry::Point(s)) => {
-                                scanlux_geom::angle_between(c.axis, p - *s) >= c.half_angle
-                            }
-                            _ => false,
-                        };
-                        assert!(truth.is_dark() || outside_cone, "{what}: {truth:?}");
+                for s in 0..30 {
+                    let (mut u, mut v) = (rng.f(), rng.f());
+                    if u + v > 1.0 {
+                        (u, v) = (1.0 - u, 1.0 - v);
                     }
-                    RegionShadow::Unoccluded => {
-                        let free = nothing.visible_part(p, n, &source, None);
-                        assert_same(&truth, &free, &what);
+                    let p = region[0] + (region[1] - region[0]) * u + (region[2] - region[0]) * v;
+                    let what = format!("source {k} region {q} face {face} sample {s}: {answer:?}");
+                    let truth = brute.visible_part(p, n, &source, Some(face));
+                    match answer {
+                        RegionShadow::Dark => {
+                            let outside_cone = match (cone, &source) {
+                                (Some(c), SourceGeometry::Point(s)) => {
+                                    scanlux_geom::angle_between(c.axis, p - *s) >= c.half_angle
+                                }
+                                _ => false,
+                            };
+                            assert!(truth.is_dark() || outside_cone, "{what}: {truth:?}");
+                        }
+                        RegionShadow::Unoccluded => {
+                            let free = nothing.visible_part(p, n, &source, None);
+                            assert_same(&truth, &free, &what);
+                        }
+                        RegionShadow::Partial => {}
                     }
-                    RegionShadow::Partial => {}
                 }
             }
         }
     }
-    eprintln!("dark / unoccluded / partial regions: {counts:?}");
+    eprintln!(
+        "dark / unoccluded / partial regions: {counts:?}, {long_settled} settled on long lists"
+    );
     // The answers are informative, not all `Partial`.
     assert!(counts[0] > 50 && counts[1] > 50, "{counts:?}");
+    assert!(
+        long_settled > 20,
+        "{long_settled} regions of long-list faces settled"
+    );
 }
 
 #[test]
