@@ -400,21 +400,21 @@ impl<'a> SourcePlan<'a> {
         if candidates.len() > LIST_SCAN_MAX {
             // A long list (a big face under clutter) is not tested member by
             // member for every small region of the face: the BVH finds the
-            // few primitives near this region's hull with the same tests
-            // (the BVH finds exactly the primitives `may_overlap_polygon`
-            // keeps), and only those also on the face's list count, so the
-            // answer is the scan's. Both lists ascend: one merge.
-            let Some(near) = self.hull_candidates(face, &plan, &hull) else {
+            // few primitives near this region's hull with the plan's own
+            // tests (`may_shadow`). Every primitive of the face's list that
+            // may cast a shadow into the region is among them, so none means
+            // unoccluded; one that hides the whole source from the whole
+            // region darkens it whether or not it is on the list (the list
+            // holds every primitive that can hide anything from the face, so
+            // such a one is on it). A near primitive that is not on the list
+            // can only turn an unoccluded answer into a partial one, which
+            // is still certain. Walking the face's list (thousands of
+            // delta-coded entries) to rule that out cost more than it saved:
+            // 8.9 s → 7.4 s of Gouraud subdivision on the medium office at
+            // 320 × 240, one thread, same image.
+            let Some(meets) = self.hull_candidates(face, &plan, &hull) else {
                 return RegionShadow::Partial;
             };
-            let mut listed = candidates.iter().peekable();
-            let meets: Vec<u32> = near
-                .into_iter()
-                .filter(|&i| {
-                    while listed.next_if(|&c| c < i).is_some() {}
-                    listed.next_if_eq(&i).is_some()
-                })
-                .collect();
             if meets.is_empty() {
                 return RegionShadow::Unoccluded;
             }
