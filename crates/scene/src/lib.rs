@@ -118,7 +118,9 @@ mod file;
 mod geometry;
 mod gltf_accessor;
 mod gltf_file;
+mod gltf_instancing;
 mod gltf_texture;
+mod gltf_walk;
 pub mod ies;
 pub mod ldt;
 mod light;
@@ -144,8 +146,9 @@ pub use camera::{
     NEAR_FRACTION,
 };
 pub use error::{LoadWarning, Loaded, SceneError, WarningKind};
-pub use gltf_file::{HANDLED_EXTENSIONS, HIGH_REFLECTANCE, refusal};
+pub use gltf_file::{HANDLED_EXTENSIONS, refusal};
 pub use gltf_texture::MAX_IMAGE_BYTES;
+pub use gltf_walk::HIGH_REFLECTANCE;
 pub use light::{DEFAULT_AXIS, LightOrigin, PhotometricSummary, SceneLight};
 pub use light_photometric::{FLUX_MISMATCH_TOLERANCE, parse_photometric, to_distribution};
 pub use limits::{

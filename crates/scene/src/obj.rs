@@ -26,8 +26,8 @@ use scanlux_geom::DVec3;
 
 use crate::error::{LoadWarning, SceneError, WarningKind};
 use crate::geometry::Geometry;
-use crate::gltf_file::MAX_TOTAL_TEXELS;
 use crate::gltf_texture::MAX_IMAGE_BYTES;
+use crate::gltf_walk::MAX_TOTAL_TEXELS;
 use crate::limits::{MAX_MTL_FILE_BYTES, read_capped};
 use crate::mesh::MaterialId;
 use crate::mesh::{Material, RawFace, build_mesh};
