@@ -124,6 +124,7 @@ mod gltf_walk;
 pub mod ies;
 pub mod ldt;
 mod light;
+mod light_checks;
 mod light_gltf;
 mod light_kinds;
 mod light_photometric;
@@ -135,8 +136,10 @@ mod num;
 mod obj;
 mod obj_check;
 pub mod photometric;
+mod render_settings;
 mod report;
 mod scene;
+mod scene_camera;
 mod tessellate;
 pub mod texture;
 
@@ -157,9 +160,10 @@ pub use limits::{
     MAX_SCENE_FILE_BYTES, MAX_VERTICES, read_capped,
 };
 pub use mesh::{DEFAULT_REFLECTANCE, Face, Material, MaterialId, Mesh, Polygon};
+pub use render_settings::{DEFAULT_TOLERANCE, Exposure, RenderSettings, Shading};
 pub use report::{
     CameraReport, GeometryReport, LightReport, MaterialReport, PbrReport, SceneReport,
     TextureReport,
 };
 pub use scanlux_geom::{AREA_TOLERANCE, CONVEXITY_TOLERANCE, PLANARITY_TOLERANCE};
-pub use scene::{DEFAULT_TOLERANCE, Exposure, RenderSettings, Scene, Shading};
+pub use scene::Scene;

@@ -11,7 +11,8 @@ use scanlux_photometry::Light;
 use crate::error::{LoadWarning, Loaded};
 use crate::light::{LightOrigin, PhotometricSummary};
 use crate::num::{Fixed, Num};
-use crate::scene::{Exposure, RenderSettings, Scene};
+use crate::render_settings::{Exposure, RenderSettings};
+use crate::scene::Scene;
 use crate::texture::{Sampler, UvTransform};
 
 /// Geometry counts and bounds.

@@ -2,99 +2,28 @@
 
 use std::path::{Path, PathBuf};
 
-use serde::{Deserialize, Serialize};
-
 use scanlux_geom::{Bounds3, DVec3};
 use scanlux_photometry::Light;
 
-use crate::camera::{Camera, DEFAULT_FOV_Y_DEG, DEFAULT_HEIGHT, DEFAULT_WIDTH, MAX_IMAGE_SIDE};
+use crate::camera::Camera;
 use crate::coplanar::remove_covered_faces;
 use crate::dedup::remove_duplicate_faces;
 use crate::emissive::emissive_lights;
 use crate::error::{LoadWarning, Loaded, SceneError, WarningKind};
-use crate::file::{DistributionEntry, LightEntry};
-use crate::file::{ExposureEntry, SceneFile, Source};
-use crate::geometry::{Geometry, GltfCamera, GltfProjection};
-use crate::gltf_file::{GeometryOptions, GltfRef, parse_gltf};
-use crate::light::{LightOrigin, SceneLight};
+use crate::file::{SceneFile, Source};
+use crate::geometry::Geometry;
+use crate::gltf_file::{GeometryOptions, parse_gltf};
+use crate::light::SceneLight;
+use crate::light_checks::{check_light_positions, check_light_tables, long_photometric_tables};
 use crate::light_gltf::lights_from_gltf;
 use crate::light_toml::lights_from_file;
-use crate::limits::{
-    LONG_CURVE_VALUES, MAX_COORDINATE_M, MAX_GEOMETRY_FILE_BYTES, MAX_LIGHTS,
-    MAX_PHOTOMETRY_FILE_BYTES, MAX_PIXELS, MAX_SCENE_FILE_BYTES, check_readable_capped,
-    read_capped,
-};
+use crate::limits::{MAX_GEOMETRY_FILE_BYTES, MAX_LIGHTS, MAX_SCENE_FILE_BYTES, read_capped};
 use crate::mesh::{Face, Material, Mesh};
-use crate::num::{Num, Num3};
+use crate::num::Num;
 use crate::obj::parse_obj;
+use crate::render_settings::{RenderSettings, render_settings};
+use crate::scene_camera::{camera, gltf_camera};
 use crate::texture::{MaterialPbr, Texture};
-
-/// Default relative tolerance of adaptive Gouraud refinement.
-pub const DEFAULT_TOLERANCE: f64 = 0.01;
-
-/// How images are shaded.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Shading {
-    /// Exact vertex illuminance, adaptive subdivision, Gouraud interpolation.
-    Gouraud,
-    /// Exact illuminance at the surface point behind every pixel centre.
-    Exact,
-}
-
-/// How luminance maps to white.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Exposure {
-    /// Chosen from the image.
-    Auto,
-    /// This luminance (cd/m²) maps to white.
-    Luminance(f64),
-}
-
-/// The `[render]` section, validated.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct RenderSettings {
-    /// `gouraud` (default) or `exact`.
-    pub shading: Shading,
-    /// Relative illuminance error adaptive refinement aims for, in (0, 1)
-    /// ([`RenderSettings::tolerance_is_valid`]).
-    pub tolerance: f64,
-    /// `auto` (default) or a luminance in cd/m².
-    pub exposure: Exposure,
-    /// Constant ambient illuminance added everywhere, lux (≥ 0; default 0):
-    /// an explicit extra for direct-only runs.
-    pub ambient_lux: f64,
-    /// Diffuse interreflection between the surfaces (design §11), when the
-    /// file says `interreflection = true`. Off by default for now: the
-    /// solve does not yet meet its speed target on the shipped room.
-    pub interreflection: bool,
-    /// Error bound of the interreflection solve relative to the local total
-    /// illuminance, in (0, 1); `None` for the solver's default.
-    pub indirect_tolerance: Option<f64>,
-}
-
-impl RenderSettings {
-    /// The one tolerance rule (scene file and command line): a relative
-    /// error strictly inside (0, 1). 1 would let refinement accept any
-    /// interpolation, and the renderer's sample tests divide by 1 − t.
-    pub fn tolerance_is_valid(tolerance: f64) -> bool {
-        tolerance > 0.0 && tolerance < 1.0
-    }
-}
-
-impl Default for RenderSettings {
-    fn default() -> Self {
-        Self {
-            shading: Shading::Gouraud,
-            tolerance: DEFAULT_TOLERANCE,
-            exposure: Exposure::Auto,
-            ambient_lux: 0.0,
-            interreflection: false,
-            indirect_tolerance: None,
-        }
-    }
-}
 
 /// A validated scene: geometry in world metres, materials, lights, camera and
 /// render settings. Nothing downstream needs to re-check it.
@@ -431,87 +360,9 @@ fn load_geometry(
     }
 }
 
-fn render_settings(src: &Source<'_>, file: &SceneFile) -> Result<RenderSettings, SceneError> {
-    let mut r = RenderSettings::default();
-    let Some(sec) = &file.render else {
-        return Ok(r);
-    };
-    if let Some(s) = &sec.shading {
-        r.shading = match s.get_ref().as_str() {
-            "gouraud" => Shading::Gouraud,
-            "exact" => Shading::Exact,
-            other => {
-                return Err(src.invalid(
-                    s.span(),
-                    format!("shading \"{other}\" is unknown"),
-                    "write shading = \"gouraud\" or \"exact\"",
-                ));
-            }
-        };
-    }
-    if let Some(t) = &sec.tolerance {
-        let v = *t.get_ref();
-        if !RenderSettings::tolerance_is_valid(v) {
-            return Err(src.invalid(
-                t.span(),
-                format!("[render] tolerance = {} must be in (0, 1)", Num(v)),
-                "write a relative error such as tolerance = 0.01",
-            ));
-        }
-        r.tolerance = v;
-    }
-    if let Some(e) = &sec.exposure {
-        r.exposure = match e.get_ref() {
-            ExposureEntry::Word(w) if w == "auto" => Exposure::Auto,
-            ExposureEntry::Luminance(l) if l.is_finite() && *l > 0.0 => Exposure::Luminance(*l),
-            other => {
-                return Err(src.invalid(
-                    e.span(),
-                    match other {
-                        ExposureEntry::Word(w) => {
-                            format!("exposure \"{w}\" is neither \"auto\" nor a positive luminance")
-                        }
-                        ExposureEntry::Luminance(l) => format!(
-                            "exposure = {} is neither \"auto\" nor a positive luminance",
-                            Num(*l)
-                        ),
-                    },
-                    "write exposure = \"auto\" or a luminance in cd/m², e.g. exposure = 100.0",
-                ));
-            }
-        };
-    }
-    if let Some(a) = &sec.ambient {
-        let v = *a.get_ref();
-        if !(v.is_finite() && v >= 0.0) {
-            return Err(src.invalid(
-                a.span(),
-                format!("ambient = {} must be a finite number ≥ 0", Num(v)),
-                "write an illuminance in lux, e.g. ambient = 5.0",
-            ));
-        }
-        r.ambient_lux = v;
-    }
-    if let Some(i) = &sec.interreflection {
-        r.interreflection = *i.get_ref();
-    }
-    if let Some(t) = &sec.indirect_tolerance {
-        let v = *t.get_ref();
-        if !(v > 0.0 && v < 1.0) {
-            return Err(src.invalid(
-                t.span(),
-                format!("indirect_tolerance = {v} must lie in (0, 1)"),
-                "write a relative error such as indirect_tolerance = 0.01",
-            ));
-        }
-        r.indirect_tolerance = Some(v);
-    }
-    Ok(r)
-}
-
 /// `b` grown by every light with a position (points, segment ends, polygon
 /// vertices).
-fn lights_bounds(mut b: Bounds3, lights: &[SceneLight]) -> Bounds3 {
+pub(crate) fn lights_bounds(mut b: Bounds3, lights: &[SceneLight]) -> Bounds3 {
     for l in lights {
         match &l.light {
             Light::Point(p) => b = b.include(p.position()),
@@ -525,253 +376,6 @@ fn lights_bounds(mut b: Bounds3, lights: &[SceneLight]) -> Bounds3 {
         }
     }
     b
-}
-
-/// The glTF camera to start from: the one `[camera] gltf` names (an error
-/// if there is none such, or it is orthographic), else, without a `[camera]`
-/// section, the first perspective camera of the loaded glTF scene.
-fn gltf_camera<'c>(
-    src: &Source<'_>,
-    file: &SceneFile,
-    geometry_path: &Path,
-    cameras: &'c [GltfCamera],
-    warnings: &mut Vec<LoadWarning>,
-) -> Result<Option<&'c GltfCamera>, SceneError> {
-    let perspective = |c: &&GltfCamera| matches!(c.projection, GltfProjection::Perspective { .. });
-    let Some(sec) = file.camera.as_ref() else {
-        let first = cameras.iter().find(perspective);
-        if first.is_none() && !cameras.is_empty() {
-            warnings.push(LoadWarning::new(
-                WarningKind::GltfCameraIgnored,
-                geometry_path.display().to_string(),
-                "the glTF's cameras are orthographic, which scanlux does not render; \
-                 the view frames the geometry instead",
-            ));
-        }
-        return Ok(first);
-    };
-    let Some(wanted) = &sec.gltf else {
-        return Ok(None);
-    };
-    let found = cameras.iter().find(|c| match wanted.get_ref() {
-        GltfRef::Index(i) => c.index == *i,
-        GltfRef::Name(n) => c.name.as_deref() == Some(n.as_str()) || c.node_name == *n,
-    });
-    let Some(found) = found else {
-        let list: Vec<String> = cameras
-            .iter()
-            .map(|c| match &c.name {
-                Some(n) => format!("{} \"{n}\" (node {} \"{}\")", c.index, c.node, c.node_name),
-                None => format!("{} (node {} \"{}\")", c.index, c.node, c.node_name),
-            })
-            .collect();
-        return Err(src.invalid(
-            wanted.span(),
-            format!(
-                "camera gltf = {}: {} has no such camera on a node of the loaded scene; its cameras are: {}",
-                wanted.get_ref(),
-                geometry_path.display(),
-                if list.is_empty() { "none".to_owned() } else { list.join(", ") }
-            ),
-            "give a camera index or a camera or node name from that list",
-        ));
-    };
-    if !perspective(&found) {
-        return Err(src.invalid(
-            wanted.span(),
-            format!(
-                "camera gltf = {}: camera {} is orthographic, which scanlux does not render",
-                wanted.get_ref(),
-                found.index
-            ),
-            "pick a perspective camera, or give eye, look_at and fov_y_deg instead",
-        ));
-    }
-    Ok(Some(found))
-}
-
-/// The camera: given values, then the glTF camera's, the rest framing the
-/// geometry (or, without geometry, the lights).
-fn camera(
-    src: &Source<'_>,
-    file: &SceneFile,
-    gltf: Option<&GltfCamera>,
-    geometry_bounds: Bounds3,
-    bounds: Bounds3,
-) -> Result<Camera, SceneError> {
-    let sec = file.camera.as_ref();
-    let (gltf_fov, gltf_aspect) = match gltf.map(|c| c.projection) {
-        Some(GltfProjection::Perspective {
-            yfov_rad,
-            aspect_ratio,
-        }) => (Some(yfov_rad.to_degrees()), aspect_ratio),
-        _ => (None, None),
-    };
-    let get3 =
-        |f: fn(&crate::file::CameraSection) -> Option<&toml::Spanned<[f64; 3]>>| sec.and_then(f);
-    let fov = sec.and_then(|c| c.fov_y_deg.as_ref());
-    let fov_y_deg = fov.map_or(gltf_fov.unwrap_or(DEFAULT_FOV_Y_DEG), |f| *f.get_ref());
-    let given_height = sec.and_then(|c| c.height.as_ref()).map(|h| *h.get_ref());
-    let height = given_height.unwrap_or(DEFAULT_HEIGHT);
-    let width = sec.and_then(|c| c.width.as_ref()).map_or_else(
-        || match gltf_aspect {
-            // The glTF camera's aspect ratio at the given (or default) height.
-            Some(a) if a.is_finite() && a > 0.0 => (f64::from(height) * a)
-                .round()
-                .clamp(1.0, f64::from(MAX_IMAGE_SIDE))
-                as u32,
-            _ => DEFAULT_WIDTH,
-        },
-        |w| *w.get_ref(),
-    );
-    let aspect = f64::from(width.max(1)) / f64::from(height.max(1));
-    let (frame_eye, frame_at) = Camera::framing(
-        if geometry_bounds.is_empty() {
-            bounds
-        } else {
-            geometry_bounds
-        },
-        if fov_y_deg > 0.0 && fov_y_deg < 180.0 {
-            fov_y_deg
-        } else {
-            DEFAULT_FOV_Y_DEG
-        },
-        aspect,
-    );
-    let eye_e = get3(|c| c.eye.as_ref());
-    let at_e = get3(|c| c.look_at.as_ref());
-    let given = |e: Option<&toml::Spanned<[f64; 3]>>| e.map(|v| DVec3::from_array(*v.get_ref()));
-    let (eye, look_at, default_up) = match gltf {
-        Some(c) => {
-            let eye = given(eye_e).unwrap_or(c.eye);
-            let at = given(at_e).unwrap_or(eye + c.forward.normalize_or_zero());
-            (eye, at, c.up.normalize_or_zero())
-        }
-        None => {
-            let at = given(at_e).unwrap_or(frame_at);
-            (
-                given(eye_e).unwrap_or(at + (frame_eye - frame_at)),
-                at,
-                DVec3::Y,
-            )
-        }
-    };
-    let up = given(get3(|c| c.up.as_ref())).unwrap_or(default_up);
-    for (entry, value, key) in [(eye_e, eye, "eye"), (at_e, look_at, "look_at")] {
-        if let Some(g) = entry
-            && !(value.abs().max_element() <= MAX_COORDINATE_M)
-        {
-            return Err(src.invalid(
-                g.span(),
-                format!(
-                    "camera {key} = {} lies beyond the ±{} m coordinate limit (MAX_COORDINATE_M)",
-                    Num3(value.to_array()),
-                    Num(MAX_COORDINATE_M)
-                ),
-                "write a position in metres inside the limit",
-            ));
-        }
-    }
-    let pixels = u64::from(width) * u64::from(height);
-    if pixels > MAX_PIXELS {
-        let span = sec
-            .and_then(|c| c.width.as_ref().or(c.height.as_ref()))
-            .map_or(0..0, |s| s.span());
-        return Err(src.invalid(
-            span,
-            format!(
-                "camera width × height = {width} × {height} = {pixels} pixels is more than {MAX_PIXELS} (MAX_PIXELS)"
-            ),
-            "render a smaller image (e.g. 16384 × 16384 at most)",
-        ));
-    }
-    Camera::new(eye, look_at, up, fov_y_deg, (width, height)).map_err(|e| {
-        let SceneError::Camera { field, message } = e else {
-            return e;
-        };
-        let span = sec.and_then(|c| match field {
-            "eye" => c.eye.as_ref().map(|s| s.span()),
-            "look_at" => c.look_at.as_ref().or(c.eye.as_ref()).map(|s| s.span()),
-            "up" => c.up.as_ref().or(c.eye.as_ref()).map(|s| s.span()),
-            "fov_y_deg" => c.fov_y_deg.as_ref().map(|s| s.span()),
-            "width" => c.width.as_ref().map(|s| s.span()),
-            "height" => c.height.as_ref().map(|s| s.span()),
-            _ => None,
-        });
-        let span = span.or_else(|| sec.and_then(|c| c.gltf.as_ref()).map(|s| s.span()));
-        src.invalid(
-            span.unwrap_or(0..0),
-            format!("camera {field}: {message}"),
-            "fix the [camera] section",
-        )
-    })
-}
-
-/// Before the lights are built: at most [`MAX_LIGHTS`] `[[light]]` tables;
-/// photometric files named by them fit [`MAX_PHOTOMETRY_FILE_BYTES`] (the
-/// light builder reads them afterwards; a missing file is left for it to
-/// report); tabulated curves longer than [`LONG_CURVE_VALUES`] get a warning.
-fn check_light_tables(
-    src: &Source<'_>,
-    file: &SceneFile,
-    warnings: &mut Vec<LoadWarning>,
-) -> Result<(), SceneError> {
-    if let Some(extra) = file.light.get(MAX_LIGHTS) {
-        return Err(src.invalid(
-            extra.span(),
-            format!(
-                "{} [[light]] tables are more than the {MAX_LIGHTS} a scene may hold (MAX_LIGHTS)",
-                file.light.len()
-            ),
-            "remove lights, or merge rows of lamps into linear or area sources",
-        ));
-    }
-    for entry in &file.light {
-        let e: &LightEntry = entry.get_ref();
-        let Some(d) = &e.distribution else { continue };
-        let DistributionEntry::Table(t) = d.get_ref() else {
-            continue;
-        };
-        for (name, what) in [(&t.ies, "IES file"), (&t.ldt, "EULUMDAT file")] {
-            if let Some(n) = name {
-                match check_readable_capped(&src.resolve(n), MAX_PHOTOMETRY_FILE_BYTES, what) {
-                    Err(e @ SceneError::TooLarge { .. }) => return Err(e),
-                    _ => continue,
-                }
-            }
-        }
-        if let Some(r) = &t.relative
-            && r.len() > LONG_CURVE_VALUES
-        {
-            let (line, _) = src.line_column(d.span().start);
-            warnings.push(LoadWarning::new(
-                WarningKind::LongCurve,
-                format!("{}:{line}", src.path.display()),
-                format!(
-                    "the intensity table has {} values (more than {LONG_CURVE_VALUES}); accepted; each key angle that bends the curve by more than the refinement can ignore is refined around, so a smooth table renders like its curve but a noisy one (rounded values) costs work per key",
-                    r.len()
-                ),
-            ));
-        }
-    }
-    Ok(())
-}
-
-/// Photometric files whose γ curves or C planes are longer than
-/// [`LONG_CURVE_VALUES`] get a warning (accepted).
-fn long_photometric_tables(lights: &[SceneLight], warnings: &mut Vec<LoadWarning>) {
-    for p in lights.iter().filter_map(|l| l.photometric.as_ref()) {
-        if p.gamma_angles.max(p.c_planes) > LONG_CURVE_VALUES {
-            warnings.push(LoadWarning::new(
-                WarningKind::LongCurve,
-                p.file.display().to_string(),
-                format!(
-                    "the table has {} C planes × {} γ angles (more than {LONG_CURVE_VALUES} in one direction); accepted, but slow to render",
-                    p.c_planes, p.gamma_angles
-                ),
-            ));
-        }
-    }
 }
 
 /// `[scene] emissive_luminance`, if given: finite and positive (cd/m²).
@@ -789,43 +393,4 @@ fn emissive_luminance(src: &Source<'_>, file: &SceneFile) -> Result<Option<f64>,
             "write the luminance in cd/m² of an emissive factor of 1, e.g. emissive_luminance = 1000.0",
         ))
     }
-}
-
-/// Every light position (points, segment ends, polygon vertices) must lie
-/// within [`MAX_COORDINATE_M`]; the error names the light's line (scene
-/// file) or node (glTF).
-fn check_light_positions(src: &Source<'_>, lights: &[SceneLight]) -> Result<(), SceneError> {
-    for l in lights {
-        let far = lights_bounds(Bounds3::EMPTY, std::slice::from_ref(l));
-        if far.is_empty() || far.min.abs().max(far.max.abs()).max_element() <= MAX_COORDINATE_M {
-            continue;
-        }
-        let message = format!(
-            "light \"{}\" reaches {} .. {} m, beyond the ±{} m coordinate limit (MAX_COORDINATE_M)",
-            l.name,
-            Num3(far.min.to_array()),
-            Num3(far.max.to_array()),
-            Num(MAX_COORDINATE_M)
-        );
-        return Err(match &l.origin {
-            LightOrigin::SceneFile { line, .. } => SceneError::Invalid {
-                path: src.path.to_path_buf(),
-                line: *line,
-                column: 1,
-                message,
-                hint: "write positions in metres inside the limit".to_owned(),
-            },
-            LightOrigin::Gltf { file, node } => SceneError::Geometry {
-                path: file.clone(),
-                element: format!("node {node}"),
-                message: format!("{message}; fix the node's transform or the scale"),
-            },
-            LightOrigin::Emissive { file, mesh, face } => SceneError::Geometry {
-                path: file.clone(),
-                element: format!("mesh \"{mesh}\" face {face}"),
-                message: format!("{message}; fix the face or the scale"),
-            },
-        });
-    }
-    Ok(())
 }

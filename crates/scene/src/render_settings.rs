@@ -1,0 +1,156 @@
+//! The `[render]` section: shading, tolerance, exposure, ambient and
+//! interreflection settings, their types and their validation.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::SceneError;
+use crate::file::{ExposureEntry, SceneFile, Source};
+use crate::num::Num;
+
+/// Default relative tolerance of adaptive Gouraud refinement.
+pub const DEFAULT_TOLERANCE: f64 = 0.01;
+
+/// How images are shaded.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Shading {
+    /// Exact vertex illuminance, adaptive subdivision, Gouraud interpolation.
+    Gouraud,
+    /// Exact illuminance at the surface point behind every pixel centre.
+    Exact,
+}
+
+/// How luminance maps to white.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Exposure {
+    /// Chosen from the image.
+    Auto,
+    /// This luminance (cd/m²) maps to white.
+    Luminance(f64),
+}
+
+/// The `[render]` section, validated.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RenderSettings {
+    /// `gouraud` (default) or `exact`.
+    pub shading: Shading,
+    /// Relative illuminance error adaptive refinement aims for, in (0, 1)
+    /// ([`RenderSettings::tolerance_is_valid`]).
+    pub tolerance: f64,
+    /// `auto` (default) or a luminance in cd/m².
+    pub exposure: Exposure,
+    /// Constant ambient illuminance added everywhere, lux (≥ 0; default 0):
+    /// an explicit extra for direct-only runs.
+    pub ambient_lux: f64,
+    /// Diffuse interreflection between the surfaces (design §11), when the
+    /// file says `interreflection = true`. Off by default for now: the
+    /// solve does not yet meet its speed target on the shipped room.
+    pub interreflection: bool,
+    /// Error bound of the interreflection solve relative to the local total
+    /// illuminance, in (0, 1); `None` for the solver's default.
+    pub indirect_tolerance: Option<f64>,
+}
+
+impl RenderSettings {
+    /// The one tolerance rule (scene file and command line): a relative
+    /// error strictly inside (0, 1). 1 would let refinement accept any
+    /// interpolation, and the renderer's sample tests divide by 1 − t.
+    pub fn tolerance_is_valid(tolerance: f64) -> bool {
+        tolerance > 0.0 && tolerance < 1.0
+    }
+}
+
+impl Default for RenderSettings {
+    fn default() -> Self {
+        Self {
+            shading: Shading::Gouraud,
+            tolerance: DEFAULT_TOLERANCE,
+            exposure: Exposure::Auto,
+            ambient_lux: 0.0,
+            interreflection: false,
+            indirect_tolerance: None,
+        }
+    }
+}
+
+pub(crate) fn render_settings(
+    src: &Source<'_>,
+    file: &SceneFile,
+) -> Result<RenderSettings, SceneError> {
+    let mut r = RenderSettings::default();
+    let Some(sec) = &file.render else {
+        return Ok(r);
+    };
+    if let Some(s) = &sec.shading {
+        r.shading = match s.get_ref().as_str() {
+            "gouraud" => Shading::Gouraud,
+            "exact" => Shading::Exact,
+            other => {
+                return Err(src.invalid(
+                    s.span(),
+                    format!("shading \"{other}\" is unknown"),
+                    "write shading = \"gouraud\" or \"exact\"",
+                ));
+            }
+        };
+    }
+    if let Some(t) = &sec.tolerance {
+        let v = *t.get_ref();
+        if !RenderSettings::tolerance_is_valid(v) {
+            return Err(src.invalid(
+                t.span(),
+                format!("[render] tolerance = {} must be in (0, 1)", Num(v)),
+                "write a relative error such as tolerance = 0.01",
+            ));
+        }
+        r.tolerance = v;
+    }
+    if let Some(e) = &sec.exposure {
+        r.exposure = match e.get_ref() {
+            ExposureEntry::Word(w) if w == "auto" => Exposure::Auto,
+            ExposureEntry::Luminance(l) if l.is_finite() && *l > 0.0 => Exposure::Luminance(*l),
+            other => {
+                return Err(src.invalid(
+                    e.span(),
+                    match other {
+                        ExposureEntry::Word(w) => {
+                            format!("exposure \"{w}\" is neither \"auto\" nor a positive luminance")
+                        }
+                        ExposureEntry::Luminance(l) => format!(
+                            "exposure = {} is neither \"auto\" nor a positive luminance",
+                            Num(*l)
+                        ),
+                    },
+                    "write exposure = \"auto\" or a luminance in cd/m², e.g. exposure = 100.0",
+                ));
+            }
+        };
+    }
+    if let Some(a) = &sec.ambient {
+        let v = *a.get_ref();
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(src.invalid(
+                a.span(),
+                format!("ambient = {} must be a finite number ≥ 0", Num(v)),
+                "write an illuminance in lux, e.g. ambient = 5.0",
+            ));
+        }
+        r.ambient_lux = v;
+    }
+    if let Some(i) = &sec.interreflection {
+        r.interreflection = *i.get_ref();
+    }
+    if let Some(t) = &sec.indirect_tolerance {
+        let v = *t.get_ref();
+        if !(v > 0.0 && v < 1.0) {
+            return Err(src.invalid(
+                t.span(),
+                format!("indirect_tolerance = {v} must lie in (0, 1)"),
+                "write a relative error such as indirect_tolerance = 0.01",
+            ));
+        }
+        r.indirect_tolerance = Some(v);
+    }
+    Ok(r)
+}
