@@ -108,7 +108,9 @@
 //! | [`kernel`] | G unoccluded and visible, [`form_factor`] (polygon to polygon by quadrature) |
 //! | `element` | elements, their subdivision and quadrature points |
 //! | `link` | link evaluation (kernel average by reciprocity, error estimates, occluder list) |
-//! | `solve` | [`solve`]: root links, refinement rounds, Jacobi with push–pull |
+//! | `solve` | [`solve`]: sides and root elements, root links, the rounds |
+//! | `refine` | refinement: keep or split each link by its error bounds |
+//! | `jacobi` | Jacobi sweeps with push–pull |
 //! | [`solution`] | [`Solution`] (the final gather) and [`SolveStats`] |
 //! | [`free`] | [`PointGather`]: the indirect at free points (probes off the surfaces) |
 //! | [`error`] | [`RadiosityError`] |
@@ -116,8 +118,10 @@
 mod element;
 pub mod error;
 pub mod free;
+mod jacobi;
 pub mod kernel;
 mod link;
+mod refine;
 pub mod settings;
 pub mod solution;
 mod solve;

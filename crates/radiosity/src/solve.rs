@@ -1,7 +1,8 @@
-//! The hierarchical solve: elements, links, refinement rounds and the
-//! Jacobi iteration with push–pull.
+//! The hierarchical solve: the sides and their root elements, root links,
+//! and the rounds of refinement ([`crate::refine`]) and Jacobi iteration
+//! with push–pull ([`crate::jacobi`]).
 
-use std::collections::{BTreeSet, HashMap};
+use std::collections::HashMap;
 use std::time::Instant;
 
 use rayon::prelude::*;
@@ -9,14 +10,12 @@ use scanlux_geom::DVec3;
 use scanlux_visibility::Occluders;
 use scanlux_visibility::tolerance::COINCIDENCE_REL;
 
-use crate::element::{self, Element};
+use crate::element::Element;
 use crate::link::{self, Link, SideInfo};
-use crate::settings::{
-    DARK_FLOOR_REL, ITERATION_SHARE, LINK_FLOOR_REL, MAX_DEPTH, MIN_ELEMENT_REL, Settings,
-};
+use crate::settings::{MIN_ELEMENT_REL, Settings};
 use crate::solution::{Solution, SolveStats};
 use crate::surface::{self, DirectField, Surface};
-use crate::{LUX_WEIGHTS, RadiosityError, lux};
+use crate::{RadiosityError, lux};
 
 /// One side of a surface.
 #[derive(Clone, Debug)]
@@ -29,14 +28,6 @@ pub(crate) struct Side {
     pub root: u32,
     /// Root links from this side as an emitter exist.
     pub linked: bool,
-}
-
-/// What refinement does with a link.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Decision {
-    Keep,
-    SplitReceiver,
-    SplitEmitter,
 }
 
 /// The state of a solve (becomes the [`Solution`]).
@@ -221,7 +212,7 @@ impl Hierarchy {
 
     /// Samples the direct light at the elements `ids` (in parallel, each
     /// element's mean and spread in a fixed order).
-    fn sample_direct(&mut self, ids: &[u32], direct: &dyn DirectField) {
+    pub(crate) fn sample_direct(&mut self, ids: &[u32], direct: &dyn DirectField) {
         let results: Vec<([f64; 3], [f64; 3])> = ids
             .par_iter()
             .map(|&e| {
@@ -269,7 +260,7 @@ impl Hierarchy {
     /// Evaluates the links (receiver, emitter, occluder list of the parent
     /// link if any) in parallel and files them in job order (the lists are
     /// interned in that order too: deterministic).
-    fn add_links(&mut self, occluders: &Occluders, jobs: &[(u32, u32, Option<u32>)]) {
+    pub(crate) fn add_links(&mut self, occluders: &Occluders, jobs: &[(u32, u32, Option<u32>)]) {
         let links: Vec<Option<(Link, Vec<u32>)>> = jobs
             .par_iter()
             .map(|&(r, s, parent)| {
@@ -306,284 +297,6 @@ impl Hierarchy {
         self.lists.push(list.clone());
         self.list_ids.insert(list, i);
         i
-    }
-
-    /// Can element `e` be split further?
-    fn splittable(&self, e: u32) -> bool {
-        let el = &self.elems[e as usize];
-        el.children.is_some()
-            || (!el.unsplittable && el.depth < MAX_DEPTH && el.area > 2.0 * self.min_area)
-    }
-
-    /// Variation of an emitter's luminance over its area (cd/m², lux-weighted):
-    /// the larger of ρ times the spread of its direct samples (over π) and,
-    /// once split, the difference between its children.
-    fn emitter_variation(&self, s: u32) -> f64 {
-        let el = &self.elems[s as usize];
-        let rho = self.sides[el.side as usize].rho;
-        let direct: f64 = (0..3)
-            .map(|c| LUX_WEIGHTS[c] * rho[c] * el.direct_spread[c])
-            .sum();
-        let children = el.children.map_or(0.0, |[a, b]| {
-            (lux(self.lum[a as usize]) - lux(self.lum[b as usize])).abs()
-        });
-        (direct / std::f64::consts::PI).max(children)
-    }
-
-    /// The receiver-side (quadrature) and emitter-side (non-uniform
-    /// emitter) error bounds of a link (lux).
-    pub fn link_errors(&self, l: &Link) -> (f64, f64) {
-        let ls = lux(self.lum[l.emitter as usize]);
-        let quadrature = l.quadrature;
-        (
-            ls * quadrature,
-            l.g * self.emitter_variation(l.emitter) * l.kernel_variation,
-        )
-    }
-
-    /// The error allowance for receiver `r` (lux): the tolerance times its
-    /// total illuminance, at least the dark floor.
-    pub fn allowance(&self, r: u32, tolerance: f64) -> f64 {
-        let el = &self.elems[r as usize];
-        let total = lux(el.direct) + lux(self.e_ind[r as usize]);
-        tolerance * total.max(self.floor)
-    }
-
-    /// Both bounds are held to the tolerance relative to the link's own
-    /// illuminance L_s·ḡ (at least [`LINK_FLOOR_REL`] of the receiver's
-    /// allowance), times 1 − ρ_max. Relative, because the errors of a
-    /// receiver's links need not cancel: quadrature errors are systematic, and an emitter whose luminance varies over it
-    /// delivers its flux to the wrong receivers in a way correlated with
-    /// the geometry (a bright part near a corner sends more to the
-    /// neighbouring wall than the element's average does). Times 1 − ρ_max,
-    /// because such an error in the flux a link carries returns with every
-    /// bounce. Measured on the closed box: with an absolute emitter-side
-    /// allowance the energy balance drifted by 2 % as the tolerance
-    /// tightened; held this way it stays within 0.02 %.
-    fn decide(&self, r: u32, l: &Link, tolerance: f64) -> Decision {
-        let (err_r, err_s) = self.link_errors(l);
-        let allow = self.allowance(r, tolerance);
-        let own = tolerance * lux(self.lum[l.emitter as usize]) * l.g;
-        let allow_r = own.max(LINK_FLOOR_REL * allow) * (1.0 - self.rho_max);
-        let (over_r, over_s) = (err_r > allow_r, err_s > allow_r);
-        if !over_r && !over_s {
-            return Decision::Keep;
-        }
-        let (can_r, can_s) = (self.splittable(r), self.splittable(l.emitter));
-        // Split the side whose bound is exceeded more.
-        let r_first =
-            err_r / allow_r.max(f64::MIN_POSITIVE) >= err_s / allow_r.max(f64::MIN_POSITIVE);
-        // Splitting the emitter lowers the quadrature estimate only if the
-        // rule then samples it (the smaller element, module `link`): while
-        // the samples stay on the receiver, the halves' errors add up to the
-        // parent's and would only pass the link floor one by one.
-        let (r_area, s_area) = (
-            self.elems[r as usize].area,
-            self.elems[l.emitter as usize].area,
-        );
-        let s_helps = over_s || s_area < 2.0 * r_area;
-        match (r_first, can_r, can_s) {
-            (true, true, _) | (false, true, false) => Decision::SplitReceiver,
-            (_, _, true) if s_helps => Decision::SplitEmitter,
-            _ => Decision::Keep,
-        }
-    }
-
-    /// One refinement round; returns the number of links replaced.
-    fn refine_round(
-        &mut self,
-        occluders: &Occluders,
-        direct: &dyn DirectField,
-        settings: &Settings,
-    ) -> usize {
-        let tolerance = settings.tolerance;
-        let decisions: Vec<Vec<Decision>> = (0..self.elems.len() as u32)
-            .into_par_iter()
-            .map(|r| {
-                self.in_links[r as usize]
-                    .iter()
-                    .map(|l| self.decide(r, l, tolerance))
-                    .collect()
-            })
-            .collect();
-        let mut to_split = BTreeSet::new();
-        for (r, ds) in decisions.iter().enumerate() {
-            for (l, d) in self.in_links[r].iter().zip(ds) {
-                match d {
-                    Decision::SplitReceiver => {
-                        to_split.insert(r as u32);
-                    }
-                    Decision::SplitEmitter => {
-                        to_split.insert(l.emitter);
-                    }
-                    Decision::Keep => {}
-                }
-            }
-        }
-        let mut new_ids = Vec::new();
-        for &e in &to_split {
-            if self.elems[e as usize].children.is_some() {
-                continue;
-            }
-            let el = &self.elems[e as usize];
-            match element::split(&el.poly, 0.0) {
-                Some((a, b, normal, origin)) => {
-                    let (side, depth) = (el.side, el.depth + 1);
-                    let first = self.elems.len() as u32;
-                    self.elems.push(Element::new(side, a, depth));
-                    self.elems.push(Element::new(side, b, depth));
-                    let el = &mut self.elems[e as usize];
-                    el.children = Some([first, first + 1]);
-                    el.split = (normal, origin);
-                    new_ids.extend([first, first + 1]);
-                    for _ in 0..2 {
-                        self.in_links.push(Vec::new());
-                        self.gathered.push([0.0; 3]);
-                        self.e_ind.push(self.e_ind[e as usize]);
-                        self.lum.push(self.lum[e as usize]);
-                    }
-                }
-                None => self.elems[e as usize].unsplittable = true,
-            }
-        }
-        self.sample_direct(&new_ids, direct);
-        let mut jobs = Vec::new();
-        let mut refined = 0;
-        for (r, ds) in decisions.into_iter().enumerate() {
-            let old = std::mem::take(&mut self.in_links[r]);
-            let mut kept = Vec::with_capacity(old.len());
-            for (l, d) in old.into_iter().zip(ds) {
-                let target = match d {
-                    Decision::SplitReceiver => r as u32,
-                    Decision::SplitEmitter => l.emitter,
-                    Decision::Keep => u32::MAX,
-                };
-                match self.elems.get(target as usize).and_then(|el| el.children) {
-                    Some([a, b]) => {
-                        refined += 1;
-                        let parent = Some(l.occluders);
-                        if d == Decision::SplitReceiver {
-                            jobs.extend([(a, l.emitter, parent), (b, l.emitter, parent)]);
-                        } else {
-                            jobs.extend([(r as u32, a, parent), (r as u32, b, parent)]);
-                        }
-                    }
-                    None => kept.push(l),
-                }
-            }
-            self.in_links[r] = kept;
-        }
-        self.add_links(occluders, &jobs);
-        refined
-    }
-
-    /// Jacobi sweeps until the geometric-series bound on the remaining
-    /// iteration error is below its share of the tolerance. Returns the
-    /// sweeps done and that bound relative to the dark floor.
-    fn iterate(&mut self, settings: &Settings) -> (u32, f64) {
-        let factor = if self.rho_max > 0.0 {
-            self.rho_max / (1.0 - self.rho_max)
-        } else {
-            0.0
-        };
-        let mut bound = 0.0;
-        for it in 1..=settings.max_iterations {
-            let gathered: Vec<[f64; 3]> = self
-                .in_links
-                .par_iter()
-                .map(|links| {
-                    let mut e = [0.0; 3];
-                    for l in links {
-                        let ls = self.lum[l.emitter as usize];
-                        for c in 0..3 {
-                            e[c] += ls[c] * l.g;
-                        }
-                    }
-                    e
-                })
-                .collect();
-            self.gathered = gathered;
-            let delta = self.push_pull();
-            let limit = ITERATION_SHARE * settings.tolerance * self.floor;
-            bound = factor * delta;
-            if bound <= limit || delta == 0.0 {
-                return (
-                    it,
-                    if self.floor > 0.0 {
-                        bound / self.floor
-                    } else {
-                        0.0
-                    },
-                );
-            }
-        }
-        (
-            settings.max_iterations,
-            if self.floor > 0.0 {
-                bound / self.floor
-            } else {
-                0.0
-            },
-        )
-    }
-
-    /// Push the gathered illuminance down each side's tree and pull the
-    /// luminances up; updates the dark floor. Returns the largest change of
-    /// any leaf's indirect illuminance (lux, any channel).
-    pub fn push_pull(&mut self) -> f64 {
-        let mut delta: f64 = 0.0;
-        let (mut lit_area, mut lit_sum) = (0.0, 0.0);
-        for s in 0..self.sides.len() {
-            let root = self.sides[s].root;
-            let rho = self.sides[s].rho;
-            let (_, e, d) = self.pp(root, [0.0; 3], rho, &mut delta);
-            let total = lux(e) + lux(d);
-            if total > 0.0 {
-                let a = self.elems[root as usize].area;
-                lit_area += a;
-                lit_sum += a * total;
-            }
-        }
-        self.floor = if lit_area > 0.0 {
-            DARK_FLOOR_REL * lit_sum / lit_area
-        } else {
-            0.0
-        };
-        delta
-    }
-
-    /// Returns the element's (luminance, indirect, direct), area averages.
-    fn pp(
-        &mut self,
-        el: u32,
-        down: [f64; 3],
-        rho: [f64; 3],
-        delta: &mut f64,
-    ) -> ([f64; 3], [f64; 3], [f64; 3]) {
-        let i = el as usize;
-        let g = self.gathered[i];
-        let e = [0, 1, 2].map(|c| down[c] + g[c]);
-        match self.elems[i].children {
-            None => {
-                let d = self.elems[i].direct;
-                for c in 0..3 {
-                    *delta = delta.max((e[c] - self.e_ind[i][c]).abs());
-                }
-                self.e_ind[i] = e;
-                self.lum[i] = [0, 1, 2].map(|c| rho[c] * (d[c] + e[c]) / std::f64::consts::PI);
-                (self.lum[i], e, d)
-            }
-            Some([a, b]) => {
-                let (la, ea, da) = self.pp(a, e, rho, delta);
-                let (lb, eb, db) = self.pp(b, e, rho, delta);
-                let (wa, wb) = (self.elems[a as usize].area, self.elems[b as usize].area);
-                let w = wa + wb;
-                let avg = |x: [f64; 3], y: [f64; 3]| [0, 1, 2].map(|c| (wa * x[c] + wb * y[c]) / w);
-                self.lum[i] = avg(la, lb);
-                self.e_ind[i] = avg(ea, eb);
-                (self.lum[i], self.e_ind[i], avg(da, db))
-            }
-        }
     }
 }
 
