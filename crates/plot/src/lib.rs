@@ -41,6 +41,8 @@ mod bitmap;
 mod error;
 mod error_time;
 mod font;
+mod label_layout;
+mod log_axis;
 mod palette;
 mod polar;
 mod source;
@@ -48,9 +50,9 @@ mod source;
 pub use bitmap::Bitmap;
 pub use error::PlotError;
 pub use error_time::{
-    AXIS_PAD_FACTOR, ErrorPlotOptions, ErrorPoint, error_time_png, render_error_time, validate,
-    write_error_time_png,
+    ErrorPlotOptions, ErrorPoint, error_time_png, render_error_time, validate, write_error_time_png,
 };
+pub use log_axis::AXIS_PAD_FACTOR;
 pub use palette::colours;
 pub use polar::{
     CConvention, Curve, MAX_SIDE, MIN_SIZE, PolarLayout, PolarOptions, SAME_PLANE_TOLERANCE,
