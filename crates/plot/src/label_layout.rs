@@ -6,7 +6,7 @@ use plotters::prelude::SeriesLabelPosition;
 
 /// Room the legend takes in a corner of the plot area, pixels (its three
 /// entries at 14 px, the longest "exact reference time", plus its margin).
-pub const LEGEND_PX: (i32, i32) = (200, 80);
+pub(crate) const LEGEND_PX: (i32, i32) = (200, 80);
 
 /// Width per character of a run label (13 px DejaVu Sans, a little over
 /// its mean advance), pixels; with [`LABEL_H_PX`] the box a label covers.

@@ -7,7 +7,7 @@ pub const AXIS_PAD_FACTOR: f64 = 1.6;
 
 /// Most labelled ticks on a log axis; longer runs of decades are thinned
 /// to every n-th decade so the labels do not collide.
-pub const MAX_LOG_TICKS: usize = 8;
+pub(crate) const MAX_LOG_TICKS: usize = 8;
 
 /// The log axis range covering `values`, padded by [`AXIS_PAD_FACTOR`].
 pub(crate) fn log_range(values: impl Iterator<Item = f64>) -> (f64, f64) {

@@ -46,12 +46,12 @@ use crate::mesh::{Mesh, remove_polygons};
 /// metres: 1 µm is above the f32 rounding of coordinates in a room-sized
 /// export (6e-7 m at 10 m) and far below the offsets modellers give decals
 /// on purpose (a millimetre or more), which do not z-fight.
-pub const COPLANAR_DISTANCE_M: f64 = 1e-6;
+pub(crate) const COPLANAR_DISTANCE_M: f64 = 1e-6;
 
 /// Normal components within which faces count as coplanar (about 0.06°):
 /// far above the rounding of normals of faces read from files, far below
 /// a fold anyone models on purpose.
-pub const COPLANAR_NORMAL_TOLERANCE: f64 = 1e-6;
+pub(crate) const COPLANAR_NORMAL_TOLERANCE: f64 = 1e-6;
 
 /// Most pairs of coplanar faces with overlapping boxes the check compares;
 /// 10⁷ is a few seconds at worst and far more than any real export needs.

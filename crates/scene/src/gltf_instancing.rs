@@ -10,7 +10,7 @@ use crate::gltf_accessor::{self, Elements, Expect, QUANTIZED_INTEGERS};
 /// Most faces one EXT_mesh_gpu_instancing node may expand to (2²⁴): each
 /// instance becomes its own world-space mesh, so a small file could
 /// otherwise ask for unbounded memory; 16 M faces is far beyond a room.
-pub const MAX_INSTANCED_FACES: usize = 1 << 24;
+pub(crate) const MAX_INSTANCED_FACES: usize = 1 << 24;
 
 /// EXT_mesh_gpu_instancing TRANSLATION: float or quantized integers.
 const INSTANCE_TRANSLATION: Expect = Expect {

@@ -61,7 +61,7 @@ pub const HIGH_REFLECTANCE: f64 = 0.95;
 /// the per-image cap ([`crate::texture::MAX_TEXTURE_TEXELS`], 384 MiB of
 /// f32 texels). Each material keeps its own copy (its factor is baked in),
 /// so without a total a file could multiply one image by its material count.
-pub const MAX_TOTAL_TEXELS: u64 = 2 * crate::texture::MAX_TEXTURE_TEXELS;
+pub(crate) const MAX_TOTAL_TEXELS: u64 = 2 * crate::texture::MAX_TEXTURE_TEXELS;
 
 /// Indices: unsigned integers, not normalized.
 const INDICES: Expect = Expect {

@@ -36,7 +36,8 @@ use symmetry::{relabel_type_b, unfold_type_c};
 /// few hundred; the cap stops a corrupted count from allocating gigabytes.
 pub const MAX_ANGLES: usize = 10_000;
 
-/// A number and the 1-based line it came from.
+/// The file's numbers in order, each with the 1-based line it came from,
+/// read one at a time.
 struct Tokens<'a> {
     items: Vec<(&'a str, usize)>,
     next: usize,

@@ -74,6 +74,8 @@ impl Default for RenderSettings {
     }
 }
 
+/// The `[render]` table of `file` checked and with its defaults filled in;
+/// errors name the key and its place in `src`.
 pub(crate) fn render_settings(
     src: &Source<'_>,
     file: &SceneFile,

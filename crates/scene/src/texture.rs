@@ -413,7 +413,7 @@ fn clip_to_cell(p: &[[f64; 2]], i: f64, j: f64) -> Vec<[f64; 2]> {
 
 /// Largest image side the decoder accepts, texels (the texel count is also
 /// capped by [`MAX_TEXTURE_TEXELS`]).
-const MAX_IMAGE_SIDE: u32 = 16_384;
+const MAX_TEXTURE_SIDE: u32 = 16_384;
 
 /// Decoder allocation cap, bytes: a 16-bit RGBA image at
 /// [`MAX_TEXTURE_TEXELS`] (8 bytes per texel) and its conversion.
@@ -426,8 +426,8 @@ pub(crate) fn decode_image(bytes: &[u8]) -> Result<image::RgbImage, String> {
         .with_guessed_format()
         .map_err(|e| e.to_string())?;
     let mut limits = image::Limits::default();
-    limits.max_image_width = Some(MAX_IMAGE_SIDE);
-    limits.max_image_height = Some(MAX_IMAGE_SIDE);
+    limits.max_image_width = Some(MAX_TEXTURE_SIDE);
+    limits.max_image_height = Some(MAX_TEXTURE_SIDE);
     limits.max_alloc = Some(MAX_DECODE_ALLOC);
     reader.limits(limits);
     let format = reader.format();
