@@ -1,0 +1,357 @@
+//! Building a plan: one block of faces at a time, each face's decision
+//! (unlit, umbra, or lit with its reach and candidate occluders) from the
+//! source's shared context.
+
+use std::sync::Arc;
+
+use scanlux_geom::{DVec3, polygon};
+
+use super::{Block, Decision, Reach, WHOLE_SOURCE, encode_candidates};
+use crate::linear;
+use crate::occluders::Occluders;
+use crate::source::{LitCone, SourceGeometry};
+use crate::stats::PlanStats;
+use crate::tolerance::{COINCIDENCE_REL, scale_of};
+
+/// What every face's plan of one source shares, computed once per source.
+pub(super) struct SourceContext<'s> {
+    source: &'s SourceGeometry,
+    lit_cone: Option<LitCone>,
+    /// The source's defining points (see `source_points`).
+    points: Vec<DVec3>,
+    /// `scale_of(points, occluders.scale)` (see `SourcePlan::source_scale`).
+    scale: f64,
+    /// An area source's unit normal and a point of its plane.
+    area_plane: Option<(DVec3, DVec3)>,
+    /// A directional source's unit direction.
+    direction: Option<DVec3>,
+    /// The smallest tolerance any query uses (`straddles`).
+    touch: f64,
+}
+
+impl<'s> SourceContext<'s> {
+    pub(super) fn new(
+        occ: &Occluders,
+        source: &'s SourceGeometry,
+        lit_cone: Option<LitCone>,
+    ) -> Self {
+        let points = source_points(source);
+        let scale = scale_of(points.iter().copied(), occ.scale());
+        let area_plane = match source {
+            SourceGeometry::Area(v) => polygon::unit_normal(v).map(|ns| (ns, v[0])),
+            _ => None,
+        };
+        let direction = match source {
+            SourceGeometry::Directional(d) => d.try_normalize(),
+            _ => None,
+        };
+        Self {
+            source,
+            lit_cone,
+            points,
+            scale,
+            area_plane,
+            direction,
+            touch: occ.tolerance(&[]),
+        }
+    }
+}
+
+/// The unit planned normal of every face, shared by the plans of a frame:
+/// `face_normals[i]` when given, else the face's own (Newell) normal.
+pub(super) fn planned_normals(occ: &Occluders, face_normals: &[DVec3]) -> Arc<[Option<DVec3>]> {
+    (0..occ.face_count())
+        .map(|i| {
+            face_normals
+                .get(i)
+                .copied()
+                .or_else(|| polygon::unit_normal(&occ.faces[i]))
+                .and_then(|n| n.try_normalize())
+        })
+        .collect()
+}
+
+/// Plans the faces `faces` (one block) of one source.
+pub(super) fn build_block(
+    occ: &Occluders,
+    ctx: &SourceContext<'_>,
+    normals: &[Option<DVec3>],
+    faces: std::ops::Range<usize>,
+) -> Block {
+    let mut block = Block {
+        decisions: Vec::with_capacity(faces.len()),
+        offsets: Vec::with_capacity(faces.len() + 1),
+        bytes: Vec::new(),
+        reaches: Vec::new(),
+        stats: PlanStats::default(),
+    };
+    block.offsets.push(0);
+    let mut scratch = Vec::new();
+    for i in faces {
+        let normal = normals.get(i).copied().flatten();
+        let decision = plan_face(occ, ctx, i as u32, normal, &mut block, &mut scratch);
+        block.decisions.push(decision);
+        block.offsets.push(block.bytes.len());
+    }
+    block.bytes.shrink_to_fit();
+    block
+}
+
+/// Plans one face: returns its decision; a lit face's candidates are
+/// appended to `block.bytes` (nothing is appended otherwise) and a
+/// reach other than the whole source to `block.reaches`.
+fn plan_face(
+    occ: &Occluders,
+    ctx: &SourceContext<'_>,
+    face: u32,
+    normal: Option<DVec3>,
+    block: &mut Block,
+    scratch: &mut Vec<u32>,
+) -> Decision {
+    let stats = &mut block.stats;
+    stats.faces += 1;
+    let verts = &occ.faces[face as usize];
+    let Some(normal) = normal else {
+        return Decision::Unplanned;
+    };
+    if occ.face_prims[face as usize].is_empty() {
+        return Decision::Unplanned;
+    }
+    let f0 = verts[0];
+    let tol = COINCIDENCE_REL * scale_of(verts.iter().copied(), ctx.scale);
+    let face_dist = |x: DVec3| normal.dot(x - f0);
+    let mut reach_translate = None;
+    let hull_source: Vec<DVec3> = match ctx.source {
+        SourceGeometry::Point(s) => {
+            // Strict, like the kernel: a source a hair in front still lights.
+            if face_dist(*s) <= 0.0 {
+                stats.faces_source_behind += 1;
+                return Decision::Unlit;
+            }
+            if let Some(cone) = ctx.lit_cone {
+                if outside_cone(verts, *s, cone) {
+                    stats.faces_outside_cone += 1;
+                    return Decision::Unlit;
+                }
+            }
+            vec![*s]
+        }
+        SourceGeometry::Linear { a, b } => {
+            let (da, db) = (face_dist(*a), face_dist(*b));
+            if da <= 0.0 && db <= 0.0 {
+                stats.faces_source_behind += 1;
+                return Decision::Unlit;
+            }
+            if (da > 0.0) != (db > 0.0) {
+                stats.faces_source_split += 1;
+            }
+            // The front part, widened to the tolerance so the hull holds it
+            // for every point of a face that is planar only within tol.
+            match linear::front_interval(f0 - normal * tol, normal, *a, *b) {
+                Some((t0, t1)) => vec![*a + (*b - *a) * t0, *a + (*b - *a) * t1],
+                None => vec![*a, *b],
+            }
+        }
+        SourceGeometry::Area(v) => {
+            let Some((ns, _)) = ctx.area_plane else {
+                return Decision::Unplanned;
+            };
+            if verts.iter().all(|&x| ns.dot(x - v[0]) <= 0.0) {
+                stats.faces_behind_source += 1;
+                return Decision::Unlit;
+            }
+            if v.iter().all(|&x| face_dist(x) <= 0.0) {
+                stats.faces_source_behind += 1;
+                return Decision::Unlit;
+            }
+            let front = polygon::clip_to_front(v, f0 - normal * tol, normal);
+            if front.len() < v.len() || front != *v {
+                stats.faces_source_split += 1;
+            }
+            if front.len() >= 3 { front } else { v.clone() }
+        }
+        SourceGeometry::Directional(_) => {
+            let Some(dir) = ctx.direction else {
+                return Decision::Unplanned;
+            };
+            if normal.dot(dir) <= 0.0 {
+                stats.faces_source_behind += 1;
+                return Decision::Unlit;
+            }
+            match occ.far_point(f0, dir) {
+                Some(far) => {
+                    reach_translate = Some(far - f0);
+                    verts.iter().map(|&x| x + (far - f0)).collect()
+                }
+                None => Vec::new(),
+            }
+        }
+    };
+    let mut hull = verts.clone();
+    hull.extend_from_slice(&hull_source);
+    scratch.clear();
+    occ.candidates_into(&hull, Some(face), tol, scratch, |prim| {
+        may_shadow(prim, ctx, normal, f0, tol, &hull)
+    });
+    let found = scratch.as_slice();
+    stats.candidate_occluders += found.len() as u64;
+    if found.is_empty() {
+        stats.faces_without_occluders += 1;
+    }
+    if !matches!(ctx.source, SourceGeometry::Directional(_))
+        && found
+            .iter()
+            .any(|&i| hides_all(&occ.prims.get(i), verts, &hull_source, tol))
+    {
+        stats.faces_in_umbra += 1;
+        return Decision::Umbra;
+    }
+    let reach = match reach_translate {
+        Some(d) => Some(Reach::Translate(d)),
+        None if same_points(&hull_source, &ctx.points) => None,
+        None => Some(Reach::Points(hull_source)),
+    };
+    // A count beyond u32 cannot happen (primitive indices are u32 and
+    // distinct), nor a block with u32::MAX reaches (it has BLOCK_FACES
+    // faces); such a face would take the unplanned path, which gives the
+    // same answers.
+    let Ok(count) = u32::try_from(found.len()) else {
+        return Decision::Unplanned;
+    };
+    let reach = match reach {
+        None => WHOLE_SOURCE,
+        Some(r) => match u32::try_from(block.reaches.len()) {
+            Ok(k) if k != WHOLE_SOURCE => {
+                block.reaches.push(r);
+                k
+            }
+            _ => return Decision::Unplanned,
+        },
+    };
+    encode_candidates(found, &mut block.bytes);
+    Decision::Lit { reach, count }
+}
+
+/// Whether a primitive the BVH found near `hull` (receivers on the face
+/// through `f0` with unit normal `normal`, and the rays from them to the
+/// source) may shadow any of those receivers: it must reach in front of
+/// the face's plane (beyond `tol`), in front of an area source's plane, and
+/// its own plane must cut the hull (see [`straddles`]).
+pub(super) fn may_shadow(
+    prim: &crate::primitive::Primitive<'_>,
+    ctx: &SourceContext<'_>,
+    normal: DVec3,
+    f0: DVec3,
+    tol: f64,
+    hull: &[DVec3],
+) -> bool {
+    // On or behind the face's plane: cannot meet the open hull.
+    let in_front = prim.vertices.iter().any(|&x| normal.dot(x - f0) > tol);
+    // On or behind an area source's plane: beyond every ray.
+    let before_source = ctx
+        .area_plane
+        .is_none_or(|(ns, s0)| prim.vertices.iter().any(|&x| ns.dot(x - s0) > tol));
+    // Its plane with the whole hull on one side: no ray crosses it.
+    in_front && before_source && straddles(prim, hull, ctx.touch)
+}
+
+/// Bit-identical point lists (so a stored reach may be replaced by the
+/// source's own points without changing any later arithmetic).
+fn same_points(a: &[DVec3], b: &[DVec3]) -> bool {
+    let bits = |v: &DVec3| v.to_array().map(f64::to_bits);
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| bits(x) == bits(y))
+}
+
+/// Whether the primitive's plane has points of `hull` strictly on both
+/// sides (beyond `touch`, the smallest tolerance any query uses). If not,
+/// no segment between two hull points can be blocked by it:
+/// `segment::blocks` needs the ends strictly on opposite sides, and the
+/// linear and area paths meet it only in a point or an edge of the hull
+/// (zero measure, no light removed). This drops the faces that share an
+/// edge with the receiver's face, and coplanar neighbours.
+pub(super) fn straddles(
+    prim: &crate::primitive::Primitive<'_>,
+    hull: &[DVec3],
+    touch: f64,
+) -> bool {
+    let front = hull.iter().any(|&x| prim.distance(x) > touch);
+    let back = hull.iter().any(|&x| prim.distance(x) < -touch);
+    front && back
+}
+
+/// The points that define a source's extent (none for a directional one).
+pub(super) fn source_points(source: &SourceGeometry) -> Vec<DVec3> {
+    match source {
+        SourceGeometry::Point(s) => vec![*s],
+        SourceGeometry::Linear { a, b } => vec![*a, *b],
+        SourceGeometry::Area(v) => v.clone(),
+        SourceGeometry::Directional(_) => Vec::new(),
+    }
+}
+
+/// Does the convex primitive hide every point of `source` (vertices of a
+/// point, segment or convex polygon) from every point of the face?
+///
+/// Every segment from the face's convex hull to the source's lies in the
+/// convex hull of both vertex sets. When the two sets are strictly on
+/// opposite sides of the primitive's plane, that hull meets the plane in the
+/// convex hull of the crossings of the vertex-to-vertex segments; so if all
+/// of those crossings are strictly inside the convex primitive, so is every
+/// crossing, and the face is in the primitive's umbra.
+pub(super) fn hides_all(
+    prim: &crate::primitive::Primitive<'_>,
+    face: &[DVec3],
+    source: &[DVec3],
+    tol: f64,
+) -> bool {
+    // Distances are recomputed where needed rather than collected: this runs
+    // for every candidate of every (face, source) pair of a plan, and most
+    // candidates fail the first test.
+    let side = |pts: &[DVec3], above: bool| {
+        pts.iter().all(|&v| {
+            let d = prim.distance(v);
+            if above { d > tol } else { d < -tol }
+        })
+    };
+    let Some(&f0) = face.first() else {
+        return false;
+    };
+    let face_above = prim.distance(f0) > tol;
+    let opposite = side(face, face_above) && side(source, !face_above);
+    if !opposite || source.is_empty() {
+        return false;
+    }
+    face.iter().all(|&f| {
+        let d_f = prim.distance(f);
+        source.iter().all(|&s| {
+            let d_s = prim.distance(s);
+            let x = f + (s - f) * (d_f / (d_f - d_s));
+            crate::segment::contains(prim, x, -tol)
+        })
+    })
+}
+
+/// True when no point of the face (convex hull of `verts`) lies inside the
+/// lit cone of a point source at `s`, so I(θ) = 0 toward all of it.
+///
+/// For cones of 90° or more the dark region {θ ≥ θc} is itself a convex
+/// cone, so the face is dark exactly when its vertices are. Narrower cones
+/// have a non-convex dark region: the face is dark when it lies behind the
+/// source's plane, or when its bounding sphere misses the cone.
+fn outside_cone(verts: &[DVec3], s: DVec3, cone: LitCone) -> bool {
+    let angle_to = |v: DVec3| scanlux_geom::angle_between(cone.axis, v - s);
+    if cone.half_angle >= std::f64::consts::FRAC_PI_2 {
+        return verts.iter().all(|&v| angle_to(v) >= cone.half_angle);
+    }
+    if verts.iter().all(|&v| cone.axis.dot(v - s) <= 0.0) {
+        return true;
+    }
+    let c = polygon::centroid(verts);
+    let r = verts.iter().map(|&v| (v - c).length()).fold(0.0, f64::max);
+    let d = c - s;
+    let dist = d.length();
+    if dist <= r {
+        return false; // the source is inside the sphere
+    }
+    angle_to(c) - (r / dist).asin() >= cone.half_angle
+}

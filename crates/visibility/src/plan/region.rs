@@ -1,0 +1,303 @@
+//! Queries over a region of one face: whether shadows can fall on a convex
+//! region at all (`region_shadow`), one candidate list shared by
+//! neighbouring receivers (`region_candidates`), and the receivers of a
+//! pixel tile settled together where one region test allows
+//! (`visible_parts`).
+
+use scanlux_geom::{Bounds3, DVec3};
+
+use super::build::{SourceContext, hides_all, may_shadow, straddles};
+use super::{
+    Decision, FaceView, LIST_SCAN_MAX, NORMAL_MATCH, Reach, RegionShadow, SourcePlan, dark,
+    unoccluded,
+};
+use crate::source::{SourceGeometry, VisiblePart};
+use crate::stats::QueryCounters;
+use crate::volume::ConvexVolume;
+
+/// Region lists ([`SourcePlan::region_candidates`]) longer than this are
+/// not used: each receiver asks the BVH for its own (shorter) list instead.
+/// Every receiver runs the exact computation over the whole list, so a
+/// region whose hull is much larger than one receiver's light triangle or
+/// pyramid (a pixel tile on a floor seen at a grazing angle spans metres)
+/// costs more per receiver than the query it saves; 128 primitives is
+/// about the cost of one BVH volume query at the offices' depth.
+const REGION_LIST_MAX: usize = 128;
+
+/// Region lists are shared only over faces whose plane has every source
+/// point more than this many times the face's tolerance in front of it: a
+/// receiver counts as on the face within one tolerance of its plane, so it
+/// then has the whole source strictly in front (its front part is the
+/// source, bit for bit), with a tolerance to spare for rounding.
+const REGION_FRONT_TOLERANCES: f64 = 2.0;
+
+/// Receivers of one face in one pixel tile are settled by one region test
+/// ([`SourcePlan::visible_parts`]) only when there are at least this many:
+/// the test costs about what a few receivers' own queries do (a convex hull,
+/// one scan or BVH query over the hull of region and source), so for one to
+/// three receivers it is not worth trying.
+const REGION_SHADOW_MIN_POINTS: usize = 4;
+
+impl SourcePlan<'_> {
+    /// Whether shadows of this source can fall on the convex polygon
+    /// `region` (metres), a part of face `face`, for receivers with the
+    /// face's planned normal.
+    ///
+    /// The face's candidates are narrowed to those that may meet the convex
+    /// hull of the region and the source (every ray from a region point to a
+    /// source point lies in it): none means [`RegionShadow::Unoccluded`];
+    /// one that hides every source point from every region vertex (see
+    /// `hides_all`) means [`RegionShadow::Dark`]. The tests are
+    /// conservative, so an answer other than `Partial` is certain; a region
+    /// not on the face within the plan's tolerance is `Partial`.
+    pub fn region_shadow(&self, face: u32, region: &[DVec3]) -> RegionShadow {
+        let Some(plan) = self.face(face) else {
+            return RegionShadow::Partial;
+        };
+        let tol = plan.tol;
+        let occ = self.occluders;
+        if region.len() < 3 || !region.iter().all(|&p| occ.face_contains(face, p, tol)) {
+            return RegionShadow::Partial;
+        }
+        let candidates = match plan.decision {
+            Decision::Unplanned => return RegionShadow::Partial,
+            Decision::Unlit | Decision::Umbra => return RegionShadow::Dark,
+            Decision::Lit { .. } => plan.candidates,
+        };
+        if candidates.is_empty() {
+            return RegionShadow::Unoccluded;
+        }
+        let (far, finite): (Vec<DVec3>, bool) = match plan.reach {
+            None => (self.source_points.clone(), true),
+            Some(Reach::Points(p)) => (p.clone(), true),
+            Some(Reach::Translate(d)) => (region.iter().map(|&x| x + *d).collect(), false),
+        };
+        let mut hull = region.to_vec();
+        hull.extend_from_slice(&far);
+        if candidates.len() > LIST_SCAN_MAX {
+            // A long list (a big face under clutter) is not tested member by
+            // member for every small region of the face: the BVH finds the
+            // few primitives near this region's hull with the plan's own
+            // tests (`may_shadow`). Every primitive of the face's list that
+            // may cast a shadow into the region is among them, so none means
+            // unoccluded; one that hides the whole source from the whole
+            // region darkens it whether or not it is on the list (the list
+            // holds every primitive that can hide anything from the face, so
+            // such a one is on it). A near primitive that is not on the list
+            // can only turn an unoccluded answer into a partial one, which
+            // is still certain. Walking the face's list (thousands of
+            // delta-coded entries) to rule that out cost more than it saved:
+            // 8.9 s → 7.4 s of Gouraud subdivision on the medium office at
+            // 320 × 240, one thread, same image.
+            let Some(meets) = self.hull_candidates(face, &plan, &hull) else {
+                return RegionShadow::Partial;
+            };
+            if meets.is_empty() {
+                return RegionShadow::Unoccluded;
+            }
+            let hides = |&i: &u32| hides_all(&occ.prims.get(i), region, &far, tol);
+            return if finite && meets.iter().any(hides) {
+                RegionShadow::Dark
+            } else {
+                RegionShadow::Partial
+            };
+        }
+        // Cheap plane-side test first (see `straddles`), then the hull.
+        let touch = occ.tolerance(&[]);
+        let mut crossing = candidates
+            .iter()
+            .map(|i| occ.prims.get(i))
+            .filter(|prim| straddles(prim, &hull, touch))
+            .peekable();
+        if crossing.peek().is_none() {
+            return RegionShadow::Unoccluded;
+        }
+        let b = Bounds3::from_points(hull.iter().copied());
+        let bounds = Bounds3 {
+            min: b.min - DVec3::splat(tol),
+            max: b.max + DVec3::splat(tol),
+        };
+        let mut boxed = crossing
+            .filter(|prim| bounds.overlaps(&Bounds3::from_points(prim.vertices.iter().copied())))
+            .peekable();
+        if boxed.peek().is_none() {
+            return RegionShadow::Unoccluded;
+        }
+        let volume = ConvexVolume::from_points(&hull, tol);
+        let mut meets = boxed
+            .filter(|prim| volume.may_overlap_polygon(prim.vertices, prim.normal, &hull))
+            .peekable();
+        if meets.peek().is_none() {
+            return RegionShadow::Unoccluded;
+        }
+        // `hides_all` is for sources of finite extent (not directional).
+        if finite && meets.any(|prim| hides_all(&prim, region, &far, tol)) {
+            RegionShadow::Dark
+        } else {
+            RegionShadow::Partial
+        }
+    }
+
+    /// The candidate occluders shared by receivers at `points` (metres, on
+    /// face `face`, more than one): the primitives that may shadow the convex
+    /// hull of the points' bounding box and the face's (front part of the)
+    /// source, found with one BVH query instead of one per receiver. Each
+    /// receiver's own light triangle or pyramid lies in that hull, so the
+    /// list holds every primitive its per-receiver query would find (and a
+    /// few more, which hide nothing from it: the same answer, as for a
+    /// face's own list). None when receivers of this face do not ask the BVH
+    /// (short face lists, unlit or umbra faces, point and directional
+    /// sources, whose segment queries stop at the first hit), for faces
+    /// whose plane cuts the source or passes within two of the face's
+    /// tolerances of it (`REGION_FRONT_TOLERANCES`), and when the region's
+    /// list would be longer than 128 entries (`REGION_LIST_MAX`).
+    pub fn region_candidates(&self, face: u32, points: &[DVec3]) -> Option<Vec<u32>> {
+        if points.len() < 2
+            || !matches!(
+                self.source,
+                SourceGeometry::Linear { .. } | SourceGeometry::Area(_)
+            )
+        {
+            return None;
+        }
+        let plan = self.face(face)?;
+        match plan.decision {
+            Decision::Lit { count, .. } if count as usize > LIST_SCAN_MAX => {}
+            _ => return None,
+        }
+        if !self.sees_whole_source(face, &plan) {
+            return None;
+        }
+        let far: &[DVec3] = &self.source_points;
+        let b = Bounds3::from_points(points.iter().copied());
+        if !(b.min.is_finite() && b.max.is_finite()) {
+            return None;
+        }
+        let mut hull: Vec<DVec3> = Vec::with_capacity(8 + far.len());
+        for k in 0..8 {
+            let pick = |bit: usize, lo: f64, hi: f64| if k & bit == 0 { lo } else { hi };
+            let corner = DVec3::new(
+                pick(1, b.min.x, b.max.x),
+                pick(2, b.min.y, b.max.y),
+                pick(4, b.min.z, b.max.z),
+            );
+            if !hull.contains(&corner) {
+                hull.push(corner);
+            }
+        }
+        hull.extend_from_slice(far);
+        let out = self.hull_candidates(face, &plan, &hull)?;
+        (out.len() <= REGION_LIST_MAX).then_some(out)
+    }
+
+    /// The primitives (ascending) that may shadow receivers of face `face`
+    /// (planned as `plan`) inside the convex hull `hull` of receiver points
+    /// and the source's points their rays reach: one BVH query with the
+    /// plan's own tests ([`may_shadow`]). None for a face without vertices
+    /// (never planned).
+    fn hull_candidates(&self, face: u32, plan: &FaceView<'_>, hull: &[DVec3]) -> Option<Vec<u32>> {
+        let occ = self.occluders;
+        let f0 = *occ.faces.get(face as usize)?.first()?;
+        let mut out = Vec::new();
+        let ctx = SourceContext::new(occ, &self.source, self.lit_cone);
+        occ.candidates_into(hull, Some(face), plan.tol, &mut out, |prim| {
+            may_shadow(prim, &ctx, plan.normal, f0, plan.tol, hull)
+        });
+        Some(out)
+    }
+
+    /// [`SourcePlan::visible_part`] at each of `points` (on face `face`,
+    /// unit normal `n`), in order and bit for bit, with the points sharing
+    /// one candidate list ([`SourcePlan::region_candidates`]) where that
+    /// saves work.
+    ///
+    /// First, one [`SourcePlan::region_shadow`] test over the convex hull of
+    /// the points (at least `REGION_SHADOW_MIN_POINTS`, all on a lit face
+    /// that sees the whole source) may settle all of them: no occluder meets
+    /// the hull of the region and the source (each point sees the source
+    /// unoccluded, the same parts its own query finds) or one occluder hides
+    /// the source from the whole region (each point's query would find it
+    /// dark). Counted as "unoccluded region" and "umbra region".
+    pub fn visible_parts(&self, face: u32, n: DVec3, points: &[DVec3]) -> Vec<VisiblePart> {
+        if let Some(shared) = self.shared_shadow(face, n, points) {
+            let c = &self.counters;
+            return points
+                .iter()
+                .map(|&p| {
+                    QueryCounters::bump(&c.queries);
+                    if shared == RegionShadow::Dark {
+                        QueryCounters::bump(&c.umbra_region);
+                        dark(&self.source)
+                    } else {
+                        QueryCounters::bump(&c.unoccluded_region);
+                        unoccluded(p, n, &self.source)
+                    }
+                })
+                .collect();
+        }
+        let region = self.region_candidates(face, points);
+        points
+            .iter()
+            .map(|&p| self.visible_part_in(face, p, n, region.as_deref()))
+            .collect()
+    }
+
+    /// [`RegionShadow::Dark`] or [`RegionShadow::Unoccluded`] when one
+    /// region test settles every receiver at `points` (on face `face`, unit
+    /// normal `n`) as its own query would; None when it does not or cannot:
+    /// too few points, another normal than the planned one, a point off the
+    /// face, a face that is not lit with candidates (its queries are cheap
+    /// already) or does not see the whole source (`sees_whole_source`).
+    fn shared_shadow(&self, face: u32, n: DVec3, points: &[DVec3]) -> Option<RegionShadow> {
+        if points.len() < REGION_SHADOW_MIN_POINTS {
+            return None;
+        }
+        let plan = self.face(face)?;
+        if !matches!(plan.decision, Decision::Lit { .. })
+            || plan.candidates.is_empty()
+            || (plan.normal - n).length() > NORMAL_MATCH
+            || !self.sees_whole_source(face, &plan)
+            || !points
+                .iter()
+                .all(|&p| self.occluders.face_contains(face, p, plan.tol))
+        {
+            return None;
+        }
+        // Every point lies in the hull of its vertices, and so every ray
+        // from a point to the source lies in the hull that `region_shadow`
+        // tests.
+        let hull = scanlux_geom::convex_hull_in_plane(points, plan.normal);
+        match self.region_shadow(face, &hull) {
+            RegionShadow::Partial => None,
+            settled => Some(settled),
+        }
+    }
+
+    /// Whether every receiver on `face` (planned as `plan`) has the whole
+    /// source strictly in front of its own plane: the face's plan keeps the
+    /// whole source and every source point lies more than
+    /// `REGION_FRONT_TOLERANCES` face tolerances in front of the face. Then
+    /// each receiver's front part is the source itself and its light
+    /// triangle or pyramid reaches the source's own points, so what holds
+    /// for the hull of receivers and source holds for each receiver. Where
+    /// the face's plane cuts the source, a receiver's front part ends at its
+    /// own cut, and a primitive just beyond the face's cut (which the region
+    /// test leaves out) can hide a sliver of an ulp from it.
+    fn sees_whole_source(&self, face: u32, plan: &FaceView<'_>) -> bool {
+        if plan.reach.is_some() {
+            return false;
+        }
+        let Some(&f0) = self
+            .occluders
+            .faces
+            .get(face as usize)
+            .and_then(|f| f.first())
+        else {
+            return false;
+        };
+        let margin = REGION_FRONT_TOLERANCES * plan.tol;
+        self.source_points
+            .iter()
+            .all(|&x| plan.normal.dot(x - f0) > margin)
+    }
+}
