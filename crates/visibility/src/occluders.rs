@@ -124,6 +124,21 @@ impl Occluders {
         ignore: Option<u32>,
         tol: f64,
         out: &mut Vec<u32>,
+        keep: impl FnMut(&Primitive<'_>) -> bool,
+    ) {
+        let volume = ConvexVolume::from_points(points, tol);
+        self.candidates_in_volume_into(&volume, points, ignore, out, keep);
+    }
+
+    /// As [`Occluders::candidates_into`], with the convex volume of
+    /// `points` given (built by the caller, e.g. with
+    /// [`ConvexVolume::from_polygons`]).
+    pub(crate) fn candidates_in_volume_into(
+        &self,
+        volume: &ConvexVolume,
+        points: &[DVec3],
+        ignore: Option<u32>,
+        out: &mut Vec<u32>,
         mut keep: impl FnMut(&Primitive<'_>) -> bool,
     ) {
         let start = out.len();
@@ -134,8 +149,7 @@ impl Occluders {
             }));
             return;
         };
-        let volume = ConvexVolume::from_points(points, tol);
-        bvh.for_each_in_volume(&volume, |i| {
+        bvh.for_each_in_volume(volume, |i| {
             let prim = self.prims.get(i);
             if Some(prim.face) != ignore
                 && volume.may_overlap_polygon(prim.vertices, prim.normal, points)

@@ -28,6 +28,13 @@ pub const SLIVER_AREA_REL: f64 = 1e-20;
 /// number of points). Conservative: a box contains the hull.
 pub const MAX_HULL_POINTS: usize = 16;
 
+/// Two convex polygons with more points than this together use the
+/// generic search ([`MAX_HULL_POINTS`]: their box) for their hull's
+/// volume: the bridge planes of `ConvexVolume::from_polygons` cost
+/// 2·|a|·|b| tests of every point, cubic in the count as well, and 64
+/// points (a pixel tile's hull and a source) stay well under a BVH query.
+pub const MAX_BRIDGE_HULL_POINTS: usize = 64;
+
 /// The coordinate scale of a set of points: the largest absolute coordinate,
 /// at least `floor`.
 pub(crate) fn scale_of(points: impl IntoIterator<Item = scanlux_geom::DVec3>, floor: f64) -> f64 {

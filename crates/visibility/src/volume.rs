@@ -15,7 +15,7 @@
 //! point count, which is why sets above [`MAX_HULL_POINTS`] keep only
 //! their box.
 
-use crate::tolerance::MAX_HULL_POINTS;
+use crate::tolerance::{MAX_BRIDGE_HULL_POINTS, MAX_HULL_POINTS};
 use scanlux_geom::{Bounds3, DVec3};
 
 /// A convex region given by its box and outward supporting planes.
@@ -43,25 +43,8 @@ impl ConvexVolume {
         if n <= MAX_HULL_POINTS {
             // Adds the plane (and its flip) where it supports the set;
             // returns whether every point lies on it (a flat set).
-            let mut consider = |normal: DVec3, at: DVec3| -> bool {
-                let Some(normal) = normal.try_normalize() else {
-                    return false;
-                };
-                let mut max = f64::NEG_INFINITY;
-                let mut min = f64::INFINITY;
-                for &q in points {
-                    let d = normal.dot(q - at);
-                    max = max.max(d);
-                    min = min.min(d);
-                }
-                if max <= tol {
-                    planes.push((normal, at));
-                }
-                if min >= -tol {
-                    planes.push((-normal, at));
-                }
-                max <= tol && min >= -tol
-            };
+            let mut consider =
+                |normal: DVec3, at: DVec3| support(points, normal, at, tol, &mut planes);
             for i in 0..n {
                 for j in i + 1..n {
                     for k in j + 1..n {
@@ -83,6 +66,65 @@ impl ConvexVolume {
             }
             dedup_planes(&mut planes);
         }
+        Self {
+            bounds,
+            planes,
+            tol,
+        }
+    }
+
+    /// The convex hull of two convex polygons `a` and `b` (metres; each in
+    /// boundary order, or one or two points: a point or a segment source),
+    /// with coincidence tolerance `tol` metres: the same region as
+    /// [`ConvexVolume::from_points`] of all their points, found faster.
+    ///
+    /// A facet of the hull of two convex polygons in different planes is
+    /// one of their planes or holds an edge of one and a vertex of the
+    /// other (a facet meets each polygon in a face of it: a vertex or an
+    /// edge, or the whole polygon), so those planes are the only ones tried:
+    /// 2·|a|·|b| + 2 instead of every triple of points. Each is kept only
+    /// where it supports every point, as in `from_points`, so input that is
+    /// not convex or not in order still gives a conservative volume (a
+    /// looser one). Coplanar polygons (a flat set) and sets of more than
+    /// [`MAX_BRIDGE_HULL_POINTS`] points take `from_points`.
+    pub fn from_polygons(a: &[DVec3], b: &[DVec3], tol: f64) -> Self {
+        let points: Vec<DVec3> = a.iter().chain(b).copied().collect();
+        let n = points.len();
+        if n <= 3 || n > MAX_BRIDGE_HULL_POINTS {
+            return Self::from_points(&points, tol);
+        }
+        let bb = Bounds3::from_points(points.iter().copied());
+        let bounds = Bounds3 {
+            min: bb.min - DVec3::splat(tol),
+            max: bb.max + DVec3::splat(tol),
+        };
+        let mut planes = Vec::new();
+        let mut flat = false;
+        let mut consider = |normal: DVec3, at: DVec3| {
+            flat |= support(&points, normal, at, tol, &mut planes);
+        };
+        for poly in [a, b] {
+            if poly.len() >= 3 {
+                consider(scanlux_geom::polygon::newell_normal(poly), poly[0]);
+            }
+        }
+        for (p, q) in [(a, b), (b, a)] {
+            let edges = match p.len() {
+                0 | 1 => 0,
+                2 => 1,
+                k => k,
+            };
+            for i in 0..edges {
+                let (e0, e1) = (p[i], p[(i + 1) % p.len()]);
+                for &v in q {
+                    consider((e1 - e0).cross(v - e0), e0);
+                }
+            }
+        }
+        if flat {
+            return Self::from_points(&points, tol);
+        }
+        dedup_planes(&mut planes);
         Self {
             bounds,
             planes,
@@ -126,6 +168,36 @@ impl ConvexVolume {
         let below = points.iter().all(|&q| normal.dot(q - o) < -self.tol);
         !(above || below)
     }
+}
+
+/// Adds the plane through `at` with normal `normal` (any length), and its
+/// flip, to `planes` where it supports `points` (every point on its inner
+/// side within `tol`); returns whether every point lies on it (a flat set).
+/// A zero normal adds nothing.
+fn support(
+    points: &[DVec3],
+    normal: DVec3,
+    at: DVec3,
+    tol: f64,
+    planes: &mut Vec<(DVec3, DVec3)>,
+) -> bool {
+    let Some(normal) = normal.try_normalize() else {
+        return false;
+    };
+    let mut max = f64::NEG_INFINITY;
+    let mut min = f64::INFINITY;
+    for &q in points {
+        let d = normal.dot(q - at);
+        max = max.max(d);
+        min = min.min(d);
+    }
+    if max <= tol {
+        planes.push((normal, at));
+    }
+    if min >= -tol {
+        planes.push((-normal, at));
+    }
+    max <= tol && min >= -tol
 }
 
 /// Removes planes that repeat an earlier one (same normal, same offset).
@@ -186,5 +258,63 @@ mod tests {
         let outside = Bounds3::from_points([DVec3::splat(0.8), DVec3::splat(0.9)]);
         assert!(v.may_overlap_box(&inside));
         assert!(!v.may_overlap_box(&outside));
+    }
+
+    /// A small deterministic generator (xorshift) for the comparison below.
+    fn next(state: &mut u64) -> f64 {
+        *state ^= *state << 13;
+        *state ^= *state >> 7;
+        *state ^= *state << 17;
+        (*state >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    #[test]
+    fn two_polygons_give_the_hull_the_point_search_finds() {
+        // A receiver region (a quadrilateral tile hull on a floor) under a
+        // point, a segment and an area source: the bridge planes must give
+        // the same accept/reject answers as every triple of points, for
+        // random boxes and triangles around the hull.
+        let region = vec![
+            DVec3::new(0.0, 0.0, 0.0),
+            DVec3::new(0.4, 0.0, 0.05),
+            DVec3::new(0.45, 0.0, 0.5),
+            DVec3::new(-0.05, 0.0, 0.4),
+        ];
+        let sources = [
+            vec![DVec3::new(0.3, 2.5, 0.2)],
+            vec![DVec3::new(-0.5, 2.7, 0.1), DVec3::new(0.7, 2.7, 0.3)],
+            vec![
+                DVec3::new(-0.3, 2.8, -0.3),
+                DVec3::new(-0.3, 2.8, 0.3),
+                DVec3::new(0.3, 2.8, 0.3),
+                DVec3::new(0.3, 2.8, -0.3),
+            ],
+        ];
+        let mut state = 0x9E37_79B9_7F4A_7C15u64;
+        let mut rejected = 0;
+        for source in &sources {
+            let mut all = region.clone();
+            all.extend_from_slice(source);
+            let brute = ConvexVolume::from_points(&all, 1e-12);
+            let fast = ConvexVolume::from_polygons(&region, source, 1e-12);
+            for _ in 0..2000 {
+                let mut r = || DVec3::new(next(&mut state), next(&mut state), next(&mut state));
+                let c = DVec3::new(-1.0, -0.5, -1.0) + r() * DVec3::new(2.5, 3.5, 2.5);
+                let b = Bounds3::from_points([c, c + r() * 0.3]);
+                assert_eq!(fast.may_overlap_box(&b), brute.may_overlap_box(&b), "{b:?}");
+                let t = vec![c, c + r() * 0.4, c + r() * 0.4];
+                let Some(n) = scanlux_geom::polygon::unit_normal(&t) else {
+                    continue;
+                };
+                let (f, g) = (
+                    fast.may_overlap_polygon(&t, n, &all),
+                    brute.may_overlap_polygon(&t, n, &all),
+                );
+                assert_eq!(f, g, "{t:?}");
+                rejected += usize::from(!f);
+            }
+        }
+        // The comparison is not trivial: most probes are rejected, some kept.
+        assert!(rejected > 3000 && rejected < 5900, "{rejected}");
     }
 }

@@ -12,6 +12,7 @@ use crate::occluders::Occluders;
 use crate::source::{LitCone, SourceGeometry};
 use crate::stats::PlanStats;
 use crate::tolerance::{COINCIDENCE_REL, scale_of};
+use crate::volume::ConvexVolume;
 
 /// What every face's plan of one source shares, computed once per source.
 pub(super) struct SourceContext<'s> {
@@ -190,7 +191,17 @@ fn plan_face(
     let mut hull = verts.clone();
     hull.extend_from_slice(&hull_source);
     scratch.clear();
-    occ.candidates_into(&hull, Some(face), tol, scratch, |prim| {
+    // A convex face (either winding about its planned normal) and the
+    // source are two convex polygons: their hull's planes are found from
+    // edges and vertices (`from_polygons`); any other face takes the search
+    // over every triple of points.
+    let volume =
+        if scanlux_geom::is_convex(verts, normal) || scanlux_geom::is_convex(verts, -normal) {
+            ConvexVolume::from_polygons(verts, &hull_source, tol)
+        } else {
+            ConvexVolume::from_points(&hull, tol)
+        };
+    occ.candidates_in_volume_into(&volume, &hull, Some(face), scratch, |prim| {
         may_shadow(prim, ctx, normal, f0, tol, &hull)
     });
     let found = scratch.as_slice();

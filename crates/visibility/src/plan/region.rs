@@ -89,7 +89,8 @@ impl SourcePlan<'_> {
             // delta-coded entries) to rule that out cost more than it saved:
             // 8.9 s → 7.4 s of Gouraud subdivision on the medium office at
             // 320 × 240, one thread, same image.
-            let Some(meets) = self.hull_candidates(face, &plan, &hull) else {
+            let volume = ConvexVolume::from_polygons(region, &far, tol);
+            let Some(meets) = self.hull_candidates(face, &plan, &hull, &volume) else {
                 return RegionShadow::Partial;
             };
             if meets.is_empty() {
@@ -123,7 +124,7 @@ impl SourcePlan<'_> {
         if boxed.peek().is_none() {
             return RegionShadow::Unoccluded;
         }
-        let volume = ConvexVolume::from_points(&hull, tol);
+        let volume = ConvexVolume::from_polygons(region, &far, tol);
         let mut meets = boxed
             .filter(|prim| volume.may_overlap_polygon(prim.vertices, prim.normal, &hull))
             .peekable();
@@ -186,21 +187,29 @@ impl SourcePlan<'_> {
             }
         }
         hull.extend_from_slice(far);
-        let out = self.hull_candidates(face, &plan, &hull)?;
+        let volume = ConvexVolume::from_points(&hull, plan.tol);
+        let out = self.hull_candidates(face, &plan, &hull, &volume)?;
         (out.len() <= REGION_LIST_MAX).then_some(out)
     }
 
     /// The primitives (ascending) that may shadow receivers of face `face`
     /// (planned as `plan`) inside the convex hull `hull` of receiver points
     /// and the source's points their rays reach: one BVH query with the
-    /// plan's own tests ([`may_shadow`]). None for a face without vertices
+    /// plan's own tests ([`may_shadow`]), `volume` being the hull's convex
+    /// volume at the plan's tolerance. None for a face without vertices
     /// (never planned).
-    fn hull_candidates(&self, face: u32, plan: &FaceView<'_>, hull: &[DVec3]) -> Option<Vec<u32>> {
+    fn hull_candidates(
+        &self,
+        face: u32,
+        plan: &FaceView<'_>,
+        hull: &[DVec3],
+        volume: &ConvexVolume,
+    ) -> Option<Vec<u32>> {
         let occ = self.occluders;
         let f0 = *occ.faces.get(face as usize)?.first()?;
         let mut out = Vec::new();
         let ctx = SourceContext::new(occ, &self.source, self.lit_cone);
-        occ.candidates_into(hull, Some(face), plan.tol, &mut out, |prim| {
+        occ.candidates_in_volume_into(volume, hull, Some(face), &mut out, |prim| {
             may_shadow(prim, &ctx, plan.normal, f0, plan.tol, hull)
         });
         Some(out)
