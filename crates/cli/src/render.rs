@@ -8,17 +8,14 @@ use clap::Args;
 use scanlux_geom::DVec3;
 use scanlux_render::frame::Frame;
 use scanlux_render::input::SceneInput;
+use scanlux_render::interreflection;
 use scanlux_render::pipeline::{Job, render_window};
-use scanlux_render::settings::Exposure;
-use scanlux_render::settings::{Settings, Shading};
-use scanlux_render::shading::{LightField, normal_toward};
+use scanlux_render::settings::{Exposure, Settings, Shading};
+use scanlux_render::shading::{Indirect, LightField, normal_toward};
 use scanlux_render::shadows::ShadowedLights;
 use scanlux_render::tile::{Tile, TileCamera, TileSettings};
 use scanlux_render::window::{PixelBounds, TileIndex};
 use scanlux_visibility::Occluders;
-
-use scanlux_render::interreflection;
-use scanlux_render::shading::Indirect;
 
 use crate::args::{
     InterreflectionArgs, MemoryBudget, ProgressArg, ShadingArg, override_size, parse_exposure,
