@@ -12,7 +12,7 @@ use scanlux_scene::{Loaded, Scene};
 use crate::kink::Kink;
 use crate::settings::Exposure;
 use crate::settings::Shading;
-use crate::shading::{Emitter, LightField, RegionShadow, Surface};
+use crate::shading::{Emitter, LightField, RegionShadow, RegionTest, Surface};
 use crate::surface_texture::FaceTexture;
 use scanlux_scene::Camera;
 
@@ -168,8 +168,17 @@ impl LightField for SceneLights {
         out
     }
     /// Without occlusion nothing casts a shadow.
-    fn region_shadow(&self, _light: usize, _face: u32, _region: &[DVec3]) -> RegionShadow {
-        RegionShadow::Unoccluded
+    fn region_shadow(
+        &self,
+        _light: usize,
+        _face: u32,
+        _region: &[DVec3],
+        _within: Option<&[u32]>,
+    ) -> RegionTest {
+        RegionTest {
+            shadow: RegionShadow::Unoccluded,
+            near: None,
+        }
     }
     fn unshadowed(&self, light: usize, p: DVec3, n: DVec3) -> f64 {
         self.lights[light].illuminance(p, n)

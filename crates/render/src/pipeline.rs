@@ -278,8 +278,9 @@ pub fn render_window(
                 with_indirect(e, job.indirect, f as u32, p, normals[f])
             };
             let lights = job.lights;
-            let classify =
-                |f: usize, l: u32, t: &[DVec3; 3]| lights.region_shadow(l as usize, f as u32, t);
+            let classify = |f: usize, l: u32, t: &[DVec3; 3], within: Option<&[u32]>| {
+                lights.region_shadow(l as usize, f as u32, t, within)
+            };
             let shadows = Shadows {
                 lights: lights.len() as u32,
                 classify: &classify,

@@ -11,7 +11,7 @@ use std::f64::consts::PI;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use scanlux_geom::{DVec3, Plane};
-pub use scanlux_visibility::RegionShadow;
+pub use scanlux_visibility::{RegionShadow, RegionTest};
 
 use crate::kink::Kink;
 use crate::surface_texture::FaceTexture;
@@ -61,8 +61,17 @@ pub trait LightField: Sync {
     /// Whether a shadow of light `light` can fall on the convex polygon
     /// `region` of surface `face` (lit on the side the frame's normals face).
     /// Anything but [`RegionShadow::Partial`] must be certain: Gouraud
-    /// interpolates only across regions without shadow boundaries.
-    fn region_shadow(&self, light: usize, face: u32, region: &[DVec3]) -> RegionShadow;
+    /// interpolates only across regions without shadow boundaries. `within`
+    /// is the [`RegionTest::near`] list of an earlier test of this light over
+    /// a region of the face that contains `region`, if there was one (the
+    /// test may scan it instead of the face's candidates).
+    fn region_shadow(
+        &self,
+        light: usize,
+        face: u32,
+        region: &[DVec3],
+        within: Option<&[u32]>,
+    ) -> RegionTest;
     /// Illuminance (lux) of light `light` at `p` (front side of unit normal
     /// `n`) as if nothing occluded it: the closed-form kernel alone.
     fn unshadowed(&self, light: usize, p: DVec3, n: DVec3) -> f64;

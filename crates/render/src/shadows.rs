@@ -11,7 +11,7 @@ use scanlux_visibility::{LightPlan, Occluders, PlanStats};
 
 use crate::input::SceneLights;
 use crate::kink::Kink;
-use crate::shading::{LightField, RegionShadow};
+use crate::shading::{LightField, RegionShadow, RegionTest};
 
 /// The scene's lights with exact occlusion by its surfaces.
 pub struct ShadowedLights<'a> {
@@ -94,11 +94,21 @@ impl LightField for ShadowedLights<'_> {
     fn kinks(&self) -> Vec<Kink> {
         self.base.kinks()
     }
-    fn region_shadow(&self, light: usize, face: u32, region: &[DVec3]) -> RegionShadow {
-        // Unplanned lights (probes) cannot tell.
-        self.plans.get(light).map_or(RegionShadow::Partial, |p| {
-            p.plan().region_shadow(face, region)
-        })
+    fn region_shadow(
+        &self,
+        light: usize,
+        face: u32,
+        region: &[DVec3],
+        within: Option<&[u32]>,
+    ) -> RegionTest {
+        match self.plans.get(light) {
+            Some(p) => p.plan().region_test(face, region, within),
+            // Unplanned lights (probes) cannot tell.
+            None => RegionTest {
+                shadow: RegionShadow::Partial,
+                near: None,
+            },
+        }
     }
     fn unshadowed(&self, light: usize, p: DVec3, n: DVec3) -> f64 {
         self.base.unshadowed(light, p, n)

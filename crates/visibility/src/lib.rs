@@ -58,6 +58,6 @@ mod volume;
 
 pub use illuminance::{CONE_MARGIN_RAD, LightPlan, lit_cone};
 pub use occluders::{Acceleration, Occluders};
-pub use plan::{RegionShadow, SourcePlan};
+pub use plan::{RegionShadow, RegionTest, SourcePlan};
 pub use source::{LitCone, SourceGeometry, VisiblePart, source_geometry};
 pub use stats::PlanStats;

@@ -205,6 +205,19 @@ pub enum RegionShadow {
     Partial,
 }
 
+/// A region test's answer ([`SourcePlan::region_test`]).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RegionTest {
+    /// What holds over the whole region.
+    pub shadow: RegionShadow,
+    /// For a `Partial` answer that got as far as narrowing: the primitives
+    /// (ascending indices) that may meet the convex hull of the region and
+    /// the source, a list that holds every primitive that may shadow any
+    /// point of the region (pass it as `within` when testing a smaller
+    /// region inside this one). None for any other answer.
+    pub near: Option<Vec<u32>>,
+}
+
 /// The culling plan of one source over every face of an [`Occluders`] set.
 #[derive(Debug)]
 pub struct SourcePlan<'a> {
@@ -357,9 +370,11 @@ impl<'a> SourcePlan<'a> {
         self.visible_part_in(face, p, n, None)
     }
 
-    /// [`SourcePlan::visible_part`], scanning `region` (from
-    /// [`SourcePlan::region_candidates`] for points including `p`) instead
-    /// of asking the BVH when the face's own list is too long to scan.
+    /// [`SourcePlan::visible_part`], scanning `region` instead of the face's
+    /// own list (or of asking the BVH, when that list is too long to scan).
+    /// `region` must hold every primitive that may hide part of the source
+    /// from `p`: a list from [`SourcePlan::region_candidates`] or the `near`
+    /// list of a [`SourcePlan::region_test`], for points including `p`.
     pub fn visible_part_in(
         &self,
         face: u32,
@@ -397,15 +412,17 @@ impl<'a> SourcePlan<'a> {
                 }
                 // Short lists are decoded onto the stack and scanned.
                 let mut buf = [0u32; LIST_SCAN_MAX];
-                let list = if candidates.len() <= LIST_SCAN_MAX {
-                    let mut k = 0;
-                    for (slot, i) in buf.iter_mut().zip(candidates.iter()) {
-                        *slot = i;
-                        k += 1;
+                let list = match region {
+                    Some(r) => Some(r),
+                    None if candidates.len() <= LIST_SCAN_MAX => {
+                        let mut k = 0;
+                        for (slot, i) in buf.iter_mut().zip(candidates.iter()) {
+                            *slot = i;
+                            k += 1;
+                        }
+                        Some(&buf[..k])
                     }
-                    Some(&buf[..k])
-                } else {
-                    region
+                    None => None,
                 };
                 let (part, umbra) = occ.visible_part_from(p, n, &self.source, Some(face), list);
                 if umbra {

@@ -52,7 +52,7 @@ use std::collections::{HashMap, HashSet};
 
 use rayon::prelude::*;
 use scanlux_geom::DVec3;
-use scanlux_visibility::RegionShadow;
+use scanlux_visibility::{RegionShadow, RegionTest};
 
 use crate::kink::{Kink, KinkIndex};
 
@@ -167,9 +167,10 @@ impl<const N: usize> FaceWork<N> {
 pub struct Shadows<'a, S> {
     /// Lights are `0..lights`.
     pub lights: u32,
-    /// `classify(face index, light, triangle)`: what is certain about that
-    /// light's shadows over the triangle of that face (see
-    /// [`RegionShadow`]; `Partial` when nothing is).
+    /// `classify(face index, light, triangle, within)`: what is certain
+    /// about that light's shadows over the triangle of that face (see
+    /// [`RegionShadow`]; `Partial` when nothing is), `within` being the
+    /// [`RegionTest::near`] list of the enclosing triangle's test, if any.
     pub classify: &'a S,
 }
 
@@ -188,7 +189,7 @@ pub fn subdivide<const N: usize, F, S>(
 ) -> (Vec<Tri<N>>, SubdivStats)
 where
     F: Fn(usize, DVec3, &[RegionShadow]) -> [f64; N] + Sync,
-    S: Fn(usize, u32, &[DVec3; 3]) -> RegionShadow + Sync,
+    S: Fn(usize, u32, &[DVec3; 3], Option<&[u32]>) -> RegionTest + Sync,
 {
     let unknown = vec![RegionShadow::Partial; shadows.lights as usize];
     let kinks = &KinkIndex::new(kinks);

@@ -5,7 +5,7 @@
 use std::collections::HashMap;
 
 use scanlux_geom::DVec3;
-use scanlux_visibility::RegionShadow;
+use scanlux_visibility::{RegionShadow, RegionTest};
 
 use super::{FaceWork, Shadows, SubdivParams, mid};
 use crate::kink::KinkIndex;
@@ -59,6 +59,9 @@ pub const PARTIAL_STOP_PIXELS: f64 = 32.0;
 /// vertices and 23.7 → 6.5 s (exact mode 5.2 s).
 pub const SMALL_ON_SCREEN_PIXELS: f64 = 8.0;
 
+/// A light's narrowed list over a triangle ([`RegionTest::near`]), if any.
+type Near = Option<Vec<u32>>;
+
 struct Refiner<'a, const N: usize, F, S> {
     face: usize,
     params: &'a SubdivParams,
@@ -71,7 +74,7 @@ struct Refiner<'a, const N: usize, F, S> {
 impl<const N: usize, F, S> Refiner<'_, N, F, S>
 where
     F: Fn(usize, DVec3, &[RegionShadow]) -> [f64; N],
-    S: Fn(usize, u32, &[DVec3; 3]) -> RegionShadow,
+    S: Fn(usize, u32, &[DVec3; 3], Option<&[u32]>) -> RegionTest,
 {
     fn value(&mut self, p: DVec3, known: &[RegionShadow]) -> [f64; N] {
         self.work.value_with(self.face, self.eval, p, known)
@@ -136,17 +139,19 @@ where
     }
 
     /// Splits 1→4; `known` holds for `t` and so for its parts (which can
-    /// only learn more).
-    fn split(&mut self, t: [DVec3; 3], depth: u32, known: &[RegionShadow]) {
+    /// only narrow a `Partial`), and `near[l]`, when there, is light `l`'s
+    /// narrowed list over `t` (see [`RegionTest::near`]), which holds every
+    /// primitive that may shadow a part.
+    fn split(&mut self, t: [DVec3; 3], depth: u32, known: &[RegionShadow], near: &[Near]) {
         let [a, b, c] = t;
         let (ab, bc, ca) = (mid(a, b), mid(b, c), mid(c, a));
-        self.refine([a, ab, ca], depth + 1, known);
-        self.refine([ab, b, bc], depth + 1, known);
-        self.refine([ca, bc, c], depth + 1, known);
-        self.refine([ab, bc, ca], depth + 1, known);
+        self.refine([a, ab, ca], depth + 1, known, near);
+        self.refine([ab, b, bc], depth + 1, known, near);
+        self.refine([ca, bc, c], depth + 1, known, near);
+        self.refine([ab, bc, ca], depth + 1, known, near);
     }
 
-    fn refine(&mut self, t: [DVec3; 3], depth: u32, known: &[RegionShadow]) {
+    fn refine(&mut self, t: [DVec3; 3], depth: u32, known: &[RegionShadow], near: &[Near]) {
         let [a, b, c] = t;
         let longest = (b - a).length().max((c - b).length()).max((a - c).length());
         let can_split = depth < self.params.max_depth;
@@ -159,12 +164,14 @@ where
             }
         }
         if longest > self.params.min_edge && can_split {
-            self.split(t, depth, known);
+            self.split(t, depth, known, near);
             return;
         }
         let face = self.face;
         let classify = self.shadows.classify;
         let mut shadowed = false;
+        // Filled (one entry per light) on the first narrowed list.
+        let mut narrowed: Vec<Near> = Vec::new();
         let known: Box<[RegionShadow]> = known
             .iter()
             .enumerate()
@@ -173,9 +180,14 @@ where
                     return k;
                 }
                 self.work.shadow_tests += 1;
-                let now = classify(face, l as u32, &t);
-                shadowed |= now == RegionShadow::Partial;
-                now
+                let within = near.get(l).and_then(|n| n.as_deref());
+                let now = classify(face, l as u32, &t, within);
+                shadowed |= now.shadow == RegionShadow::Partial;
+                if now.near.is_some() {
+                    narrowed.resize(known.len(), None);
+                    narrowed[l] = now.near;
+                }
+                now.shadow
             })
             .collect();
         if shadowed {
@@ -184,7 +196,7 @@ where
                 .footprint
                 .map_or(f64::INFINITY, |f| f.pixels(&t, longest));
             if can_split && on_screen > PARTIAL_STOP_PIXELS {
-                self.split(t, depth, &known);
+                self.split(t, depth, &known, &narrowed);
             } else {
                 self.work.shadowed_leaves += 1;
                 self.work.leaves.push((t, true, known));
@@ -216,7 +228,7 @@ where
             bad
         };
         if needs && can_split {
-            self.split(t, depth, &known);
+            self.split(t, depth, &known, &narrowed);
         } else {
             // `needs` here: at the depth limit and still off, too steep to
             // follow.
@@ -246,7 +258,7 @@ pub(super) fn refine_face<const N: usize, F, S>(
 ) -> FaceWork<N>
 where
     F: Fn(usize, DVec3, &[RegionShadow]) -> [f64; N],
-    S: Fn(usize, u32, &[DVec3; 3]) -> RegionShadow,
+    S: Fn(usize, u32, &[DVec3; 3], Option<&[u32]>) -> RegionTest,
 {
     let mut r = Refiner {
         face,
@@ -264,7 +276,7 @@ where
         },
     };
     for t in fan(poly) {
-        r.refine(t, 0, unknown);
+        r.refine(t, 0, unknown, &[]);
     }
     r.work
 }

@@ -14,10 +14,15 @@ fn params(tolerance: f64) -> SubdivParams {
     }
 }
 
-type Classify = fn(usize, u32, &[DVec3; 3]) -> RegionShadow;
+type Classify = fn(usize, u32, &[DVec3; 3], Option<&[u32]>) -> RegionTest;
 
-fn no_shadow(_: usize, _: u32, _: &[DVec3; 3]) -> RegionShadow {
-    RegionShadow::Unoccluded
+/// A classifier's answer without a narrowed list.
+fn answer(shadow: RegionShadow) -> RegionTest {
+    RegionTest { shadow, near: None }
+}
+
+fn no_shadow(_: usize, _: u32, _: &[DVec3; 3], _: Option<&[u32]>) -> RegionTest {
+    answer(RegionShadow::Unoccluded)
 }
 
 /// No shadow boundary anywhere.
@@ -82,9 +87,9 @@ fn steps_stop_at_triangles_small_on_screen() {
         pixel_at_unit_distance: 0.01,
     });
     let counted = std::sync::atomic::AtomicUsize::new(0);
-    let classify = |_: usize, _: u32, _: &[DVec3; 3]| {
+    let classify = |_: usize, _: u32, _: &[DVec3; 3], _: Option<&[u32]>| {
         counted.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        RegionShadow::Unoccluded
+        answer(RegionShadow::Unoccluded)
     };
     let shadows = Shadows {
         lights: 1,
@@ -248,16 +253,16 @@ fn sliver(_: usize, p: DVec3, _: &[RegionShadow]) -> [f64; 1] {
 
 /// The classifier a visibility plan would give for the sliver: dark or
 /// lit for certain away from its edges, unknown across them.
-fn sliver_classes(_: usize, _: u32, t: &[DVec3; 3]) -> RegionShadow {
+fn sliver_classes(_: usize, _: u32, t: &[DVec3; 3], _: Option<&[u32]>) -> RegionTest {
     let lo = t.iter().map(|q| q.y).fold(f64::INFINITY, f64::min);
     let hi = t.iter().map(|q| q.y).fold(f64::NEG_INFINITY, f64::max);
-    if hi <= 0.4 || lo >= 0.41 {
+    answer(if hi <= 0.4 || lo >= 0.41 {
         RegionShadow::Dark
     } else if lo >= 0.4 && hi <= 0.41 {
         RegionShadow::Unoccluded
     } else {
         RegionShadow::Partial
-    }
+    })
 }
 
 #[test]
@@ -318,6 +323,49 @@ fn evaluations_are_told_what_is_known_about_each_light() {
     assert!(!seen.is_empty());
     assert!(seen.iter().all(|&k| k != RegionShadow::Partial));
     assert!(seen.contains(&RegionShadow::Dark));
+}
+
+#[test]
+fn a_partial_triangles_narrowed_list_reaches_the_tests_of_its_parts() {
+    // Each partial answer hands out a list naming the triangle it was
+    // found for; every test given a list must be of a part of that triangle.
+    let found = std::sync::Mutex::new(Vec::<[DVec3; 3]>::new());
+    let given = std::sync::Mutex::new(Vec::<([DVec3; 3], u32)>::new());
+    let classify = |face: usize, l: u32, t: &[DVec3; 3], within: Option<&[u32]>| {
+        if let Some(&[id]) = within {
+            given.lock().unwrap().push((*t, id));
+        }
+        let mut answer = sliver_classes(face, l, t, within);
+        if answer.shadow == RegionShadow::Partial {
+            let mut found = found.lock().unwrap();
+            answer.near = Some(vec![found.len() as u32]);
+            found.push(*t);
+        }
+        answer
+    };
+    let mut p = params(0.01);
+    p.min_edge = 0.5;
+    let shadows = Shadows {
+        lights: 1,
+        classify: &classify,
+    };
+    subdivide(&[square(0.0, 1.0)], &p, &[], &sliver, &shadows);
+    let (found, given) = (found.into_inner().unwrap(), given.into_inner().unwrap());
+    assert!(given.len() > 10, "{} tests were given a list", given.len());
+    let inside = |q: DVec3, [a, b, c]: [DVec3; 3]| {
+        let area = |x: DVec3, y: DVec3, z: DVec3| (y - x).cross(z - x).z;
+        let whole = area(a, b, c);
+        [area(q, b, c), area(a, q, c), area(a, b, q)]
+            .iter()
+            .all(|&w| w / whole >= -1e-12)
+    };
+    for (t, id) in given {
+        let parent = found[id as usize];
+        assert!(
+            t.iter().all(|&q| inside(q, parent)),
+            "{t:?} not in {parent:?}"
+        );
+    }
 }
 
 #[test]

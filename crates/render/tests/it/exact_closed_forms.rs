@@ -9,7 +9,7 @@ use scanlux_geom::DVec3;
 use scanlux_photometry as ph;
 use scanlux_render::pipeline::{Job, render};
 use scanlux_render::settings::{Settings, Shading};
-use scanlux_render::shading::{LightField, RegionShadow, Surface};
+use scanlux_render::shading::{LightField, RegionShadow, RegionTest, Surface};
 use scanlux_scene::Camera;
 
 /// Agreement asked of every pixel: the kernels are closed forms in f64, the
@@ -33,8 +33,11 @@ impl LightField for Lights {
     fn illuminance(&self, l: usize, p: DVec3, n: DVec3, _: Option<u32>) -> f64 {
         self.0[l].illuminance(p, n)
     }
-    fn region_shadow(&self, _: usize, _: u32, _: &[DVec3]) -> RegionShadow {
-        RegionShadow::Unoccluded
+    fn region_shadow(&self, _: usize, _: u32, _: &[DVec3], _: Option<&[u32]>) -> RegionTest {
+        RegionTest {
+            shadow: RegionShadow::Unoccluded,
+            near: None,
+        }
     }
     fn unshadowed(&self, l: usize, p: DVec3, n: DVec3) -> f64 {
         self.0[l].illuminance(p, n)

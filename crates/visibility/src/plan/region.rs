@@ -8,8 +8,8 @@ use scanlux_geom::{Bounds3, DVec3};
 
 use super::build::{SourceContext, hides_all, may_shadow, straddles};
 use super::{
-    Decision, FaceView, LIST_SCAN_MAX, NORMAL_MATCH, Reach, RegionShadow, SourcePlan, dark,
-    unoccluded,
+    Decision, FaceView, LIST_SCAN_MAX, NORMAL_MATCH, Reach, RegionShadow, RegionTest, SourcePlan,
+    dark, unoccluded,
 };
 use crate::source::{SourceGeometry, VisiblePart};
 use crate::stats::QueryCounters;
@@ -41,31 +41,51 @@ const REGION_SHADOW_MIN_POINTS: usize = 4;
 impl SourcePlan<'_> {
     /// Whether shadows of this source can fall on the convex polygon
     /// `region` (metres), a part of face `face`, for receivers with the
-    /// face's planned normal.
-    ///
-    /// The face's candidates are narrowed to those that may meet the convex
-    /// hull of the region and the source (every ray from a region point to a
-    /// source point lies in it): none means [`RegionShadow::Unoccluded`];
-    /// one that hides every source point from every region vertex (see
-    /// `hides_all`) means [`RegionShadow::Dark`]. The tests are
-    /// conservative, so an answer other than `Partial` is certain; a region
-    /// not on the face within the plan's tolerance is `Partial`.
+    /// face's planned normal: [`SourcePlan::region_test`]'s answer alone.
     pub fn region_shadow(&self, face: u32, region: &[DVec3]) -> RegionShadow {
+        self.region_test(face, region, None).shadow
+    }
+
+    /// Whether shadows of this source can fall on the convex polygon
+    /// `region` (metres), a part of face `face`, for receivers with the
+    /// face's planned normal, and which primitives may cast them.
+    ///
+    /// The face's candidates (or `within`, see below) are narrowed to those
+    /// that may meet the convex hull of the region and the source (every
+    /// ray from a region point to a source point lies in it): none means
+    /// [`RegionShadow::Unoccluded`]; one that hides every source point from
+    /// every region vertex (see `hides_all`) means [`RegionShadow::Dark`];
+    /// otherwise the answer is `Partial` and [`RegionTest::near`] holds the
+    /// narrowed list. The tests are conservative, so an answer other than
+    /// `Partial` is certain; a region not on the face within the plan's
+    /// tolerance is `Partial` without a list.
+    ///
+    /// `within`, when given, must be the `near` list of a test of this face
+    /// over a convex region that contains `region`: the hull of `region`
+    /// and the source then lies in that region's hull, so every primitive
+    /// that may meet it is on the list, and the narrowing scans the list
+    /// instead of the face's candidates (or the BVH).
+    pub fn region_test(&self, face: u32, region: &[DVec3], within: Option<&[u32]>) -> RegionTest {
+        let partial = RegionTest {
+            shadow: RegionShadow::Partial,
+            near: None,
+        };
+        let settled = |shadow| RegionTest { shadow, near: None };
         let Some(plan) = self.face(face) else {
-            return RegionShadow::Partial;
+            return partial;
         };
         let tol = plan.tol;
         let occ = self.occluders;
         if region.len() < 3 || !region.iter().all(|&p| occ.face_contains(face, p, tol)) {
-            return RegionShadow::Partial;
+            return partial;
         }
         let candidates = match plan.decision {
-            Decision::Unplanned => return RegionShadow::Partial,
-            Decision::Unlit | Decision::Umbra => return RegionShadow::Dark,
+            Decision::Unplanned => return partial,
+            Decision::Unlit | Decision::Umbra => return settled(RegionShadow::Dark),
             Decision::Lit { .. } => plan.candidates,
         };
         if candidates.is_empty() {
-            return RegionShadow::Unoccluded;
+            return settled(RegionShadow::Unoccluded);
         }
         let (far, finite): (Vec<DVec3>, bool) = match plan.reach {
             None => (self.source_points.clone(), true),
@@ -74,69 +94,81 @@ impl SourcePlan<'_> {
         };
         let mut hull = region.to_vec();
         hull.extend_from_slice(&far);
-        if candidates.len() > LIST_SCAN_MAX {
-            // A long list (a big face under clutter) is not tested member by
-            // member for every small region of the face: the BVH finds the
-            // few primitives near this region's hull with the plan's own
-            // tests (`may_shadow`). Every primitive of the face's list that
-            // may cast a shadow into the region is among them, so none means
-            // unoccluded; one that hides the whole source from the whole
-            // region darkens it whether or not it is on the list (the list
-            // holds every primitive that can hide anything from the face, so
-            // such a one is on it). A near primitive that is not on the list
-            // can only turn an unoccluded answer into a partial one, which
-            // is still certain. Walking the face's list (thousands of
-            // delta-coded entries) to rule that out cost more than it saved:
-            // 8.9 s → 7.4 s of Gouraud subdivision on the medium office at
-            // 320 × 240, one thread, same image.
-            let volume = ConvexVolume::from_polygons(region, &far, tol);
-            let Some(meets) = self.hull_candidates(face, &plan, &hull, &volume) else {
-                return RegionShadow::Partial;
-            };
-            if meets.is_empty() {
-                return RegionShadow::Unoccluded;
+        let meets = match within {
+            Some(list) => self.narrowed(list.iter().copied(), region, &far, &hull, tol),
+            None if candidates.len() > LIST_SCAN_MAX => {
+                // A long list (a big face under clutter) is not tested member
+                // by member for every small region of the face: the BVH
+                // finds the few primitives near this region's hull with the
+                // plan's own tests (`may_shadow`). Every primitive of the
+                // face's list that may cast a shadow into the region is among
+                // them, so none means unoccluded; one that hides the whole
+                // source from the whole region darkens it whether or not it
+                // is on the list (the list holds every primitive that can
+                // hide anything from the face, so such a one is on it). A
+                // near primitive that is not on the list can only turn an
+                // unoccluded answer into a partial one, which is still
+                // certain. Walking the face's list (thousands of delta-coded
+                // entries) to rule that out cost more than it saved: 8.9 s →
+                // 7.4 s of Gouraud subdivision on the medium office at
+                // 320 × 240, one thread, same image.
+                let volume = ConvexVolume::from_polygons(region, &far, tol);
+                let Some(meets) = self.hull_candidates(face, &plan, &hull, &volume) else {
+                    return partial;
+                };
+                meets
             }
-            let hides = |&i: &u32| hides_all(&occ.prims.get(i), region, &far, tol);
-            return if finite && meets.iter().any(hides) {
-                RegionShadow::Dark
-            } else {
-                RegionShadow::Partial
-            };
+            None => self.narrowed(candidates.iter(), region, &far, &hull, tol),
+        };
+        if meets.is_empty() {
+            return settled(RegionShadow::Unoccluded);
         }
-        // Cheap plane-side test first (see `straddles`), then the hull.
+        // `hides_all` is for sources of finite extent (not directional).
+        let hides = |&i: &u32| hides_all(&occ.prims.get(i), region, &far, tol);
+        if finite && meets.iter().any(hides) {
+            settled(RegionShadow::Dark)
+        } else {
+            RegionTest {
+                shadow: RegionShadow::Partial,
+                near: Some(meets),
+            }
+        }
+    }
+
+    /// The primitives of `list` (ascending) that may meet `hull` (the
+    /// region's points, then `far`, the source points its rays reach): the
+    /// cheap plane-side test first (see `straddles`), then bounding boxes,
+    /// then the convex volume of region and source.
+    fn narrowed(
+        &self,
+        list: impl Iterator<Item = u32>,
+        region: &[DVec3],
+        far: &[DVec3],
+        hull: &[DVec3],
+        tol: f64,
+    ) -> Vec<u32> {
+        let occ = self.occluders;
         let touch = occ.tolerance(&[]);
-        let mut crossing = candidates
-            .iter()
-            .map(|i| occ.prims.get(i))
-            .filter(|prim| straddles(prim, &hull, touch))
-            .peekable();
-        if crossing.peek().is_none() {
-            return RegionShadow::Unoccluded;
-        }
         let b = Bounds3::from_points(hull.iter().copied());
         let bounds = Bounds3 {
             min: b.min - DVec3::splat(tol),
             max: b.max + DVec3::splat(tol),
         };
-        let mut boxed = crossing
-            .filter(|prim| bounds.overlaps(&Bounds3::from_points(prim.vertices.iter().copied())))
-            .peekable();
-        if boxed.peek().is_none() {
-            return RegionShadow::Unoccluded;
+        let mut out: Vec<u32> = list
+            .filter(|&i| {
+                let prim = occ.prims.get(i);
+                straddles(&prim, hull, touch)
+                    && bounds.overlaps(&Bounds3::from_points(prim.vertices.iter().copied()))
+            })
+            .collect();
+        if !out.is_empty() {
+            let volume = ConvexVolume::from_polygons(region, far, tol);
+            out.retain(|&i| {
+                let prim = occ.prims.get(i);
+                volume.may_overlap_polygon(prim.vertices, prim.normal, hull)
+            });
         }
-        let volume = ConvexVolume::from_polygons(region, &far, tol);
-        let mut meets = boxed
-            .filter(|prim| volume.may_overlap_polygon(prim.vertices, prim.normal, &hull))
-            .peekable();
-        if meets.peek().is_none() {
-            return RegionShadow::Unoccluded;
-        }
-        // `hides_all` is for sources of finite extent (not directional).
-        if finite && meets.any(|prim| hides_all(&prim, region, &far, tol)) {
-            RegionShadow::Dark
-        } else {
-            RegionShadow::Partial
-        }
+        out
     }
 
     /// The candidate occluders shared by receivers at `points` (metres, on
@@ -217,69 +249,82 @@ impl SourcePlan<'_> {
 
     /// [`SourcePlan::visible_part`] at each of `points` (on face `face`,
     /// unit normal `n`), in order and bit for bit, with the points sharing
-    /// one candidate list ([`SourcePlan::region_candidates`]) where that
-    /// saves work.
+    /// one region test and one candidate list where that saves work.
     ///
-    /// First, one [`SourcePlan::region_shadow`] test over the convex hull of
-    /// the points (at least `REGION_SHADOW_MIN_POINTS`, all on a lit face
-    /// that sees the whole source) may settle all of them: no occluder meets
-    /// the hull of the region and the source (each point sees the source
+    /// First, one [`SourcePlan::region_test`] over the convex hull of the
+    /// points (at least `REGION_SHADOW_MIN_POINTS`, all on a lit face that
+    /// sees the whole source) may settle all of them: no occluder meets the
+    /// hull of the region and the source (each point sees the source
     /// unoccluded, the same parts its own query finds) or one occluder hides
     /// the source from the whole region (each point's query would find it
-    /// dark). Counted as "unoccluded region" and "umbra region".
+    /// dark). Counted as "unoccluded region" and "umbra region". When it
+    /// does not, its narrowed list (the primitives that may meet that hull,
+    /// which holds every ray from each point to the source) is every point's
+    /// candidate list, if it has at most `REGION_LIST_MAX` entries; the
+    /// primitives the list leaves out cast no shadow on the source from any
+    /// of the points, which the exact computations skip anyway, so the
+    /// answers are the same bit for bit. Points that take no region test
+    /// share [`SourcePlan::region_candidates`] where it applies.
     pub fn visible_parts(&self, face: u32, n: DVec3, points: &[DVec3]) -> Vec<VisiblePart> {
-        if let Some(shared) = self.shared_shadow(face, n, points) {
-            let c = &self.counters;
-            return points
-                .iter()
-                .map(|&p| {
-                    QueryCounters::bump(&c.queries);
-                    if shared == RegionShadow::Dark {
-                        QueryCounters::bump(&c.umbra_region);
-                        dark(&self.source)
-                    } else {
-                        QueryCounters::bump(&c.unoccluded_region);
-                        unoccluded(p, n, &self.source)
-                    }
-                })
-                .collect();
-        }
-        let region = self.region_candidates(face, points);
+        let region = match self.shares_region_tests(face, n, points) {
+            Some(normal) => {
+                // Every point lies in the hull of its vertices, and so every
+                // ray from a point to the source lies in the hull that
+                // `region_test` tests.
+                let hull = scanlux_geom::convex_hull_in_plane(points, normal);
+                let test = self.region_test(face, &hull, None);
+                if test.shadow != RegionShadow::Partial {
+                    return self.settled(test.shadow, n, points);
+                }
+                test.near.filter(|l| l.len() <= REGION_LIST_MAX)
+            }
+            None => self.region_candidates(face, points),
+        };
         points
             .iter()
             .map(|&p| self.visible_part_in(face, p, n, region.as_deref()))
             .collect()
     }
 
-    /// [`RegionShadow::Dark`] or [`RegionShadow::Unoccluded`] when one
-    /// region test settles every receiver at `points` (on face `face`, unit
-    /// normal `n`) as its own query would; None when it does not or cannot:
-    /// too few points, another normal than the planned one, a point off the
-    /// face, a face that is not lit with candidates (its queries are cheap
-    /// already) or does not see the whole source (`sees_whole_source`).
-    fn shared_shadow(&self, face: u32, n: DVec3, points: &[DVec3]) -> Option<RegionShadow> {
+    /// Every receiver at `points` (normal `n`) dark or unoccluded, as a
+    /// region test found (`shadow` is not `Partial`).
+    fn settled(&self, shadow: RegionShadow, n: DVec3, points: &[DVec3]) -> Vec<VisiblePart> {
+        let c = &self.counters;
+        points
+            .iter()
+            .map(|&p| {
+                QueryCounters::bump(&c.queries);
+                if shadow == RegionShadow::Dark {
+                    QueryCounters::bump(&c.umbra_region);
+                    dark(&self.source)
+                } else {
+                    QueryCounters::bump(&c.unoccluded_region);
+                    unoccluded(p, n, &self.source)
+                }
+            })
+            .collect()
+    }
+
+    /// The face's planned normal when receivers at `points` (on face `face`,
+    /// unit normal `n`) can share region tests: a region test's answer,
+    /// when not `Partial`, then holds for each as its own query would give
+    /// it. None when they cannot: too few points, another normal than the
+    /// planned one, a point off the face, a face that is not lit with
+    /// candidates (its queries are cheap already) or does not see the whole
+    /// source (`sees_whole_source`).
+    fn shares_region_tests(&self, face: u32, n: DVec3, points: &[DVec3]) -> Option<DVec3> {
         if points.len() < REGION_SHADOW_MIN_POINTS {
             return None;
         }
         let plan = self.face(face)?;
-        if !matches!(plan.decision, Decision::Lit { .. })
-            || plan.candidates.is_empty()
-            || (plan.normal - n).length() > NORMAL_MATCH
-            || !self.sees_whole_source(face, &plan)
-            || !points
+        let ok = matches!(plan.decision, Decision::Lit { .. })
+            && !plan.candidates.is_empty()
+            && (plan.normal - n).length() <= NORMAL_MATCH
+            && self.sees_whole_source(face, &plan)
+            && points
                 .iter()
-                .all(|&p| self.occluders.face_contains(face, p, plan.tol))
-        {
-            return None;
-        }
-        // Every point lies in the hull of its vertices, and so every ray
-        // from a point to the source lies in the hull that `region_shadow`
-        // tests.
-        let hull = scanlux_geom::convex_hull_in_plane(points, plan.normal);
-        match self.region_shadow(face, &hull) {
-            RegionShadow::Partial => None,
-            settled => Some(settled),
-        }
+                .all(|&p| self.occluders.face_contains(face, p, plan.tol));
+        ok.then_some(plan.normal)
     }
 
     /// Whether every receiver on `face` (planned as `plan`) has the whole

@@ -315,6 +315,7 @@ fn region_answers_hold_at_every_point_of_the_region() {
     let mut rng = Rng::new(77);
     let mut counts = [0usize; 3];
     let mut long_settled = 0;
+    let mut narrowed_settled = 0;
     for (tile, clutter) in [(1.0, 25), (20.0, 60)] {
         let faces = room(&mut rng, DVec3::new(10.0, 3.0, 8.0), tile, clutter);
         let occ = Occluders::new(faces.clone());
@@ -341,49 +342,77 @@ fn region_answers_hold_at_every_point_of_the_region() {
                     .map(|_| c + (point_on(&mut rng, poly) - c) * shrink)
                     .collect();
                 let n = normals[face as usize];
-                let answer = plan.region_shadow(face, &region);
+                let test = plan.region_test(face, &region, None);
+                let answer = test.shadow;
+                assert_eq!(answer, plan.region_shadow(face, &region));
                 counts[answer as usize] += 1;
                 if answer != RegionShadow::Partial
                     && plan.candidate_count(face).is_some_and(|c| c > 48)
                 {
                     long_settled += 1;
                 }
-                for s in 0..30 {
-                    let (mut u, mut v) = (rng.f(), rng.f());
-                    if u + v > 1.0 {
-                        (u, v) = (1.0 - u, 1.0 - v);
+                let mut checks = vec![(region.clone(), answer, "")];
+                // A partial answer's narrowed list, given to a test of a
+                // part of the region, must keep that test certain.
+                if let Some(near) = &test.near {
+                    let m = |i: usize| region[0] + (region[i] - region[0]) * 0.5;
+                    let part = vec![region[0], m(1), m(2)];
+                    let narrowed = plan.region_test(face, &part, Some(near)).shadow;
+                    // The list is what the test scans: an empty one leaves
+                    // nothing that could shadow the part.
+                    let none = plan.region_test(face, &part, Some(&[])).shadow;
+                    assert_eq!(none, RegionShadow::Unoccluded, "source {k} region {q}");
+                    if narrowed != RegionShadow::Partial {
+                        narrowed_settled += 1;
                     }
-                    let p = region[0] + (region[1] - region[0]) * u + (region[2] - region[0]) * v;
-                    let what = format!("source {k} region {q} face {face} sample {s}: {answer:?}");
-                    let truth = brute.visible_part(p, n, &source, Some(face));
-                    match answer {
-                        RegionShadow::Dark => {
-                            let outside_cone = match (cone, &source) {
-                                (Some(c), SourceGeometry::Point(s)) => {
-                                    scanlux_geom::angle_between(c.axis, p - *s) >= c.half_angle
-                                }
-                                _ => false,
-                            };
-                            assert!(truth.is_dark() || outside_cone, "{what}: {truth:?}");
+                    checks.push((part, narrowed, " (narrowed)"));
+                }
+                for (region, answer, how) in checks {
+                    for s in 0..30 {
+                        let (mut u, mut v) = (rng.f(), rng.f());
+                        if u + v > 1.0 {
+                            (u, v) = (1.0 - u, 1.0 - v);
                         }
-                        RegionShadow::Unoccluded => {
-                            let free = nothing.visible_part(p, n, &source, None);
-                            assert_same(&truth, &free, &what);
+                        let p =
+                            region[0] + (region[1] - region[0]) * u + (region[2] - region[0]) * v;
+                        let what = format!(
+                            "source {k} region {q}{how} face {face} sample {s}: {answer:?}"
+                        );
+                        let truth = brute.visible_part(p, n, &source, Some(face));
+                        match answer {
+                            RegionShadow::Dark => {
+                                let outside_cone = match (cone, &source) {
+                                    (Some(c), SourceGeometry::Point(s)) => {
+                                        scanlux_geom::angle_between(c.axis, p - *s) >= c.half_angle
+                                    }
+                                    _ => false,
+                                };
+                                assert!(truth.is_dark() || outside_cone, "{what}: {truth:?}");
+                            }
+                            RegionShadow::Unoccluded => {
+                                let free = nothing.visible_part(p, n, &source, None);
+                                assert_same(&truth, &free, &what);
+                            }
+                            RegionShadow::Partial => {}
                         }
-                        RegionShadow::Partial => {}
                     }
                 }
             }
         }
     }
     eprintln!(
-        "dark / unoccluded / partial regions: {counts:?}, {long_settled} settled on long lists"
+        "dark / unoccluded / partial regions: {counts:?}, {long_settled} settled on long lists, \
+         {narrowed_settled} parts settled from a narrowed list"
     );
     // The answers are informative, not all `Partial`.
     assert!(counts[0] > 50 && counts[1] > 50, "{counts:?}");
     assert!(
         long_settled > 20,
         "{long_settled} regions of long-list faces settled"
+    );
+    assert!(
+        narrowed_settled > 20,
+        "{narrowed_settled} parts settled from a narrowed list"
     );
 }
 
