@@ -13,20 +13,29 @@
 //!
 //! Pixels are shaded in parallel rows collected in order, and every sum runs
 //! in a fixed order, so the frame is the same bytes for any thread count.
+//!
+//! Here: the frame's stages in order ([`render_window`]); `band` shades one
+//! band of rows from its raster hits, `error_floor` finds the illuminance
+//! scale behind Gouraud's error floor.
 
 use std::time::{Duration, Instant};
 
-use rayon::prelude::*;
 use scanlux_geom::{Bounds3, DVec3};
 use serde::Serialize;
+
+mod band;
+mod error_floor;
+
+use band::BandShader;
+use error_floor::illuminance_scale;
 
 use crate::frame::Frame;
 use crate::progress::Progress;
 use crate::raster_pass::{RasterPoly, raster_pass};
 use crate::settings::{Settings, Shading};
 use crate::shading::{
-    Emitter, EvalCounter, Indirect, Irradiance, LightField, RegionShadow, Surface, irradiance,
-    irradiance_known, irradiance_region, normal_toward, ray_surface, surface_pixel, with_indirect,
+    Emitter, EvalCounter, Indirect, Irradiance, LightField, RegionShadow, Surface,
+    irradiance_known, normal_toward, with_indirect,
 };
 use crate::subdivide::{Footprint, Shadows, SubdivParams, SubdivStats, subdivide};
 use crate::window::PixelBounds;
@@ -55,17 +64,6 @@ pub const MAX_SUBDIVISION_DEPTH: u32 = 7;
 /// Marks a raster polygon id as an unresolved Gouraud triangle, whose
 /// pixels are shaded exactly (face ids stay below this bit).
 const EXACT_FLAG: u32 = 1 << 31;
-
-/// Exact pixels are shaded in square tiles of this many pixels a side: the
-/// points of one tile on one face share one candidate-occluder query per
-/// light (`LightField::illuminance_region`). 8 pixels keep a tile's points
-/// close together on a face (its query's hull a little larger than one
-/// pixel's light triangle or pyramid) while one query serves up to 64
-/// pixels.
-const SHADE_TILE: usize = 8;
-
-/// One shaded pixel: luminance (cd/m², RGB), illuminance (lux), what it shows.
-type ShadedPixel = ([f64; 3], f64, Option<u32>);
 
 /// What a render did, for `--stats`.
 #[derive(Debug, Clone, Default, Serialize)]
@@ -130,65 +128,6 @@ fn drawn_bounds(job: &Job) -> Bounds3 {
         b = b.include(p);
     }
     b
-}
-
-/// Slack on the unshadowed upper bound of a point's illuminance when
-/// [`illuminance_scale`] decides that no remaining point can hold the
-/// maximum: a point is skipped only when its bound times (1 + this) is below
-/// the maximum found. The exact shadowed sum is at most the unshadowed one
-/// (visibility only removes parts of a source); the two are computed by
-/// different routes whose rounding differs by about 1e-13 relative, far
-/// below this, so the maximum found is the maximum over all points.
-const SCALE_BOUND_MARGIN: f64 = 1e-6;
-
-/// Points evaluated together (in parallel) by [`illuminance_scale`] before
-/// it checks whether the rest can be skipped.
-const SCALE_CHUNK: usize = 256;
-
-/// The illuminance scale E_scale of [`ERROR_FLOOR_FRACTION`]: the largest
-/// shadowed illuminance at the faces' vertices and centroids.
-///
-/// Branch and bound: every point's unshadowed illuminance (closed forms
-/// only) bounds its shadowed one, so points are evaluated in decreasing
-/// order of that bound until the next bound is below the maximum found
-/// ([`SCALE_BOUND_MARGIN`]); the result is the maximum over all points.
-fn illuminance_scale(job: &Job, counter: &EvalCounter) -> f64 {
-    let eye = job.camera.eye();
-    let lights = job.lights;
-    let mut points: Vec<(u32, DVec3, DVec3, f64)> = job
-        .surfaces
-        .par_iter()
-        .enumerate()
-        .flat_map_iter(|(f, s)| {
-            let n = normal_toward(s, eye);
-            let centroid = scanlux_geom::centroid(&s.vertices);
-            s.vertices
-                .iter()
-                .copied()
-                .chain(std::iter::once(centroid))
-                .map(move |p| {
-                    let bound = (0..lights.len())
-                        .map(|l| lights.unshadowed(l, p, n))
-                        .fold(0.0, |acc, e| acc + e);
-                    (f as u32, p, n, bound)
-                })
-        })
-        .collect();
-    // Decreasing bounds (NaN first, so it is evaluated), ties in face order.
-    points.sort_by(|a, b| b.3.total_cmp(&a.3));
-    let mut m = 0.0f64;
-    for chunk in points.chunks(SCALE_CHUNK) {
-        let next = chunk[0].3;
-        if next <= 0.0 || next * (1.0 + SCALE_BOUND_MARGIN) < m {
-            break;
-        }
-        let found = chunk
-            .par_iter()
-            .map(|&(f, p, n, _)| irradiance(lights, p, n, Some(f), counter)[3])
-            .reduce(|| 0.0, f64::max);
-        m = m.max(found);
-    }
-    if m > 0.0 { m } else { 1.0 }
 }
 
 /// Renders a frame.
@@ -377,139 +316,4 @@ pub fn render_window(
     stats.evaluations = counter.get();
     stats.exact_fallback_pixels = exact_pixels.into_inner();
     (frame, stats)
-}
-
-/// What shading a band needs besides its hits: the job, the supersampled
-/// view, the Gouraud triangles shaded exactly (raster ids with
-/// `EXACT_FLAG`), and the counters of evaluations and exact pixels.
-struct BandShader<'a> {
-    job: &'a Job<'a>,
-    view: &'a Camera,
-    exact_tris: &'a [(u32, Box<[RegionShadow]>)],
-    counter: &'a EvalCounter,
-    exact_pixels: &'a std::sync::atomic::AtomicU64,
-}
-
-impl BandShader<'_> {
-    /// Shades the sample window `win` (rows of the supersampled image) from
-    /// its raster `hits` (full-width rows, the first for row `win.y0`): the
-    /// band's frame of samples, rows in parallel and collected in order.
-    fn shade(
-        &self,
-        hits: &crate::raster_pass::Hits,
-        win: PixelBounds,
-        progress: &dyn Progress,
-    ) -> Frame {
-        let BandShader {
-            job,
-            view,
-            exact_tris,
-            counter,
-            exact_pixels,
-        } = *self;
-        let n_surf = job.surfaces.len() as u32;
-        let eye = job.camera.eye();
-        let ambient = job.settings.ambient;
-        let width = win.width() as usize;
-        let (x0, x1) = (win.x0 as usize, win.x1 as usize);
-        let rows = (win.y1 - win.y0) as usize;
-        // Strips of SHADE_TILE rows in parallel, collected in order; each
-        // strip is shaded tile by tile.
-        let strips: Vec<Vec<ShadedPixel>> = (0..rows.div_ceil(SHADE_TILE))
-            .into_par_iter()
-            .map(|strip| {
-                let r0 = strip * SHADE_TILE;
-                let r1 = (r0 + SHADE_TILE).min(rows);
-                let mut out = vec![([0.0; 3], 0.0, None); (r1 - r0) * width];
-                // The tile's exact points, grouped by raster id: (raster id,
-                // [(index in `out`, point)]).
-                let mut groups: Vec<(u32, Vec<(usize, DVec3)>)> = Vec::new();
-                for t0 in (x0..x1).step_by(SHADE_TILE) {
-                    let t1 = (t0 + SHADE_TILE).min(x1);
-                    groups.iter_mut().for_each(|g| g.1.clear());
-                    for r in r0..r1 {
-                        let j = win.y0 as usize + r;
-                        for i in t0..t1 {
-                            let k = (r - r0) * width + (i - x0);
-                            let Some((raw, attrs)) = hits[r * view.width() as usize + i] else {
-                                continue;
-                            };
-                            let flagged = raw & EXACT_FLAG != 0;
-                            let id = if flagged {
-                                exact_tris[(raw & !EXACT_FLAG) as usize].0
-                            } else {
-                                raw
-                            };
-                            if id >= n_surf {
-                                out[k] = ([attrs[0], attrs[1], attrs[2]], 0.0, Some(id));
-                                continue;
-                            }
-                            let s = &job.surfaces[id as usize];
-                            if job.settings.shading == Shading::Gouraud && !flagged {
-                                // A texture's ρ(uv) at the pixel's point on
-                                // the face, under the interpolated E.
-                                let rho = match &s.texture {
-                                    Some(_) => {
-                                        ray_surface(eye, view.pixel_ray(i as u32, j as u32), s)
-                                            .map_or(s.rho, |p| s.rho_at(p))
-                                    }
-                                    None => s.rho,
-                                };
-                                let (l, lux) = surface_pixel(rho, &attrs, ambient);
-                                out[k] = (l, lux, Some(id));
-                                continue;
-                            }
-                            if flagged {
-                                exact_pixels.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                            }
-                            let dir = view.pixel_ray(i as u32, j as u32);
-                            match ray_surface(eye, dir, s) {
-                                Some(p) => match groups.iter_mut().find(|g| g.0 == raw) {
-                                    Some(g) => g.1.push((k, p)),
-                                    None => groups.push((raw, vec![(k, p)])),
-                                },
-                                // Edge-on face: the rasteriser drew a sliver.
-                                None => {
-                                    let (l, lux) = surface_pixel(s.rho, &[0.0; 4], ambient);
-                                    out[k] = (l, lux, Some(id));
-                                }
-                            }
-                        }
-                    }
-                    for (raw, pixels) in &groups {
-                        if pixels.is_empty() {
-                            continue;
-                        }
-                        // Lights known dark or unoccluded over a flagged
-                        // triangle skip their shadow queries (`known` is
-                        // empty otherwise).
-                        let (id, known): (u32, &[RegionShadow]) = if raw & EXACT_FLAG != 0 {
-                            let (face, known) = &exact_tris[(raw & !EXACT_FLAG) as usize];
-                            (*face, known)
-                        } else {
-                            (*raw, &[])
-                        };
-                        let s = &job.surfaces[id as usize];
-                        let n = normal_toward(s, eye);
-                        let points: Vec<DVec3> = pixels.iter().map(|&(_, p)| p).collect();
-                        let values = irradiance_region(job.lights, &points, n, id, known, counter);
-                        for (&(k, p), e) in pixels.iter().zip(values) {
-                            let e = with_indirect(e, job.indirect, id, p, n);
-                            let (l, lux) = surface_pixel(s.rho_at(p), &e, ambient);
-                            out[k] = (l, lux, Some(id));
-                        }
-                    }
-                }
-                progress.inc((r1 - r0) as u64);
-                out
-            })
-            .collect();
-        let mut frame = Frame::new(win.width(), win.height());
-        for (k, (l, lux, id)) in strips.into_iter().flatten().enumerate() {
-            frame.luminance[k] = l;
-            frame.illuminance[k] = lux;
-            frame.face[k] = id;
-        }
-        frame
-    }
 }
