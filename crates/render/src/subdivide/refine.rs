@@ -43,8 +43,13 @@ pub const STRADDLE_REL: f64 = 1e-9;
 /// sources); in a penumbra every piece stays shadowed. Measured on the
 /// shipped room at 640×480, tolerance 0.01 (`scanlux bench`, one thread):
 /// 8 px gave 67.8k vertices and 1.27M evaluations, 32 px 36.5k and 1.17M,
-/// 64 px no fewer evaluations; the error is the same (exact either way).
-pub const PARTIAL_STOP_PIXELS: f64 = 32.0;
+/// 64 px no fewer evaluations; the error is the same (exact either way). In
+/// the offices nearly every floor and desk triangle is partial for one of
+/// the many lights, and splitting them below 128 px cost more than it saved:
+/// medium office at 640×480, 32 → 128 px, subdivision 6.3 → 4.0 s and the
+/// frame 13.4 → 11.4 s (276k → 284k pixels shaded exactly); small office
+/// 2.24 → 1.75 s; the room within noise (0.65 → 0.59 s).
+pub const PARTIAL_STOP_PIXELS: f64 = 128.0;
 
 /// A triangle covering at most this many pixels on screen (estimated at
 /// its vertex nearest to the eye) is shaded exactly per pixel as it is: no
@@ -56,7 +61,13 @@ pub const PARTIAL_STOP_PIXELS: f64 = 32.0;
 /// field's jumps (the indirect light at the radiosity elements' edges)
 /// would otherwise split to the depth limit. Measured (release, this
 /// machine): Fig 7.6 with interreflection at 160×120, 20,059 → 5,333
-/// vertices and 23.7 → 6.5 s (exact mode 5.2 s).
+/// vertices and 23.7 → 6.5 s (exact mode 5.2 s). Larger thresholds were
+/// faster still (with [`PARTIAL_STOP_PIXELS`] at 128, `scanlux bench` at
+/// 640×480, tolerance 0.01, Gouraud against exact 8 → 32 px: Fig 7.6 0.92 →
+/// 1.17×, room 0.87 → 1.14×, small office 0.85 → 0.94×, medium office 0.88
+/// → 0.98×) but at 320×240 and tolerance 0.002 left under a tenth of the
+/// room interpolated: the tests of interpolation error would then need
+/// 640×480 frames (CI time) to test anything. Left at 8 px.
 pub const SMALL_ON_SCREEN_PIXELS: f64 = 8.0;
 
 /// A light's narrowed list over a triangle ([`RegionTest::near`]), if any.
