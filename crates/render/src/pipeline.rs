@@ -170,14 +170,12 @@ pub fn render_window(
         ..RenderStats::default()
     };
     let bounds = drawn_bounds(job);
-    let (near, far) = job.camera.clip_range(bounds);
+    let clip = job.camera.clip_range(bounds);
     let diag = if bounds.is_empty() {
         1.0
     } else {
         bounds.extent().length().max(1e-9)
     };
-    let n_surf = job.surfaces.len() as u32;
-    let eye = job.camera.eye();
 
     // 1. Polygons with per-vertex values. Gouraud triangles shaded exactly
     // get raster id EXACT_FLAG | k, k indexing `exact_tris` (their face and
@@ -196,60 +194,111 @@ pub fn render_window(
             })
             .collect(),
         Shading::Gouraud => {
-            let e_scale = illuminance_scale(job, &counter);
-            let params = SubdivParams {
-                tolerance: job.settings.tolerance,
-                floor: ERROR_FLOOR_FRACTION * e_scale,
-                min_edge: diag / MIN_EDGE_DIVISIONS,
-                max_depth: MAX_SUBDIVISION_DEPTH,
-                footprint: Some(Footprint {
-                    eye,
-                    pixel_at_unit_distance: 2.0 * view.tan_half_fov() / f64::from(view.height()),
-                }),
+            let mut gouraud = GouraudPolys {
+                job,
+                view: &view,
+                counter: &counter,
+                stats: &mut stats,
+                exact_tris: &mut exact_tris,
             };
-            stats.error_floor_lux = params.floor;
-            let normals: Vec<DVec3> = job.surfaces.iter().map(|s| normal_toward(s, eye)).collect();
-            let faces: Vec<Vec<DVec3>> = job.surfaces.iter().map(|s| s.vertices.clone()).collect();
-            progress.set_message("subdividing");
-            let eval = |f: usize, p: DVec3, known: &[RegionShadow]| -> Irradiance {
-                let e =
-                    irradiance_known(job.lights, p, normals[f], Some(f as u32), known, &counter);
-                with_indirect(e, job.indirect, f as u32, p, normals[f])
-            };
-            let lights = job.lights;
-            let classify = |f: usize, l: u32, t: &[DVec3; 3], within: Option<&[u32]>| {
-                lights.region_shadow(l as usize, f as u32, t, within)
-            };
-            let shadows = Shadows {
-                lights: lights.len() as u32,
-                classify: &classify,
-            };
-            let kinks = job.lights.kinks();
-            let (tris, sub) = subdivide(&faces, &params, &kinks, &eval, &shadows);
-            stats.subdivision = Some(sub);
-            tris.into_iter()
-                .map(|t| {
-                    let id = if t.exact {
-                        // Fewer than 2³¹ triangles: memory bounds the mesh
-                        // long before.
-                        let k = exact_tris.len() as u32;
-                        exact_tris.push((t.face, t.known));
-                        EXACT_FLAG | k
-                    } else {
-                        t.face
-                    };
-                    RasterPoly {
-                        world: t.p.to_vec(),
-                        id,
-                        attrs: t.v.to_vec(),
-                    }
-                })
-                .collect()
+            gouraud.subdivided(diag, progress)
         }
     };
+    polys.extend(emitter_polys(job));
+    stats.time_subdivide_s = secs(t0.elapsed());
+    stats.raster_polygons = polys.len();
+
+    // 2–3. Rasterise and shade, band by band.
+    let exact_pixels = std::sync::atomic::AtomicU64::new(0);
+    let shader = BandShader {
+        job,
+        view: &view,
+        exact_tris: &exact_tris,
+        counter: &counter,
+        exact_pixels: &exact_pixels,
+    };
+    let frame = raster_and_shade(&shader, &polys, clip, window, &mut stats, progress);
+    stats.covered_pixels = frame.face.iter().filter(|f| f.is_some()).count();
+    stats.evaluations = counter.get();
+    stats.exact_fallback_pixels = exact_pixels.into_inner();
+    (frame, stats)
+}
+
+/// What the Gouraud subdivision of a frame writes to: its counters and the
+/// triangles it leaves to exact shading.
+struct GouraudPolys<'a> {
+    job: &'a Job<'a>,
+    view: &'a Camera,
+    counter: &'a EvalCounter,
+    stats: &'a mut RenderStats,
+    exact_tris: &'a mut Vec<(u32, Box<[RegionShadow]>)>,
+}
+
+impl GouraudPolys<'_> {
+    /// The subdivision's triangles as raster polygons (scene diagonal
+    /// `diag`, metres): interpolated ones with their vertex values, exact
+    /// ones with id `EXACT_FLAG | k` for `exact_tris[k]`.
+    fn subdivided(&mut self, diag: f64, progress: &dyn Progress) -> Vec<RasterPoly> {
+        let (job, view, counter) = (self.job, self.view, self.counter);
+        let eye = job.camera.eye();
+        let e_scale = illuminance_scale(job, counter);
+        let params = SubdivParams {
+            tolerance: job.settings.tolerance,
+            floor: ERROR_FLOOR_FRACTION * e_scale,
+            min_edge: diag / MIN_EDGE_DIVISIONS,
+            max_depth: MAX_SUBDIVISION_DEPTH,
+            footprint: Some(Footprint {
+                eye,
+                pixel_at_unit_distance: 2.0 * view.tan_half_fov() / f64::from(view.height()),
+            }),
+        };
+        self.stats.error_floor_lux = params.floor;
+        let normals: Vec<DVec3> = job.surfaces.iter().map(|s| normal_toward(s, eye)).collect();
+        let faces: Vec<Vec<DVec3>> = job.surfaces.iter().map(|s| s.vertices.clone()).collect();
+        progress.set_message("subdividing");
+        let eval = |f: usize, p: DVec3, known: &[RegionShadow]| -> Irradiance {
+            let e = irradiance_known(job.lights, p, normals[f], Some(f as u32), known, counter);
+            with_indirect(e, job.indirect, f as u32, p, normals[f])
+        };
+        let lights = job.lights;
+        let classify = |f: usize, l: u32, t: &[DVec3; 3], within: Option<&[u32]>| {
+            lights.region_shadow(l as usize, f as u32, t, within)
+        };
+        let shadows = Shadows {
+            lights: lights.len() as u32,
+            classify: &classify,
+        };
+        let kinks = job.lights.kinks();
+        let (tris, sub) = subdivide(&faces, &params, &kinks, &eval, &shadows);
+        self.stats.subdivision = Some(sub);
+        tris.into_iter()
+            .map(|t| {
+                let id = if t.exact {
+                    // Fewer than 2³¹ triangles: memory bounds the mesh
+                    // long before.
+                    let k = self.exact_tris.len() as u32;
+                    self.exact_tris.push((t.face, t.known));
+                    EXACT_FLAG | k
+                } else {
+                    t.face
+                };
+                RasterPoly {
+                    world: t.p.to_vec(),
+                    id,
+                    attrs: t.v.to_vec(),
+                }
+            })
+            .collect()
+    }
+}
+
+/// The area sources as drawn, with ids after the surfaces': each only from
+/// its lit side (from behind it is not there; sources are not geometry).
+fn emitter_polys(job: &Job) -> Vec<RasterPoly> {
+    let n_surf = job.surfaces.len() as u32;
+    let eye = job.camera.eye();
+    let mut polys = Vec::new();
     for (k, e) in job.emitters.iter().enumerate() {
-        // Drawn only from its lit side; from behind it is not there (sources
-        // are not geometry).
         if let Some(plane) = scanlux_geom::Plane::from_polygon(&e.vertices) {
             if plane.signed_distance_from(e.vertices[0], eye) > 0.0 {
                 let l = e.luminance;
@@ -261,23 +310,27 @@ pub fn render_window(
             }
         }
     }
-    stats.time_subdivide_s = secs(t0.elapsed());
-    stats.raster_polygons = polys.len();
+    polys
+}
 
-    // 2–3. Rasterise and shade, band by band of whole output rows
-    // (`limits::BAND_SAMPLES`): each band's samples are box-filtered into
-    // the frame before the next band is rasterised. Every band's raster pass
-    // walks the whole image (the same as for one band) and keeps its rows.
+/// Rasterises `polys` (clip range `(near, far)`, metres) and shades the
+/// output pixels `window`, band by band of whole output rows
+/// (`limits::BAND_SAMPLES`): each band's samples are box-filtered into the
+/// frame before the next band is rasterised. Every band's raster pass walks
+/// the whole image (the same as for one band) and keeps its rows. Fills the
+/// raster and time counters of `stats`.
+fn raster_and_shade(
+    shader: &BandShader<'_>,
+    polys: &[RasterPoly],
+    (near, far): (f64, f64),
+    window: PixelBounds,
+    stats: &mut RenderStats,
+    progress: &dyn Progress,
+) -> Frame {
+    let view = shader.view;
+    let samples = shader.job.settings.samples.max(1);
     let band = crate::limits::band_rows(view.width(), samples);
     let mut frame = Frame::new(window.width(), window.height());
-    let exact_pixels = std::sync::atomic::AtomicU64::new(0);
-    let shader = BandShader {
-        job,
-        view: &view,
-        exact_tris: &exact_tris,
-        counter: &counter,
-        exact_pixels: &exact_pixels,
-    };
     let (mut t_raster, mut t_shade) = (Duration::ZERO, Duration::ZERO);
     let mut y = window.y0;
     while y < window.y1 {
@@ -289,7 +342,7 @@ pub fn render_window(
         let t1 = Instant::now();
         progress.set_message("rasterising");
         let win = rows.scaled(samples);
-        let (hits, raster_stats) = raster_pass(&view, near, far, &polys, win.y0..win.y1);
+        let (hits, raster_stats) = raster_pass(view, near, far, polys, win.y0..win.y1);
         if y == window.y0 {
             // Every band's pass walks the same whole image.
             stats.raster_pixels = raster_stats.pixels;
@@ -312,8 +365,5 @@ pub fn render_window(
     }
     stats.time_raster_s = secs(t_raster);
     stats.time_shade_s = secs(t_shade);
-    stats.covered_pixels = frame.face.iter().filter(|f| f.is_some()).count();
-    stats.evaluations = counter.get();
-    stats.exact_fallback_pixels = exact_pixels.into_inner();
-    (frame, stats)
+    frame
 }
