@@ -448,6 +448,8 @@ impl<'a> SourcePlan<'a> {
             queries_umbra_face: QueryCounters::read(&c.umbra_face),
             queries_unoccluded_region: QueryCounters::read(&c.unoccluded_region),
             queries_umbra_region: QueryCounters::read(&c.umbra_region),
+            region_tests: QueryCounters::read(&c.region_tests),
+            region_splits: QueryCounters::read(&c.region_splits),
             // Only the blocks queried so far are planned; their counts are
             // fixed once built, and which blocks a frame queries does not
             // depend on the thread count.

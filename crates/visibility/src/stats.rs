@@ -49,6 +49,12 @@ pub struct PlanStats {
     /// Queries not on their face's plan (another normal, point not on the
     /// face) and answered by the unplanned path.
     pub queries_fallback: u64,
+    /// Region tests over receivers of a tile (`SourcePlan::visible_parts`),
+    /// the halves of split tiles included.
+    pub region_tests: u64,
+    /// Tiles (or halves) split in two because their region test left a
+    /// narrowed list too long to scan per receiver.
+    pub region_splits: u64,
 }
 
 impl PlanStats {
@@ -89,6 +95,8 @@ impl PlanStats {
             queries_umbra_region: self.queries_umbra_region + o.queries_umbra_region,
             queries_exact: self.queries_exact + o.queries_exact,
             queries_fallback: self.queries_fallback + o.queries_fallback,
+            region_tests: self.region_tests + o.region_tests,
+            region_splits: self.region_splits + o.region_splits,
         }
     }
 }
@@ -120,7 +128,9 @@ impl fmt::Display for PlanStats {
         writeln!(f, "  umbra (one occluder)   {}", self.queries_umbra)?;
         writeln!(f, "  exact computation      {}", self.queries_exact)?;
         writeln!(f, "  off-plan fallback      {}", self.queries_fallback)?;
-        write!(f, "culled fraction          {:.4}", self.fraction_culled())
+        writeln!(f, "culled fraction          {:.4}", self.fraction_culled())?;
+        writeln!(f, "region tests of tiles    {}", self.region_tests)?;
+        write!(f, "  split in halves        {}", self.region_splits)
     }
 }
 
@@ -136,6 +146,8 @@ pub(crate) struct QueryCounters {
     pub umbra_face: AtomicU64,
     pub unoccluded_region: AtomicU64,
     pub umbra_region: AtomicU64,
+    pub region_tests: AtomicU64,
+    pub region_splits: AtomicU64,
 }
 
 impl QueryCounters {

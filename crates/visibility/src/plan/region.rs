@@ -38,6 +38,22 @@ const REGION_FRONT_TOLERANCES: f64 = 2.0;
 /// three receivers it is not worth trying.
 const REGION_SHADOW_MIN_POINTS: usize = 4;
 
+/// Receivers whose region test leaves a narrowed list longer than
+/// `REGION_LIST_MAX` are split in two halves (each tested against that
+/// list) while there are at least this many, so that each half has at least
+/// `REGION_SHADOW_MIN_POINTS`.
+const REGION_SPLIT_MIN_POINTS: usize = 2 * REGION_SHADOW_MIN_POINTS;
+
+/// Receivers of one face sharing region tests ([`SourcePlan::visible_parts`]):
+/// their face, their unit normal `n`, the face's planned normal and the
+/// points (metres).
+struct Receivers<'p> {
+    face: u32,
+    n: DVec3,
+    normal: DVec3,
+    points: &'p [DVec3],
+}
+
 impl SourcePlan<'_> {
     /// Whether shadows of this source can fall on the convex polygon
     /// `region` (metres), a part of face `face`, for receivers with the
@@ -266,43 +282,94 @@ impl SourcePlan<'_> {
     /// answers are the same bit for bit. Points that take no region test
     /// share [`SourcePlan::region_candidates`] where it applies.
     pub fn visible_parts(&self, face: u32, n: DVec3, points: &[DVec3]) -> Vec<VisiblePart> {
-        let region = match self.shares_region_tests(face, n, points) {
-            Some(normal) => {
-                // Every point lies in the hull of its vertices, and so every
-                // ray from a point to the source lies in the hull that
-                // `region_test` tests.
-                let hull = scanlux_geom::convex_hull_in_plane(points, normal);
-                let test = self.region_test(face, &hull, None);
-                if test.shadow != RegionShadow::Partial {
-                    return self.settled(test.shadow, n, points);
-                }
-                test.near.filter(|l| l.len() <= REGION_LIST_MAX)
-            }
-            None => self.region_candidates(face, points),
+        let Some(normal) = self.shares_region_tests(face, n, points) else {
+            let region = self.region_candidates(face, points);
+            return points
+                .iter()
+                .map(|&p| self.visible_part_in(face, p, n, region.as_deref()))
+                .collect();
         };
-        points
-            .iter()
-            .map(|&p| self.visible_part_in(face, p, n, region.as_deref()))
-            .collect()
+        let at = Receivers {
+            face,
+            n,
+            normal,
+            points,
+        };
+        let mut out = vec![dark(&self.source); points.len()];
+        let mut idx: Vec<usize> = (0..points.len()).collect();
+        self.settle(&at, &mut idx, None, &mut out);
+        out
     }
 
-    /// Every receiver at `points` (normal `n`) dark or unoccluded, as a
-    /// region test found (`shadow` is not `Partial`).
-    fn settled(&self, shadow: RegionShadow, n: DVec3, points: &[DVec3]) -> Vec<VisiblePart> {
-        let c = &self.counters;
-        points
-            .iter()
-            .map(|&p| {
-                QueryCounters::bump(&c.queries);
-                if shadow == RegionShadow::Dark {
-                    QueryCounters::bump(&c.umbra_region);
-                    dark(&self.source)
+    /// Answers the receivers `at.points[i]` for `i` in `idx` (into
+    /// `out[i]`) with one region test over their convex hull, narrowed from
+    /// `within`: settled together when it says dark or unoccluded, else
+    /// queried one by one with its narrowed list when that has at most
+    /// `REGION_LIST_MAX` entries. A longer list (a tile whose hull reaches a
+    /// far source through clutter) would send every receiver to the BVH, so
+    /// while there are at least `REGION_SPLIT_MIN_POINTS` receivers they are
+    /// split in two halves across their longest extent instead, each tested
+    /// against the list.
+    fn settle(
+        &self,
+        at: &Receivers<'_>,
+        idx: &mut [usize],
+        within: Option<&[u32]>,
+        out: &mut [VisiblePart],
+    ) {
+        let sub: Vec<DVec3> = idx.iter().map(|&i| at.points[i]).collect();
+        // Every point lies in the hull of its vertices, and so every ray
+        // from a point to the source lies in the hull that `region_test`
+        // tests.
+        let hull = scanlux_geom::convex_hull_in_plane(&sub, at.normal);
+        QueryCounters::bump(&self.counters.region_tests);
+        let test = self.region_test(at.face, &hull, within);
+        if test.shadow != RegionShadow::Partial {
+            for &i in idx.iter() {
+                out[i] = self.settled(test.shadow, at.points[i], at.n);
+            }
+            return;
+        }
+        match test.near {
+            Some(near) if near.len() > REGION_LIST_MAX && idx.len() >= REGION_SPLIT_MIN_POINTS => {
+                let b = Bounds3::from_points(sub.iter().copied());
+                let e = b.max - b.min;
+                let axis = if e.x >= e.y && e.x >= e.z {
+                    0
+                } else if e.y >= e.z {
+                    1
                 } else {
-                    QueryCounters::bump(&c.unoccluded_region);
-                    unoccluded(p, n, &self.source)
+                    2
+                };
+                // Stable, so ties keep their order: the same halves for any
+                // thread count.
+                idx.sort_by(|&i, &j| at.points[i][axis].total_cmp(&at.points[j][axis]));
+                QueryCounters::bump(&self.counters.region_splits);
+                let (lo, hi) = idx.split_at_mut(idx.len() / 2);
+                self.settle(at, lo, Some(&near), out);
+                self.settle(at, hi, Some(&near), out);
+            }
+            near => {
+                let list = near.filter(|l| l.len() <= REGION_LIST_MAX);
+                for &i in idx.iter() {
+                    out[i] = self.visible_part_in(at.face, at.points[i], at.n, list.as_deref());
                 }
-            })
-            .collect()
+            }
+        }
+    }
+
+    /// A receiver at `p` (normal `n`) dark or unoccluded, as a region test
+    /// found (`shadow` is not `Partial`), counted as settled by it.
+    fn settled(&self, shadow: RegionShadow, p: DVec3, n: DVec3) -> VisiblePart {
+        let c = &self.counters;
+        QueryCounters::bump(&c.queries);
+        if shadow == RegionShadow::Dark {
+            QueryCounters::bump(&c.umbra_region);
+            dark(&self.source)
+        } else {
+            QueryCounters::bump(&c.unoccluded_region);
+            unoccluded(p, n, &self.source)
+        }
     }
 
     /// The face's planned normal when receivers at `points` (on face `face`,

@@ -525,47 +525,57 @@ fn region_lists_and_region_tests_give_the_per_receiver_answers_bit_for_bit() {
     // Large untiled faces under heavy clutter, so their plans list far more
     // candidates than a query scans, and clusters of receivers (as a pixel
     // tile sees them) that share one region list.
+    // The denser room makes tiles whose narrowed lists are too long to
+    // scan, which are split in halves.
     let mut rng = Rng::new(77);
-    let faces = room(&mut rng, DVec3::new(10.0, 3.0, 8.0), 20.0, 60);
-    let occ = Occluders::new(faces.clone());
-    let normals: Vec<DVec3> = faces.iter().map(|f| normal_of(f)).collect();
     let mut used = 0;
     let mut settled = [0u64; 2];
-    for (k, (source, cone)) in sources().into_iter().enumerate() {
-        let plan = SourcePlan::new(&occ, source.clone(), &normals, cone);
-        for q in 0..200 {
-            // The room's shell (floor, ceiling, walls) first, then any face.
-            let face = if q % 2 == 0 {
-                (q / 2 % 6) as u32
-            } else {
-                (rng.next_u64() as usize % faces.len()) as u32
-            };
-            let poly = &faces[face as usize];
-            let centre = point_on(&mut rng, poly);
-            let spread = rng.range(0.01, 0.5);
-            let points: Vec<DVec3> = (0..32)
-                .map(|_| centre + (point_on(&mut rng, poly) - centre) * spread)
-                .collect();
-            let n = normals[face as usize];
-            let region = plan.region_candidates(face, &points);
-            used += usize::from(region.is_some());
-            let parts = plan.visible_parts(face, n, &points);
-            for (i, &p) in points.iter().enumerate() {
-                let own = plan.visible_part(face, p, n);
-                let what = format!("source {k} cluster {q} point {i} face {face}");
-                assert_eq!(
-                    plan.visible_part_in(face, p, n, region.as_deref()),
-                    own,
-                    "{what}"
-                );
-                assert_eq!(parts[i], own, "{what} (visible_parts)");
+    let mut splits = 0;
+    for clutter in [60, 240] {
+        let faces = room(&mut rng, DVec3::new(10.0, 3.0, 8.0), 20.0, clutter);
+        let occ = Occluders::new(faces.clone());
+        let normals: Vec<DVec3> = faces.iter().map(|f| normal_of(f)).collect();
+        for (k, (source, cone)) in sources().into_iter().enumerate() {
+            let plan = SourcePlan::new(&occ, source.clone(), &normals, cone);
+            for q in 0..200 {
+                // The room's shell (floor, ceiling, walls) first, then any face.
+                let face = if q % 2 == 0 {
+                    (q / 2 % 6) as u32
+                } else {
+                    (rng.next_u64() as usize % faces.len()) as u32
+                };
+                let poly = &faces[face as usize];
+                let centre = point_on(&mut rng, poly);
+                let spread = rng.range(0.01, 0.5);
+                let points: Vec<DVec3> = (0..32)
+                    .map(|_| centre + (point_on(&mut rng, poly) - centre) * spread)
+                    .collect();
+                let n = normals[face as usize];
+                let region = plan.region_candidates(face, &points);
+                used += usize::from(region.is_some());
+                let parts = plan.visible_parts(face, n, &points);
+                for (i, &p) in points.iter().enumerate() {
+                    let own = plan.visible_part(face, p, n);
+                    let what = format!("source {k} cluster {q} point {i} face {face}");
+                    assert_eq!(
+                        plan.visible_part_in(face, p, n, region.as_deref()),
+                        own,
+                        "{what}"
+                    );
+                    assert_eq!(parts[i], own, "{what} (visible_parts)");
+                }
             }
+            let stats = plan.stats();
+            settled[0] += stats.queries_unoccluded_region;
+            settled[1] += stats.queries_umbra_region;
+            splits += stats.region_splits;
         }
-        let stats = plan.stats();
-        settled[0] += stats.queries_unoccluded_region;
-        settled[1] += stats.queries_umbra_region;
     }
     assert!(used > 50, "region lists were used {used} times");
+    // Clusters whose narrowed list was too long were split in halves (each
+    // tested against that list), and still gave every receiver its answer.
+    eprintln!("region lists used {used} times, {splits} clusters split, settled {settled:?}");
+    assert!(splits > 20, "{splits} clusters split");
     // Whole clusters were settled by one region test, both ways, and still
     // gave every receiver its own answer.
     assert!(
