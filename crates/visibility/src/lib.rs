@@ -37,7 +37,12 @@
 //! Culling: a [`SourcePlan`] per source decides once which faces the source
 //! cannot light at all and which occluders can shadow each face (those
 //! meeting the convex hull of the face and the source); a face without
-//! candidates never runs a shadow test, and [`PlanStats`] counts every
+//! candidates never runs a shadow test. A region of a face (a Gouraud
+//! triangle, the points of a pixel tile) is tested at once
+//! ([`SourcePlan::region_test`]): dark, unoccluded, or partial with the
+//! occluders that may meet the hull of region and source ([`RegionTest`]),
+//! a list smaller regions inside it and the region's receivers scan instead
+//! of the face's. [`PlanStats`] counts every
 //! saving for a `--stats` report. Plans are `Sync`: query them from many
 //! threads; results do not depend on the thread count (candidates are
 //! processed in ascending primitive order).
