@@ -276,11 +276,12 @@ impl SourcePlan<'_> {
     /// dark). Counted as "unoccluded region" and "umbra region". When it
     /// does not, its narrowed list (the primitives that may meet that hull,
     /// which holds every ray from each point to the source) is every point's
-    /// candidate list, if it has at most `REGION_LIST_MAX` entries; the
-    /// primitives the list leaves out cast no shadow on the source from any
-    /// of the points, which the exact computations skip anyway, so the
-    /// answers are the same bit for bit. Points that take no region test
-    /// share [`SourcePlan::region_candidates`] where it applies.
+    /// candidate list, if it has at most `REGION_LIST_MAX` entries (a
+    /// longer one splits the points in halves, each tested against it; see
+    /// `settle`); the primitives the list leaves out cast no shadow on the
+    /// source from any of the points, which the exact computations skip
+    /// anyway, so the answers are the same bit for bit. Points that take no
+    /// region test share [`SourcePlan::region_candidates`] where it applies.
     pub fn visible_parts(&self, face: u32, n: DVec3, points: &[DVec3]) -> Vec<VisiblePart> {
         let Some(normal) = self.shares_region_tests(face, n, points) else {
             let region = self.region_candidates(face, points);
