@@ -9,14 +9,17 @@
 //!   (perspective-correct, i.e. linearly on the surface). Triangles a shadow
 //!   boundary may cross (the visibility plans' region test) and those the
 //!   subdivision could not bring within tolerance by its depth limit are
-//!   shaded exactly per pixel instead.
+//!   shaded exactly per pixel instead. Only the faces that some sample
+//!   shows are subdivided: a raster pass of the unsubdivided faces (the
+//!   exact mode's) over the whole image finds them first.
 //!
 //! Pixels are shaded in parallel rows collected in order, and every sum runs
 //! in a fixed order, so the frame is the same bytes for any thread count.
 //!
 //! Here: the frame's stages in order ([`render_window`]); `band` shades one
 //! band of rows from its raster hits, `error_floor` finds the illuminance
-//! scale behind Gouraud's error floor.
+//! scale behind Gouraud's error floor, `on_screen` the faces Gouraud
+//! subdivides.
 
 use std::time::{Duration, Instant};
 
@@ -25,9 +28,11 @@ use serde::Serialize;
 
 mod band;
 mod error_floor;
+mod on_screen;
 
 use band::BandShader;
 use error_floor::illuminance_scale;
+use on_screen::faces_on_screen;
 
 use crate::frame::Frame;
 use crate::progress::Progress;
@@ -70,6 +75,9 @@ const EXACT_FLAG: u32 = 1 << 31;
 pub struct RenderStats {
     /// Surfaces (faces) in the scene.
     pub faces: usize,
+    /// Faces that some sample shows (Gouraud only: the others are not
+    /// subdivided).
+    pub faces_on_screen: Option<usize>,
     /// Subdivision counters (Gouraud only).
     pub subdivision: Option<SubdivStats>,
     /// The absolute error floor used by Gouraud refinement, lux.
@@ -183,16 +191,7 @@ pub fn render_window(
     let t0 = Instant::now();
     let mut exact_tris: Vec<(u32, Box<[RegionShadow]>)> = Vec::new();
     let mut polys: Vec<RasterPoly> = match job.settings.shading {
-        Shading::Exact => job
-            .surfaces
-            .iter()
-            .enumerate()
-            .map(|(f, s)| RasterPoly {
-                world: s.vertices.clone(),
-                id: f as u32,
-                attrs: vec![[0.0; 4]; s.vertices.len()],
-            })
-            .collect(),
+        Shading::Exact => face_polys(job),
         Shading::Gouraud => {
             let mut gouraud = GouraudPolys {
                 job,
@@ -201,7 +200,7 @@ pub fn render_window(
                 stats: &mut stats,
                 exact_tris: &mut exact_tris,
             };
-            gouraud.subdivided(diag, progress)
+            gouraud.subdivided(diag, clip, progress)
         }
     };
     polys.extend(emitter_polys(job));
@@ -236,9 +235,15 @@ struct GouraudPolys<'a> {
 
 impl GouraudPolys<'_> {
     /// The subdivision's triangles as raster polygons (scene diagonal
-    /// `diag`, metres): interpolated ones with their vertex values, exact
-    /// ones with id `EXACT_FLAG | k` for `exact_tris[k]`.
-    fn subdivided(&mut self, diag: f64, progress: &dyn Progress) -> Vec<RasterPoly> {
+    /// `diag`, clip range `clip`, metres): interpolated ones with their
+    /// vertex values, exact ones with id `EXACT_FLAG | k` for
+    /// `exact_tris[k]`. Faces that no sample shows are not subdivided.
+    fn subdivided(
+        &mut self,
+        diag: f64,
+        clip: (f64, f64),
+        progress: &dyn Progress,
+    ) -> Vec<RasterPoly> {
         let (job, view, counter) = (self.job, self.view, self.counter);
         let eye = job.camera.eye();
         let e_scale = illuminance_scale(job, counter);
@@ -254,7 +259,14 @@ impl GouraudPolys<'_> {
         };
         self.stats.error_floor_lux = params.floor;
         let normals: Vec<DVec3> = job.surfaces.iter().map(|s| normal_toward(s, eye)).collect();
-        let faces: Vec<Vec<DVec3>> = job.surfaces.iter().map(|s| s.vertices.clone()).collect();
+        let shown = faces_on_screen(job, view, clip);
+        self.stats.faces_on_screen = Some(shown.iter().filter(|&&s| s).count());
+        let faces: Vec<Vec<DVec3>> = job
+            .surfaces
+            .iter()
+            .zip(&shown)
+            .map(|(s, &on)| if on { s.vertices.clone() } else { Vec::new() })
+            .collect();
         progress.set_message("subdividing");
         let eval = |f: usize, p: DVec3, known: &[RegionShadow]| -> Irradiance {
             let e = irradiance_known(job.lights, p, normals[f], Some(f as u32), known, counter);
@@ -290,6 +302,19 @@ impl GouraudPolys<'_> {
             })
             .collect()
     }
+}
+
+/// The surfaces as raster polygons, id = face index, values unused.
+fn face_polys(job: &Job) -> Vec<RasterPoly> {
+    job.surfaces
+        .iter()
+        .enumerate()
+        .map(|(f, s)| RasterPoly {
+            world: s.vertices.clone(),
+            id: f as u32,
+            attrs: vec![[0.0; 4]; s.vertices.len()],
+        })
+        .collect()
 }
 
 /// The area sources as drawn, with ids after the surfaces': each only from

@@ -28,7 +28,10 @@ pub(super) fn report(
             None => eprintln!("tile        pixels {b} (x0,x1,y0,y1)"),
         }
     }
-    eprintln!("faces       {}", stats.faces);
+    match stats.faces_on_screen {
+        Some(n) => eprintln!("faces       {} ({n} on screen, subdivided)", stats.faces),
+        None => eprintln!("faces       {}", stats.faces),
+    }
     if let Some(s) = &stats.subdivision {
         eprintln!(
             "subdivided  {} triangles, {} vertices, {} re-fanned for T-junctions",

@@ -90,6 +90,34 @@ fn check_tolerances(frame: impl Fn(Shading, f64) -> (Frame, RenderStats)) {
     }
 }
 
+/// The faces a frame's pixels show, surfaces only (ids below `faces`).
+fn faces_shown(frame: &Frame, faces: usize) -> std::collections::BTreeSet<u32> {
+    frame
+        .face
+        .iter()
+        .flatten()
+        .copied()
+        .filter(|&f| (f as usize) < faces)
+        .collect()
+}
+
+/// Gouraud subdivides only the faces some sample shows: exactly the faces
+/// the exact frame (no subdivision, every face rasterised) shows, and its
+/// own frame shows no other face. (The shipped room has faces behind the
+/// camera and under its furniture; Fig 7.6 shows all five.)
+#[test]
+fn gouraud_subdivides_only_the_faces_on_screen() {
+    for (path, culled) in [(SCENE, false), (ROOM, true)] {
+        let (exact, es) = scene_frame(path, (160, 120), Shading::Exact, 0.01, 2);
+        let (g, gs) = scene_frame(path, (160, 120), Shading::Gouraud, 0.01, 2);
+        assert_eq!(es.faces_on_screen, None);
+        let want = faces_shown(&exact, es.faces);
+        assert_eq!(want.len() < es.faces, culled, "{path}: {} faces", es.faces);
+        assert_eq!(gs.faces_on_screen, Some(want.len()), "{path}");
+        assert!(faces_shown(&g, gs.faces).is_subset(&want), "{path}");
+    }
+}
+
 #[test]
 fn one_and_two_threads_give_the_same_frame() {
     for shading in [Shading::Gouraud, Shading::Exact] {
