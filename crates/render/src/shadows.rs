@@ -28,8 +28,8 @@ impl<'a> ShadowedLights<'a> {
         occluders: &'a Occluders,
         face_normals: &[DVec3],
     ) -> Self {
-        // One parallel pass over (light, block of faces); the plans are
-        // identical for any thread count.
+        // Faces are planned on their first query; the plans are identical
+        // for any thread count.
         let plans = LightPlan::new_many(occluders, base.lights(), face_normals);
         ShadowedLights {
             base,

@@ -1,9 +1,9 @@
 //! Per-source plans: which faces a source can light, and which occluders
 //! can shadow each of them.
 //!
-//! Built per source (design §4 step 2) in blocks of faces, each block on
-//! the first query of one of its faces (so a frame plans only the faces it
-//! shows), and used for every receiver point on a face:
+//! Built per source (design §4 step 2) one face at a time, each on its
+//! first query (so a frame plans only the faces it shows), and used for
+//! every receiver point on a face:
 //!
 //! - a face no part of the source can light is *unlit*: outside a point
 //!   source's lit cone (I(θ) = 0; tested with the face's bounding sphere),
@@ -24,7 +24,7 @@
 //! the unplanned path, so a plan can never change an answer, only skip work.
 //!
 //! Here: the plan's storage and the per-receiver queries. `build` makes a
-//! block's decisions and candidate lists; `region` answers for regions and
+//! face's decision and candidate list; `region` answers for regions and
 //! tiles of receivers of one face.
 
 use std::sync::{Arc, OnceLock};
@@ -41,7 +41,7 @@ use crate::tolerance::{COINCIDENCE_REL, scale_of};
 mod build;
 mod region;
 
-use build::{SourceContext, build_block, planned_normals, source_points};
+use build::{SourceContext, plan_face, planned_normals, source_points};
 
 /// Largest distance between a query's unit normal and the face's planned
 /// unit normal for the plan to answer it.
@@ -60,20 +60,29 @@ const NORMAL_MATCH: f64 = 1e-12;
 /// instead (same answer, fewer primitives for big faces under clutter).
 const LIST_SCAN_MAX: usize = 48;
 
-/// Faces per block: the unit of (lazy) planning and of storage of a plan.
+/// Faces per block: the unit in which a plan's storage is allocated.
 ///
-/// Blocks are cut at fixed face indices (never by thread count) and each is
-/// built, by whichever thread first queries one of its faces, from the
-/// block's faces alone, so a plan's contents do not depend on how many
-/// threads built it or in which order. A frame queries only the faces it
-/// shows (exact mode) and a block is planned only when one of its faces is
-/// asked about: 64 faces keep that granularity fine (a 100k-face office
-/// shows a fraction of its faces) while a block's work (tens of
-/// microseconds to milliseconds) stays above the cost of its lock.
-const BLOCK_FACES: usize = 64;
+/// Each face is planned on its own first query, from the face alone, so a
+/// plan's contents do not depend on how many threads built it or in which
+/// order, and a frame plans only the faces it asks about (exact mode: the
+/// faces it shows; in the large office 4.3k of 96.8k). Planning by blocks
+/// of 64 faces planned 5.4 times as many (a shown face brought its mesh
+/// neighbours, mostly hidden) and cost a fifth more CPU on the medium
+/// office. A block's slots are allocated on the first query of one of its
+/// faces: 16 keeps the empty slots of a sparse frame few while the outer
+/// table costs a byte per face.
+const BLOCK_FACES: usize = 16;
 
-/// A lit face's reach that is the whole source (see [`Reach`]).
-const WHOLE_SOURCE: u32 = u32::MAX;
+/// Why a face is unlit (counted in [`PlanStats`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Dark {
+    /// Outside a point source's lit cone.
+    OutsideCone,
+    /// The whole source behind (or in) the face's plane.
+    SourceBehind,
+    /// The face wholly behind an area source's plane.
+    BehindSource,
+}
 
 /// What the plan decided for one face (8 bytes).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -82,30 +91,67 @@ enum Decision {
     /// source: every query takes the unplanned path.
     Unplanned,
     /// No part of the source can light the face.
-    Unlit,
-    /// One convex occluder hides the whole source from the whole face.
-    Umbra,
-    /// Lit; its `count` candidates (possibly none) may shadow it. `reach`
-    /// indexes the block's reaches, or is [`WHOLE_SOURCE`].
-    Lit { reach: u32, count: u32 },
+    Unlit(Dark),
+    /// One convex occluder hides the whole source from the whole face;
+    /// `found` candidates were looked at, `split`: the face's plane splits
+    /// the source.
+    Umbra { found: u32, split: bool },
+    /// Lit; its `count` candidates (possibly none) may shadow it; `split`:
+    /// the face's plane splits the source (only its front part is kept).
+    Lit { count: u32, split: bool },
 }
 
-/// The plans of [`BLOCK_FACES`] consecutive faces for one source.
+/// One face's plan for one source.
 #[derive(Debug)]
-struct Block {
-    decisions: Vec<Decision>,
-    /// Face k of the block has its candidates (ascending primitive indices)
-    /// in `bytes[offsets[k]..offsets[k + 1]]`, delta-encoded (see
-    /// `encode_candidates`): one allocation per block instead of one per
-    /// face, and about a byte per candidate instead of four, since the BVH
-    /// stores nearby primitives at nearby indices.
-    offsets: Vec<usize>,
-    bytes: Vec<u8>,
-    /// Reaches of lit faces that are not the whole source (split sources,
+struct FacePlan {
+    decision: Decision,
+    /// A lit face's candidates (ascending primitive indices), delta-encoded
+    /// (see `encode_candidates`): about a byte per candidate instead of
+    /// four, since the BVH stores nearby primitives at nearby indices.
+    bytes: Box<[u8]>,
+    /// A lit face's reach when it is not the whole source (split sources,
     /// directional translations).
-    reaches: Vec<Reach>,
-    stats: PlanStats,
+    reach: Option<Box<Reach>>,
 }
+
+impl FacePlan {
+    fn decided(decision: Decision) -> Self {
+        Self {
+            decision,
+            bytes: Box::default(),
+            reach: None,
+        }
+    }
+
+    /// This face's share of the plan counts of [`PlanStats`].
+    fn counts(&self) -> PlanStats {
+        let mut s = PlanStats {
+            faces: 1,
+            ..PlanStats::default()
+        };
+        match self.decision {
+            Decision::Unplanned => {}
+            Decision::Unlit(Dark::OutsideCone) => s.faces_outside_cone = 1,
+            Decision::Unlit(Dark::SourceBehind) => s.faces_source_behind = 1,
+            Decision::Unlit(Dark::BehindSource) => s.faces_behind_source = 1,
+            Decision::Umbra { found, split } => {
+                s.faces_in_umbra = 1;
+                s.candidate_occluders = u64::from(found);
+                s.faces_source_split = u64::from(split);
+            }
+            Decision::Lit { count, split } => {
+                s.candidate_occluders = u64::from(count);
+                s.faces_without_occluders = u64::from(count == 0);
+                s.faces_source_split = u64::from(split);
+            }
+        }
+        s
+    }
+}
+
+/// The slots of [`BLOCK_FACES`] consecutive faces, each planned on its
+/// first query.
+type Block = Box<[OnceLock<FacePlan>]>;
 
 /// The far end of the rays from a face to its source, as the plan's hull
 /// used it: the (front part of the) source's points, or for a directional
@@ -235,7 +281,8 @@ pub struct SourcePlan<'a> {
     normals: Arc<[Option<DVec3>]>,
     /// Bounds where I(θ) > 0 (point sources).
     lit_cone: Option<LitCone>,
-    /// The blocks of [`BLOCK_FACES`] faces, each planned on its first query.
+    /// The blocks of [`BLOCK_FACES`] faces, each allocated on the first
+    /// query of one of its faces.
     blocks: Vec<OnceLock<Block>>,
     counters: QueryCounters,
 }
@@ -293,14 +340,19 @@ impl<'a> SourcePlan<'a> {
         }
     }
 
-    /// Block `b`, planned now if no query has planned it yet.
-    fn block(&self, b: usize) -> Option<&Block> {
-        let cell = self.blocks.get(b)?;
-        Some(cell.get_or_init(|| {
-            let occ = self.occluders;
+    /// Face `i`'s plan, planned now if no query has planned it yet.
+    fn face_plan(&self, i: usize) -> Option<&FacePlan> {
+        let occ = self.occluders;
+        let b = i / BLOCK_FACES;
+        let block = self.blocks.get(b)?.get_or_init(|| {
+            let n = BLOCK_FACES.min(occ.face_count() - b * BLOCK_FACES);
+            (0..n).map(|_| OnceLock::new()).collect()
+        });
+        let slot = block.get(i % BLOCK_FACES)?;
+        Some(slot.get_or_init(|| {
             let ctx = SourceContext::new(occ, &self.source, self.lit_cone);
-            let faces = b * BLOCK_FACES..((b + 1) * BLOCK_FACES).min(occ.face_count());
-            build_block(occ, &ctx, &self.normals, faces)
+            let normal = self.normals.get(i).copied().flatten();
+            plan_face(occ, &ctx, i as u32, normal)
         }))
     }
 
@@ -313,30 +365,23 @@ impl<'a> SourcePlan<'a> {
     /// or one without a usable normal.
     fn face(&self, face: u32) -> Option<FaceView<'_>> {
         let i = face as usize;
-        let block = self.block(i / BLOCK_FACES)?;
-        let k = i % BLOCK_FACES;
-        let decision = *block.decisions.get(k)?;
+        let plan = self.face_plan(i)?;
+        let decision = plan.decision;
         if decision == Decision::Unplanned {
             return None;
         }
         let normal = (*self.normals.get(i)?)?;
         let verts = self.occluders.faces.get(i)?;
         let tol = COINCIDENCE_REL * scale_of(verts.iter().copied(), self.source_scale);
-        let range = *block.offsets.get(k)?..*block.offsets.get(k + 1)?;
         let count = match decision {
             Decision::Lit { count, .. } => count as usize,
             _ => 0,
         };
         let candidates = Candidates {
-            bytes: block.bytes.get(range)?,
+            bytes: &plan.bytes,
             count,
         };
-        let reach = match decision {
-            Decision::Lit { reach, .. } if reach != WHOLE_SOURCE => {
-                Some(block.reaches.get(reach as usize)?)
-            }
-            _ => None,
-        };
+        let reach = plan.reach.as_deref();
         Some(FaceView {
             normal,
             tol,
@@ -350,7 +395,7 @@ impl<'a> SourcePlan<'a> {
     /// (on its planned side).
     pub fn face_unlit(&self, face: u32) -> bool {
         self.face(face)
-            .is_some_and(|f| f.decision == Decision::Unlit)
+            .is_some_and(|f| matches!(f.decision, Decision::Unlit(_)))
     }
 
     /// The candidate occluders (convex primitives) of `face`, if it is lit.
@@ -396,11 +441,11 @@ impl<'a> SourcePlan<'a> {
         }
         match plan.decision {
             Decision::Unplanned => fallback(),
-            Decision::Unlit => {
+            Decision::Unlit(_) => {
                 QueryCounters::bump(&self.counters.unlit);
                 dark(&self.source)
             }
-            Decision::Umbra => {
+            Decision::Umbra { .. } => {
                 QueryCounters::bump(&self.counters.umbra_face);
                 dark(&self.source)
             }
@@ -450,14 +495,15 @@ impl<'a> SourcePlan<'a> {
             queries_umbra_region: QueryCounters::read(&c.umbra_region),
             region_tests: QueryCounters::read(&c.region_tests),
             region_splits: QueryCounters::read(&c.region_splits),
-            // Only the blocks queried so far are planned; their counts are
-            // fixed once built, and which blocks a frame queries does not
+            // Only the faces queried so far are planned; their counts are
+            // fixed once planned, and which faces a frame queries does not
             // depend on the thread count.
             ..self
                 .blocks
                 .iter()
                 .filter_map(OnceLock::get)
-                .fold(PlanStats::default(), |acc, b| acc.merged(b.stats))
+                .flat_map(|b| b.iter().filter_map(OnceLock::get))
+                .fold(PlanStats::default(), |acc, f| acc.merged(f.counts()))
         }
     }
 }

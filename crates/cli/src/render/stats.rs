@@ -67,7 +67,7 @@ pub(super) fn report(
     match planned.shadowed.as_ref().and_then(ShadowedLights::stats) {
         Some(p) => {
             eprintln!(
-                "shadows     planned in {:.3} s (set-up; blocks of faces are planned on demand within the subdivide and shade times), over all lights:",
+                "shadows     planned in {:.3} s (set-up; faces are planned on demand within the subdivide and shade times), over all lights:",
                 planned.t_plan.as_secs_f64()
             );
             eprintln!("{p}");

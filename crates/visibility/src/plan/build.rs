@@ -1,4 +1,4 @@
-//! Building a plan: one block of faces at a time, each face's decision
+//! Building a plan: one face at a time, its decision
 //! (unlit, umbra, or lit with its reach and candidate occluders) from the
 //! source's shared context.
 
@@ -6,11 +6,10 @@ use std::sync::Arc;
 
 use scanlux_geom::{DVec3, polygon};
 
-use super::{Block, Decision, Reach, WHOLE_SOURCE, encode_candidates};
+use super::{Dark, Decision, FacePlan, Reach, encode_candidates};
 use crate::linear;
 use crate::occluders::Occluders;
 use crate::source::{LitCone, SourceGeometry};
-use crate::stats::PlanStats;
 use crate::tolerance::{COINCIDENCE_REL, scale_of};
 use crate::volume::ConvexVolume;
 
@@ -72,67 +71,35 @@ pub(super) fn planned_normals(occ: &Occluders, face_normals: &[DVec3]) -> Arc<[O
         .collect()
 }
 
-/// Plans the faces `faces` (one block) of one source.
-pub(super) fn build_block(
-    occ: &Occluders,
-    ctx: &SourceContext<'_>,
-    normals: &[Option<DVec3>],
-    faces: std::ops::Range<usize>,
-) -> Block {
-    let mut block = Block {
-        decisions: Vec::with_capacity(faces.len()),
-        offsets: Vec::with_capacity(faces.len() + 1),
-        bytes: Vec::new(),
-        reaches: Vec::new(),
-        stats: PlanStats::default(),
-    };
-    block.offsets.push(0);
-    let mut scratch = Vec::new();
-    for i in faces {
-        let normal = normals.get(i).copied().flatten();
-        let decision = plan_face(occ, ctx, i as u32, normal, &mut block, &mut scratch);
-        block.decisions.push(decision);
-        block.offsets.push(block.bytes.len());
-    }
-    block.bytes.shrink_to_fit();
-    block
-}
-
-/// Plans one face: returns its decision; a lit face's candidates are
-/// appended to `block.bytes` (nothing is appended otherwise) and a
-/// reach other than the whole source to `block.reaches`.
-fn plan_face(
+/// Plans face `face` (planned unit normal `normal`) of one source.
+pub(super) fn plan_face(
     occ: &Occluders,
     ctx: &SourceContext<'_>,
     face: u32,
     normal: Option<DVec3>,
-    block: &mut Block,
-    scratch: &mut Vec<u32>,
-) -> Decision {
-    let stats = &mut block.stats;
-    stats.faces += 1;
+) -> FacePlan {
     let verts = &occ.faces[face as usize];
     let Some(normal) = normal else {
-        return Decision::Unplanned;
+        return FacePlan::decided(Decision::Unplanned);
     };
     if occ.face_prims[face as usize].is_empty() {
-        return Decision::Unplanned;
+        return FacePlan::decided(Decision::Unplanned);
     }
     let f0 = verts[0];
     let tol = COINCIDENCE_REL * scale_of(verts.iter().copied(), ctx.scale);
     let face_dist = |x: DVec3| normal.dot(x - f0);
     let mut reach_translate = None;
+    let mut split = false;
+    let unlit = |why| FacePlan::decided(Decision::Unlit(why));
     let hull_source: Vec<DVec3> = match ctx.source {
         SourceGeometry::Point(s) => {
             // Strict, like the kernel: a source a hair in front still lights.
             if face_dist(*s) <= 0.0 {
-                stats.faces_source_behind += 1;
-                return Decision::Unlit;
+                return unlit(Dark::SourceBehind);
             }
             if let Some(cone) = ctx.lit_cone {
                 if outside_cone(verts, *s, cone) {
-                    stats.faces_outside_cone += 1;
-                    return Decision::Unlit;
+                    return unlit(Dark::OutsideCone);
                 }
             }
             vec![*s]
@@ -140,12 +107,9 @@ fn plan_face(
         SourceGeometry::Linear { a, b } => {
             let (da, db) = (face_dist(*a), face_dist(*b));
             if da <= 0.0 && db <= 0.0 {
-                stats.faces_source_behind += 1;
-                return Decision::Unlit;
+                return unlit(Dark::SourceBehind);
             }
-            if (da > 0.0) != (db > 0.0) {
-                stats.faces_source_split += 1;
-            }
+            split = (da > 0.0) != (db > 0.0);
             // The front part, widened to the tolerance so the hull holds it
             // for every point of a face that is planar only within tol.
             match linear::front_interval(f0 - normal * tol, normal, *a, *b) {
@@ -155,29 +119,24 @@ fn plan_face(
         }
         SourceGeometry::Area(v) => {
             let Some((ns, _)) = ctx.area_plane else {
-                return Decision::Unplanned;
+                return FacePlan::decided(Decision::Unplanned);
             };
             if verts.iter().all(|&x| ns.dot(x - v[0]) <= 0.0) {
-                stats.faces_behind_source += 1;
-                return Decision::Unlit;
+                return unlit(Dark::BehindSource);
             }
             if v.iter().all(|&x| face_dist(x) <= 0.0) {
-                stats.faces_source_behind += 1;
-                return Decision::Unlit;
+                return unlit(Dark::SourceBehind);
             }
             let front = polygon::clip_to_front(v, f0 - normal * tol, normal);
-            if front.len() < v.len() || front != *v {
-                stats.faces_source_split += 1;
-            }
+            split = front.len() < v.len() || front != *v;
             if front.len() >= 3 { front } else { v.clone() }
         }
         SourceGeometry::Directional(_) => {
             let Some(dir) = ctx.direction else {
-                return Decision::Unplanned;
+                return FacePlan::decided(Decision::Unplanned);
             };
             if normal.dot(dir) <= 0.0 {
-                stats.faces_source_behind += 1;
-                return Decision::Unlit;
+                return unlit(Dark::SourceBehind);
             }
             match occ.far_point(f0, dir) {
                 Some(far) => {
@@ -190,7 +149,7 @@ fn plan_face(
     };
     let mut hull = verts.clone();
     hull.extend_from_slice(&hull_source);
-    scratch.clear();
+    let mut found = Vec::new();
     // A convex face (either winding about its planned normal) and the
     // source are two convex polygons: their hull's planes are found from
     // edges and vertices (`from_polygons`); any other face takes the search
@@ -201,46 +160,37 @@ fn plan_face(
         } else {
             ConvexVolume::from_points(&hull, tol)
         };
-    occ.candidates_in_volume_into(&volume, &hull, Some(face), scratch, |prim| {
+    occ.candidates_in_volume_into(&volume, &hull, Some(face), &mut found, |prim| {
         may_shadow(prim, ctx, normal, f0, tol, &hull)
     });
-    let found = scratch.as_slice();
-    stats.candidate_occluders += found.len() as u64;
-    if found.is_empty() {
-        stats.faces_without_occluders += 1;
-    }
+    // A count beyond u32 cannot happen (primitive indices are u32 and
+    // distinct); such a face would take the unplanned path, which gives the
+    // same answers.
+    let Ok(count) = u32::try_from(found.len()) else {
+        return FacePlan::decided(Decision::Unplanned);
+    };
     if !matches!(ctx.source, SourceGeometry::Directional(_))
         && found
             .iter()
             .any(|&i| hides_all(&occ.prims.get(i), verts, &hull_source, tol))
     {
-        stats.faces_in_umbra += 1;
-        return Decision::Umbra;
+        return FacePlan::decided(Decision::Umbra {
+            found: count,
+            split,
+        });
     }
     let reach = match reach_translate {
         Some(d) => Some(Reach::Translate(d)),
         None if same_points(&hull_source, &ctx.points) => None,
         None => Some(Reach::Points(hull_source)),
     };
-    // A count beyond u32 cannot happen (primitive indices are u32 and
-    // distinct), nor a block with u32::MAX reaches (it has BLOCK_FACES
-    // faces); such a face would take the unplanned path, which gives the
-    // same answers.
-    let Ok(count) = u32::try_from(found.len()) else {
-        return Decision::Unplanned;
-    };
-    let reach = match reach {
-        None => WHOLE_SOURCE,
-        Some(r) => match u32::try_from(block.reaches.len()) {
-            Ok(k) if k != WHOLE_SOURCE => {
-                block.reaches.push(r);
-                k
-            }
-            _ => return Decision::Unplanned,
-        },
-    };
-    encode_candidates(found, &mut block.bytes);
-    Decision::Lit { reach, count }
+    let mut bytes = Vec::new();
+    encode_candidates(&found, &mut bytes);
+    FacePlan {
+        decision: Decision::Lit { count, split },
+        bytes: bytes.into_boxed_slice(),
+        reach: reach.map(Box::new),
+    }
 }
 
 /// Whether a primitive the BVH found near `hull` (receivers on the face

@@ -97,7 +97,7 @@ impl SourcePlan<'_> {
         }
         let candidates = match plan.decision {
             Decision::Unplanned => return partial,
-            Decision::Unlit | Decision::Umbra => return settled(RegionShadow::Dark),
+            Decision::Unlit(_) | Decision::Umbra { .. } => return settled(RegionShadow::Dark),
             Decision::Lit { .. } => plan.candidates,
         };
         if candidates.is_empty() {

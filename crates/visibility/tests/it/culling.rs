@@ -204,6 +204,29 @@ fn plans_do_not_depend_on_the_thread_count() {
     assert_eq!(run(1), run(2));
 }
 
+/// A plan plans only the faces it is asked about: queries on three faces of
+/// a room plan those three (blocks of consecutive faces planned the
+/// neighbours too), and asking again plans nothing more.
+#[test]
+fn a_plan_plans_only_the_faces_it_is_asked_about() {
+    let mut rng = Rng::new(321);
+    let faces = room(&mut rng, DVec3::new(8.0, 3.0, 6.0), 1.0, 15);
+    assert!(faces.len() > 40, "{} faces", faces.len());
+    let occ = Occluders::new(faces.clone());
+    let normals: Vec<DVec3> = faces.iter().map(|f| normal_of(f)).collect();
+    for (source, cone) in sources() {
+        let plan = SourcePlan::new(&occ, source, &normals, cone);
+        assert_eq!(plan.stats().faces, 0);
+        for round in 0..2 {
+            for f in [0u32, 1, 17] {
+                let p = point_on(&mut rng, &faces[f as usize]);
+                plan.visible_part(f, p, normals[f as usize]);
+            }
+            assert_eq!(plan.stats().faces, 3, "round {round}");
+        }
+    }
+}
+
 /// Everything a plan tells about every face (decisions, candidate counts,
 /// answers at receivers, region answers) and its counts, as text.
 fn describe(
