@@ -65,10 +65,10 @@ impl InterreflectionArgs {
     /// The tolerance to solve with, or `None` when interreflection is off.
     /// `Some(None)` asks for the solver's default tolerance.
     pub(crate) fn resolve(&self, scene: &SceneInput) -> Result<Option<Option<f64>>> {
-        if let Some(t) = self.indirect_tolerance {
-            if !(t > 0.0 && t < 1.0) {
-                anyhow::bail!("--indirect-tolerance must be in (0, 1), not {t}");
-            }
+        if let Some(t) = self.indirect_tolerance
+            && !(t > 0.0 && t < 1.0)
+        {
+            anyhow::bail!("--indirect-tolerance must be in (0, 1), not {t}");
         }
         let on = match self.interreflection {
             Some(OnOff::On) => true,

@@ -58,15 +58,15 @@ pub(crate) fn run(args: DiffArgs) -> Result<ExitCode> {
         println!("flip_mean   {}", report.flip_mean);
     }
     let mut failed = Vec::new();
-    if let Some(m) = args.max_rmse {
-        if report.rmse > m {
-            failed.push(format!("rmse {} > --max-rmse {m}", report.rmse));
-        }
+    if let Some(m) = args.max_rmse
+        && report.rmse > m
+    {
+        failed.push(format!("rmse {} > --max-rmse {m}", report.rmse));
     }
-    if let Some(m) = args.max_flip {
-        if report.flip_mean > m {
-            failed.push(format!("flip {} > --max-flip {m}", report.flip_mean));
-        }
+    if let Some(m) = args.max_flip
+        && report.flip_mean > m
+    {
+        failed.push(format!("flip {} > --max-flip {m}", report.flip_mean));
     }
     if failed.is_empty() {
         Ok(ExitCode::SUCCESS)

@@ -154,10 +154,10 @@ pub(crate) fn write_outputs(
 }
 
 pub(crate) fn check_scale_max(scale_max: Option<f64>) -> Result<()> {
-    if let Some(m) = scale_max {
-        if !(m > 0.0 && m.is_finite()) {
-            anyhow::bail!("--scale-max must be a finite number > 0, not {m}");
-        }
+    if let Some(m) = scale_max
+        && !(m > 0.0 && m.is_finite())
+    {
+        anyhow::bail!("--scale-max must be a finite number > 0, not {m}");
     }
     Ok(())
 }
@@ -248,13 +248,13 @@ pub(crate) enum Isolux {
 }
 
 pub(crate) fn parse_isolux(s: &str) -> Result<Isolux> {
-    if !s.contains(',') {
-        if let Ok(c) = s.parse::<u32>() {
-            if c == 0 || c > 64 {
-                anyhow::bail!("--isolux count must be between 1 and 64");
-            }
-            return Ok(Isolux::Count(c));
+    if !s.contains(',')
+        && let Ok(c) = s.parse::<u32>()
+    {
+        if c == 0 || c > 64 {
+            anyhow::bail!("--isolux count must be between 1 and 64");
         }
+        return Ok(Isolux::Count(c));
     }
     let levels: Result<Vec<f64>, _> = s.split(',').map(|t| t.trim().parse::<f64>()).collect();
     match levels {

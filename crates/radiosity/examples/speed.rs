@@ -26,74 +26,74 @@ fn main() {
     let settings = tol.map_or_else(Settings::default, Settings::with_tolerance);
     let values = std::env::var("VALUES").ok();
     let reference = std::env::var("REFERENCE").ok();
-    if "shipped_room".contains(&filter) {
-        if let Some((polys, rho, lights)) = scenes::shipped_room() {
-            let occ = Occluders::new(polys.clone());
-            let direct = scenes::DownLights {
-                at: lights,
-                occ: &occ,
-            };
-            let surfaces: Vec<Surface> = polys
-                .iter()
-                .zip(&rho)
-                .enumerate()
-                .map(|(i, (v, &rho))| Surface {
-                    face: i as u32,
-                    vertices: v.clone(),
-                    rho,
+    if "shipped_room".contains(&filter)
+        && let Some((polys, rho, lights)) = scenes::shipped_room()
+    {
+        let occ = Occluders::new(polys.clone());
+        let direct = scenes::DownLights {
+            at: lights,
+            occ: &occ,
+        };
+        let surfaces: Vec<Surface> = polys
+            .iter()
+            .zip(&rho)
+            .enumerate()
+            .map(|(i, (v, &rho))| Surface {
+                face: i as u32,
+                vertices: v.clone(),
+                rho,
+            })
+            .collect();
+        let tolerances = tol.map_or(vec![0.01, 0.005], |t| vec![t]);
+        for tolerance in tolerances {
+            let (t, cpu) = (Instant::now(), cpu_seconds());
+            let sol = solve(
+                &surfaces,
+                &occ,
+                &direct,
+                &Settings::with_tolerance(tolerance),
+                &|_, _| {},
+            )
+            .unwrap();
+            let secs = t.elapsed().as_secs_f64();
+            let cpu = cpu_seconds() - cpu;
+            let s = sol.stats();
+            println!(
+                "shipped_room/{}_faces tolerance {tolerance}: solve {secs:.3}s (cpu {cpu:.2}s) patches {} links {} (clear {}) rounds {} | link {:.3}s refine {:.3}s iterate {:.3}s",
+                polys.len(),
+                s.patches,
+                s.links,
+                s.clear_links,
+                s.rounds,
+                s.seconds_link,
+                s.seconds_refine,
+                s.seconds_iterate
+            );
+            // Floor points (the floor is y = 0, faces found by containment).
+            let pts: Vec<(u32, DVec3)> = (0..32 * 32)
+                .filter_map(|i| {
+                    let p = DVec3::new(
+                        5.0 * ((i % 32) as f64 + 0.5) / 32.0,
+                        0.0,
+                        6.0 * ((i / 32) as f64 + 0.5) / 32.0,
+                    );
+                    let f = polys
+                        .iter()
+                        .position(|v| v.iter().all(|q| q.y == 0.0) && inside(v, p))?;
+                    Some((f as u32, p))
                 })
                 .collect();
-            let tolerances = tol.map_or(vec![0.01, 0.005], |t| vec![t]);
-            for tolerance in tolerances {
-                let (t, cpu) = (Instant::now(), cpu_seconds());
-                let sol = solve(
-                    &surfaces,
-                    &occ,
-                    &direct,
-                    &Settings::with_tolerance(tolerance),
-                    &|_, _| {},
-                )
-                .unwrap();
-                let secs = t.elapsed().as_secs_f64();
-                let cpu = cpu_seconds() - cpu;
-                let s = sol.stats();
-                println!(
-                    "shipped_room/{}_faces tolerance {tolerance}: solve {secs:.3}s (cpu {cpu:.2}s) patches {} links {} (clear {}) rounds {} | link {:.3}s refine {:.3}s iterate {:.3}s",
-                    polys.len(),
-                    s.patches,
-                    s.links,
-                    s.clear_links,
-                    s.rounds,
-                    s.seconds_link,
-                    s.seconds_refine,
-                    s.seconds_iterate
-                );
-                // Floor points (the floor is y = 0, faces found by containment).
-                let pts: Vec<(u32, DVec3)> = (0..32 * 32)
-                    .filter_map(|i| {
-                        let p = DVec3::new(
-                            5.0 * ((i % 32) as f64 + 0.5) / 32.0,
-                            0.0,
-                            6.0 * ((i / 32) as f64 + 0.5) / 32.0,
-                        );
-                        let f = polys
-                            .iter()
-                            .position(|v| v.iter().all(|q| q.y == 0.0) && inside(v, p))?;
-                        Some((f as u32, p))
-                    })
-                    .collect();
-                let t = Instant::now();
-                let sum: f64 = pts
-                    .iter()
-                    .map(|&(f, p)| sol.indirect(f, p, DVec3::Y)[1])
-                    .sum();
-                println!(
-                    "  gather: {:.1} µs per floor point over {} (one thread), mean E_i(G) {:.4} lx",
-                    t.elapsed().as_secs_f64() * 1e6 / pts.len() as f64,
-                    pts.len(),
-                    sum / pts.len() as f64
-                );
-            }
+            let t = Instant::now();
+            let sum: f64 = pts
+                .iter()
+                .map(|&(f, p)| sol.indirect(f, p, DVec3::Y)[1])
+                .sum();
+            println!(
+                "  gather: {:.1} µs per floor point over {} (one thread), mean E_i(G) {:.4} lx",
+                t.elapsed().as_secs_f64() * 1e6 / pts.len() as f64,
+                pts.len(),
+                sum / pts.len() as f64
+            );
         }
     }
     for (name, polys, lights) in scenes::cases() {

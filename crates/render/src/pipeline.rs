@@ -324,15 +324,15 @@ fn emitter_polys(job: &Job) -> Vec<RasterPoly> {
     let eye = job.camera.eye();
     let mut polys = Vec::new();
     for (k, e) in job.emitters.iter().enumerate() {
-        if let Some(plane) = scanlux_geom::Plane::from_polygon(&e.vertices) {
-            if plane.signed_distance_from(e.vertices[0], eye) > 0.0 {
-                let l = e.luminance;
-                polys.push(RasterPoly {
-                    world: e.vertices.clone(),
-                    id: n_surf + k as u32,
-                    attrs: vec![[l[0], l[1], l[2], 0.0]; e.vertices.len()],
-                });
-            }
+        if let Some(plane) = scanlux_geom::Plane::from_polygon(&e.vertices)
+            && plane.signed_distance_from(e.vertices[0], eye) > 0.0
+        {
+            let l = e.luminance;
+            polys.push(RasterPoly {
+                world: e.vertices.clone(),
+                id: n_surf + k as u32,
+                attrs: vec![[l[0], l[1], l[2], 0.0]; e.vertices.len()],
+            });
         }
     }
     polys

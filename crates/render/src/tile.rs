@@ -246,13 +246,13 @@ impl Tile {
                 s.width, s.height
             )));
         }
-        if let Some(t) = header.tile {
-            if TileIndex::new(t.index, t.count, s.height).is_err() {
-                return Err(bad(format!(
-                    "garbled header: tile {}/{} of an image {} rows high",
-                    t.index, t.count, s.height
-                )));
-            }
+        if let Some(t) = header.tile
+            && TileIndex::new(t.index, t.count, s.height).is_err()
+        {
+            return Err(bad(format!(
+                "garbled header: tile {}/{} of an image {} rows high",
+                t.index, t.count, s.height
+            )));
         }
         if !(b.x0 < b.x1 && b.x1 <= s.width && b.y0 < b.y1 && b.y1 <= s.height) {
             return Err(bad(format!(

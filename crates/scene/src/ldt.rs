@@ -157,9 +157,9 @@ pub fn parse_ldt(path: &Path, bytes: &[u8]) -> Result<PhotometricFile, SceneErro
     let (stored, start) = match isym {
         0 => (mc, 0),
         1 => (1, 0),
-        2 if mc % 2 == 0 => (mc / 2 + 1, 0),
-        3 if mc % 4 == 0 => (mc / 2 + 1, 3 * mc / 4),
-        4 if mc % 4 == 0 => (mc / 4 + 1, 0),
+        2 if mc.is_multiple_of(2) => (mc / 2 + 1, 0),
+        3 if mc.is_multiple_of(4) => (mc / 2 + 1, 3 * mc / 4),
+        4 if mc.is_multiple_of(4) => (mc / 4 + 1, 0),
         _ => {
             return Err(l.err(4, format!("Mc = {mc} C planes cannot carry symmetry Isym = {isym}; Mc must be a multiple of {}", if isym == 2 { 2 } else { 4 })));
         }

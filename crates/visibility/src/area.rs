@@ -18,9 +18,8 @@
 //! over them is the illuminance from the visible part.
 //!
 //! Why not a polygon-boolean crate: `i_overlay` (the best-kept one) snaps
-//! f64 input to an integer grid and, in its current release, needs Rust 1.88
-//! (the workspace is 1.85); exact half-space clipping in the source's own 3-D
-//! plane needs neither a 2-D projection nor a grid.
+//! f64 input to an integer grid; exact half-space clipping in the source's
+//! own 3-D plane needs neither a 2-D projection nor a grid.
 
 use scanlux_geom::{Bounds3, DVec3, polygon};
 

@@ -123,7 +123,7 @@ fn tessellate(r: (i64, i64, i64, i64), tiling: &Tiling, raw: &[u32]) -> Vec<Outl
             let (mut a, mut b) = (0, 0);
             while a + 1 < top.len() || b + 1 < bottom.len() {
                 let advance_top = b + 1 >= bottom.len()
-                    || (a + 1 < top.len() && raw[(a + b) % raw.len()] % 2 == 0);
+                    || (a + 1 < top.len() && raw[(a + b) % raw.len()].is_multiple_of(2));
                 if advance_top {
                     tris.push(vec![(top[a], y0), (top[a + 1], y0), (bottom[b], y1)]);
                     a += 1;

@@ -261,7 +261,7 @@ pub fn gltf(uri: Option<&str>) -> (String, Vec<u8>) {
             prims.join(",")
         ));
     }
-    while bin.len() % 4 != 0 {
+    while !bin.len().is_multiple_of(4) {
         bin.push(0);
     }
     let materials: Vec<String> = MATERIALS

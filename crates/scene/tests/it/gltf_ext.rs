@@ -40,7 +40,7 @@ pub struct Builder {
 impl Builder {
     /// Appends `bytes` as a buffer view (4-byte aligned); returns its index.
     pub fn view(&mut self, bytes: &[u8], stride: Option<usize>) -> usize {
-        while self.bin.len() % 4 != 0 {
+        while !self.bin.len().is_multiple_of(4) {
             self.bin.push(0);
         }
         let offset = self.bin.len();

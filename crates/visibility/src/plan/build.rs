@@ -97,10 +97,10 @@ pub(super) fn plan_face(
             if face_dist(*s) <= 0.0 {
                 return unlit(Dark::SourceBehind);
             }
-            if let Some(cone) = ctx.lit_cone {
-                if outside_cone(verts, *s, cone) {
-                    return unlit(Dark::OutsideCone);
-                }
+            if let Some(cone) = ctx.lit_cone
+                && outside_cone(verts, *s, cone)
+            {
+                return unlit(Dark::OutsideCone);
             }
             vec![*s]
         }

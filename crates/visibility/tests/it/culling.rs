@@ -90,12 +90,13 @@ fn plans_give_the_same_answers_as_the_unplanned_and_brute_force_paths() {
             let what = format!("source {k} query {q} face {face}");
             // Outside a lit cone the plan says "dark": no light arrives
             // (I(θ) = 0) whatever the geometry says.
-            if let (Some(c), SourceGeometry::Point(s)) = (cone, &source) {
-                if planned == VisiblePart::Whole(false) && unplanned == VisiblePart::Whole(true) {
-                    let angle = scanlux_geom::angle_between(c.axis, p - *s);
-                    assert!(angle >= c.half_angle, "{what}: culled inside the cone");
-                    continue;
-                }
+            if let (Some(c), SourceGeometry::Point(s)) = (cone, &source)
+                && planned == VisiblePart::Whole(false)
+                && unplanned == VisiblePart::Whole(true)
+            {
+                let angle = scanlux_geom::angle_between(c.axis, p - *s);
+                assert!(angle >= c.half_angle, "{what}: culled inside the cone");
+                continue;
             }
             assert_same(&planned, &unplanned, &what);
             assert_same(&planned, &reference, &what);

@@ -241,13 +241,13 @@ fn light_plans_give_the_unplanned_illuminance_in_a_room() {
         }
         let s = plan.stats();
         culled += s.queries_unlit + s.queries_unoccluded + s.queries_umbra_face;
-        if let Light::Point(ps) = &light {
-            if !matches!(ps.distribution(), Distribution::Isotropic(_)) {
-                assert!(
-                    s.faces_outside_cone > 0,
-                    "{light:?}: no face outside its cone"
-                );
-            }
+        if let Light::Point(ps) = &light
+            && !matches!(ps.distribution(), Distribution::Isotropic(_))
+        {
+            assert!(
+                s.faces_outside_cone > 0,
+                "{light:?}: no face outside its cone"
+            );
         }
     }
     assert!(culled > 0);
