@@ -14,9 +14,11 @@
 //! KHR_mesh_quantization integer attributes (normalized or not), sparse
 //! accessors, every range checked first. What a node contributes (faces,
 //! materials, lights, cameras) is read by [`crate::gltf_walk`], the
-//! instances of EXT_mesh_gpu_instancing by [`crate::gltf_instancing`].
+//! instances of EXT_mesh_gpu_instancing by [`crate::gltf_instancing`];
+//! buffers are loaded, and EXT_meshopt_compression views decoded, by
+//! [`crate::gltf_meshopt`].
 //!
-//! Required extensions: those in [`HANDLED_EXTENSIONS`] load; compressed
+//! Required extensions: those in [`HANDLED_EXTENSIONS`] load; Draco
 //! geometry is refused with the command that writes it uncompressed
 //! ([`refusal`]), anything else by name.
 
@@ -37,6 +39,7 @@ pub const HANDLED_EXTENSIONS: &[&str] = &[
     "EXT_mesh_gpu_instancing",
     "KHR_texture_transform",
     "KHR_materials_emissive_strength",
+    crate::gltf_meshopt::EXTENSION,
 ];
 
 /// Why a required extension is refused and what to run instead, for the
@@ -48,11 +51,6 @@ pub fn refusal(extension: &str) -> Option<&'static str> {
         "KHR_draco_mesh_compression" => Some(
             "its meshes are Draco-compressed, which scanlux cannot decode (there is no maintained \
              Rust Draco decoder); write it uncompressed with `npx @gltf-transform/cli copy in.glb out.glb`",
-        ),
-        "EXT_meshopt_compression" => Some(
-            "its buffers are meshopt-compressed, which scanlux does not decode; write it \
-             uncompressed with `gltfpack -i in.glb -o out.glb` (no `-c`/`-cc`) or \
-             `npx @gltf-transform/cli copy in.glb out.glb`",
         ),
         _ => None,
     }
@@ -111,7 +109,7 @@ pub(crate) fn parse_gltf(
     check_images(&root).map_err(&err)?;
     let document = gltf::Document::from_json(root).map_err(|e| err(e.to_string()))?;
     crate::limits::check_gltf_buffers(path, &document, base)?;
-    let buffers = gltf::import_buffers(&document, base, blob).map_err(|e| err(e.to_string()))?;
+    let buffers = crate::gltf_meshopt::import_buffers(&document, base, blob).map_err(&err)?;
     let mut geometry = Geometry::default();
     let Some(scene) = choose_scene(&document, options.scene.as_ref()).map_err(&err)? else {
         return Ok(geometry);

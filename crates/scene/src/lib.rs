@@ -41,16 +41,18 @@
 //! # glTF
 //! Beyond the core: KHR_mesh_quantization, sparse accessors,
 //! EXT_mesh_gpu_instancing, KHR_lights_punctual, KHR_texture_transform,
-//! KHR_materials_emissive_strength ([`HANDLED_EXTENSIONS`]); a scene other
+//! KHR_materials_emissive_strength, EXT_meshopt_compression
+//! ([`HANDLED_EXTENSIONS`]); a scene other
 //! than the default (`[scene] gltf_scene`) and the file's perspective
 //! cameras (`[camera] gltf`, or the first when there is no `[camera]`).
 //! Emissive materials (glTF emissiveFactor, OBJ Ke) become area sources with `[scene]
 //! emissive_luminance` (module `emissive`: luminance L·Y(emissive), the
 //! faces leave the geometry); without it they are a warning.
-//! Draco and meshopt compression are refused with the command that writes
-//! the file uncompressed ([`refusal`]): there is no maintained Rust Draco
-//! decoder, and the maintained meshopt binding needs a newer Rust than the
-//! workspace's `rust-version` and a C++ compiler, which CI does not have. Materials: ρ =
+//! EXT_meshopt_compression views are decoded at load with the
+//! `meshoptimizer-rs` crate (pure Rust, byte-identical to meshoptimizer
+//! 1.3's decoder; module `gltf_meshopt`). Draco compression is refused with
+//! the command that writes the file uncompressed ([`refusal`]): there is no
+//! maintained Rust Draco decoder. Materials: ρ =
 //! baseColor·(1 − metallic), the diffuse lobe of the glTF BRDF; a channel
 //! above 1 is an error, ρ ≥ [`HIGH_REFLECTANCE`] a warning; metallic,
 //! roughness and emission are kept in [`Scene::material_pbr`]. Base-colour
@@ -119,6 +121,7 @@ mod geometry;
 mod gltf_accessor;
 mod gltf_file;
 mod gltf_instancing;
+mod gltf_meshopt;
 mod gltf_texture;
 mod gltf_walk;
 pub mod ies;

@@ -1,7 +1,10 @@
 //! `tests/corpus/`: `assets/room/room.obj` converted by real tools (see the
 //! corpus README for versions and commands). Each file that loads is
-//! compared with the OBJ; the compressed ones must be refused in one line
-//! that names the extension and the command to run.
+//! compared with the OBJ; Draco files must be refused in one line that
+//! names the extension and the command to run. The meshopt file is also
+//! damaged on purpose (its stream, its extension objects, a fallback buffer
+//! that claims terabytes): each is refused in one line naming the view or
+//! buffer.
 //!
 //! Bounds: every vertex moves by at most `delta` per axis (half a
 //! quantization step, or a step for files quantized twice), so a bounds
@@ -115,6 +118,47 @@ fn meshopt_file_unpacked_by_gltfpack_matches_within_a_step() {
 }
 
 #[test]
+fn gltfpack_meshopt_compressed_glb_matches_the_obj_within_half_a_step() {
+    // EXT_meshopt_compression over the same 14-bit positions as
+    // `room_gltfpack.glb`: decoding is lossless, so the same half step.
+    compare(
+        "room_gltfpack_cc.glb",
+        extent(&obj()) / 16383.0 / 2.0 + 1e-9,
+    );
+}
+
+/// The meshopt file decodes to the very geometry of the file gltfpack wrote
+/// from the same input without `-cc` (the same 14-bit positions): the same
+/// faces, vertex for vertex (each face's ring started at its least vertex;
+/// the encoder may reorder faces and rotate them).
+#[test]
+fn gltfpack_meshopt_glb_decodes_to_the_uncompressed_gltfpack_geometry() {
+    let packed = load(&corpus("room_gltfpack_cc.glb")).unwrap();
+    let plain = load(&corpus("room_gltfpack.glb")).unwrap();
+    let faces = |s: &Scene| {
+        let mut all: Vec<Vec<[u64; 3]>> = Vec::new();
+        for m in &s.meshes {
+            for f in &m.polygons {
+                let mut ring: Vec<[u64; 3]> = f
+                    .indices
+                    .iter()
+                    .map(|&i| m.positions[i as usize].to_array().map(f64::to_bits))
+                    .collect();
+                let k = (0..ring.len()).min_by_key(|&k| ring[k]).unwrap_or(0);
+                ring.rotate_left(k);
+                all.push(ring);
+            }
+        }
+        all.sort();
+        all
+    };
+    let (a, b) = (faces(&packed), faces(&plain));
+    assert_eq!(a.len(), b.len());
+    let differ = a.iter().zip(&b).filter(|(x, y)| x != y).count();
+    assert_eq!(differ, 0, "{differ} of {} faces differ", a.len());
+}
+
+#[test]
 fn draco_file_decoded_by_gltf_transform_matches_within_half_a_draco_step() {
     // gltf-pipeline's Draco default: 11-bit positions over each mesh's
     // largest side (at most the room's).
@@ -125,26 +169,149 @@ fn draco_file_decoded_by_gltf_transform_matches_within_half_a_draco_step() {
 }
 
 #[test]
-fn compressed_corpus_files_are_refused_with_the_command_to_run() {
-    for (name, ext, command) in [
+fn draco_corpus_file_is_refused_with_the_command_to_run() {
+    let (name, ext, command) = (
+        "room_draco.glb",
+        "KHR_draco_mesh_compression",
+        "npx @gltf-transform/cli copy in.glb out.glb",
+    );
+    let e = load(&corpus(name)).unwrap_err();
+    let t = e.to_string();
+    assert!(matches!(e, SceneError::Gltf { .. }), "{t}");
+    assert!(
+        t.contains(name) && t.contains(ext) && t.contains(command),
+        "{t}"
+    );
+    assert_eq!(t.lines().count(), 1, "{t}");
+}
+
+/// `room_gltfpack_cc.glb` with its JSON edited by `json` and its binary
+/// chunk by `bin`, written to `dir/name`.
+fn damaged_meshopt(
+    dir: &std::path::Path,
+    name: &str,
+    json: impl FnOnce(&mut serde_json::Value),
+    bin: impl FnOnce(&mut Vec<u8>),
+) -> PathBuf {
+    let glb = std::fs::read(corpus("room_gltfpack_cc.glb")).unwrap();
+    let word = |at: usize| u32::from_le_bytes(glb[at..at + 4].try_into().unwrap()) as usize;
+    let json_len = word(12);
+    let mut doc: serde_json::Value = serde_json::from_slice(&glb[20..20 + json_len]).unwrap();
+    let bin_at = 20 + json_len;
+    let mut data = glb[bin_at + 8..bin_at + 8 + word(bin_at)].to_vec();
+    json(&mut doc);
+    bin(&mut data);
+    let mut text = serde_json::to_vec(&doc).unwrap();
+    while !text.len().is_multiple_of(4) {
+        text.push(b' ');
+    }
+    while !data.len().is_multiple_of(4) {
+        data.push(0);
+    }
+    let mut out = Vec::new();
+    out.extend_from_slice(b"glTF");
+    out.extend_from_slice(&2u32.to_le_bytes());
+    out.extend_from_slice(&((12 + 8 + text.len() + 8 + data.len()) as u32).to_le_bytes());
+    out.extend_from_slice(&(text.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"JSON");
+    out.extend_from_slice(&text);
+    out.extend_from_slice(&(data.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"BIN\0");
+    out.extend_from_slice(&data);
+    let path = dir.join(name);
+    std::fs::write(&path, out).unwrap();
+    path
+}
+
+#[test]
+fn damaged_meshopt_files_are_refused_in_one_line_naming_the_view_or_buffer() {
+    let d = tempfile::tempdir().unwrap();
+    let ext = |doc: &mut serde_json::Value, view: usize| -> serde_json::Value {
+        doc["bufferViews"][view]["extensions"]["EXT_meshopt_compression"].take()
+    };
+    let set = |doc: &mut serde_json::Value, view: usize, key: &str, v: serde_json::Value| {
+        let mut e = ext(doc, view);
+        e[key] = v;
+        doc["bufferViews"][view]["extensions"]["EXT_meshopt_compression"] = e;
+    };
+    let cases: Vec<(&str, PathBuf, &str)> = vec![
         (
-            "room_draco.glb",
-            "KHR_draco_mesh_compression",
-            "npx @gltf-transform/cli copy in.glb out.glb",
+            "a broken vertex stream",
+            // Byte 0 of the attribute stream is its header (0xa0: version 0).
+            damaged_meshopt(d.path(), "header.glb", |_| {}, |b| b[0] = 0x5a),
+            "buffer view 0: EXT_meshopt_compression: cannot decode 200 Attributes elements",
         ),
         (
-            "room_gltfpack_cc.glb",
-            "EXT_meshopt_compression",
-            "gltfpack -i in.glb -o out.glb",
+            "a truncated index stream",
+            damaged_meshopt(
+                d.path(),
+                "short.glb",
+                |j| set(j, 1, "byteLength", serde_json::json!(40)),
+                |_| {},
+            ),
+            "buffer view 1: EXT_meshopt_compression: cannot decode 690 Triangles elements",
         ),
-    ] {
-        let e = load(&corpus(name)).unwrap_err();
+        (
+            "a source range past its buffer",
+            damaged_meshopt(
+                d.path(),
+                "past.glb",
+                |j| set(j, 0, "byteOffset", serde_json::json!(1_000_000)),
+                |_| {},
+            ),
+            "buffer view 0: EXT_meshopt_compression: 762 bytes from byte 1000000 run past",
+        ),
+        (
+            "an unknown mode",
+            damaged_meshopt(
+                d.path(),
+                "mode.glb",
+                |j| set(j, 0, "mode", serde_json::json!("POINTS")),
+                |_| {},
+            ),
+            "mode \"POINTS\" is not one of ATTRIBUTES, TRIANGLES, INDICES",
+        ),
+        (
+            "a missing count",
+            damaged_meshopt(
+                d.path(),
+                "count.glb",
+                |j| {
+                    let mut e = ext(j, 0);
+                    e.as_object_mut().unwrap().remove("count");
+                    j["bufferViews"][0]["extensions"]["EXT_meshopt_compression"] = e;
+                },
+                |_| {},
+            ),
+            "buffer view 0: EXT_meshopt_compression: \"count\" is missing",
+        ),
+        (
+            "more decoded bytes than the view holds",
+            damaged_meshopt(
+                d.path(),
+                "count_big.glb",
+                |j| set(j, 0, "count", serde_json::json!(400)),
+                |_| {},
+            ),
+            "buffer view 0: EXT_meshopt_compression:",
+        ),
+        (
+            "a fallback buffer of a terabyte",
+            damaged_meshopt(
+                d.path(),
+                "huge.glb",
+                |j| j["buffers"][1]["byteLength"] = serde_json::json!(1u64 << 40),
+                |_| {},
+            ),
+            "buffer 1: an EXT_meshopt_compression fallback buffer of 1099511627776 bytes",
+        ),
+    ];
+    for (what, path, want) in cases {
+        let e = load(&path).unwrap_err();
         let t = e.to_string();
-        assert!(matches!(e, SceneError::Gltf { .. }), "{t}");
-        assert!(
-            t.contains(name) && t.contains(ext) && t.contains(command),
-            "{t}"
-        );
-        assert_eq!(t.lines().count(), 1, "{t}");
+        assert!(matches!(e, SceneError::Gltf { .. }), "{what}: {t}");
+        let file = path.file_name().unwrap().to_str().unwrap();
+        assert!(t.contains(file) && t.contains(want), "{what}: {t}");
+        assert_eq!(t.lines().count(), 1, "{what}: {t}");
     }
 }

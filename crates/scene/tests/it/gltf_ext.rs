@@ -348,27 +348,39 @@ fn unknown_required_extensions_are_refused_by_name() {
 }
 
 #[test]
-fn compressed_geometry_is_refused_in_one_line_with_the_command_to_run() {
+fn draco_geometry_is_refused_in_one_line_with_the_command_to_run() {
     let d = tempfile::tempdir().unwrap();
-    for (ext, command) in [
-        (
-            "KHR_draco_mesh_compression",
-            "npx @gltf-transform/cli copy in.glb out.glb",
-        ),
-        ("EXT_meshopt_compression", "gltfpack -i in.glb -o out.glb"),
-    ] {
-        let mut b = grid_gltf(None);
-        b.required.push(ext);
-        let f = b.write(d.path(), "c");
-        let e = load(d.path(), &f, "").unwrap_err();
-        let t = e.to_string();
-        assert!(matches!(e, SceneError::Gltf { .. }), "{t}");
-        assert!(
-            t.contains("c.gltf") && t.contains(ext) && t.contains(command),
-            "{t}"
-        );
-        assert_eq!(t.lines().count(), 1, "{t}");
-    }
+    let (ext, command) = (
+        "KHR_draco_mesh_compression",
+        "npx @gltf-transform/cli copy in.glb out.glb",
+    );
+    let mut b = grid_gltf(None);
+    b.required.push(ext);
+    let f = b.write(d.path(), "c");
+    let e = load(d.path(), &f, "").unwrap_err();
+    let t = e.to_string();
+    assert!(matches!(e, SceneError::Gltf { .. }), "{t}");
+    assert!(
+        t.contains("c.gltf") && t.contains(ext) && t.contains(command),
+        "{t}"
+    );
+    assert_eq!(t.lines().count(), 1, "{t}");
+}
+
+/// EXT_meshopt_compression is read (tests/it/corpus.rs decodes real
+/// files): required by a file without compressed views, it changes nothing.
+#[test]
+fn meshopt_required_without_compressed_views_loads_as_without() {
+    let d = tempfile::tempdir().unwrap();
+    let plain = grid_gltf(None).write(d.path(), "plain");
+    let mut b = grid_gltf(None);
+    b.required.push("EXT_meshopt_compression");
+    let f = b.write(d.path(), "m");
+    let (a, b) = (
+        load(d.path(), &plain, "").unwrap(),
+        load(d.path(), &f, "").unwrap(),
+    );
+    assert_eq!(a.value.meshes, b.value.meshes);
 }
 
 fn f32_bytes(v: &[[f32; 3]]) -> Vec<u8> {
