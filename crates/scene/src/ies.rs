@@ -28,9 +28,10 @@ use crate::photometric::{
     PhotometricFile, PhotometricFormat, PhotometricType, TiltTable, collapse_identical_planes,
 };
 
+mod header;
 mod symmetry;
 
-use symmetry::{relabel_type_b, unfold_type_c};
+use symmetry::{Grid, relabel_type_b, unfold_type_c};
 
 /// Largest number of angles accepted in one list: real files have at most a
 /// few hundred; the cap stops a corrupted count from allocating gigabytes.
@@ -136,13 +137,63 @@ impl Parser<'_> {
 pub fn parse_ies(path: &Path, bytes: &[u8]) -> Result<PhotometricFile, SceneError> {
     let text = String::from_utf8_lossy(bytes);
     let lines: Vec<&str> = text.split('\n').map(|l| l.trim_end_matches('\r')).collect();
+    let version = version_tag(&lines);
+    let old_factor_applies = version == "LM-63-1986" || version.starts_with("IESNA91");
+    let (tilt_at, tilt_value) = find_tilt(path, &lines)?;
+    let mut p = Parser {
+        path,
+        tokens: Tokens::new(&lines[tilt_at + 1..], tilt_at + 2),
+    };
+    let tilt = p.tilt(tilt_value, tilt_at)?;
+    let h = p.header()?;
+    let photometric_type = p.check_header(&h, old_factor_applies)?;
+    let header_lumens = p.header_lumens(&h)?;
+    let (nv, nh) = (h.nv, h.nh);
+    let vl = p.tokens.items.get(p.tokens.next).map_or(0, |t| t.1);
+    let vertical = p.list(nv, "the vertical angles")?;
+    p.increasing(&vertical, "vertical angles", vl)?;
+    let hl = p.tokens.items.get(p.tokens.next).map_or(0, |t| t.1);
+    let horizontal = p.list(nh, "the horizontal angles")?;
+    p.increasing(&horizontal, "horizontal angles", hl)?;
+    let (multiplier, ballast, old_factor) = (h.multiplier, h.ballast, h.old_factor);
+    let scale = multiplier * ballast * if old_factor_applies { old_factor } else { 1.0 };
+    let rows = p.candela_rows(nv, nh, scale)?;
+    let mut notes = Vec::new();
+    if p.tokens.remaining() > 0 {
+        notes.push(format!(
+            "{} numbers after the candela table were ignored",
+            p.tokens.remaining()
+        ));
+    }
+    let (c_deg, gamma_deg, candela) =
+        p.c_gamma_grid(photometric_type, vertical, horizontal, rows, vl, hl)?;
+    Ok(PhotometricFile {
+        format: PhotometricFormat::Ies,
+        version,
+        photometric_type,
+        c_deg,
+        gamma_deg,
+        candela,
+        header_lumens,
+        header_luminaire_lumens: None,
+        tilt,
+        notes,
+    })
+}
+
+/// The version tag from the first line (`IESNA…` or `IES:…`), or
+/// `LM-63-1986` for an untagged file.
+fn version_tag(lines: &[&str]) -> String {
     let first = lines.first().map(|l| l.trim()).unwrap_or("");
-    let version = if first.starts_with("IESNA") || first.starts_with("IES:") {
+    if first.starts_with("IESNA") || first.starts_with("IES:") {
         first.to_owned()
     } else {
         "LM-63-1986".to_owned()
-    };
-    let old_factor_applies = version == "LM-63-1986" || version.starts_with("IESNA91");
+    }
+}
+
+/// The 0-based index of the `TILT=` line and the trimmed text after its `=`.
+fn find_tilt<'a>(path: &Path, lines: &[&'a str]) -> Result<(usize, &'a str), SceneError> {
     let err = |line: usize, message: String| SceneError::Ies {
         path: path.to_path_buf(),
         line,
@@ -162,210 +213,121 @@ pub fn parse_ies(path: &Path, bytes: &[u8]) -> Result<PhotometricFile, SceneErro
             format!("\"{tilt_line}\" should read TILT=NONE or TILT=INCLUDE"),
         ));
     };
-    let tilt_value = tilt_value.trim();
-    let mut p = Parser {
-        path,
-        tokens: Tokens::new(&lines[tilt_at + 1..], tilt_at + 2),
-    };
-    let tilt = match tilt_value.to_ascii_uppercase().as_str() {
-        "NONE" => None,
-        "INCLUDE" => {
-            let (g, gl) = p.number("the TILT lamp-to-luminaire geometry")?;
-            if ![1.0, 2.0, 3.0].contains(&g) {
-                return Err(p.err(
-                    gl,
+    Ok((tilt_at, tilt_value.trim()))
+}
+
+impl Parser<'_> {
+    /// The tilt table for `TILT=<tilt_value>` (line `tilt_at + 1`): none for
+    /// `NONE`, read from the numbers for `INCLUDE`, an error for a file name.
+    fn tilt(&mut self, tilt_value: &str, tilt_at: usize) -> Result<Option<TiltTable>, SceneError> {
+        Ok(match tilt_value.to_ascii_uppercase().as_str() {
+            "NONE" => None,
+            "INCLUDE" => Some(self.tilt_table()?),
+            _ => {
+                return Err(self.err(
+                    tilt_at + 1,
                     format!(
-                        "TILT lamp-to-luminaire geometry {} must be 1, 2 or 3",
-                        Num(g)
+                        "TILT={tilt_value} refers to a separate tilt file, which scanlux does not read; \
+                         copy that file's contents below a TILT=INCLUDE line instead"
                     ),
                 ));
             }
-            let n = p.count("the number of TILT angles")?;
-            let line = p.tokens.items.get(p.tokens.next).map_or(0, |t| t.1);
-            let angles_deg = p.list(n, "the TILT angles")?;
-            p.increasing(&angles_deg, "TILT angles", line)?;
-            let factors = p.list(n, "the TILT multiplying factors")?;
-            if let Some(f) = factors.iter().find(|f| **f < 0.0) {
-                return Err(p.err(
-                    line,
-                    format!("TILT multiplying factor {} is negative", Num(*f)),
-                ));
-            }
-            Some(TiltTable {
-                geometry: g as u32,
-                angles_deg,
-                factors,
-            })
-        }
-        _ => {
-            return Err(err(
-                tilt_at + 1,
+        })
+    }
+
+    /// Reads a `TILT=INCLUDE` table: geometry, N, N angles (degrees), N factors.
+    fn tilt_table(&mut self) -> Result<TiltTable, SceneError> {
+        let (g, gl) = self.number("the TILT lamp-to-luminaire geometry")?;
+        if ![1.0, 2.0, 3.0].contains(&g) {
+            return Err(self.err(
+                gl,
                 format!(
-                    "TILT={tilt_value} refers to a separate tilt file, which scanlux does not read; \
-                     copy that file's contents below a TILT=INCLUDE line instead"
+                    "TILT lamp-to-luminaire geometry {} must be 1, 2 or 3",
+                    Num(g)
                 ),
             ));
         }
-    };
-    // Record 1.
-    let (lamps, lamps_line) = p.number("the number of lamps")?;
-    let (lumens, lumens_line) = p.number("the lumens per lamp")?;
-    let (multiplier, ml) = p.number("the candela multiplier")?;
-    let nv_line = p.tokens.items.get(p.tokens.next).map_or(0, |t| t.1);
-    let nv = p.count("the number of vertical angles")?;
-    let nh_line = p.tokens.items.get(p.tokens.next).map_or(0, |t| t.1);
-    let nh = p.count("the number of horizontal angles")?;
-    let (ptype, tl) = p.number("the photometric type")?;
-    let (units, ul) = p.number("the units type")?;
-    for what in [
-        "the luminous opening width",
-        "the luminous opening length",
-        "the luminous opening height",
-    ] {
-        p.number(what)?;
-    }
-    // Record 2.
-    let (ballast, bl) = p.number("the ballast factor")?;
-    let (old_factor, ol) =
-        p.number("the ballast-lamp photometric factor / file generation type")?;
-    p.number("the input watts")?;
-    let photometric_type = match ptype {
-        1.0 => PhotometricType::C,
-        2.0 => PhotometricType::B,
-        3.0 => {
-            return Err(p.err(
-                tl,
-                "photometric type 3 (type A, automotive) is not supported; use a type C or B file"
-                    .into(),
+        let n = self.count("the number of TILT angles")?;
+        let line = self.tokens.items.get(self.tokens.next).map_or(0, |t| t.1);
+        let angles_deg = self.list(n, "the TILT angles")?;
+        self.increasing(&angles_deg, "TILT angles", line)?;
+        let factors = self.list(n, "the TILT multiplying factors")?;
+        if let Some(f) = factors.iter().find(|f| **f < 0.0) {
+            return Err(self.err(
+                line,
+                format!("TILT multiplying factor {} is negative", Num(*f)),
             ));
         }
-        v => {
-            return Err(p.err(
-                tl,
-                format!("photometric type {} must be 1 (C), 2 (B) or 3 (A)", Num(v)),
+        Ok(TiltTable {
+            geometry: g as u32,
+            angles_deg,
+            factors,
+        })
+    }
+
+    /// Reads `nh` runs of `nv` candela values, each multiplied by `scale`.
+    fn candela_rows(
+        &mut self,
+        nv: usize,
+        nh: usize,
+        scale: f64,
+    ) -> Result<Vec<Vec<f64>>, SceneError> {
+        let cl = self.tokens.items.get(self.tokens.next).map_or(0, |t| t.1);
+        if self.tokens.remaining() < nv * nh {
+            return Err(self.err(
+                self.tokens.last_line,
+                format!(
+                    "{nh} × {nv} candela values expected but only {} numbers remain; the file is truncated",
+                    self.tokens.remaining()
+                ),
             ));
         }
-    };
-    // The polar (γ) angles of the table: vertical for type C, horizontal
-    // for type B (γ = 90° − H); interpolation needs two of them.
-    let (polar_count, polar_what, polar_line) = match photometric_type {
-        PhotometricType::C => (nv, "vertical", nv_line),
-        PhotometricType::B => (nh, "horizontal", nh_line),
-    };
-    if polar_count < 2 {
-        return Err(p.err(
-            polar_line,
-            format!(
-                "{polar_count} {polar_what} angle: the intensity table needs at least 2 to interpolate between; \
-                 give the file's full angle list"
-            ),
-        ));
-    }
-    if units != 1.0 && units != 2.0 {
-        return Err(p.err(
-            ul,
-            format!("units type {} must be 1 (feet) or 2 (metres)", Num(units)),
-        ));
-    }
-    if !(multiplier > 0.0) {
-        return Err(p.err(
-            ml,
-            format!("candela multiplier {} must be positive", Num(multiplier)),
-        ));
-    }
-    if !(ballast > 0.0) {
-        return Err(p.err(
-            bl,
-            format!("ballast factor {} must be positive", Num(ballast)),
-        ));
-    }
-    if old_factor_applies && !(old_factor > 0.0) {
-        return Err(p.err(
-            ol,
-            format!(
-                "ballast-lamp photometric factor {} must be positive",
-                Num(old_factor)
-            ),
-        ));
-    }
-    let header_lumens = if lumens == -1.0 {
-        None
-    } else if lumens > 0.0 && lamps >= 1.0 {
-        Some(lamps * lumens)
-    } else {
-        return Err(p.err(
-            if lumens > 0.0 { lamps_line } else { lumens_line },
-            format!(
-                "{lamps} lamps of {lumens} lm: lamps must be at least 1 and lumens positive (or −1 for absolute photometry)"
-            ),
-        ));
-    };
-    let vl = p.tokens.items.get(p.tokens.next).map_or(0, |t| t.1);
-    let vertical = p.list(nv, "the vertical angles")?;
-    p.increasing(&vertical, "vertical angles", vl)?;
-    let hl = p.tokens.items.get(p.tokens.next).map_or(0, |t| t.1);
-    let horizontal = p.list(nh, "the horizontal angles")?;
-    p.increasing(&horizontal, "horizontal angles", hl)?;
-    let cl = p.tokens.items.get(p.tokens.next).map_or(0, |t| t.1);
-    if p.tokens.remaining() < nv * nh {
-        return Err(p.err(
-            p.tokens.last_line,
-            format!(
-                "{nh} × {nv} candela values expected but only {} numbers remain; the file is truncated",
-                p.tokens.remaining()
-            ),
-        ));
-    }
-    let scale = multiplier * ballast * if old_factor_applies { old_factor } else { 1.0 };
-    let mut rows = Vec::with_capacity(nh);
-    for _ in 0..nh {
-        let row = p.list(nv, "the candela values")?;
-        if let Some(v) = row.iter().find(|v| **v < 0.0) {
-            return Err(p.err(cl, format!("candela value {} is negative", Num(*v))));
-        }
-        rows.push(row.into_iter().map(|v| v * scale).collect::<Vec<f64>>());
-    }
-    let mut notes = Vec::new();
-    if p.tokens.remaining() > 0 {
-        notes.push(format!(
-            "{} numbers after the candela table were ignored",
-            p.tokens.remaining()
-        ));
-    }
-    let (c_deg, gamma_deg, candela) = match photometric_type {
-        PhotometricType::C => {
-            let (lo, hi) = (vertical[0], vertical[nv - 1]);
-            if lo < 0.0 || hi > 180.0 {
-                return Err(p.err(
-                    vl,
-                    format!(
-                        "type C vertical angles {}..{} must lie within 0..180",
-                        Num(lo),
-                        Num(hi)
-                    ),
-                ));
+        let mut rows = Vec::with_capacity(nh);
+        for _ in 0..nh {
+            let row = self.list(nv, "the candela values")?;
+            if let Some(v) = row.iter().find(|v| **v < 0.0) {
+                return Err(self.err(cl, format!("candela value {} is negative", Num(*v))));
             }
-            let (c, rows) = unfold_type_c(&p, horizontal, rows, hl)?;
-            let (c, rows) = collapse_identical_planes(c, rows);
-            (c, vertical, rows)
+            rows.push(row.into_iter().map(|v| v * scale).collect::<Vec<f64>>());
         }
-        PhotometricType::B => {
-            let (c, g, rows) = relabel_type_b(&p, &vertical, &horizontal, rows, vl)?;
-            (c, g, rows)
-        }
-    };
-    Ok(PhotometricFile {
-        format: PhotometricFormat::Ies,
-        version,
-        photometric_type,
-        c_deg,
-        gamma_deg,
-        candela,
-        header_lumens,
-        header_luminaire_lumens: None,
-        tilt,
-        notes,
-    })
+        Ok(rows)
+    }
+
+    /// C angles, γ angles (degrees) and `candela[c][g]` from the table read
+    /// as vertical × horizontal angles (`vl`, `hl`: the lists' first lines).
+    fn c_gamma_grid(
+        &self,
+        photometric_type: PhotometricType,
+        vertical: Vec<f64>,
+        horizontal: Vec<f64>,
+        rows: Vec<Vec<f64>>,
+        vl: usize,
+        hl: usize,
+    ) -> Result<Grid, SceneError> {
+        let nv = vertical.len();
+        Ok(match photometric_type {
+            PhotometricType::C => {
+                let (lo, hi) = (vertical[0], vertical[nv - 1]);
+                if lo < 0.0 || hi > 180.0 {
+                    return Err(self.err(
+                        vl,
+                        format!(
+                            "type C vertical angles {}..{} must lie within 0..180",
+                            Num(lo),
+                            Num(hi)
+                        ),
+                    ));
+                }
+                let (c, rows) = unfold_type_c(self, horizontal, rows, hl)?;
+                let (c, rows) = collapse_identical_planes(c, rows);
+                (c, vertical, rows)
+            }
+            PhotometricType::B => {
+                let (c, g, rows) = relabel_type_b(self, &vertical, &horizontal, rows, vl)?;
+                (c, g, rows)
+            }
+        })
+    }
 }
 
 /// Is this the `TILT=` line? `TILT`, optional blanks, then `=` (any case):

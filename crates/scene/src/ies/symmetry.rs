@@ -8,7 +8,7 @@ use crate::photometric::unfold;
 type Planes = (Vec<f64>, Vec<Vec<f64>>);
 
 /// C angles, γ angles, `candela[c][g]`.
-type Grid = (Vec<f64>, Vec<f64>, Vec<Vec<f64>>);
+pub(super) type Grid = (Vec<f64>, Vec<f64>, Vec<Vec<f64>>);
 
 /// Unfolds type C lateral symmetry from the first and last horizontal angle.
 pub(super) fn unfold_type_c(
