@@ -42,6 +42,10 @@ use scanlux_geom::{DVec2, DVec3};
 use crate::error::{LoadWarning, WarningKind};
 use crate::mesh::{Mesh, remove_polygons};
 
+mod cut;
+
+use cut::{add_pieces, cut_larger_faces};
+
 /// Offset (and vertex-inside margin) within which faces count as coplanar,
 /// metres: 1 µm is above the f32 rounding of coordinates in a room-sized
 /// export (6e-7 m at 10 m) and far below the offsets modellers give decals
@@ -65,6 +69,9 @@ pub const MAX_COPLANAR_PAIR_TESTS: u64 = 10_000_000;
 /// not multiply the face count without bound.
 pub const MAX_COPLANAR_PIECES: usize = 1_000_000;
 
+/// A plane's quantised unit-normal components and offset (see [`flatten`]).
+type PlaneKey = (i64, i64, i64, i64);
+
 /// One face on its plane, in 2-D.
 struct Flat {
     mesh: u32,
@@ -81,7 +88,7 @@ struct Flat {
 }
 
 /// The plane key and the 2-D face of polygon `p` of `mesh`.
-fn flatten(mesh: &Mesh, m: usize, p: usize) -> Option<((i64, i64, i64, i64), Flat)> {
+fn flatten(mesh: &Mesh, m: usize, p: usize) -> Option<(PlaneKey, Flat)> {
     let poly = &mesh.polygons[p];
     let v: Vec<DVec3> = poly
         .indices
@@ -206,7 +213,20 @@ pub(crate) fn remove_covered_faces(
     meshes: &mut [Mesh],
     warnings: &mut Vec<LoadWarning>,
 ) {
-    let mut faces: Vec<((i64, i64, i64, i64), Flat)> = Vec::new();
+    let faces = plane_faces(meshes);
+    let mut found = find_overlaps(meshes, &faces);
+    if found.removed == 0 && found.partial == 0 && found.cuts.is_empty() && !found.stopped {
+        return;
+    }
+    let (added, cut_faces, pieces_added) = cut_larger_faces(meshes, &faces, &mut found);
+    remove_polygons(meshes, &found.covered);
+    add_pieces(meshes, added);
+    warnings.push(coplanar_warning(file, &found, cut_faces, pieces_added));
+}
+
+/// Faces sorted into plane groups; within one, by box start (then face order).
+fn plane_faces(meshes: &[Mesh]) -> Vec<(PlaneKey, Flat)> {
+    let mut faces: Vec<(PlaneKey, Flat)> = Vec::new();
     for (m, mesh) in meshes.iter().enumerate() {
         for p in 0..mesh.polygons.len() {
             faces.extend(flatten(mesh, m, p));
@@ -218,16 +238,39 @@ pub(crate) fn remove_covered_faces(
             .then(a.1.min.x.total_cmp(&b.1.min.x))
             .then((a.1.mesh, a.1.polygon).cmp(&(b.1.mesh, b.1.polygon)))
     });
-    let mut covered: Vec<Vec<bool>> = meshes
-        .iter()
-        .map(|m| vec![false; m.polygons.len()])
-        .collect();
-    let (mut removed, mut partial, mut tests) = (0usize, 0usize, 0u64);
-    // (face index in `faces` to cut, index of the face it is cut around).
-    // u32: faces are fewer than 2³² (the load's face cap), and the pair
-    // budget allows 10⁷ entries.
-    let mut cuts: Vec<(u32, u32)> = Vec::new();
-    let mut stopped = false;
+    faces
+}
+
+/// What the pairwise comparison of coplanar faces found.
+struct Overlaps {
+    /// Per mesh, per polygon: removed (as covered, or later as cut into pieces).
+    covered: Vec<Vec<bool>>,
+    /// Faces removed as inside a coplanar face of the same material.
+    removed: usize,
+    /// Overlapping pairs left as they are.
+    partial: usize,
+    /// (face index in `faces` to cut, index of the face it is cut around).
+    /// u32: faces are fewer than 2³² (the load's face cap), and the pair
+    /// budget allows 10⁷ entries.
+    cuts: Vec<(u32, u32)>,
+    /// Whether the sweep stopped at [`MAX_COPLANAR_PAIR_TESTS`].
+    stopped: bool,
+}
+
+/// Sweeps each plane group of `faces` (from [`plane_faces`]) for pairs
+/// whose boxes and interiors overlap, and sorts each pair out.
+fn find_overlaps(meshes: &[Mesh], faces: &[(PlaneKey, Flat)]) -> Overlaps {
+    let mut found = Overlaps {
+        covered: meshes
+            .iter()
+            .map(|m| vec![false; m.polygons.len()])
+            .collect(),
+        removed: 0,
+        partial: 0,
+        cuts: Vec::new(),
+        stopped: false,
+    };
+    let mut tests = 0u64;
     let mut start = 0;
     'groups: while start < faces.len() {
         let end = faces[start..]
@@ -247,161 +290,86 @@ pub(crate) fn remove_covered_faces(
                 }
                 tests += 1;
                 if tests > MAX_COPLANAR_PAIR_TESTS {
-                    stopped = true;
+                    found.stopped = true;
                     break 'groups;
                 }
-                let is_covered = |f: &Flat| covered[f.mesh as usize][f.polygon as usize];
-                if is_covered(a) || is_covered(b) || !overlap(&a.pts, &b.pts, COPLANAR_DISTANCE_M) {
-                    continue;
-                }
-                // The later face (higher id) goes when both contain each other.
-                let ((first, fi), (second, si)) = if (a.mesh, a.polygon) < (b.mesh, b.polygon) {
-                    ((a, i), (b, j))
-                } else {
-                    ((b, j), (a, i))
-                };
-                let gone = if a.material != b.material {
-                    None
-                } else if inside(&second.pts, &first.pts, COPLANAR_DISTANCE_M) {
-                    Some(second)
-                } else if inside(&first.pts, &second.pts, COPLANAR_DISTANCE_M) {
-                    Some(first)
-                } else {
-                    None
-                };
-                match gone {
-                    Some(f) => {
-                        covered[f.mesh as usize][f.polygon as usize] = true;
-                        removed += 1;
-                    }
-                    None => {
-                        // The smaller stays whole; equal areas keep the later.
-                        let (cut, around) = if second.area <= first.area {
-                            (fi, si)
-                        } else {
-                            (si, fi)
-                        };
-                        let f = &faces[cut].1;
-                        if meshes[f.mesh as usize].uvs.is_some() {
-                            partial += 1;
-                        } else {
-                            cuts.push((cut as u32, around as u32));
-                        }
-                    }
-                }
+                found.compare(meshes, faces, i, j);
             }
         }
         start = end;
     }
-    if removed == 0 && partial == 0 && cuts.is_empty() && !stopped {
-        return;
-    }
-    // Cut each face around every face it must leave uncovered, in order.
-    // Faces removed above take no part: the face that covers them is
-    // compared with the rest itself. A face cut into pieces still cuts
-    // others with its whole shape (each point keeps the least face, in the
-    // order smaller area then later face, of those containing it).
-    cuts.sort_unstable();
-    let removed_here = covered.clone();
-    let gone = |g: &Flat| removed_here[g.mesh as usize][g.polygon as usize];
-    let mut added: Vec<(usize, Vec<Vec<DVec3>>, u32)> = Vec::new();
-    let (mut cut_faces, mut pieces_added) = (0usize, 0usize);
-    let mut k = 0;
-    while k < cuts.len() {
-        let face = cuts[k].0 as usize;
-        let end = cuts[k..]
-            .iter()
-            .position(|c| c.0 as usize != face)
-            .map_or(cuts.len(), |n| k + n);
-        let f = &faces[face].1;
-        if gone(f) {
-            k = end;
-            continue;
+    found
+}
+
+impl Overlaps {
+    /// Sorts out faces `i` and `j` of one plane, whose boxes overlap: the
+    /// covered one is removed, or the larger is marked to be cut (or counted).
+    fn compare(&mut self, meshes: &[Mesh], faces: &[(PlaneKey, Flat)], i: usize, j: usize) {
+        let (a, b) = (&faces[i].1, &faces[j].1);
+        let is_covered = |f: &Flat| self.covered[f.mesh as usize][f.polygon as usize];
+        if is_covered(a) || is_covered(b) || !overlap(&a.pts, &b.pts, COPLANAR_DISTANCE_M) {
+            return;
         }
-        let cutters = end - k;
-        // In 3-D on the face's plane: each cutter is the intersection of the
-        // half-spaces left of its edges (counter-clockwise about the face's
-        // normal), and the pieces keep the face's vertices and winding.
-        let vertices = |g: &Flat| -> Vec<DVec3> {
-            let mesh = &meshes[g.mesh as usize];
-            mesh.polygons[g.polygon as usize]
-                .indices
-                .iter()
-                .map(|&i| mesh.positions[i as usize])
-                .collect()
+        // The later face (higher id) goes when both contain each other.
+        let ((first, fi), (second, si)) = if (a.mesh, a.polygon) < (b.mesh, b.polygon) {
+            ((a, i), (b, j))
+        } else {
+            ((b, j), (a, i))
         };
-        let own = vertices(f);
-        let b = scanlux_geom::Bounds3::from_points(own.iter().copied());
-        // Pieces thinner than COPLANAR_DISTANCE_M across the face go.
-        let min_area = COPLANAR_DISTANCE_M * b.extent().max_element();
-        let mut pieces = vec![own];
-        let (mut d, mut neg) = (Vec::new(), Vec::new());
-        let budget = MAX_COPLANAR_PIECES - pieces_added;
-        for &(_, around) in &cuts[k..end] {
-            let cutter = &faces[around as usize].1;
-            if gone(cutter) {
-                continue;
+        let gone = if a.material != b.material {
+            None
+        } else if inside(&second.pts, &first.pts, COPLANAR_DISTANCE_M) {
+            Some(second)
+        } else if inside(&first.pts, &second.pts, COPLANAR_DISTANCE_M) {
+            Some(first)
+        } else {
+            None
+        };
+        match gone {
+            Some(f) => {
+                self.covered[f.mesh as usize][f.polygon as usize] = true;
+                self.removed += 1;
             }
-            let c = vertices(cutter);
-            let spaces: Vec<(DVec3, DVec3)> = (0..c.len())
-                .map(|i| (f.normal.cross(c[(i + 1) % c.len()] - c[i]), c[i]))
-                .collect();
-            // Only pieces whose bounds meet the cutter's are tested; the
-            // others pass whole (a large face under many small ones).
-            let cb = padded(scanlux_geom::Bounds3::from_points(c.iter().copied()));
-            let mut next = Vec::with_capacity(pieces.len() + spaces.len());
-            for piece in pieces {
-                if !cb.overlaps(&scanlux_geom::Bounds3::from_points(piece.iter().copied())) {
-                    next.push(piece);
-                    continue;
+            None => {
+                // The smaller stays whole; equal areas keep the later.
+                let (cut, around) = if second.area <= first.area {
+                    (fi, si)
+                } else {
+                    (si, fi)
+                };
+                let f = &faces[cut].1;
+                if meshes[f.mesh as usize].uvs.is_some() {
+                    self.partial += 1;
+                } else {
+                    self.cuts.push((cut as u32, around as u32));
                 }
-                scanlux_geom::polygon::subtract_convex(
-                    piece,
-                    &spaces,
-                    min_area,
-                    &mut next,
-                    (&mut d, &mut neg),
-                );
-            }
-            pieces = next;
-            if pieces.len() > budget {
-                break;
             }
         }
-        k = end;
-        if pieces.len() > budget {
-            partial += cutters;
-            continue;
-        }
-        pieces_added += pieces.len();
-        cut_faces += 1;
-        covered[f.mesh as usize][f.polygon as usize] = true;
-        added.push((f.mesh as usize, pieces, f.material));
     }
-    remove_polygons(meshes, &covered);
-    for (m, pieces, material) in added {
-        let mesh = &mut meshes[m];
-        for piece in pieces {
-            let start = mesh.positions.len() as u32;
-            mesh.positions.extend_from_slice(&piece);
-            mesh.polygons.push(crate::mesh::Polygon {
-                indices: (start..start + piece.len() as u32).collect(),
-                material,
-            });
-        }
-    }
-    warnings.push(LoadWarning::new(
+}
+
+/// The one warning for `file` saying what was removed, cut and left.
+fn coplanar_warning(
+    file: &Path,
+    found: &Overlaps,
+    cut_faces: usize,
+    pieces_added: usize,
+) -> LoadWarning {
+    let (removed, partial, stopped) = (found.removed, found.partial, found.stopped);
+    LoadWarning::new(
         WarningKind::CoplanarFaces,
         file.display().to_string(),
         format!(
             "{removed} face(s) inside a coplanar face of the same material removed; {cut_faces} face(s) cut into {pieces_added} piece(s) around smaller coplanar faces lying on them (which stay whole; a depth test would show them alternately); {partial} overlapping pair(s) left as they are (textured meshes, or beyond MAX_COPLANAR_PIECES){}",
             if stopped {
-                format!("; checking stopped after {MAX_COPLANAR_PAIR_TESTS} pairs (MAX_COPLANAR_PAIR_TESTS), so there may be more")
+                format!(
+                    "; checking stopped after {MAX_COPLANAR_PAIR_TESTS} pairs (MAX_COPLANAR_PAIR_TESTS), so there may be more"
+                )
             } else {
                 String::new()
             }
         ),
-    ));
+    )
 }
 
 #[cfg(test)]
