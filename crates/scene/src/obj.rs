@@ -19,7 +19,7 @@
 //! material with metallic 0 and roughness 1 (OBJ has neither). An image
 //! that cannot be read or decoded is a warning and ρ = Kd.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::path::Path;
 
 use scanlux_geom::DVec3;
@@ -47,11 +47,84 @@ pub(crate) fn parse_obj(
     warnings: &mut Vec<LoadWarning>,
 ) -> Result<Geometry, SceneError> {
     let checked = check_obj(path, bytes, scale, warnings)?;
+    let libraries = read_libraries(&checked.mtllibs, mtl_base, warnings)?;
+    let (models, materials) = load_tobj(path, &checked.text, &libraries.texts)?;
+    let loc = path.display().to_string();
+    let materials = usable_materials(materials, libraries.missing, &loc, warnings);
+    let mut geometry = Geometry::default();
+    let mut scene_materials = SceneMaterials {
+        materials: &materials,
+        maps: &libraries.maps,
+        emissive_sources,
+        ids: vec![None; materials.len()],
+        unmaterialled: 0,
+        uv_maps: HashMap::new(),
+    };
+    for model in models {
+        let mesh = &model.mesh;
+        if mesh.indices.is_empty() {
+            continue;
+        }
+        let material = scene_materials.id(mesh.material_id, &mut geometry, &loc, warnings);
+        let positions: Vec<DVec3> = mesh
+            .positions
+            .chunks_exact(3)
+            .map(|c| DVec3::new(c[0], c[1], c[2]) * scale)
+            .collect();
+        let (positions, indices, uvs) = apply_uv_map(
+            &model,
+            positions,
+            scene_materials.uv_maps.get(&material),
+            &checked.uvless_materials,
+            &loc,
+            warnings,
+        );
+        let faces = raw_faces(mesh, &indices, material);
+        let mut built = build_mesh(path, model.name.clone(), positions, faces, warnings)?;
+        built.uvs = uvs;
+        geometry.push_mesh(built);
+    }
+    let unmaterialled = scene_materials.unmaterialled;
+    if unmaterialled > 0 {
+        warnings.push(LoadWarning::new(
+            WarningKind::MissingMaterial,
+            loc,
+            format!(
+                "{unmaterialled} mesh(es) have no known material (no usemtl, or a name the MTL lacks); ρ = 0.8 grey used"
+            ),
+        ));
+    }
+    Ok(geometry)
+}
+
+/// Material name → its map_Kd and the MTL file it was read from.
+type DiffuseMaps = HashMap<String, (DiffuseMap, std::path::PathBuf)>;
+
+/// tobj's materials, or why they could not be loaded.
+type Materials = Result<Vec<tobj::Material>, tobj::LoadError>;
+
+/// The OBJ's material libraries, read and checked.
+struct Libraries {
+    /// `mtllib` name → its checked text, for tobj.
+    texts: HashMap<String, String>,
+    /// Material name → its map_Kd and the MTL file it was read from.
+    maps: DiffuseMaps,
+    /// `mtllib` names whose file cannot be opened.
+    missing: Vec<String>,
+}
+
+/// Reads and checks each of `mtllibs` relative to `mtl_base`, once each (a
+/// file that cannot be opened is only noted as missing).
+fn read_libraries(
+    mtllibs: &[String],
+    mtl_base: &Path,
+    warnings: &mut Vec<LoadWarning>,
+) -> Result<Libraries, SceneError> {
     let mut libraries: HashMap<String, String> = HashMap::new();
     // Material name → its map_Kd and the MTL file it was read from.
-    let mut maps: HashMap<String, (DiffuseMap, std::path::PathBuf)> = HashMap::new();
+    let mut maps: DiffuseMaps = HashMap::new();
     let mut missing_mtl = Vec::new();
-    for name in &checked.mtllibs {
+    for name in mtllibs {
         if libraries.contains_key(name) {
             continue;
         }
@@ -69,14 +142,28 @@ pub(crate) fn parse_obj(
             Err(e) => return Err(e),
         }
     }
+    Ok(Libraries {
+        texts: libraries,
+        maps,
+        missing: missing_mtl,
+    })
+}
+
+/// Runs tobj on the checked OBJ `text` (polygons kept, points and lines
+/// ignored), its `mtllib`s served from `libraries`.
+fn load_tobj(
+    path: &Path,
+    text: &str,
+    libraries: &HashMap<String, String>,
+) -> Result<(Vec<tobj::Model>, Materials), SceneError> {
     let options = tobj::LoadOptions {
         single_index: false,
         triangulate: false,
         ignore_points: true,
         ignore_lines: true,
     };
-    let mut reader = std::io::BufReader::new(checked.text.as_bytes());
-    let (models, materials) = tobj::load_obj_buf(&mut reader, &options, |mtl: &Path| {
+    let mut reader = std::io::BufReader::new(text.as_bytes());
+    tobj::load_obj_buf(&mut reader, &options, |mtl: &Path| {
         match mtl.to_str().and_then(|m| libraries.get(m)) {
             Some(text) => tobj::load_mtl_buf(&mut std::io::BufReader::new(text.as_bytes())),
             None => Err(tobj::LoadError::OpenFileFailed),
@@ -85,115 +172,140 @@ pub(crate) fn parse_obj(
     .map_err(|e| SceneError::Obj {
         path: path.to_path_buf(),
         message: e.to_string(),
-    })?;
-    let loc = path.display().to_string();
+    })
+}
+
+/// tobj's materials, or none (with a warning when a library cannot be
+/// parsed); first warns of each library in `missing_mtl`.
+fn usable_materials(
+    materials: Materials,
+    missing_mtl: Vec<String>,
+    loc: &str,
+    warnings: &mut Vec<LoadWarning>,
+) -> Vec<tobj::Material> {
     for m in missing_mtl {
         warnings.push(LoadWarning::new(
             WarningKind::MissingMaterialLibrary,
-            loc.clone(),
+            loc,
             format!("material library \"{m}\" cannot be read; its faces get ρ = 0.8 grey"),
         ));
     }
-    let materials = match materials {
+    match materials {
         Ok(m) => m,
         Err(tobj::LoadError::OpenFileFailed) => Vec::new(),
         Err(e) => {
             warnings.push(LoadWarning::new(
                 WarningKind::MissingMaterialLibrary,
-                loc.clone(),
+                loc,
                 format!("material library cannot be parsed ({e}); faces get ρ = 0.8 grey"),
             ));
             Vec::new()
         }
-    };
-    let mut geometry = Geometry::default();
-    // tobj material index -> scene material id (lazily added).
-    let mut ids: Vec<Option<u32>> = vec![None; materials.len()];
-    let mut unmaterialled = 0usize;
-    // Textured material id → (its -s/-o, its name).
-    let mut uv_maps: HashMap<MaterialId, (UvOptions, String)> = HashMap::new();
-    for model in models {
-        let mesh = &model.mesh;
-        if mesh.indices.is_empty() {
-            continue;
-        }
-        let material = match mesh.material_id.filter(|&i| i < materials.len()) {
-            Some(i) => match ids[i] {
+    }
+}
+
+/// Scene materials made from tobj's, each added when a mesh first uses it.
+struct SceneMaterials<'a> {
+    materials: &'a [tobj::Material],
+    maps: &'a DiffuseMaps,
+    emissive_sources: bool,
+    /// tobj material index -> scene material id (lazily added).
+    ids: Vec<Option<u32>>,
+    /// Meshes with no known material.
+    unmaterialled: usize,
+    /// Textured material id → (its -s/-o, its name).
+    uv_maps: HashMap<MaterialId, (UvOptions, String)>,
+}
+
+impl SceneMaterials<'_> {
+    /// The scene material for tobj material `material_id` (added on first
+    /// use), or the default material, counted, when there is none.
+    fn id(
+        &mut self,
+        material_id: Option<usize>,
+        geometry: &mut Geometry,
+        loc: &str,
+        warnings: &mut Vec<LoadWarning>,
+    ) -> MaterialId {
+        let materials = self.materials;
+        match material_id.filter(|&i| i < materials.len()) {
+            Some(i) => match self.ids[i] {
                 Some(id) => id,
                 None => {
                     let m = &materials[i];
                     let (id, uv) = add_material(
                         m,
-                        maps.get(&m.name),
-                        emissive_sources,
-                        &mut geometry,
-                        &loc,
+                        self.maps.get(&m.name),
+                        self.emissive_sources,
+                        geometry,
+                        loc,
                         warnings,
                     );
                     if let Some(uv) = uv {
-                        uv_maps.insert(id, (uv, m.name.clone()));
+                        self.uv_maps.insert(id, (uv, m.name.clone()));
                     }
-                    ids[i] = Some(id);
+                    self.ids[i] = Some(id);
                     id
                 }
             },
             None => {
-                unmaterialled += 1;
+                self.unmaterialled += 1;
                 geometry.default_material()
             }
-        };
-        let mut positions: Vec<DVec3> = mesh
-            .positions
-            .chunks_exact(3)
-            .map(|c| DVec3::new(c[0], c[1], c[2]) * scale)
-            .collect();
-        let mut indices = mesh.indices.clone();
-        let mut uvs = None;
-        if let Some((options, name)) = uv_maps.get(&material) {
-            if checked.uvless_materials.contains(name)
-                || mesh.texcoord_indices.len() != mesh.indices.len()
-            {
-                warnings.push(LoadWarning::new(
-                    WarningKind::MissingTexCoords,
-                    format!("{loc}: mesh \"{}\"", model.name),
-                    format!(
-                        "material \"{name}\" has a map_Kd but faces of this mesh name no texture vertex (vt); they use the texture's mean ρ"
-                    ),
-                ));
-            } else {
-                let (p, i, u) = split_by_uv(&positions, mesh, *options);
-                (positions, indices, uvs) = (p, i, Some(u));
-            }
         }
-        let mut faces = Vec::new();
-        let mut start = 0usize;
-        let arities: Vec<usize> = if mesh.face_arities.is_empty() {
-            vec![3; mesh.indices.len() / 3]
+    }
+}
+
+/// The mesh's positions (m), corner indices and stored UVs: split by
+/// texture vertex under a `map_Kd` (`uv_map`), or as they are with a
+/// warning when the material's faces name no `vt`.
+fn apply_uv_map(
+    model: &tobj::Model,
+    mut positions: Vec<DVec3>,
+    uv_map: Option<&(UvOptions, String)>,
+    uvless_materials: &HashSet<String>,
+    loc: &str,
+    warnings: &mut Vec<LoadWarning>,
+) -> (Vec<DVec3>, Vec<u32>, Option<Vec<[f64; 2]>>) {
+    let mesh = &model.mesh;
+    let mut indices = mesh.indices.clone();
+    let mut uvs = None;
+    if let Some((options, name)) = uv_map {
+        if uvless_materials.contains(name) || mesh.texcoord_indices.len() != mesh.indices.len() {
+            warnings.push(LoadWarning::new(
+                WarningKind::MissingTexCoords,
+                format!("{loc}: mesh \"{}\"", model.name),
+                format!(
+                    "material \"{name}\" has a map_Kd but faces of this mesh name no texture vertex (vt); they use the texture's mean ρ"
+                ),
+            ));
         } else {
-            mesh.face_arities.iter().map(|&a| a as usize).collect()
-        };
-        for a in arities {
-            let end = (start + a).min(indices.len());
-            faces.push(RawFace {
-                indices: indices[start..end].to_vec(),
-                material,
-            });
-            start = end;
+            let (p, i, u) = split_by_uv(&positions, mesh, *options);
+            (positions, indices, uvs) = (p, i, Some(u));
         }
-        let mut built = build_mesh(path, model.name.clone(), positions, faces, warnings)?;
-        built.uvs = uvs;
-        geometry.push_mesh(built);
     }
-    if unmaterialled > 0 {
-        warnings.push(LoadWarning::new(
-            WarningKind::MissingMaterial,
-            loc,
-            format!(
-                "{unmaterialled} mesh(es) have no known material (no usemtl, or a name the MTL lacks); ρ = 0.8 grey used"
-            ),
-        ));
+    (positions, indices, uvs)
+}
+
+/// The faces of `mesh` (by its face arities, triangles when it has none)
+/// as runs of `indices`, all of `material`.
+fn raw_faces(mesh: &tobj::Mesh, indices: &[u32], material: MaterialId) -> Vec<RawFace> {
+    let mut faces = Vec::new();
+    let mut start = 0usize;
+    let arities: Vec<usize> = if mesh.face_arities.is_empty() {
+        vec![3; mesh.indices.len() / 3]
+    } else {
+        mesh.face_arities.iter().map(|&a| a as usize).collect()
+    };
+    for a in arities {
+        let end = (start + a).min(indices.len());
+        faces.push(RawFace {
+            indices: indices[start..end].to_vec(),
+            material,
+        });
+        start = end;
     }
-    Ok(geometry)
+    faces
 }
 
 /// `map_Kd`'s `-s` (scale) and `-o` (offset) on the OBJ texture coordinates.
