@@ -17,7 +17,7 @@ use std::path::PathBuf;
 
 use scanlux_scene::{Scene, SceneError};
 
-use crate::generate::crate_dir;
+use crate::generate::{crate_dir, glb_of};
 
 fn corpus(name: &str) -> PathBuf {
     crate_dir().join("tests/corpus").join(name)
@@ -201,25 +201,11 @@ fn damaged_meshopt(
     let mut data = glb[bin_at + 8..bin_at + 8 + word(bin_at)].to_vec();
     json(&mut doc);
     bin(&mut data);
-    let mut text = serde_json::to_vec(&doc).unwrap();
-    while !text.len().is_multiple_of(4) {
-        text.push(b' ');
-    }
     while !data.len().is_multiple_of(4) {
         data.push(0);
     }
-    let mut out = Vec::new();
-    out.extend_from_slice(b"glTF");
-    out.extend_from_slice(&2u32.to_le_bytes());
-    out.extend_from_slice(&((12 + 8 + text.len() + 8 + data.len()) as u32).to_le_bytes());
-    out.extend_from_slice(&(text.len() as u32).to_le_bytes());
-    out.extend_from_slice(b"JSON");
-    out.extend_from_slice(&text);
-    out.extend_from_slice(&(data.len() as u32).to_le_bytes());
-    out.extend_from_slice(b"BIN\0");
-    out.extend_from_slice(&data);
     let path = dir.join(name);
-    std::fs::write(&path, out).unwrap();
+    std::fs::write(&path, glb_of(&serde_json::to_vec(&doc).unwrap(), &data)).unwrap();
     path
 }
 

@@ -322,8 +322,14 @@ pub fn gltf(uri: Option<&str>) -> (String, Vec<u8>) {
 
 pub fn glb() -> Vec<u8> {
     let (json, bin) = gltf(None);
-    let mut j = json.into_bytes();
-    while j.len() % 4 != 0 {
+    glb_of(json.as_bytes(), &bin)
+}
+
+/// A GLB file of `json` (padded with spaces to 4 bytes) and the binary
+/// chunk `bin` (whose length the caller keeps a multiple of 4).
+pub fn glb_of(json: &[u8], bin: &[u8]) -> Vec<u8> {
+    let mut j = json.to_vec();
+    while !j.len().is_multiple_of(4) {
         j.push(b' ');
     }
     let total = 12 + 8 + j.len() + 8 + bin.len();
@@ -336,7 +342,7 @@ pub fn glb() -> Vec<u8> {
     out.extend_from_slice(&j);
     out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
     out.extend_from_slice(b"BIN\0");
-    out.extend_from_slice(&bin);
+    out.extend_from_slice(bin);
     out
 }
 
