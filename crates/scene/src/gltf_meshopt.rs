@@ -157,8 +157,8 @@ fn parse(ext: &gltf::json::Value) -> Result<Compressed, String> {
 
 /// The decoded bytes (`count × byteStride`) of compressed view `c`.
 fn decode(c: &Compressed, buffers: &[Data], workspace: &mut Workspace) -> Result<Vec<u8>, String> {
-    let decoded = c.count as u64 * c.stride as u64;
-    if decoded > MAX_DECODED_BYTES {
+    let decoded = (c.count as u64).checked_mul(c.stride as u64);
+    if decoded.is_none_or(|d| d > MAX_DECODED_BYTES) {
         return Err(format!(
             "{} elements of {} bytes decode to more than the {MAX_DECODED_BYTES} bytes scanlux \
              decodes; split the file",

@@ -282,6 +282,16 @@ fn damaged_meshopt_files_are_refused_in_one_line_naming_the_view_or_buffer() {
             "buffer view 0: EXT_meshopt_compression:",
         ),
         (
+            "a count whose decoded size overflows 64 bits",
+            damaged_meshopt(
+                d.path(),
+                "overflow.glb",
+                |j| set(j, 0, "count", serde_json::json!(u64::MAX / 2)),
+                |_| {},
+            ),
+            "elements of 8 bytes decode to more than the 536870912 bytes scanlux decodes",
+        ),
+        (
             "a fallback buffer of a terabyte",
             damaged_meshopt(
                 d.path(),
