@@ -18,6 +18,10 @@
 //! seams split vertices as in glTF. The material is reported as a PBR
 //! material with metallic 0 and roughness 1 (OBJ has neither). An image
 //! that cannot be read or decoded is a warning and ρ = Kd.
+//!
+//! Here: the OBJ's steps in order ([`parse_obj`]); `mtl` reads and checks
+//! the material libraries and turns tobj's materials into warnings where
+//! there are none.
 
 use std::collections::{HashMap, HashSet};
 use std::path::Path;
@@ -28,12 +32,15 @@ use crate::error::{LoadWarning, SceneError, WarningKind};
 use crate::geometry::Geometry;
 use crate::gltf_texture::MAX_IMAGE_BYTES;
 use crate::gltf_walk::MAX_TOTAL_TEXELS;
-use crate::limits::{MAX_MTL_FILE_BYTES, read_capped};
+use crate::limits::read_capped;
 use crate::mesh::MaterialId;
 use crate::mesh::{Material, RawFace, build_mesh};
-use crate::mtl_check::{DiffuseMap, check_mtl};
+use crate::mtl_check::DiffuseMap;
 use crate::obj_check::check_obj;
 use crate::texture::{MaterialPbr, Sampler, Texture, TextureId, UvTransform, Wrap, decode_image};
+use mtl::{DiffuseMaps, Materials, read_libraries, usable_materials};
+
+mod mtl;
 
 /// Parses OBJ bytes; each `mtllib` is read relative to `mtl_base` (a file
 /// that cannot be opened is a warning, one over its size cap or malformed
@@ -97,58 +104,6 @@ pub(crate) fn parse_obj(
     Ok(geometry)
 }
 
-/// Material name → its map_Kd and the MTL file it was read from.
-type DiffuseMaps = HashMap<String, (DiffuseMap, std::path::PathBuf)>;
-
-/// tobj's materials, or why they could not be loaded.
-type Materials = Result<Vec<tobj::Material>, tobj::LoadError>;
-
-/// The OBJ's material libraries, read and checked.
-struct Libraries {
-    /// `mtllib` name → its checked text, for tobj.
-    texts: HashMap<String, String>,
-    /// Material name → its map_Kd and the MTL file it was read from.
-    maps: DiffuseMaps,
-    /// `mtllib` names whose file cannot be opened.
-    missing: Vec<String>,
-}
-
-/// Reads and checks each of `mtllibs` relative to `mtl_base`, once each (a
-/// file that cannot be opened is only noted as missing).
-fn read_libraries(
-    mtllibs: &[String],
-    mtl_base: &Path,
-    warnings: &mut Vec<LoadWarning>,
-) -> Result<Libraries, SceneError> {
-    let mut libraries: HashMap<String, String> = HashMap::new();
-    // Material name → its map_Kd and the MTL file it was read from.
-    let mut maps: DiffuseMaps = HashMap::new();
-    let mut missing_mtl = Vec::new();
-    for name in mtllibs {
-        if libraries.contains_key(name) {
-            continue;
-        }
-        let mtl_path = mtl_base.join(name);
-        match read_capped(&mtl_path, MAX_MTL_FILE_BYTES, "MTL file") {
-            Ok(b) => {
-                let (text, found) = check_mtl(&mtl_path, &b, warnings)?;
-                for m in found {
-                    maps.entry(m.material.clone())
-                        .or_insert((m, mtl_path.clone()));
-                }
-                libraries.insert(name.clone(), text);
-            }
-            Err(SceneError::Io { .. }) => missing_mtl.push(name.clone()),
-            Err(e) => return Err(e),
-        }
-    }
-    Ok(Libraries {
-        texts: libraries,
-        maps,
-        missing: missing_mtl,
-    })
-}
-
 /// Runs tobj on the checked OBJ `text` (polygons kept, points and lines
 /// ignored), its `mtllib`s served from `libraries`.
 fn load_tobj(
@@ -173,35 +128,6 @@ fn load_tobj(
         path: path.to_path_buf(),
         message: e.to_string(),
     })
-}
-
-/// tobj's materials, or none (with a warning when a library cannot be
-/// parsed); first warns of each library in `missing_mtl`.
-fn usable_materials(
-    materials: Materials,
-    missing_mtl: Vec<String>,
-    loc: &str,
-    warnings: &mut Vec<LoadWarning>,
-) -> Vec<tobj::Material> {
-    for m in missing_mtl {
-        warnings.push(LoadWarning::new(
-            WarningKind::MissingMaterialLibrary,
-            loc,
-            format!("material library \"{m}\" cannot be read; its faces get ρ = 0.8 grey"),
-        ));
-    }
-    match materials {
-        Ok(m) => m,
-        Err(tobj::LoadError::OpenFileFailed) => Vec::new(),
-        Err(e) => {
-            warnings.push(LoadWarning::new(
-                WarningKind::MissingMaterialLibrary,
-                loc,
-                format!("material library cannot be parsed ({e}); faces get ρ = 0.8 grey"),
-            ));
-            Vec::new()
-        }
-    }
 }
 
 /// Scene materials made from tobj's, each added when a mesh first uses it.
