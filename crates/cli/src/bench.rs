@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use clap::Args;
-use scanlux_render::bench::{self, ScalingRow};
+use scanlux_render::bench::{self, ScalingRow, Sweep};
 use scanlux_render::input::SceneInput;
 use scanlux_render::settings::Shading;
 use scanlux_render::shading::LightField;
@@ -41,6 +41,17 @@ pub(crate) struct BenchArgs {
     /// gouraud at the scene's tolerance.
     #[arg(long)]
     pub(crate) scaling: bool,
+    /// The scaling table's sweeps, comma-separated: pixels, faces, lights
+    /// (a big scene's ×64 faces may not fit in memory; its lights sweep does).
+    #[arg(
+        long,
+        requires = "scaling",
+        value_delimiter = ',',
+        value_parser = parse_sweep,
+        default_value = "pixels,faces,lights",
+        value_name = "S1,S2,..."
+    )]
+    pub(crate) sweeps: Vec<Sweep>,
     /// Also print the interreflection table: solve and exact render at each
     /// of --indirect-tolerances against a reference solved 4x tighter
     /// (default: the scene's `[render] interreflection`).
@@ -49,6 +60,14 @@ pub(crate) struct BenchArgs {
     /// Interreflection tolerances to measure, comma-separated, each in (0, 1).
     #[arg(long, default_value = "0.1,0.05,0.02", value_name = "T1,T2,...")]
     pub(crate) indirect_tolerances: String,
+}
+
+/// One `--sweeps` name ([`Sweep::name`]).
+fn parse_sweep(s: &str) -> Result<Sweep, String> {
+    Sweep::from_name(s.trim()).ok_or_else(|| {
+        let names: Vec<&str> = Sweep::ALL.iter().map(|s| s.name()).collect();
+        format!("write one of {}", names.join(", "))
+    })
 }
 
 pub(crate) fn parse_tolerances(s: &str) -> Result<Vec<f64>> {
@@ -147,7 +166,7 @@ pub(crate) fn run(args: BenchArgs) -> Result<ExitCode> {
             .with_context(|| format!("writing {}", p.display()))?;
     }
     if args.scaling {
-        let rows = bench::scaling_rows(&scene, &lights, t_plan, args.repeat)?;
+        let rows = bench::scaling_rows(&scene, &lights, t_plan, args.repeat, &args.sweeps)?;
         print_scaling(&scene, &rows, args.repeat);
     }
     let interreflection = match args.interreflection {

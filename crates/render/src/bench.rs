@@ -168,10 +168,41 @@ pub fn light_counts(n: usize) -> Vec<usize> {
     out
 }
 
+/// A sweep of `bench --scaling`: what is varied while the rest stays as
+/// the scene has it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Sweep {
+    /// Image size ([`SCALING_SIZES`]).
+    Pixels,
+    /// Every face split into 4^k pieces ([`SCALING_LEVELS`]).
+    Faces,
+    /// The first 1, 2, 4, … of the scene's lights ([`light_counts`]).
+    Lights,
+}
+
+impl Sweep {
+    /// All sweeps, in the table's order.
+    pub const ALL: [Sweep; 3] = [Sweep::Pixels, Sweep::Faces, Sweep::Lights];
+
+    /// The sweep's name in the table and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Sweep::Pixels => "pixels",
+            Sweep::Faces => "faces",
+            Sweep::Lights => "lights",
+        }
+    }
+
+    /// The sweep named `name` ([`Sweep::name`]), if any.
+    pub fn from_name(name: &str) -> Option<Sweep> {
+        Sweep::ALL.into_iter().find(|s| s.name() == name)
+    }
+}
+
 /// One row of the scaling table.
 #[derive(Debug, Clone)]
 pub struct ScalingRow {
-    /// `pixels`, `faces` or `lights`.
+    /// `pixels`, `faces` or `lights` ([`Sweep::name`]).
     pub sweep: &'static str,
     /// Shading mode.
     pub shading: Shading,
@@ -199,7 +230,9 @@ pub struct ScalingRow {
 /// against polygon count at the bench's image size, and against the number
 /// of lights (the first 1, 2, 4, … of the scene's, [`light_counts`]) at the
 /// scene's geometry and image size, each for exact and for gouraud at the
-/// scene's tolerance; `lights` are the unsplit scene's
+/// scene's tolerance; only the `sweeps` asked for are built and rendered
+/// (the ×64 split of a 100k-triangle office would not fit in memory, its
+/// lights sweep does). `lights` are the unsplit scene's
 /// planned lights (planned in `t_plan` s). The repeats run round-robin over
 /// all rows (every row once, then again), so a slow spell of a shared
 /// machine slows every row alike instead of a few.
@@ -208,11 +241,18 @@ pub fn scaling_rows(
     lights: &ShadowedLights,
     t_plan: f64,
     repeat: u32,
+    sweeps: &[Sweep],
 ) -> Result<Vec<ScalingRow>, RenderError> {
     let tolerance = scene.tolerance;
     let modes = [Shading::Exact, Shading::Gouraud];
-    // The split scenes, their occluders, and the shadow plans (timed).
-    let splits: Vec<(u32, Split)> = SCALING_LEVELS
+    // The split scenes, their occluders, and the shadow plans (timed); the
+    // unsplit level always (the lights sweep plans on it).
+    let levels = if sweeps.contains(&Sweep::Faces) {
+        SCALING_LEVELS
+    } else {
+        0..=0
+    };
+    let splits: Vec<(u32, Split)> = levels
         .map(|level| {
             let split = split_surfaces(&scene.surfaces, level);
             (4u32.pow(level), split)
@@ -243,10 +283,12 @@ pub fn scaling_rows(
         })
         .collect();
     // The lights sweep's subsets, planned on the unsplit scene (timed).
-    let subsets: Vec<SceneLights> = light_counts(scene.lights.len())
-        .into_iter()
-        .map(|k| scene.lights.first(k))
-        .collect();
+    let counts = if sweeps.contains(&Sweep::Lights) {
+        light_counts(scene.lights.len())
+    } else {
+        Vec::new()
+    };
+    let subsets: Vec<SceneLights> = counts.into_iter().map(|k| scene.lights.first(k)).collect();
     let (unsplit, t_unsplit) = &occluders[0];
     let normals: Vec<DVec3> = scene
         .surfaces
@@ -263,8 +305,18 @@ pub fn scaling_rows(
         .collect();
     // Every row's job: (sweep, split factor, plan time, job).
     let mut jobs: Vec<(&'static str, u32, f64, Job)> = Vec::new();
+    let pixel_sizes: &[(u32, u32)] = if sweeps.contains(&Sweep::Pixels) {
+        &SCALING_SIZES
+    } else {
+        &[]
+    };
+    let face_levels = if sweeps.contains(&Sweep::Faces) {
+        &splits[..]
+    } else {
+        &[]
+    };
     for shading in modes {
-        for (num, den) in SCALING_SIZES {
+        for &(num, den) in pixel_sizes {
             let c = scene.camera;
             // The ×2 row of a camera wider than 32768 px is refused.
             let camera = c.with_size(
@@ -272,11 +324,11 @@ pub fn scaling_rows(
                 (c.height() * num).div_ceil(den).max(1),
             )?;
             let job = bench_job(scene, &scene.surfaces, lights, camera, shading, tolerance);
-            jobs.push(("pixels", 1, t_plan, job));
+            jobs.push((Sweep::Pixels.name(), 1, t_plan, job));
         }
     }
     for shading in modes {
-        for ((factor, split), (split_lights, plan_s)) in splits.iter().zip(&planned) {
+        for ((factor, split), (split_lights, plan_s)) in face_levels.iter().zip(&planned) {
             let job = bench_job(
                 scene,
                 &split.surfaces,
@@ -285,7 +337,7 @@ pub fn scaling_rows(
                 shading,
                 tolerance,
             );
-            jobs.push(("faces", *factor, *plan_s, job));
+            jobs.push((Sweep::Faces.name(), *factor, *plan_s, job));
         }
     }
     for shading in modes {
@@ -298,7 +350,7 @@ pub fn scaling_rows(
                 shading,
                 tolerance,
             );
-            jobs.push(("lights", 1, *plan_s, job));
+            jobs.push((Sweep::Lights.name(), 1, *plan_s, job));
         }
     }
     let mut times: Vec<Vec<f64>> = vec![Vec::new(); jobs.len()];

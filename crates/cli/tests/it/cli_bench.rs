@@ -235,6 +235,65 @@ fn bench_scaling_table_grows_pixels_and_faces_by_four_per_step() {
 }
 
 #[test]
+fn bench_scaling_sweeps_picks_the_sweeps_and_refuses_unknown_ones() {
+    let out = bench(&[
+        "--width",
+        "16",
+        "--height",
+        "12",
+        "--repeat",
+        "1",
+        "--tolerances",
+        "0.05",
+        "--scaling",
+        "--sweeps",
+        "lights",
+    ]);
+    let header = out
+        .lines()
+        .position(|l| l.starts_with("sweep "))
+        .unwrap_or_else(|| panic!("no scaling header:\n{out}"));
+    let rows: Vec<ScalingRow> = out
+        .lines()
+        .skip(header + 1)
+        .map(parse_scaling_row)
+        .collect();
+    let seen: Vec<(&str, &str, u64)> = rows
+        .iter()
+        .map(|r| (r.sweep.as_str(), r.mode.as_str(), r.lights))
+        .collect();
+    assert_eq!(
+        seen,
+        [
+            ("lights", "exact", 1),
+            ("lights", "exact", 2),
+            ("lights", "exact", 4),
+            ("lights", "gouraud", 1),
+            ("lights", "gouraud", 2),
+            ("lights", "gouraud", 4),
+        ],
+        "{out}"
+    );
+    let refused = |args: &[&str]| {
+        let o = Command::new(env!("CARGO_BIN_EXE_scanlux"))
+            .args(["bench", FIG, "--repeat", "1"])
+            .args(args)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        String::from_utf8_lossy(&o.stderr).into_owned()
+    };
+    let err = refused(&["--scaling", "--sweeps", "lights,light"]);
+    assert!(
+        err.contains("'light'") && err.contains("write one of pixels, faces, lights"),
+        "{err}"
+    );
+    // Sweeps without the scaling table would do nothing: refused.
+    let err = refused(&["--sweeps", "lights"]);
+    assert!(err.contains("--scaling"), "{err}");
+}
+
+#[test]
 fn bench_reports_its_peak_resident_memory() {
     let o = Command::new(env!("CARGO_BIN_EXE_scanlux"))
         .args(["bench", FIG, "--width", "16", "--height", "12"])

@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use scanlux_render::bench::{
-    INDIRECT_REFERENCE_FACTOR, SCALING_LEVELS, SCALING_SIZES, indirect_ladder, ladder,
+    INDIRECT_REFERENCE_FACTOR, SCALING_LEVELS, SCALING_SIZES, Sweep, indirect_ladder, ladder,
     light_counts, plan_lights, scaling_rows,
 };
 use scanlux_render::settings::Shading;
@@ -70,7 +70,7 @@ fn scaling_rows_grow_pixels_and_faces_by_four_per_step() {
     let scene = small_fig();
     let occluders = scanlux_render::occluders(&scene);
     let lights = plan_lights(&scene, &occluders);
-    let rows = scaling_rows(&scene, &lights, 0.0, 1).unwrap();
+    let rows = scaling_rows(&scene, &lights, 0.0, 1, &Sweep::ALL).unwrap();
     // fig7_6 has 4 lights: the lights sweep renders the first 1, 2 and 4.
     assert_eq!(light_counts(4), [1, 2, 4]);
     assert_eq!(light_counts(72), [1, 2, 4, 8, 16, 32, 64, 72]);
@@ -97,4 +97,39 @@ fn scaling_rows_grow_pixels_and_faces_by_four_per_step() {
         .collect();
     assert_eq!(faces, [5, 20, 80, 320]);
     assert!(rows.iter().all(|r| r.time_s > 0.0));
+}
+
+#[test]
+fn scaling_rows_render_only_the_sweeps_asked_for() {
+    let scene = small_fig();
+    let occluders = scanlux_render::occluders(&scene);
+    let lights = plan_lights(&scene, &occluders);
+    let rows = scaling_rows(&scene, &lights, 0.0, 1, &[Sweep::Lights]).unwrap();
+    let seen: Vec<(&str, Shading, usize)> = rows
+        .iter()
+        .map(|r| (r.sweep, r.shading, r.lights))
+        .collect();
+    assert_eq!(
+        seen,
+        [
+            ("lights", Shading::Exact, 1),
+            ("lights", Shading::Exact, 2),
+            ("lights", Shading::Exact, 4),
+            ("lights", Shading::Gouraud, 1),
+            ("lights", Shading::Gouraud, 2),
+            ("lights", Shading::Gouraud, 4),
+        ]
+    );
+    // Every row renders the unsplit scene.
+    assert!(rows.iter().all(|r| r.faces == 5 && r.split == 1));
+    let rows = scaling_rows(&scene, &lights, 0.0, 1, &[Sweep::Faces, Sweep::Pixels]).unwrap();
+    assert!(rows.iter().all(|r| r.sweep != "lights"));
+    assert_eq!(
+        rows.len(),
+        2 * (SCALING_SIZES.len() + SCALING_LEVELS.count())
+    );
+    for s in Sweep::ALL {
+        assert_eq!(Sweep::from_name(s.name()), Some(s));
+    }
+    assert_eq!(Sweep::from_name("light"), None);
 }
