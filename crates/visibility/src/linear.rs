@@ -111,10 +111,17 @@ pub(crate) fn visible_intervals(
 /// The chord where the convex primitive crosses the plane through `p` with
 /// unit normal `unit`, or None when it does not cross (or lies in it).
 fn chord(prim: &Primitive<'_>, p: DVec3, unit: DVec3, tol: f64) -> Option<(DVec3, DVec3)> {
-    let v = &prim.vertices;
-    let d: Vec<f64> = v.iter().map(|&x| unit.dot(x - p)).collect();
-    let max = d.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let min = d.iter().copied().fold(f64::INFINITY, f64::min);
+    // Called per primitive per shaded point: no allocation. The distances
+    // are recomputed in the second pass (the same expression, so the same
+    // values) instead of being stored.
+    let v = prim.vertices;
+    let dist = |x: DVec3| unit.dot(x - p);
+    let (min, max) = v
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &x| {
+            let d = dist(x);
+            (lo.min(d), hi.max(d))
+        });
     if max <= tol && min >= -tol {
         return None; // coplanar with the light triangle: seen edge-on
     }
@@ -131,31 +138,40 @@ fn chord(prim: &Primitive<'_>, p: DVec3, unit: DVec3, tol: f64) -> Option<(DVec3
     // into chords and the outermost pair bounds them all (the polygon is
     // convex within tol, so the gaps between pairs are slivers).
     let above = |x: f64| if min < 0.0 { x >= 0.0 } else { x > 0.0 };
+    let along = unit.cross(prim.normal);
+    let key = |x: DVec3| along.dot(x - p);
     let k = v.len();
-    let mut ends: Vec<DVec3> = Vec::with_capacity(2);
+    // The first two crossings, how many there are, and the outermost along
+    // the planes' line (the first least and the last greatest key).
+    let (mut first, mut second, mut count) = (DVec3::ZERO, DVec3::ZERO, 0usize);
+    let (mut lo, mut hi) = (DVec3::ZERO, DVec3::ZERO);
     for i in 0..k {
         let j = (i + 1) % k;
-        if above(d[i]) != above(d[j]) {
-            let lambda = d[i] / (d[i] - d[j]);
-            ends.push(v[i] + (v[j] - v[i]) * lambda);
+        let (di, dj) = (dist(v[i]), dist(v[j]));
+        if above(di) != above(dj) {
+            let lambda = di / (di - dj);
+            let end = v[i] + (v[j] - v[i]) * lambda;
+            match count {
+                0 => (first, lo, hi) = (end, end, end),
+                _ => {
+                    if count == 1 {
+                        second = end;
+                    }
+                    if key(end).total_cmp(&key(lo)).is_lt() {
+                        lo = end;
+                    }
+                    if !key(end).total_cmp(&key(hi)).is_lt() {
+                        hi = end;
+                    }
+                }
+            }
+            count += 1;
         }
     }
-    match ends.len() {
-        2 => Some((ends[0], ends[1])),
+    match count {
+        2 => Some((first, second)),
         0 | 1 => None,
-        _ => {
-            let along = unit.cross(prim.normal);
-            let key = |x: &DVec3| along.dot(*x - p);
-            let lo = ends
-                .iter()
-                .copied()
-                .min_by(|x, y| key(x).total_cmp(&key(y)))?;
-            let hi = ends
-                .iter()
-                .copied()
-                .max_by(|x, y| key(x).total_cmp(&key(y)))?;
-            Some((lo, hi))
-        }
+        _ => Some((lo, hi)),
     }
 }
 
