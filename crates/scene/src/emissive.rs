@@ -15,8 +15,10 @@
 //! normal points to; glTF's `doubleSided` does not make it emit backwards).
 //! The face leaves the geometry: like every scanlux area source it is drawn
 //! at its luminance from its lit side, casts no shadow and receives no
-//! light. One source per face (a triangulated panel gives one per triangle,
-//! exact either way: the kernel is additive over the pieces).
+//! light. Coplanar neighbours of one material sharing an edge are merged
+//! into convex polygons first (module `merge`), so a triangulated panel
+//! gives one source, not one per triangle (exact either way: the kernel is
+//! additive over the pieces).
 
 use std::path::Path;
 
@@ -28,6 +30,8 @@ use crate::light::{LightOrigin, SceneLight};
 use crate::limits::MAX_LIGHTS;
 use crate::mesh::{Material, MaterialId, Mesh, remove_polygons};
 use crate::texture::MaterialPbr;
+
+mod merge;
 
 /// Turns the faces of emissive materials into area sources of luminance
 /// `scale` × Y(emissive) cd/m² (module docs) and removes them from `meshes`.
@@ -49,36 +53,57 @@ pub(crate) fn emissive_lights(
             *slot = Some(p.emissive);
         }
     }
-    let count: usize = meshes
+    // Each mesh's emissive faces, merged per material, in the order of each
+    // source's first face.
+    let merged: Vec<Vec<merge::Merged>> = meshes
         .iter()
-        .flat_map(|m| &m.polygons)
-        .filter(|p| {
-            emissive
-                .get(p.material as usize)
-                .is_some_and(Option::is_some)
+        .map(|mesh| {
+            let mut by_material: Vec<(MaterialId, Vec<usize>)> = Vec::new();
+            for (k, poly) in mesh.polygons.iter().enumerate() {
+                if emissive
+                    .get(poly.material as usize)
+                    .is_some_and(Option::is_some)
+                {
+                    match by_material.iter_mut().find(|(m, _)| *m == poly.material) {
+                        Some((_, faces)) => faces.push(k),
+                        None => by_material.push((poly.material, vec![k])),
+                    }
+                }
+            }
+            let mut groups: Vec<merge::Merged> = by_material
+                .iter()
+                .flat_map(|(_, faces)| merge::merge_coplanar(mesh, faces))
+                .collect();
+            groups.sort_by_key(|g| g.faces[0]);
+            groups
         })
-        .count();
+        .collect();
+    let count: usize = merged.iter().map(Vec::len).sum();
     if lights_before + count > MAX_LIGHTS {
         return Err(SceneError::Geometry {
             path: path.to_path_buf(),
             element: "emissive materials".to_owned(),
             message: format!(
-                "{count} emissive faces and {lights_before} other lights are more than the \
-                 {MAX_LIGHTS} a scene may hold (MAX_LIGHTS); merge the emissive faces into fewer \
-                 polygons or remove emissive_luminance and add area [[light]] tables"
+                "{count} emissive sources (faces after merging coplanar neighbours) and \
+                 {lights_before} other lights are more than the {MAX_LIGHTS} a scene may hold \
+                 (MAX_LIGHTS); merge the emissive faces into fewer polygons or remove \
+                 emissive_luminance and add area [[light]] tables"
             ),
         });
     }
     let mut lights = Vec::with_capacity(count);
     let mut gone = Vec::with_capacity(meshes.len());
-    for mesh in meshes.iter() {
-        let mut flags = Vec::with_capacity(mesh.polygons.len());
-        for (k, poly) in mesh.polygons.iter().enumerate() {
+    for (mesh, groups) in meshes.iter().zip(&merged) {
+        let mut flags = vec![false; mesh.polygons.len()];
+        for group in groups {
+            let k = group.faces[0];
+            let poly = &mesh.polygons[k];
             let Some(e) = emissive.get(poly.material as usize).copied().flatten() else {
-                flags.push(false);
                 continue;
             };
-            flags.push(true);
+            for &f in &group.faces {
+                flags[f] = true;
+            }
             let material = &materials[poly.material as usize].name;
             let y = luminance(e);
             let element = || format!("mesh \"{}\" face {k} (material \"{material}\")", mesh.name);
@@ -93,7 +118,7 @@ pub(crate) fn emissive_lights(
                     ),
                 });
             }
-            let vertices: Vec<DVec3> = poly
+            let vertices: Vec<DVec3> = group
                 .indices
                 .iter()
                 .map(|&i| mesh.positions[i as usize])
@@ -112,6 +137,7 @@ pub(crate) fn emissive_lights(
                     file: path.to_path_buf(),
                     mesh: mesh.name.clone(),
                     face: k,
+                    merged: group.faces.len() - 1,
                 },
                 distribution: None,
                 photometric: None,

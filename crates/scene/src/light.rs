@@ -43,8 +43,12 @@ pub enum LightOrigin {
         file: PathBuf,
         /// The mesh's name.
         mesh: String,
-        /// The face's index among the mesh's faces as loaded.
+        /// The face's index among the mesh's faces as loaded (the first of
+        /// the source's faces).
         face: usize,
+        /// Coplanar neighbours of the same material merged into the
+        /// source with it (0: the face alone).
+        merged: usize,
     },
 }
 

@@ -113,7 +113,9 @@ pub(crate) fn check_light_positions(
                 element: format!("node {node}"),
                 message: format!("{message}; fix the node's transform or the scale"),
             },
-            LightOrigin::Emissive { file, mesh, face } => SceneError::Geometry {
+            LightOrigin::Emissive {
+                file, mesh, face, ..
+            } => SceneError::Geometry {
                 path: file.clone(),
                 element: format!("mesh \"{mesh}\" face {face}"),
                 message: format!("{message}; fix the face or the scale"),

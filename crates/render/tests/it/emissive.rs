@@ -1,6 +1,7 @@
 //! An emissive glTF panel made a source by `[scene] emissive_luminance`
-//! renders the same frame, bit for bit, as the same panel written as area
-//! `[[light]]` tables over the same floor.
+//! renders the same frame, bit for bit, as the same panel written as an
+//! area `[[light]]` table over the same floor (its two triangles merged
+//! into the rectangle they tile).
 
 use scanlux_render::pipeline::render;
 use scanlux_render::progress::Quiet;
@@ -99,9 +100,10 @@ fn an_emissive_panel_renders_as_its_area_light_tables() {
     std::fs::write(
         &tables,
         format!(
-            "[scene]\ngeometry = \"floor.gltf\"\n{CAMERA}{}{}",
-            table("[[1.5, 3, 1], [2.5, 3, 1], [2.5, 3, 3]]"),
-            table("[[1.5, 3, 1], [2.5, 3, 3], [1.5, 3, 3]]")
+            "[scene]\ngeometry = \"floor.gltf\"\n{CAMERA}{}",
+            // The panel's two triangles share an edge: one convex source,
+            // its outline from the first triangle's first vertex.
+            table("[[1.5, 3, 1], [2.5, 3, 1], [2.5, 3, 3], [1.5, 3, 3]]")
         ),
     )
     .unwrap();

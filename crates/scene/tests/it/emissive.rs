@@ -85,8 +85,9 @@ fn emissive_faces_become_area_sources_of_the_stated_luminance() {
     // The panel's two triangles left the geometry; the floor's stay.
     assert_eq!(s.faces().count(), 2);
     assert!(s.faces().all(|f| f.material.name == "grey"));
-    // The scene file's point light, then one source per emissive triangle.
-    assert_eq!(s.lights.len(), 3);
+    // The scene file's point light, then the panel: its two coplanar
+    // triangles share an edge and make one convex source.
+    assert_eq!(s.lights.len(), 2);
     // Y([4, 2, 0]) = 0.2126·4 + 0.7152·2 = 2.2808; × 250 cd/m².
     let luminance = 250.0 * 2.2808;
     let mut total = 0.0;
@@ -103,10 +104,14 @@ fn emissive_faces_become_area_sources_of_the_stated_luminance() {
             l.color
         );
         assert!(
-            matches!(&l.origin, LightOrigin::Emissive { mesh, .. } if mesh.contains("panel")),
+            matches!(&l.origin, LightOrigin::Emissive { mesh, face: 0, merged: 1, .. } if mesh.contains("panel")),
             "{:?}",
             l.origin
         );
+        let Light::Area(a) = &l.light else {
+            unreachable!()
+        };
+        assert_eq!(a.vertices().len(), 4, "{:?}", a.vertices());
         total += l.light.illuminance(DVec3::ZERO, DVec3::Y);
         // The back of the panel (above it) gets nothing.
         assert_eq!(
@@ -117,7 +122,7 @@ fn emissive_faces_become_area_sources_of_the_stated_luminance() {
     let expected = below_corner(luminance, 1.0, 2.0, 3.0);
     assert!(
         (total - expected).abs() < 1e-9 * expected,
-        "{total} lx from the two triangles against {expected} lx for the rectangle"
+        "{total} lx from the merged triangles against {expected} lx for the rectangle"
     );
 }
 
@@ -176,7 +181,7 @@ fn the_shipped_emissive_room_is_lit_by_its_panel_as_the_closed_form_says() {
     let loaded = scanlux_scene::Scene::load(path).unwrap();
     assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
     let s = loaded.value;
-    assert_eq!(s.lights.len(), 2, "the panel's two triangles");
+    assert_eq!(s.lights.len(), 1, "the panel's two triangles, merged");
     // The panel as the file stores it (f32), 2.8 m above the floor point
     // below its centre: four rectangles meeting at the point.
     let f = |x: f32| f64::from(x);
@@ -255,4 +260,86 @@ fn obj_ke_makes_sources_too() {
         "{w:?}"
     );
     assert_eq!(loaded.value.faces().count(), 2);
+}
+
+#[test]
+fn a_finely_triangulated_panel_merges_into_few_exact_sources() {
+    // A 1 × 2 m panel 3 m up, triangulated as a 100 × 100 grid (20 000
+    // triangles: more than the 10 000 sources a scene may hold, refused
+    // before merging), wound to face down, with a notch left out of one
+    // corner cell so that the union is not convex everywhere.
+    let n = 100;
+    let mut obj = String::from("mtllib p.mtl\n");
+    for j in 0..=n {
+        for i in 0..=n {
+            obj += &format!(
+                "v {} 3 {}\n",
+                i as f64 / n as f64,
+                2.0 * j as f64 / n as f64
+            );
+        }
+    }
+    obj += "v -1 0 -1\nv 5 0 -1\nv 5 0 5\nv -1 0 5\no panel\nusemtl sign\n";
+    let at = |i: usize, j: usize| j * (n + 1) + i + 1;
+    for j in 0..n {
+        for i in 0..n {
+            let (a, b, c, d) = (at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
+            obj += &format!("f {a} {b} {c}\n");
+            if (i, j) != (n - 1, n - 1) {
+                obj += &format!("f {a} {c} {d}\n");
+            }
+        }
+    }
+    let m = (n + 1) * (n + 1);
+    obj += &format!(
+        "o floor\nusemtl grey\nf {} {} {} {}\n",
+        m + 1,
+        m + 4,
+        m + 3,
+        m + 2
+    );
+    let d = tempfile::tempdir().unwrap();
+    std::fs::write(
+        d.path().join("p.mtl"),
+        "newmtl grey\nKd 0.5 0.5 0.5\nnewmtl sign\nKd 0.8 0.8 0.8\nKe 4 2 0\n",
+    )
+    .unwrap();
+    std::fs::write(d.path().join("p.obj"), obj).unwrap();
+    let loaded = load(d.path(), "p.obj", "emissive_luminance = 250.0").unwrap();
+    let s = loaded.value;
+    assert_eq!(s.faces().count(), 1, "only the floor stays geometry");
+    let panel = &s.lights[1..];
+    // Greedy growth face by face: a cell's two triangles make a square,
+    // the squares of a row a strip; a single face on a strip's long side
+    // would make it concave, so each row is one source, and the notched
+    // cell's lone triangle (a reflex corner with its row) one more.
+    assert_eq!(panel.len(), n + 1, "sources");
+    let merged: usize = panel
+        .iter()
+        .map(|l| match &l.origin {
+            LightOrigin::Emissive { merged, .. } => merged + 1,
+            o => panic!("{o:?}"),
+        })
+        .sum();
+    assert_eq!(merged, 2 * n * n - 1, "every triangle in one source");
+    // Exact: the rectangle's closed form at a point below its corner at the
+    // origin, less the missing half cell (far away: its share, by the same
+    // closed form's difference, is tiny but counted).
+    let luminance = 250.0 * 2.2808;
+    let total: f64 = panel
+        .iter()
+        .map(|l| l.light.illuminance(DVec3::ZERO, DVec3::Y))
+        .sum();
+    let full = below_corner(luminance, 1.0, 2.0, 3.0);
+    // The missing triangle (x from 0.99 to 1, z from 1.98 to 2, above the
+    // diagonal): half the corner cell's closed form, to first order; the
+    // cell's own share bounds the error of that halving.
+    let cell =
+        full - below_corner(luminance, 0.99, 2.0, 3.0) - below_corner(luminance, 1.0, 1.98, 3.0)
+            + below_corner(luminance, 0.99, 1.98, 3.0);
+    assert!(
+        (total - (full - 0.5 * cell)).abs() <= 0.5 * cell * 0.1,
+        "{total} lx against {} lx (cell {cell} lx)",
+        full - 0.5 * cell
+    );
 }

@@ -1,0 +1,284 @@
+//! A mesh's emissive faces of one material merged into convex coplanar
+//! polygons, so that a triangulated panel becomes one source instead of
+//! one per triangle.
+//!
+//! Exact: Lambert's contour integral is additive over polygons that tile a
+//! region (their shared edges cancel), and so is visibility, so a merged
+//! source lights every point as its faces together do (up to rounding).
+//! It is cheaper: every source costs a kernel and a shadow query per
+//! shaded point, and a scene may hold at most `MAX_LIGHTS` of them.
+//!
+//! Greedy and deterministic: faces are taken in their order; each group
+//! grows from its first face, edge by edge around its outline, by taking
+//! in a face not yet used across a shared edge (the same two positions,
+//! bit for bit, in opposite directions: unindexed exports repeat positions
+//! instead of sharing vertices) when the union stays planar and convex
+//! (`scanlux_geom::is_planar`, `is_convex`, the load's own rules) and
+//! within [`MAX_FACE_VERTICES`].
+
+use std::collections::{HashMap, HashSet};
+
+use scanlux_geom::DVec3;
+use scanlux_geom::triangulate::{CONVEXITY_TOLERANCE, PLANARITY_TOLERANCE, is_convex, is_planar};
+
+use crate::limits::MAX_FACE_VERTICES;
+use crate::mesh::Mesh;
+
+/// One merged source: the faces it covers (ascending from its first) and
+/// its outline as indices into the mesh's positions, in the faces' winding
+/// (of a position held by several indices, the first).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(super) struct Merged {
+    pub(super) faces: Vec<usize>,
+    pub(super) indices: Vec<u32>,
+}
+
+/// The faces `faces` (indices into `mesh.polygons`, ascending, all of one
+/// material) as merged groups, in the order of their first faces.
+pub(super) fn merge_coplanar(mesh: &Mesh, faces: &[usize]) -> Vec<Merged> {
+    // Each face's ring with every vertex named by the first index of its
+    // position (so repeated positions are one vertex).
+    let mut first: HashMap<[u64; 3], u32> = HashMap::new();
+    let rings: Vec<Vec<u32>> = faces
+        .iter()
+        .map(|&f| {
+            mesh.polygons[f]
+                .indices
+                .iter()
+                .map(|&k| {
+                    let p = mesh.positions[k as usize];
+                    *first
+                        .entry([p.x.to_bits(), p.y.to_bits(), p.z.to_bits()])
+                        .or_insert(k)
+                })
+                .collect()
+        })
+        .collect();
+    // Directed edge → the faces (slots in `faces`) that hold it.
+    let mut by_edge: HashMap<(u32, u32), Vec<usize>> = HashMap::new();
+    for (slot, ix) in rings.iter().enumerate() {
+        for i in 0..ix.len() {
+            by_edge
+                .entry((ix[i], ix[(i + 1) % ix.len()]))
+                .or_default()
+                .push(slot);
+        }
+    }
+    let points =
+        |ring: &[u32]| -> Vec<DVec3> { ring.iter().map(|&k| mesh.positions[k as usize]).collect() };
+    let mut used = vec![false; faces.len()];
+    let mut out = Vec::new();
+    for start in 0..faces.len() {
+        if used[start] {
+            continue;
+        }
+        used[start] = true;
+        let mut group = vec![start];
+        let mut ring = rings[start].clone();
+        let Some(normal) = scanlux_geom::unit_normal(&points(&ring)) else {
+            out.push(Merged {
+                faces: vec![faces[start]],
+                indices: ring,
+            });
+            continue;
+        };
+        let mut on_ring: HashSet<u32> = ring.iter().copied().collect();
+        // Edge i of the ring (ring[i] → ring[i + 1]); after a merge the
+        // same i is the first edge of the taken face's path, tried next.
+        let mut i = 0;
+        while i < ring.len() {
+            let (a, b) = (ring[i], ring[(i + 1) % ring.len()]);
+            let taken = by_edge.get(&(b, a)).and_then(|across| {
+                across.iter().copied().find(|&slot| {
+                    !used[slot]
+                        && ring.len() + rings[slot].len() - 2 <= MAX_FACE_VERTICES
+                        && joins(mesh, &ring, i, &rings[slot], normal, &on_ring)
+                })
+            });
+            match taken {
+                Some(slot) => {
+                    used[slot] = true;
+                    group.push(slot);
+                    let path = path_after(&rings[slot], a);
+                    on_ring.extend(path.iter().copied());
+                    ring.splice(i + 1..i + 1, path);
+                }
+                None => i += 1,
+            }
+        }
+        // The local tests keep every junction convex and every vertex near
+        // the plane; the union is checked once more as the load checks a
+        // face, and left unmerged if it fails.
+        let p = points(&ring);
+        if group.len() > 1 && !(is_planar(&p, normal) && is_convex(&p, normal)) {
+            out.extend(group.iter().map(|&slot| Merged {
+                faces: vec![faces[slot]],
+                indices: rings[slot].clone(),
+            }));
+            continue;
+        }
+        let mut covered: Vec<usize> = group.iter().map(|&slot| faces[slot]).collect();
+        covered.sort_unstable();
+        out.push(Merged {
+            faces: covered,
+            indices: ring,
+        });
+    }
+    out.sort_by_key(|g| g.faces[0]);
+    out
+}
+
+/// Whether face ring `other`, which should hold the edge b → a of `ring`'s
+/// edge `i` (a → b), can be taken in: it does, its other vertices are new
+/// to the ring (`on_ring`) and lie in the plane of unit normal `normal`
+/// through a (within [`PLANARITY_TOLERANCE`] of their distance to a), and
+/// the two junction turns stay convex ([`CONVEXITY_TOLERANCE`], no
+/// reversal). Both being convex, the union is then convex.
+fn joins(
+    mesh: &Mesh,
+    ring: &[u32],
+    i: usize,
+    other: &[u32],
+    normal: DVec3,
+    on_ring: &HashSet<u32>,
+) -> bool {
+    let k = ring.len();
+    let at = |j: usize| mesh.positions[ring[j % k] as usize];
+    let x = |v: u32| mesh.positions[v as usize];
+    let (a, b) = (ring[i], ring[(i + 1) % k]);
+    let m = other.len();
+    let Some(pos) = other.iter().position(|&v| v == a) else {
+        return false;
+    };
+    if other[(pos + m - 1) % m] != b {
+        return false;
+    }
+    let path = path_after(other, a);
+    let (Some(&first), Some(&last)) = (path.first(), path.last()) else {
+        return false;
+    };
+    let (pa, pb) = (at(i), at(i + 1));
+    let in_plane = |v: u32| {
+        let d = x(v) - pa;
+        normal.dot(d).abs() <= PLANARITY_TOLERANCE * d.length()
+    };
+    let convex = |p: DVec3, q: DVec3, r: DVec3| {
+        let (e1, e2) = (q - p, r - q);
+        let s = e1.cross(e2).dot(normal);
+        s >= -CONVEXITY_TOLERANCE * e1.length() * e2.length() && (s > 0.0 || e1.dot(e2) > 0.0)
+    };
+    path.iter().all(|&v| !on_ring.contains(&v) && in_plane(v))
+        && convex(at(i + k - 1), pa, x(first))
+        && convex(x(last), pb, at(i + 2))
+}
+
+/// The vertices of face ring `other` strictly between `a` and the vertex
+/// before it, going forward from `a` (the x's of …, b, a, x₁, …, x_m).
+fn path_after(other: &[u32], a: u32) -> Vec<u32> {
+    let m = other.len();
+    let pos = other.iter().position(|&v| v == a).unwrap_or(0);
+    (1..m - 1).map(|s| other[(pos + s) % m]).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::Polygon;
+
+    fn mesh(positions: &[[f64; 3]], polys: &[&[u32]]) -> Mesh {
+        Mesh {
+            name: "m".to_owned(),
+            positions: positions
+                .iter()
+                .map(|p| DVec3::new(p[0], p[1], p[2]))
+                .collect(),
+            polygons: polys
+                .iter()
+                .map(|ix| Polygon {
+                    indices: ix.to_vec(),
+                    material: 0,
+                })
+                .collect(),
+            uvs: None,
+        }
+    }
+
+    const GRID: [[f64; 3]; 6] = [
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [2.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [1.0, 1.0, 0.0],
+        [2.0, 1.0, 0.0],
+    ];
+
+    #[test]
+    fn two_triangles_of_a_quad_become_the_quad() {
+        let m = mesh(&GRID, &[&[0, 1, 4], &[0, 4, 3]]);
+        let merged = merge_coplanar(&m, &[0, 1]);
+        assert_eq!(
+            merged,
+            [Merged {
+                faces: vec![0, 1],
+                indices: vec![0, 1, 4, 3]
+            }]
+        );
+    }
+
+    #[test]
+    fn a_strip_of_triangles_becomes_one_rectangle_with_its_collinear_vertices() {
+        // 2 × 1 strip: four triangles; the union is convex with the
+        // midpoints of its long sides as collinear vertices.
+        let m = mesh(&GRID, &[&[0, 1, 4], &[0, 4, 3], &[1, 2, 5], &[1, 5, 4]]);
+        let merged = merge_coplanar(&m, &[0, 1, 2, 3]);
+        assert_eq!(merged.len(), 1, "{merged:?}");
+        assert_eq!(merged[0].faces, [0, 1, 2, 3]);
+        let mut ix = merged[0].indices.clone();
+        ix.sort_unstable();
+        assert_eq!(ix, [0, 1, 2, 3, 4, 5]);
+    }
+
+    #[test]
+    fn faces_that_repeat_positions_instead_of_sharing_vertices_merge_too() {
+        let mut pos = GRID.to_vec();
+        pos.extend([GRID[0], GRID[4]]);
+        // The second triangle names copies 6 and 7 of positions 0 and 4.
+        let m = mesh(&pos, &[&[0, 1, 4], &[6, 7, 3]]);
+        let merged = merge_coplanar(&m, &[0, 1]);
+        assert_eq!(
+            merged,
+            [Merged {
+                faces: vec![0, 1],
+                indices: vec![0, 1, 4, 3]
+            }]
+        );
+    }
+
+    #[test]
+    fn an_l_shape_stays_in_convex_pieces_and_folds_and_flips_are_not_merged() {
+        // Three unit squares in an L: the union is concave, so two groups.
+        let pos = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [2.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [1.0, 1.0, 0.0],
+            [2.0, 1.0, 0.0],
+            [0.0, 2.0, 0.0],
+            [1.0, 2.0, 0.0],
+        ];
+        let m = mesh(&pos, &[&[0, 1, 4, 3], &[1, 2, 5, 4], &[3, 4, 7, 6]]);
+        let merged = merge_coplanar(&m, &[0, 1, 2]);
+        let groups: Vec<&[usize]> = merged.iter().map(|g| g.faces.as_slice()).collect();
+        assert_eq!(groups, [&[0, 1][..], &[2][..]]);
+        // A fold along the shared edge (the second square tilted up).
+        let mut folded = pos;
+        folded[2][2] = 0.5;
+        folded[5][2] = 0.5;
+        let m = mesh(&folded, &[&[0, 1, 4, 3], &[1, 2, 5, 4]]);
+        assert_eq!(merge_coplanar(&m, &[0, 1]).len(), 2);
+        // The second square wound the other way (it emits downward).
+        let m = mesh(&pos, &[&[0, 1, 4, 3], &[1, 4, 5, 2]]);
+        assert_eq!(merge_coplanar(&m, &[0, 1]).len(), 2);
+    }
+}
