@@ -1,7 +1,5 @@
-//! `SceneReport`: what `scanlux info` prints, as text (Display) or JSON
-//! (serde).
-
-use std::fmt;
+//! `SceneReport`: what `scanlux info` prints, as text (Display, in
+//! `report/text.rs`) or JSON (serde).
 
 use serde::Serialize;
 
@@ -10,10 +8,11 @@ use scanlux_photometry::Light;
 
 use crate::error::{LoadWarning, Loaded};
 use crate::light::{LightOrigin, PhotometricSummary};
-use crate::num::{Fixed, Num};
-use crate::render_settings::{Exposure, RenderSettings};
+use crate::render_settings::RenderSettings;
 use crate::scene::Scene;
 use crate::texture::{Sampler, UvTransform};
+
+mod text;
 
 /// Geometry counts and bounds.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -270,192 +269,5 @@ impl SceneReport {
     /// The report of a [`Loaded`] scene.
     pub fn from_loaded(loaded: &Loaded<Scene>) -> Self {
         Self::new(&loaded.value, &loaded.warnings)
-    }
-}
-
-struct V3([f64; 3]);
-
-impl fmt::Display for V3 {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        // `+ 0.0` turns −0 into +0, so an axis prints as (0.000, -1.000, 0.000).
-        let [x, y, z] = self.0.map(|c| c + 0.0);
-        write!(f, "({}, {}, {})", Fixed(x, 3), Fixed(y, 3), Fixed(z, 3))
-    }
-}
-
-impl fmt::Display for SceneReport {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let g = &self.geometry;
-        writeln!(f, "scene     {}", self.scene)?;
-        writeln!(
-            f,
-            "geometry  {} (scale {} m per unit)",
-            g.file,
-            Num(g.scale)
-        )?;
-        writeln!(
-            f,
-            "          {} meshes, {} faces, {} vertices, {} m² of surface",
-            g.meshes,
-            g.faces,
-            g.vertices,
-            Fixed(g.area_m2, 3)
-        )?;
-        match (g.bounds_min, g.bounds_max) {
-            (Some(lo), Some(hi)) => {
-                let size = [hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]];
-                writeln!(
-                    f,
-                    "          bounds {} .. {} m, size {} × {} × {} m",
-                    V3(lo),
-                    V3(hi),
-                    Fixed(size[0], 3),
-                    Fixed(size[1], 3),
-                    Fixed(size[2], 3)
-                )?;
-            }
-            _ => writeln!(f, "          bounds: empty (no faces)")?,
-        }
-        writeln!(f, "materials {}", self.materials.len())?;
-        for m in &self.materials {
-            writeln!(
-                f,
-                "  [{}] {:<20} ρ = {}  {} faces",
-                m.id,
-                m.name,
-                V3(m.rho),
-                m.faces
-            )?;
-            if let Some(p) = &m.pbr {
-                write!(
-                    f,
-                    "      baseColor {}, metallic {:.3}, roughness {:.3} (ρ = baseColor·(1 − metallic))",
-                    V3(p.base_color),
-                    p.metallic,
-                    p.roughness
-                )?;
-                if p.emissive.iter().any(|&e| e > 0.0) {
-                    write!(f, ", emissive {}", V3(p.emissive))?;
-                    match p.source_luminance {
-                        Some(l) => write!(f, " (faces are area sources of {} cd/m²)", Fixed(l, 1))?,
-                        None => write!(f, " (not a light source)")?,
-                    }
-                }
-                writeln!(f)?;
-                if let Some(t) = &p.texture {
-                    writeln!(
-                        f,
-                        "      texture {} {}×{} TEXCOORD_{}, mean ρ {}, wrap {:?}/{:?}, filter {:?}",
-                        t.name,
-                        t.width,
-                        t.height,
-                        t.tex_coord,
-                        V3(t.mean_rho),
-                        t.sampler.wrap_s,
-                        t.sampler.wrap_t,
-                        t.sampler.mag_filter
-                    )?;
-                }
-            }
-        }
-        writeln!(
-            f,
-            "lights    {} (total flux {} lm)",
-            self.lights.len(),
-            Fixed(self.total_flux_lm, 1)
-        )?;
-        for l in &self.lights {
-            let origin = match &l.origin {
-                LightOrigin::SceneFile { line, .. } => format!("scene file line {line}"),
-                LightOrigin::Gltf { node, .. } => format!("glTF node {node}"),
-                LightOrigin::Emissive { mesh, face, .. } => {
-                    format!("emissive face {face} of mesh \"{mesh}\"")
-                }
-            };
-            write!(f, "  {:<12} {:<11}", l.name, l.kind)?;
-            if let Some(p) = l.position {
-                write!(f, " at {}", V3(p))?;
-            }
-            match (l.kind.as_str(), l.direction) {
-                ("directional", Some(d)) => write!(f, " travelling {}", V3(d))?,
-                (_, Some(d)) => write!(f, " axis {}", V3(d))?,
-                _ => {}
-            }
-            match (l.flux_lm, l.illuminance_lux) {
-                (Some(flux), _) => write!(f, "  {} lm", Fixed(flux, 1))?,
-                (None, Some(e)) => write!(f, "  {} lx", Fixed(e, 1))?,
-                _ => {}
-            }
-            writeln!(f, "  [{origin}]")?;
-            if let Some(d) = &l.distribution {
-                writeln!(f, "               distribution {d}")?;
-            }
-            if let Some(p) = &l.photometric {
-                let lamps = p
-                    .header_lumens
-                    .map_or("absolute photometry".to_owned(), |h| {
-                        format!("{} lm lamps", Fixed(h, 1))
-                    });
-                write!(
-                    f,
-                    "               file {} ({}, type {:?}): header {lamps}",
-                    p.file.display(),
-                    p.version,
-                    p.photometric_type
-                )?;
-                if let Some(lum) = p.header_luminaire_lumens {
-                    write!(f, ", {} lm luminaire", Fixed(lum, 1))?;
-                }
-                write!(f, "; table flux {} lm", Fixed(p.table_flux_lm, 1))?;
-                if p.multiplier != 1.0 {
-                    write!(f, ", × {} (intensity)", Num(p.multiplier))?;
-                }
-                if let Some(t) = p.tilt_factor {
-                    write!(f, ", × {} (tilt)", Fixed(t, 3))?;
-                }
-                writeln!(f)?;
-            }
-            if l.color != [1.0; 3] {
-                writeln!(f, "               color {}", V3(l.color))?;
-            }
-        }
-        let c = &self.camera;
-        writeln!(
-            f,
-            "camera    eye {} looking at {} up {}",
-            V3(c.eye),
-            V3(c.look_at),
-            V3(c.up)
-        )?;
-        writeln!(
-            f,
-            "          fov_y {}°, {}×{} px, clip {:.3e}..{} m",
-            Num(c.fov_y_deg),
-            c.width,
-            c.height,
-            c.near,
-            Fixed(c.far, 3)
-        )?;
-        let r = &self.render;
-        writeln!(
-            f,
-            "render    shading {:?}, tolerance {}, exposure {}, ambient {} lx",
-            r.shading,
-            Num(r.tolerance),
-            match r.exposure {
-                Exposure::Auto => "Auto".to_owned(),
-                Exposure::Luminance(l) => format!("Luminance({})", Num(l)),
-            },
-            Num(r.ambient_lux)
-        )?;
-        if self.warnings.is_empty() {
-            writeln!(f, "warnings  none")?;
-        } else {
-            writeln!(f, "warnings  {}", self.warnings.len())?;
-            for w in &self.warnings {
-                writeln!(f, "  warning: {w}")?;
-            }
-        }
-        Ok(())
     }
 }
