@@ -7,10 +7,10 @@ use scanlux_geom::DVec3;
 use scanlux_photometry::Light;
 
 use crate::error::{LoadWarning, Loaded};
-use crate::light::{LightOrigin, PhotometricSummary};
+use crate::light::{LightOrigin, PhotometricSummary, SceneLight};
 use crate::render_settings::RenderSettings;
 use crate::scene::Scene;
-use crate::texture::{Sampler, UvTransform};
+use crate::texture::{Sampler, Texture, UvTransform};
 
 mod text;
 
@@ -164,54 +164,11 @@ fn arr(v: DVec3) -> [f64; 3] {
 impl SceneReport {
     /// The report of a loaded scene and its warnings.
     pub fn new(scene: &Scene, warnings: &[LoadWarning]) -> Self {
-        let b = scene.bounds();
-        let mut material_faces = vec![0usize; scene.materials.len()];
-        let mut area = 0.0;
-        for f in scene.faces() {
-            material_faces[f.polygon.material as usize] += 1;
-            area += scanlux_geom::area(&f.vertex_vec());
-        }
-        let lights: Vec<LightReport> = scene
-            .lights
-            .iter()
-            .map(|l| {
-                let (direction, illuminance_lux, size) = match &l.light {
-                    Light::Point(p) => (Some(arr(p.axis())), None, None),
-                    Light::Linear(s) => (None, None, Some(s.length())),
-                    Light::Area(a) => (None, None, Some(a.area())),
-                    Light::Directional(d) => {
-                        (Some(arr(d.direction())), Some(d.normal_illuminance()), None)
-                    }
-                };
-                LightReport {
-                    name: l.name.clone(),
-                    kind: l.kind().to_owned(),
-                    origin: l.origin.clone(),
-                    position: l.position().map(arr),
-                    direction,
-                    distribution: l.distribution.clone(),
-                    flux_lm: l.light.flux(),
-                    illuminance_lux,
-                    size,
-                    color: l.color,
-                    photometric: l.photometric.clone(),
-                }
-            })
-            .collect();
-        let c = &scene.camera;
-        let (near, far) = c.clip_range(scene.drawn_bounds());
+        let (material_faces, area) = faces_per_material(scene);
+        let lights: Vec<LightReport> = scene.lights.iter().map(light_report).collect();
         Self {
             scene: scene.path.display().to_string(),
-            geometry: GeometryReport {
-                file: scene.geometry_path.display().to_string(),
-                scale: scene.scale,
-                meshes: scene.meshes.len(),
-                faces: scene.face_count(),
-                vertices: scene.vertex_count(),
-                bounds_min: (!b.is_empty()).then(|| arr(b.min)),
-                bounds_max: (!b.is_empty()).then(|| arr(b.max)),
-                area_m2: area,
-            },
+            geometry: geometry_report(scene, area),
             materials: scene
                 .materials
                 .iter()
@@ -221,46 +178,12 @@ impl SceneReport {
                     name: m.name.clone(),
                     rho: m.rho,
                     faces: material_faces[i],
-                    pbr: scene
-                        .material_pbr
-                        .get(i)
-                        .cloned()
-                        .flatten()
-                        .map(|p| PbrReport {
-                            base_color: p.base_color,
-                            metallic: p.metallic,
-                            roughness: p.roughness,
-                            emissive: p.emissive,
-                            source_luminance: scene
-                                .emissive_luminance
-                                .filter(|_| p.emissive.iter().any(|&e| e > 0.0))
-                                .map(|l| l * scanlux_photometry::luminance(p.emissive)),
-                            texture: p.texture.and_then(|t| scene.textures.get(t as usize)).map(
-                                |t| TextureReport {
-                                    name: t.name.clone(),
-                                    width: t.width,
-                                    height: t.height,
-                                    tex_coord: t.tex_coord,
-                                    sampler: t.sampler,
-                                    transform: t.transform,
-                                    mean_rho: t.mean(),
-                                },
-                            ),
-                        }),
+                    pbr: pbr_report(scene, i),
                 })
                 .collect(),
             total_flux_lm: lights.iter().filter_map(|l| l.flux_lm).sum(),
             lights,
-            camera: CameraReport {
-                eye: arr(c.eye()),
-                look_at: arr(c.look_at()),
-                up: arr(c.up_given()),
-                fov_y_deg: c.fov_y_deg(),
-                width: c.width(),
-                height: c.height(),
-                near,
-                far,
-            },
+            camera: camera_report(scene),
             render: scene.render,
             warnings: warnings.to_vec(),
         }
@@ -269,5 +192,109 @@ impl SceneReport {
     /// The report of a [`Loaded`] scene.
     pub fn from_loaded(loaded: &Loaded<Scene>) -> Self {
         Self::new(&loaded.value, &loaded.warnings)
+    }
+}
+
+/// The number of faces of each material (by id) and the total face area,
+/// m².
+fn faces_per_material(scene: &Scene) -> (Vec<usize>, f64) {
+    let mut material_faces = vec![0usize; scene.materials.len()];
+    let mut area = 0.0;
+    for f in scene.faces() {
+        material_faces[f.polygon.material as usize] += 1;
+        area += scanlux_geom::area(&f.vertex_vec());
+    }
+    (material_faces, area)
+}
+
+/// The geometry's file, scale, counts and bounds, with its total face area
+/// `area_m2` (m²).
+fn geometry_report(scene: &Scene, area_m2: f64) -> GeometryReport {
+    let b = scene.bounds();
+    GeometryReport {
+        file: scene.geometry_path.display().to_string(),
+        scale: scene.scale,
+        meshes: scene.meshes.len(),
+        faces: scene.face_count(),
+        vertices: scene.vertex_count(),
+        bounds_min: (!b.is_empty()).then(|| arr(b.min)),
+        bounds_max: (!b.is_empty()).then(|| arr(b.max)),
+        area_m2,
+    }
+}
+
+/// One light's report: its place, direction, flux or illuminance and size
+/// by kind, with its label, origin, distribution, tint and file summary.
+fn light_report(l: &SceneLight) -> LightReport {
+    let (direction, illuminance_lux, size) = match &l.light {
+        Light::Point(p) => (Some(arr(p.axis())), None, None),
+        Light::Linear(s) => (None, None, Some(s.length())),
+        Light::Area(a) => (None, None, Some(a.area())),
+        Light::Directional(d) => (Some(arr(d.direction())), Some(d.normal_illuminance()), None),
+    };
+    LightReport {
+        name: l.name.clone(),
+        kind: l.kind().to_owned(),
+        origin: l.origin.clone(),
+        position: l.position().map(arr),
+        direction,
+        distribution: l.distribution.clone(),
+        flux_lm: l.light.flux(),
+        illuminance_lux,
+        size,
+        color: l.color,
+        photometric: l.photometric.clone(),
+    }
+}
+
+/// Material `i`'s glTF parameters and base-colour texture, with the
+/// luminance (cd/m²) of the area sources its faces became (None: the
+/// material has no glTF parameters).
+fn pbr_report(scene: &Scene, i: usize) -> Option<PbrReport> {
+    let p = scene.material_pbr.get(i)?.as_ref()?;
+    Some(PbrReport {
+        base_color: p.base_color,
+        metallic: p.metallic,
+        roughness: p.roughness,
+        emissive: p.emissive,
+        source_luminance: scene
+            .emissive_luminance
+            .filter(|_| p.emissive.iter().any(|&e| e > 0.0))
+            .map(|l| l * scanlux_photometry::luminance(p.emissive)),
+        texture: p
+            .texture
+            .and_then(|t| scene.textures.get(t as usize))
+            .map(texture_report),
+    })
+}
+
+/// A base-colour texture's name, size, TEXCOORD set, sampler, transform
+/// and mean ρ.
+fn texture_report(t: &Texture) -> TextureReport {
+    TextureReport {
+        name: t.name.clone(),
+        width: t.width,
+        height: t.height,
+        tex_coord: t.tex_coord,
+        sampler: t.sampler,
+        transform: t.transform,
+        mean_rho: t.mean(),
+    }
+}
+
+/// The camera as used, with the clip range (m) the renderer takes for the
+/// scene's drawn bounds.
+fn camera_report(scene: &Scene) -> CameraReport {
+    let c = &scene.camera;
+    let (near, far) = c.clip_range(scene.drawn_bounds());
+    CameraReport {
+        eye: arr(c.eye()),
+        look_at: arr(c.look_at()),
+        up: arr(c.up_given()),
+        fov_y_deg: c.fov_y_deg(),
+        width: c.width(),
+        height: c.height(),
+        near,
+        far,
     }
 }
