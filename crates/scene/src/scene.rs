@@ -8,22 +8,23 @@ use scanlux_photometry::Light;
 use crate::camera::Camera;
 use crate::coplanar::remove_covered_faces;
 use crate::dedup::remove_duplicate_faces;
-use crate::emissive::emissive_lights;
-use crate::error::{LoadWarning, Loaded, SceneError, WarningKind};
+use crate::error::{Loaded, SceneError};
 use crate::file::{SceneFile, Source};
 use crate::geometry::Geometry;
-use crate::gltf_file::{GeometryOptions, parse_gltf};
 use crate::light::SceneLight;
-use crate::light_checks::{check_light_positions, check_light_tables, long_photometric_tables};
-use crate::light_gltf::lights_from_gltf;
-use crate::light_toml::lights_from_file;
-use crate::limits::{MAX_GEOMETRY_FILE_BYTES, MAX_LIGHTS, MAX_SCENE_FILE_BYTES, read_capped};
+use crate::light_checks::check_light_tables;
+use crate::limits::{MAX_SCENE_FILE_BYTES, read_capped};
 use crate::mesh::{Face, Material, Mesh};
-use crate::num::Num;
-use crate::obj::parse_obj;
 use crate::render_settings::{RenderSettings, render_settings};
 use crate::scene_camera::{camera, gltf_camera};
 use crate::texture::{MaterialPbr, Texture};
+
+mod load;
+
+use load::{
+    emissive_luminance, emissive_sources, geometry_options, load_geometry, metres_per_unit,
+    pbr_by_material, scene_lights, warn_if_no_faces,
+};
 
 /// A validated scene: geometry in world metres, materials, lights, camera and
 /// render settings. Nothing downstream needs to re-check it.
@@ -82,76 +83,24 @@ impl Scene {
         let src = Source { path, text };
         let file: SceneFile = src.parse()?;
         let mut warnings = Vec::new();
-        let scale = match &file.scene.scale {
-            None => 1.0,
-            Some(s) => {
-                let v = *s.get_ref();
-                if !(v.is_finite() && v > 0.0) {
-                    return Err(src.invalid(
-                        s.span(),
-                        format!("scale = {} must be a positive finite number", Num(v)),
-                        "write metres per model unit, e.g. scale = 0.01 for centimetres",
-                    ));
-                }
-                v
-            }
-        };
+        let scale = metres_per_unit(&src, &file)?;
         let render = render_settings(&src, &file)?;
         check_light_tables(&src, &file, &mut warnings)?;
         let geometry_path = src.resolve(file.scene.geometry.get_ref());
         let emissive_luminance = emissive_luminance(&src, &file)?;
-        let options = GeometryOptions {
-            scene: file.scene.gltf_scene.as_ref().map(|s| s.get_ref().clone()),
-            emissive_sources: emissive_luminance.is_some(),
-        };
-        if let Some(s) = &file.scene.gltf_scene
-            && !is_gltf(&geometry_path)
-        {
-            return Err(src.invalid(
-                s.span(),
-                "gltf_scene applies to .gltf/.glb geometry only",
-                "remove gltf_scene or give a glTF file",
-            ));
-        }
+        let options = geometry_options(&src, &file, &geometry_path, emissive_luminance)?;
         let mut geometry = load_geometry(&geometry_path, scale, &options, &mut warnings)?;
-        let gltf_lights = geometry.lights.len();
-        if file.light.len() + gltf_lights > MAX_LIGHTS {
-            return Err(SceneError::Geometry {
-                path: geometry_path,
-                element: "KHR_lights_punctual".to_owned(),
-                message: format!(
-                    "{gltf_lights} glTF lights and {} in the scene file are more than the {MAX_LIGHTS} a scene may hold (MAX_LIGHTS); remove lights",
-                    file.light.len()
-                ),
-            });
-        }
-        let mut lights = lights_from_file(&src, &file.light, &mut warnings)?;
-        lights.extend(lights_from_gltf(
-            &geometry_path,
-            &geometry.lights,
-            &mut warnings,
-        )?);
-        check_light_positions(&src, &lights)?;
-        long_photometric_tables(&lights, &mut warnings);
+        let mut lights = scene_lights(&src, &file, &geometry_path, &geometry, &mut warnings)?;
         remove_duplicate_faces(&geometry_path, &mut geometry.meshes, &mut warnings);
         remove_covered_faces(&geometry_path, &mut geometry.meshes, &mut warnings);
         if let Some(scale) = emissive_luminance {
-            let emitting = emissive_lights(
+            let emitting = emissive_sources(
                 &geometry_path,
-                &mut geometry.meshes,
-                &geometry.materials,
-                &geometry.material_pbr,
+                &mut geometry,
                 scale,
                 lights.len(),
+                &mut warnings,
             )?;
-            if emitting.is_empty() {
-                warnings.push(LoadWarning::new(
-                    WarningKind::UnusedEmissiveLuminance,
-                    geometry_path.display().to_string(),
-                    "emissive_luminance is set but no material of the geometry is emissive; \
-                     remove it or give the materials an emissiveFactor",
-                ));
-            }
             lights.extend(emitting);
         }
         if lights.is_empty() {
@@ -164,20 +113,11 @@ impl Scene {
             materials,
             cameras,
             textures,
-            material_pbr: pbr_list,
+            material_pbr,
             ..
         } = geometry;
-        let mut material_pbr = vec![None; materials.len()];
-        for (id, p) in pbr_list {
-            material_pbr[id as usize] = Some(p);
-        }
-        if meshes.iter().all(|m| m.polygons.is_empty()) {
-            warnings.push(LoadWarning::new(
-                WarningKind::EmptyGeometry,
-                geometry_path.display().to_string(),
-                "the geometry has no usable face; images will show only area lights",
-            ));
-        }
+        let material_pbr = pbr_by_material(material_pbr, materials.len());
+        warn_if_no_faces(&geometry_path, &meshes, &mut warnings);
         let geometry_bounds = meshes
             .iter()
             .fold(Bounds3::EMPTY, |b, m| b.union(m.bounds()));
@@ -321,45 +261,6 @@ impl Scene {
     }
 }
 
-/// Whether `path` names a glTF file (.gltf or .glb).
-fn is_gltf(path: &Path) -> bool {
-    path.extension()
-        .and_then(|e| e.to_str())
-        .is_some_and(|e| e.eq_ignore_ascii_case("gltf") || e.eq_ignore_ascii_case("glb"))
-}
-
-fn load_geometry(
-    path: &Path,
-    scale: f64,
-    options: &GeometryOptions,
-    warnings: &mut Vec<LoadWarning>,
-) -> Result<Geometry, SceneError> {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase)
-        .unwrap_or_default();
-    if !matches!(ext.as_str(), "obj" | "gltf" | "glb") {
-        return Err(SceneError::UnknownGeometryFormat {
-            path: path.to_path_buf(),
-        });
-    }
-    let bytes = read_capped(path, MAX_GEOMETRY_FILE_BYTES, "geometry file")?;
-    let base = path.parent().unwrap_or(Path::new(""));
-    if ext == "obj" {
-        parse_obj(
-            path,
-            &bytes,
-            scale,
-            base,
-            options.emissive_sources,
-            warnings,
-        )
-    } else {
-        parse_gltf(path, &bytes, Some(base), scale, options, warnings)
-    }
-}
-
 /// `b` grown by every light with a position (points, segment ends, polygon
 /// vertices).
 pub(crate) fn lights_bounds(mut b: Bounds3, lights: &[SceneLight]) -> Bounds3 {
@@ -376,21 +277,4 @@ pub(crate) fn lights_bounds(mut b: Bounds3, lights: &[SceneLight]) -> Bounds3 {
         }
     }
     b
-}
-
-/// `[scene] emissive_luminance`, if given: finite and positive (cd/m²).
-fn emissive_luminance(src: &Source<'_>, file: &SceneFile) -> Result<Option<f64>, SceneError> {
-    let Some(l) = &file.scene.emissive_luminance else {
-        return Ok(None);
-    };
-    let v = *l.get_ref();
-    if v.is_finite() && v > 0.0 {
-        Ok(Some(v))
-    } else {
-        Err(src.invalid(
-            l.span(),
-            format!("emissive_luminance = {} must be a positive finite number", Num(v)),
-            "write the luminance in cd/m² of an emissive factor of 1, e.g. emissive_luminance = 1000.0",
-        ))
-    }
 }
