@@ -189,38 +189,53 @@ impl Walk<'_, '_> {
             .map(str::to_owned)
             .unwrap_or_else(|| format!("material {i}"));
         let element = format!("material {i} \"{name}\"");
-        let fail = |message: String| SceneError::Geometry {
+        let mut pbr = pbr_factors(&m).map_err(|message| SceneError::Geometry {
             path: self.path.to_path_buf(),
             element: element.clone(),
             message,
-        };
-        let pbr = m.pbr_metallic_roughness();
-        let c = pbr.base_color_factor();
-        let base_color: [f64; 3] = [c[0].into(), c[1].into(), c[2].into()];
-        if base_color
-            .iter()
-            .any(|v| !(v.is_finite() && (0.0..=1.0).contains(v)))
-        {
-            return Err(fail(format!(
-                "baseColorFactor {base_color:?} has a channel outside [0, 1]: a reflectance above 1 \
-                 creates light; give linear values in [0, 1]"
-            )));
-        }
-        let metallic = f64::from(pbr.metallic_factor());
-        let roughness = f64::from(pbr.roughness_factor());
-        for (key, v) in [("metallicFactor", metallic), ("roughnessFactor", roughness)] {
-            if !(0.0..=1.0).contains(&v) {
-                return Err(fail(format!("{key} = {v} must lie in [0, 1]")));
-            }
-        }
-        let diffuse = base_color.map(|c| c * (1.0 - metallic));
+        })?;
+        let diffuse = pbr.base_color.map(|c| c * (1.0 - pbr.metallic));
         let texture = gltf_texture::base_color_texture(&m, diffuse, self.buffers, self.base)
-            .map_err(|message| SceneError::Gltf {
-                path: self.path.to_path_buf(),
-                message: format!("{element}: {message}"),
-            })?;
-        let strength = m.emissive_strength().map_or(1.0, f64::from);
-        let emissive = m.emissive_factor().map(|e| f64::from(e) * strength);
+            .map_err(|message| self.gltf_error(&element, message))?;
+        let rho = texture.as_ref().map_or(diffuse, Texture::mean);
+        self.material_warnings(&element, &pbr, diffuse, rho, texture.is_some());
+        if let Some(t) = &texture {
+            self.check_texel_total(&element, t)?;
+        }
+        pbr.texture = texture.map(|t| {
+            self.tex_coords.insert(i, t.tex_coord);
+            self.geometry.textures.push(t);
+            (self.geometry.textures.len() - 1) as TextureId
+        });
+        let id = self
+            .geometry
+            .add_material(Material { name, rho }, &self.loc, self.warnings);
+        self.geometry.material_pbr.push((id, pbr));
+        self.material_ids.insert(i, id);
+        Ok(id)
+    }
+
+    /// A [`SceneError::Gltf`] about `element` of this file.
+    fn gltf_error(&self, element: &str, message: String) -> SceneError {
+        SceneError::Gltf {
+            path: self.path.to_path_buf(),
+            message: format!("{element}: {message}"),
+        }
+    }
+
+    /// Warnings about a material (`element`) read as `pbr`, with diffuse
+    /// part `diffuse` and mean ρ `rho` (`textured`: the mean of its
+    /// texture): metallic, emissive without becoming a source, ρ at or above
+    /// [`HIGH_REFLECTANCE`].
+    fn material_warnings(
+        &mut self,
+        element: &str,
+        pbr: &MaterialPbr,
+        diffuse: [f64; 3],
+        rho: [f64; 3],
+        textured: bool,
+    ) {
+        let (metallic, emissive) = (pbr.metallic, pbr.emissive);
         let at = format!("{}: {element}", self.loc);
         if metallic > 0.0 {
             self.warnings.push(LoadWarning::new(
@@ -243,7 +258,6 @@ impl Walk<'_, '_> {
                 ),
             ));
         }
-        let rho = texture.as_ref().map_or(diffuse, Texture::mean);
         // A material whose faces become sources reflects nothing.
         let source = self.emissive_sources && emissive.iter().any(|&e| e > 0.0);
         if !source && rho.iter().any(|&r| r >= HIGH_REFLECTANCE) {
@@ -253,48 +267,32 @@ impl Walk<'_, '_> {
                 format!(
                     "ρ = {rho:.3?}{} reaches {HIGH_REFLECTANCE} in a channel; few real surfaces reflect \
                      that much (white paint ≈ 0.85), check the value",
-                    if texture.is_some() { " (texture mean)" } else { "" }
+                    if textured { " (texture mean)" } else { "" }
                 ),
             ));
         }
-        if let Some(t) = &texture {
-            let held: u64 = self
-                .geometry
-                .textures
-                .iter()
-                .map(|t| u64::from(t.width) * u64::from(t.height))
-                .sum();
-            let total = held + u64::from(t.width) * u64::from(t.height);
-            if total > MAX_TOTAL_TEXELS {
-                return Err(SceneError::Gltf {
-                    path: self.path.to_path_buf(),
-                    message: format!(
-                        "{element}: the textures reach {total} texels, more than the {MAX_TOTAL_TEXELS} \
-                         scanlux holds (each material keeps its own copy); use fewer or smaller images"
-                    ),
-                });
-            }
-        }
-        let texture = texture.map(|t| {
-            self.tex_coords.insert(i, t.tex_coord);
-            self.geometry.textures.push(t);
-            (self.geometry.textures.len() - 1) as TextureId
-        });
-        let id = self
+    }
+
+    /// Refuses texture `t` of material `element` if it would bring the
+    /// textures held past [`MAX_TOTAL_TEXELS`].
+    fn check_texel_total(&self, element: &str, t: &Texture) -> Result<(), SceneError> {
+        let held: u64 = self
             .geometry
-            .add_material(Material { name, rho }, &self.loc, self.warnings);
-        self.geometry.material_pbr.push((
-            id,
-            MaterialPbr {
-                base_color,
-                metallic,
-                roughness,
-                emissive,
-                texture,
-            },
-        ));
-        self.material_ids.insert(i, id);
-        Ok(id)
+            .textures
+            .iter()
+            .map(|t| u64::from(t.width) * u64::from(t.height))
+            .sum();
+        let total = held + u64::from(t.width) * u64::from(t.height);
+        if total > MAX_TOTAL_TEXELS {
+            return Err(self.gltf_error(
+                element,
+                format!(
+                    "the textures reach {total} texels, more than the {MAX_TOTAL_TEXELS} \
+                     scanlux holds (each material keeps its own copy); use fewer or smaller images"
+                ),
+            ));
+        }
+        Ok(())
     }
 
     /// The texture coordinates a textured material reads from `primitive`
@@ -400,4 +398,37 @@ impl Walk<'_, '_> {
             projection,
         });
     }
+}
+
+/// A glTF material's checked factors: `baseColorFactor` RGB in [0, 1],
+/// `metallicFactor` and `roughnessFactor` in [0, 1], and `emissiveFactor` ×
+/// KHR_materials_emissive_strength; no texture yet. `Err`: what is wrong.
+fn pbr_factors(m: &gltf::Material<'_>) -> Result<MaterialPbr, String> {
+    let pbr = m.pbr_metallic_roughness();
+    let c = pbr.base_color_factor();
+    let base_color: [f64; 3] = [c[0].into(), c[1].into(), c[2].into()];
+    if base_color
+        .iter()
+        .any(|v| !(v.is_finite() && (0.0..=1.0).contains(v)))
+    {
+        return Err(format!(
+            "baseColorFactor {base_color:?} has a channel outside [0, 1]: a reflectance above 1 \
+             creates light; give linear values in [0, 1]"
+        ));
+    }
+    let metallic = f64::from(pbr.metallic_factor());
+    let roughness = f64::from(pbr.roughness_factor());
+    for (key, v) in [("metallicFactor", metallic), ("roughnessFactor", roughness)] {
+        if !(0.0..=1.0).contains(&v) {
+            return Err(format!("{key} = {v} must lie in [0, 1]"));
+        }
+    }
+    let strength = m.emissive_strength().map_or(1.0, f64::from);
+    Ok(MaterialPbr {
+        base_color,
+        metallic,
+        roughness,
+        emissive: m.emissive_factor().map(|e| f64::from(e) * strength),
+        texture: None,
+    })
 }
