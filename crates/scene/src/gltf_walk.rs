@@ -92,23 +92,7 @@ impl Walk<'_, '_> {
                 path: self.path.to_path_buf(),
                 message: format!("{element}: {m}"),
             };
-            if primitive.mode() != gltf::mesh::Mode::Triangles {
-                self.warnings.push(LoadWarning::new(
-                    WarningKind::UnsupportedPrimitive,
-                    format!("{}: {label}", self.loc),
-                    format!(
-                        "primitive mode {:?} skipped; only TRIANGLES are loaded",
-                        primitive.mode()
-                    ),
-                ));
-                continue;
-            }
-            let Some(position_accessor) = primitive.get(&gltf::Semantic::Positions) else {
-                self.warnings.push(LoadWarning::new(
-                    WarningKind::UnsupportedPrimitive,
-                    format!("{}: {label}", self.loc),
-                    "primitive has no POSITION attribute; skipped",
-                ));
+            let Some(position_accessor) = self.position_accessor(&primitive, &label) else {
                 continue;
             };
             if position_accessor.view().is_none() && position_accessor.sparse().is_none() {
@@ -129,21 +113,7 @@ impl Walk<'_, '_> {
                     to_metres.transform_point3(DVec3::new(q[0], q[1], q[2]))
                 })
                 .collect();
-            let indices: Vec<u32> = match primitive.indices() {
-                Some(a) => {
-                    if a.view().is_none() && a.sparse().is_none() {
-                        return Err(fail(format!(
-                            "index accessor {} has no bufferView (all indices 0); give it one or drop `indices`",
-                            a.index()
-                        )));
-                    }
-                    let e: Elements =
-                        gltf_accessor::read(&a, self.buffers, INDICES).map_err(fail)?;
-                    // Integer components of at most 32 bits: exact in f64.
-                    e.values.iter().map(|&v| v as u32).collect()
-                }
-                None => (0..positions.len() as u32).collect(),
-            };
+            let indices = self.indices(&primitive, positions.len()).map_err(fail)?;
             let material = self.material(&primitive, &label)?;
             let uvs = self
                 .uvs(&primitive, &label, positions.len())
@@ -163,6 +133,56 @@ impl Walk<'_, '_> {
             self.geometry.push_mesh(built);
         }
         Ok(())
+    }
+
+    /// The POSITION accessor of a TRIANGLES primitive (None, with a
+    /// warning, for another mode or a primitive without POSITION: skipped).
+    fn position_accessor<'g>(
+        &mut self,
+        primitive: &gltf::Primitive<'g>,
+        label: &str,
+    ) -> Option<gltf::Accessor<'g>> {
+        if primitive.mode() != gltf::mesh::Mode::Triangles {
+            self.warnings.push(LoadWarning::new(
+                WarningKind::UnsupportedPrimitive,
+                format!("{}: {label}", self.loc),
+                format!(
+                    "primitive mode {:?} skipped; only TRIANGLES are loaded",
+                    primitive.mode()
+                ),
+            ));
+            return None;
+        }
+        let accessor = primitive.get(&gltf::Semantic::Positions);
+        if accessor.is_none() {
+            self.warnings.push(LoadWarning::new(
+                WarningKind::UnsupportedPrimitive,
+                format!("{}: {label}", self.loc),
+                "primitive has no POSITION attribute; skipped",
+            ));
+        }
+        accessor
+    }
+
+    /// The primitive's vertex indices, or `0..vertices` without an index
+    /// accessor (`Err`: what is wrong with the accessor).
+    fn indices(
+        &self,
+        primitive: &gltf::Primitive<'_>,
+        vertices: usize,
+    ) -> Result<Vec<u32>, String> {
+        let Some(a) = primitive.indices() else {
+            return Ok((0..vertices as u32).collect());
+        };
+        if a.view().is_none() && a.sparse().is_none() {
+            return Err(format!(
+                "index accessor {} has no bufferView (all indices 0); give it one or drop `indices`",
+                a.index()
+            ));
+        }
+        let e: Elements = gltf_accessor::read(&a, self.buffers, INDICES)?;
+        // Integer components of at most 32 bits: exact in f64.
+        Ok(e.values.iter().map(|&v| v as u32).collect())
     }
 
     /// The material id of a primitive's material, added on first use, with
