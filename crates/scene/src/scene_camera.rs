@@ -5,10 +5,11 @@
 use std::path::Path;
 
 use scanlux_geom::{Bounds3, DVec3};
+use toml::Spanned;
 
 use crate::camera::{Camera, DEFAULT_FOV_Y_DEG, DEFAULT_HEIGHT, DEFAULT_WIDTH, MAX_IMAGE_SIDE};
 use crate::error::{LoadWarning, SceneError, WarningKind};
-use crate::file::{SceneFile, Source};
+use crate::file::{CameraSection, SceneFile, Source};
 use crate::geometry::{GltfCamera, GltfProjection};
 use crate::gltf_file::GltfRef;
 use crate::limits::{MAX_COORDINATE_M, MAX_PIXELS};
@@ -94,10 +95,39 @@ pub(crate) fn camera(
         }) => (Some(yfov_rad.to_degrees()), aspect_ratio),
         _ => (None, None),
     };
-    let get3 =
-        |f: fn(&crate::file::CameraSection) -> Option<&toml::Spanned<[f64; 3]>>| sec.and_then(f);
     let fov = sec.and_then(|c| c.fov_y_deg.as_ref());
     let fov_y_deg = fov.map_or(gltf_fov.unwrap_or(DEFAULT_FOV_Y_DEG), |f| *f.get_ref());
+    let (width, height) = image_size(sec, gltf_aspect);
+    let aspect = f64::from(width.max(1)) / f64::from(height.max(1));
+    let framing = Camera::framing(
+        if geometry_bounds.is_empty() {
+            bounds
+        } else {
+            geometry_bounds
+        },
+        if fov_y_deg > 0.0 && fov_y_deg < 180.0 {
+            fov_y_deg
+        } else {
+            DEFAULT_FOV_Y_DEG
+        },
+        aspect,
+    );
+    let eye_e = sec.and_then(|c| c.eye.as_ref());
+    let at_e = sec.and_then(|c| c.look_at.as_ref());
+    let (eye, look_at, default_up) = eye_and_look_at(gltf, given(eye_e), given(at_e), framing);
+    let up = given(sec.and_then(|c| c.up.as_ref())).unwrap_or(default_up);
+    for (entry, value, key) in [(eye_e, eye, "eye"), (at_e, look_at, "look_at")] {
+        check_coordinate(src, entry, value, key)?;
+    }
+    check_pixels(src, sec, width, height)?;
+    Camera::new(eye, look_at, up, fov_y_deg, (width, height))
+        .map_err(|e| section_error(src, sec, e))
+}
+
+/// Width and height in pixels: as given, else the default height and, with
+/// a glTF aspect ratio, the width it gives at that height (else the default
+/// width).
+fn image_size(sec: Option<&CameraSection>, gltf_aspect: Option<f64>) -> (u32, u32) {
     let given_height = sec.and_then(|c| c.height.as_ref()).map(|h| *h.get_ref());
     let height = given_height.unwrap_or(DEFAULT_HEIGHT);
     let width = sec.and_then(|c| c.width.as_ref()).map_or_else(
@@ -111,54 +141,67 @@ pub(crate) fn camera(
         },
         |w| *w.get_ref(),
     );
-    let aspect = f64::from(width.max(1)) / f64::from(height.max(1));
-    let (frame_eye, frame_at) = Camera::framing(
-        if geometry_bounds.is_empty() {
-            bounds
-        } else {
-            geometry_bounds
-        },
-        if fov_y_deg > 0.0 && fov_y_deg < 180.0 {
-            fov_y_deg
-        } else {
-            DEFAULT_FOV_Y_DEG
-        },
-        aspect,
-    );
-    let eye_e = get3(|c| c.eye.as_ref());
-    let at_e = get3(|c| c.look_at.as_ref());
-    let given = |e: Option<&toml::Spanned<[f64; 3]>>| e.map(|v| DVec3::from_array(*v.get_ref()));
-    let (eye, look_at, default_up) = match gltf {
+    (width, height)
+}
+
+/// A position given in the `[camera]` section, metres.
+fn given(entry: Option<&Spanned<[f64; 3]>>) -> Option<DVec3> {
+    entry.map(|v| DVec3::from_array(*v.get_ref()))
+}
+
+/// Eye, look-at point (m) and default up from the given `eye` and `at`,
+/// the rest from the glTF camera (looking down its forward, its up) or,
+/// without one, from `framing` (the framing eye and look-at point, +Y up).
+fn eye_and_look_at(
+    gltf: Option<&GltfCamera>,
+    eye: Option<DVec3>,
+    at: Option<DVec3>,
+    (frame_eye, frame_at): (DVec3, DVec3),
+) -> (DVec3, DVec3, DVec3) {
+    match gltf {
         Some(c) => {
-            let eye = given(eye_e).unwrap_or(c.eye);
-            let at = given(at_e).unwrap_or(eye + c.forward.normalize_or_zero());
+            let eye = eye.unwrap_or(c.eye);
+            let at = at.unwrap_or(eye + c.forward.normalize_or_zero());
             (eye, at, c.up.normalize_or_zero())
         }
         None => {
-            let at = given(at_e).unwrap_or(frame_at);
-            (
-                given(eye_e).unwrap_or(at + (frame_eye - frame_at)),
-                at,
-                DVec3::Y,
-            )
-        }
-    };
-    let up = given(get3(|c| c.up.as_ref())).unwrap_or(default_up);
-    for (entry, value, key) in [(eye_e, eye, "eye"), (at_e, look_at, "look_at")] {
-        if let Some(g) = entry
-            && !(value.abs().max_element() <= MAX_COORDINATE_M)
-        {
-            return Err(src.invalid(
-                g.span(),
-                format!(
-                    "camera {key} = {} lies beyond the ±{} m coordinate limit (MAX_COORDINATE_M)",
-                    Num3(value.to_array()),
-                    Num(MAX_COORDINATE_M)
-                ),
-                "write a position in metres inside the limit",
-            ));
+            let at = at.unwrap_or(frame_at);
+            (eye.unwrap_or(at + (frame_eye - frame_at)), at, DVec3::Y)
         }
     }
+}
+
+/// Refuses a given camera `key` whose `value` (m) lies beyond
+/// [`MAX_COORDINATE_M`].
+fn check_coordinate(
+    src: &Source<'_>,
+    entry: Option<&Spanned<[f64; 3]>>,
+    value: DVec3,
+    key: &str,
+) -> Result<(), SceneError> {
+    if let Some(g) = entry
+        && !(value.abs().max_element() <= MAX_COORDINATE_M)
+    {
+        return Err(src.invalid(
+            g.span(),
+            format!(
+                "camera {key} = {} lies beyond the ±{} m coordinate limit (MAX_COORDINATE_M)",
+                Num3(value.to_array()),
+                Num(MAX_COORDINATE_M)
+            ),
+            "write a position in metres inside the limit",
+        ));
+    }
+    Ok(())
+}
+
+/// Refuses an image of more than [`MAX_PIXELS`].
+fn check_pixels(
+    src: &Source<'_>,
+    sec: Option<&CameraSection>,
+    width: u32,
+    height: u32,
+) -> Result<(), SceneError> {
     let pixels = u64::from(width) * u64::from(height);
     if pixels > MAX_PIXELS {
         let span = sec
@@ -172,24 +215,28 @@ pub(crate) fn camera(
             "render a smaller image (e.g. 16384 × 16384 at most)",
         ));
     }
-    Camera::new(eye, look_at, up, fov_y_deg, (width, height)).map_err(|e| {
-        let SceneError::Camera { field, message } = e else {
-            return e;
-        };
-        let span = sec.and_then(|c| match field {
-            "eye" => c.eye.as_ref().map(|s| s.span()),
-            "look_at" => c.look_at.as_ref().or(c.eye.as_ref()).map(|s| s.span()),
-            "up" => c.up.as_ref().or(c.eye.as_ref()).map(|s| s.span()),
-            "fov_y_deg" => c.fov_y_deg.as_ref().map(|s| s.span()),
-            "width" => c.width.as_ref().map(|s| s.span()),
-            "height" => c.height.as_ref().map(|s| s.span()),
-            _ => None,
-        });
-        let span = span.or_else(|| sec.and_then(|c| c.gltf.as_ref()).map(|s| s.span()));
-        src.invalid(
-            span.unwrap_or(0..0),
-            format!("camera {field}: {message}"),
-            "fix the [camera] section",
-        )
-    })
+    Ok(())
+}
+
+/// A [`SceneError::Camera`] from [`Camera::new`] as an error pointing at
+/// the `[camera]` entry it is about (other errors unchanged).
+fn section_error(src: &Source<'_>, sec: Option<&CameraSection>, e: SceneError) -> SceneError {
+    let SceneError::Camera { field, message } = e else {
+        return e;
+    };
+    let span = sec.and_then(|c| match field {
+        "eye" => c.eye.as_ref().map(|s| s.span()),
+        "look_at" => c.look_at.as_ref().or(c.eye.as_ref()).map(|s| s.span()),
+        "up" => c.up.as_ref().or(c.eye.as_ref()).map(|s| s.span()),
+        "fov_y_deg" => c.fov_y_deg.as_ref().map(|s| s.span()),
+        "width" => c.width.as_ref().map(|s| s.span()),
+        "height" => c.height.as_ref().map(|s| s.span()),
+        _ => None,
+    });
+    let span = span.or_else(|| sec.and_then(|c| c.gltf.as_ref()).map(|s| s.span()));
+    src.invalid(
+        span.unwrap_or(0..0),
+        format!("camera {field}: {message}"),
+        "fix the [camera] section",
+    )
 }
