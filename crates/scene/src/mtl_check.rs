@@ -16,7 +16,7 @@ use std::path::Path;
 
 use crate::error::{LoadWarning, SceneError, WarningKind};
 use crate::num::Num;
-use crate::obj_check::{Statement, line_error, quote, statements};
+use crate::obj_check::{line_error, quote, statements};
 
 /// The numbers of a colour statement (`Kd`, `Ka`…): `Ok` with r, g, b for
 /// one or three finite numbers, `Err` with what is wrong otherwise.
@@ -140,6 +140,102 @@ fn diffuse_map(
     Ok((offset, scale, clamp, file))
 }
 
+/// What the pass over an MTL text has produced so far.
+#[derive(Default)]
+struct MtlPass {
+    /// The text for tobj.
+    out: String,
+    /// Lines of the malformed `Ka`, `Ks`, `Ke` and `Tf` statements dropped.
+    ignored: Vec<usize>,
+    /// The `map_Kd` statements read.
+    maps: Vec<DiffuseMap>,
+    /// The material being read (the last `newmtl` name).
+    material: Option<String>,
+    /// The first line whose `map_Kd` options were read past.
+    ignored_options: Option<usize>,
+}
+
+impl MtlPass {
+    /// `newmtl NAME`: starts material `rest`.
+    fn newmtl(&mut self, rest: &str) -> Result<(), String> {
+        if rest.is_empty() {
+            return Err("newmtl needs a material name; write `newmtl NAME`".to_owned());
+        }
+        self.material = Some(rest.to_owned());
+        self.out.push_str(&format!("newmtl {rest}"));
+        Ok(())
+    }
+
+    /// `Kd r g b` (or `Kd r`): the diffuse colour, written out as three
+    /// numbers.
+    fn kd(&mut self, words: std::str::SplitWhitespace<'_>) -> Result<(), String> {
+        let [r, g, b] = colour(words).map_err(|m| {
+            format!("Kd: {m}; write `Kd r g b` (three numbers in [0, 1], or one for grey)")
+        })?;
+        self.out.push_str(&format!("Kd {r:e} {g:e} {b:e}"));
+        Ok(())
+    }
+
+    /// `Ke r g b` on line `n`: emission, read for `[scene]
+    /// emissive_luminance` (negative values emit nothing); a malformed one
+    /// is dropped.
+    fn ke(&mut self, words: std::str::SplitWhitespace<'_>, n: usize) {
+        match colour(words) {
+            Ok([r, g, b]) => {
+                let [r, g, b] = [r, g, b].map(|c| c.max(0.0));
+                self.out.push_str(&format!("Ke {r:e} {g:e} {b:e}"));
+            }
+            Err(_) => self.ignored.push(n),
+        }
+    }
+
+    /// `map_Kd` with the words `rest` on line `n`: the current material's
+    /// [`DiffuseMap`].
+    fn map_kd(&mut self, rest: &str, n: usize) -> Result<(), String> {
+        let Some(m) = &self.material else {
+            return Err("map_Kd before any newmtl; put it inside a material".to_owned());
+        };
+        let mut skipped = false;
+        let (offset, scale, clamp, file) = diffuse_map(rest, &mut skipped).map_err(|message| {
+            format!("map_Kd: {message}; write `map_Kd [-s u v] [-o u v] [-clamp on] FILE`")
+        })?;
+        if skipped {
+            self.ignored_options.get_or_insert(n);
+        }
+        self.maps.push(DiffuseMap {
+            material: m.clone(),
+            file,
+            offset,
+            scale,
+            clamp,
+            line: n,
+        });
+        Ok(())
+    }
+
+    /// The warnings of the pass over `path`: `map_Kd` options read past,
+    /// malformed colour lines dropped (one each, naming the first line).
+    fn warnings(&self, path: &Path, warnings: &mut Vec<LoadWarning>) {
+        if let Some(first) = self.ignored_options {
+            warnings.push(LoadWarning::new(
+                WarningKind::MalformedLineIgnored,
+                format!("{}:{first}", path.display()),
+                "map_Kd options -blendu/-blendv/-cc/-texres/-boost/-imfchan/-bm ignored (they do not change the colour scanlux uses)".to_owned(),
+            ));
+        }
+        if let Some(first) = self.ignored.first() {
+            warnings.push(LoadWarning::new(
+                WarningKind::MalformedLineIgnored,
+                format!("{}:{first}", path.display()),
+                format!(
+                    "{} malformed Ka/Ks/Ke/Tf line(s) ignored (scanlux reads only Kd and Ke; write three numbers `Ke r g b`), first at line {first}",
+                    self.ignored.len()
+                ),
+            ));
+        }
+    }
+}
+
 /// Validates and normalises MTL bytes (see the module docs); returns the
 /// text for tobj and the `map_Kd` statements.
 pub(crate) fn check_mtl(
@@ -148,108 +244,24 @@ pub(crate) fn check_mtl(
     warnings: &mut Vec<LoadWarning>,
 ) -> Result<(String, Vec<DiffuseMap>), SceneError> {
     let source = String::from_utf8_lossy(bytes);
-    let mut out = String::with_capacity(source.len().min(bytes.len()));
-    let mut ignored: Vec<usize> = Vec::new();
-    let mut maps = Vec::new();
-    let mut material: Option<String> = None;
-    let mut ignored_options: Option<usize> = None;
-    for Statement {
-        n,
-        line,
-        keyword,
-        words,
-        rest,
-    } in statements(&source)
-    {
-        match keyword {
-            "newmtl" => {
-                if rest.is_empty() {
-                    return Err(line_error(
-                        path,
-                        n,
-                        line,
-                        "newmtl needs a material name; write `newmtl NAME`".to_owned(),
-                    ));
-                }
-                material = Some(rest.to_owned());
-                out.push_str(&format!("newmtl {rest}"));
-            }
-            "Kd" => {
-                let [r, g, b] = colour(words).map_err(|m| {
-                    line_error(
-                        path,
-                        n,
-                        line,
-                        format!(
-                            "Kd: {m}; write `Kd r g b` (three numbers in [0, 1], or one for grey)"
-                        ),
-                    )
-                })?;
-                out.push_str(&format!("Kd {r:e} {g:e} {b:e}"));
-            }
-            "Ke" => match colour(words) {
-                // Emission, read for `[scene] emissive_luminance`; negative
-                // values emit nothing.
-                Ok([r, g, b]) => {
-                    let [r, g, b] = [r, g, b].map(|c| c.max(0.0));
-                    out.push_str(&format!("Ke {r:e} {g:e} {b:e}"));
-                }
-                Err(_) => ignored.push(n),
-            },
-            "Ka" | "Ks" | "Tf" if colour(words.clone()).is_err() => ignored.push(n),
-            "map_Kd" => {
-                let Some(m) = &material else {
-                    return Err(line_error(
-                        path,
-                        n,
-                        line,
-                        "map_Kd before any newmtl; put it inside a material".to_owned(),
-                    ));
-                };
-                let mut skipped = false;
-                let (offset, scale, clamp, file) =
-                    diffuse_map(rest, &mut skipped).map_err(|message| {
-                        line_error(
-                            path,
-                            n,
-                            line,
-                            format!("map_Kd: {message}; write `map_Kd [-s u v] [-o u v] [-clamp on] FILE`"),
-                        )
-                    })?;
-                if skipped {
-                    ignored_options.get_or_insert(n);
-                }
-                maps.push(DiffuseMap {
-                    material: m.clone(),
-                    file,
-                    offset,
-                    scale,
-                    clamp,
-                    line: n,
-                });
-            }
+    let mut pass = MtlPass {
+        out: String::with_capacity(source.len().min(bytes.len())),
+        ..MtlPass::default()
+    };
+    for s in statements(&source) {
+        let err = |message: String| line_error(path, s.n, s.line, message);
+        match s.keyword {
+            "newmtl" => pass.newmtl(s.rest).map_err(err)?,
+            "Kd" => pass.kd(s.words).map_err(err)?,
+            "Ke" => pass.ke(s.words, s.n),
+            "Ka" | "Ks" | "Tf" if colour(s.words.clone()).is_err() => pass.ignored.push(s.n),
+            "map_Kd" => pass.map_kd(s.rest, s.n).map_err(err)?,
             _ => {}
         }
-        out.push('\n');
+        pass.out.push('\n');
     }
-    if let Some(first) = ignored_options {
-        warnings.push(LoadWarning::new(
-            WarningKind::MalformedLineIgnored,
-            format!("{}:{first}", path.display()),
-            "map_Kd options -blendu/-blendv/-cc/-texres/-boost/-imfchan/-bm ignored (they do not change the colour scanlux uses)".to_owned(),
-        ));
-    }
-    if let Some(first) = ignored.first() {
-        warnings.push(LoadWarning::new(
-            WarningKind::MalformedLineIgnored,
-            format!("{}:{first}", path.display()),
-            format!(
-                "{} malformed Ka/Ks/Ke/Tf line(s) ignored (scanlux reads only Kd and Ke; write three numbers `Ke r g b`), first at line {first}",
-                ignored.len()
-            ),
-        ));
-    }
-    Ok((out, maps))
+    pass.warnings(path, warnings);
+    Ok((pass.out, pass.maps))
 }
 
 #[cfg(test)]
