@@ -65,6 +65,18 @@ impl<'a> Tokens<'a> {
     fn remaining(&self) -> usize {
         self.items.len() - self.next
     }
+
+    /// The 1-based line of the next number, 0 when none is left.
+    fn next_line(&self) -> usize {
+        self.items.get(self.next).map_or(0, |t| t.1)
+    }
+}
+
+/// A value read from the file with the 1-based line it came from.
+#[derive(Debug, Clone, Copy)]
+struct Located<T> {
+    value: T,
+    line: usize,
 }
 
 struct Parser<'a> {
@@ -81,7 +93,8 @@ impl Parser<'_> {
         }
     }
 
-    fn number(&mut self, what: &str) -> Result<(f64, usize), SceneError> {
+    /// The next number, finite, with its line (`what` names it in errors).
+    fn number(&mut self, what: &str) -> Result<Located<f64>, SceneError> {
         let Some(&(text, line)) = self.tokens.items.get(self.tokens.next) else {
             return Err(self.err(
                 self.tokens.last_line,
@@ -90,13 +103,15 @@ impl Parser<'_> {
         };
         self.tokens.next += 1;
         match text.parse::<f64>() {
-            Ok(v) if v.is_finite() => Ok((v, line)),
+            Ok(value) if value.is_finite() => Ok(Located { value, line }),
             _ => Err(self.err(line, format!("{what}: \"{text}\" is not a finite number"))),
         }
     }
 
-    fn count(&mut self, what: &str) -> Result<usize, SceneError> {
-        let (v, line) = self.number(what)?;
+    /// The next number as a whole count from 1 to [`MAX_ANGLES`], with its
+    /// line.
+    fn count(&mut self, what: &str) -> Result<Located<usize>, SceneError> {
+        let Located { value: v, line } = self.number(what)?;
         if v.fract() != 0.0 || v < 1.0 || v > MAX_ANGLES as f64 {
             return Err(self.err(
                 line,
@@ -106,7 +121,10 @@ impl Parser<'_> {
                 ),
             ));
         }
-        Ok(v as usize)
+        Ok(Located {
+            value: v as usize,
+            line,
+        })
     }
 
     fn list(&mut self, n: usize, what: &str) -> Result<Vec<f64>, SceneError> {
@@ -119,7 +137,7 @@ impl Parser<'_> {
                 ),
             ));
         }
-        (0..n).map(|_| self.number(what).map(|v| v.0)).collect()
+        (0..n).map(|_| self.number(what).map(|v| v.value)).collect()
     }
 
     fn increasing(&self, v: &[f64], what: &str, line: usize) -> Result<(), SceneError> {
@@ -148,14 +166,15 @@ pub fn parse_ies(path: &Path, bytes: &[u8]) -> Result<PhotometricFile, SceneErro
     let h = p.header()?;
     let photometric_type = p.check_header(&h, old_factor_applies)?;
     let header_lumens = p.header_lumens(&h)?;
-    let (nv, nh) = (h.nv, h.nh);
-    let vl = p.tokens.items.get(p.tokens.next).map_or(0, |t| t.1);
+    let (nv, nh) = (h.nv.value, h.nh.value);
+    let vl = p.tokens.next_line();
     let vertical = p.list(nv, "the vertical angles")?;
     p.increasing(&vertical, "vertical angles", vl)?;
-    let hl = p.tokens.items.get(p.tokens.next).map_or(0, |t| t.1);
+    let hl = p.tokens.next_line();
     let horizontal = p.list(nh, "the horizontal angles")?;
     p.increasing(&horizontal, "horizontal angles", hl)?;
-    let (multiplier, ballast, old_factor) = (h.multiplier, h.ballast, h.old_factor);
+    let (multiplier, ballast, old_factor) =
+        (h.multiplier.value, h.ballast.value, h.old_factor.value);
     let scale = multiplier * ballast * if old_factor_applies { old_factor } else { 1.0 };
     let rows = p.candela_rows(nv, nh, scale)?;
     let mut notes = Vec::new();
@@ -237,7 +256,7 @@ impl Parser<'_> {
 
     /// Reads a `TILT=INCLUDE` table: geometry, N, N angles (degrees), N factors.
     fn tilt_table(&mut self) -> Result<TiltTable, SceneError> {
-        let (g, gl) = self.number("the TILT lamp-to-luminaire geometry")?;
+        let Located { value: g, line: gl } = self.number("the TILT lamp-to-luminaire geometry")?;
         if ![1.0, 2.0, 3.0].contains(&g) {
             return Err(self.err(
                 gl,
@@ -247,8 +266,8 @@ impl Parser<'_> {
                 ),
             ));
         }
-        let n = self.count("the number of TILT angles")?;
-        let line = self.tokens.items.get(self.tokens.next).map_or(0, |t| t.1);
+        let n = self.count("the number of TILT angles")?.value;
+        let line = self.tokens.next_line();
         let angles_deg = self.list(n, "the TILT angles")?;
         self.increasing(&angles_deg, "TILT angles", line)?;
         let factors = self.list(n, "the TILT multiplying factors")?;
@@ -272,7 +291,7 @@ impl Parser<'_> {
         nh: usize,
         scale: f64,
     ) -> Result<Vec<Vec<f64>>, SceneError> {
-        let cl = self.tokens.items.get(self.tokens.next).map_or(0, |t| t.1);
+        let cl = self.tokens.next_line();
         if self.tokens.remaining() < nv * nh {
             return Err(self.err(
                 self.tokens.last_line,
