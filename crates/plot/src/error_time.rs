@@ -11,6 +11,7 @@
 use std::path::Path;
 
 use plotters::coord::Shift;
+use plotters::coord::combinators::WithKeyPoints;
 use plotters::prelude::*;
 
 use crate::bitmap::{Bitmap, write_file};
@@ -128,22 +129,84 @@ pub fn write_error_time_png(
     write_file(path, &error_time_png(points, opts)?)
 }
 
+/// A log axis with the ticks and grid of [`crate::log_axis`].
+type LogAxis = WithKeyPoints<LogCoord<f64>>;
+
+/// The chart: time (s) across, relative error up, both log.
+type Chart<'a, 'b> = ChartContext<'a, BitMapBackend<'b>, Cartesian2d<LogAxis, LogAxis>>;
+
+/// How a series marks its runs.
+#[derive(Debug, Clone, Copy)]
+enum Marker {
+    /// A filled circle (max error).
+    Circle,
+    /// A filled triangle (RMS error).
+    Triangle,
+}
+
+/// Draws the chart of `points` into `root`: axes and grid, the max and RMS
+/// error series, the run labels, the reference line and the legend.
 fn draw_error_time(
     root: &DrawingArea<BitMapBackend<'_>, Shift>,
     points: &[ErrorPoint],
     opts: &ErrorPlotOptions,
 ) -> Result<(), PlotError> {
     root.fill(&WHITE).map_err(draw_error)?;
+    let errors = log_range(
+        points
+            .iter()
+            .flat_map(|p| [p.max_rel_error, p.rms_rel_error]),
+    );
+    let mut chart = chart(root, points, opts, errors)?;
+    let mut order: Vec<usize> = (0..points.len()).collect();
+    order.sort_by(|&a, &b| points[a].seconds.total_cmp(&points[b].seconds));
+    let max_pts: Vec<(f64, f64)> = order
+        .iter()
+        .map(|&i| (points[i].seconds, points[i].max_rel_error))
+        .collect();
+    let rms_pts: Vec<(f64, f64)> = order
+        .iter()
+        .map(|&i| (points[i].seconds, points[i].rms_rel_error))
+        .collect();
+    draw_errors(
+        &mut chart,
+        &max_pts,
+        colour(0),
+        "max relative error",
+        Marker::Circle,
+    )?;
+    draw_errors(
+        &mut chart,
+        &rms_pts,
+        colour(1),
+        "RMS relative error",
+        Marker::Triangle,
+    )?;
+    let marker_px: Vec<(i32, i32)> = max_pts
+        .iter()
+        .chain(&rms_pts)
+        .map(|p| chart.backend_coord(p))
+        .collect();
+    let label_boxes = draw_labels(&mut chart, points, &order, &marker_px[..max_pts.len()])?;
+    if let Some(t) = opts.reference_seconds {
+        draw_reference(&mut chart, t, errors)?;
+    }
+    draw_legend(&mut chart, &marker_px, label_boxes)
+}
+
+/// The chart with its caption, log axes (time of the runs and of the
+/// reference; relative errors over `(y_lo, y_hi)`) and grid drawn.
+fn chart<'a, 'b>(
+    root: &'a DrawingArea<BitMapBackend<'b>, Shift>,
+    points: &[ErrorPoint],
+    opts: &ErrorPlotOptions,
+    (y_lo, y_hi): (f64, f64),
+) -> Result<Chart<'a, 'b>, PlotError> {
     let (x_lo, x_hi) = log_range(
         points
             .iter()
             .map(|p| p.seconds)
             .chain(opts.reference_seconds),
-    );
-    let (y_lo, y_hi) = log_range(
-        points
-            .iter()
-            .flat_map(|p| [p.max_rel_error, p.rms_rel_error]),
     );
     let (x_ticks, y_ticks) = (log_ticks(x_lo, x_hi), log_ticks(y_lo, y_hi));
     let x_axis = (x_lo..x_hi)
@@ -173,59 +236,56 @@ fn draw_error_time(
         .bold_line_style(RGBColor(200, 200, 200))
         .draw()
         .map_err(draw_error)?;
+    Ok(chart)
+}
 
-    let mut order: Vec<usize> = (0..points.len()).collect();
-    order.sort_by(|&a, &b| points[a].seconds.total_cmp(&points[b].seconds));
-    let max_colour = colour(0);
-    let rms_colour = colour(1);
-    let max_pts: Vec<(f64, f64)> = order
-        .iter()
-        .map(|&i| (points[i].seconds, points[i].max_rel_error))
-        .collect();
-    let rms_pts: Vec<(f64, f64)> = order
-        .iter()
-        .map(|&i| (points[i].seconds, points[i].rms_rel_error))
-        .collect();
+/// One error series: the runs `pts` (time, error) joined in order, then a
+/// marker on each, with its legend entry.
+fn draw_errors<'a, 'b: 'a>(
+    chart: &mut Chart<'a, 'b>,
+    pts: &[(f64, f64)],
+    colour: RGBColor,
+    label: &str,
+    marker: Marker,
+) -> Result<(), PlotError> {
+    let (line, fill) = (colour.stroke_width(2), colour.filled());
+    let series = chart
+        .draw_series(LineSeries::new(pts.to_vec(), line))
+        .map_err(draw_error)?
+        .label(label);
+    let key = move |(x, y): (i32, i32)| {
+        EmptyElement::at((x + 10, y)) + PathElement::new(vec![(-10, 0), (10, 0)], line)
+    };
+    match marker {
+        Marker::Circle => {
+            series.legend(move |at| key(at) + Circle::new((0, 0), MARKER_PX, fill));
+            chart
+                .draw_series(pts.iter().map(|&p| Circle::new(p, MARKER_PX, fill)))
+                .map_err(draw_error)?;
+        }
+        Marker::Triangle => {
+            series.legend(move |at| key(at) + TriangleMarker::new((0, 0), MARKER_PX + 1, fill));
+            chart
+                .draw_series(
+                    pts.iter()
+                        .map(|&p| TriangleMarker::new(p, MARKER_PX + 1, fill)),
+                )
+                .map_err(draw_error)?;
+        }
+    }
+    Ok(())
+}
 
-    chart
-        .draw_series(LineSeries::new(max_pts.clone(), max_colour.stroke_width(2)))
-        .map_err(draw_error)?
-        .label("max relative error")
-        .legend(move |(x, y)| {
-            EmptyElement::at((x + 10, y))
-                + PathElement::new(vec![(-10, 0), (10, 0)], max_colour.stroke_width(2))
-                + Circle::new((0, 0), MARKER_PX, max_colour.filled())
-        });
-    chart
-        .draw_series(
-            max_pts
-                .iter()
-                .map(|&p| Circle::new(p, MARKER_PX, max_colour.filled())),
-        )
-        .map_err(draw_error)?;
-    chart
-        .draw_series(LineSeries::new(rms_pts.clone(), rms_colour.stroke_width(2)))
-        .map_err(draw_error)?
-        .label("RMS relative error")
-        .legend(move |(x, y)| {
-            EmptyElement::at((x + 10, y))
-                + PathElement::new(vec![(-10, 0), (10, 0)], rms_colour.stroke_width(2))
-                + TriangleMarker::new((0, 0), MARKER_PX + 1, rms_colour.filled())
-        });
-    chart
-        .draw_series(
-            rms_pts
-                .iter()
-                .map(|&p| TriangleMarker::new(p, MARKER_PX + 1, rms_colour.filled())),
-        )
-        .map_err(draw_error)?;
-    let marker_px: Vec<(i32, i32)> = max_pts
-        .iter()
-        .chain(&rms_pts)
-        .map(|p| chart.backend_coord(p))
-        .collect();
+/// Each run's label beside its max-error marker (`max_px`, pixels, runs in
+/// `order`), placed by [`place_labels`]; returns the boxes they cover.
+fn draw_labels<'a, 'b: 'a>(
+    chart: &mut Chart<'a, 'b>,
+    points: &[ErrorPoint],
+    order: &[usize],
+    max_px: &[(i32, i32)],
+) -> Result<Vec<Rect>, PlotError> {
     let labels: Vec<&str> = order.iter().map(|&i| points[i].label.as_str()).collect();
-    let (offsets, label_boxes) = place_labels(&marker_px[..max_pts.len()], &labels);
+    let (offsets, label_boxes) = place_labels(max_px, &labels);
     chart
         .draw_series(order.iter().zip(&offsets).map(|(&i, &off)| {
             let p = &points[i];
@@ -233,23 +293,41 @@ fn draw_error_time(
                 + Text::new(p.label.clone(), off, (FAMILY, 13).into_font().color(&BLACK))
         }))
         .map_err(draw_error)?;
-    if let Some(t) = opts.reference_seconds {
-        let grey = RGBColor(90, 90, 90);
-        chart
-            .draw_series(DashedLineSeries::new(
-                [(t, y_lo), (t, y_hi)],
-                6,
-                4,
-                grey.stroke_width(1),
-            ))
-            .map_err(draw_error)?
-            .label("exact reference time")
-            .legend(move |(x, y)| {
-                EmptyElement::at((x, y))
-                    + PathElement::new(vec![(0, 0), (7, 0)], grey.stroke_width(1))
-                    + PathElement::new(vec![(12, 0), (19, 0)], grey.stroke_width(1))
-            });
-    }
+    Ok(label_boxes)
+}
+
+/// The exact reference's time `t` (s) as a dashed vertical line over the
+/// error range, with its legend entry.
+fn draw_reference<'a, 'b: 'a>(
+    chart: &mut Chart<'a, 'b>,
+    t: f64,
+    (y_lo, y_hi): (f64, f64),
+) -> Result<(), PlotError> {
+    let grey = RGBColor(90, 90, 90);
+    chart
+        .draw_series(DashedLineSeries::new(
+            [(t, y_lo), (t, y_hi)],
+            6,
+            4,
+            grey.stroke_width(1),
+        ))
+        .map_err(draw_error)?
+        .label("exact reference time")
+        .legend(move |(x, y)| {
+            EmptyElement::at((x, y))
+                + PathElement::new(vec![(0, 0), (7, 0)], grey.stroke_width(1))
+                + PathElement::new(vec![(12, 0), (19, 0)], grey.stroke_width(1))
+        });
+    Ok(())
+}
+
+/// The legend, in the corner of the plot area that covers none of the
+/// markers (`marker_px`, pixels) and labels (`label_boxes`).
+fn draw_legend<'a, 'b: 'a>(
+    chart: &mut Chart<'a, 'b>,
+    marker_px: &[(i32, i32)],
+    label_boxes: Vec<Rect>,
+) -> Result<(), PlotError> {
     let r = MARKER_PX + 1;
     let obstacles: Vec<Rect> = marker_px
         .iter()
