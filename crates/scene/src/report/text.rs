@@ -174,9 +174,13 @@ fn origin(origin: &LightOrigin) -> String {
     match origin {
         LightOrigin::SceneFile { line, .. } => format!("scene file line {line}"),
         LightOrigin::Gltf { node, .. } => format!("glTF node {node}"),
-        LightOrigin::Emissive { mesh, face, .. } => {
-            format!("emissive face {face} of mesh \"{mesh}\"")
-        }
+        LightOrigin::Emissive {
+            mesh, face, merged, ..
+        } => match merged {
+            0 => format!("emissive face {face} of mesh \"{mesh}\""),
+            1 => format!("emissive face {face} (+1 coplanar face merged) of mesh \"{mesh}\""),
+            n => format!("emissive face {face} (+{n} coplanar faces merged) of mesh \"{mesh}\""),
+        },
     }
 }
 

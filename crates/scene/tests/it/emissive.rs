@@ -180,6 +180,12 @@ fn the_shipped_emissive_room_is_lit_by_its_panel_as_the_closed_form_says() {
     );
     let loaded = scanlux_scene::Scene::load(path).unwrap();
     assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
+    // `info` says what the source is made of.
+    let text = scanlux_scene::SceneReport::from_loaded(&loaded).to_string();
+    assert!(
+        text.contains("[emissive face 0 (+1 coplanar face merged) of mesh \"panel/panel#0\"]"),
+        "{text}"
+    );
     let s = loaded.value;
     assert_eq!(s.lights.len(), 1, "the panel's two triangles, merged");
     // The panel as the file stores it (f32), 2.8 m above the floor point
