@@ -281,4 +281,94 @@ mod tests {
         let m = mesh(&pos, &[&[0, 1, 4, 3], &[1, 4, 5, 2]]);
         assert_eq!(merge_coplanar(&m, &[0, 1]).len(), 2);
     }
+
+    use proptest::prelude::*;
+
+    /// A grid of `cells` (0 empty, 1 a quad, 2 or 3 two triangles on either
+    /// diagonal; +4 wound the other way) over `w` × `h` unit cells, corners
+    /// moved within the plane by `jitter` (< 0.2 of a cell: quads stay
+    /// convex), the whole rotated by `angle` about an oblique axis.
+    fn grid_mesh(w: usize, h: usize, cells: &[u8], jitter: &[(f64, f64)], angle: f64) -> Mesh {
+        let axis = DVec3::new(1.0, 2.0, 3.0).normalize();
+        let rot = scanlux_geom::DMat3::from_axis_angle(axis, angle);
+        let mut positions = Vec::new();
+        for j in 0..=h {
+            for i in 0..=w {
+                let (dx, dy) = jitter[(j * (w + 1) + i) % jitter.len()];
+                let p = DVec3::new(i as f64 + dx, j as f64 + dy, 0.0);
+                positions.push(rot * p + DVec3::new(3.0, -2.0, 7.0));
+            }
+        }
+        let at = |i: usize, j: usize| (j * (w + 1) + i) as u32;
+        let mut polygons = Vec::new();
+        for j in 0..h {
+            for i in 0..w {
+                let c = cells[(j * w + i) % cells.len()];
+                let (a, b, cc, d) = (at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
+                let faces: Vec<Vec<u32>> = match c % 4 {
+                    0 => vec![],
+                    1 => vec![vec![a, b, cc, d]],
+                    2 => vec![vec![a, b, cc], vec![a, cc, d]],
+                    _ => vec![vec![a, b, d], vec![b, cc, d]],
+                };
+                for mut f in faces {
+                    if c >= 4 {
+                        f.reverse();
+                    }
+                    polygons.push(Polygon {
+                        indices: f,
+                        material: 0,
+                    });
+                }
+            }
+        }
+        Mesh {
+            name: "grid".to_owned(),
+            positions,
+            polygons,
+            uvs: None,
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+        #[test]
+        fn merged_sources_tile_their_faces_and_are_convex(
+            w in 1usize..7,
+            h in 1usize..7,
+            cells in proptest::collection::vec(0u8..8, 1..49),
+            jitter in proptest::collection::vec((-0.15f64..0.15, -0.15f64..0.15), 1..64),
+            angle in 0.0f64..6.3,
+        ) {
+            let m = grid_mesh(w, h, &cells, &jitter, angle);
+            let faces: Vec<usize> = (0..m.polygons.len()).collect();
+            let merged = merge_coplanar(&m, &faces);
+            let pts = |ix: &[u32]| -> Vec<DVec3> {
+                ix.iter().map(|&k| m.positions[k as usize]).collect()
+            };
+            // Every face in exactly one source, sources in first-face order.
+            let mut seen: Vec<usize> = merged.iter().flat_map(|g| g.faces.clone()).collect();
+            seen.sort_unstable();
+            prop_assert_eq!(&seen, &faces);
+            prop_assert!(merged.windows(2).all(|g| g[0].faces[0] < g[1].faces[0]));
+            for g in &merged {
+                let first = pts(&m.polygons[g.faces[0]].indices);
+                let n = scanlux_geom::unit_normal(&first).unwrap();
+                let ring = pts(&g.indices);
+                prop_assert!(is_planar(&ring, n) && is_convex(&ring, n), "{:?}", g);
+                // The outline tiles its faces: same area, same side.
+                let sum: f64 = g
+                    .faces
+                    .iter()
+                    .map(|&f| scanlux_geom::area(&pts(&m.polygons[f].indices)))
+                    .sum();
+                let area = scanlux_geom::area(&ring);
+                prop_assert!((area - sum).abs() <= 1e-9 * sum, "{} vs {}", area, sum);
+                for &f in &g.faces {
+                    let nf = scanlux_geom::unit_normal(&pts(&m.polygons[f].indices)).unwrap();
+                    prop_assert!(nf.dot(n) > 0.0);
+                }
+            }
+        }
+    }
 }
