@@ -31,6 +31,7 @@ use crate::limits::MAX_LIGHTS;
 use crate::mesh::{Material, MaterialId, Mesh, remove_polygons};
 use crate::texture::MaterialPbr;
 
+mod join;
 mod merge;
 
 /// Turns the faces of emissive materials into area sources of luminance
@@ -72,7 +73,9 @@ pub(crate) fn emissive_lights(
             }
             let mut groups: Vec<merge::Merged> = by_material
                 .iter()
-                .flat_map(|(_, faces)| merge::merge_coplanar(mesh, faces))
+                .flat_map(|(_, faces)| {
+                    join::join_neighbours(mesh, merge::merge_coplanar(mesh, faces))
+                })
                 .collect();
             groups.sort_by_key(|g| g.faces[0]);
             groups

@@ -342,10 +342,13 @@ mod tests {
         ) {
             let m = grid_mesh(w, h, &cells, &jitter, angle);
             let faces: Vec<usize> = (0..m.polygons.len()).collect();
-            let merged = merge_coplanar(&m, &faces);
             let pts = |ix: &[u32]| -> Vec<DVec3> {
                 ix.iter().map(|&k| m.positions[k as usize]).collect()
             };
+            let grown = merge_coplanar(&m, &faces);
+            let joined = super::super::join::join_neighbours(&m, grown.clone());
+            prop_assert!(joined.len() <= grown.len());
+            for merged in [grown, joined] {
             // Every face in exactly one source, sources in first-face order.
             let mut seen: Vec<usize> = merged.iter().flat_map(|g| g.faces.clone()).collect();
             seen.sort_unstable();
@@ -368,6 +371,7 @@ mod tests {
                     let nf = scanlux_geom::unit_normal(&pts(&m.polygons[f].indices)).unwrap();
                     prop_assert!(nf.dot(n) > 0.0);
                 }
+            }
             }
         }
     }

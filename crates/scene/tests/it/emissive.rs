@@ -315,11 +315,12 @@ fn a_finely_triangulated_panel_merges_into_few_exact_sources() {
     let s = loaded.value;
     assert_eq!(s.faces().count(), 1, "only the floor stays geometry");
     let panel = &s.lights[1..];
-    // Greedy growth face by face: a cell's two triangles make a square,
-    // the squares of a row a strip; a single face on a strip's long side
-    // would make it concave, so each row is one source, and the notched
-    // cell's lone triangle (a reflex corner with its row) one more.
-    assert_eq!(panel.len(), n + 1, "sources");
+    // Face by face, a cell's two triangles make a square and the squares
+    // of a row a strip (a single face on a strip's long side would make it
+    // concave); strips then join along their shared sides. The notched
+    // cell's lone triangle makes a reflex corner with its row, and that
+    // row one with the rectangle below: three convex sources.
+    assert_eq!(panel.len(), 3, "sources");
     let merged: usize = panel
         .iter()
         .map(|l| match &l.origin {
