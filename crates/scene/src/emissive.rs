@@ -16,7 +16,8 @@
 //! The face leaves the geometry: like every scanlux area source it is drawn
 //! at its luminance from its lit side, casts no shadow and receives no
 //! light. Coplanar neighbours of one material sharing an edge are merged
-//! into convex polygons first (module `merge`), so a triangulated panel
+//! into convex polygons first (module `merge`, face by face; module `join`,
+//! the merged pieces along whole shared sides), so a triangulated panel
 //! gives one source, not one per triangle (exact either way: the kernel is
 //! additive over the pieces).
 
