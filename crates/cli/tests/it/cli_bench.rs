@@ -109,6 +109,18 @@ fn parse_scaling_row(line: &str) -> ScalingRow {
     }
 }
 
+/// The rows of the scaling table in `out` (after its `sweep …` header).
+fn scaling_table(out: &str) -> Vec<ScalingRow> {
+    let header = out
+        .lines()
+        .position(|l| l.starts_with("sweep "))
+        .unwrap_or_else(|| panic!("no scaling header:\n{out}"));
+    out.lines()
+        .skip(header + 1)
+        .map(parse_scaling_row)
+        .collect()
+}
+
 #[test]
 fn bench_scaling_table_grows_pixels_and_faces_by_four_per_step() {
     let out = bench(&[
@@ -128,15 +140,7 @@ fn bench_scaling_table_grows_pixels_and_faces_by_four_per_step() {
             .any(|l| l.starts_with("scaling: median of 1 renders")),
         "{out}"
     );
-    let header = out
-        .lines()
-        .position(|l| l.starts_with("sweep "))
-        .unwrap_or_else(|| panic!("no scaling header:\n{out}"));
-    let rows: Vec<ScalingRow> = out
-        .lines()
-        .skip(header + 1)
-        .map(parse_scaling_row)
-        .collect();
+    let rows = scaling_table(&out);
     // Two modes × (4 sizes + 4 splits + 3 light counts: fig7_6 has 4).
     assert_eq!(rows.len(), 22, "{out}");
     // fig7_6's room: 5 quadrilaterals.
@@ -249,15 +253,7 @@ fn bench_scaling_sweeps_picks_the_sweeps_and_refuses_unknown_ones() {
         "--sweeps",
         "lights",
     ]);
-    let header = out
-        .lines()
-        .position(|l| l.starts_with("sweep "))
-        .unwrap_or_else(|| panic!("no scaling header:\n{out}"));
-    let rows: Vec<ScalingRow> = out
-        .lines()
-        .skip(header + 1)
-        .map(parse_scaling_row)
-        .collect();
+    let rows = scaling_table(&out);
     let seen: Vec<(&str, &str, u64)> = rows
         .iter()
         .map(|r| (r.sweep.as_str(), r.mode.as_str(), r.lights))

@@ -212,17 +212,19 @@ mod tests {
         [2.0, 1.0, 0.0],
     ];
 
+    /// The unit square of [`GRID`]'s first cell as one source of faces 0
+    /// and 1, from vertex 0.
+    fn first_cell() -> [Merged; 1] {
+        [Merged {
+            faces: vec![0, 1],
+            indices: vec![0, 1, 4, 3],
+        }]
+    }
+
     #[test]
     fn two_triangles_of_a_quad_become_the_quad() {
         let m = mesh(&GRID, &[&[0, 1, 4], &[0, 4, 3]]);
-        let merged = merge_coplanar(&m, &[0, 1]);
-        assert_eq!(
-            merged,
-            [Merged {
-                faces: vec![0, 1],
-                indices: vec![0, 1, 4, 3]
-            }]
-        );
+        assert_eq!(merge_coplanar(&m, &[0, 1]), first_cell());
     }
 
     #[test]
@@ -244,14 +246,7 @@ mod tests {
         pos.extend([GRID[0], GRID[4]]);
         // The second triangle names copies 6 and 7 of positions 0 and 4.
         let m = mesh(&pos, &[&[0, 1, 4], &[6, 7, 3]]);
-        let merged = merge_coplanar(&m, &[0, 1]);
-        assert_eq!(
-            merged,
-            [Merged {
-                faces: vec![0, 1],
-                indices: vec![0, 1, 4, 3]
-            }]
-        );
+        assert_eq!(merge_coplanar(&m, &[0, 1]), first_cell());
     }
 
     #[test]
