@@ -36,36 +36,7 @@ pub(super) struct Merged {
 /// The faces `faces` (indices into `mesh.polygons`, ascending, all of one
 /// material) as merged groups, in the order of their first faces.
 pub(super) fn merge_coplanar(mesh: &Mesh, faces: &[usize]) -> Vec<Merged> {
-    // Each face's ring with every vertex named by the first index of its
-    // position (so repeated positions are one vertex).
-    let mut first: HashMap<[u64; 3], u32> = HashMap::new();
-    let rings: Vec<Vec<u32>> = faces
-        .iter()
-        .map(|&f| {
-            mesh.polygons[f]
-                .indices
-                .iter()
-                .map(|&k| {
-                    let p = mesh.positions[k as usize];
-                    *first
-                        .entry([p.x.to_bits(), p.y.to_bits(), p.z.to_bits()])
-                        .or_insert(k)
-                })
-                .collect()
-        })
-        .collect();
-    // Directed edge → the faces (slots in `faces`) that hold it.
-    let mut by_edge: HashMap<(u32, u32), Vec<usize>> = HashMap::new();
-    for (slot, ix) in rings.iter().enumerate() {
-        for i in 0..ix.len() {
-            by_edge
-                .entry((ix[i], ix[(i + 1) % ix.len()]))
-                .or_default()
-                .push(slot);
-        }
-    }
-    let points =
-        |ring: &[u32]| -> Vec<DVec3> { ring.iter().map(|&k| mesh.positions[k as usize]).collect() };
+    let rings = Rings::new(mesh, faces);
     let mut used = vec![false; faces.len()];
     let mut out = Vec::new();
     for start in 0..faces.len() {
@@ -73,22 +44,87 @@ pub(super) fn merge_coplanar(mesh: &Mesh, faces: &[usize]) -> Vec<Merged> {
             continue;
         }
         used[start] = true;
-        let mut group = vec![start];
-        let mut ring = rings[start].clone();
-        let Some(normal) = scanlux_geom::unit_normal(&points(&ring)) else {
+        let Some(normal) = scanlux_geom::unit_normal(&points(mesh, &rings.rings[start])) else {
             out.push(Merged {
                 faces: vec![faces[start]],
-                indices: ring,
+                indices: rings.rings[start].clone(),
             });
             continue;
         };
+        let (group, ring) = rings.grow(mesh, &mut used, start, normal);
+        out.extend(rings.merged(mesh, faces, &group, ring, normal));
+    }
+    out.sort_by_key(|g| g.faces[0]);
+    out
+}
+
+/// The positions of `ring`'s vertices (indices into `mesh.positions`).
+fn points(mesh: &Mesh, ring: &[u32]) -> Vec<DVec3> {
+    ring.iter().map(|&k| mesh.positions[k as usize]).collect()
+}
+
+/// The faces to merge as rings of vertex indices, and which faces hold
+/// each directed edge.
+struct Rings {
+    /// Each face's ring (by slot in `faces`) with every vertex named by the
+    /// first index of its position (so repeated positions are one vertex).
+    rings: Vec<Vec<u32>>,
+    /// Directed edge → the faces (slots in `faces`) that hold it.
+    by_edge: HashMap<(u32, u32), Vec<usize>>,
+}
+
+impl Rings {
+    /// The rings and edges of `faces` (indices into `mesh.polygons`).
+    fn new(mesh: &Mesh, faces: &[usize]) -> Self {
+        let mut first: HashMap<[u64; 3], u32> = HashMap::new();
+        let rings: Vec<Vec<u32>> = faces
+            .iter()
+            .map(|&f| {
+                mesh.polygons[f]
+                    .indices
+                    .iter()
+                    .map(|&k| {
+                        let p = mesh.positions[k as usize];
+                        *first
+                            .entry([p.x.to_bits(), p.y.to_bits(), p.z.to_bits()])
+                            .or_insert(k)
+                    })
+                    .collect()
+            })
+            .collect();
+        let mut by_edge: HashMap<(u32, u32), Vec<usize>> = HashMap::new();
+        for (slot, ix) in rings.iter().enumerate() {
+            for i in 0..ix.len() {
+                by_edge
+                    .entry((ix[i], ix[(i + 1) % ix.len()]))
+                    .or_default()
+                    .push(slot);
+            }
+        }
+        Self { rings, by_edge }
+    }
+
+    /// Grows a group from face slot `start` (of unit normal `normal`) by
+    /// taking in unused faces across its outline's edges (module docs),
+    /// marking them in `used`. Returns the group's slots (`start` first)
+    /// and its outline.
+    fn grow(
+        &self,
+        mesh: &Mesh,
+        used: &mut [bool],
+        start: usize,
+        normal: DVec3,
+    ) -> (Vec<usize>, Vec<u32>) {
+        let rings = &self.rings;
+        let mut group = vec![start];
+        let mut ring = rings[start].clone();
         let mut on_ring: HashSet<u32> = ring.iter().copied().collect();
         // Edge i of the ring (ring[i] → ring[i + 1]); after a merge the
         // same i is the first edge of the taken face's path, tried next.
         let mut i = 0;
         while i < ring.len() {
             let (a, b) = (ring[i], ring[(i + 1) % ring.len()]);
-            let taken = by_edge.get(&(b, a)).and_then(|across| {
+            let taken = self.by_edge.get(&(b, a)).and_then(|across| {
                 across.iter().copied().find(|&slot| {
                     !used[slot]
                         && ring.len() + rings[slot].len() - 2 <= MAX_FACE_VERTICES
@@ -106,26 +142,40 @@ pub(super) fn merge_coplanar(mesh: &Mesh, faces: &[usize]) -> Vec<Merged> {
                 None => i += 1,
             }
         }
+        (group, ring)
+    }
+
+    /// The sources of a grown `group` (slots in `faces`) of outline `ring`:
+    /// one merged source, or, when the union fails the load's planarity
+    /// and convexity checks about `normal`, one source per face.
+    fn merged(
+        &self,
+        mesh: &Mesh,
+        faces: &[usize],
+        group: &[usize],
+        ring: Vec<u32>,
+        normal: DVec3,
+    ) -> Vec<Merged> {
         // The local tests keep every junction convex and every vertex near
         // the plane; the union is checked once more as the load checks a
         // face, and left unmerged if it fails.
-        let p = points(&ring);
+        let p = points(mesh, &ring);
         if group.len() > 1 && !(is_planar(&p, normal) && is_convex(&p, normal)) {
-            out.extend(group.iter().map(|&slot| Merged {
-                faces: vec![faces[slot]],
-                indices: rings[slot].clone(),
-            }));
-            continue;
+            return group
+                .iter()
+                .map(|&slot| Merged {
+                    faces: vec![faces[slot]],
+                    indices: self.rings[slot].clone(),
+                })
+                .collect();
         }
         let mut covered: Vec<usize> = group.iter().map(|&slot| faces[slot]).collect();
         covered.sort_unstable();
-        out.push(Merged {
+        vec![Merged {
             faces: covered,
             indices: ring,
-        });
+        }]
     }
-    out.sort_by_key(|g| g.faces[0]);
-    out
 }
 
 /// Whether face ring `other`, which should hold the edge b → a of `ring`'s
