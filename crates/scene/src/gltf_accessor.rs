@@ -99,79 +99,25 @@ pub(crate) fn read(
 ) -> Result<Elements, String> {
     let what = expect.what;
     let id = a.index();
+    check_type(a, expect)?;
     let dt = a.data_type();
-    let type_ok = if dt == DataType::F32 {
-        expect.float
-    } else {
-        expect.integers.contains(&dt) && expect.normalized.is_none_or(|n| n == a.normalized())
-    };
-    if a.dimensions() != expect.dimensions || !type_ok {
-        let mut allowed: Vec<String> = Vec::new();
-        if expect.float {
-            allowed.push("FLOAT".to_owned());
-        }
-        let norm = match expect.normalized {
-            Some(true) => " normalized",
-            Some(false) => "",
-            None => " (normalized or not)",
-        };
-        allowed.extend(
-            expect
-                .integers
-                .iter()
-                .map(|&t| format!("{}{norm}", type_name(t))),
-        );
-        return Err(format!(
-            "{what} accessor {id} is {} of {}{}; it must be {} of {}",
-            dims_name(a.dimensions()),
-            type_name(dt),
-            if a.normalized() { " normalized" } else { "" },
-            dims_name(expect.dimensions),
-            allowed.join(", ")
-        ));
-    }
     let components = a.dimensions().multiplicity();
-    let comp_size = dt.size();
-    let elem_size = components * comp_size;
     let count = a.count();
     if count == 0 {
         return Err(format!(
             "{what} accessor {id}: count is 0; an accessor needs at least one element"
         ));
     }
+    let layout = Layout {
+        what,
+        id,
+        count,
+        components,
+        comp_size: dt.size(),
+    };
     let decode = component_decoder(dt, a.normalized());
     let mut values = match a.view() {
-        Some(view) => {
-            let bytes = view_bytes(&view, buffers)?;
-            let stride = view.stride().unwrap_or(elem_size);
-            if stride < elem_size {
-                return Err(format!(
-                    "{what} accessor {id}: byte stride {stride} is smaller than an element ({elem_size} bytes)"
-                ));
-            }
-            let offset = a.offset();
-            let end = stride
-                .checked_mul(count - 1)
-                .and_then(|x| x.checked_add(elem_size))
-                .and_then(|x| x.checked_add(offset));
-            if end.is_none_or(|e| e > bytes.len()) {
-                return Err(format!(
-                    "{what} accessor {id}: {count} elements of {elem_size} bytes (stride {stride}) from byte {offset} \
-                     run past the {} bytes of buffer view {}; fix the accessor's count or byteOffset",
-                    bytes.len(),
-                    view.index()
-                ));
-            }
-            let mut values = Vec::with_capacity(count * components);
-            for e in 0..count {
-                let start = offset + e * stride;
-                for c in 0..components {
-                    let at = start + c * comp_size;
-                    values.push(decode(&bytes[at..at + comp_size]));
-                }
-            }
-            values
-        }
+        Some(view) => read_view(&view, a.offset(), buffers, &layout, &decode)?,
         None => {
             if count > MAX_VIEWLESS_COUNT {
                 return Err(format!(
@@ -183,13 +129,6 @@ pub(crate) fn read(
         }
     };
     if let Some(sparse) = a.sparse() {
-        let layout = Layout {
-            what,
-            id,
-            count,
-            components,
-            comp_size,
-        };
         apply_sparse(&sparse, buffers, &layout, &decode, &mut values)?;
     }
     if let Some(i) = values.iter().position(|v| !v.is_finite()) {
@@ -199,6 +138,87 @@ pub(crate) fn read(
         ));
     }
     Ok(Elements { components, values })
+}
+
+/// Checks accessor `a`'s element shape and component type against
+/// `expect`; the error lists what `expect` accepts.
+fn check_type(a: &gltf::Accessor<'_>, expect: Expect) -> Result<(), String> {
+    let dt = a.data_type();
+    let type_ok = if dt == DataType::F32 {
+        expect.float
+    } else {
+        expect.integers.contains(&dt) && expect.normalized.is_none_or(|n| n == a.normalized())
+    };
+    if a.dimensions() == expect.dimensions && type_ok {
+        return Ok(());
+    }
+    let mut allowed: Vec<String> = Vec::new();
+    if expect.float {
+        allowed.push("FLOAT".to_owned());
+    }
+    let norm = match expect.normalized {
+        Some(true) => " normalized",
+        Some(false) => "",
+        None => " (normalized or not)",
+    };
+    allowed.extend(
+        expect
+            .integers
+            .iter()
+            .map(|&t| format!("{}{norm}", type_name(t))),
+    );
+    Err(format!(
+        "{} accessor {} is {} of {}{}; it must be {} of {}",
+        expect.what,
+        a.index(),
+        dims_name(a.dimensions()),
+        type_name(dt),
+        if a.normalized() { " normalized" } else { "" },
+        dims_name(expect.dimensions),
+        allowed.join(", ")
+    ))
+}
+
+/// The `l.count` elements of an accessor stored in buffer view `view` from
+/// byte `offset`, decoded by `decode`, after checking that the view's
+/// stride fits an element and that every element lies inside the view.
+fn read_view(
+    view: &gltf::buffer::View<'_>,
+    offset: usize,
+    buffers: &[gltf::buffer::Data],
+    l: &Layout<'_>,
+    decode: &dyn Fn(&[u8]) -> f64,
+) -> Result<Vec<f64>, String> {
+    let (what, id, count) = (l.what, l.id, l.count);
+    let elem_size = l.components * l.comp_size;
+    let bytes = view_bytes(view, buffers)?;
+    let stride = view.stride().unwrap_or(elem_size);
+    if stride < elem_size {
+        return Err(format!(
+            "{what} accessor {id}: byte stride {stride} is smaller than an element ({elem_size} bytes)"
+        ));
+    }
+    let end = stride
+        .checked_mul(count - 1)
+        .and_then(|x| x.checked_add(elem_size))
+        .and_then(|x| x.checked_add(offset));
+    if end.is_none_or(|e| e > bytes.len()) {
+        return Err(format!(
+            "{what} accessor {id}: {count} elements of {elem_size} bytes (stride {stride}) from byte {offset} \
+             run past the {} bytes of buffer view {}; fix the accessor's count or byteOffset",
+            bytes.len(),
+            view.index()
+        ));
+    }
+    let mut values = Vec::with_capacity(count * l.components);
+    for e in 0..count {
+        let start = offset + e * stride;
+        for c in 0..l.components {
+            let at = start + c * l.comp_size;
+            values.push(decode(&bytes[at..at + l.comp_size]));
+        }
+    }
+    Ok(values)
 }
 
 /// The accessor's layout, for the sparse substitution.
