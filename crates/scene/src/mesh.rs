@@ -140,6 +140,43 @@ pub(crate) fn build_mesh(
     faces: Vec<RawFace>,
     warnings: &mut Vec<LoadWarning>,
 ) -> Result<Mesh, SceneError> {
+    check_positions(file, &name, &positions)?;
+    let mut polygons = Vec::with_capacity(faces.len());
+    let mut counts = FaceCounts::default();
+    for (f, face) in faces.into_iter().enumerate() {
+        if let Some(&bad) = face
+            .indices
+            .iter()
+            .find(|&&i| i as usize >= positions.len())
+        {
+            return Err(SceneError::Geometry {
+                path: file.to_path_buf(),
+                element: format!("mesh \"{name}\", face {}", f + 1),
+                message: format!(
+                    "vertex index {} is out of range (the mesh has {} vertices); fix the face",
+                    bad as u64 + 1,
+                    positions.len()
+                ),
+            });
+        }
+        counts.add(&positions, face, &mut polygons);
+    }
+    counts.warn(&format!("{}: mesh \"{name}\"", file.display()), warnings);
+    Ok(Mesh {
+        name,
+        positions,
+        polygons,
+        uvs: None,
+    })
+}
+
+/// Refuses mesh `name`'s positions when one is not finite or lies beyond
+/// [`MAX_COORDINATE_M`] (metres), naming the first such vertex.
+fn check_positions(
+    file: &std::path::Path,
+    name: &str,
+    positions: &[DVec3],
+) -> Result<(), SceneError> {
     if let Some((i, p)) = positions.iter().enumerate().find(|(_, p)| !p.is_finite()) {
         return Err(SceneError::Geometry {
             path: file.to_path_buf(),
@@ -165,36 +202,35 @@ pub(crate) fn build_mesh(
             ),
         });
     }
-    let mut polygons = Vec::with_capacity(faces.len());
-    let (mut degenerate, mut repeats, mut non_planar, mut non_convex) = (0, 0, 0, 0);
-    for (f, face) in faces.into_iter().enumerate() {
-        if let Some(&bad) = face
-            .indices
-            .iter()
-            .find(|&&i| i as usize >= positions.len())
-        {
-            return Err(SceneError::Geometry {
-                path: file.to_path_buf(),
-                element: format!("mesh \"{name}\", face {}", f + 1),
-                message: format!(
-                    "vertex index {} is out of range (the mesh has {} vertices); fix the face",
-                    bad as u64 + 1,
-                    positions.len()
-                ),
-            });
-        }
-        let prepared = prepare_face(&positions, &face.indices);
-        repeats += usize::from(prepared.removed_repeats);
+    Ok(())
+}
+
+/// How many of a mesh's faces were repaired or dropped, by kind.
+#[derive(Default)]
+struct FaceCounts {
+    degenerate: usize,
+    repeats: usize,
+    non_planar: usize,
+    non_convex: usize,
+}
+
+impl FaceCounts {
+    /// Prepares `face` (indices in range of `positions`), pushes its
+    /// polygon, or its triangles when it is split, onto `polygons`, and
+    /// counts what was done to it.
+    fn add(&mut self, positions: &[DVec3], face: RawFace, polygons: &mut Vec<Polygon>) {
+        let prepared = prepare_face(positions, &face.indices);
+        self.repeats += usize::from(prepared.removed_repeats);
         match prepared.outcome {
             Prepared::Kept(indices) => polygons.push(Polygon {
                 indices,
                 material: face.material,
             }),
-            Prepared::Degenerate => degenerate += 1,
+            Prepared::Degenerate => self.degenerate += 1,
             Prepared::Split(reason, tris) => {
                 match reason {
-                    SplitReason::NonPlanar => non_planar += 1,
-                    SplitReason::NonConvex => non_convex += 1,
+                    SplitReason::NonPlanar => self.non_planar += 1,
+                    SplitReason::NonConvex => self.non_convex += 1,
                 }
                 polygons.extend(tris.into_iter().map(|t| Polygon {
                     indices: t.to_vec(),
@@ -203,38 +239,39 @@ pub(crate) fn build_mesh(
             }
         }
     }
-    let loc = format!("{}: mesh \"{name}\"", file.display());
-    let mut warn = |kind, n: usize, what: &str| {
-        if n > 0 {
-            warnings.push(LoadWarning::new(kind, loc.clone(), format!("{n} {what}")));
-        }
-    };
-    warn(
-        WarningKind::RepeatedVerticesRemoved,
-        repeats,
-        "face(s) had repeated consecutive vertices, removed",
-    );
-    warn(
-        WarningKind::DegenerateFacesDropped,
-        degenerate,
-        "face(s) with zero area dropped",
-    );
-    warn(
-        WarningKind::NonPlanarFacesSplit,
-        non_planar,
-        "non-planar face(s) split into triangles",
-    );
-    warn(
-        WarningKind::NonConvexFacesSplit,
-        non_convex,
-        "non-convex face(s) split into triangles",
-    );
-    Ok(Mesh {
-        name,
-        positions,
-        polygons,
-        uvs: None,
-    })
+
+    /// Pushes one warning at `loc` per kind of repair that happened.
+    fn warn(&self, loc: &str, warnings: &mut Vec<LoadWarning>) {
+        let mut warn = |kind, n: usize, what: &str| {
+            if n > 0 {
+                warnings.push(LoadWarning::new(
+                    kind,
+                    loc.to_owned(),
+                    format!("{n} {what}"),
+                ));
+            }
+        };
+        warn(
+            WarningKind::RepeatedVerticesRemoved,
+            self.repeats,
+            "face(s) had repeated consecutive vertices, removed",
+        );
+        warn(
+            WarningKind::DegenerateFacesDropped,
+            self.degenerate,
+            "face(s) with zero area dropped",
+        );
+        warn(
+            WarningKind::NonPlanarFacesSplit,
+            self.non_planar,
+            "non-planar face(s) split into triangles",
+        );
+        warn(
+            WarningKind::NonConvexFacesSplit,
+            self.non_convex,
+            "non-convex face(s) split into triangles",
+        );
+    }
 }
 
 #[cfg(test)]
