@@ -96,22 +96,10 @@ pub(crate) fn parse_gltf(
     options: &GeometryOptions,
     warnings: &mut Vec<LoadWarning>,
 ) -> Result<Geometry, SceneError> {
-    let err = |message: String| SceneError::Gltf {
-        path: path.to_path_buf(),
-        message,
-    };
-    check_glb_header(bytes).map_err(&err)?;
-    let gltf = gltf::Gltf::from_slice_without_validation(bytes).map_err(|e| err(e.to_string()))?;
-    let gltf::Gltf { document, blob } = gltf;
-    let mut root = document.into_json();
-    accept_required_extensions(&mut root).map_err(&err)?;
-    check_accessor_indices(&root).map_err(&err)?;
-    check_images(&root).map_err(&err)?;
-    let document = gltf::Document::from_json(root).map_err(|e| err(e.to_string()))?;
-    crate::limits::check_gltf_buffers(path, &document, base)?;
-    let buffers = crate::gltf_meshopt::import_buffers(&document, base, blob).map_err(&err)?;
+    let err = |message: String| gltf_error(path, message);
+    let (document, buffers) = document_and_buffers(path, bytes, base)?;
     let mut geometry = Geometry::default();
-    let Some(scene) = choose_scene(&document, options.scene.as_ref()).map_err(&err)? else {
+    let Some(scene) = choose_scene(&document, options.scene.as_ref()).map_err(err)? else {
         return Ok(geometry);
     };
     let mut walk = Walk {
@@ -138,46 +126,14 @@ pub(crate) fn parse_gltf(
                 node.index()
             )));
         }
-        let local = DMat4::from_cols_array_2d(&node.transform().matrix().map(|c| c.map(f64::from)));
-        let world = parent * local;
-        if !world.is_finite() {
-            return Err(SceneError::Geometry {
-                path: path.to_path_buf(),
-                element: format!("node {}", node.index()),
-                message: "its transform is not finite; fix the node's matrix/TRS".to_owned(),
-            });
-        }
+        let world = world_transform(path, &node, parent)?;
         let to_metres = world_scale * world;
         let node_name = node
             .name()
             .map(str::to_owned)
             .unwrap_or_else(|| format!("node {}", node.index()));
         if let Some(mesh) = node.mesh() {
-            let per_instance: usize = mesh
-                .primitives()
-                .map(|p| {
-                    p.indices()
-                        .or_else(|| p.get(&gltf::Semantic::Positions))
-                        .map_or(0, |a| a.count() / 3)
-                })
-                .sum();
-            let max_instances = MAX_INSTANCED_FACES / per_instance.max(1);
-            let instances = instance_transforms(&node, &document, &buffers, max_instances)
-                .map_err(|m| {
-                    err(format!(
-                        "node {} \"{node_name}\": EXT_mesh_gpu_instancing: {m}",
-                        node.index()
-                    ))
-                })?;
-            match instances {
-                None => walk.mesh(&mesh, &node_name, to_metres)?,
-                Some(list) => {
-                    for (k, t) in list.iter().enumerate() {
-                        let name = format!("{node_name}[instance {k}]");
-                        walk.mesh(&mesh, &name, to_metres * *t)?;
-                    }
-                }
-            }
+            place_mesh(&mut walk, &document, &node, &mesh, &node_name, to_metres)?;
         }
         if let Some(light) = node.light() {
             walk.light(&node, &light, &node_name, world, to_metres);
@@ -190,6 +146,93 @@ pub(crate) fn parse_gltf(
         stack.extend(children);
     }
     Ok(geometry)
+}
+
+/// A [`SceneError::Gltf`] about the file at `path`.
+fn gltf_error(path: &Path, message: String) -> SceneError {
+    SceneError::Gltf {
+        path: path.to_path_buf(),
+        message,
+    }
+}
+
+/// The glTF document in `bytes`, checked where the gltf crate would panic
+/// or refuse (GLB header, required extensions, accessor indices, images,
+/// buffer sizes), and its buffers loaded (external ones relative to `base`).
+fn document_and_buffers(
+    path: &Path,
+    bytes: &[u8],
+    base: Option<&Path>,
+) -> Result<(gltf::Document, Vec<gltf::buffer::Data>), SceneError> {
+    let err = |message: String| gltf_error(path, message);
+    check_glb_header(bytes).map_err(err)?;
+    let gltf = gltf::Gltf::from_slice_without_validation(bytes).map_err(|e| err(e.to_string()))?;
+    let gltf::Gltf { document, blob } = gltf;
+    let mut root = document.into_json();
+    accept_required_extensions(&mut root).map_err(err)?;
+    check_accessor_indices(&root).map_err(err)?;
+    check_images(&root).map_err(err)?;
+    let document = gltf::Document::from_json(root).map_err(|e| err(e.to_string()))?;
+    crate::limits::check_gltf_buffers(path, &document, base)?;
+    let buffers = crate::gltf_meshopt::import_buffers(&document, base, blob).map_err(err)?;
+    Ok((document, buffers))
+}
+
+/// `node`'s world transform: its local transform after its `parent`'s;
+/// refused when not finite.
+fn world_transform(path: &Path, node: &gltf::Node<'_>, parent: DMat4) -> Result<DMat4, SceneError> {
+    let local = DMat4::from_cols_array_2d(&node.transform().matrix().map(|c| c.map(f64::from)));
+    let world = parent * local;
+    if !world.is_finite() {
+        return Err(SceneError::Geometry {
+            path: path.to_path_buf(),
+            element: format!("node {}", node.index()),
+            message: "its transform is not finite; fix the node's matrix/TRS".to_owned(),
+        });
+    }
+    Ok(world)
+}
+
+/// Places `node`'s `mesh` once at `to_metres` (node to world metres), or
+/// once per EXT_mesh_gpu_instancing instance, within
+/// [`MAX_INSTANCED_FACES`].
+fn place_mesh(
+    walk: &mut Walk<'_, '_>,
+    document: &gltf::Document,
+    node: &gltf::Node<'_>,
+    mesh: &gltf::Mesh<'_>,
+    node_name: &str,
+    to_metres: DMat4,
+) -> Result<(), SceneError> {
+    let per_instance: usize = mesh
+        .primitives()
+        .map(|p| {
+            p.indices()
+                .or_else(|| p.get(&gltf::Semantic::Positions))
+                .map_or(0, |a| a.count() / 3)
+        })
+        .sum();
+    let max_instances = MAX_INSTANCED_FACES / per_instance.max(1);
+    let instances =
+        instance_transforms(node, document, walk.buffers, max_instances).map_err(|m| {
+            gltf_error(
+                walk.path,
+                format!(
+                    "node {} \"{node_name}\": EXT_mesh_gpu_instancing: {m}",
+                    node.index()
+                ),
+            )
+        })?;
+    match instances {
+        None => walk.mesh(mesh, node_name, to_metres)?,
+        Some(list) => {
+            for (k, t) in list.iter().enumerate() {
+                let name = format!("{node_name}[instance {k}]");
+                walk.mesh(mesh, &name, to_metres * *t)?;
+            }
+        }
+    }
+    Ok(())
 }
 
 /// The scene to walk: the one asked for, else the default, else the first.
