@@ -221,41 +221,75 @@ fn build_point(
     photometric: &mut Option<PhotometricSummary>,
     warnings: &mut Vec<LoadWarning>,
 ) -> Result<Result<PointSource, PhotometryError>, SceneError> {
-    let table = match e.distribution.as_ref().map(|d| (d.get_ref(), d.span())) {
-        None => None,
-        Some((DistributionEntry::Word(w), s)) => {
+    let point = |d: Distribution| PointSource::new(position, axis, None, d);
+    let (t, s) = match e.distribution.as_ref().map(|d| (d.get_ref(), d.span())) {
+        None => {
             let intensity = required_intensity(src, e)?;
-            let (dist, name) = match w.as_str() {
-                "nishita" => (
-                    Nishita::new(intensity).map(Distribution::Nishita),
-                    "nishita",
-                ),
-                "isotropic" => (
-                    Isotropic::new(intensity).map(Distribution::Isotropic),
-                    "isotropic",
-                ),
-                other => {
-                    return Err(src.invalid(
-                        s,
-                        format!("distribution \"{other}\" is unknown"),
-                        "write \"nishita\", \"isotropic\" or a table such as { cosine_power = 2.0 }",
-                    ));
-                }
-            };
             reject_up(src, e)?;
-            *label = Some(name.to_owned());
-            return Ok(dist.and_then(|d| PointSource::new(position, axis, None, d)));
+            *label = Some("nishita".to_owned());
+            return Ok(Nishita::new(intensity)
+                .map(Distribution::Nishita)
+                .and_then(point));
         }
-        Some((DistributionEntry::Table(t), s)) => Some((t, s)),
+        Some((DistributionEntry::Word(w), s)) => {
+            return Ok(named_distribution(src, e, w, s, label)?.and_then(point));
+        }
+        Some((DistributionEntry::Table(t), s)) => (t, s),
     };
-    let Some((t, s)) = table else {
-        let intensity = required_intensity(src, e)?;
-        reject_up(src, e)?;
-        *label = Some("nishita".to_owned());
-        return Ok(Nishita::new(intensity)
-            .map(Distribution::Nishita)
-            .and_then(|d| PointSource::new(position, axis, None, d)));
+    check_one_form(src, t, s.clone())?;
+    if t.ies.is_some() || t.ldt.is_some() {
+        let (built, file_label) = file_point(src, e, t, s, position, axis, warnings)?;
+        *label = Some(file_label);
+        return Ok(built.map(|(p, summary)| {
+            *photometric = Some(summary);
+            p
+        }));
+    }
+    reject_up(src, e)?;
+    let intensity = required_intensity(src, e)?;
+    Ok(table_distribution(src, t, s, intensity, label)?.and_then(point))
+}
+
+/// The distribution `distribution = "nishita"` or `"isotropic"` (the word
+/// `w`, written at `s`) of `intensity` cd; sets its label.
+fn named_distribution(
+    src: &Source<'_>,
+    e: &LightEntry,
+    w: &str,
+    s: Range<usize>,
+    label: &mut Option<String>,
+) -> Result<Result<Distribution, PhotometryError>, SceneError> {
+    let intensity = required_intensity(src, e)?;
+    let (dist, name) = match w {
+        "nishita" => (
+            Nishita::new(intensity).map(Distribution::Nishita),
+            "nishita",
+        ),
+        "isotropic" => (
+            Isotropic::new(intensity).map(Distribution::Isotropic),
+            "isotropic",
+        ),
+        other => {
+            return Err(src.invalid(
+                s,
+                format!("distribution \"{other}\" is unknown"),
+                "write \"nishita\", \"isotropic\" or a table such as { cosine_power = 2.0 }",
+            ));
+        }
     };
+    reject_up(src, e)?;
+    *label = Some(name.to_owned());
+    Ok(dist)
+}
+
+/// Refuses a distribution table `t` (written at `s`) that has no form or
+/// several, or `relative` without `step_deg`/`angles_deg` (or these
+/// without it).
+fn check_one_form(
+    src: &Source<'_>,
+    t: &DistributionTable,
+    s: Range<usize>,
+) -> Result<(), SceneError> {
     let forms = [
         t.cosine_power.is_some(),
         t.step_deg.is_some(),
@@ -273,18 +307,21 @@ fn build_point(
             ONE_FORM_HINT,
         ));
     }
-    if t.ies.is_some() || t.ldt.is_some() {
-        let (built, file_label) = file_point(src, e, t, s, position, axis, warnings)?;
-        *label = Some(file_label);
-        return Ok(built.map(|(p, summary)| {
-            *photometric = Some(summary);
-            p
-        }));
-    }
-    reject_up(src, e)?;
-    let intensity = required_intensity(src, e)?;
+    Ok(())
+}
+
+/// The distribution of a table `t` (written at `s`) of one form other than
+/// a photometric file, peaking at (or scaled by) `intensity` cd; sets its
+/// label.
+fn table_distribution(
+    src: &Source<'_>,
+    t: &DistributionTable,
+    s: Range<usize>,
+    intensity: f64,
+    label: &mut Option<String>,
+) -> Result<Result<Distribution, PhotometryError>, SceneError> {
     let relative_cd = |rel: &[f64]| rel.iter().map(|r| r * intensity).collect::<Vec<f64>>();
-    let dist = if let Some(n) = t.cosine_power {
+    Ok(if let Some(n) = t.cosine_power {
         *label = Some(format!("cosine_power {n}"));
         CosinePower::new(intensity, n).map(Distribution::CosinePower)
     } else if let Some(step) = t.step_deg {
@@ -299,7 +336,7 @@ fn build_point(
         let sp = t
             .spot
             .as_ref()
-            .ok_or_else(|| src.invalid(s.clone(), "no distribution form", ONE_FORM_HINT))?;
+            .ok_or_else(|| src.invalid(s, "no distribution form", ONE_FORM_HINT))?;
         *label = Some(format!("spot {}°/{}°", sp.inner_deg, sp.outer_deg));
         Spot::new(
             intensity,
@@ -307,8 +344,7 @@ fn build_point(
             sp.outer_deg.to_radians(),
         )
         .map(Distribution::Spot)
-    };
-    Ok(dist.and_then(|d| PointSource::new(position, axis, None, d)))
+    })
 }
 
 /// A point light from a photometric file (`{ ies = … }` or `{ ldt = … }`,
