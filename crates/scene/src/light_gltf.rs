@@ -19,14 +19,6 @@ pub(crate) fn lights_from_gltf(
 ) -> Result<Vec<SceneLight>, SceneError> {
     let mut out = Vec::with_capacity(lights.len());
     for l in lights {
-        let err = |e: scanlux_photometry::PhotometryError| SceneError::Light {
-            path: file.to_path_buf(),
-            name: l.name.clone(),
-            message: format!(
-                "{e}; fix this KHR_lights_punctual light (on node {}) or its node's transform",
-                l.node
-            ),
-        };
         if l.range.is_some() {
             warnings.push(LoadWarning::new(
                 WarningKind::LightRangeIgnored,
@@ -44,51 +36,7 @@ pub(crate) fn lights_from_gltf(
                 ),
             });
         }
-        let (light, label): (Light, Option<String>) = match l.kind {
-            PunctualKind::Point => (
-                PointSource::new(
-                    l.position,
-                    if l.direction == DVec3::ZERO {
-                        DEFAULT_AXIS
-                    } else {
-                        l.direction
-                    },
-                    None,
-                    Isotropic::new(l.intensity)
-                        .map(Distribution::Isotropic)
-                        .map_err(err)?,
-                )
-                .map_err(err)?
-                .into(),
-                Some("isotropic (glTF point)".to_owned()),
-            ),
-            PunctualKind::Spot {
-                inner_rad,
-                outer_rad,
-            } => (
-                PointSource::new(
-                    l.position,
-                    l.direction,
-                    None,
-                    Spot::new(l.intensity, inner_rad, outer_rad)
-                        .map(Distribution::Spot)
-                        .map_err(err)?,
-                )
-                .map_err(err)?
-                .into(),
-                Some(format!(
-                    "spot {:.2}°/{:.2}° (glTF)",
-                    inner_rad.to_degrees(),
-                    outer_rad.to_degrees()
-                )),
-            ),
-            PunctualKind::Directional => (
-                DirectionalSource::new(l.direction, l.intensity)
-                    .map_err(err)?
-                    .into(),
-                None,
-            ),
-        };
+        let (light, label) = punctual(file, l)?;
         out.push(SceneLight {
             light,
             color: l.color,
@@ -102,4 +50,62 @@ pub(crate) fn lights_from_gltf(
         });
     }
     Ok(out)
+}
+
+/// The light of punctual light `l` of glTF file `file`, and its
+/// distribution's label (`None` for a directional light).
+fn punctual(file: &Path, l: &PunctualLight) -> Result<(Light, Option<String>), SceneError> {
+    let err = |e: scanlux_photometry::PhotometryError| SceneError::Light {
+        path: file.to_path_buf(),
+        name: l.name.clone(),
+        message: format!(
+            "{e}; fix this KHR_lights_punctual light (on node {}) or its node's transform",
+            l.node
+        ),
+    };
+    Ok(match l.kind {
+        PunctualKind::Point => (
+            PointSource::new(
+                l.position,
+                if l.direction == DVec3::ZERO {
+                    DEFAULT_AXIS
+                } else {
+                    l.direction
+                },
+                None,
+                Isotropic::new(l.intensity)
+                    .map(Distribution::Isotropic)
+                    .map_err(err)?,
+            )
+            .map_err(err)?
+            .into(),
+            Some("isotropic (glTF point)".to_owned()),
+        ),
+        PunctualKind::Spot {
+            inner_rad,
+            outer_rad,
+        } => (
+            PointSource::new(
+                l.position,
+                l.direction,
+                None,
+                Spot::new(l.intensity, inner_rad, outer_rad)
+                    .map(Distribution::Spot)
+                    .map_err(err)?,
+            )
+            .map_err(err)?
+            .into(),
+            Some(format!(
+                "spot {:.2}°/{:.2}° (glTF)",
+                inner_rad.to_degrees(),
+                outer_rad.to_degrees()
+            )),
+        ),
+        PunctualKind::Directional => (
+            DirectionalSource::new(l.direction, l.intensity)
+                .map_err(err)?
+                .into(),
+            None,
+        ),
+    })
 }
