@@ -176,7 +176,6 @@ impl ObjPass {
     /// `f a[/b[/c]] …`: indices made absolute and range-checked; written as
     /// `f a/b …` when every corner names a texture vertex, else `f a …`.
     fn face(&mut self, words: std::str::SplitWhitespace<'_>) -> Result<(), String> {
-        let (vertices, tex_vertices) = (self.vertices, self.tex_vertices);
         let mut idx = Vec::new();
         let mut uv_idx = Vec::new();
         for t in words {
@@ -188,81 +187,97 @@ impl ObjPass {
             let mut parts = t.split('/');
             let first = parts.next().unwrap_or("");
             if let Some(vt) = parts.next().filter(|s| !s.is_empty()) {
-                let j: i64 = vt.parse().map_err(|_| {
-                    format!(
-                        "face vertex \"{}\": texture vertex \"{}\" is not a number; write `f v/vt …`",
-                        quote(t),
-                        quote(vt)
-                    )
-                })?;
-                let a = if j < 0 {
-                    (self.tex_vertices as i64).checked_add(j).map(|a| a + 1)
-                } else {
-                    Some(j)
-                };
-                match a {
-                    Some(a) if a >= 1 && a <= self.tex_vertices as i64 => uv_idx.push(a),
-                    _ => {
-                        return Err(format!(
-                            "texture vertex index {j} is out of range: {tex_vertices} texture vertices are defined above this line; fix the face"
-                        ));
-                    }
-                }
+                uv_idx.push(self.tex_vertex_index(t, vt)?);
             }
-            let i: i64 = first.parse().map_err(|_| {
-                format!(
-                    "face vertex \"{}\" does not start with a vertex number; write `f 1 2 3` (1-based, or negative to count back)",
-                    quote(t)
-                )
-            })?;
-            let absolute = if i < 0 {
-                (self.vertices as i64).checked_add(i).map(|a| a + 1)
-            } else {
-                Some(i)
-            };
-            match absolute {
-                Some(a) if a >= 1 && a <= self.vertices as i64 => idx.push(a),
-                _ if i == 0 => {
-                    return Err(
-                        "vertex index 0: OBJ vertex numbers start at 1; fix the face".to_owned(),
-                    );
-                }
-                _ => {
-                    return Err(format!(
-                        "vertex index {i} is out of range: {vertices} vertices are defined above this line; fix the face"
-                    ));
-                }
-            }
+            idx.push(self.vertex_index(t, first)?);
         }
         if idx.len() < 3 {
             self.short_faces += 1;
+            return Ok(());
+        }
+        self.count_face(idx.len())?;
+        self.out.push('f');
+        if uv_idx.len() == idx.len() {
+            for (a, t) in idx.iter().zip(&uv_idx) {
+                let _ = write!(self.out, " {a}/{t}");
+            }
         } else {
-            self.faces += 1;
-            self.corners += idx.len();
-            let (faces, corners) = (self.faces, self.corners);
-            if self.corners > MAX_FACE_CORNERS {
-                return Err(format!(
-                    "the faces up to this line have {corners} corners in all, more than {MAX_FACE_CORNERS} (MAX_FACE_CORNERS); simplify the model"
-                ));
-            }
-            if self.faces > MAX_FACES {
-                return Err(format!(
-                    "face {faces} is more than the {MAX_FACES} a geometry file may hold (MAX_FACES); simplify the model"
-                ));
-            }
-            self.out.push('f');
-            if uv_idx.len() == idx.len() {
-                for (a, t) in idx.iter().zip(&uv_idx) {
-                    let _ = write!(self.out, " {a}/{t}");
-                }
-            } else {
-                self.uvless_materials.insert(self.material.clone());
-                for a in idx {
-                    let _ = write!(self.out, " {a}");
-                }
+            self.uvless_materials.insert(self.material.clone());
+            for a in idx {
+                let _ = write!(self.out, " {a}");
             }
         }
         Ok(())
+    }
+
+    /// The absolute 1-based index of texture vertex `vt` of face vertex `t`
+    /// (negative: counted back from the last defined), checked to be defined.
+    fn tex_vertex_index(&self, t: &str, vt: &str) -> Result<i64, String> {
+        let tex_vertices = self.tex_vertices;
+        let j: i64 = vt.parse().map_err(|_| {
+            format!(
+                "face vertex \"{}\": texture vertex \"{}\" is not a number; write `f v/vt …`",
+                quote(t),
+                quote(vt)
+            )
+        })?;
+        match absolute(j, tex_vertices) {
+            Some(a) if a >= 1 && a <= tex_vertices as i64 => Ok(a),
+            _ => Err(format!(
+                "texture vertex index {j} is out of range: {tex_vertices} texture vertices are defined above this line; fix the face"
+            )),
+        }
+    }
+
+    /// The absolute 1-based index of vertex `first`, the first part of face
+    /// vertex `t` (negative: counted back from the last defined), checked
+    /// to be defined.
+    fn vertex_index(&self, t: &str, first: &str) -> Result<i64, String> {
+        let vertices = self.vertices;
+        let i: i64 = first.parse().map_err(|_| {
+            format!(
+                "face vertex \"{}\" does not start with a vertex number; write `f 1 2 3` (1-based, or negative to count back)",
+                quote(t)
+            )
+        })?;
+        match absolute(i, vertices) {
+            Some(a) if a >= 1 && a <= vertices as i64 => Ok(a),
+            _ if i == 0 => {
+                Err("vertex index 0: OBJ vertex numbers start at 1; fix the face".to_owned())
+            }
+            _ => Err(format!(
+                "vertex index {i} is out of range: {vertices} vertices are defined above this line; fix the face"
+            )),
+        }
+    }
+
+    /// Counts a face of `corners` vertices against [`MAX_FACE_CORNERS`]
+    /// and [`MAX_FACES`].
+    fn count_face(&mut self, corners: usize) -> Result<(), String> {
+        self.faces += 1;
+        self.corners += corners;
+        let (faces, corners) = (self.faces, self.corners);
+        if self.corners > MAX_FACE_CORNERS {
+            return Err(format!(
+                "the faces up to this line have {corners} corners in all, more than {MAX_FACE_CORNERS} (MAX_FACE_CORNERS); simplify the model"
+            ));
+        }
+        if self.faces > MAX_FACES {
+            return Err(format!(
+                "face {faces} is more than the {MAX_FACES} a geometry file may hold (MAX_FACES); simplify the model"
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// OBJ index `index` made absolute among `defined` elements: a negative
+/// index counts back from the last (−1 is the last); `None` on overflow.
+fn absolute(index: i64, defined: usize) -> Option<i64> {
+    if index < 0 {
+        (defined as i64).checked_add(index).map(|a| a + 1)
+    } else {
+        Some(index)
     }
 }
 
