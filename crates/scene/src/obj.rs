@@ -264,17 +264,10 @@ fn load_map(
             ),
         ));
     };
-    let bytes = match read_capped(&image_path, MAX_IMAGE_BYTES, "texture image") {
-        Ok(b) => b,
-        Err(e) => {
-            warn(warnings, format!("cannot be read ({e})"));
-            return None;
-        }
-    };
-    let decoded = match decode_image(&bytes) {
+    let decoded = match read_image(&image_path) {
         Ok(d) => d,
-        Err(m) => {
-            warn(warnings, m);
+        Err(why) => {
+            warn(warnings, why);
             return None;
         }
     };
@@ -291,22 +284,12 @@ fn load_map(
         );
         return None;
     }
-    let wrap = if map.clamp {
-        Wrap::ClampToEdge
-    } else {
-        Wrap::Repeat
-    };
-    let sampler = Sampler {
-        wrap_s: wrap,
-        wrap_t: wrap,
-        ..Sampler::default()
-    };
     let Some(texture) = Texture::from_srgb8(
         file.clone(),
         (w, h),
         decoded.as_raw(),
         kd,
-        sampler,
+        map_sampler(map),
         UvTransform::default(),
         0,
     ) else {
@@ -323,6 +306,29 @@ fn load_map(
             offset: map.offset,
         },
     ))
+}
+
+/// The image at `image_path` (within [`MAX_IMAGE_BYTES`]) decoded to 8-bit
+/// RGB, or why it cannot be (the text a `map_Kd` warning gives).
+fn read_image(image_path: &Path) -> Result<image::RgbImage, String> {
+    let bytes = read_capped(image_path, MAX_IMAGE_BYTES, "texture image")
+        .map_err(|e| format!("cannot be read ({e})"))?;
+    decode_image(&bytes)
+}
+
+/// The sampler of a `map_Kd`: clamped to the edge with `-clamp on`, else
+/// repeating.
+fn map_sampler(map: &DiffuseMap) -> Sampler {
+    let wrap = if map.clamp {
+        Wrap::ClampToEdge
+    } else {
+        Wrap::Repeat
+    };
+    Sampler {
+        wrap_s: wrap,
+        wrap_t: wrap,
+        ..Sampler::default()
+    }
 }
 
 /// One vertex per distinct (position, texture vertex) pair of `mesh`'s
