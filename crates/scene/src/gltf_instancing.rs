@@ -55,30 +55,12 @@ pub(crate) fn instance_transforms(
     let Some(attributes) = ext.get("attributes").and_then(|a| a.as_object()) else {
         return Err("the extension has no `attributes` object".to_owned());
     };
-    let document_accessors: Vec<gltf::Accessor<'_>> = document.accessors().collect();
-    let read = |key: &str, expect: Expect| -> Result<Option<Elements>, String> {
-        let Some(v) = attributes.get(key) else {
-            return Ok(None);
-        };
-        let index = v
-            .as_u64()
-            .and_then(|i| usize::try_from(i).ok())
-            .ok_or_else(|| format!("{key} = {v} is not an accessor index"))?;
-        let a = document_accessors.get(index).ok_or_else(|| {
-            format!(
-                "{key} names accessor {index} but the file has {}",
-                document_accessors.len()
-            )
-        })?;
-        if a.count() > max_instances {
-            return Err(format!(
-                "{key} accessor {index} has {} instances; with this mesh that is more than the \
-                 {MAX_INSTANCED_FACES} faces scanlux expands; reduce the instances",
-                a.count()
-            ));
-        }
-        gltf_accessor::read(a, buffers, expect).map(Some)
+    let reader = AccessorReader {
+        accessors: document.accessors().collect(),
+        buffers,
+        max_instances,
     };
+    let read = |key: &str, expect: Expect| reader.read(key, attributes.get(key), expect);
     let t = read("TRANSLATION", INSTANCE_TRANSLATION)?;
     let r = read("ROTATION", INSTANCE_ROTATION)?;
     let s = read("SCALE", INSTANCE_SCALE)?;
@@ -101,27 +83,77 @@ pub(crate) fn instance_transforms(
             "TRANSLATION, ROTATION and SCALE have different counts {counts:?}; they must be equal"
         ));
     }
-    let mut out = Vec::with_capacity(n);
-    for k in 0..n {
-        let tr = t
-            .as_ref()
-            .map_or(DVec3::ZERO, |e| DVec3::from_slice(e.get(k)));
-        let sc = s
-            .as_ref()
-            .map_or(DVec3::ONE, |e| DVec3::from_slice(e.get(k)));
-        let rot = match &r {
-            None => DMat4::IDENTITY,
-            Some(e) => {
-                let q = DVec4::from_slice(e.get(k));
-                if !(q.length() > 0.0) {
-                    return Err(format!("ROTATION of instance {k} is the zero quaternion"));
-                }
-                rotation(q.normalize())
-            }
+    (0..n)
+        .map(|k| instance_matrix(t.as_ref(), r.as_ref(), s.as_ref(), k))
+        .collect::<Result<Vec<DMat4>, String>>()
+        .map(Some)
+}
+
+/// What reading an EXT_mesh_gpu_instancing attribute's accessor needs.
+struct AccessorReader<'a, 'd> {
+    /// The document's accessors, by index.
+    accessors: Vec<gltf::Accessor<'d>>,
+    /// The loaded buffers, by buffer index.
+    buffers: &'a [gltf::buffer::Data],
+    /// Most instances the node may have.
+    max_instances: usize,
+}
+
+impl AccessorReader<'_, '_> {
+    /// Attribute `key`, of value `v` in the extension's `attributes` (None:
+    /// absent), read as `expect` says (None when absent), after checking
+    /// its accessor index and its count against `max_instances`.
+    fn read(
+        &self,
+        key: &str,
+        v: Option<&gltf::json::Value>,
+        expect: Expect,
+    ) -> Result<Option<Elements>, String> {
+        let Some(v) = v else {
+            return Ok(None);
         };
-        out.push(DMat4::from_translation(tr) * rot * DMat4::from_scale(sc));
+        let index = v
+            .as_u64()
+            .and_then(|i| usize::try_from(i).ok())
+            .ok_or_else(|| format!("{key} = {v} is not an accessor index"))?;
+        let a = self.accessors.get(index).ok_or_else(|| {
+            format!(
+                "{key} names accessor {index} but the file has {}",
+                self.accessors.len()
+            )
+        })?;
+        if a.count() > self.max_instances {
+            return Err(format!(
+                "{key} accessor {index} has {} instances; with this mesh that is more than the \
+                 {MAX_INSTANCED_FACES} faces scanlux expands; reduce the instances",
+                a.count()
+            ));
+        }
+        gltf_accessor::read(a, self.buffers, expect).map(Some)
     }
-    Ok(Some(out))
+}
+
+/// Instance `k`'s matrix T·R·S from its translation `t`, rotation `r`
+/// (normalised; refused when zero) and scale `s`, each identity when absent.
+fn instance_matrix(
+    t: Option<&Elements>,
+    r: Option<&Elements>,
+    s: Option<&Elements>,
+    k: usize,
+) -> Result<DMat4, String> {
+    let tr = t.map_or(DVec3::ZERO, |e| DVec3::from_slice(e.get(k)));
+    let sc = s.map_or(DVec3::ONE, |e| DVec3::from_slice(e.get(k)));
+    let rot = match r {
+        None => DMat4::IDENTITY,
+        Some(e) => {
+            let q = DVec4::from_slice(e.get(k));
+            if !(q.length() > 0.0) {
+                return Err(format!("ROTATION of instance {k} is the zero quaternion"));
+            }
+            rotation(q.normalize())
+        }
+    };
+    Ok(DMat4::from_translation(tr) * rot * DMat4::from_scale(sc))
 }
 
 /// The rotation matrix of the unit quaternion (x, y, z, w).
