@@ -2,6 +2,7 @@
 //! interreflection settings, their types and their validation.
 
 use serde::{Deserialize, Serialize};
+use toml::Spanned;
 
 use crate::error::SceneError;
 use crate::file::{ExposureEntry, SceneFile, Source};
@@ -85,74 +86,112 @@ pub(crate) fn render_settings(
         return Ok(r);
     };
     if let Some(s) = &sec.shading {
-        r.shading = match s.get_ref().as_str() {
-            "gouraud" => Shading::Gouraud,
-            "exact" => Shading::Exact,
-            other => {
-                return Err(src.invalid(
-                    s.span(),
-                    format!("shading \"{other}\" is unknown"),
-                    "write shading = \"gouraud\" or \"exact\"",
-                ));
-            }
-        };
+        r.shading = shading(src, s)?;
     }
     if let Some(t) = &sec.tolerance {
-        let v = *t.get_ref();
-        if !RenderSettings::tolerance_is_valid(v) {
-            return Err(src.invalid(
-                t.span(),
-                format!("[render] tolerance = {} must be in (0, 1)", Num(v)),
-                "write a relative error such as tolerance = 0.01",
-            ));
-        }
-        r.tolerance = v;
+        r.tolerance = tolerance(src, t)?;
     }
     if let Some(e) = &sec.exposure {
-        r.exposure = match e.get_ref() {
-            ExposureEntry::Word(w) if w == "auto" => Exposure::Auto,
-            ExposureEntry::Luminance(l) if l.is_finite() && *l > 0.0 => Exposure::Luminance(*l),
-            other => {
-                return Err(src.invalid(
-                    e.span(),
-                    match other {
-                        ExposureEntry::Word(w) => {
-                            format!("exposure \"{w}\" is neither \"auto\" nor a positive luminance")
-                        }
-                        ExposureEntry::Luminance(l) => format!(
-                            "exposure = {} is neither \"auto\" nor a positive luminance",
-                            Num(*l)
-                        ),
-                    },
-                    "write exposure = \"auto\" or a luminance in cd/m², e.g. exposure = 100.0",
-                ));
-            }
-        };
+        r.exposure = exposure(src, e)?;
     }
     if let Some(a) = &sec.ambient {
-        let v = *a.get_ref();
-        if !(v.is_finite() && v >= 0.0) {
-            return Err(src.invalid(
-                a.span(),
-                format!("ambient = {} must be a finite number ≥ 0", Num(v)),
-                "write an illuminance in lux, e.g. ambient = 5.0",
-            ));
-        }
-        r.ambient_lux = v;
+        r.ambient_lux = ambient(src, a)?;
     }
     if let Some(i) = &sec.interreflection {
         r.interreflection = *i.get_ref();
     }
     if let Some(t) = &sec.indirect_tolerance {
-        let v = *t.get_ref();
-        if !(v > 0.0 && v < 1.0) {
-            return Err(src.invalid(
-                t.span(),
-                format!("indirect_tolerance = {v} must lie in (0, 1)"),
-                "write a relative error such as indirect_tolerance = 0.01",
-            ));
-        }
-        r.indirect_tolerance = Some(v);
+        r.indirect_tolerance = Some(indirect_tolerance(src, t)?);
     }
     Ok(r)
+}
+
+/// `shading = "gouraud"` or `"exact"`.
+fn shading(src: &Source<'_>, s: &Spanned<String>) -> Result<Shading, SceneError> {
+    match s.get_ref().as_str() {
+        "gouraud" => Ok(Shading::Gouraud),
+        "exact" => Ok(Shading::Exact),
+        other => Err(src.invalid(
+            s.span(),
+            format!("shading \"{other}\" is unknown"),
+            "write shading = \"gouraud\" or \"exact\"",
+        )),
+    }
+}
+
+/// `tolerance`: a relative error in (0, 1)
+/// ([`RenderSettings::tolerance_is_valid`]).
+fn tolerance(src: &Source<'_>, t: &Spanned<f64>) -> Result<f64, SceneError> {
+    checked(
+        src,
+        t,
+        RenderSettings::tolerance_is_valid,
+        format!(
+            "[render] tolerance = {} must be in (0, 1)",
+            Num(*t.get_ref())
+        ),
+        "write a relative error such as tolerance = 0.01",
+    )
+}
+
+/// The number `v` when `valid` accepts it, else the error `message`, with
+/// `hint`, at its place in `src`.
+fn checked(
+    src: &Source<'_>,
+    v: &Spanned<f64>,
+    valid: fn(f64) -> bool,
+    message: String,
+    hint: &str,
+) -> Result<f64, SceneError> {
+    let x = *v.get_ref();
+    if !valid(x) {
+        return Err(src.invalid(v.span(), message, hint));
+    }
+    Ok(x)
+}
+
+/// `exposure = "auto"` or a finite luminance > 0 (cd/m²).
+fn exposure(src: &Source<'_>, e: &Spanned<ExposureEntry>) -> Result<Exposure, SceneError> {
+    match e.get_ref() {
+        ExposureEntry::Word(w) if w == "auto" => Ok(Exposure::Auto),
+        ExposureEntry::Luminance(l) if l.is_finite() && *l > 0.0 => Ok(Exposure::Luminance(*l)),
+        other => Err(src.invalid(
+            e.span(),
+            match other {
+                ExposureEntry::Word(w) => {
+                    format!("exposure \"{w}\" is neither \"auto\" nor a positive luminance")
+                }
+                ExposureEntry::Luminance(l) => format!(
+                    "exposure = {} is neither \"auto\" nor a positive luminance",
+                    Num(*l)
+                ),
+            },
+            "write exposure = \"auto\" or a luminance in cd/m², e.g. exposure = 100.0",
+        )),
+    }
+}
+
+/// `ambient`: a finite illuminance ≥ 0, lux.
+fn ambient(src: &Source<'_>, a: &Spanned<f64>) -> Result<f64, SceneError> {
+    checked(
+        src,
+        a,
+        |v| v.is_finite() && v >= 0.0,
+        format!(
+            "ambient = {} must be a finite number ≥ 0",
+            Num(*a.get_ref())
+        ),
+        "write an illuminance in lux, e.g. ambient = 5.0",
+    )
+}
+
+/// `indirect_tolerance`: a relative error in (0, 1).
+fn indirect_tolerance(src: &Source<'_>, t: &Spanned<f64>) -> Result<f64, SceneError> {
+    checked(
+        src,
+        t,
+        |v| v > 0.0 && v < 1.0,
+        format!("indirect_tolerance = {} must lie in (0, 1)", t.get_ref()),
+        "write a relative error such as indirect_tolerance = 0.01",
+    )
 }
