@@ -80,83 +80,17 @@ pub(crate) fn parse_tolerances(s: &str) -> Result<Vec<f64>> {
 
 pub(crate) fn run(args: BenchArgs) -> Result<ExitCode> {
     set_threads(args.threads)?;
-    let tolerances = parse_tolerances(&args.tolerances)?;
-    let indirect_tolerances = parse_tolerances(&args.indirect_tolerances)?;
-    if let Some(t) = indirect_tolerances.iter().find(|&&t| t >= 1.0) {
-        anyhow::bail!("--indirect-tolerances: {t} is not below 1; write tolerances in (0, 1)");
-    }
-    if args.repeat == 0 {
-        anyhow::bail!("--repeat must be at least 1");
-    }
-    if let Some(p) = &args.plot {
-        check_png_path(p, "--plot")?;
-    }
+    let (tolerances, indirect_tolerances) = check_args(&args)?;
     let mut scene = load_scene(&args.scene)?;
     override_size(&mut scene, args.width, args.height)?;
     let t0 = std::time::Instant::now();
     let occluders = scanlux_render::occluders(&scene);
     let lights = bench::plan_lights(&scene, &occluders);
     let t_plan = t0.elapsed().as_secs_f64();
-    let cores = std::thread::available_parallelism().map_or(1, usize::from);
-    println!(
-        "scene {}: {}x{}, {} faces, {} lights; median of {} renders per mode; shadow plan {:.3} s (not included)",
-        args.scene.display(),
-        scene.camera.width(),
-        scene.camera.height(),
-        scene.surfaces.len(),
-        scene.lights.len(),
-        args.repeat,
-        t_plan
-    );
-    println!(
-        "machine: {} {}, {cores} cores available, --threads {}",
-        std::env::consts::ARCH,
-        std::env::consts::OS,
-        args.threads.map_or_else(
-            || format!("default ({})", rayon::current_num_threads()),
-            |n| n.to_string()
-        )
-    );
+    print_header(&args, &scene, t_plan);
     let rows = bench::ladder(&scene, &lights, &tolerances, args.repeat);
     let t_exact = rows[0].time_s;
-    println!(
-        "{:<16} {:>9} {:>9} {:>12} {:>10} {:>10} {:>8} {:>10}",
-        "mode", "time_s", "vertices", "evaluations", "max_rel", "rms_rel", "speed", "worst_at"
-    );
-    let mut points = Vec::new();
-    for row in &rows {
-        let (Some(tol), Some(err)) = (row.tolerance, &row.error) else {
-            println!(
-                "{:<16} {:>9.3} {:>9} {:>12} {:>10} {:>10} {:>7.2}x {:>10}",
-                "exact", row.time_s, "-", row.evaluations, "reference", "reference", 1.0, "-"
-            );
-            continue;
-        };
-        let label = format!("gouraud {tol}");
-        let worst_at = err
-            .worst_pixel
-            .map_or_else(|| "-".to_owned(), |(x, y)| format!("{x},{y}"));
-        println!(
-            "{:<16} {:>9.3} {:>9} {:>12} {:>10.2e} {:>10.2e} {:>7.2}x {:>10}",
-            label,
-            row.time_s,
-            row.vertices.unwrap_or(0),
-            row.evaluations,
-            err.max_rel,
-            err.rms_rel,
-            t_exact / row.time_s,
-            worst_at
-        );
-        points.push(scanlux_plot::ErrorPoint {
-            label: format!("tol {tol}"),
-            seconds: row.time_s,
-            max_rel_error: err.max_rel,
-            rms_rel_error: err.rms_rel,
-        });
-    }
-    println!(
-        "errors: |E - E_exact| / max(E_exact, floor) on pixels whose 3x3 neighbourhood shows one face; direct light only; worst_at = pixel (column,row) of max_rel"
-    );
+    let points = print_ladder(&rows);
     if let Some(p) = &args.plot {
         let opts = scanlux_plot::ErrorPlotOptions {
             reference_seconds: Some(t_exact),
@@ -192,6 +126,93 @@ pub(crate) fn run(args: BenchArgs) -> Result<ExitCode> {
         None => eprintln!("peak resident memory: unknown on this system (no /proc/self/status)"),
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Checks the options before the scene is loaded; returns the Gouraud
+/// tolerances and the interreflection tolerances.
+fn check_args(args: &BenchArgs) -> Result<(Vec<f64>, Vec<f64>)> {
+    let tolerances = parse_tolerances(&args.tolerances)?;
+    let indirect_tolerances = parse_tolerances(&args.indirect_tolerances)?;
+    if let Some(t) = indirect_tolerances.iter().find(|&&t| t >= 1.0) {
+        anyhow::bail!("--indirect-tolerances: {t} is not below 1; write tolerances in (0, 1)");
+    }
+    if args.repeat == 0 {
+        anyhow::bail!("--repeat must be at least 1");
+    }
+    if let Some(p) = &args.plot {
+        check_png_path(p, "--plot")?;
+    }
+    Ok((tolerances, indirect_tolerances))
+}
+
+/// Prints the scene and machine lines above the tables; `t_plan` is the
+/// shadow plan's time, seconds.
+fn print_header(args: &BenchArgs, scene: &SceneInput, t_plan: f64) {
+    let cores = std::thread::available_parallelism().map_or(1, usize::from);
+    println!(
+        "scene {}: {}x{}, {} faces, {} lights; median of {} renders per mode; shadow plan {:.3} s (not included)",
+        args.scene.display(),
+        scene.camera.width(),
+        scene.camera.height(),
+        scene.surfaces.len(),
+        scene.lights.len(),
+        args.repeat,
+        t_plan
+    );
+    println!(
+        "machine: {} {}, {cores} cores available, --threads {}",
+        std::env::consts::ARCH,
+        std::env::consts::OS,
+        args.threads.map_or_else(
+            || format!("default ({})", rayon::current_num_threads()),
+            |n| n.to_string()
+        )
+    );
+}
+
+/// Prints the tolerance ladder's table of [`bench::ladder`] (the first row
+/// is the exact reference); returns the Gouraud rows' points for `--plot`.
+fn print_ladder(rows: &[bench::LadderRow]) -> Vec<scanlux_plot::ErrorPoint> {
+    let t_exact = rows[0].time_s;
+    println!(
+        "{:<16} {:>9} {:>9} {:>12} {:>10} {:>10} {:>8} {:>10}",
+        "mode", "time_s", "vertices", "evaluations", "max_rel", "rms_rel", "speed", "worst_at"
+    );
+    let mut points = Vec::new();
+    for row in rows {
+        let (Some(tol), Some(err)) = (row.tolerance, &row.error) else {
+            println!(
+                "{:<16} {:>9.3} {:>9} {:>12} {:>10} {:>10} {:>7.2}x {:>10}",
+                "exact", row.time_s, "-", row.evaluations, "reference", "reference", 1.0, "-"
+            );
+            continue;
+        };
+        let label = format!("gouraud {tol}");
+        let worst_at = err
+            .worst_pixel
+            .map_or_else(|| "-".to_owned(), |(x, y)| format!("{x},{y}"));
+        println!(
+            "{:<16} {:>9.3} {:>9} {:>12} {:>10.2e} {:>10.2e} {:>7.2}x {:>10}",
+            label,
+            row.time_s,
+            row.vertices.unwrap_or(0),
+            row.evaluations,
+            err.max_rel,
+            err.rms_rel,
+            t_exact / row.time_s,
+            worst_at
+        );
+        points.push(scanlux_plot::ErrorPoint {
+            label: format!("tol {tol}"),
+            seconds: row.time_s,
+            max_rel_error: err.max_rel,
+            rms_rel_error: err.rms_rel,
+        });
+    }
+    println!(
+        "errors: |E - E_exact| / max(E_exact, floor) on pixels whose 3x3 neighbourhood shows one face; direct light only; worst_at = pixel (column,row) of max_rel"
+    );
+    points
 }
 
 /// The process's peak resident set (bytes), from Linux's
