@@ -218,24 +218,7 @@ pub(crate) fn run(args: RenderArgs) -> Result<ExitCode> {
 /// and applies the options over its settings; also returns the isolux
 /// levels of `--false-color`.
 fn validate(args: &RenderArgs, reporter: &Reporter) -> Result<(Validated, Option<Isolux>)> {
-    let tiled = args.tile.is_some() || args.tiles.is_some() || args.pixel_bounds.is_some();
-    if tiled {
-        check_tile_path(&args.output)?;
-        check_output_dir(&args.output, "-o")?;
-        check_distinct(&[("-o", &args.output)], &[&args.scene])?;
-        if args.extra.hdr.is_some() || args.extra.false_color.is_some() {
-            anyhow::bail!(
-                "--hdr and --false-color are written by `scanlux assemble` from the tiles, not by a tile render"
-            );
-        }
-    } else {
-        check_image_outputs(
-            &args.output,
-            args.extra.hdr.as_deref(),
-            args.extra.false_color.as_deref(),
-            &[&args.scene],
-        )?;
-    }
+    check_outputs(args)?;
     if args.samples == 0 || args.samples > 16 {
         anyhow::bail!("--samples must be between 1 and 16, not {}", args.samples);
     }
@@ -249,17 +232,7 @@ fn validate(args: &RenderArgs, reporter: &Reporter) -> Result<(Validated, Option
         Some(s) => parse_exposure(s)?,
         None => scene.exposure,
     };
-    // The scene's tolerance was checked at load; only the option is new.
-    let tolerance = args.tolerance.unwrap_or(scene.tolerance);
-    if !(tolerance > 0.0 && tolerance < 1.0) {
-        match args.tolerance {
-            Some(_) => anyhow::bail!("--tolerance must be in (0, 1), not {tolerance}"),
-            None => anyhow::bail!(
-                "{}: [render] tolerance must be in (0, 1), not {tolerance}",
-                args.scene.display()
-            ),
-        }
-    }
+    let tolerance = render_tolerance(args, &scene)?;
     let ambient = args.ambient.unwrap_or(scene.ambient);
     if !(ambient >= 0.0 && ambient.is_finite()) {
         anyhow::bail!("--ambient must be a finite number >= 0, not {ambient}");
@@ -268,17 +241,7 @@ fn validate(args: &RenderArgs, reporter: &Reporter) -> Result<(Validated, Option
     let (width, height) = (scene.camera.width(), scene.camera.height());
     let window = tile_window(args, width, height)?;
     let bounds = window.map_or(PixelBounds::full(width, height), |(b, _)| b);
-    check_budget(
-        &format!(
-            "rendering {}x{} pixels with {}x{} samples each",
-            bounds.width(),
-            bounds.height(),
-            args.samples,
-            args.samples
-        ),
-        frame_bytes(bounds.width(), bounds.height(), args.samples),
-        args.budget.bytes()?,
-    )?;
+    check_frame_budget(args, bounds)?;
     let shading = match args.shading {
         Some(ShadingArg::Gouraud) => Shading::Gouraud,
         Some(ShadingArg::Exact) => Shading::Exact,
@@ -304,6 +267,64 @@ fn validate(args: &RenderArgs, reporter: &Reporter) -> Result<(Validated, Option
         indirect_tolerance,
     };
     Ok((v, levels))
+}
+
+/// Checks the output paths: a tile file for a tiled render (which writes
+/// no `--hdr` or `--false-color`), else the images; none may be the scene.
+fn check_outputs(args: &RenderArgs) -> Result<()> {
+    let tiled = args.tile.is_some() || args.tiles.is_some() || args.pixel_bounds.is_some();
+    if tiled {
+        check_tile_path(&args.output)?;
+        check_output_dir(&args.output, "-o")?;
+        check_distinct(&[("-o", &args.output)], &[&args.scene])?;
+        if args.extra.hdr.is_some() || args.extra.false_color.is_some() {
+            anyhow::bail!(
+                "--hdr and --false-color are written by `scanlux assemble` from the tiles, not by a tile render"
+            );
+        }
+    } else {
+        check_image_outputs(
+            &args.output,
+            args.extra.hdr.as_deref(),
+            args.extra.false_color.as_deref(),
+            &[&args.scene],
+        )?;
+    }
+    Ok(())
+}
+
+/// The tolerance to render with: `--tolerance`, else the scene's; either
+/// must lie in (0, 1).
+fn render_tolerance(args: &RenderArgs, scene: &SceneInput) -> Result<f64> {
+    // The scene's tolerance was checked at load; only the option is new.
+    let tolerance = args.tolerance.unwrap_or(scene.tolerance);
+    if !(tolerance > 0.0 && tolerance < 1.0) {
+        match args.tolerance {
+            Some(_) => anyhow::bail!("--tolerance must be in (0, 1), not {tolerance}"),
+            None => anyhow::bail!(
+                "{}: [render] tolerance must be in (0, 1), not {tolerance}",
+                args.scene.display()
+            ),
+        }
+    }
+    Ok(tolerance)
+}
+
+/// Refuses a render whose frame of `bounds` pixels × `--samples`² would
+/// exceed `--memory-budget`.
+fn check_frame_budget(args: &RenderArgs, bounds: PixelBounds) -> Result<()> {
+    check_budget(
+        &format!(
+            "rendering {}x{} pixels with {}x{} samples each",
+            bounds.width(),
+            bounds.height(),
+            args.samples,
+            args.samples
+        ),
+        frame_bytes(bounds.width(), bounds.height(), args.samples),
+        args.budget.bytes()?,
+    )?;
+    Ok(())
 }
 
 /// The occluders of the camera's shadow plan (none with `--no-shadows`),
