@@ -139,11 +139,7 @@ pub fn plan_lights<'a>(
     scene: &'a SceneInput,
     occluders: &'a scanlux_visibility::Occluders,
 ) -> ShadowedLights<'a> {
-    let normals: Vec<DVec3> = scene
-        .surfaces
-        .iter()
-        .map(|s| normal_toward(s, scene.camera.eye()))
-        .collect();
+    let normals = normals_toward(&scene.surfaces, scene.camera.eye());
     ShadowedLights::planned(&scene.lights, occluders, &normals)
 }
 
@@ -243,22 +239,69 @@ pub fn scaling_rows(
     repeat: u32,
     sweeps: &[Sweep],
 ) -> Result<Vec<ScalingRow>, RenderError> {
-    let tolerance = scene.tolerance;
-    let modes = [Shading::Exact, Shading::Gouraud];
     // The split scenes, their occluders, and the shadow plans (timed); the
     // unsplit level always (the lights sweep plans on it).
+    let splits = split_levels(scene, sweeps);
+    let occluders = timed_occluders(&splits);
+    let planned = split_plans(scene, &splits, &occluders);
+    // The lights sweep's subsets, planned on the unsplit scene (timed).
+    let counts = if sweeps.contains(&Sweep::Lights) {
+        light_counts(scene.lights.len())
+    } else {
+        Vec::new()
+    };
+    let subsets: Vec<SceneLights> = counts.into_iter().map(|k| scene.lights.first(k)).collect();
+    let subset_plans = subset_plans(scene, &subsets, &occluders[0]);
+    let face_levels = if sweeps.contains(&Sweep::Faces) {
+        &splits[..]
+    } else {
+        &[]
+    };
+    let mut jobs = pixel_jobs(scene, lights, t_plan, sweeps)?;
+    jobs.extend(face_jobs(scene, face_levels, &planned));
+    jobs.extend(light_jobs(scene, &subset_plans));
+    Ok(round_robin(&jobs, repeat))
+}
+
+/// The shading modes of every scaling sweep, in the table's order.
+const SCALING_MODES: [Shading; 2] = [Shading::Exact, Shading::Gouraud];
+
+/// One row's render of the scaling table, before it is timed.
+struct ScalingJob<'a> {
+    /// [`Sweep::name`].
+    sweep: &'static str,
+    /// Pieces per input face.
+    split: u32,
+    /// Shadow-plan time of the row's scene, seconds.
+    plan_s: f64,
+    /// The render.
+    job: Job<'a>,
+}
+
+/// The unit normals of `surfaces`, each turned toward `eye`.
+fn normals_toward(surfaces: &[Surface], eye: DVec3) -> Vec<DVec3> {
+    surfaces.iter().map(|s| normal_toward(s, eye)).collect()
+}
+
+/// `scene`'s surfaces split at each level of the faces sweep (only the
+/// unsplit level without it), with the pieces per face (4^level).
+fn split_levels(scene: &SceneInput, sweeps: &[Sweep]) -> Vec<(u32, Split)> {
     let levels = if sweeps.contains(&Sweep::Faces) {
         SCALING_LEVELS
     } else {
         0..=0
     };
-    let splits: Vec<(u32, Split)> = levels
+    levels
         .map(|level| {
             let split = split_surfaces(&scene.surfaces, level);
             (4u32.pow(level), split)
         })
-        .collect();
-    let occluders: Vec<(scanlux_visibility::Occluders, f64)> = splits
+        .collect()
+}
+
+/// The occluders of each split scene and the seconds each took to build.
+fn timed_occluders(splits: &[(u32, Split)]) -> Vec<(scanlux_visibility::Occluders, f64)> {
+    splits
         .iter()
         .map(|(_, split)| {
             let t0 = std::time::Instant::now();
@@ -267,55 +310,64 @@ pub fn scaling_rows(
             );
             (o, t0.elapsed().as_secs_f64())
         })
-        .collect();
-    let planned: Vec<(ShadowedLights, f64)> = splits
+        .collect()
+}
+
+/// `scene`'s lights planned for the camera over each split scene's
+/// `occluders`, with the plan's seconds (the occluders' included).
+fn split_plans<'a>(
+    scene: &'a SceneInput,
+    splits: &[(u32, Split)],
+    occluders: &'a [(scanlux_visibility::Occluders, f64)],
+) -> Vec<(ShadowedLights<'a>, f64)> {
+    splits
         .iter()
-        .zip(&occluders)
+        .zip(occluders)
         .map(|((_, split), (o, t_occluders))| {
             let t0 = std::time::Instant::now();
-            let normals: Vec<DVec3> = split
-                .surfaces
-                .iter()
-                .map(|s| normal_toward(s, scene.camera.eye()))
-                .collect();
+            let normals = normals_toward(&split.surfaces, scene.camera.eye());
             let l = ShadowedLights::planned(&scene.lights, o, &normals);
             (l, t_occluders + t0.elapsed().as_secs_f64())
         })
-        .collect();
-    // The lights sweep's subsets, planned on the unsplit scene (timed).
-    let counts = if sweeps.contains(&Sweep::Lights) {
-        light_counts(scene.lights.len())
-    } else {
-        Vec::new()
-    };
-    let subsets: Vec<SceneLights> = counts.into_iter().map(|k| scene.lights.first(k)).collect();
-    let (unsplit, t_unsplit) = &occluders[0];
-    let normals: Vec<DVec3> = scene
-        .surfaces
-        .iter()
-        .map(|s| normal_toward(s, scene.camera.eye()))
-        .collect();
-    let subset_plans: Vec<(ShadowedLights, f64)> = subsets
+        .collect()
+}
+
+/// Each of the lights sweep's `subsets` planned over the `unsplit`
+/// scene's occluders (built in the seconds it holds), with the plan's
+/// seconds (the occluders' included).
+fn subset_plans<'a>(
+    scene: &SceneInput,
+    subsets: &'a [SceneLights],
+    unsplit: &'a (scanlux_visibility::Occluders, f64),
+) -> Vec<(ShadowedLights<'a>, f64)> {
+    let (unsplit, t_unsplit) = unsplit;
+    let normals = normals_toward(&scene.surfaces, scene.camera.eye());
+    subsets
         .iter()
         .map(|l| {
             let t0 = std::time::Instant::now();
             let planned = ShadowedLights::planned(l, unsplit, &normals);
             (planned, t_unsplit + t0.elapsed().as_secs_f64())
         })
-        .collect();
-    // Every row's job: (sweep, split factor, plan time, job).
-    let mut jobs: Vec<(&'static str, u32, f64, Job)> = Vec::new();
+        .collect()
+}
+
+/// The pixels sweep's jobs (none unless `sweeps` has it): the scene at
+/// each of [`SCALING_SIZES`] with its planned `lights` (planned in
+/// `t_plan` s), exact then Gouraud.
+fn pixel_jobs<'a>(
+    scene: &'a SceneInput,
+    lights: &'a ShadowedLights,
+    t_plan: f64,
+    sweeps: &[Sweep],
+) -> Result<Vec<ScalingJob<'a>>, RenderError> {
     let pixel_sizes: &[(u32, u32)] = if sweeps.contains(&Sweep::Pixels) {
         &SCALING_SIZES
     } else {
         &[]
     };
-    let face_levels = if sweeps.contains(&Sweep::Faces) {
-        &splits[..]
-    } else {
-        &[]
-    };
-    for shading in modes {
+    let mut jobs = Vec::new();
+    for shading in SCALING_MODES {
         for &(num, den) in pixel_sizes {
             let c = scene.camera;
             // The ×2 row of a camera wider than 32768 px is refused.
@@ -323,67 +375,115 @@ pub fn scaling_rows(
                 (c.width() * num).div_ceil(den).max(1),
                 (c.height() * num).div_ceil(den).max(1),
             )?;
-            let job = bench_job(scene, &scene.surfaces, lights, camera, shading, tolerance);
-            jobs.push((Sweep::Pixels.name(), 1, t_plan, job));
+            jobs.push(ScalingJob {
+                sweep: Sweep::Pixels.name(),
+                split: 1,
+                plan_s: t_plan,
+                job: bench_job(
+                    scene,
+                    &scene.surfaces,
+                    lights,
+                    camera,
+                    shading,
+                    scene.tolerance,
+                ),
+            });
         }
     }
-    for shading in modes {
-        for ((factor, split), (split_lights, plan_s)) in face_levels.iter().zip(&planned) {
+    Ok(jobs)
+}
+
+/// The faces sweep's jobs: each split scene of `levels` with its
+/// `planned` lights, exact then Gouraud.
+fn face_jobs<'a>(
+    scene: &'a SceneInput,
+    levels: &'a [(u32, Split)],
+    planned: &'a [(ShadowedLights, f64)],
+) -> Vec<ScalingJob<'a>> {
+    let mut jobs = Vec::new();
+    for shading in SCALING_MODES {
+        for ((factor, split), (split_lights, plan_s)) in levels.iter().zip(planned) {
             let job = bench_job(
                 scene,
                 &split.surfaces,
                 split_lights,
                 scene.camera,
                 shading,
-                tolerance,
+                scene.tolerance,
             );
-            jobs.push((Sweep::Faces.name(), *factor, *plan_s, job));
+            jobs.push(ScalingJob {
+                sweep: Sweep::Faces.name(),
+                split: *factor,
+                plan_s: *plan_s,
+                job,
+            });
         }
     }
-    for shading in modes {
-        for (lights, plan_s) in &subset_plans {
+    jobs
+}
+
+/// The lights sweep's jobs: the scene with each of the `plans` of its
+/// light subsets, exact then Gouraud.
+fn light_jobs<'a>(
+    scene: &'a SceneInput,
+    plans: &'a [(ShadowedLights, f64)],
+) -> Vec<ScalingJob<'a>> {
+    let mut jobs = Vec::new();
+    for shading in SCALING_MODES {
+        for (lights, plan_s) in plans {
             let job = bench_job(
                 scene,
                 &scene.surfaces,
                 lights,
                 scene.camera,
                 shading,
-                tolerance,
+                scene.tolerance,
             );
-            jobs.push((Sweep::Lights.name(), 1, *plan_s, job));
+            jobs.push(ScalingJob {
+                sweep: Sweep::Lights.name(),
+                split: 1,
+                plan_s: *plan_s,
+                job,
+            });
         }
     }
+    jobs
+}
+
+/// Renders every job `repeat` times (`repeat` ≥ 1), round-robin: every job
+/// once, then again. Returns the rows: median times, the last render's
+/// counts.
+fn round_robin(jobs: &[ScalingJob], repeat: u32) -> Vec<ScalingRow> {
     let mut times: Vec<Vec<f64>> = vec![Vec::new(); jobs.len()];
     let mut stats = vec![None; jobs.len()];
     for _ in 0..repeat {
-        for (k, (_, _, _, job)) in jobs.iter().enumerate() {
+        for (k, j) in jobs.iter().enumerate() {
             let t = std::time::Instant::now();
-            let (_, st) = render(job, &Quiet);
+            let (_, st) = render(&j.job, &Quiet);
             times[k].push(t.elapsed().as_secs_f64());
             stats[k] = Some(st);
         }
     }
-    Ok(jobs
-        .iter()
+    jobs.iter()
         .zip(times)
         .zip(stats)
-        .map(|(((sweep, split, plan_s, job), t), st)| {
+        .map(|((j, t), st)| {
             let st = st.expect("repeat >= 1");
             ScalingRow {
-                sweep,
-                shading: job.settings.shading,
-                width: job.camera.width(),
-                height: job.camera.height(),
-                split: *split,
+                sweep: j.sweep,
+                shading: j.job.settings.shading,
+                width: j.job.camera.width(),
+                height: j.job.camera.height(),
+                split: j.split,
                 faces: st.faces,
-                lights: job.lights.len(),
-                plan_s: *plan_s,
+                lights: j.job.lights.len(),
+                plan_s: j.plan_s,
                 time_s: median(t),
                 evaluations: st.evaluations,
                 vertices: st.subdivision.map(|s| s.vertices),
             }
         })
-        .collect())
+        .collect()
 }
 
 /// The interreflection reference of [`indirect_ladder`] is solved this many
