@@ -174,44 +174,73 @@ pub fn render_false_color(
     let (w, h) = (frame.width, frame.height);
     let out_w = w + LEGEND_WIDTH;
     let mut img = vec![0u8; (out_w * h * 3) as usize];
-    let at = |i: u32, j: u32| (j * w + i) as usize;
     for j in 0..h {
         for i in 0..w {
-            let k = at(i, j);
-            let c = match frame.face[k] {
-                None => BACKGROUND,
-                Some(id) if id >= surfaces => EMITTER,
-                Some(id) => {
-                    let e = frame.illuminance[k];
-                    let contour = levels.iter().any(|&lv| {
-                        let mut hit = false;
-                        for k2 in [
-                            (i + 1 < w).then(|| at(i + 1, j)),
-                            (j + 1 < h).then(|| at(i, j + 1)),
-                            (i > 0).then(|| at(i - 1, j)),
-                            (j > 0).then(|| at(i, j - 1)),
-                        ]
-                        .into_iter()
-                        .flatten()
-                        {
-                            let e2 = frame.illuminance[k2];
-                            // Mark the brighter side of the crossing only.
-                            hit |= frame.face[k2] == Some(id) && e >= lv && e2 < lv;
-                        }
-                        hit
-                    });
-                    if contour {
-                        CONTOUR
-                    } else {
-                        ramp(scale.position(e))
-                    }
-                }
-            };
+            let c = pixel_color(frame, surfaces, scale, levels, i, j);
             let o = ((j * out_w + i) * 3) as usize;
             img[o..o + 3].copy_from_slice(&c);
         }
     }
-    // Legend: background, colour bar, ticks and labels.
+    draw_legend(&mut img, w, h, scale);
+    (out_w, h, img)
+}
+
+/// The colour of pixel (`i`, `j`) of `frame`: background, an area source
+/// (face ids from `surfaces` on), a contour at one of `levels`, or the
+/// illuminance on `scale`.
+fn pixel_color(
+    frame: &Frame,
+    surfaces: u32,
+    scale: &Scale,
+    levels: &[f64],
+    i: u32,
+    j: u32,
+) -> [u8; 3] {
+    let k = (j * frame.width + i) as usize;
+    match frame.face[k] {
+        None => BACKGROUND,
+        Some(id) if id >= surfaces => EMITTER,
+        Some(id) => {
+            if on_contour(frame, i, j, id, levels) {
+                CONTOUR
+            } else {
+                ramp(scale.position(frame.illuminance[k]))
+            }
+        }
+    }
+}
+
+/// Whether pixel (`i`, `j`), showing face `id`, reaches one of `levels`
+/// (lux) while a 4-neighbour on the same face does not: the brighter side
+/// of a crossing.
+fn on_contour(frame: &Frame, i: u32, j: u32, id: u32, levels: &[f64]) -> bool {
+    let (w, h) = (frame.width, frame.height);
+    let at = |i: u32, j: u32| (j * w + i) as usize;
+    let e = frame.illuminance[at(i, j)];
+    levels.iter().any(|&lv| {
+        let mut hit = false;
+        for k2 in [
+            (i + 1 < w).then(|| at(i + 1, j)),
+            (j + 1 < h).then(|| at(i, j + 1)),
+            (i > 0).then(|| at(i - 1, j)),
+            (j > 0).then(|| at(i, j - 1)),
+        ]
+        .into_iter()
+        .flatten()
+        {
+            let e2 = frame.illuminance[k2];
+            // Mark the brighter side of the crossing only.
+            hit |= frame.face[k2] == Some(id) && e >= lv && e2 < lv;
+        }
+        hit
+    })
+}
+
+/// Draws the legend into the [`LEGEND_WIDTH`] columns right of the `w` ×
+/// `h` image in `img` (8-bit RGB rows of `w` + [`LEGEND_WIDTH`] pixels):
+/// background, the colour bar of `scale`, its ticks and labels, and "lux".
+fn draw_legend(img: &mut [u8], w: u32, h: u32, scale: &Scale) {
+    let out_w = w + LEGEND_WIDTH;
     let bar_x = w + 8;
     let (top, bottom) = (16u32.min(h / 4), h.saturating_sub(8u32.min(h / 8)));
     for j in 0..h {
@@ -243,7 +272,7 @@ pub fn render_false_color(
                 img[o..o + 3].copy_from_slice(&[230; 3]);
             }
             draw_text(
-                &mut img,
+                img,
                 out_w,
                 bar_x + 20,
                 y.saturating_sub(3),
@@ -251,16 +280,8 @@ pub fn render_false_color(
                 [230; 3],
             );
         }
-        draw_text(
-            &mut img,
-            out_w,
-            bar_x,
-            top.saturating_sub(12),
-            "lux",
-            [230; 3],
-        );
+        draw_text(img, out_w, bar_x, top.saturating_sub(12), "lux", [230; 3]);
     }
-    (out_w, h, img)
 }
 
 #[cfg(test)]
