@@ -12,12 +12,9 @@
 //! within [`MAX_FACE_VERTICES`]. Exact for the same reason as `merge`:
 //! the kernel is additive over a tiling.
 
-use std::collections::HashMap;
-
-use scanlux_geom::DVec3;
 use scanlux_geom::triangulate::{is_convex, is_planar};
 
-use super::merge::Merged;
+use super::merge::{self, Merged};
 use crate::limits::MAX_FACE_VERTICES;
 use crate::mesh::Mesh;
 
@@ -28,20 +25,11 @@ pub(super) fn join_neighbours(mesh: &Mesh, groups: Vec<Merged>) -> Vec<Merged> {
     if groups.len() < 2 {
         return groups;
     }
-    let points =
-        |ring: &[u32]| -> Vec<DVec3> { ring.iter().map(|&k| mesh.positions[k as usize]).collect() };
+    let points = |ring: &[u32]| merge::points(mesh, ring);
     let (mut rings, mut faces): (Vec<Vec<u32>>, Vec<Vec<usize>>) =
         groups.into_iter().map(|g| (g.indices, g.faces)).unzip();
     // Directed edge → the sources that held it at the start.
-    let mut by_edge: HashMap<(u32, u32), Vec<usize>> = HashMap::new();
-    for (g, ring) in rings.iter().enumerate() {
-        for i in 0..ring.len() {
-            by_edge
-                .entry((ring[i], ring[(i + 1) % ring.len()]))
-                .or_default()
-                .push(g);
-        }
-    }
+    let by_edge = merge::edge_map(&rings);
     // Which source each one has joined (itself while it stands alone).
     let mut owner: Vec<usize> = (0..rings.len()).collect();
     let find = |owner: &[usize], mut g: usize| {

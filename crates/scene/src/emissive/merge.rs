@@ -59,8 +59,23 @@ pub(super) fn merge_coplanar(mesh: &Mesh, faces: &[usize]) -> Vec<Merged> {
 }
 
 /// The positions of `ring`'s vertices (indices into `mesh.positions`).
-fn points(mesh: &Mesh, ring: &[u32]) -> Vec<DVec3> {
+pub(super) fn points(mesh: &Mesh, ring: &[u32]) -> Vec<DVec3> {
     ring.iter().map(|&k| mesh.positions[k as usize]).collect()
+}
+
+/// Directed edge (a, b) of any of `rings` → the rings (by index) that hold
+/// it, in ring order.
+pub(super) fn edge_map(rings: &[Vec<u32>]) -> HashMap<(u32, u32), Vec<usize>> {
+    let mut by_edge: HashMap<(u32, u32), Vec<usize>> = HashMap::new();
+    for (slot, ring) in rings.iter().enumerate() {
+        for i in 0..ring.len() {
+            by_edge
+                .entry((ring[i], ring[(i + 1) % ring.len()]))
+                .or_default()
+                .push(slot);
+        }
+    }
+    by_edge
 }
 
 /// The faces to merge as rings of vertex indices, and which faces hold
@@ -92,15 +107,7 @@ impl Rings {
                     .collect()
             })
             .collect();
-        let mut by_edge: HashMap<(u32, u32), Vec<usize>> = HashMap::new();
-        for (slot, ix) in rings.iter().enumerate() {
-            for i in 0..ix.len() {
-                by_edge
-                    .entry((ix[i], ix[(i + 1) % ix.len()]))
-                    .or_default()
-                    .push(slot);
-            }
-        }
+        let by_edge = edge_map(&rings);
         Self { rings, by_edge }
     }
 
@@ -302,22 +309,14 @@ mod tests {
     #[test]
     fn an_l_shape_stays_in_convex_pieces_and_folds_and_flips_are_not_merged() {
         // Three unit squares in an L: the union is concave, so two groups.
-        let pos = [
-            [0.0, 0.0, 0.0],
-            [1.0, 0.0, 0.0],
-            [2.0, 0.0, 0.0],
-            [0.0, 1.0, 0.0],
-            [1.0, 1.0, 0.0],
-            [2.0, 1.0, 0.0],
-            [0.0, 2.0, 0.0],
-            [1.0, 2.0, 0.0],
-        ];
+        let mut pos = GRID.to_vec();
+        pos.extend([[0.0, 2.0, 0.0], [1.0, 2.0, 0.0]]);
         let m = mesh(&pos, &[&[0, 1, 4, 3], &[1, 2, 5, 4], &[3, 4, 7, 6]]);
         let merged = merge_coplanar(&m, &[0, 1, 2]);
         let groups: Vec<&[usize]> = merged.iter().map(|g| g.faces.as_slice()).collect();
         assert_eq!(groups, [&[0, 1][..], &[2][..]]);
         // A fold along the shared edge (the second square tilted up).
-        let mut folded = pos;
+        let mut folded = pos.clone();
         folded[2][2] = 0.5;
         folded[5][2] = 0.5;
         let m = mesh(&folded, &[&[0, 1, 4, 3], &[1, 2, 5, 4]]);
