@@ -8,11 +8,9 @@
 //! source, in order, takes in neighbouring sources across a shared chain
 //! of edges (the same positions in opposite directions; the chain's inner
 //! vertices leave the outline) while the union stays planar and convex
-//! (`scanlux_geom::is_planar`, `is_convex`, the load's own rules) and
+//! (the area-source rules, `merge::is_source_outline`) and
 //! within [`MAX_FACE_VERTICES`]. Exact for the same reason as `merge`:
 //! the kernel is additive over a tiling.
-
-use scanlux_geom::triangulate::{is_convex, is_planar};
 
 use super::merge::{self, Merged};
 use crate::limits::MAX_FACE_VERTICES;
@@ -57,10 +55,8 @@ pub(super) fn join_neighbours(mesh: &Mesh, groups: Vec<Merged>) -> Vec<Merged> {
                     }
                     let union = union_along(ring, i, &rings[h])?;
                     let p = points(&union);
-                    (union.len() <= MAX_FACE_VERTICES
-                        && is_planar(&p, normal)
-                        && is_convex(&p, normal))
-                    .then_some((h, union))
+                    (union.len() <= MAX_FACE_VERTICES && merge::is_source_outline(&p, normal))
+                        .then_some((h, union))
                 })
             });
             match joined {

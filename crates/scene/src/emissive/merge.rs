@@ -63,6 +63,16 @@ pub(super) fn points(mesh: &Mesh, ring: &[u32]) -> Vec<DVec3> {
     ring.iter().map(|&k| mesh.positions[k as usize]).collect()
 }
 
+/// Whether outline `p` passes the area-source rules as
+/// `scanlux_photometry::AreaSource::new` applies them (planar and convex
+/// about its own Newell normal, with the load's tolerances) and faces the
+/// side of unit normal `normal` (its faces'). A merged outline that passes
+/// cannot be refused as a source where its faces would not have been.
+pub(super) fn is_source_outline(p: &[DVec3], normal: DVec3) -> bool {
+    scanlux_geom::unit_normal(p)
+        .is_some_and(|n| n.dot(normal) > 0.0 && is_planar(p, n) && is_convex(p, n))
+}
+
 /// Directed edge (a, b) of any of `rings` → the rings (by index) that hold
 /// it, in ring order.
 pub(super) fn edge_map(rings: &[Vec<u32>]) -> HashMap<(u32, u32), Vec<usize>> {
@@ -167,7 +177,7 @@ impl Rings {
         // the plane; the union is checked once more as the load checks a
         // face, and left unmerged if it fails.
         let p = points(mesh, &ring);
-        if group.len() > 1 && !(is_planar(&p, normal) && is_convex(&p, normal)) {
+        if group.len() > 1 && !is_source_outline(&p, normal) {
             return group
                 .iter()
                 .map(|&slot| Merged {
@@ -403,6 +413,12 @@ mod tests {
                 let n = scanlux_geom::unit_normal(&first).unwrap();
                 let ring = pts(&g.indices);
                 prop_assert!(is_planar(&ring, n) && is_convex(&ring, n), "{:?}", g);
+                // The source the load makes of it is accepted.
+                prop_assert!(
+                    scanlux_photometry::AreaSource::new(ring.clone(), 1.0).is_ok(),
+                    "{:?}",
+                    g
+                );
                 // The outline tiles its faces: same area, same side.
                 let sum: f64 = g
                     .faces
