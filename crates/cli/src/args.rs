@@ -6,6 +6,7 @@ use scanlux_geom::DVec3;
 use scanlux_render::input::SceneInput;
 use scanlux_render::limits::{DEFAULT_MEMORY_BUDGET_BYTES, check_image_side};
 use scanlux_render::settings::Exposure;
+use scanlux_scene::{Num, RenderSettings};
 
 #[derive(Clone, Copy, ValueEnum)]
 pub(crate) enum ProgressArg {
@@ -66,9 +67,9 @@ impl InterreflectionArgs {
     /// `Some(None)` asks for the solver's default tolerance.
     pub(crate) fn resolve(&self, scene: &SceneInput) -> Result<Option<Option<f64>>> {
         if let Some(t) = self.indirect_tolerance
-            && !(t > 0.0 && t < 1.0)
+            && !RenderSettings::tolerance_is_valid(t)
         {
-            anyhow::bail!("--indirect-tolerance must be in (0, 1), not {t}");
+            anyhow::bail!("--indirect-tolerance must be in (0, 1), not {}", Num(t));
         }
         let on = match self.interreflection {
             Some(OnOff::On) => true,

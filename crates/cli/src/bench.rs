@@ -10,6 +10,7 @@ use scanlux_render::bench::{self, ScalingRow, Sweep};
 use scanlux_render::input::SceneInput;
 use scanlux_render::settings::Shading;
 use scanlux_render::shading::LightField;
+use scanlux_scene::Num;
 
 use crate::args::{OnOff, load_scene, override_size, set_threads};
 use crate::outputs::check_png_path;
@@ -134,7 +135,10 @@ fn check_args(args: &BenchArgs) -> Result<(Vec<f64>, Vec<f64>)> {
     let tolerances = parse_tolerances(&args.tolerances)?;
     let indirect_tolerances = parse_tolerances(&args.indirect_tolerances)?;
     if let Some(t) = indirect_tolerances.iter().find(|&&t| t >= 1.0) {
-        anyhow::bail!("--indirect-tolerances: {t} is not below 1; write tolerances in (0, 1)");
+        anyhow::bail!(
+            "--indirect-tolerances: {} is not below 1; write tolerances in (0, 1)",
+            Num(*t)
+        );
     }
     if args.repeat == 0 {
         anyhow::bail!("--repeat must be at least 1");

@@ -5,6 +5,7 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use clap::Args;
+use scanlux_scene::Num;
 
 use crate::EXIT_DIFFERENT;
 
@@ -34,7 +35,10 @@ pub(crate) struct DiffArgs {
 
 pub(crate) fn run(args: DiffArgs) -> Result<ExitCode> {
     if args.threshold.is_nan() || args.threshold < 0.0 {
-        anyhow::bail!("--threshold must be a number >= 0, not {}", args.threshold);
+        anyhow::bail!(
+            "--threshold must be a number >= 0, not {}",
+            Num(args.threshold)
+        );
     }
     let (report, heat) = scanlux_render::diff::diff_files(&args.a, &args.b, args.threshold)?;
     if let Some(path) = &args.diff {
@@ -61,12 +65,16 @@ pub(crate) fn run(args: DiffArgs) -> Result<ExitCode> {
     if let Some(m) = args.max_rmse
         && report.rmse > m
     {
-        failed.push(format!("rmse {} > --max-rmse {m}", report.rmse));
+        failed.push(format!("rmse {} > --max-rmse {}", Num(report.rmse), Num(m)));
     }
     if let Some(m) = args.max_flip
         && report.flip_mean > m
     {
-        failed.push(format!("flip {} > --max-flip {m}", report.flip_mean));
+        failed.push(format!(
+            "flip {} > --max-flip {}",
+            Num(report.flip_mean),
+            Num(m)
+        ));
     }
     if failed.is_empty() {
         Ok(ExitCode::SUCCESS)

@@ -13,6 +13,7 @@ use scanlux_render::probes::{
 };
 use scanlux_render::shading::LightField;
 use scanlux_render::shadows::ShadowedLights;
+use scanlux_scene::Num;
 use scanlux_visibility::Occluders;
 
 use crate::args::{
@@ -227,7 +228,12 @@ fn warn_if_all_dark(scene: &SceneInput, lux: &[f64], grid: Option<&Grid>) {
             "warning: every probe reads 0 lux: no light reaches the side their normal faces; check --normal{}",
             grid.map_or_else(String::new, |g| {
                 let n = g.normal();
-                format!(" (the grid's probes face {},{},{})", n.x, n.y, n.z)
+                format!(
+                    " (the grid's probes face {},{},{})",
+                    Num(n.x),
+                    Num(n.y),
+                    Num(n.z)
+                )
             })
         );
     }

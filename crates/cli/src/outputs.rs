@@ -11,6 +11,7 @@ use scanlux_render::frame::Frame;
 use scanlux_render::output::{ImageFormat, stage_hdr, stage_png};
 use scanlux_render::settings::Exposure;
 use scanlux_render::tonemap::{to_srgb8, white_level};
+use scanlux_scene::Num;
 use scanlux_scene::parent_dir;
 use std::path::PathBuf;
 
@@ -157,7 +158,7 @@ pub(crate) fn check_scale_max(scale_max: Option<f64>) -> Result<()> {
     if let Some(m) = scale_max
         && !(m > 0.0 && m.is_finite())
     {
-        anyhow::bail!("--scale-max must be a finite number > 0, not {m}");
+        anyhow::bail!("--scale-max must be a finite number > 0, not {}", Num(m));
     }
     Ok(())
 }

@@ -15,6 +15,7 @@ use scanlux_render::shading::{Indirect, LightField, normal_toward};
 use scanlux_render::shadows::ShadowedLights;
 use scanlux_render::tile::{Tile, TileCamera, TileSettings};
 use scanlux_render::window::{PixelBounds, TileIndex};
+use scanlux_scene::{Num, RenderSettings};
 use scanlux_visibility::Occluders;
 
 use crate::args::{
@@ -235,7 +236,10 @@ fn validate(args: &RenderArgs, reporter: &Reporter) -> Result<(Validated, Option
     let tolerance = render_tolerance(args, &scene)?;
     let ambient = args.ambient.unwrap_or(scene.ambient);
     if !(ambient >= 0.0 && ambient.is_finite()) {
-        anyhow::bail!("--ambient must be a finite number >= 0, not {ambient}");
+        anyhow::bail!(
+            "--ambient must be a finite number >= 0, not {}",
+            Num(ambient)
+        );
     }
     override_size(&mut scene, args.width, args.height)?;
     let (width, height) = (scene.camera.width(), scene.camera.height());
@@ -293,21 +297,17 @@ fn check_outputs(args: &RenderArgs) -> Result<()> {
     Ok(())
 }
 
-/// The tolerance to render with: `--tolerance`, else the scene's; either
-/// must lie in (0, 1).
+/// The tolerance to render with: `--tolerance`, else the scene's. The
+/// scene's was checked at load by the same rule
+/// ([`RenderSettings::tolerance_is_valid`]); only the option is new here.
 fn render_tolerance(args: &RenderArgs, scene: &SceneInput) -> Result<f64> {
-    // The scene's tolerance was checked at load; only the option is new.
-    let tolerance = args.tolerance.unwrap_or(scene.tolerance);
-    if !(tolerance > 0.0 && tolerance < 1.0) {
-        match args.tolerance {
-            Some(_) => anyhow::bail!("--tolerance must be in (0, 1), not {tolerance}"),
-            None => anyhow::bail!(
-                "{}: [render] tolerance must be in (0, 1), not {tolerance}",
-                args.scene.display()
-            ),
+    match args.tolerance {
+        Some(t) if !RenderSettings::tolerance_is_valid(t) => {
+            anyhow::bail!("--tolerance must be in (0, 1), not {}", Num(t))
         }
+        Some(t) => Ok(t),
+        None => Ok(scene.tolerance),
     }
-    Ok(tolerance)
 }
 
 /// Refuses a render whose frame of `bounds` pixels × `--samples`² would

@@ -16,6 +16,7 @@ use std::path::Path;
 
 use rayon::prelude::*;
 use scanlux_geom::DVec3;
+use scanlux_scene::Num;
 use serde::Serialize;
 
 use crate::error::RenderError;
@@ -240,13 +241,14 @@ impl Grid {
                     (Some(nu), Some(nv)) => (nu, nv),
                     _ => {
                         return Err(bad(format!(
-                            "spacing {s} m gives more than {} points along an edge; use a larger --spacing",
+                            "spacing {} m gives more than {} points along an edge; use a larger --spacing",
+                            Num(s),
                             u32::MAX
                         )));
                     }
                 }
             }
-            (None, Some(s)) => return Err(bad(format!("spacing must be > 0, not {s}"))),
+            (None, Some(s)) => return Err(bad(format!("spacing must be > 0, not {}", Num(s)))),
             (None, None) => return Err(bad("give --counts NU,NV or --spacing S".into())),
         };
         if counts.0 == 0 || counts.1 == 0 {

@@ -163,6 +163,7 @@ pub use limits::{
     MAX_SCENE_FILE_BYTES, MAX_VERTICES, read_capped,
 };
 pub use mesh::{DEFAULT_REFLECTANCE, Face, Material, MaterialId, Mesh, Polygon};
+pub use num::Num;
 pub use render_settings::{DEFAULT_TOLERANCE, Exposure, RenderSettings, Shading};
 pub use report::{
     CameraReport, GeometryReport, LightReport, MaterialReport, PbrReport, SceneReport,

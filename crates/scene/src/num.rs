@@ -1,4 +1,5 @@
-//! The one way this crate prints numbers in messages and reports.
+//! The one way scanlux prints numbers in messages and reports (the other
+//! crates and the command line use [`Num`] too).
 //!
 //! Rust's `{}` for f64 is the shortest round-trip decimal but never uses an
 //! exponent, so 1e300 prints as 301 digits. [`Num`] prints the shortest
@@ -27,7 +28,7 @@ fn plain(x: f64) -> bool {
 /// Shortest round-trip form of an f64, with an exponent outside
 /// [`PLAIN_MIN`, `PLAIN_MAX`).
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Num(pub(crate) f64);
+pub struct Num(pub f64);
 
 impl fmt::Display for Num {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {

@@ -191,7 +191,10 @@ fn indirect_tolerance(src: &Source<'_>, t: &Spanned<f64>) -> Result<f64, SceneEr
         src,
         t,
         |v| v > 0.0 && v < 1.0,
-        format!("indirect_tolerance = {} must lie in (0, 1)", t.get_ref()),
+        format!(
+            "indirect_tolerance = {} must lie in (0, 1)",
+            Num(*t.get_ref())
+        ),
         "write a relative error such as indirect_tolerance = 0.01",
     )
 }

@@ -246,3 +246,78 @@ fn chart_sizes_beyond_the_limit_say_too_large() {
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("too large"), "{err}");
 }
+
+/// Numbers far from 1 in option errors print with an exponent (`1e300`,
+/// `1e-9`), not as hundreds of digits (Rust's `{}` for f64 never uses one).
+#[test]
+fn option_errors_print_extreme_numbers_with_an_exponent() {
+    let d = tempfile::tempdir().unwrap();
+    let out = tmp_path(d.path(), "o.png");
+    let fc = tmp_path(d.path(), "fc.png");
+    let png = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../assets/fig7_6/fig7_6.png"
+    );
+    let grid = [
+        "illuminance",
+        FIG,
+        "--grid",
+        "--origin",
+        "0,0.8,0",
+        "--edge-u",
+        "6,0,0",
+        "--edge-v",
+        "0,0,5",
+    ];
+    let cases: [(Vec<&str>, &str); 7] = [
+        (
+            vec!["render", FIG, "-o", &out, "--tolerance", "1e300"],
+            "not 1e300",
+        ),
+        (
+            vec![
+                "render",
+                FIG,
+                "-o",
+                &out,
+                "--interreflection",
+                "on",
+                "--indirect-tolerance",
+                "1e300",
+            ],
+            "not 1e300",
+        ),
+        (
+            vec!["render", FIG, "-o", &out, "--ambient=-1e300"],
+            "not -1e300",
+        ),
+        (
+            vec![
+                "render",
+                FIG,
+                "-o",
+                &out,
+                "--false-color",
+                &fc,
+                "--scale-max=-1e300",
+            ],
+            "not -1e300",
+        ),
+        (
+            vec!["bench", FIG, "--indirect-tolerances", "1e300"],
+            "1e300 is not below 1",
+        ),
+        (vec!["diff", png, png, "--threshold=-1e300"], "not -1e300"),
+        (
+            [&grid[..], &["--spacing", "1e-9"]].concat(),
+            "spacing 1e-9 m",
+        ),
+    ];
+    for (args, needle) in cases {
+        let o = run_limited(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "scanlux {args:?}: {err}");
+        assert!(err.contains(needle), "scanlux {args:?}: {err}");
+        assert!(err.len() < 300, "scanlux {args:?}: {err}");
+    }
+}
