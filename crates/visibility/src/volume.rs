@@ -23,8 +23,13 @@ use scanlux_geom::{Bounds3, DVec3};
 pub(crate) struct ConvexVolume {
     /// Bounding box, grown by `tol`.
     pub bounds: Bounds3,
-    /// (outward unit normal, point on plane).
-    planes: Vec<(DVec3, DVec3)>,
+    /// The supporting planes as (outward unit normal n, offset n·a + tol for
+    /// a point a on the plane): a point x is outside by more than `tol`
+    /// when n·x > offset. One dot product per test instead of a difference
+    /// and a dot product; the two forms differ by rounding of the offset
+    /// (about 10⁻¹⁴ m at room coordinates), far inside `tol`, so the tests
+    /// stay conservative.
+    planes: Vec<(DVec3, f64)>,
     /// Coincidence tolerance in metres.
     tol: f64,
 }
@@ -66,11 +71,7 @@ impl ConvexVolume {
             }
             dedup_planes(&mut planes);
         }
-        Self {
-            bounds,
-            planes,
-            tol,
-        }
+        Self::new(bounds, planes, tol)
     }
 
     /// The convex hull of two convex polygons `a` and `b` (metres; each in
@@ -125,9 +126,18 @@ impl ConvexVolume {
             return Self::from_points(&points, tol);
         }
         dedup_planes(&mut planes);
+        Self::new(bounds, planes, tol)
+    }
+
+    /// The volume of box `bounds` and supporting `planes` (outward unit
+    /// normal, point on the plane), coincidence tolerance `tol` metres.
+    fn new(bounds: Bounds3, planes: Vec<(DVec3, DVec3)>, tol: f64) -> Self {
         Self {
             bounds,
-            planes,
+            planes: planes
+                .into_iter()
+                .map(|(n, at)| (n, n.dot(at) + tol))
+                .collect(),
             tol,
         }
     }
@@ -137,14 +147,14 @@ impl ConvexVolume {
         if !self.bounds.overlaps(b) {
             return false;
         }
-        self.planes.iter().all(|&(n, at)| {
+        self.planes.iter().all(|&(n, offset)| {
             // The box corner furthest inside (against the outward normal).
             let corner = DVec3::new(
                 if n.x > 0.0 { b.min.x } else { b.max.x },
                 if n.y > 0.0 { b.min.y } else { b.max.y },
                 if n.z > 0.0 { b.min.z } else { b.max.z },
             );
-            n.dot(corner - at) <= self.tol
+            n.dot(corner) <= offset
         })
     }
 
@@ -156,8 +166,8 @@ impl ConvexVolume {
         if !self.bounds.overlaps(&b) {
             return false;
         }
-        for &(n, at) in &self.planes {
-            if vertices.iter().all(|&v| n.dot(v - at) > self.tol) {
+        for &(n, offset) in &self.planes {
+            if vertices.iter().all(|&v| n.dot(v) > offset) {
                 return false;
             }
         }
