@@ -95,19 +95,8 @@ pub(crate) fn evaluate(
     tol: f64,
     within: Option<&[u32]>,
 ) -> Option<(Link, Vec<u32>)> {
-    if rs.face == ss.face && rs.normal.dot(ss.normal) > 0.0 {
-        return None; // coplanar pieces of one face (or the same element)
-    }
-    let (s_front, s_behind) = heights(&s.poly, r.poly[0], rs.normal, tol);
-    let (r_front, r_behind) = heights(&r.poly, s.poly[0], ss.normal, tol);
-    if !s_front || !r_front {
-        return None;
-    }
-    let straddle = s_behind || r_behind;
-    let mut hull = Vec::with_capacity(r.poly.len() + s.poly.len());
-    hull.extend_from_slice(&r.poly);
-    hull.extend_from_slice(&s.poly);
-    let list = occluders.primitives_crossing_hull(&hull, &[rs.face, ss.face], within);
+    let (s_behind, straddle) = facing(r, rs, s, ss, tol)?;
+    let list = hull_occluders(occluders, r, rs, s, ss, within);
     let clear = list.is_empty();
     // Reciprocity: ∫_r G(x, s) dA_x = ∫_s G(y, r) dA_y, so the average over
     // r can be taken on the smaller of the two, where the kernel varies
@@ -119,59 +108,27 @@ pub(crate) fn evaluate(
     } else {
         (r, rs, &s.poly, ss, 1.0)
     };
-    let kernel_at = |x: DVec3| {
-        let gu = kernel::unoccluded(x, from_side.normal, to, to_side.normal);
-        let gv = if clear || gu == 0.0 {
-            gu
-        } else {
-            kernel::visible_among(occluders, x, from_side.normal, to, &list, gu)
-        };
-        (gu, gv)
+    let kernel = PairKernel {
+        occluders,
+        from_normal: from_side.normal,
+        to,
+        to_normal: to_side.normal,
+        list: &list,
+        clear,
     };
-    let (mut mean, mut g_max, mut gu_sum) = (0.0, 0.0f64, 0.0);
-    for &(x, w) in &from.samples {
-        let (gu, gv) = kernel_at(x);
-        mean += w * gv;
-        gu_sum += w * gu;
-        g_max = g_max.max(gv);
-    }
+    let (mean, g_max, gu_sum) = kernel.fan_rule(&from.samples);
     // Nothing at any sample: dropped. (A pair that straddles each other's
     // planes could still exchange light between the samples; the samples
     // of the smaller element decide, a documented limit.)
     if g_max == 0.0 {
         return None;
     }
-    // The error estimate compares the fan rule with a cruder rule (the
-    // vertex average) when the elements are apart, where the integrand is
-    // smooth; when their bounding spheres meet (a shared edge, a corner)
-    // the integrand's gradient may be singular at the contact and the fan
-    // rule is biased, so a Gauss rule ([`NEAR_ORDER`]² points per fan
-    // triangle) replaces it, and its difference from the rule of half the
-    // order is the estimate (conservative: the perpendicular unit squares
-    // give 2e-5 true error against an estimate of about 1e-3).
     let (rc, sc) = (
         scanlux_geom::centroid(&r.poly),
         scanlux_geom::centroid(&s.poly),
     );
     let near = rc.distance(sc) <= radius(&r.poly, rc) + radius(&s.poly, sc);
-    let error = if near {
-        let (mut rich, mut rich_u, mut coarse) = (0.0, 0.0, 0.0);
-        for (x, w) in gauss_samples(&from.poly, NEAR_ORDER) {
-            let (gu, gv) = kernel_at(x);
-            rich += w * gv;
-            rich_u += w * gu;
-        }
-        for (x, w) in gauss_samples(&from.poly, NEAR_ORDER / 2) {
-            coarse += w * kernel_at(x).1;
-        }
-        let err = (rich - coarse).abs();
-        mean = rich;
-        gu_sum = rich_u;
-        err
-    } else {
-        let (_, gc) = kernel_at(scanlux_geom::centroid(&from.poly));
-        (mean - gc).abs()
-    };
+    let (mean, gu_sum, error) = kernel.estimate_error(&from.poly, near, mean, gu_sum);
     let g = scale * mean;
     let fraction = if clear || gu_sum == 0.0 {
         1.0
@@ -185,20 +142,7 @@ pub(crate) fn evaluate(
             g,
             g_max,
             quadrature: scale * error,
-            // An emitter partly behind the receiver's plane is seen only in
-            // part, so even a linear variation of its luminance no longer
-            // cancels: no reduction then.
-            kernel_variation: if s_behind {
-                1.0
-            } else {
-                let d = distance_to_polygon(sc, &r.poly, rs.normal);
-                let rad = radius(&s.poly, sc);
-                if d > 0.0 {
-                    (2.0 * rad / d).min(1.0)
-                } else {
-                    1.0
-                }
-            },
+            kernel_variation: kernel_variation(r, rs, s, sc, s_behind),
             occluders: CLEAR, // set by the caller
             fraction,
             straddle,
@@ -206,6 +150,141 @@ pub(crate) fn evaluate(
         list,
     ))
 }
+
+/// Whether r and s can exchange light: None unless each has a vertex
+/// strictly in front of the other's plane (and never between coplanar
+/// pieces of one face); else whether s lies partly behind r's plane and
+/// whether either lies partly behind the other's. `tol`: the coincidence
+/// tolerance (m).
+fn facing(r: &Element, rs: SideInfo, s: &Element, ss: SideInfo, tol: f64) -> Option<(bool, bool)> {
+    if rs.face == ss.face && rs.normal.dot(ss.normal) > 0.0 {
+        return None; // coplanar pieces of one face (or the same element)
+    }
+    let (s_front, s_behind) = heights(&s.poly, r.poly[0], rs.normal, tol);
+    let (r_front, r_behind) = heights(&r.poly, s.poly[0], ss.normal, tol);
+    if !s_front || !r_front {
+        return None;
+    }
+    Some((s_behind, s_behind || r_behind))
+}
+
+/// The occluder primitives (ascending ids) that may cut the convex hull of
+/// r and s, the two faces themselves excluded; found within `within` (the
+/// parent link's list) when given.
+fn hull_occluders(
+    occluders: &Occluders,
+    r: &Element,
+    rs: SideInfo,
+    s: &Element,
+    ss: SideInfo,
+    within: Option<&[u32]>,
+) -> Vec<u32> {
+    let mut hull = Vec::with_capacity(r.poly.len() + s.poly.len());
+    hull.extend_from_slice(&r.poly);
+    hull.extend_from_slice(&s.poly);
+    occluders.primitives_crossing_hull(&hull, &[rs.face, ss.face], within)
+}
+
+/// The factor (≤ 1) that turns the emitter's non-uniformity into its error
+/// estimate ([`Link::kernel_variation`]): min(1, 2ϱ/d), with ϱ the radius
+/// of s about its centroid `sc` and d (m) the distance from `sc` to the
+/// nearest point of r.
+fn kernel_variation(r: &Element, rs: SideInfo, s: &Element, sc: DVec3, s_behind: bool) -> f64 {
+    // An emitter partly behind the receiver's plane is seen only in part,
+    // so even a linear variation of its luminance no longer cancels: no
+    // reduction then.
+    if s_behind {
+        return 1.0;
+    }
+    let d = distance_to_polygon(sc, &r.poly, rs.normal);
+    let rad = radius(&s.poly, sc);
+    if d > 0.0 {
+        (2.0 * rad / d).min(1.0)
+    } else {
+        1.0
+    }
+}
+
+/// The unit-luminance kernel from points of the sampled element (the
+/// smaller of a link's two) to the other element `to`.
+struct PairKernel<'a> {
+    occluders: &'a Occluders,
+    /// Unit normal of the sampled element's side.
+    from_normal: DVec3,
+    /// The other element's polygon.
+    to: &'a [DVec3],
+    /// Unit normal of the other element's side.
+    to_normal: DVec3,
+    /// The occluder primitives that may cut the hull of the two.
+    list: &'a [u32],
+    /// `list` is empty.
+    clear: bool,
+}
+
+impl PairKernel<'_> {
+    /// The unoccluded and the visible kernel at `x` (lux per cd/m²).
+    #[inline]
+    fn at(&self, x: DVec3) -> (f64, f64) {
+        let gu = kernel::unoccluded(x, self.from_normal, self.to, self.to_normal);
+        let gv = if self.clear || gu == 0.0 {
+            gu
+        } else {
+            kernel::visible_among(self.occluders, x, self.from_normal, self.to, self.list, gu)
+        };
+        (gu, gv)
+    }
+
+    /// The fan rule on the element's `samples` (point, weight): the mean of
+    /// the visible kernel, its max and the mean of the unoccluded kernel
+    /// (lux per cd/m²).
+    fn fan_rule(&self, samples: &[(DVec3, f64)]) -> (f64, f64, f64) {
+        let (mut mean, mut g_max, mut gu_sum) = (0.0, 0.0f64, 0.0);
+        for &(x, w) in samples {
+            let (gu, gv) = self.at(x);
+            mean += w * gv;
+            gu_sum += w * gu;
+            g_max = g_max.max(gv);
+        }
+        (mean, g_max, gu_sum)
+    }
+
+    /// The quadrature error estimate of the kernel's mean over `poly` (the
+    /// sampled element), with the visible and unoccluded means `mean` and
+    /// `gu_sum` of the fan rule; returns the means to use and the estimate
+    /// (lux per cd/m²).
+    ///
+    /// The estimate compares the fan rule with a cruder rule (the vertex
+    /// average) when the elements are apart, where the integrand is smooth;
+    /// when their bounding spheres meet (`near`: a shared edge, a corner)
+    /// the integrand's gradient may be singular at the contact and the fan
+    /// rule is biased, so a Gauss rule ([`NEAR_ORDER`]² points per fan
+    /// triangle) replaces it, and its difference from the rule of half the
+    /// order is the estimate (conservative: the perpendicular unit squares
+    /// give 2e-5 true error against an estimate of about 1e-3).
+    fn estimate_error(
+        &self,
+        poly: &[DVec3],
+        near: bool,
+        mean: f64,
+        gu_sum: f64,
+    ) -> (f64, f64, f64) {
+        if !near {
+            let (_, gc) = self.at(scanlux_geom::centroid(poly));
+            return (mean, gu_sum, (mean - gc).abs());
+        }
+        let (mut rich, mut rich_u, mut coarse) = (0.0, 0.0, 0.0);
+        for (x, w) in gauss_samples(poly, NEAR_ORDER) {
+            let (gu, gv) = self.at(x);
+            rich += w * gv;
+            rich_u += w * gu;
+        }
+        for (x, w) in gauss_samples(poly, NEAR_ORDER / 2) {
+            coarse += w * self.at(x).1;
+        }
+        (rich, rich_u, (rich - coarse).abs())
+    }
+}
+
 /// Gauss–Legendre points per direction on each fan triangle of a near
 /// pair's sampled element.
 ///
