@@ -76,7 +76,30 @@ pub fn solve<'o>(
     settings.check()?;
     check_root_links(surfaces.len(), settings.max_links)?;
     let t0 = Instant::now();
-    let faces = occluders.face_count();
+    let mut h = Hierarchy::new(surfaces, occluders.face_count())?;
+    let ids: Vec<u32> = (0..h.elems.len() as u32).collect();
+    h.sample_direct(&ids, direct);
+    h.push_pull();
+    let t_setup = t0.elapsed().as_secs_f64();
+    let mut stats = h.run_rounds(occluders, direct, settings, progress);
+    stats.seconds_setup = t_setup;
+    h.list_ids = HashMap::new(); // only needed while links are added
+    Ok(Solution::new(
+        h,
+        surfaces,
+        occluders,
+        settings.tolerance,
+        stats,
+    ))
+}
+
+/// The two sides of every surface (front, then back with the vertices
+/// reversed) and their root elements, and the largest reflectance of any
+/// channel; each surface is checked against the `faces` occluder faces.
+fn root_sides(
+    surfaces: &[Surface],
+    faces: usize,
+) -> Result<(Vec<Side>, Vec<Element>, f64), RadiosityError> {
     let mut sides = Vec::with_capacity(2 * surfaces.len());
     let mut elems = Vec::with_capacity(2 * surfaces.len());
     let mut rho_max: f64 = 0.0;
@@ -104,79 +127,91 @@ pub fn solve<'o>(
             elems.push(Element::new(side, poly, 0));
         }
     }
-    let bounds = scanlux_geom::Bounds3::from_points(
-        surfaces.iter().flat_map(|s| s.vertices.iter().copied()),
-    );
-    let scale = bounds.magnitude().max(bounds.extent().max_element());
-    let diameter = bounds.extent().length();
-    let n = elems.len();
-    let mut h = Hierarchy {
-        sides,
-        elems,
-        in_links: vec![Vec::new(); n],
-        gathered: vec![[0.0; 3]; n],
-        e_ind: vec![[0.0; 3]; n],
-        lum: vec![[0.0; 3]; n],
-        floor: 0.0,
-        tol: COINCIDENCE_REL * scale.max(f64::MIN_POSITIVE),
-        min_area: (MIN_ELEMENT_REL * diameter).powi(2),
-        rho_max,
-        lists: vec![Box::from([])],
-        list_ids: HashMap::from([(Box::from([]), link::CLEAR)]),
-    };
-    let ids: Vec<u32> = (0..n as u32).collect();
-    h.sample_direct(&ids, direct);
-    h.push_pull();
-    let t_setup = t0.elapsed().as_secs_f64();
+    Ok((sides, elems, rho_max))
+}
 
-    let mut stats = SolveStats::default();
-    let t1 = Instant::now();
-    h.link_lit_sides(occluders);
-    let mut t_link = t1.elapsed().as_secs_f64();
-    let t2 = Instant::now();
-    let (it, res) = h.iterate(settings);
-    let mut t_iterate = t2.elapsed().as_secs_f64();
-    stats.iterations += it;
-    stats.residual_bound = res;
-    let mut t_refine = 0.0;
-    let total = u64::from(settings.max_rounds);
-    progress(0, total);
-    for round in 0..settings.max_rounds {
-        if h.link_count() >= settings.max_links {
-            stats.link_budget_hit = true;
-            break;
-        }
-        let t = Instant::now();
-        let refined = h.refine_round(occluders, direct, settings);
-        h.push_pull();
-        t_refine += t.elapsed().as_secs_f64();
-        let t = Instant::now();
-        h.link_lit_sides(occluders);
-        t_link += t.elapsed().as_secs_f64();
-        let t = Instant::now();
-        let (it, res) = h.iterate(settings);
-        t_iterate += t.elapsed().as_secs_f64();
+impl Hierarchy {
+    /// The hierarchy of the root elements of `surfaces` (checked against the
+    /// `faces` occluder faces), with no links and no light yet; the
+    /// coincidence tolerance (m) and the smallest element area (m²) follow
+    /// from the surfaces' bounds.
+    fn new(surfaces: &[Surface], faces: usize) -> Result<Self, RadiosityError> {
+        let (sides, elems, rho_max) = root_sides(surfaces, faces)?;
+        let bounds = scanlux_geom::Bounds3::from_points(
+            surfaces.iter().flat_map(|s| s.vertices.iter().copied()),
+        );
+        let scale = bounds.magnitude().max(bounds.extent().max_element());
+        let diameter = bounds.extent().length();
+        let n = elems.len();
+        Ok(Hierarchy {
+            sides,
+            elems,
+            in_links: vec![Vec::new(); n],
+            gathered: vec![[0.0; 3]; n],
+            e_ind: vec![[0.0; 3]; n],
+            lum: vec![[0.0; 3]; n],
+            floor: 0.0,
+            tol: COINCIDENCE_REL * scale.max(f64::MIN_POSITIVE),
+            min_area: (MIN_ELEMENT_REL * diameter).powi(2),
+            rho_max,
+            lists: vec![Box::from([])],
+            list_ids: HashMap::from([(Box::from([]), link::CLEAR)]),
+        })
+    }
+
+    /// The root links and first iteration, then up to `settings.max_rounds`
+    /// rounds of refinement, linking and iteration (until the link budget is
+    /// reached or a round refines nothing); `progress(done, total)` after
+    /// each round. The statistics' link, refine and iterate times are
+    /// filled in (seconds), not the set-up time.
+    fn run_rounds(
+        &mut self,
+        occluders: &Occluders,
+        direct: &dyn DirectField,
+        settings: &Settings,
+        progress: &dyn Fn(u64, u64),
+    ) -> SolveStats {
+        let mut stats = SolveStats::default();
+        let t1 = Instant::now();
+        self.link_lit_sides(occluders);
+        let mut t_link = t1.elapsed().as_secs_f64();
+        let t2 = Instant::now();
+        let (it, res) = self.iterate(settings);
+        let mut t_iterate = t2.elapsed().as_secs_f64();
         stats.iterations += it;
         stats.residual_bound = res;
-        stats.rounds = round + 1;
-        progress(u64::from(round + 1), total);
-        if refined == 0 {
-            break;
+        let mut t_refine = 0.0;
+        let total = u64::from(settings.max_rounds);
+        progress(0, total);
+        for round in 0..settings.max_rounds {
+            if self.link_count() >= settings.max_links {
+                stats.link_budget_hit = true;
+                break;
+            }
+            let t = Instant::now();
+            let refined = self.refine_round(occluders, direct, settings);
+            self.push_pull();
+            t_refine += t.elapsed().as_secs_f64();
+            let t = Instant::now();
+            self.link_lit_sides(occluders);
+            t_link += t.elapsed().as_secs_f64();
+            let t = Instant::now();
+            let (it, res) = self.iterate(settings);
+            t_iterate += t.elapsed().as_secs_f64();
+            stats.iterations += it;
+            stats.residual_bound = res;
+            stats.rounds = round + 1;
+            progress(u64::from(round + 1), total);
+            if refined == 0 {
+                break;
+            }
         }
+        progress(total, total);
+        stats.seconds_link = t_link;
+        stats.seconds_refine = t_refine;
+        stats.seconds_iterate = t_iterate;
+        stats
     }
-    progress(total, total);
-    stats.seconds_setup = t_setup;
-    stats.seconds_link = t_link;
-    stats.seconds_refine = t_refine;
-    stats.seconds_iterate = t_iterate;
-    h.list_ids = HashMap::new(); // only needed while links are added
-    Ok(Solution::new(
-        h,
-        surfaces,
-        occluders,
-        settings.tolerance,
-        stats,
-    ))
 }
 
 /// Refuses `surfaces` surfaces whose root links alone could exceed
