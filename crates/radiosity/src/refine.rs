@@ -111,8 +111,19 @@ impl Hierarchy {
         direct: &dyn DirectField,
         settings: &Settings,
     ) -> usize {
-        let tolerance = settings.tolerance;
-        let decisions: Vec<Vec<Decision>> = (0..self.elems.len() as u32)
+        let decisions = self.decide_all(settings.tolerance);
+        let to_split = self.elements_to_split(&decisions);
+        let new_ids = self.split_elements(&to_split);
+        self.sample_direct(&new_ids, direct);
+        let (jobs, refined) = self.replace_split_links(decisions);
+        self.add_links(occluders, &jobs);
+        refined
+    }
+
+    /// The decision for every link, by receiver element then link (in
+    /// parallel, collected in that order).
+    fn decide_all(&self, tolerance: f64) -> Vec<Vec<Decision>> {
+        (0..self.elems.len() as u32)
             .into_par_iter()
             .map(|r| {
                 self.in_links[r as usize]
@@ -120,7 +131,11 @@ impl Hierarchy {
                     .map(|l| self.decide(r, l, tolerance))
                     .collect()
             })
-            .collect();
+            .collect()
+    }
+
+    /// The elements some decision splits (receivers or emitters), ascending.
+    fn elements_to_split(&self, decisions: &[Vec<Decision>]) -> BTreeSet<u32> {
         let mut to_split = BTreeSet::new();
         for (r, ds) in decisions.iter().enumerate() {
             for (l, d) in self.in_links[r].iter().zip(ds) {
@@ -135,8 +150,15 @@ impl Hierarchy {
                 }
             }
         }
+        to_split
+    }
+
+    /// Splits each element of `to_split` not split yet into two children
+    /// (which start with their parent's indirect light and luminance), or
+    /// marks it unsplittable; returns the new elements' ids.
+    fn split_elements(&mut self, to_split: &BTreeSet<u32>) -> Vec<u32> {
         let mut new_ids = Vec::new();
-        for &e in &to_split {
+        for &e in to_split {
             if self.elems[e as usize].children.is_some() {
                 continue;
             }
@@ -161,7 +183,16 @@ impl Hierarchy {
                 None => self.elems[e as usize].unsplittable = true,
             }
         }
-        self.sample_direct(&new_ids, direct);
+        new_ids
+    }
+
+    /// Removes the links whose split side now has children and returns the
+    /// jobs for their replacements (receiver, emitter, the parent link's
+    /// occluder list), two per link, with the number of links replaced.
+    fn replace_split_links(
+        &mut self,
+        decisions: Vec<Vec<Decision>>,
+    ) -> (Vec<(u32, u32, Option<u32>)>, usize) {
         let mut jobs = Vec::new();
         let mut refined = 0;
         for (r, ds) in decisions.into_iter().enumerate() {
@@ -188,7 +219,6 @@ impl Hierarchy {
             }
             self.in_links[r] = kept;
         }
-        self.add_links(occluders, &jobs);
-        refined
+        (jobs, refined)
     }
 }
