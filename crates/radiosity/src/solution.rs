@@ -4,8 +4,9 @@ use scanlux_geom::DVec3;
 use scanlux_visibility::Occluders;
 use scanlux_visibility::listed::{ConeSide, ShadowCone};
 
+use crate::link::Link;
 use crate::settings::GATHER_SHARE;
-use crate::solve::{Hierarchy, leaf_path};
+use crate::solve::{Hierarchy, Side, leaf_path};
 use crate::surface::Surface;
 use crate::{kernel, lux};
 
@@ -180,82 +181,28 @@ impl<'o> Solution<'o> {
     /// unoccluded kernel times the link's visible fraction f (error at most
     /// max(f, 1 − f) times the unoccluded value). Zero for an unknown face.
     pub fn indirect(&self, face: u32, p: DVec3, n: DVec3) -> [f64; 3] {
-        let Some(list) = self.by_face.get(face as usize) else {
+        let Some((side, x)) = self.gather_point(face, p, n) else {
             return [0.0; 3];
         };
-        let Some(&(surface, centre, _)) = (if list.len() == 1 {
-            list.first()
-        } else {
-            list.iter()
-                .find(|(_, _, poly)| contains(poly, p))
-                .or_else(|| {
-                    list.iter()
-                        .min_by(|a, b| a.1.distance_squared(p).total_cmp(&b.1.distance_squared(p)))
-                })
-        }) else {
-            return [0.0; 3];
-        };
-        if !p.is_finite() || !n.is_finite() {
-            return [0.0; 3];
-        }
-        let front = &self.h.sides[2 * surface as usize];
-        let side = if n.dot(front.info.normal) >= 0.0 {
-            front
-        } else {
-            &self.h.sides[2 * surface as usize + 1]
-        };
-        let normal = side.info.normal;
-        let x = p + (centre - p) * GATHER_NUDGE_REL;
         let mut path = Vec::with_capacity(16);
         let leaf = leaf_path(&self.h.elems, side.root, x, |e| path.push(e));
-        let budget = GATHER_SHARE * self.h.allowance(leaf, self.tolerance);
-        let mut spent = 0.0;
+        let mut gather = Gather {
+            x,
+            normal: side.info.normal,
+            budget: GATHER_SHARE * self.h.allowance(leaf, self.tolerance),
+            spent: 0.0,
+            cones: PointCones::default(),
+            partial: Vec::new(),
+        };
         let mut e = [0.0; 3];
-        let mut cones = PointCones::default();
-        let mut partial = Vec::new();
         for &r in &path {
             for l in &self.h.in_links[r as usize] {
                 let ls = self.h.lum[l.emitter as usize];
                 if ls == [0.0; 3] {
                     continue;
                 }
-                let s = &self.h.elems[l.emitter as usize];
-                // Each listed occluder's shadow cone from x (built once per
-                // point) decides most links with a few dot products: all of
-                // s outside every cone (seen whole), or inside one (hidden).
-                partial.clear();
-                if !l.clear() {
-                    let list = &self.h.lists[l.occluders as usize];
-                    let mut hidden = false;
-                    for &i in list.iter() {
-                        match cones.classify(self.occluders, i, x, &s.poly) {
-                            ConeSide::Outside => {}
-                            ConeSide::Inside => {
-                                hidden = true;
-                                break;
-                            }
-                            ConeSide::Partial => partial.push(i),
-                        }
-                    }
-                    if hidden {
-                        continue;
-                    }
-                }
-                let ns = self.h.sides[s.side as usize].info.normal;
-                let gu = kernel::unoccluded(x, normal, &s.poly, ns);
-                if gu == 0.0 {
+                let Some(g) = self.link_kernel(&mut gather, l, ls) else {
                     continue;
-                }
-                let g = if partial.is_empty() {
-                    gu
-                } else {
-                    let cheap_bound = lux(ls) * gu * l.fraction.max(1.0 - l.fraction);
-                    if spent + cheap_bound <= budget {
-                        spent += cheap_bound;
-                        gu * l.fraction
-                    } else {
-                        kernel::visible_among(self.occluders, x, normal, &s.poly, &partial, gu)
-                    }
                 };
                 for c in 0..3 {
                     e[c] += ls[c] * g;
@@ -264,6 +211,98 @@ impl<'o> Solution<'o> {
         }
         e
     }
+
+    /// The side of occluder face `face` that unit normal `n` is on, and the
+    /// gather point: `p` moved [`GATHER_NUDGE_REL`] of the way toward the
+    /// vertex average of the face's surface holding it (or, when none does,
+    /// the surface whose average is nearest). None for an unknown face or a
+    /// non-finite `p` or `n`.
+    fn gather_point(&self, face: u32, p: DVec3, n: DVec3) -> Option<(&Side, DVec3)> {
+        let list = self.by_face.get(face as usize)?;
+        let &(surface, centre, _) = (if list.len() == 1 {
+            list.first()
+        } else {
+            list.iter()
+                .find(|(_, _, poly)| contains(poly, p))
+                .or_else(|| {
+                    list.iter()
+                        .min_by(|a, b| a.1.distance_squared(p).total_cmp(&b.1.distance_squared(p)))
+                })
+        })?;
+        if !p.is_finite() || !n.is_finite() {
+            return None;
+        }
+        let front = &self.h.sides[2 * surface as usize];
+        let side = if n.dot(front.info.normal) >= 0.0 {
+            front
+        } else {
+            &self.h.sides[2 * surface as usize + 1]
+        };
+        Some((side, p + (centre - p) * GATHER_NUDGE_REL))
+    }
+
+    /// The kernel G(x, s) of link `l` (emitter luminance `ls`, cd/m² RGB) at
+    /// the gather point (lux per cd/m²), or None when s is hidden from it
+    /// or the kernel is 0: exact when clear or when every listed occluder's
+    /// shadow cone decides, else the unoccluded kernel times the link's
+    /// visible fraction while the gather's budget allows its bound (which
+    /// is then spent), else the exact visible pieces.
+    fn link_kernel(&self, gather: &mut Gather, l: &Link, ls: [f64; 3]) -> Option<f64> {
+        let s = &self.h.elems[l.emitter as usize];
+        // Each listed occluder's shadow cone from x (built once per point)
+        // decides most links with a few dot products: all of s outside
+        // every cone (seen whole), or inside one (hidden).
+        gather.partial.clear();
+        if !l.clear() {
+            let list = &self.h.lists[l.occluders as usize];
+            let x = gather.x;
+            if gather
+                .cones
+                .sort_out(self.occluders, list, x, &s.poly, &mut gather.partial)
+            {
+                return None;
+            }
+        }
+        let ns = self.h.sides[s.side as usize].info.normal;
+        let gu = kernel::unoccluded(gather.x, gather.normal, &s.poly, ns);
+        if gu == 0.0 {
+            return None;
+        }
+        if gather.partial.is_empty() {
+            return Some(gu);
+        }
+        let cheap_bound = lux(ls) * gu * l.fraction.max(1.0 - l.fraction);
+        Some(if gather.spent + cheap_bound <= gather.budget {
+            gather.spent += cheap_bound;
+            gu * l.fraction
+        } else {
+            kernel::visible_among(
+                self.occluders,
+                gather.x,
+                gather.normal,
+                &s.poly,
+                &gather.partial,
+                gu,
+            )
+        })
+    }
+}
+
+/// The state of one gather ([`Solution::indirect`]) shared by its links.
+struct Gather {
+    /// The gather point (m).
+    x: DVec3,
+    /// Unit normal of the receiving side.
+    normal: DVec3,
+    /// The bound (lux) the cheap form may spend: [`GATHER_SHARE`] of the
+    /// leaf's allowance.
+    budget: f64,
+    /// The bounds (lux) spent so far.
+    spent: f64,
+    /// The occluders' shadow cones from `x`.
+    cones: PointCones,
+    /// The current link's occluders that its shadow cones do not decide.
+    partial: Vec<u32>,
 }
 
 /// The shadow cones of occluder primitives from one gather point, built
@@ -274,6 +313,27 @@ struct PointCones {
 }
 
 impl PointCones {
+    /// Classifies `source` against the shadow cones from `x` of the
+    /// primitives `list`: true when one hides it whole, else the
+    /// primitives whose cones cut it are appended to `partial`.
+    fn sort_out(
+        &mut self,
+        occ: &Occluders,
+        list: &[u32],
+        x: DVec3,
+        source: &[DVec3],
+        partial: &mut Vec<u32>,
+    ) -> bool {
+        for &i in list.iter() {
+            match self.classify(occ, i, x, source) {
+                ConeSide::Outside => {}
+                ConeSide::Inside => return true,
+                ConeSide::Partial => partial.push(i),
+            }
+        }
+        false
+    }
+
     /// Where `source` lies against primitive `prim`'s shadow cone from `x`.
     fn classify(&mut self, occ: &Occluders, prim: u32, x: DVec3, source: &[DVec3]) -> ConeSide {
         let at = match self.cones.binary_search_by_key(&prim, |c| c.0) {
