@@ -1,5 +1,7 @@
 //! The scan converter: clip, snap, build the edge table, walk the scanlines.
 
+use std::ops::Range;
+
 use scanlux_geom::DVec4;
 
 use crate::active::ActiveEdges;
@@ -190,25 +192,68 @@ impl Rasterizer {
     /// Clips, snaps and enters one polygon's edges, or counts why not.
     fn set_up<const N: usize>(&mut self, polygon: Polygon<'_, N>, stats: &mut RasterStats) {
         let vertices = polygon.vertices;
+        let Some(index) = self.next_index(vertices, stats) else {
+            return;
+        };
+        if !self.clip_and_snap(vertices, stats) {
+            return;
+        }
+        let Some((cols, rows)) = centre_box(&self.snapped, self.width, self.height) else {
+            stats.no_pixel_centres += 1;
+            return;
+        };
+        let edges = if rows.end - rows.start <= DIRECT_MAX_ROWS {
+            self.enter_direct(vertices, index, cols, rows, stats)
+        } else {
+            self.enter_edges(vertices, index, stats)
+        };
+        let Some(edges) = edges else {
+            return;
+        };
+        self.face_ids.push(polygon.face_id);
+        stats.rasterized += 1;
+        stats.edges += edges as u64;
+    }
+
+    /// The index the polygon will have (its position among those reaching
+    /// the scan converter), or None, counted, when it has fewer than three
+    /// vertices, a non-finite coordinate or attribute, or no index is left.
+    fn next_index<const N: usize>(
+        &self,
+        vertices: &[Vertex<N>],
+        stats: &mut RasterStats,
+    ) -> Option<u32> {
         if vertices.len() < 3 {
             stats.dropped_too_few_vertices += 1;
-            return;
+            return None;
         }
         if !vertices
             .iter()
             .all(|v| v.clip.is_finite() && v.attributes.iter().all(|a| a.is_finite()))
         {
             stats.dropped_non_finite += 1;
-            return;
+            return None;
         }
         let Ok(index) = u32::try_from(self.face_ids.len()) else {
             stats.dropped_capacity += 1;
-            return;
+            return None;
         };
         if index == u32::MAX {
             stats.dropped_capacity += 1;
-            return;
+            return None;
         }
+        Some(index)
+    }
+
+    /// Clips `vertices` to the clip volume (only when some vertex lies
+    /// outside it) and snaps the outline to fixed-point pixel coordinates in
+    /// `snapped`; false, counted, when nothing is left, a point does not
+    /// snap or the snapped outline has zero area.
+    fn clip_and_snap<const N: usize>(
+        &mut self,
+        vertices: &[Vertex<N>],
+        stats: &mut RasterStats,
+    ) -> bool {
         let (hw, hh) = (0.5 * f64::from(self.width), 0.5 * f64::from(self.height));
         let snapped_ok = if vertices.iter().all(|v| self.clip.contains(v.clip)) {
             snap(vertices.iter().map(|v| v.clip), hw, hh, &mut self.snapped)
@@ -221,13 +266,13 @@ impl Rasterizer {
             {
                 ClipOutcome::Outside => {
                     stats.culled += 1;
-                    return;
+                    return false;
                 }
                 ClipOutcome::Clipped => {
                     stats.clipped += 1;
                     if self.clipped.len() < 3 {
                         stats.culled += 1;
-                        return;
+                        return false;
                     }
                 }
                 ClipOutcome::Inside => {}
@@ -236,65 +281,81 @@ impl Rasterizer {
         };
         if !snapped_ok {
             stats.dropped_non_finite += 1;
-            return;
+            return false;
         }
         if twice_area(&self.snapped) == 0 {
             stats.dropped_zero_area += 1;
-            return;
+            return false;
         }
-        let Some((cols, rows)) = centre_box(&self.snapped, self.width, self.height) else {
+        true
+    }
+
+    /// Converts the snapped outline of a polygon a few rows tall straight
+    /// to spans (pixel columns `cols`, rows `rows`) and enters them with
+    /// its planes; returns its edge count, or None, counted, when no pixel
+    /// centre is covered or its planes are singular.
+    fn enter_direct<const N: usize>(
+        &mut self,
+        vertices: &[Vertex<N>],
+        index: u32,
+        cols: Range<i64>,
+        rows: Range<i64>,
+        stats: &mut RasterStats,
+    ) -> Option<usize> {
+        let edges = self.direct.convert(&self.snapped, cols, rows);
+        if self.direct.spans.is_empty() {
             stats.no_pixel_centres += 1;
-            return;
+            return None;
+        }
+        if !self.push_planes(vertices, stats) {
+            return None;
+        }
+        let own = self.planes.len() - (N + FIRST_ATTRIBUTE);
+        let d = self.planes[own + DEPTH];
+        for &(row, start, end) in &self.direct.spans {
+            self.table.push_span(SetUpSpan {
+                poly: index,
+                row,
+                start,
+                end,
+                depth_per_pixel: d.a,
+                depth_at_origin: row_depth(&d, row),
+            });
+        }
+        Some(edges)
+    }
+
+    /// Enters the edges of the snapped outline into the edge table, with
+    /// the polygon's planes; returns the edge count, or None, counted, when
+    /// no edge crosses a row of pixel centres or its planes are singular.
+    fn enter_edges<const N: usize>(
+        &mut self,
+        vertices: &[Vertex<N>],
+        index: u32,
+        stats: &mut RasterStats,
+    ) -> Option<usize> {
+        self.new_edges.clear();
+        let n = self.snapped.len();
+        for i in 0..n {
+            let q = self.snapped[if i + 1 == n { 0 } else { i + 1 }];
+            if let Some(edge) = Edge::new(self.snapped[i], q, index, self.height) {
+                self.new_edges.push(edge);
+            }
+        }
+        let Some(first_row) = self.new_edges.iter().map(|e| e.row_start).min() else {
+            stats.no_pixel_centres += 1;
+            return None;
         };
-        let edges = if rows.end - rows.start <= DIRECT_MAX_ROWS {
-            let edges = self.direct.convert(&self.snapped, cols, rows);
-            if self.direct.spans.is_empty() {
-                stats.no_pixel_centres += 1;
-                return;
-            }
-            if !self.push_planes(vertices, stats) {
-                return;
-            }
-            let own = self.planes.len() - (N + FIRST_ATTRIBUTE);
-            let d = self.planes[own + DEPTH];
-            for &(row, start, end) in &self.direct.spans {
-                self.table.push_span(SetUpSpan {
-                    poly: index,
-                    row,
-                    start,
-                    end,
-                    depth_per_pixel: d.a,
-                    depth_at_origin: row_depth(&d, row),
-                });
-            }
-            edges
-        } else {
-            self.new_edges.clear();
-            let n = self.snapped.len();
-            for i in 0..n {
-                let q = self.snapped[if i + 1 == n { 0 } else { i + 1 }];
-                if let Some(edge) = Edge::new(self.snapped[i], q, index, self.height) {
-                    self.new_edges.push(edge);
-                }
-            }
-            let Some(first_row) = self.new_edges.iter().map(|e| e.row_start).min() else {
-                stats.no_pixel_centres += 1;
-                return;
-            };
-            if !self.push_planes(vertices, stats) {
-                return;
-            }
-            for e in &mut self.new_edges {
-                // Active edges are ordered by polygon first row, then
-                // submission, so new polygons join the list at its end.
-                e.poly_first_row = first_row;
-                self.table.push(*e);
-            }
-            self.new_edges.len()
-        };
-        self.face_ids.push(polygon.face_id);
-        stats.rasterized += 1;
-        stats.edges += edges as u64;
+        if !self.push_planes(vertices, stats) {
+            return None;
+        }
+        for e in &mut self.new_edges {
+            // Active edges are ordered by polygon first row, then
+            // submission, so new polygons join the list at its end.
+            e.poly_first_row = first_row;
+            self.table.push(*e);
+        }
+        Some(self.new_edges.len())
     }
 
     /// Appends the plane equations of `vertices` to `planes`, or counts the
