@@ -384,9 +384,11 @@ impl Rasterizer {
         sink: &mut S,
         stats: &mut RasterStats,
     ) {
-        let stride = N + FIRST_ATTRIBUTE;
-        let planes = &self.planes;
-        let face_ids = &self.face_ids;
+        let out = Submitted {
+            planes: &self.planes,
+            face_ids: &self.face_ids,
+            stride: N + FIRST_ATTRIBUTE,
+        };
         let width = i64::from(self.width);
         self.active.clear();
         self.depth_row.reset(self.width);
@@ -411,13 +413,7 @@ impl Rasterizer {
                 // Clamped to 0..=width, itself a u32.
                 let (x0, x1) = (x0 as u32, x1 as u32);
                 match self.hidden_surface {
-                    HiddenSurface::Disabled => {
-                        let p = poly as usize;
-                        stats.spans += 1;
-                        stats.pixels += u64::from(x1 - x0);
-                        let own = &planes[p * stride..(p + 1) * stride];
-                        sink.span(&Span::new(row, x0, x1, face_ids[p], own));
-                    }
+                    HiddenSurface::Disabled => out.emit(row, poly, x0, x1, sink, stats),
                     HiddenSurface::DepthRow => {
                         self.depth_row
                             .test(poly, x0 as usize, x1 as usize, depth.0, depth.1);
@@ -431,37 +427,80 @@ impl Rasterizer {
             walk_spans(edges, &mut |poly, start, end| {
                 // Set-up spans carry their depth; an active-list polygon
                 // spans many rows, so its planes stay in cache meanwhile.
-                let d = &planes[poly as usize * stride + DEPTH];
+                let d = &out.planes[poly as usize * out.stride + DEPTH];
                 emit(poly, start, end, (d.a, row_depth(d, row)));
             });
             if self.hidden_surface == HiddenSurface::DepthRow {
                 runs.clear();
                 self.depth_row
                     .resolve(|poly, x0, x1| runs.push((poly, x0, x1)));
-                // The planes of a row's winners lie anywhere in `planes`
-                // (submission order): loading a few spans' planes before
-                // any is used lets their cache misses overlap (a loop that
-                // loads each span's planes as it emits it waits for one
-                // miss at a time). Safe Rust has no prefetch instruction;
-                // `black_box` keeps the loads from being optimised away.
-                for chunk in runs.chunks(EMIT_BATCH) {
-                    let mut touch = 0.0;
-                    for &(poly, _, _) in chunk {
-                        let p = poly as usize * stride;
-                        touch += planes[p].a + planes[p + stride / 2].a + planes[p + stride - 1].c;
-                    }
-                    std::hint::black_box(touch);
-                    for &(poly, x0, x1) in chunk {
-                        let p = poly as usize;
-                        stats.spans += 1;
-                        stats.pixels += u64::from(x1 - x0);
-                        let own = &planes[p * stride..(p + 1) * stride];
-                        sink.span(&Span::new(row, x0, x1, face_ids[p], own));
-                    }
-                }
+                out.emit_winners(row, &runs, sink, stats);
             }
             self.active.advance(row);
             row += 1;
+        }
+    }
+}
+
+/// The planes and face ids of the polygons that reached the scan
+/// converter (submission order), as a scan hands their spans to the sink.
+struct Submitted<'a> {
+    /// `stride` planes per polygon.
+    planes: &'a [ScreenPlane],
+    /// One face id per polygon.
+    face_ids: &'a [u32],
+    /// Planes per polygon: `N + FIRST_ATTRIBUTE`.
+    stride: usize,
+}
+
+impl Submitted<'_> {
+    /// Hands polygon `poly`'s span on `row`, columns `x0..x1` (pixels), to
+    /// the sink and counts it.
+    #[inline]
+    fn emit<const N: usize, S: SpanSink<N> + ?Sized>(
+        &self,
+        row: u32,
+        poly: u32,
+        x0: u32,
+        x1: u32,
+        sink: &mut S,
+        stats: &mut RasterStats,
+    ) {
+        let p = poly as usize;
+        stats.spans += 1;
+        stats.pixels += u64::from(x1 - x0);
+        let own = &self.planes[p * self.stride..(p + 1) * self.stride];
+        sink.span(&Span::new(row, x0, x1, self.face_ids[p], own));
+    }
+
+    /// Hands a row's depth-test winners `runs` (polygon, first column, end
+    /// column) to the sink in batches of [`EMIT_BATCH`].
+    fn emit_winners<const N: usize, S: SpanSink<N> + ?Sized>(
+        &self,
+        row: u32,
+        runs: &[(u32, u32, u32)],
+        sink: &mut S,
+        stats: &mut RasterStats,
+    ) {
+        let stride = self.stride;
+        // The planes of a row's winners lie anywhere in `planes`
+        // (submission order): loading a few spans' planes before any is
+        // used lets their cache misses overlap (a loop that loads each
+        // span's planes as it emits it waits for one miss at a time). Safe
+        // Rust has no prefetch instruction; `black_box` keeps the loads from
+        // being optimised away.
+        for chunk in runs.chunks(EMIT_BATCH) {
+            let mut touch = 0.0;
+            for &(poly, _, _) in chunk {
+                let p = poly as usize * stride;
+                touch += self.planes[p].a
+                    + self.planes[p + stride / 2].a
+                    + self.planes[p + stride - 1].c;
+            }
+            std::hint::black_box(touch);
+            for &(poly, x0, x1) in chunk {
+                self.emit(row, poly, x0, x1, sink, stats);
+            }
         }
     }
 }
