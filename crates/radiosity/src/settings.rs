@@ -55,13 +55,13 @@ pub const GATHER_SHARE: f64 = 0.5;
 /// Reason: 1/512 of a 10 m room is 2 cm, below what an illuminance
 /// calculation resolves, and bounds the element count near the edges where
 /// surfaces meet (where the kernel's gradient is logarithmically singular).
-pub const MIN_ELEMENT_REL: f64 = 1.0 / 512.0;
+pub(crate) const MIN_ELEMENT_REL: f64 = 1.0 / 512.0;
 
 /// Deepest level of an element's binary subdivision tree.
 ///
 /// Reason: 2²⁰ leaves per side is far beyond any sensible budget; the
 /// bound only guards the recursion.
-pub const MAX_DEPTH: u16 = 20;
+pub(crate) const MAX_DEPTH: u16 = 20;
 
 /// How the solve trades time for accuracy.
 #[derive(Clone, Debug, PartialEq)]
