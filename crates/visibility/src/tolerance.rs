@@ -21,19 +21,19 @@ pub const COINCIDENCE_REL: f64 = 1e-9;
 /// Reason: convex subtraction leaves zero-width slivers along shared occluder
 /// edges (area ≈ rounding); their Lambert contribution is below 1e-20 of the
 /// source's and they only slow later subtractions.
-pub const SLIVER_AREA_REL: f64 = 1e-20;
+pub(crate) const SLIVER_AREA_REL: f64 = 1e-20;
 
 /// Point sets larger than this use only their bounding box as the convex
 /// volume of a culling query (the supporting-plane search is cubic in the
 /// number of points). Conservative: a box contains the hull.
-pub const MAX_HULL_POINTS: usize = 16;
+pub(crate) const MAX_HULL_POINTS: usize = 16;
 
 /// Two convex polygons with more points than this together use the
 /// generic search ([`MAX_HULL_POINTS`]: their box) for their hull's
 /// volume: the bridge planes of `ConvexVolume::from_polygons` cost
 /// 2·|a|·|b| tests of every point, cubic in the count as well, and 64
 /// points (a pixel tile's hull and a source) stay well under a BVH query.
-pub const MAX_BRIDGE_HULL_POINTS: usize = 64;
+pub(crate) const MAX_BRIDGE_HULL_POINTS: usize = 64;
 
 /// The coordinate scale of a set of points: the largest absolute coordinate,
 /// at least `floor`.
