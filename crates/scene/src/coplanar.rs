@@ -59,7 +59,7 @@ pub(crate) const COPLANAR_NORMAL_TOLERANCE: f64 = 1e-6;
 
 /// Most pairs of coplanar faces with overlapping boxes the check compares;
 /// 10⁷ is a few seconds at worst and far more than any real export needs.
-pub const MAX_COPLANAR_PAIR_TESTS: u64 = 10_000_000;
+pub(crate) const MAX_COPLANAR_PAIR_TESTS: u64 = 10_000_000;
 
 /// Most convex pieces the cutting of larger coplanar faces around smaller
 /// ones may add in one load; overlaps beyond are counted only.

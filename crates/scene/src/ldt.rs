@@ -25,10 +25,10 @@ use crate::photometric::{
 
 /// Largest Mc or Ng accepted (real files have at most 72 C planes and 181 γ
 /// angles); stops a corrupted count from allocating gigabytes.
-pub const MAX_LDT_ANGLES: usize = 3_600;
+pub(crate) const MAX_LDT_ANGLES: usize = 3_600;
 
 /// Largest number of lamp sets accepted.
-pub const MAX_LAMP_SETS: usize = 100;
+pub(crate) const MAX_LAMP_SETS: usize = 100;
 
 struct Lines<'a> {
     path: &'a Path,
