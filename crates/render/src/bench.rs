@@ -32,7 +32,7 @@ pub fn median(mut t: Vec<f64>) -> f64 {
 /// Render settings of every bench run. Direct light only (ambient 0): the
 /// error is that of the illuminance the lights give, not diluted by a
 /// constant.
-pub fn bench_settings(shading: Shading, tolerance: f64) -> Settings {
+pub(crate) fn bench_settings(shading: Shading, tolerance: f64) -> Settings {
     Settings {
         shading,
         tolerance,
@@ -63,7 +63,7 @@ fn bench_job<'a>(
 
 /// Renders `job` `repeat` times: the median time in seconds, and the last
 /// render's frame and stats.
-pub fn timed_render(job: &Job, repeat: u32) -> (f64, Frame, RenderStats) {
+pub(crate) fn timed_render(job: &Job, repeat: u32) -> (f64, Frame, RenderStats) {
     let mut times = Vec::new();
     let mut last = None;
     for _ in 0..repeat {

@@ -15,7 +15,7 @@ use font8x8::legacy::BASIC_LEGACY;
 use crate::frame::{Frame, percentile};
 
 /// Decades a logarithmic scale spans below its maximum.
-pub const LOG_DECADES: f64 = 3.0;
+pub(crate) const LOG_DECADES: f64 = 3.0;
 /// Width of the legend strip, pixels.
 const LEGEND_WIDTH: u32 = 96;
 /// Colour-map stops (8-bit sRGB), from low to high: navy, blue, cyan, green,
@@ -98,7 +98,7 @@ impl Scale {
 }
 
 /// The smallest of 1, 1.5, 2, 2.5, 3, 4, 5, 6, 8 × 10^k at or above `x` (> 0).
-pub fn nice_ceiling(x: f64) -> f64 {
+pub(crate) fn nice_ceiling(x: f64) -> f64 {
     if !(x > 0.0 && x.is_finite()) {
         return 1.0;
     }

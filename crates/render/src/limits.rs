@@ -26,12 +26,12 @@ pub const DEFAULT_MEMORY_BUDGET_BYTES: u64 = 4 << 30;
 /// 16), exact-mode points and normals of a row (2 × 24), and the
 /// interpolated values of the hit (4 × f64, counted in the 8-byte
 /// rounding of the rest): 40 + 16 + 48 = 104, rounded up to 128.
-pub const FRAME_BYTES_PER_SAMPLE: u64 = 128;
+pub(crate) const FRAME_BYTES_PER_SAMPLE: u64 = 128;
 
 /// Bytes the finished frame holds per output pixel: luminance,
 /// illuminance and face id (40), the 8-bit image (4) and a linear HDR copy
 /// (3 × f32), 56 rounded up to 64.
-pub const OUTPUT_BYTES_PER_PIXEL: u64 = 64;
+pub(crate) const OUTPUT_BYTES_PER_PIXEL: u64 = 64;
 
 /// Most samples a frame renders at once: the window is rendered in bands
 /// of whole output rows of at most this many samples (but at least one
@@ -57,18 +57,18 @@ pub fn band_rows(sample_width: u32, samples: u32) -> u32 {
 /// Bytes per probe: position, normal and the normal as given (3 × 24), its
 /// `Vec` of per-light values (24 + 8 per light, counted separately) and the
 /// CSV line written for it (≤ 200 characters at shortest round-trip).
-pub const PROBE_BYTES: u64 = 72 + 24 + 200;
+pub(crate) const PROBE_BYTES: u64 = 72 + 24 + 200;
 
 /// Largest probe CSV read: 1 GiB (about ten million probes at 100 bytes a
 /// line). A file that never ends (`/dev/zero`) stops here instead of
 /// filling memory.
-pub const MAX_PROBE_FILE_BYTES: u64 = 1 << 30;
+pub(crate) const MAX_PROBE_FILE_BYTES: u64 = 1 << 30;
 
 /// Longest line of a probe CSV: 64 KiB (a probe line is six numbers, at
 /// most about 150 characters). A file without line breaks (`/dev/zero`)
 /// stops here instead of growing one CSV record to the file cap (it held
 /// 1 GiB of memory before failing).
-pub const MAX_PROBE_LINE_BYTES: u64 = 64 << 10;
+pub(crate) const MAX_PROBE_LINE_BYTES: u64 = 64 << 10;
 
 /// `bytes` as GiB with two decimals, for messages.
 fn gib(bytes: u64) -> String {
@@ -119,7 +119,7 @@ pub fn check_budget(what: &str, needed: u64, budget: u64) -> Result<(), RenderEr
 
 /// A reader that fails with a clear error once more than `cap` bytes were
 /// read from it.
-pub struct Capped<R> {
+pub(crate) struct Capped<R> {
     inner: R,
     left: u64,
     cap: u64,
@@ -160,7 +160,7 @@ impl<R: Read> Read for Capped<R> {
 
 /// A reader that fails with a clear error once a line (bytes between line
 /// feeds) is longer than `cap` bytes.
-pub struct LineCapped<R> {
+pub(crate) struct LineCapped<R> {
     inner: R,
     line: u64,
     cap: u64,

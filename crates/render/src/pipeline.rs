@@ -57,14 +57,14 @@ pub const ERROR_FLOOR_FRACTION: f64 = 0.01;
 /// The subdivision's density floor: triangles are split until their longest
 /// edge is at most the scene's bounding-box diagonal over this, so a light
 /// feature smaller than a whole face still gets sample points.
-pub const MIN_EDGE_DIVISIONS: f64 = 16.0;
+pub(crate) const MIN_EDGE_DIVISIONS: f64 = 16.0;
 
 /// Most 1→4 splits of a face's fan triangle (a 6 m face bottoms out near
 /// 5 cm). Triangles still off at this depth (hard shadow edges, steep
 /// penumbrae) are shaded exactly per pixel, so the limit trades time, not
 /// accuracy: deeper limits spend more vertices on discontinuities than the
 /// exact pixels along them cost (measured with the frame bench).
-pub const MAX_SUBDIVISION_DEPTH: u32 = 7;
+pub(crate) const MAX_SUBDIVISION_DEPTH: u32 = 7;
 
 /// Marks a raster polygon id as an unresolved Gouraud triangle, whose
 /// pixels are shaded exactly (face ids stay below this bit).

@@ -23,7 +23,7 @@ use crate::error::RenderError;
 use crate::limits::{Capped, LineCapped, MAX_PROBE_FILE_BYTES, MAX_PROBE_LINE_BYTES};
 
 /// The CSV header probes are read with.
-pub const PROBE_HEADER: [&str; 6] = ["x", "y", "z", "nx", "ny", "nz"];
+pub(crate) const PROBE_HEADER: [&str; 6] = ["x", "y", "z", "nx", "ny", "nz"];
 
 /// A receiver point with its normal (unit length).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -53,7 +53,7 @@ fn row_err(path: &Path, row: usize, message: impl Into<String>) -> RenderError {
 }
 
 /// Reads probes from any reader; `path` names it in errors.
-pub fn read_probes_from(
+pub(crate) fn read_probes_from(
     reader: impl std::io::Read,
     path: &Path,
 ) -> Result<Vec<Probe>, RenderError> {

@@ -10,7 +10,7 @@ use scanlux_scene::Camera;
 
 /// A world-space polygon with a value per vertex.
 #[derive(Debug, Clone, PartialEq)]
-pub struct RasterPoly {
+pub(crate) struct RasterPoly {
     /// World vertices, metres.
     pub world: Vec<DVec3>,
     /// Face id reported per pixel.

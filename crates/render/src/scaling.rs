@@ -85,7 +85,7 @@ fn split_once(v: &[DVec3]) -> Vec<Vec<DVec3>> {
 /// The pieces of a convex polygon after `levels` levels of splitting
 /// (`levels` = 0: the polygon itself). A triangle or quadrilateral gives
 /// 4^levels pieces.
-pub fn split_polygon(vertices: &[DVec3], levels: u32) -> Vec<Vec<DVec3>> {
+pub(crate) fn split_polygon(vertices: &[DVec3], levels: u32) -> Vec<Vec<DVec3>> {
     let mut pieces = vec![vertices.to_vec()];
     for _ in 0..levels {
         pieces = pieces.iter().flat_map(|p| split_once(p)).collect();
@@ -95,7 +95,7 @@ pub fn split_polygon(vertices: &[DVec3], levels: u32) -> Vec<Vec<DVec3>> {
 
 /// Every surface split `levels` levels deep, keeping its plane and
 /// reflectance; pieces of a face are consecutive, faces in input order.
-pub fn split_surfaces(surfaces: &[Surface], levels: u32) -> Split {
+pub(crate) fn split_surfaces(surfaces: &[Surface], levels: u32) -> Split {
     let mut out = Split {
         surfaces: Vec::new(),
         parent: Vec::new(),

@@ -92,7 +92,7 @@ pub use scanlux_photometry::LUMINANCE_WEIGHTS;
 /// `e` plus the indirect light at `p` (surface `face`, normal `n`), if any:
 /// the RGB channels add channel by channel, the photometric channel adds
 /// the indirect's luminance-weighted sum ([`LUMINANCE_WEIGHTS`]).
-pub fn with_indirect(
+pub(crate) fn with_indirect(
     mut e: Irradiance,
     indirect: Option<&dyn Indirect>,
     face: u32,
@@ -255,7 +255,7 @@ pub fn irradiance_region(
 }
 
 /// Luminance (cd/m², RGB) and illuminance (lux) of a surface point.
-pub fn surface_pixel(rho: [f64; 3], e: &Irradiance, ambient: f64) -> ([f64; 3], f64) {
+pub(crate) fn surface_pixel(rho: [f64; 3], e: &Irradiance, ambient: f64) -> ([f64; 3], f64) {
     (
         [
             rho[0] * (e[0] + ambient) / PI,
@@ -268,7 +268,7 @@ pub fn surface_pixel(rho: [f64; 3], e: &Irradiance, ambient: f64) -> ([f64; 3], 
 
 /// Where the ray `eye + t·dir` meets the plane of `surface`, if in front of
 /// the eye (distances taken from a vertex, for accuracy far from the origin).
-pub fn ray_surface(eye: DVec3, dir: DVec3, surface: &Surface) -> Option<DVec3> {
+pub(crate) fn ray_surface(eye: DVec3, dir: DVec3, surface: &Surface) -> Option<DVec3> {
     let plane = &surface.plane;
     let denom = plane.normal.dot(dir);
     if denom == 0.0 {

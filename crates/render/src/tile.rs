@@ -55,10 +55,10 @@ use crate::shading::LightField;
 use crate::window::{PixelBounds, TileIndex};
 
 /// The first bytes of every tile file.
-pub const MAGIC: &[u8; 8] = b"SCANTILE";
+pub(crate) const MAGIC: &[u8; 8] = b"SCANTILE";
 
 /// The layout version this build writes and reads.
-pub const FORMAT_VERSION: u32 = 1;
+pub(crate) const FORMAT_VERSION: u32 = 1;
 
 /// Bytes per pixel record: 4 f64 and one u32.
 const PIXEL_BYTES: usize = 4 * 8 + 4;

@@ -55,7 +55,7 @@ pub fn srgb_decode(encoded: f64) -> f64 {
 }
 
 /// Quantises an encoded value in [0, 1] to 8 bits (round to nearest).
-pub fn quantize(encoded: f64) -> u8 {
+pub(crate) fn quantize(encoded: f64) -> u8 {
     (encoded.clamp(0.0, 1.0) * 255.0).round() as u8
 }
 
