@@ -42,6 +42,7 @@ fn main() {
                 face: i as u32,
                 vertices: v.clone(),
                 rho,
+                texture: None,
             })
             .collect();
         let tolerances = tol.map_or(vec![0.01, 0.005], |t| vec![t]);

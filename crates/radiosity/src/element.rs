@@ -15,6 +15,9 @@
 
 use scanlux_geom::{DVec3, polygon};
 
+use crate::settings::MAX_ELEMENT_RHO;
+use crate::surface::Reflectance;
+
 /// One element of a side's tree.
 #[derive(Clone, Debug)]
 pub(crate) struct Element {
@@ -30,6 +33,12 @@ pub(crate) struct Element {
     pub direct: [f64; 3],
     /// Max − min of the direct illuminance over the samples, RGB lux.
     pub direct_spread: [f64; 3],
+    /// Reflectance, RGB: the side's, or on a textured surface the
+    /// texture's mean over the element (at most
+    /// [`crate::settings::MAX_ELEMENT_RHO`]).
+    pub rho: [f64; 3],
+    /// Max − min of the texture's ρ over the samples (0 when uniform).
+    pub rho_spread: [f64; 3],
     /// Children, if split.
     pub children: Option<[u32; 2]>,
     /// The split plane (unit normal, point): child 0 on its front.
@@ -41,7 +50,8 @@ pub(crate) struct Element {
 }
 
 impl Element {
-    /// A leaf over `poly` (direct light not yet sampled).
+    /// A leaf over `poly` (direct light not yet sampled, reflectance not
+    /// yet set: see [`Element::set_reflectance`]).
     pub fn new(side: u32, poly: Vec<DVec3>, depth: u16) -> Self {
         let area = polygon::area(&poly);
         let samples = samples(&poly);
@@ -52,11 +62,37 @@ impl Element {
             samples,
             direct: [0.0; 3],
             direct_spread: [0.0; 3],
+            rho: [0.0; 3],
+            rho_spread: [0.0; 3],
             children: None,
             split: (DVec3::ZERO, DVec3::ZERO),
             depth,
             unsplittable: false,
         }
+    }
+}
+
+impl Element {
+    /// Sets the element's reflectance: `rho` (the side's), or with a
+    /// `texture` its mean over the element, capped at
+    /// [`MAX_ELEMENT_RHO`], and its spread over the samples.
+    pub fn set_reflectance(&mut self, rho: [f64; 3], texture: Option<&dyn Reflectance>) {
+        let Some(t) = texture else {
+            self.rho = rho;
+            return;
+        };
+        self.rho = t
+            .mean_over(&self.poly)
+            .map(|r| r.clamp(0.0, MAX_ELEMENT_RHO));
+        let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+        for &(x, _) in &self.samples {
+            let r = t.at(x);
+            for c in 0..3 {
+                lo[c] = lo[c].min(r[c]);
+                hi[c] = hi[c].max(r[c]);
+            }
+        }
+        self.rho_spread = [0, 1, 2].map(|c| (hi[c] - lo[c]).max(0.0));
     }
 }
 

@@ -75,7 +75,7 @@ impl<'o> Solution<'o> {
             .filter(|&e| {
                 let el = &h.elems[e];
                 let side = &h.sides[el.side as usize];
-                el.children.is_none() && lux(side.rho) > 0.0 && lux(h.lum[side.root as usize]) > 0.0
+                el.children.is_none() && lux(el.rho) > 0.0 && lux(h.lum[side.root as usize]) > 0.0
             })
             .collect();
         let regathered: Vec<[f64; 3]> = leaves
@@ -85,7 +85,7 @@ impl<'o> Solution<'o> {
                 let side = &h.sides[el.side as usize];
                 let x = el.samples.iter().fold(DVec3::ZERO, |a, &(x, w)| a + x * w);
                 let ei = self.indirect(side.info.face, x, side.info.normal);
-                std::array::from_fn(|c| side.rho[c] * (el.direct[c] + ei[c]) / PI)
+                std::array::from_fn(|c| el.rho[c] * (el.direct[c] + ei[c]) / PI)
             })
             .collect();
         let mut lum = vec![[0.0; 3]; n];

@@ -66,8 +66,7 @@ impl Hierarchy {
         let (mut lit_area, mut lit_sum) = (0.0, 0.0);
         for s in 0..self.sides.len() {
             let root = self.sides[s].root;
-            let rho = self.sides[s].rho;
-            let (_, e, d) = self.pp(root, [0.0; 3], rho, &mut delta);
+            let (_, e, d) = self.pp(root, [0.0; 3], &mut delta);
             let total = lux(e) + lux(d);
             if total > 0.0 {
                 let a = self.elems[root as usize].area;
@@ -83,20 +82,15 @@ impl Hierarchy {
         delta
     }
 
-    /// Returns the element's (luminance, indirect, direct), area averages.
-    fn pp(
-        &mut self,
-        el: u32,
-        down: [f64; 3],
-        rho: [f64; 3],
-        delta: &mut f64,
-    ) -> ([f64; 3], [f64; 3], [f64; 3]) {
+    /// Returns the element's (luminance, indirect, direct), area averages;
+    /// a leaf's luminance is its own ρ(E_d + E_i)/π.
+    fn pp(&mut self, el: u32, down: [f64; 3], delta: &mut f64) -> ([f64; 3], [f64; 3], [f64; 3]) {
         let i = el as usize;
         let g = self.gathered[i];
         let e = [0, 1, 2].map(|c| down[c] + g[c]);
         match self.elems[i].children {
             None => {
-                let d = self.elems[i].direct;
+                let (d, rho) = (self.elems[i].direct, self.elems[i].rho);
                 for c in 0..3 {
                     *delta = delta.max((e[c] - self.e_ind[i][c]).abs());
                 }
@@ -105,8 +99,8 @@ impl Hierarchy {
                 (self.lum[i], e, d)
             }
             Some([a, b]) => {
-                let (la, ea, da) = self.pp(a, e, rho, delta);
-                let (lb, eb, db) = self.pp(b, e, rho, delta);
+                let (la, ea, da) = self.pp(a, e, delta);
+                let (lb, eb, db) = self.pp(b, e, delta);
                 let (wa, wb) = (self.elems[a as usize].area, self.elems[b as usize].area);
                 let w = wa + wb;
                 let avg = |x: [f64; 3], y: [f64; 3]| [0, 1, 2].map(|c| (wa * x[c] + wb * y[c]) / w);

@@ -18,7 +18,12 @@
 //! element s of constant luminance L_s contributes L_s·G(x, s) at x, where
 //! G is the unit-luminance polygon kernel (Lambert's contour formula,
 //! [`kernel`]) over the parts of s that x sees. The point-to-polygon form
-//! factor is F(x → s) = G/π.
+//! factor is F(x → s) = G/π. An element reflects with its surface's ρ, or,
+//! on a surface with a [`Reflectance`] (a texture), with the texture's mean
+//! over the element's own area (capped at
+//! [`settings::MAX_ELEMENT_RHO`]): L_s = ρ_s(E_d + E_i)/π with E averaged
+//! over s: it differs from the mean of ρE over s by their covariance, at
+//! most a quarter of the product of the two spreads over s.
 //!
 //! # Hierarchy
 //! Links (Hanrahan, Salzman & Aupperle 1991) join a receiver element r and
@@ -38,7 +43,8 @@
 //! Each link has two error estimates:
 //! quadrature, L_s·|ḡ − ḡ'| with ḡ' a cruder rule, and emitter
 //! non-uniformity, ḡ·ΔL_s·min(1, 2ϱ/d) (ΔL_s: ρ times the spread of the
-//! direct light over s's samples, or the difference of its children's
+//! direct light over s's samples plus the spread of a texture's ρ over
+//! them times s's illuminance, or the difference of its children's
 //! luminances; ϱ: s's radius; d: the distance from s's centroid to the
 //! nearest point of r; the factor is the kernel's relative variation over
 //! s, see `link::Link::kernel_variation`). A link
@@ -103,7 +109,7 @@
 //! # Modules
 //! | module | holds |
 //! |---|---|
-//! | [`surface`] | input: [`Surface`], the [`DirectField`] trait |
+//! | [`surface`] | input: [`Surface`], the [`DirectField`] and [`Reflectance`] traits |
 //! | [`settings`] | [`Settings`] and the named tolerances |
 //! | [`kernel`] | G unoccluded and visible, [`form_factor`] (polygon to polygon by quadrature) |
 //! | `element` | elements, their subdivision and quadrature points |
@@ -133,7 +139,7 @@ pub use kernel::form_factor;
 pub use settings::Settings;
 pub use solution::{Patch, Solution, SolveStats};
 pub use solve::solve;
-pub use surface::{DirectField, Surface};
+pub use surface::{DirectField, Reflectance, Surface};
 
 /// Weights of linear sRGB R, G, B in luminance (lux from RGB lux).
 pub use scanlux_photometry::LUMINANCE_WEIGHTS as LUX_WEIGHTS;

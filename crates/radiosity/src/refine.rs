@@ -31,13 +31,17 @@ impl Hierarchy {
     }
 
     /// Variation of an emitter's luminance over its area (cd/m², lux-weighted):
-    /// the larger of ρ times the spread of its direct samples (over π) and,
-    /// once split, the difference between its children.
+    /// the larger of ρ times the spread of its direct samples plus, on a
+    /// textured surface, the spread of ρ over them times its illuminance
+    /// (over π) and, once split, the difference between its children.
     fn emitter_variation(&self, s: u32) -> f64 {
         let el = &self.elems[s as usize];
-        let rho = self.sides[el.side as usize].rho;
+        let (rho, e_ind) = (el.rho, self.e_ind[s as usize]);
         let direct: f64 = (0..3)
-            .map(|c| LUX_WEIGHTS[c] * rho[c] * el.direct_spread[c])
+            .map(|c| {
+                LUX_WEIGHTS[c] * rho[c] * el.direct_spread[c]
+                    + LUX_WEIGHTS[c] * el.rho_spread[c] * (el.direct[c] + e_ind[c])
+            })
             .sum();
         let children = el.children.map_or(0.0, |[a, b]| {
             (lux(self.lum[a as usize]) - lux(self.lum[b as usize])).abs()
@@ -167,8 +171,13 @@ impl Hierarchy {
                 Some((a, b, normal, origin)) => {
                     let (side, depth) = (el.side, el.depth + 1);
                     let first = self.elems.len() as u32;
-                    self.elems.push(Element::new(side, a, depth));
-                    self.elems.push(Element::new(side, b, depth));
+                    for poly in [a, b] {
+                        let mut child = Element::new(side, poly, depth);
+                        let s = &self.sides[side as usize];
+                        child.set_reflectance(s.rho, s.texture.as_deref());
+                        self.rho_max = child.rho.iter().copied().fold(self.rho_max, f64::max);
+                        self.elems.push(child);
+                    }
                     let el = &mut self.elems[e as usize];
                     el.children = Some([first, first + 1]);
                     el.split = (normal, origin);

@@ -63,6 +63,16 @@ pub(crate) const MIN_ELEMENT_REL: f64 = 1.0 / 512.0;
 /// bound only guards the recursion.
 pub(crate) const MAX_DEPTH: u16 = 20;
 
+/// Largest reflectance an element of a textured surface takes (per
+/// channel): its texture mean is capped here.
+///
+/// Reason: white texels (sRGB 255 × a base-colour factor of 1) decode to
+/// ρ = 1, which no real surface has and for which the iteration's error
+/// bound ρ/(1 − ρ) is infinite; only an element lying wholly in such
+/// texels reaches the cap (the next 8-bit level, 254, decodes to 0.9911).
+/// A surface's own mean must still be below 1 ([`crate::Surface::rho`]).
+pub const MAX_ELEMENT_RHO: f64 = 0.99;
+
 /// How the solve trades time for accuracy.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Settings {

@@ -3,6 +3,7 @@
 //! with push–pull ([`crate::jacobi`]).
 
 use std::collections::HashMap;
+use std::sync::Arc;
 use std::time::Instant;
 
 use rayon::prelude::*;
@@ -14,7 +15,7 @@ use crate::element::Element;
 use crate::link::{self, Link, SideInfo};
 use crate::settings::{MIN_ELEMENT_REL, Settings};
 use crate::solution::{Solution, SolveStats};
-use crate::surface::{self, DirectField, Surface};
+use crate::surface::{self, DirectField, Reflectance, Surface};
 use crate::{RadiosityError, lux};
 
 /// One side of a surface.
@@ -22,8 +23,10 @@ use crate::{RadiosityError, lux};
 pub(crate) struct Side {
     /// Occluder face and the side's unit normal.
     pub info: SideInfo,
-    /// Reflectance, RGB.
+    /// Reflectance, RGB (the surface's mean when textured).
     pub rho: [f64; 3],
+    /// The surface's varying reflectance, if any.
+    pub texture: Option<Arc<dyn Reflectance>>,
     /// Root element.
     pub root: u32,
     /// Root links from this side as an emitter exist.
@@ -49,7 +52,7 @@ pub(crate) struct Hierarchy {
     pub tol: f64,
     /// Smallest element area (m²).
     pub min_area: f64,
-    /// Largest reflectance of any channel.
+    /// Largest reflectance of any channel of any element.
     pub rho_max: f64,
     /// Interned occluder lists of the links (ascending primitive ids), by
     /// `Link::occluders`; entry [`link::CLEAR`] is the empty list. Children
@@ -121,10 +124,14 @@ fn root_sides(
                     normal,
                 },
                 rho: s.rho,
+                texture: s.texture.clone(),
                 root: elems.len() as u32,
                 linked: false,
             });
-            elems.push(Element::new(side, poly, 0));
+            let mut root = Element::new(side, poly, 0);
+            root.set_reflectance(s.rho, s.texture.as_deref());
+            rho_max = root.rho.iter().copied().fold(rho_max, f64::max);
+            elems.push(root);
         }
     }
     Ok((sides, elems, rho_max))

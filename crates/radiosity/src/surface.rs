@@ -1,5 +1,7 @@
 //! The solve's input: reflecting surfaces and the direct light on them.
 
+use std::sync::Arc;
+
 use scanlux_geom::{DVec3, Plane};
 
 use crate::RadiosityError;
@@ -11,14 +13,29 @@ use crate::RadiosityError;
 /// face. Several surfaces may share a face (the convex pieces of a concave
 /// one). The front side is the one the vertices run counter-clockwise
 /// around (Newell's normal); both sides reflect with the same `rho`.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct Surface {
     /// Occluder face id.
     pub face: u32,
     /// Vertices in metres, planar and convex.
     pub vertices: Vec<DVec3>,
-    /// Diffuse reflectance per RGB channel, each in [0, 1).
+    /// Diffuse reflectance per RGB channel, each in [0, 1): the surface's
+    /// mean when `texture` is given.
     pub rho: [f64; 3],
+    /// Reflectance that varies over the surface (a base-colour texture), if
+    /// any: each element then reflects with the texture's mean over its
+    /// own area ([`Reflectance::mean_over`]) instead of `rho`.
+    pub texture: Option<Arc<dyn Reflectance>>,
+}
+
+/// Reflectance that varies over a surface, owned by the caller (the
+/// renderer: a base-colour texture and the face's plane → UV map).
+pub trait Reflectance: Send + Sync + std::fmt::Debug {
+    /// The area-weighted mean ρ (RGB) over `poly`, a convex part of the
+    /// surface (metres, in the surface's plane).
+    fn mean_over(&self, poly: &[DVec3]) -> [f64; 3];
+    /// ρ (RGB) at the point `p` of the surface's plane (metres).
+    fn at(&self, p: DVec3) -> [f64; 3];
 }
 
 /// The direct light, owned by the caller (the renderer: lights, colours,

@@ -9,6 +9,7 @@
 //! indirect it returns is RGB lux, and lux with interreflection is the
 //! luminance-weighted sum ([`crate::shading::LUMINANCE_WEIGHTS`]).
 
+use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use rayon::prelude::*;
@@ -65,6 +66,10 @@ pub fn solve<'o>(
             face: face as u32,
             vertices: s.vertices.clone(),
             rho: s.rho,
+            texture: s
+                .texture
+                .clone()
+                .map(|t| Arc::new(t) as Arc<dyn scanlux_radiosity::Reflectance>),
         })
         .collect();
     let settings = tolerance.map_or_else(Settings::default, Settings::with_tolerance);

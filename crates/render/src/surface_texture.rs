@@ -16,9 +16,12 @@
 //!
 //! Images multiply ρ(uv) per pixel sample (exact mode at the pixel's
 //! ray–face point, Gouraud at the same point with the interpolated E), so
-//! texture detail never refines the mesh. Interreflection uses each face's
-//! mean ρ over its area ([`scanlux_scene::Scene::face_mean_rho`], exact for
-//! the texel grid), per face, not per radiosity element. Textures are sampled with their magnification filter at every
+//! texture detail never refines the mesh. Interreflection gives each
+//! radiosity element the texture's mean ρ over the element's own area
+//! ([`FaceTexture::mean_over`]: the element fanned into triangles, each
+//! averaged exactly over the texel grid by
+//! [`Texture::mean_over_triangle`] and weighted by its area); the face's
+//! own mean is [`scanlux_scene::Scene::face_mean_rho`]. Textures are sampled with their magnification filter at every
 //! distance (no mipmaps): far, minified textures alias unless the image is
 //! supersampled.
 
@@ -88,6 +91,49 @@ impl FaceTexture {
     pub fn rho_at(&self, p: DVec3) -> [f64; 3] {
         self.texture.sample(self.uv_at(p))
     }
+
+    /// The area-weighted mean ρ (linear RGB) over `poly`, a convex polygon
+    /// in the face's plane (metres): the fan of triangles from its first
+    /// vertex, each averaged exactly ([`Texture::mean_over_triangle`]; UVs
+    /// are affine over the plane, so a triangle's UV average is its area
+    /// average) and weighted by its area. A polygon of zero area gives ρ at
+    /// its first vertex.
+    pub fn mean_over(&self, poly: &[DVec3]) -> [f64; 3] {
+        let Some(&v0) = poly.first() else {
+            return [0.0; 3];
+        };
+        let (mut sum, mut total) = ([0.0; 3], 0.0);
+        for k in 1..poly.len().saturating_sub(1) {
+            let (a, b) = (poly[k], poly[k + 1]);
+            let w = (a - v0).cross(b - v0).length() / 2.0;
+            if w.is_nan() || w <= 0.0 {
+                continue;
+            }
+            let m = self
+                .texture
+                .mean_over_triangle(self.uv_at(v0), self.uv_at(a), self.uv_at(b));
+            for c in 0..3 {
+                sum[c] += w * m[c];
+            }
+            total += w;
+        }
+        if total > 0.0 {
+            sum.map(|s| s / total)
+        } else {
+            self.rho_at(v0)
+        }
+    }
+}
+
+/// The texture as the interreflection solve's varying reflectance: each
+/// element's mean over its area.
+impl scanlux_radiosity::Reflectance for FaceTexture {
+    fn mean_over(&self, poly: &[DVec3]) -> [f64; 3] {
+        FaceTexture::mean_over(self, poly)
+    }
+    fn at(&self, p: DVec3) -> [f64; 3] {
+        self.rho_at(p)
+    }
 }
 
 #[cfg(test)]
@@ -154,6 +200,55 @@ mod tests {
         // Nearest filter: the texel (1, 0) quadrant is black, (1, 1) white.
         assert_eq!(t.rho_at(DVec3::new(0.75, 0.0, 0.25)), [0.0; 3]);
         assert_eq!(t.rho_at(DVec3::new(0.75, 0.0, 0.75)), [1.0; 3]);
+    }
+
+    /// Means over parts of the unit square mapped onto the 2×2 checker
+    /// (white texels at (0, 0) and (1, 1)), against the texel areas they
+    /// cover, counted by hand.
+    #[test]
+    fn element_means_are_the_covered_texels_average() {
+        let v = [
+            DVec3::new(0.0, 0.0, 0.0),
+            DVec3::new(1.0, 0.0, 0.0),
+            DVec3::new(1.0, 0.0, 1.0),
+            DVec3::new(0.0, 0.0, 1.0),
+        ];
+        let uv = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+        let t = FaceTexture::new(checker(), &v, &uv).unwrap();
+        let close = |got: [f64; 3], want: f64| {
+            assert!(
+                got.iter().all(|g| (g - want).abs() < UV_TOLERANCE),
+                "{got:?} vs {want}"
+            );
+        };
+        // The whole face: half white.
+        close(t.mean_over(&v), 0.5);
+        // One quadrant: the white texel alone (u, v < 1/2).
+        let q = |x0: f64, z0: f64| {
+            [
+                DVec3::new(x0, 0.0, z0),
+                DVec3::new(x0 + 0.5, 0.0, z0),
+                DVec3::new(x0 + 0.5, 0.0, z0 + 0.5),
+                DVec3::new(x0, 0.0, z0 + 0.5),
+            ]
+        };
+        close(t.mean_over(&q(0.0, 0.0)), 1.0);
+        close(t.mean_over(&q(0.5, 0.0)), 0.0);
+        // A strip x in [0.25, 0.75], z in [0, 0.5]: half in each texel.
+        let strip = [
+            DVec3::new(0.25, 0.0, 0.0),
+            DVec3::new(0.75, 0.0, 0.0),
+            DVec3::new(0.75, 0.0, 0.5),
+            DVec3::new(0.25, 0.0, 0.5),
+        ];
+        close(t.mean_over(&strip), 0.5);
+        // The triangle (0,0), (1,0), (0,1/2) in uv (area 1/4): the part
+        // with u < 1/2 lies in the white texel (area 3/16), the rest in the
+        // black one (1/16), so its mean is 3/4.
+        let tri = [v[0], v[1], DVec3::new(0.0, 0.0, 0.5)];
+        close(t.mean_over(&tri), 0.75);
+        // A zero-area polygon takes ρ at its first vertex.
+        close(t.mean_over(&[v[0], v[0], v[0]]), 1.0);
     }
 
     #[test]

@@ -82,6 +82,7 @@ pub fn scene(polys: &[Vec<DVec3>]) -> Vec<Surface> {
             face: i as u32,
             vertices: v.clone(),
             rho: [0.6, 0.55, 0.5],
+            texture: None,
         })
         .collect()
 }

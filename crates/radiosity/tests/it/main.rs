@@ -7,4 +7,5 @@ mod common;
 mod form_factors;
 mod monte_carlo;
 mod robustness;
+mod textured;
 mod uniform_box;

@@ -203,6 +203,7 @@ fn bad_input_is_rejected() {
         face: 0,
         vertices: vec![DVec3::ZERO, DVec3::X, DVec3::Y],
         rho: [0.5; 3],
+        texture: None,
     };
     let bad = |s: Surface| solve(&[s], &occ, &(), &Settings::default(), &|_, _| {}).err();
     assert!(matches!(

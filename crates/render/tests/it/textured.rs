@@ -306,3 +306,114 @@ fn the_obj2gltf_conversion_renders_the_same_frame_as_the_obj() {
     assert_eq!(obj.luminance, gltf.luminance);
     assert_eq!(obj.illuminance, gltf.illuminance);
 }
+
+/// Interreflection sees the texture element by element: a 4 × 3 × 5 m grey
+/// box (ρ = 0.5) whose floor is one face textured with two texels (dark
+/// for z < 2.5, bright beyond, nearest filter) against the same box with
+/// the floor cut into two untextured faces of the two texels' ρ. The
+/// indirect light on the end walls near the floor must agree within
+/// `AGREE_REL` of the local total (both solves at their default tolerance,
+/// 0.5 % each, through different hierarchies), and differ by more than
+/// that from the box whose floor has the texture's mean alone.
+#[test]
+fn interreflection_takes_each_elements_own_texture_mean() {
+    use scanlux_render::interreflection;
+    const AGREE_REL: f64 = 0.01;
+    let (dark, bright) = (40u8, 220u8);
+    let quad = |a: DVec3, u: DVec3, v: DVec3| vec![a, a + u, a + u + v, a + v];
+    let (x, y, z) = (DVec3::X * 4.0, DVec3::Y * 3.0, DVec3::Z * 5.0);
+    let o = DVec3::ZERO;
+    // Inner-facing walls after the floor: ceiling, x = 0, x = 4, z = 0, z = 5.
+    let walls = [
+        quad(y, x, z),
+        quad(o, y, z),
+        quad(x, z, y),
+        quad(o, x, y),
+        quad(z, y, x),
+    ];
+    let grey = |v: &Vec<DVec3>| Surface::new(v.clone(), [0.5; 3]).unwrap();
+    let floor = quad(o, z, x);
+    let texture = Texture::from_srgb8(
+        "halves".into(),
+        (2, 1),
+        &[dark, dark, dark, bright, bright, bright],
+        [1.0; 3],
+        Sampler {
+            mag_filter: Filter::Nearest,
+            min_filter: Filter::Nearest,
+            ..Sampler::default()
+        },
+        UvTransform::default(),
+        0,
+    )
+    .unwrap();
+    // u = z / 5 (texel 0 for z < 2.5), v = x / 4.
+    let uvs: Vec<[f64; 2]> = floor.iter().map(|p| [p.z / 5.0, p.x / 4.0]).collect();
+    let (rho_dark, rho_bright) = (srgb_decode(dark), srgb_decode(bright));
+    let mean = (rho_dark + rho_bright) / 2.0;
+    let mut textured_floor = Surface::new(floor.clone(), [mean; 3]).unwrap();
+    textured_floor.texture = Some(FaceTexture::new(Arc::new(texture), &floor, &uvs).unwrap());
+    let half = DVec3::Z * 2.5;
+    let cut_floor = [
+        Surface::new(quad(o, half, x), [rho_dark; 3]).unwrap(),
+        Surface::new(quad(half, half, x), [rho_bright; 3]).unwrap(),
+    ];
+    // A downward Nishita lamp under the ceiling's centre.
+    let dist = ph::Distribution::Nishita(ph::Nishita::new(400.0).unwrap());
+    let light = ph::PointSource::new(DVec3::new(2.0, 2.5, 2.5), -DVec3::Y, None, dist).unwrap();
+    let lights = Lights(vec![ph::Light::Point(light)]);
+    // Probes 0.3 m above the floor on the z = 0 and z = 5 walls.
+    let probes = [
+        (DVec3::new(2.0, 0.3, 0.0), DVec3::Z),
+        (DVec3::new(2.0, 0.3, 5.0), -DVec3::Z),
+    ];
+    let indirect = |surfaces: Vec<Surface>| -> Vec<(f64, f64)> {
+        let occ = scanlux_visibility::Occluders::new(
+            surfaces.iter().map(|s| s.vertices.clone()).collect(),
+        );
+        let sol = interreflection::solve(
+            &surfaces,
+            &occ,
+            &lights,
+            None,
+            &scanlux_render::progress::Quiet,
+        )
+        .unwrap();
+        probes
+            .iter()
+            .map(|&(p, n)| {
+                // The wall the probe is on, by its plane.
+                let face = surfaces
+                    .iter()
+                    .position(|s| {
+                        s.plane.normal.dot(n) > 0.99 && s.plane.signed_distance(p).abs() < 1e-12
+                    })
+                    .unwrap() as u32;
+                let e = sol.indirect(face, p, n);
+                let total = lights.0[0].illuminance(p, n) + e[1];
+                (e[1], total)
+            })
+            .collect()
+    };
+    let with_floor = |floor: Vec<Surface>| {
+        let mut s = floor;
+        s.extend(walls.iter().map(grey));
+        s
+    };
+    let textured = indirect(with_floor(vec![textured_floor.clone()]));
+    let cut = indirect(with_floor(cut_floor.to_vec()));
+    let mut uniform_floor = textured_floor;
+    uniform_floor.texture = None;
+    let uniform = indirect(with_floor(vec![uniform_floor]));
+    for k in 0..probes.len() {
+        let ((t, total), (c, _), (u, _)) = (textured[k], cut[k], uniform[k]);
+        println!(
+            "probe {k}: textured {t:.4}, cut floor {c:.4}, floor mean {u:.4} (total {total:.2})"
+        );
+        assert!((t - c).abs() <= AGREE_REL * total, "probe {k}: {t} vs {c}");
+        assert!(
+            (u - c).abs() > 3.0 * AGREE_REL * total,
+            "probe {k}: {u} vs {c}"
+        );
+    }
+}

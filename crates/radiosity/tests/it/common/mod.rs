@@ -47,6 +47,7 @@ pub fn surfaces(polys: &[Vec<DVec3>], rho: [f64; 3]) -> Vec<Surface> {
             face: i as u32,
             vertices: p.clone(),
             rho,
+            texture: None,
         })
         .collect()
 }
