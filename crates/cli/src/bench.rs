@@ -88,10 +88,10 @@ pub(crate) fn run(args: BenchArgs) -> Result<ExitCode> {
     let occluders = scanlux_render::occluders(&scene);
     let lights = bench::plan_lights(&scene, &occluders);
     let t_plan = t0.elapsed().as_secs_f64();
-    print_header(&args, &scene, t_plan);
+    print_header(&args, &scene, t_plan)?;
     let rows = bench::ladder(&scene, &lights, &tolerances, args.repeat);
     let t_exact = rows[0].time_s;
-    let points = print_ladder(&rows);
+    let points = print_ladder(&rows)?;
     if let Some(p) = &args.plot {
         let opts = scanlux_plot::ErrorPlotOptions {
             reference_seconds: Some(t_exact),
@@ -102,7 +102,7 @@ pub(crate) fn run(args: BenchArgs) -> Result<ExitCode> {
     }
     if args.scaling {
         let rows = bench::scaling_rows(&scene, &lights, t_plan, args.repeat, &args.sweeps)?;
-        print_scaling(&scene, &rows, args.repeat);
+        print_scaling(&scene, &rows, args.repeat)?;
     }
     let interreflection = match args.interreflection {
         Some(OnOff::On) => true,
@@ -117,7 +117,7 @@ pub(crate) fn run(args: BenchArgs) -> Result<ExitCode> {
             &indirect_tolerances,
             args.repeat,
         )?;
-        print_indirect(&rows, args.repeat);
+        print_indirect(&rows, args.repeat)?;
     }
     match peak_resident_bytes() {
         Some(b) => eprintln!(
@@ -151,9 +151,9 @@ fn check_args(args: &BenchArgs) -> Result<(Vec<f64>, Vec<f64>)> {
 
 /// Prints the scene and machine lines above the tables; `t_plan` is the
 /// shadow plan's time, seconds.
-fn print_header(args: &BenchArgs, scene: &SceneInput, t_plan: f64) {
+fn print_header(args: &BenchArgs, scene: &SceneInput, t_plan: f64) -> Result<()> {
     let cores = std::thread::available_parallelism().map_or(1, usize::from);
-    println!(
+    outln!(
         "scene {}: {}x{}, {} faces, {} lights; median of {} renders per mode; shadow plan {:.3} s (not included)",
         args.scene.display(),
         scene.camera.width(),
@@ -163,7 +163,7 @@ fn print_header(args: &BenchArgs, scene: &SceneInput, t_plan: f64) {
         args.repeat,
         t_plan
     );
-    println!(
+    outln!(
         "machine: {} {}, {cores} cores available, --threads {}",
         std::env::consts::ARCH,
         std::env::consts::OS,
@@ -172,22 +172,37 @@ fn print_header(args: &BenchArgs, scene: &SceneInput, t_plan: f64) {
             |n| n.to_string()
         )
     );
+    Ok(())
 }
 
 /// Prints the tolerance ladder's table of [`bench::ladder`] (the first row
 /// is the exact reference); returns the Gouraud rows' points for `--plot`.
-fn print_ladder(rows: &[bench::LadderRow]) -> Vec<scanlux_plot::ErrorPoint> {
+fn print_ladder(rows: &[bench::LadderRow]) -> Result<Vec<scanlux_plot::ErrorPoint>> {
     let t_exact = rows[0].time_s;
-    println!(
+    outln!(
         "{:<16} {:>9} {:>9} {:>12} {:>10} {:>10} {:>8} {:>10}",
-        "mode", "time_s", "vertices", "evaluations", "max_rel", "rms_rel", "speed", "worst_at"
+        "mode",
+        "time_s",
+        "vertices",
+        "evaluations",
+        "max_rel",
+        "rms_rel",
+        "speed",
+        "worst_at"
     );
     let mut points = Vec::new();
     for row in rows {
         let (Some(tol), Some(err)) = (row.tolerance, &row.error) else {
-            println!(
+            outln!(
                 "{:<16} {:>9.3} {:>9} {:>12} {:>10} {:>10} {:>7.2}x {:>10}",
-                "exact", row.time_s, "-", row.evaluations, "reference", "reference", 1.0, "-"
+                "exact",
+                row.time_s,
+                "-",
+                row.evaluations,
+                "reference",
+                "reference",
+                1.0,
+                "-"
             );
             continue;
         };
@@ -195,7 +210,7 @@ fn print_ladder(rows: &[bench::LadderRow]) -> Vec<scanlux_plot::ErrorPoint> {
         let worst_at = err
             .worst_pixel
             .map_or_else(|| "-".to_owned(), |(x, y)| format!("{x},{y}"));
-        println!(
+        outln!(
             "{:<16} {:>9.3} {:>9} {:>12} {:>10.2e} {:>10.2e} {:>7.2}x {:>10}",
             label,
             row.time_s,
@@ -213,10 +228,10 @@ fn print_ladder(rows: &[bench::LadderRow]) -> Vec<scanlux_plot::ErrorPoint> {
             rms_rel_error: err.rms_rel,
         });
     }
-    println!(
+    outln!(
         "errors: |E - E_exact| / max(E_exact, floor) on pixels whose 3x3 neighbourhood shows one face; direct light only; worst_at = pixel (column,row) of max_rel"
     );
-    points
+    Ok(points)
 }
 
 /// The process's peak resident set (bytes), from Linux's
@@ -229,13 +244,13 @@ fn peak_resident_bytes() -> Option<u64> {
 }
 
 /// Prints the `--scaling` table of [`bench::scaling_rows`].
-pub(crate) fn print_scaling(scene: &SceneInput, rows: &[ScalingRow], repeat: u32) {
+pub(crate) fn print_scaling(scene: &SceneInput, rows: &[ScalingRow], repeat: u32) -> Result<()> {
     let tolerance = scene.tolerance;
-    println!();
-    println!(
+    outln!();
+    outln!(
         "scaling: median of {repeat} renders per row, repeats round-robin over the rows; gouraud at the scene's tolerance {tolerance}; direct light only; plan_s = shadow plan of that scene, not in time_s; ratio = time_s / the first row of its sweep and mode"
     );
-    println!(
+    outln!(
         "  pixels: the camera's aspect at 1/4, 1/2, 1, 2 x {}x{} ({} faces); faces: every face split into 4^k coplanar pieces (split x1, x4, x16, x64) at {}x{}; lights: the scene's first 1, 2, 4, ... of {} lights at {}x{}",
         scene.camera.width(),
         scene.camera.height(),
@@ -246,7 +261,7 @@ pub(crate) fn print_scaling(scene: &SceneInput, rows: &[ScalingRow], repeat: u32
         scene.camera.width(),
         scene.camera.height()
     );
-    println!(
+    outln!(
         "{:<7} {:<8} {:>9} {:>6} {:>8} {:>7} {:>6} {:>8} {:>9} {:>12} {:>9} {:>9} {:>7}",
         "sweep",
         "mode",
@@ -272,7 +287,7 @@ pub(crate) fn print_scaling(scene: &SceneInput, rows: &[ScalingRow], repeat: u32
             }
         };
         let pixels = u64::from(r.width) * u64::from(r.height);
-        println!(
+        outln!(
             "{:<7} {:<8} {:>9} {:>6} {:>8} {:>7} {:>6} {:>8.5} {:>9.5} {:>12} {:>9} {:>9.3} {:>6.2}x",
             r.sweep,
             match r.shading {
@@ -292,16 +307,17 @@ pub(crate) fn print_scaling(scene: &SceneInput, rows: &[ScalingRow], repeat: u32
             r.time_s / t_first
         );
     }
+    Ok(())
 }
 
 /// Prints the interreflection table of [`bench::indirect_ladder`].
-fn print_indirect(rows: &[bench::IndirectRow], repeat: u32) {
-    println!();
-    println!(
+fn print_indirect(rows: &[bench::IndirectRow], repeat: u32) -> Result<()> {
+    outln!();
+    outln!(
         "interreflection: median of {repeat} solves and exact renders per tolerance; reference = solved at the tightest / {}; errors of the total (direct + indirect) illuminance against the reference render, pixels whose 3x3 neighbourhood shows one face",
         bench::INDIRECT_REFERENCE_FACTOR
     );
-    println!(
+    outln!(
         "{:<11} {:>9} {:>9} {:>8} {:>9} {:>8} {:>10} {:>10} {:>10}",
         "tolerance",
         "solve_s",
@@ -318,7 +334,7 @@ fn print_indirect(rows: &[bench::IndirectRow], repeat: u32) {
             Some(e) => (format!("{:.2e}", e.max_rel), format!("{:.2e}", e.rms_rel)),
             None => ("reference".to_owned(), "reference".to_owned()),
         };
-        println!(
+        outln!(
             "{:<11} {:>9.3} {:>9.3} {:>8} {:>9} {:>8} {:>10.2e} {:>10} {:>10}",
             r.tolerance,
             r.solve_s,
@@ -331,4 +347,5 @@ fn print_indirect(rows: &[bench::IndirectRow], repeat: u32) {
             rms
         );
     }
+    Ok(())
 }

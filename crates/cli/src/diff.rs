@@ -46,20 +46,21 @@ pub(crate) fn run(args: DiffArgs) -> Result<ExitCode> {
             .with_context(|| "writing the --diff heat map")?;
     }
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report)?);
+        outln!("{}", serde_json::to_string_pretty(&report)?);
     } else {
-        println!("size        {}x{}", report.width, report.height);
-        println!("rmse        {}", report.rmse);
+        outln!("size        {}x{}", report.width, report.height);
+        outln!("rmse        {}", report.rmse);
         match report.psnr_db {
-            Some(p) => println!("psnr_db     {p:.3}"),
-            None => println!("psnr_db     inf"),
+            Some(p) => outln!("psnr_db     {p:.3}"),
+            None => outln!("psnr_db     inf"),
         }
-        println!("max_abs     {}", report.max_abs);
-        println!(
+        outln!("max_abs     {}", report.max_abs);
+        outln!(
             "above       {} pixels (threshold {})",
-            report.above_threshold, report.threshold
+            report.above_threshold,
+            report.threshold
         );
-        println!("flip_mean   {}", report.flip_mean);
+        outln!("flip_mean   {}", report.flip_mean);
     }
     let mut failed = Vec::new();
     if let Some(m) = args.max_rmse

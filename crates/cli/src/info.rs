@@ -19,9 +19,11 @@ pub(crate) fn run(args: InfoArgs) -> Result<ExitCode> {
     let loaded = scanlux_scene::Scene::load(&args.scene)?;
     let report = scanlux_scene::SceneReport::from_loaded(&loaded);
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report)?);
+        outln!("{}", serde_json::to_string_pretty(&report)?);
     } else {
-        print!("{report}");
+        // The report's text ends with its own newline.
+        let text = report.to_string();
+        outln!("{}", text.strip_suffix('\n').unwrap_or(&text));
     }
     Ok(ExitCode::SUCCESS)
 }

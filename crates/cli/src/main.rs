@@ -20,6 +20,18 @@
 //! command line: one module per command (options, checks, orchestration,
 //! printing) and the pieces they share ([`args`], [`outputs`], [`progress`]).
 
+/// `println!` that returns an error when standard output is closed
+/// instead of panicking ([`stdout::line`]); for functions returning
+/// `anyhow::Result`.
+macro_rules! outln {
+    () => {
+        $crate::stdout::line(format_args!(""))?
+    };
+    ($($arg:tt)*) => {
+        $crate::stdout::line(format_args!($($arg)*))?
+    };
+}
+
 mod args;
 mod assemble;
 mod bench;
@@ -30,6 +42,7 @@ mod info;
 mod outputs;
 mod progress;
 mod render;
+mod stdout;
 
 use std::process::ExitCode;
 
@@ -103,6 +116,8 @@ fn main() -> ExitCode {
     });
     match std::panic::catch_unwind(run) {
         Ok(Ok(code)) => code,
+        // `scanlux … | head`: the reader has what it wanted.
+        Ok(Err(e)) if stdout::is_closed_pipe(&e) => ExitCode::SUCCESS,
         Ok(Err(e)) => {
             eprintln!("error: {}", one_line(&e));
             let failed = e.chain().any(|c| c.is::<Failed>());

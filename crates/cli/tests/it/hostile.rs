@@ -321,3 +321,49 @@ fn option_errors_print_extreme_numbers_with_an_exponent() {
         assert!(err.len() < 300, "scanlux {args:?}: {err}");
     }
 }
+
+/// A reader that has gone (`scanlux info … | head -1`): the commands that
+/// print reports stop with success and no message, not with a panic
+/// (`println!` panics on a closed pipe, which was exit 4, "internal
+/// failure"). The pipe's read end is closed before the command starts, so
+/// its first write fails every time.
+#[test]
+fn a_closed_stdout_pipe_ends_the_command_quietly() {
+    let png = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../assets/fig7_6/fig7_6.png"
+    );
+    let cases: [&[&str]; 3] = [
+        &["info", FIG],
+        &["diff", png, png],
+        &[
+            "illuminance",
+            FIG,
+            "--grid",
+            "--origin",
+            "0,0.8,0",
+            "--edge-u",
+            "6,0,0",
+            "--edge-v",
+            "0,0,5",
+            "--counts",
+            "4,4",
+        ],
+    ];
+    for args in cases {
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let o = Command::new(env!("CARGO_BIN_EXE_scanlux"))
+            .args(args)
+            .stdout(writer)
+            .stderr(Stdio::piped())
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(0), "scanlux {args:?}: {err}");
+        assert!(
+            !err.contains("panicked") && !err.contains("error"),
+            "scanlux {args:?}: {err}"
+        );
+    }
+}
