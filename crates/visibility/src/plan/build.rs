@@ -85,104 +85,33 @@ pub(super) fn plan_face(
     if occ.face_prims[face as usize].is_empty() {
         return FacePlan::decided(Decision::Unplanned);
     }
-    let f0 = verts[0];
     let tol = COINCIDENCE_REL * scale_of(verts.iter().copied(), ctx.scale);
-    let face_dist = |x: DVec3| normal.dot(x - f0);
-    let mut reach_translate = None;
-    let mut split = false;
-    let unlit = |why| FacePlan::decided(Decision::Unlit(why));
-    let hull_source: Vec<DVec3> = match ctx.source {
-        SourceGeometry::Point(s) => {
-            // Strict, like the kernel: a source a hair in front still lights.
-            if face_dist(*s) <= 0.0 {
-                return unlit(Dark::SourceBehind);
-            }
-            if let Some(cone) = ctx.lit_cone
-                && outside_cone(verts, *s, cone)
-            {
-                return unlit(Dark::OutsideCone);
-            }
-            vec![*s]
-        }
-        SourceGeometry::Linear { a, b } => {
-            let (da, db) = (face_dist(*a), face_dist(*b));
-            if da <= 0.0 && db <= 0.0 {
-                return unlit(Dark::SourceBehind);
-            }
-            split = (da > 0.0) != (db > 0.0);
-            // The front part, widened to the tolerance so the hull holds it
-            // for every point of a face that is planar only within tol.
-            match linear::front_interval(f0 - normal * tol, normal, *a, *b) {
-                Some((t0, t1)) => vec![*a + (*b - *a) * t0, *a + (*b - *a) * t1],
-                None => vec![*a, *b],
-            }
-        }
-        SourceGeometry::Area(v) => {
-            let Some((ns, _)) = ctx.area_plane else {
-                return FacePlan::decided(Decision::Unplanned);
-            };
-            if verts.iter().all(|&x| ns.dot(x - v[0]) <= 0.0) {
-                return unlit(Dark::BehindSource);
-            }
-            if v.iter().all(|&x| face_dist(x) <= 0.0) {
-                return unlit(Dark::SourceBehind);
-            }
-            let front = polygon::clip_to_front(v, f0 - normal * tol, normal);
-            split = front.len() < v.len() || front != *v;
-            if front.len() >= 3 { front } else { v.clone() }
-        }
-        SourceGeometry::Directional(_) => {
-            let Some(dir) = ctx.direction else {
-                return FacePlan::decided(Decision::Unplanned);
-            };
-            if normal.dot(dir) <= 0.0 {
-                return unlit(Dark::SourceBehind);
-            }
-            match occ.far_point(f0, dir) {
-                Some(far) => {
-                    reach_translate = Some(far - f0);
-                    verts.iter().map(|&x| x + (far - f0)).collect()
-                }
-                None => Vec::new(),
-            }
-        }
+    let seen = match source_seen(occ, ctx, verts, normal, tol) {
+        Ok(seen) => seen,
+        Err(decision) => return FacePlan::decided(decision),
     };
-    let mut hull = verts.clone();
-    hull.extend_from_slice(&hull_source);
-    let mut found = Vec::new();
-    // A convex face (either winding about its planned normal) and the
-    // source are two convex polygons: their hull's planes are found from
-    // edges and vertices (`from_polygons`); any other face takes the search
-    // over every triple of points.
-    let volume =
-        if scanlux_geom::is_convex(verts, normal) || scanlux_geom::is_convex(verts, -normal) {
-            ConvexVolume::from_polygons(verts, &hull_source, tol)
-        } else {
-            ConvexVolume::from_points(&hull, tol)
-        };
-    occ.candidates_in_volume_into(&volume, &hull, Some(face), &mut found, |prim| {
-        may_shadow(prim, ctx, normal, f0, tol, &hull)
-    });
+    let found = face_candidates(occ, ctx, face, normal, tol, &seen.points);
     // A count beyond u32 cannot happen (primitive indices are u32 and
     // distinct); such a face would take the unplanned path, which gives the
     // same answers.
     let Ok(count) = u32::try_from(found.len()) else {
         return FacePlan::decided(Decision::Unplanned);
     };
+    let split = seen.split;
     if !matches!(ctx.source, SourceGeometry::Directional(_))
         && found
             .iter()
-            .any(|&i| hides_all(&occ.prims.get(i), verts, &hull_source, tol))
+            .any(|&i| hides_all(&occ.prims.get(i), verts, &seen.points, tol))
     {
         return FacePlan::decided(Decision::Umbra {
             found: count,
             split,
         });
     }
-    let reach = match reach_translate {
+    let reach = match seen.translate {
         Some(d) => Some(Reach::Translate(d)),
-        None if same_points(&hull_source, &ctx.points) => None,
-        None => Some(Reach::Points(hull_source)),
+        None if same_points(&seen.points, &ctx.points) => None,
+        None => Some(Reach::Points(seen.points)),
     };
     let mut bytes = Vec::new();
     encode_candidates(&found, &mut bytes);
@@ -191,6 +120,132 @@ pub(super) fn plan_face(
         bytes: bytes.into_boxed_slice(),
         reach: reach.map(Box::new),
     }
+}
+
+/// What of a source a face's receivers can see (see [`source_seen`]).
+struct SeenSource {
+    /// The source points the face's rays reach: the source, its part in
+    /// front of the face's plane (widened by the tolerance), or for a
+    /// directional source the face moved along the light to the far side
+    /// of the scene (empty when nothing lies beyond).
+    points: Vec<DVec3>,
+    /// The face's plane cuts the source.
+    split: bool,
+    /// For a directional source: the translation from the face to its far
+    /// copy.
+    translate: Option<DVec3>,
+}
+
+/// The part of the source that receivers on the face `verts` (unit normal
+/// `normal`, tolerance `tol` metres) can see, or the decision when the
+/// face is certainly unlit (or cannot be planned).
+fn source_seen(
+    occ: &Occluders,
+    ctx: &SourceContext<'_>,
+    verts: &[DVec3],
+    normal: DVec3,
+    tol: f64,
+) -> Result<SeenSource, Decision> {
+    let f0 = verts[0];
+    let face_dist = |x: DVec3| normal.dot(x - f0);
+    let seen = |points, split| SeenSource {
+        points,
+        split,
+        translate: None,
+    };
+    match ctx.source {
+        SourceGeometry::Point(s) => {
+            // Strict, like the kernel: a source a hair in front still lights.
+            if face_dist(*s) <= 0.0 {
+                return Err(Decision::Unlit(Dark::SourceBehind));
+            }
+            if let Some(cone) = ctx.lit_cone
+                && outside_cone(verts, *s, cone)
+            {
+                return Err(Decision::Unlit(Dark::OutsideCone));
+            }
+            Ok(seen(vec![*s], false))
+        }
+        SourceGeometry::Linear { a, b } => {
+            let (da, db) = (face_dist(*a), face_dist(*b));
+            if da <= 0.0 && db <= 0.0 {
+                return Err(Decision::Unlit(Dark::SourceBehind));
+            }
+            let split = (da > 0.0) != (db > 0.0);
+            // The front part, widened to the tolerance so the hull holds it
+            // for every point of a face that is planar only within tol.
+            let points = match linear::front_interval(f0 - normal * tol, normal, *a, *b) {
+                Some((t0, t1)) => vec![*a + (*b - *a) * t0, *a + (*b - *a) * t1],
+                None => vec![*a, *b],
+            };
+            Ok(seen(points, split))
+        }
+        SourceGeometry::Area(v) => {
+            let Some((ns, _)) = ctx.area_plane else {
+                return Err(Decision::Unplanned);
+            };
+            if verts.iter().all(|&x| ns.dot(x - v[0]) <= 0.0) {
+                return Err(Decision::Unlit(Dark::BehindSource));
+            }
+            if v.iter().all(|&x| face_dist(x) <= 0.0) {
+                return Err(Decision::Unlit(Dark::SourceBehind));
+            }
+            let front = polygon::clip_to_front(v, f0 - normal * tol, normal);
+            let split = front.len() < v.len() || front != *v;
+            Ok(seen(
+                if front.len() >= 3 { front } else { v.clone() },
+                split,
+            ))
+        }
+        SourceGeometry::Directional(_) => {
+            let Some(dir) = ctx.direction else {
+                return Err(Decision::Unplanned);
+            };
+            if normal.dot(dir) <= 0.0 {
+                return Err(Decision::Unlit(Dark::SourceBehind));
+            }
+            Ok(match occ.far_point(f0, dir) {
+                Some(far) => SeenSource {
+                    points: verts.iter().map(|&x| x + (far - f0)).collect(),
+                    split: false,
+                    translate: Some(far - f0),
+                },
+                None => seen(Vec::new(), false),
+            })
+        }
+    }
+}
+
+/// The primitives (ascending) that may shadow receivers of face `face`
+/// (unit normal `normal`, tolerance `tol`) from the source points `seen`:
+/// one BVH query over the convex hull of the face and those points, with
+/// [`may_shadow`].
+fn face_candidates(
+    occ: &Occluders,
+    ctx: &SourceContext<'_>,
+    face: u32,
+    normal: DVec3,
+    tol: f64,
+    seen: &[DVec3],
+) -> Vec<u32> {
+    let verts = &occ.faces[face as usize];
+    let mut hull = verts.clone();
+    hull.extend_from_slice(seen);
+    let mut found = Vec::new();
+    // A convex face (either winding about its planned normal) and the
+    // source are two convex polygons: their hull's planes are found from
+    // edges and vertices (`from_polygons`); any other face takes the search
+    // over every triple of points.
+    let volume =
+        if scanlux_geom::is_convex(verts, normal) || scanlux_geom::is_convex(verts, -normal) {
+            ConvexVolume::from_polygons(verts, seen, tol)
+        } else {
+            ConvexVolume::from_points(&hull, tol)
+        };
+    occ.candidates_in_volume_into(&volume, &hull, Some(face), &mut found, |prim| {
+        may_shadow(prim, ctx, normal, verts[0], tol, &hull)
+    });
+    found
 }
 
 /// Whether a primitive the BVH found near `hull` (receivers on the face

@@ -103,15 +103,21 @@ impl SourcePlan<'_> {
         if candidates.is_empty() {
             return settled(RegionShadow::Unoccluded);
         }
-        let (far, finite): (Vec<DVec3>, bool) = match plan.reach {
-            None => (self.source_points.clone(), true),
-            Some(Reach::Points(p)) => (p.clone(), true),
-            Some(Reach::Translate(d)) => (region.iter().map(|&x| x + *d).collect(), false),
+        // The source points the region's rays reach, borrowed from the plan
+        // unless the source is directional (the region moved along it).
+        let moved: Vec<DVec3>;
+        let (far, finite): (&[DVec3], bool) = match plan.reach {
+            None => (&self.source_points, true),
+            Some(Reach::Points(p)) => (p, true),
+            Some(Reach::Translate(d)) => {
+                moved = region.iter().map(|&x| x + *d).collect();
+                (&moved, false)
+            }
         };
         let mut hull = region.to_vec();
-        hull.extend_from_slice(&far);
+        hull.extend_from_slice(far);
         let meets = match within {
-            Some(list) => self.narrowed(list.iter().copied(), region, &far, &hull, tol),
+            Some(list) => self.narrowed(list.iter().copied(), region, far, &hull, tol),
             None if candidates.len() > LIST_SCAN_MAX => {
                 // A long list (a big face under clutter) is not tested member
                 // by member for every small region of the face: the BVH
@@ -128,19 +134,19 @@ impl SourcePlan<'_> {
                 // entries) to rule that out cost more than it saved: 8.9 s →
                 // 7.4 s of Gouraud subdivision on the medium office at
                 // 320 × 240, one thread, same image.
-                let volume = ConvexVolume::from_polygons(region, &far, tol);
+                let volume = ConvexVolume::from_polygons(region, far, tol);
                 let Some(meets) = self.hull_candidates(face, &plan, &hull, &volume) else {
                     return partial;
                 };
                 meets
             }
-            None => self.narrowed(candidates.iter(), region, &far, &hull, tol),
+            None => self.narrowed(candidates.iter(), region, far, &hull, tol),
         };
         if meets.is_empty() {
             return settled(RegionShadow::Unoccluded);
         }
         // `hides_all` is for sources of finite extent (not directional).
-        let hides = |&i: &u32| hides_all(&occ.prims.get(i), region, &far, tol);
+        let hides = |&i: &u32| hides_all(&occ.prims.get(i), region, far, tol);
         if finite && meets.iter().any(hides) {
             settled(RegionShadow::Dark)
         } else {
