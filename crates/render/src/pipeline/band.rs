@@ -38,6 +38,10 @@ pub(super) struct BandShader<'a> {
     pub(super) exact_pixels: &'a std::sync::atomic::AtomicU64,
 }
 
+/// The exact points of one pixel tile, grouped by raster id: (raster id,
+/// [(index in the strip's output, point on the face)]).
+type Groups = Vec<(u32, Vec<(usize, DVec3)>)>;
+
 impl BandShader<'_> {
     /// Shades the sample window `win` (rows of the supersampled image) from
     /// its raster `hits` (full-width rows, the first for row `win.y0`): the
@@ -48,16 +52,6 @@ impl BandShader<'_> {
         win: PixelBounds,
         progress: &dyn Progress,
     ) -> Frame {
-        let BandShader {
-            job,
-            view,
-            exact_tris,
-            counter,
-            exact_pixels,
-        } = *self;
-        let n_surf = job.surfaces.len() as u32;
-        let eye = job.camera.eye();
-        let ambient = job.settings.ambient;
         let width = win.width() as usize;
         let (x0, x1) = (win.x0 as usize, win.x1 as usize);
         let rows = (win.y1 - win.y0) as usize;
@@ -69,9 +63,7 @@ impl BandShader<'_> {
                 let r0 = strip * SHADE_TILE;
                 let r1 = (r0 + SHADE_TILE).min(rows);
                 let mut out = vec![([0.0; 3], 0.0, None); (r1 - r0) * width];
-                // The tile's exact points, grouped by raster id: (raster id,
-                // [(index in `out`, point)]).
-                let mut groups: Vec<(u32, Vec<(usize, DVec3)>)> = Vec::new();
+                let mut groups: Groups = Vec::new();
                 for t0 in (x0..x1).step_by(SHADE_TILE) {
                     let t1 = (t0 + SHADE_TILE).min(x1);
                     groups.iter_mut().for_each(|g| g.1.clear());
@@ -79,74 +71,12 @@ impl BandShader<'_> {
                         let j = win.y0 as usize + r;
                         for i in t0..t1 {
                             let k = (r - r0) * width + (i - x0);
-                            let Some((raw, attrs)) = hits[r * view.width() as usize + i] else {
-                                continue;
-                            };
-                            let flagged = raw & EXACT_FLAG != 0;
-                            let id = if flagged {
-                                exact_tris[(raw & !EXACT_FLAG) as usize].0
-                            } else {
-                                raw
-                            };
-                            if id >= n_surf {
-                                out[k] = ([attrs[0], attrs[1], attrs[2]], 0.0, Some(id));
-                                continue;
-                            }
-                            let s = &job.surfaces[id as usize];
-                            if job.settings.shading == Shading::Gouraud && !flagged {
-                                // A texture's ρ(uv) at the pixel's point on
-                                // the face, under the interpolated E.
-                                let rho = match &s.texture {
-                                    Some(_) => {
-                                        ray_surface(eye, view.pixel_ray(i as u32, j as u32), s)
-                                            .map_or(s.rho, |p| s.rho_at(p))
-                                    }
-                                    None => s.rho,
-                                };
-                                let (l, lux) = surface_pixel(rho, &attrs, ambient);
-                                out[k] = (l, lux, Some(id));
-                                continue;
-                            }
-                            if flagged {
-                                exact_pixels.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                            }
-                            let dir = view.pixel_ray(i as u32, j as u32);
-                            match ray_surface(eye, dir, s) {
-                                Some(p) => match groups.iter_mut().find(|g| g.0 == raw) {
-                                    Some(g) => g.1.push((k, p)),
-                                    None => groups.push((raw, vec![(k, p)])),
-                                },
-                                // Edge-on face: the rasteriser drew a sliver.
-                                None => {
-                                    let (l, lux) = surface_pixel(s.rho, &[0.0; 4], ambient);
-                                    out[k] = (l, lux, Some(id));
-                                }
+                            if let Some(hit) = hits[r * self.view.width() as usize + i] {
+                                self.place(hit, (i as u32, j as u32), k, &mut out, &mut groups);
                             }
                         }
                     }
-                    for (raw, pixels) in &groups {
-                        if pixels.is_empty() {
-                            continue;
-                        }
-                        // Lights known dark or unoccluded over a flagged
-                        // triangle skip their shadow queries (`known` is
-                        // empty otherwise).
-                        let (id, known): (u32, &[RegionShadow]) = if raw & EXACT_FLAG != 0 {
-                            let (face, known) = &exact_tris[(raw & !EXACT_FLAG) as usize];
-                            (*face, known)
-                        } else {
-                            (*raw, &[])
-                        };
-                        let s = &job.surfaces[id as usize];
-                        let n = normal_toward(s, eye);
-                        let points: Vec<DVec3> = pixels.iter().map(|&(_, p)| p).collect();
-                        let values = irradiance_region(job.lights, &points, n, id, known, counter);
-                        for (&(k, p), e) in pixels.iter().zip(values) {
-                            let e = with_indirect(e, job.indirect, id, p, n);
-                            let (l, lux) = surface_pixel(s.rho_at(p), &e, ambient);
-                            out[k] = (l, lux, Some(id));
-                        }
-                    }
+                    self.shade_groups(&groups, &mut out);
                 }
                 progress.inc((r1 - r0) as u64);
                 out
@@ -159,5 +89,92 @@ impl BandShader<'_> {
             frame.face[k] = id;
         }
         frame
+    }
+
+    /// The raster hit `(raw, attrs)` at sample pixel `(i, j)`, strip
+    /// output index `k`: an emitter's luminance, or a Gouraud pixel under
+    /// its interpolated E (× the texture's ρ there), goes into `out[k]` as
+    /// it is; a pixel to shade exactly joins its raster id's group with its
+    /// point on the face (an edge-on face's sliver takes E = 0).
+    fn place(
+        &self,
+        (raw, attrs): (u32, crate::shading::Irradiance),
+        (i, j): (u32, u32),
+        k: usize,
+        out: &mut [ShadedPixel],
+        groups: &mut Groups,
+    ) {
+        let job = self.job;
+        let ambient = job.settings.ambient;
+        let eye = job.camera.eye();
+        let flagged = raw & EXACT_FLAG != 0;
+        let id = if flagged {
+            self.exact_tris[(raw & !EXACT_FLAG) as usize].0
+        } else {
+            raw
+        };
+        if id >= job.surfaces.len() as u32 {
+            out[k] = ([attrs[0], attrs[1], attrs[2]], 0.0, Some(id));
+            return;
+        }
+        let s = &job.surfaces[id as usize];
+        if job.settings.shading == Shading::Gouraud && !flagged {
+            // A texture's ρ(uv) at the pixel's point on the face, under the
+            // interpolated E.
+            let rho = match &s.texture {
+                Some(_) => {
+                    ray_surface(eye, self.view.pixel_ray(i, j), s).map_or(s.rho, |p| s.rho_at(p))
+                }
+                None => s.rho,
+            };
+            let (l, lux) = surface_pixel(rho, &attrs, ambient);
+            out[k] = (l, lux, Some(id));
+            return;
+        }
+        if flagged {
+            self.exact_pixels
+                .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        }
+        match ray_surface(eye, self.view.pixel_ray(i, j), s) {
+            Some(p) => match groups.iter_mut().find(|g| g.0 == raw) {
+                Some(g) => g.1.push((k, p)),
+                None => groups.push((raw, vec![(k, p)])),
+            },
+            // Edge-on face: the rasteriser drew a sliver.
+            None => {
+                let (l, lux) = surface_pixel(s.rho, &[0.0; 4], ambient);
+                out[k] = (l, lux, Some(id));
+            }
+        }
+    }
+
+    /// Shades each group's points exactly into `out`: the points of one
+    /// tile on one face (or one exact Gouraud triangle) share one region
+    /// query per light, and lights known dark or unoccluded over a flagged
+    /// triangle skip their shadow queries.
+    fn shade_groups(&self, groups: &Groups, out: &mut [ShadedPixel]) {
+        let job = self.job;
+        let eye = job.camera.eye();
+        for (raw, pixels) in groups {
+            if pixels.is_empty() {
+                continue;
+            }
+            // `known` is empty for exact-mode faces.
+            let (id, known): (u32, &[RegionShadow]) = if raw & EXACT_FLAG != 0 {
+                let (face, known) = &self.exact_tris[(raw & !EXACT_FLAG) as usize];
+                (*face, known)
+            } else {
+                (*raw, &[])
+            };
+            let s = &job.surfaces[id as usize];
+            let n = normal_toward(s, eye);
+            let points: Vec<DVec3> = pixels.iter().map(|&(_, p)| p).collect();
+            let values = irradiance_region(job.lights, &points, n, id, known, self.counter);
+            for (&(k, p), e) in pixels.iter().zip(values) {
+                let e = with_indirect(e, job.indirect, id, p, n);
+                let (l, lux) = surface_pixel(s.rho_at(p), &e, job.settings.ambient);
+                out[k] = (l, lux, Some(id));
+            }
+        }
     }
 }
