@@ -93,35 +93,14 @@ impl FaceTexture {
     }
 
     /// The area-weighted mean ρ (linear RGB) over `poly`, a convex polygon
-    /// in the face's plane (metres): the fan of triangles from its first
-    /// vertex, each averaged exactly ([`Texture::mean_over_triangle`]; UVs
-    /// are affine over the plane, so a triangle's UV average is its area
-    /// average) and weighted by its area. A polygon of zero area gives ρ at
-    /// its first vertex.
+    /// in the face's plane (metres), exact for the texel grid
+    /// ([`Texture::mean_over_polygon`] with the UVs of its vertices); a
+    /// polygon of no area gives ρ at its first vertex.
     pub fn mean_over(&self, poly: &[DVec3]) -> [f64; 3] {
-        let Some(&v0) = poly.first() else {
-            return [0.0; 3];
-        };
-        let (mut sum, mut total) = ([0.0; 3], 0.0);
-        for k in 1..poly.len().saturating_sub(1) {
-            let (a, b) = (poly[k], poly[k + 1]);
-            let w = (a - v0).cross(b - v0).length() / 2.0;
-            if w.is_nan() || w <= 0.0 {
-                continue;
-            }
-            let m = self
-                .texture
-                .mean_over_triangle(self.uv_at(v0), self.uv_at(a), self.uv_at(b));
-            for c in 0..3 {
-                sum[c] += w * m[c];
-            }
-            total += w;
-        }
-        if total > 0.0 {
-            sum.map(|s| s / total)
-        } else {
-            self.rho_at(v0)
-        }
+        let uvs: Vec<[f64; 2]> = poly.iter().map(|&p| self.uv_at(p)).collect();
+        self.texture
+            .mean_over_polygon(poly, &uvs)
+            .unwrap_or_else(|| poly.first().map_or([0.0; 3], |&p| self.rho_at(p)))
     }
 }
 

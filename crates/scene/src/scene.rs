@@ -218,30 +218,15 @@ impl Scene {
         )
     }
 
-    /// The face's ρ averaged over its area: with a texture, the exact mean
-    /// of the texture over each fan triangle of the face
-    /// ([`Texture::mean_over_triangle`]) weighted by the triangle's world
-    /// area (UVs are affine on a triangle, so the UV average is the area
-    /// average); otherwise the material's ρ.
+    /// The face's ρ averaged over its area: with a texture, its exact mean
+    /// over the face ([`Texture::mean_over_polygon`]); otherwise (or for a
+    /// face of no area) the material's ρ.
     pub fn face_mean_rho(&self, face: &Face<'_>) -> [f64; 3] {
         let (Some(t), Some(uv)) = (self.face_texture(face), self.face_uvs(face)) else {
             return face.rho();
         };
-        let v = face.vertex_vec();
-        let (mut sum, mut total) = ([0.0; 3], 0.0);
-        for k in 1..v.len() - 1 {
-            let a = (v[k] - v[0]).cross(v[k + 1] - v[0]).length() / 2.0;
-            let m = t.mean_over_triangle(uv[0], uv[k], uv[k + 1]);
-            for c in 0..3 {
-                sum[c] += a * m[c];
-            }
-            total += a;
-        }
-        if total > 0.0 {
-            sum.map(|s| s / total)
-        } else {
-            face.rho()
-        }
+        t.mean_over_polygon(&face.vertex_vec(), &uv)
+            .unwrap_or_else(|| face.rho())
     }
 
     /// Number of faces (= one past the largest face id).

@@ -18,6 +18,7 @@
 
 use std::io::Cursor;
 
+use scanlux_geom::DVec3;
 use serde::Serialize;
 
 /// Largest image accepted, texels (width × height): 4096 × 4096. Texels are
@@ -254,6 +255,36 @@ impl Texture {
             }
         }
         s.map(|c| c / self.texels.len() as f64)
+    }
+
+    /// The area-weighted average of ρ over a convex polygon of world
+    /// vertices `world` (metres) with texture coordinates `uv` (before the
+    /// transform, affine over the polygon's plane): the fan of triangles
+    /// from the first vertex, each averaged exactly
+    /// ([`Texture::mean_over_triangle`]; an affine map keeps area ratios,
+    /// so a triangle's UV average is its area average) and weighted by its
+    /// world area. `None` when the lists differ in length or the polygon
+    /// has no area.
+    pub fn mean_over_polygon(&self, world: &[DVec3], uv: &[[f64; 2]]) -> Option<[f64; 3]> {
+        if world.len() != uv.len() || world.len() < 3 {
+            return None;
+        }
+        let (mut sum, mut total) = ([0.0; 3], 0.0);
+        for k in 1..world.len() - 1 {
+            let a = (world[k] - world[0])
+                .cross(world[k + 1] - world[0])
+                .length()
+                / 2.0;
+            if a.is_nan() || a <= 0.0 {
+                continue;
+            }
+            let m = self.mean_over_triangle(uv[0], uv[k], uv[k + 1]);
+            for c in 0..3 {
+                sum[c] += a * m[c];
+            }
+            total += a;
+        }
+        (total > 0.0).then(|| sum.map(|s| s / total))
     }
 
     /// The area-weighted average of ρ over the UV triangle (uv0, uv1, uv2)

@@ -52,6 +52,26 @@ fn refused(args: &[&str], needle: &str) {
     assert!(!err.contains("panicked"), "{err}");
 }
 
+/// A PNG to compare with itself.
+const PNG: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../assets/fig7_6/fig7_6.png"
+);
+
+/// `illuminance` on a horizontal grid over the Fig 7.6 room's floor at
+/// 0.8 m (6 m × 4 m), before its counts or spacing.
+const GRID: [&str; 9] = [
+    "illuminance",
+    FIG,
+    "--grid",
+    "--origin",
+    "0,0.8,0",
+    "--edge-u",
+    "6,0,0",
+    "--edge-v",
+    "0,0,4",
+];
+
 fn tmp_path(dir: &Path, name: &str) -> String {
     dir.join(name).to_str().unwrap().to_owned()
 }
@@ -103,17 +123,7 @@ fn image_sizes_beyond_the_limits_are_refused_before_work() {
 
 #[test]
 fn grids_too_large_for_memory_are_refused() {
-    let grid = [
-        "illuminance",
-        FIG,
-        "--grid",
-        "--origin",
-        "0,0.8,0",
-        "--edge-u",
-        "6,0,0",
-        "--edge-v",
-        "0,0,4",
-    ];
+    let grid = GRID;
     refused(
         &[&grid[..], &["--spacing", "1e-6"]].concat(),
         "probes of 4 lights needs about",
@@ -254,21 +264,7 @@ fn option_errors_print_extreme_numbers_with_an_exponent() {
     let d = tempfile::tempdir().unwrap();
     let out = tmp_path(d.path(), "o.png");
     let fc = tmp_path(d.path(), "fc.png");
-    let png = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../assets/fig7_6/fig7_6.png"
-    );
-    let grid = [
-        "illuminance",
-        FIG,
-        "--grid",
-        "--origin",
-        "0,0.8,0",
-        "--edge-u",
-        "6,0,0",
-        "--edge-v",
-        "0,0,5",
-    ];
+    let grid = GRID;
     let cases: [(Vec<&str>, &str); 7] = [
         (
             vec!["render", FIG, "-o", &out, "--tolerance", "1e300"],
@@ -307,7 +303,7 @@ fn option_errors_print_extreme_numbers_with_an_exponent() {
             vec!["bench", FIG, "--indirect-tolerances", "1e300"],
             "1e300 is not below 1",
         ),
-        (vec!["diff", png, png, "--threshold=-1e300"], "not -1e300"),
+        (vec!["diff", PNG, PNG, "--threshold=-1e300"], "not -1e300"),
         (
             [&grid[..], &["--spacing", "1e-9"]].concat(),
             "spacing 1e-9 m",
@@ -329,27 +325,8 @@ fn option_errors_print_extreme_numbers_with_an_exponent() {
 /// its first write fails every time.
 #[test]
 fn a_closed_stdout_pipe_ends_the_command_quietly() {
-    let png = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../assets/fig7_6/fig7_6.png"
-    );
-    let cases: [&[&str]; 3] = [
-        &["info", FIG],
-        &["diff", png, png],
-        &[
-            "illuminance",
-            FIG,
-            "--grid",
-            "--origin",
-            "0,0.8,0",
-            "--edge-u",
-            "6,0,0",
-            "--edge-v",
-            "0,0,5",
-            "--counts",
-            "4,4",
-        ],
-    ];
+    let grid = [&GRID[..], &["--counts", "4,4"]].concat();
+    let cases: [&[&str]; 3] = [&["info", FIG], &["diff", PNG, PNG], &grid];
     for args in cases {
         let (reader, writer) = std::io::pipe().unwrap();
         drop(reader);

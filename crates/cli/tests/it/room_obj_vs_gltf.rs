@@ -29,28 +29,11 @@ fn scanlux(args: &[&str]) -> std::process::Output {
 #[test]
 fn room_renders_the_same_from_obj_and_gltf() {
     let dir = tempfile::tempdir().unwrap();
-    let mut outs = Vec::new();
-    for scene in ["assets/room/scene.toml", "assets/room/scene_gltf.toml"] {
-        let out = dir.path().join(format!("{}.png", outs.len()));
-        let o = scanlux(&[
-            "render",
-            scene,
-            "-o",
-            out.to_str().unwrap(),
-            "--width",
-            "160",
-            "--height",
-            "120",
-            "--shading",
-            "exact",
-        ]);
-        assert!(
-            o.status.success(),
-            "{scene}: {}",
-            String::from_utf8_lossy(&o.stderr)
-        );
-        outs.push(out);
-    }
+    let outs: Vec<PathBuf> = ["assets/room/scene.toml", "assets/room/scene_gltf.toml"]
+        .iter()
+        .enumerate()
+        .map(|(k, scene)| render_exact(&repo().join(scene), &dir.path().join(format!("{k}.png"))))
+        .collect();
     let o = scanlux(&[
         "diff",
         outs[0].to_str().unwrap(),
@@ -121,7 +104,11 @@ fn render_room_with(dir: &Path, name: &str, geometry: &Path) -> PathBuf {
         );
     let scene = dir.join(format!("{name}.toml"));
     std::fs::write(&scene, toml).unwrap();
-    let out = dir.join(format!("{name}.png"));
+    render_exact(&scene, &dir.join(format!("{name}.png")))
+}
+
+/// Renders `scene` at 160x120, exact mode, to `out`; returns `out`.
+fn render_exact(scene: &Path, out: &Path) -> PathBuf {
     let o = scanlux(&[
         "render",
         scene.to_str().unwrap(),
@@ -136,10 +123,11 @@ fn render_room_with(dir: &Path, name: &str, geometry: &Path) -> PathBuf {
     ]);
     assert!(
         o.status.success(),
-        "{name}: {}",
+        "{}: {}",
+        scene.display(),
         String::from_utf8_lossy(&o.stderr)
     );
-    out
+    out.to_path_buf()
 }
 
 /// `scanlux diff a b --json`: (RMSE, mean FLIP).

@@ -81,22 +81,28 @@ fn floor_vertices() -> Vec<DVec3> {
     ]
 }
 
-fn textured_floor() -> Surface {
-    let v = floor_vertices();
-    let texture = Texture::from_srgb8(
+/// A texture of sRGB `bytes` (`size` texels), factor 1, nearest filter.
+fn nearest_texture(size: (u32, u32), bytes: &[u8]) -> Texture {
+    let sampler = Sampler {
+        mag_filter: Filter::Nearest,
+        min_filter: Filter::Nearest,
+        ..Sampler::default()
+    };
+    Texture::from_srgb8(
         "test".into(),
-        (N as u32, N as u32),
-        &texel_bytes(),
+        size,
+        bytes,
         [1.0; 3],
-        Sampler {
-            mag_filter: Filter::Nearest,
-            min_filter: Filter::Nearest,
-            ..Sampler::default()
-        },
+        sampler,
         UvTransform::default(),
         0,
     )
-    .unwrap();
+    .unwrap()
+}
+
+fn textured_floor() -> Surface {
+    let v = floor_vertices();
+    let texture = nearest_texture((N as u32, N as u32), &texel_bytes());
     let uvs: Vec<[f64; 2]> = v.iter().map(|&p| uv_of(p)).collect();
     let mut s = Surface::new(v.clone(), [0.5; 3]).unwrap();
     s.texture = Some(FaceTexture::new(Arc::new(texture), &v, &uvs).unwrap());
@@ -333,20 +339,7 @@ fn interreflection_takes_each_elements_own_texture_mean() {
     ];
     let grey = |v: &Vec<DVec3>| Surface::new(v.clone(), [0.5; 3]).unwrap();
     let floor = quad(o, z, x);
-    let texture = Texture::from_srgb8(
-        "halves".into(),
-        (2, 1),
-        &[dark, dark, dark, bright, bright, bright],
-        [1.0; 3],
-        Sampler {
-            mag_filter: Filter::Nearest,
-            min_filter: Filter::Nearest,
-            ..Sampler::default()
-        },
-        UvTransform::default(),
-        0,
-    )
-    .unwrap();
+    let texture = nearest_texture((2, 1), &[dark, dark, dark, bright, bright, bright]);
     // u = z / 5 (texel 0 for z < 2.5), v = x / 4.
     let uvs: Vec<[f64; 2]> = floor.iter().map(|p| [p.z / 5.0, p.x / 4.0]).collect();
     let (rho_dark, rho_bright) = (srgb_decode(dark), srgb_decode(bright));
