@@ -33,8 +33,8 @@
 //! - [`scaling`]: faces split into 4^k coplanar pieces, for the polygon-count
 //!   sweep of `scanlux bench --scaling`.
 //! - [`surface_texture`]: a face's base-colour texture and its plane → UV
-//!   map; images multiply ρ(uv) per pixel sample, interreflection uses each
-//!   face's mean ρ.
+//!   map; images multiply ρ(uv) per pixel sample, interreflection gives
+//!   each radiosity element the texture's mean ρ over it.
 //! - [`kink`]: the surfaces where a light's illuminance has a slope jump,
 //!   indexed by angle for the subdivision's straddle test.
 //! - [`interreflection`]: the radiosity solve of the scene's surfaces
