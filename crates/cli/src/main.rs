@@ -21,7 +21,7 @@
 //! printing) and the pieces they share ([`args`], [`outputs`], [`progress`]).
 
 /// `println!` that returns an error when standard output is closed
-/// instead of panicking ([`stdout::line`]); for functions returning
+/// instead of panicking ([`stdout::line()`]); for functions returning
 /// `anyhow::Result`.
 macro_rules! outln {
     () => {

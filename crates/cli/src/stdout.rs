@@ -3,7 +3,7 @@
 //! Rust's `println!` panics when standard output is a pipe whose reader
 //! has gone (`scanlux diff a.png b.png | head -1`), which this tool would
 //! report as an internal failure (exit 4). Reports are written through
-//! [`line`] instead, and a closed pipe ([`is_closed_pipe`]) ends the
+//! [`line()`] instead, and a closed pipe ([`is_closed_pipe`]) ends the
 //! command with success and no message, as a pipeline expects.
 
 use std::io::Write;
