@@ -11,7 +11,8 @@
 //! triangles from the vertex average, one point at each triangle's
 //! centroid, weighted by area: exact for functions linear over each
 //! triangle), where the direct light is sampled and the link kernels are
-//! averaged.
+//! averaged, and its reflectance: its side's, or on a textured surface the
+//! texture's mean over the element and the spread of ρ over its samples.
 
 use scanlux_geom::{DVec3, polygon};
 
@@ -70,9 +71,7 @@ impl Element {
             unsplittable: false,
         }
     }
-}
 
-impl Element {
     /// Sets the element's reflectance: `rho` (the side's), or with a
     /// `texture` its mean over the element, capped at
     /// [`MAX_ELEMENT_RHO`], and its spread over the samples.
