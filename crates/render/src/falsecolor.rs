@@ -64,7 +64,7 @@ impl Scale {
     /// Legend tick values, from the top of the scale down: the maximum and
     /// five even steps (linear), or the maximum and every 1, 2, 5 × 10^k
     /// inside the scale (log).
-    pub fn ticks(&self) -> Vec<f64> {
+    pub(crate) fn ticks(&self) -> Vec<f64> {
         if self.log {
             let min = self.max / 10f64.powf(LOG_DECADES);
             let mut out = vec![self.max];

@@ -53,7 +53,7 @@ impl Frame {
 
     /// Box-filters `factor × factor` blocks into one pixel (supersampling).
     /// A pixel counts as covered when any of its samples is.
-    pub fn downsample(&self, factor: u32) -> Frame {
+    pub(crate) fn downsample(&self, factor: u32) -> Frame {
         if factor <= 1 {
             return self.clone();
         }

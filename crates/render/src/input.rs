@@ -48,7 +48,7 @@ impl SceneInput {
     /// The render's view of a loaded scene: faces in the scene's face-id
     /// order (so surface index = face id = occluder id), area lights also
     /// as emitters, the camera, the `[render]` settings and the warnings.
-    pub fn from_scene(loaded: &Loaded<Scene>) -> Self {
+    pub(crate) fn from_scene(loaded: &Loaded<Scene>) -> Self {
         let scene = &loaded.value;
         let mut warnings: Vec<String> = loaded.warnings.iter().map(|w| w.to_string()).collect();
         let mut surfaces = Vec::with_capacity(scene.face_count());

@@ -82,13 +82,13 @@ impl FaceTexture {
 
     /// Texture coordinates (before the texture's transform) at `p`, a point
     /// of the face's plane (metres).
-    pub fn uv_at(&self, p: DVec3) -> [f64; 2] {
+    pub(crate) fn uv_at(&self, p: DVec3) -> [f64; 2] {
         let q = p - self.origin;
         [self.uv0[0] + self.du.dot(q), self.uv0[1] + self.dv.dot(q)]
     }
 
     /// ρ (linear RGB) at `p` on the face.
-    pub fn rho_at(&self, p: DVec3) -> [f64; 3] {
+    pub(crate) fn rho_at(&self, p: DVec3) -> [f64; 3] {
         self.texture.sample(self.uv_at(p))
     }
 

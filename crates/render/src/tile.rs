@@ -125,7 +125,7 @@ impl TileSettings {
     }
 
     /// The first field that differs from `other`, as `name a vs b`.
-    pub fn first_difference(&self, other: &TileSettings) -> Option<String> {
+    pub(crate) fn first_difference(&self, other: &TileSettings) -> Option<String> {
         let a = serde_json::to_value(self).expect("settings serialise");
         let b = serde_json::to_value(other).expect("settings serialise");
         let (serde_json::Value::Object(a), serde_json::Value::Object(b)) = (a, b) else {
@@ -197,7 +197,7 @@ impl Tile {
     }
 
     /// The file's bytes (module docs).
-    pub fn to_bytes(&self) -> Vec<u8> {
+    pub(crate) fn to_bytes(&self) -> Vec<u8> {
         let header = serde_json::to_vec(&self.header).expect("header serialises");
         let pixels = pixel_bytes(&self.frame);
         let mut out = Vec::with_capacity(PREAMBLE_BYTES + header.len() + pixels.len());
@@ -210,7 +210,7 @@ impl Tile {
     }
 
     /// Parses a tile file's bytes; errors name `path`.
-    pub fn from_bytes(bytes: &[u8], path: &Path) -> Result<Self, RenderError> {
+    pub(crate) fn from_bytes(bytes: &[u8], path: &Path) -> Result<Self, RenderError> {
         let bad = |message: String| RenderError::Tile {
             path: path.to_path_buf(),
             message,

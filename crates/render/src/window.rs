@@ -83,7 +83,7 @@ impl PixelBounds {
     }
 
     /// The same rectangle in a frame supersampled `factor × factor`.
-    pub fn scaled(&self, factor: u32) -> Self {
+    pub(crate) fn scaled(&self, factor: u32) -> Self {
         PixelBounds {
             x0: self.x0 * factor,
             x1: self.x1 * factor,

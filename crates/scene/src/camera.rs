@@ -127,7 +127,7 @@ impl Camera {
     /// Eye and look-at point that frame `bounds`: look at the centre from +z
     /// (and a little above), far enough that the bounding sphere fits both
     /// fields of view. An empty box frames the unit cube at the origin.
-    pub fn framing(bounds: Bounds3, fov_y_deg: f64, aspect: f64) -> (DVec3, DVec3) {
+    pub(crate) fn framing(bounds: Bounds3, fov_y_deg: f64, aspect: f64) -> (DVec3, DVec3) {
         let (center, radius) = if bounds.is_empty() {
             (DVec3::ZERO, 3f64.sqrt() / 2.0)
         } else {
@@ -208,7 +208,7 @@ impl Camera {
     }
 
     /// Width / height.
-    pub fn aspect(&self) -> f64 {
+    pub(crate) fn aspect(&self) -> f64 {
         f64::from(self.width) / f64::from(self.height)
     }
 

@@ -248,13 +248,3 @@ pub struct Loaded<T> {
     /// Everything the loader noticed but could work around.
     pub warnings: Vec<LoadWarning>,
 }
-
-impl<T> Loaded<T> {
-    /// A value with no warnings.
-    pub fn clean(value: T) -> Self {
-        Self {
-            value,
-            warnings: Vec::new(),
-        }
-    }
-}

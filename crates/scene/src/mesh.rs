@@ -27,7 +27,7 @@ pub struct Material {
 
 impl Material {
     /// The grey default material (ρ = 0.8).
-    pub fn default_grey() -> Self {
+    pub(crate) fn default_grey() -> Self {
         Self {
             name: "default".to_owned(),
             rho: DEFAULT_REFLECTANCE,

@@ -167,12 +167,6 @@ impl Scene {
             })
     }
 
-    /// Bounds of the faces and of every light with a position (area light
-    /// vertices, segment ends, points): what the camera must see.
-    pub fn bounds_with_lights(&self) -> Bounds3 {
-        lights_bounds(self.bounds(), &self.lights)
-    }
-
     /// Every face in world space with its id, material and vertices: meshes
     /// in order, polygons in order; the id is the position in this sequence.
     pub fn faces(&self) -> impl Iterator<Item = Face<'_>> + '_ {
@@ -241,7 +235,7 @@ impl Scene {
     }
 
     /// Number of vertices over all meshes.
-    pub fn vertex_count(&self) -> usize {
+    pub(crate) fn vertex_count(&self) -> usize {
         self.meshes.iter().map(|m| m.positions.len()).sum()
     }
 }

@@ -132,7 +132,7 @@ impl Default for UvTransform {
 
 impl UvTransform {
     /// The transformed coordinates.
-    pub fn apply(&self, uv: [f64; 2]) -> [f64; 2] {
+    pub(crate) fn apply(&self, uv: [f64; 2]) -> [f64; 2] {
         let (s, c) = self.rotation.sin_cos();
         let (x, y) = (uv[0] * self.scale[0], uv[1] * self.scale[1]);
         [
