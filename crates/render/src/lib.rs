@@ -30,7 +30,7 @@
 //! - [`probes`]: probe CSVs and work-plane grids.
 //! - [`diff`]: RMSE, PSNR, max difference, pixels over a threshold, FLIP.
 //! - [`report`]: Gouraud-against-exact error on pixels away from silhouettes.
-//! - [`scaling`]: faces split into 4^k coplanar pieces, for the polygon-count
+//! - `scaling` (crate-private): faces split into 4^k coplanar pieces, for the polygon-count
 //!   sweep of `scanlux bench --scaling`.
 //! - [`surface_texture`]: a face's base-colour texture and its plane → UV
 //!   map; images multiply ρ(uv) per pixel sample, interreflection gives
@@ -72,7 +72,7 @@ pub mod probes;
 pub mod progress;
 mod raster_pass;
 pub mod report;
-pub mod scaling;
+mod scaling;
 pub mod settings;
 pub mod shading;
 pub mod shadows;
