@@ -4,7 +4,7 @@ use scanlux_geom::DVec3;
 
 /// The camera as the subdivision needs it: screen size of a triangle.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Footprint {
+pub(crate) struct Footprint {
     /// Eye position, metres.
     pub eye: DVec3,
     /// Size of one pixel at unit distance in front of the eye (metres per

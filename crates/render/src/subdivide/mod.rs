@@ -4,7 +4,7 @@
 //! split 1→4 at their edge midpoints until
 //! 1. the longest edge is at most `min_edge` (a floor on sampling density, so
 //!    a light feature smaller than a whole face is not missed),
-//! 2. no shadow boundary can cross the triangle: the caller's [`Shadows`]
+//! 2. no shadow boundary can cross the triangle: the caller's `Shadows`
 //!    test (the visibility plans' region test: some occluder meets the hull
 //!    of the triangle and a light) says no, and
 //! 3. at the three edge midpoints and the centroid, the exact value differs
@@ -13,11 +13,11 @@
 //!
 //! or until `max_depth` splits. A triangle that covers at most
 //! [`SMALL_ON_SCREEN_PIXELS`] pixels is not classified, sampled or split:
-//! it is marked [`Tri::exact`] as it is (shading its few pixels exactly
+//! it is marked `Tri::exact` as it is (shading its few pixels exactly
 //! costs less than interpolating them). A triangle that may hold a shadow boundary is
 //! split without sampling (samples can step over a sliver of light or shadow
 //! between them) until it is smaller than [`PARTIAL_STOP_PIXELS`] on screen
-//! or at the depth limit, and is then marked [`Tri::exact`]: the caller
+//! or at the depth limit, and is then marked `Tri::exact`: the caller
 //! shades it exactly per pixel. A leaf whose samples still miss at the depth
 //! limit is marked the same way. So interpolation is only ever trusted where
 //! the field is an unshadowed closed form (smooth, up to the kinks below).
@@ -56,14 +56,14 @@ use scanlux_visibility::{RegionShadow, RegionTest};
 
 use crate::kink::{Kink, KinkIndex};
 
-pub use footprint::Footprint;
+pub(crate) use footprint::Footprint;
 pub use refine::{
     PARTIAL_STOP_PIXELS, REFINE_SAFETY, SMALL_ON_SCREEN_PIXELS, SMOOTH_BEND_SHARE, STRADDLE_REL,
 };
 
 /// What the subdivision aims for.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SubdivParams {
+pub(crate) struct SubdivParams {
     /// Relative error aimed for (e.g. 0.01).
     pub tolerance: f64,
     /// Absolute floor of the relative measure, in the values' units (lux):
@@ -80,7 +80,7 @@ pub struct SubdivParams {
 
 /// One output triangle of face `face`, with exact values at its vertices.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Tri<const N: usize> {
+pub(crate) struct Tri<const N: usize> {
     /// Index of the face it belongs to.
     pub face: u32,
     /// World positions (metres), in the winding of the face.
@@ -110,7 +110,7 @@ pub struct SubdivStats {
     pub evaluations: usize,
     /// Triangles re-fanned to close T-junctions.
     pub conformed: usize,
-    /// Output triangles marked [`Tri::exact`].
+    /// Output triangles marked `Tri::exact`.
     pub unresolved: usize,
     /// (Triangle, light) pairs the shadow-boundary test was asked about.
     pub shadow_tests: usize,
@@ -164,7 +164,7 @@ impl<const N: usize> FaceWork<N> {
 }
 
 /// Where shadows may fall.
-pub struct Shadows<'a, S> {
+pub(crate) struct Shadows<'a, S> {
     /// Lights are `0..lights`.
     pub lights: u32,
     /// `classify(face index, light, triangle, within)`: what is certain
@@ -180,7 +180,7 @@ pub struct Shadows<'a, S> {
 /// skip shadow queries for lights known dark or unoccluded there), and
 /// `shadows` classifying regions; `kinks` add test points where they cross
 /// a triangle.
-pub fn subdivide<const N: usize, F, S>(
+pub(crate) fn subdivide<const N: usize, F, S>(
     faces: &[Vec<DVec3>],
     params: &SubdivParams,
     kinks: &[Kink],
