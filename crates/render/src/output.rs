@@ -104,14 +104,10 @@ pub fn stage_png(path: &Path, width: u32, height: u32, rgb8: &[u8]) -> Result<St
     })
 }
 
-/// Writes the frame's linear luminance (cd/m², channels R, G, B) and
+/// Stages the frame's linear luminance (cd/m², channels R, G, B) and
 /// illuminance (lux, channel `illuminance`) as EXR or, for a `.pfm` path,
-/// its luminance as a PFM (which holds RGB only).
-pub fn write_hdr(path: &Path, frame: &Frame) -> Result<(), RenderError> {
-    stage_hdr(path, frame)?.commit()
-}
-
-/// [`write_hdr`], staged (not yet renamed into place).
+/// its luminance as a PFM (which holds RGB only); [`Staged::commit`] puts
+/// it in place.
 pub fn stage_hdr(path: &Path, frame: &Frame) -> Result<Staged, RenderError> {
     match ImageFormat::from_path(path)? {
         ImageFormat::Exr => stage_exr(path, frame),
@@ -217,7 +213,7 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         for name in ["a.exr", "a.pfm"] {
             let p = dir.path().join(name);
-            write_hdr(&p, &f).unwrap();
+            stage_hdr(&p, &f).and_then(Staged::commit).unwrap();
             let img = crate::diff::load_image(&p).unwrap();
             assert_eq!((img.width, img.height, img.linear), (3, 2, true));
             for k in 0..6 {
@@ -230,7 +226,7 @@ mod tests {
                 }
             }
         }
-        assert!(write_hdr(&dir.path().join("a.png"), &f).is_err());
+        assert!(stage_hdr(&dir.path().join("a.png"), &f).is_err());
     }
 
     #[test]
