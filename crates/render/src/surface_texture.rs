@@ -165,9 +165,9 @@ mod tests {
         assert!((got[0] - want[0]).abs() < UV_TOLERANCE && (got[1] - want[1]).abs() < UV_TOLERANCE);
     }
 
-    #[test]
-    fn a_quad_maps_through_its_widest_triangle() {
-        // A unit square mapped onto the whole checker.
+    /// The unit square of the y = 0 plane (x, z in [0, 1]) mapped onto the
+    /// whole checker: u = x, v = z.
+    fn unit_square() -> ([DVec3; 4], FaceTexture) {
         let v = [
             DVec3::new(0.0, 0.0, 0.0),
             DVec3::new(1.0, 0.0, 0.0),
@@ -175,7 +175,12 @@ mod tests {
             DVec3::new(0.0, 0.0, 1.0),
         ];
         let uv = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
-        let t = FaceTexture::new(checker(), &v, &uv).unwrap();
+        (v, FaceTexture::new(checker(), &v, &uv).unwrap())
+    }
+
+    #[test]
+    fn a_quad_maps_through_its_widest_triangle() {
+        let (_, t) = unit_square();
         // Nearest filter: the texel (1, 0) quadrant is black, (1, 1) white.
         assert_eq!(t.rho_at(DVec3::new(0.75, 0.0, 0.25)), [0.0; 3]);
         assert_eq!(t.rho_at(DVec3::new(0.75, 0.0, 0.75)), [1.0; 3]);
@@ -186,14 +191,7 @@ mod tests {
     /// cover, counted by hand.
     #[test]
     fn element_means_are_the_covered_texels_average() {
-        let v = [
-            DVec3::new(0.0, 0.0, 0.0),
-            DVec3::new(1.0, 0.0, 0.0),
-            DVec3::new(1.0, 0.0, 1.0),
-            DVec3::new(0.0, 0.0, 1.0),
-        ];
-        let uv = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
-        let t = FaceTexture::new(checker(), &v, &uv).unwrap();
+        let (v, t) = unit_square();
         let close = |got: [f64; 3], want: f64| {
             assert!(
                 got.iter().all(|g| (g - want).abs() < UV_TOLERANCE),
