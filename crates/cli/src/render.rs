@@ -70,6 +70,11 @@ pub(crate) struct RenderArgs {
     /// own visibility between surfaces stays exact).
     #[arg(long)]
     pub(crate) no_shadows: bool,
+    /// Evaluate every light at every point: no light is left out, even where
+    /// its bound says it cannot add more than the shading's budget (exact
+    /// mode 1e-10 of the local total, Gouraud a tenth of the tolerance).
+    #[arg(long)]
+    pub(crate) no_light_skip: bool,
     #[command(flatten)]
     pub(crate) interreflection: InterreflectionArgs,
     /// Print what the render did (faces, vertices, evaluations, times) to stderr.
@@ -262,6 +267,7 @@ fn validate(args: &RenderArgs, reporter: &Reporter) -> Result<(Validated, Option
             tolerance,
             ambient,
             samples: args.samples,
+            light_skip: !args.no_light_skip,
         },
         scene,
         exposure,
@@ -417,6 +423,7 @@ fn write(
                 width: c.width(),
                 height: c.height(),
                 no_shadows: args.no_shadows,
+                light_skip: s.light_skip,
                 interreflection: v
                     .indirect_tolerance
                     .map(|t| t.unwrap_or(interreflection::Settings::default().tolerance)),

@@ -195,6 +195,7 @@ mod tests {
             width: 4,
             height: 5,
             no_shadows: false,
+            light_skip: true,
             interreflection: None,
             camera: TileCamera {
                 eye: [0.0; 3],

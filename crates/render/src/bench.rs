@@ -38,6 +38,7 @@ pub(crate) fn bench_settings(shading: Shading, tolerance: f64) -> Settings {
         tolerance,
         ambient: 0.0,
         samples: 1,
+        light_skip: true,
     }
 }
 

@@ -35,6 +35,8 @@
 //! - [`surface_texture`]: a face's base-colour texture and its plane → UV
 //!   map; images multiply ρ(uv) per pixel sample, interreflection gives
 //!   each radiosity element the texture's mean ρ over it.
+//! - [`light_skip`]: provably safe light selection: the lights a point can
+//!   leave out within a stated budget, and the bound of what they add.
 //! - [`kink`]: the surfaces where a light's illuminance has a slope jump,
 //!   indexed by angle for the subdivision's straddle test.
 //! - [`interreflection`]: the radiosity solve of the scene's surfaces
@@ -65,6 +67,7 @@ pub mod frame;
 pub mod input;
 pub mod interreflection;
 pub mod kink;
+pub mod light_skip;
 pub mod limits;
 pub mod output;
 pub mod pipeline;

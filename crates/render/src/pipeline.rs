@@ -35,6 +35,7 @@ use error_floor::illuminance_scale;
 use on_screen::faces_on_screen;
 
 use crate::frame::Frame;
+use crate::light_skip::{GOURAUD_SKIP_SHARE, SkipBudget};
 use crate::progress::Progress;
 use crate::raster_pass::{RasterPoly, raster_pass};
 use crate::settings::{Settings, Shading};
@@ -82,8 +83,15 @@ pub struct RenderStats {
     pub subdivision: Option<SubdivStats>,
     /// The absolute error floor used by Gouraud refinement, lux.
     pub error_floor_lux: f64,
-    /// Illuminance evaluations (points × lights).
+    /// Illuminance evaluations (points × lights), those left out included.
     pub evaluations: u64,
+    /// (point, light) evaluations left out by the light-selection budget
+    /// ([`crate::light_skip`]).
+    pub skipped_evaluations: u64,
+    /// The largest bound of what one point's left-out lights could have
+    /// added, relative to what the budget measures it against (the point's
+    /// computed illuminance, or Gouraud's error floor where that is larger).
+    pub skipped_bound_max: f64,
     /// Polygons handed to the rasteriser.
     pub raster_polygons: usize,
     /// Pixels the rasteriser wrote (before hidden-surface removal between
@@ -209,8 +217,13 @@ pub fn render_window(
 
     // 2–3. Rasterise and shade, band by band.
     let exact_pixels = std::sync::atomic::AtomicU64::new(0);
+    let skip = job.settings.light_skip.then(|| match job.settings.shading {
+        Shading::Exact => SkipBudget::EXACT,
+        Shading::Gouraud => SkipBudget::gouraud(job.settings.tolerance, stats.error_floor_lux),
+    });
     let shader = BandShader {
         job,
+        skip,
         view: &view,
         exact_tris: &exact_tris,
         counter: &counter,
@@ -219,6 +232,8 @@ pub fn render_window(
     let frame = raster_and_shade(&shader, &polys, clip, window, &mut stats, progress);
     stats.covered_pixels = frame.face.iter().filter(|f| f.is_some()).count();
     stats.evaluations = counter.get();
+    stats.skipped_evaluations = counter.skips.skipped();
+    stats.skipped_bound_max = counter.skips.worst_share();
     stats.exact_fallback_pixels = exact_pixels.into_inner();
     (frame, stats)
 }
@@ -247,9 +262,19 @@ impl GouraudPolys<'_> {
         let (job, view, counter) = (self.job, self.view, self.counter);
         let eye = job.camera.eye();
         let e_scale = illuminance_scale(job, counter);
+        let floor = ERROR_FLOOR_FRACTION * e_scale;
+        // Skipped lights take their share of the tolerance; the
+        // interpolation is held to the rest.
+        let (skip, tolerance) = if job.settings.light_skip {
+            let share = GOURAUD_SKIP_SHARE;
+            let budget = SkipBudget::gouraud(job.settings.tolerance, floor);
+            (Some(budget), (1.0 - share) * job.settings.tolerance)
+        } else {
+            (None, job.settings.tolerance)
+        };
         let params = SubdivParams {
-            tolerance: job.settings.tolerance,
-            floor: ERROR_FLOOR_FRACTION * e_scale,
+            tolerance,
+            floor,
             min_edge: diag / MIN_EDGE_DIVISIONS,
             max_depth: MAX_SUBDIVISION_DEPTH,
             footprint: Some(Footprint {
@@ -269,7 +294,15 @@ impl GouraudPolys<'_> {
             .collect();
         progress.set_message("subdividing");
         let eval = |f: usize, p: DVec3, known: &[RegionShadow]| -> Irradiance {
-            let e = irradiance_known(job.lights, p, normals[f], Some(f as u32), known, counter);
+            let e = irradiance_known(
+                job.lights,
+                p,
+                normals[f],
+                Some(f as u32),
+                known,
+                skip.as_ref(),
+                counter,
+            );
             with_indirect(e, job.indirect, f as u32, p, normals[f])
         };
         let lights = job.lights;

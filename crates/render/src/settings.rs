@@ -15,4 +15,8 @@ pub struct Settings {
     pub ambient: f64,
     /// Supersampling: `samples × samples` per pixel, box filter (1 = off).
     pub samples: u32,
+    /// Whether shading leaves out the lights that cannot matter within its
+    /// budget ([`crate::light_skip`]); off, every light is evaluated at
+    /// every point.
+    pub light_skip: bool,
 }

@@ -14,6 +14,8 @@ use scanlux_geom::{DVec3, Plane};
 pub use scanlux_visibility::{RegionShadow, RegionTest};
 
 use crate::kink::Kink;
+use crate::light_skip::irradiance_skipping;
+pub use crate::light_skip::{SkipBudget, SkipCounter};
 use crate::surface_texture::FaceTexture;
 
 /// Values carried per vertex in Gouraud mode and computed per pixel in exact
@@ -153,18 +155,24 @@ pub struct Emitter {
     pub luminance: [f64; 3],
 }
 
-/// Counts illuminance evaluations (points × lights), thread-safe.
+/// Counts illuminance evaluations (points × lights, those a
+/// [`SkipBudget`] left out included) and what the budget left out;
+/// thread-safe.
 #[derive(Debug, Default)]
-pub struct EvalCounter(AtomicU64);
+pub struct EvalCounter {
+    evaluations: AtomicU64,
+    /// The (point, light) evaluations left out, and their largest bound.
+    pub skips: SkipCounter,
+}
 
 impl EvalCounter {
     /// Adds `n`.
     pub fn add(&self, n: u64) {
-        self.0.fetch_add(n, Ordering::Relaxed);
+        self.evaluations.fetch_add(n, Ordering::Relaxed);
     }
     /// The count so far.
     pub fn get(&self) -> u64 {
-        self.0.load(Ordering::Relaxed)
+        self.evaluations.load(Ordering::Relaxed)
     }
 }
 
@@ -186,22 +194,32 @@ pub fn irradiance(
     face: Option<u32>,
     counter: &EvalCounter,
 ) -> Irradiance {
-    irradiance_known(lights, p, n, face, &[], counter)
+    irradiance_known(lights, p, n, face, &[], None, counter)
 }
 
 /// [`irradiance`] at a point of a region of surface `face` over which
 /// `known[l]` holds for light `l` (from [`LightField::region_shadow`]; lights
 /// beyond `known` are not known): a light known dark adds nothing, one known
 /// unoccluded its kernel alone, and only the others run shadow queries. The
-/// same values as [`irradiance`] up to rounding.
+/// same values as [`irradiance`] up to rounding. With a `skip` budget the
+/// lights it allows are left out ([`crate::light_skip`]).
 pub fn irradiance_known(
     lights: &dyn LightField,
     p: DVec3,
     n: DVec3,
     face: Option<u32>,
     known: &[RegionShadow],
+    skip: Option<&SkipBudget>,
     counter: &EvalCounter,
 ) -> Irradiance {
+    if let Some(budget) = skip {
+        counter.add(lights.len() as u64);
+        let mut compute = |l: usize, pts: &[DVec3], out: &mut Vec<f64>| {
+            out.extend(pts.iter().map(|&q| lights.illuminance(l, q, n, face)));
+        };
+        return irradiance_skipping(lights, &[p], n, known, budget, &counter.skips, &mut compute)
+            [0];
+    }
     let mut out = [0.0; 4];
     for l in 0..lights.len() {
         let e = match known.get(l) {
@@ -222,15 +240,32 @@ pub fn irradiance_known(
 /// [`irradiance_known`] at each of `points` on surface `face` (normal `n`),
 /// in order, with each light's values found together
 /// ([`LightField::illuminance_region`]): the same values bit for bit, since
-/// every point sums the same terms in the same light order.
+/// every point sums the same terms in the same light order. With a `skip`
+/// budget the lights it allows are left out ([`crate::light_skip`]).
 pub fn irradiance_region(
     lights: &dyn LightField,
     points: &[DVec3],
     n: DVec3,
     face: u32,
     known: &[RegionShadow],
+    skip: Option<&SkipBudget>,
     counter: &EvalCounter,
 ) -> Vec<Irradiance> {
+    if let Some(budget) = skip {
+        counter.add(lights.len() as u64 * points.len() as u64);
+        let mut compute = |l: usize, pts: &[DVec3], out: &mut Vec<f64>| {
+            lights.illuminance_region(l, face, n, pts, out);
+        };
+        return irradiance_skipping(
+            lights,
+            points,
+            n,
+            known,
+            budget,
+            &counter.skips,
+            &mut compute,
+        );
+    }
     let mut out = vec![[0.0; 4]; points.len()];
     let mut values = Vec::with_capacity(points.len());
     for l in 0..lights.len() {

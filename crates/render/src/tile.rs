@@ -109,6 +109,11 @@ pub struct TileSettings {
     pub height: u32,
     /// Occlusion ignored.
     pub no_shadows: bool,
+    /// Lights left out within the shading's budget
+    /// ([`crate::settings::Settings::light_skip`]); tiles written before
+    /// the setting existed were rendered without it.
+    #[serde(default)]
+    pub light_skip: bool,
     /// The interreflection tolerance, or `None` for direct light only.
     #[serde(default)]
     pub interreflection: Option<f64>,

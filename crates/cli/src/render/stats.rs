@@ -49,6 +49,10 @@ pub(super) fn report(
     }
     eprintln!("evaluations {} (points x lights)", stats.evaluations);
     eprintln!(
+        "lights skipped {} (point, light) evaluations, bound of what they add at most {:.3e} of the local total",
+        stats.skipped_evaluations, stats.skipped_bound_max
+    );
+    eprintln!(
         "raster      {} polygons, {} dropped, {} span pixels; {} pixels covered",
         stats.raster_polygons, stats.raster_dropped, stats.raster_pixels, stats.covered_pixels
     );

@@ -323,3 +323,49 @@ fn info_reports_the_lamps_with_their_flux() {
     let e = stderr(&o);
     assert!(e.contains("missing.toml") && e.lines().count() == 1, "{e}");
 }
+
+/// The "lights skipped" line of `render --stats`: (evaluations left out,
+/// largest bound relative to the local total).
+fn lights_skipped(stderr: &str) -> (u64, f64) {
+    let line = stderr
+        .lines()
+        .find(|l| l.starts_with("lights skipped "))
+        .unwrap_or_else(|| panic!("no lights-skipped line in\n{stderr}"));
+    let words: Vec<&str> = line.split_whitespace().collect();
+    let bound = words
+        .iter()
+        .position(|&w| w == "most")
+        .and_then(|i| words.get(i + 1))
+        .unwrap();
+    (words[2].parse().unwrap(), bound.parse().unwrap())
+}
+
+#[test]
+fn stats_say_what_light_selection_left_out_and_no_light_skip_leaves_out_nothing() {
+    let room = concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/room/scene.toml");
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("room.png");
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "render",
+            room,
+            "-o",
+            out.to_str().unwrap(),
+            "--width",
+            "80",
+            "--height",
+            "60",
+            "--shading",
+            "exact",
+            "--stats",
+        ];
+        args.extend_from_slice(extra);
+        let o = scanlux(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        lights_skipped(&stderr(&o))
+    };
+    let (skipped, bound) = run(&[]);
+    assert!(skipped > 0, "the room has lights behind its faces");
+    assert!(bound <= scanlux_render::light_skip::EXACT_SKIP_RELATIVE, "{bound}");
+    assert_eq!(run(&["--no-light-skip"]), (0, 0.0));
+}

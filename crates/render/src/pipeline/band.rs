@@ -10,8 +10,8 @@ use crate::frame::Frame;
 use crate::progress::Progress;
 use crate::settings::Shading;
 use crate::shading::{
-    EvalCounter, RegionShadow, irradiance_region, normal_toward, ray_surface, surface_pixel,
-    with_indirect,
+    EvalCounter, RegionShadow, SkipBudget, irradiance_region, normal_toward, ray_surface,
+    surface_pixel, with_indirect,
 };
 use crate::window::PixelBounds;
 use scanlux_scene::Camera;
@@ -32,6 +32,8 @@ type ShadedPixel = ([f64; 3], f64, Option<u32>);
 /// `EXACT_FLAG`), and the counters of evaluations and exact pixels.
 pub(super) struct BandShader<'a> {
     pub(super) job: &'a Job<'a>,
+    /// What exact pixels may leave out ([`crate::light_skip`]), if anything.
+    pub(super) skip: Option<SkipBudget>,
     pub(super) view: &'a Camera,
     pub(super) exact_tris: &'a [(u32, Box<[RegionShadow]>)],
     pub(super) counter: &'a EvalCounter,
@@ -169,7 +171,15 @@ impl BandShader<'_> {
             let s = &job.surfaces[id as usize];
             let n = normal_toward(s, eye);
             let points: Vec<DVec3> = pixels.iter().map(|&(_, p)| p).collect();
-            let values = irradiance_region(job.lights, &points, n, id, known, self.counter);
+            let values = irradiance_region(
+                job.lights,
+                &points,
+                n,
+                id,
+                known,
+                self.skip.as_ref(),
+                self.counter,
+            );
             for (&(k, p), e) in pixels.iter().zip(values) {
                 let e = with_indirect(e, job.indirect, id, p, n);
                 let (l, lux) = surface_pixel(s.rho_at(p), &e, job.settings.ambient);

@@ -329,6 +329,7 @@ fn render_room(surfaces: &[Surface], shading: Shading) -> (Frame, RenderStats) {
             tolerance: 0.01,
             ambient: 0.0,
             samples: 1,
+            light_skip: true,
         },
     };
     render(&job, &crate::progress::Quiet)

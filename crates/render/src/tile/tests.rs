@@ -14,6 +14,7 @@ fn settings() -> TileSettings {
         width: 5,
         height: 7,
         no_shadows: false,
+        light_skip: true,
         interreflection: None,
         camera: TileCamera {
             eye: [0.1, 0.2, 0.3],

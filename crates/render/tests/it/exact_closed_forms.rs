@@ -92,6 +92,7 @@ pub(crate) fn floor_job<'a>(
             tolerance: 0.01,
             ambient: 0.0,
             samples: 1,
+            light_skip: true,
         },
     }
 }
@@ -271,6 +272,7 @@ fn supersampled_frames_render_in_bands_with_the_same_bits() {
             tolerance: 0.01,
             ambient: 0.0,
             samples: S,
+            light_skip: true,
         },
     };
     let quiet = &scanlux_render::progress::Quiet;

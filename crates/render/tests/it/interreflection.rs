@@ -68,6 +68,7 @@ fn frames(tolerances: &[f64], threads: usize) -> Vec<(Frame, RenderStats)> {
                         tolerance,
                         ambient: 0.0,
                         samples: 1,
+                        light_skip: true,
                     },
                 };
                 render(&job, quiet)

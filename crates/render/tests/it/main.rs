@@ -8,4 +8,5 @@ mod exact_closed_forms;
 mod golden;
 mod gouraud_vs_exact;
 mod interreflection;
+mod light_skip;
 mod textured;

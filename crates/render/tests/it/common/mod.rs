@@ -29,6 +29,7 @@ pub fn scene_job(scene: &SceneInput, shading: Shading, tolerance: f64, ambient: 
             tolerance,
             ambient,
             samples: 1,
+            light_skip: true,
         },
     }
 }

@@ -123,6 +123,18 @@ pub fn render_room(
     width: u32,
     height: u32,
 ) -> (Frame, RenderStats) {
+    let settings = Settings {
+        shading,
+        tolerance,
+        ambient: 0.0,
+        samples: 1,
+        light_skip: true,
+    };
+    render_room_with(settings, width, height)
+}
+
+/// [`render_room`] with any `settings`.
+pub fn render_room_with(settings: Settings, width: u32, height: u32) -> (Frame, RenderStats) {
     let (s, e, l) = room();
     let occluders = Occluders::new(s.iter().map(|f| f.vertices.clone()).collect());
     let eye = DVec3::new(3.0, 1.6, 4.9);
@@ -141,12 +153,7 @@ pub fn render_room(
             (width, height),
         )
         .unwrap(),
-        settings: Settings {
-            shading,
-            tolerance,
-            ambient: 0.0,
-            samples: 1,
-        },
+        settings,
     };
     render(&job, &scanlux_render::progress::Quiet)
 }
