@@ -72,7 +72,8 @@ pub(crate) struct RenderArgs {
     pub(crate) no_shadows: bool,
     /// Evaluate every light at every point: no light is left out, even where
     /// its bound says it cannot add more than the shading's budget (exact
-    /// mode 1e-10 of the local total, Gouraud a tenth of the tolerance).
+    /// mode 1e-10 of the local total; Gouraud's exactly shaded pixels a
+    /// tenth of the tolerance).
     #[arg(long)]
     pub(crate) no_light_skip: bool,
     #[command(flatten)]

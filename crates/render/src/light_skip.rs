@@ -6,16 +6,19 @@
 //! Occlusion only removes parts of a source, so a light's shadowed
 //! illuminance at a point is at most its unshadowed one, u_l (the
 //! closed-form kernel alone, [`LightField::unshadowed`]; the two routes'
-//! rounding differs by about 1e-13 relative). The lights of a point are taken
-//! in decreasing order of u (per group of points: of the group's largest u,
-//! ties in light order), each computed exactly with its shadows, and a point
-//! stops as soon as the lights left would add at most
+//! rounding differs by about 1e-13 relative). Lights known dark over the
+//! points add 0 and lights known unoccluded their kernel, always (neither
+//! runs a shadow query, so leaving them out would save nothing). The others
+//! are taken in decreasing order of u (per group of points: of the group's
+//! largest u, ties in light order), each computed exactly with its shadows
+//! (a point or directional source seen whole takes u itself, the same
+//! bits), and a point stops as soon as the lights left would add at most
 //!
 //! ```text
 //! Σ_rest colour_l,c · u_l  ≤  relative · max(S_c, floor)   in every channel c
 //! ```
 //!
-//! where S_c is what the computed lights gave (a lower bound of the point's
+//! where S_c is what the kept lights gave (a lower bound of the point's
 //! direct illuminance, since every term is ≥ 0). The lights left out add
 //! nothing, so the point's value is low by at most that bound: relative to
 //! the local total, or to `floor` where the total is below it.
@@ -23,15 +26,21 @@
 //! # Budgets
 //! - Exact mode: `relative` = [`EXACT_SKIP_RELATIVE`] (1e-10, a tenth of the
 //!   1e-9 exact mode states), no floor.
-//! - Gouraud: [`GOURAUD_SKIP_SHARE`] of the tolerance with Gouraud's own
-//!   error floor; the subdivision is held to the rest of the tolerance, so
-//!   the two errors together stay within it.
+//! - Gouraud: the pixels it shades exactly (triangles a shadow boundary may
+//!   cross, small or unresolved ones) take [`GOURAUD_SKIP_SHARE`] of the
+//!   tolerance with Gouraud's own error floor. Interpolated values leave
+//!   nothing out: a triangle is interpolated only when every light is known
+//!   dark or unoccluded over it, so its vertices run no shadow query (the
+//!   plain sum), and the subdivision keeps the whole tolerance. Each pixel is
+//!   thus within the tolerance by one of the two routes, never both.
 //! - Probes (`scanlux illuminance`) and Gouraud's error-floor scale skip
 //!   nothing.
 //!
 //! The values a point keeps are summed in light order, so a point that
-//! skips nothing gets the same bits as without a budget.
+//! skips nothing gets the same bits as without a budget; points where every
+//! light is known take the plain sum without any of this.
 
+use std::cell::RefCell;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use scanlux_geom::DVec3;
@@ -48,13 +57,20 @@ use crate::shading::{Irradiance, LightField, RegionShadow};
 /// skipped bound was 5e-11 of the local total.
 pub const EXACT_SKIP_RELATIVE: f64 = 1e-10;
 
-/// The share of Gouraud's tolerance given to skipped lights; the
-/// subdivision's interpolation is held to the remaining (1 − share).
+/// The share of Gouraud's tolerance (relative to max(E, floor), as the
+/// subdivision measures it) that a pixel Gouraud shades exactly may leave
+/// out by skipping lights.
 ///
-/// Reason: a tenth leaves the interpolation 90 % of the budget (its test
-/// already asks for 40 % of it at the sample points, `REFINE_SAFETY`), while
-/// letting a point in an open-plan office leave out the far luminaires whose
-/// bounds together are under a thousandth of what the near ones give.
+/// Reason: those pixels carry no interpolation error, so any share up to 1
+/// keeps them within the tolerance; a tenth keeps them ten times closer to
+/// exact mode than the interpolated pixels next to them are allowed to be,
+/// while letting a point in an open-plan office leave out the far
+/// luminaires (their bounds together under a thousandth of what the near
+/// ones give). Measured on the medium office (Gouraud 0.01; callgrind at
+/// 160×120, one thread; `scanlux bench` at 640×480): 0.1 cost 3.8 % fewer
+/// instructions than no selection and raised the RMS error against exact
+/// from 2.67e-4 to 3.42e-4; 0.5 cost 11.6 % fewer but raised it to 1.28e-3
+/// (max 3.99e-3 → 4.97e-3).
 pub const GOURAUD_SKIP_SHARE: f64 = 0.1;
 
 /// How much of a point's direct illuminance shading may leave out.
@@ -134,104 +150,187 @@ impl SkipCounter {
     }
 }
 
-/// `compute(l, points, out)`: light `l`'s shadowed illuminance (lux) at
-/// each of `points`, appended to `out` in order.
-pub(crate) type ComputeLight<'a> = dyn FnMut(usize, &[DVec3], &mut Vec<f64>) + 'a;
+/// `compute(l, points, u, out)`: light `l`'s shadowed illuminance (lux) at
+/// each of `points`, appended to `out` in order; `u[i]` is its unshadowed
+/// value at `points[i]` ([`LightField::illuminance_region_bounded`]).
+pub(crate) type ComputeLight<'a> = dyn FnMut(usize, &[DVec3], &[f64], &mut Vec<f64>) + 'a;
 
-/// The irradiance at each of `points` (normal `n`) with the lights the
-/// budget allows left out; `known[l]` is what is known of light `l` over
-/// the points (lights beyond `known` are not known), and `compute(l, pts,
-/// out)` appends light `l`'s shadowed illuminance at `pts` to `out`.
+/// The buffers of one [`irradiance_skipping`] call, kept per thread so that
+/// a Gouraud vertex (one point) does not pay for a dozen allocations; every
+/// buffer is overwritten before it is read.
+#[derive(Default)]
+struct Scratch {
+    /// u of light `l` at point `p`, light-major (`l·np + p`).
+    bound: Vec<f64>,
+    /// (largest u over the points, light), in the order lights are taken.
+    order: Vec<(f64, usize)>,
+    /// What lights `order[k..]` could add at point `p` (`k·np + p`).
+    rest: Vec<Irradiance>,
+    /// Light `l`'s exact value at point `p` where `kept`.
+    value: Vec<f64>,
+    kept: Vec<bool>,
+    /// What the computed lights gave at each point.
+    sum: Vec<Irradiance>,
+    /// Points still taking lights.
+    open: Vec<usize>,
+    subset: Vec<DVec3>,
+    subset_bound: Vec<f64>,
+    got: Vec<f64>,
+}
+
+thread_local! {
+    static SCRATCH: RefCell<Scratch> = RefCell::default();
+}
+
+/// Points of one face to shade: their unit normal `n` and what is known of
+/// each light over them (`known[l]`; lights beyond `known` are not known).
+pub(crate) struct Points<'a> {
+    pub(crate) points: &'a [DVec3],
+    pub(crate) n: DVec3,
+    pub(crate) known: &'a [RegionShadow],
+}
+
+impl Points<'_> {
+    /// Whether every light is known dark or unoccluded: then nothing can be
+    /// saved (each value is its bound), and the plain sum is the answer.
+    pub(crate) fn all_known(&self, lights: usize) -> bool {
+        self.known.len() >= lights
+            && self.known[..lights]
+                .iter()
+                .all(|k| *k != RegionShadow::Partial)
+    }
+}
+
+/// The irradiance at each of `at.points` with the lights the budget allows
+/// left out; `compute` gives a light's shadowed illuminance at some of the
+/// points. Lights known dark add 0 and lights known unoccluded their kernel,
+/// both always (they cost no shadow query); only the others are ordered by
+/// their bounds and may be left out.
 pub(crate) fn irradiance_skipping(
     lights: &dyn LightField,
-    points: &[DVec3],
-    n: DVec3,
-    known: &[RegionShadow],
+    at: &Points<'_>,
     budget: &SkipBudget,
     skips: &SkipCounter,
     compute: &mut ComputeLight,
 ) -> Vec<Irradiance> {
-    let (nl, np) = (lights.len(), points.len());
-    let dark = |l: usize| matches!(known.get(l), Some(RegionShadow::Dark));
-    // Unshadowed bounds, light-major; lights known dark need none.
-    let mut bound = vec![0.0; nl * np];
-    for l in (0..nl).filter(|&l| !dark(l)) {
-        for (b, &p) in bound[l * np..(l + 1) * np].iter_mut().zip(points) {
-            *b = lights.unshadowed(l, p, n);
-        }
-    }
-    let group_max = |l: usize| {
-        bound[l * np..(l + 1) * np]
-            .iter()
-            .fold(0.0, |m: f64, &b| m.max(b))
-    };
-    let mut order: Vec<usize> = (0..nl).filter(|&l| !dark(l)).collect();
-    order.sort_by(|&a, &b| group_max(b).total_cmp(&group_max(a)).then(a.cmp(&b)));
-    // rest[k·np + p]: what lights order[k..] could add at point p.
-    let mut rest = vec![[0.0; 4]; (order.len() + 1) * np];
-    for (k, &l) in order.iter().enumerate().rev() {
-        let c = lights.color(l);
-        for p in 0..np {
-            let (u, r) = (bound[l * np + p], rest[(k + 1) * np + p]);
-            rest[k * np + p] = [r[0] + c[0] * u, r[1] + c[1] * u, r[2] + c[2] * u, r[3] + u];
-        }
-    }
-    // value[l·np + p]: light l's exact contribution where kept[l·np + p]
-    // (lights known dark are kept at 0).
-    let mut value = vec![0.0; nl * np];
-    let mut kept = vec![false; nl * np];
-    for l in (0..nl).filter(|&l| dark(l)) {
-        kept[l * np..(l + 1) * np].fill(true);
-    }
-    let mut sum = vec![[0.0; 4]; np];
-    let mut open: Vec<usize> = (0..np).collect();
-    let (mut subset, mut got) = (Vec::with_capacity(np), Vec::with_capacity(np));
-    for (k, &l) in order.iter().enumerate() {
-        open.retain(|&p| {
-            let r = &rest[k * np + p];
-            let stop = budget.allows(r, &sum[p]);
-            if stop {
-                skips.record((order.len() - k) as u64, budget.share(r, &sum[p]));
-            }
-            !stop
-        });
-        if open.is_empty() {
-            break;
-        }
-        got.clear();
-        if matches!(known.get(l), Some(RegionShadow::Unoccluded)) {
-            got.extend(open.iter().map(|&p| bound[l * np + p]));
-        } else {
-            subset.clear();
-            subset.extend(open.iter().map(|&p| points[p]));
-            compute(l, &subset, &mut got);
-        }
-        let c = lights.color(l);
-        for (&p, &e) in open.iter().zip(&got) {
-            value[l * np + p] = e;
-            kept[l * np + p] = true;
-            let s = &mut sum[p];
-            s[0] += c[0] * e;
-            s[1] += c[1] * e;
-            s[2] += c[2] * e;
-            s[3] += e;
-        }
-    }
-    // Sums in light order, as without a budget.
-    let mut out = vec![[0.0; 4]; np];
-    for l in 0..nl {
-        let c = lights.color(l);
-        let row = l * np..(l + 1) * np;
-        for ((o, &e), &keep) in out.iter_mut().zip(&value[row.clone()]).zip(&kept[row]) {
-            if keep {
-                o[0] += c[0] * e;
-                o[1] += c[1] * e;
-                o[2] += c[2] * e;
-                o[3] += e;
+    SCRATCH.with(|cell| match cell.try_borrow_mut() {
+        Ok(mut scratch) => scratch.shade(lights, at, (budget, skips), compute),
+        // Re-entered on this thread (a light's computation waiting on
+        // parallel work that ran another point here): fresh buffers.
+        Err(_) => Scratch::default().shade(lights, at, (budget, skips), compute),
+    })
+}
+
+impl Scratch {
+    fn shade(
+        &mut self,
+        lights: &dyn LightField,
+        at: &Points<'_>,
+        (budget, skips): (&SkipBudget, &SkipCounter),
+        compute: &mut ComputeLight,
+    ) -> Vec<Irradiance> {
+        let w = self;
+        let (points, n) = (at.points, at.n);
+        let (nl, np) = (lights.len(), points.len());
+        w.bound.clear();
+        w.bound.resize(nl * np, 0.0);
+        w.value.clear();
+        w.value.resize(nl * np, 0.0);
+        w.kept.clear();
+        w.kept.resize(nl * np, false);
+        w.sum.clear();
+        w.sum.resize(np, [0.0; 4]);
+        w.order.clear();
+        for l in 0..nl {
+            let row = l * np..(l + 1) * np;
+            match at.known.get(l) {
+                Some(RegionShadow::Dark) => w.kept[row].fill(true),
+                Some(RegionShadow::Unoccluded) => {
+                    let c = lights.color(l);
+                    for (k, &p) in row.zip(points) {
+                        let e = lights.unshadowed(l, p, n);
+                        w.value[k] = e;
+                        w.kept[k] = true;
+                        add(&mut w.sum[k - l * np], c, e);
+                    }
+                }
+                _ => {
+                    let mut top = 0.0f64;
+                    for (b, &p) in w.bound[row].iter_mut().zip(points) {
+                        *b = lights.unshadowed(l, p, n);
+                        top = top.max(*b);
+                    }
+                    w.order.push((top, l));
+                }
             }
         }
+        // Decreasing largest bound, ties in light order.
+        w.order
+            .sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+        let nk = w.order.len();
+        w.rest.clear();
+        w.rest.resize((nk + 1) * np, [0.0; 4]);
+        for k in (0..nk).rev() {
+            let l = w.order[k].1;
+            let c = lights.color(l);
+            for p in 0..np {
+                let mut r = w.rest[(k + 1) * np + p];
+                add(&mut r, c, w.bound[l * np + p]);
+                w.rest[k * np + p] = r;
+            }
+        }
+        w.open.clear();
+        w.open.extend(0..np);
+        for k in 0..nk {
+            let l = w.order[k].1;
+            let (rest, sum) = (&w.rest, &w.sum);
+            w.open.retain(|&p| {
+                let r = &rest[k * np + p];
+                let stop = budget.allows(r, &sum[p]);
+                if stop {
+                    skips.record((nk - k) as u64, budget.share(r, &sum[p]));
+                }
+                !stop
+            });
+            if w.open.is_empty() {
+                break;
+            }
+            w.subset.clear();
+            w.subset.extend(w.open.iter().map(|&p| points[p]));
+            w.subset_bound.clear();
+            let bound = &w.bound;
+            w.subset_bound
+                .extend(w.open.iter().map(|&p| bound[l * np + p]));
+            w.got.clear();
+            compute(l, &w.subset, &w.subset_bound, &mut w.got);
+            let c = lights.color(l);
+            for (&p, &e) in w.open.iter().zip(&w.got) {
+                w.value[l * np + p] = e;
+                w.kept[l * np + p] = true;
+                add(&mut w.sum[p], c, e);
+            }
+        }
+        // Sums in light order, as without a budget.
+        let mut out = vec![[0.0; 4]; np];
+        for l in 0..nl {
+            let c = lights.color(l);
+            let row = l * np..(l + 1) * np;
+            for ((o, &e), &keep) in out.iter_mut().zip(&w.value[row.clone()]).zip(&w.kept[row]) {
+                if keep {
+                    add(o, c, e);
+                }
+            }
+        }
+        out
     }
-    out
+}
+
+/// `acc += (colour × e, e)`, channel by channel.
+fn add(acc: &mut Irradiance, c: [f64; 3], e: f64) {
+    acc[0] += c[0] * e;
+    acc[1] += c[1] * e;
+    acc[2] += c[2] * e;
+    acc[3] += e;
 }
 
 #[cfg(test)]

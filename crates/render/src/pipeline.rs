@@ -35,7 +35,7 @@ use error_floor::illuminance_scale;
 use on_screen::faces_on_screen;
 
 use crate::frame::Frame;
-use crate::light_skip::{GOURAUD_SKIP_SHARE, SkipBudget};
+use crate::light_skip::SkipBudget;
 use crate::progress::Progress;
 use crate::raster_pass::{RasterPoly, raster_pass};
 use crate::settings::{Settings, Shading};
@@ -263,17 +263,8 @@ impl GouraudPolys<'_> {
         let eye = job.camera.eye();
         let e_scale = illuminance_scale(job, counter);
         let floor = ERROR_FLOOR_FRACTION * e_scale;
-        // Skipped lights take their share of the tolerance; the
-        // interpolation is held to the rest.
-        let (skip, tolerance) = if job.settings.light_skip {
-            let share = GOURAUD_SKIP_SHARE;
-            let budget = SkipBudget::gouraud(job.settings.tolerance, floor);
-            (Some(budget), (1.0 - share) * job.settings.tolerance)
-        } else {
-            (None, job.settings.tolerance)
-        };
         let params = SubdivParams {
-            tolerance,
+            tolerance: job.settings.tolerance,
             floor,
             min_edge: diag / MIN_EDGE_DIVISIONS,
             max_depth: MAX_SUBDIVISION_DEPTH,
@@ -294,13 +285,16 @@ impl GouraudPolys<'_> {
             .collect();
         progress.set_message("subdividing");
         let eval = |f: usize, p: DVec3, known: &[RegionShadow]| -> Irradiance {
+            // Vertex values are interpolated only where every light is
+            // known dark or unoccluded over the triangle, so no shadow query
+            // runs and nothing is left out ([`crate::light_skip`]).
             let e = irradiance_known(
                 job.lights,
                 p,
                 normals[f],
                 Some(f as u32),
                 known,
-                skip.as_ref(),
+                None,
                 counter,
             );
             with_indirect(e, job.indirect, f as u32, p, normals[f])

@@ -14,7 +14,7 @@ use scanlux_geom::{DVec3, Plane};
 pub use scanlux_visibility::{RegionShadow, RegionTest};
 
 use crate::kink::Kink;
-use crate::light_skip::irradiance_skipping;
+use crate::light_skip::{Points, irradiance_skipping};
 pub use crate::light_skip::{SkipBudget, SkipCounter};
 use crate::surface_texture::FaceTexture;
 
@@ -54,6 +54,23 @@ pub trait LightField: Sync {
                 .iter()
                 .map(|&p| self.illuminance(light, p, n, Some(face))),
         );
+    }
+    /// [`LightField::illuminance_region`] given `unshadowed[i]`, the value
+    /// [`LightField::unshadowed`] returns at `points[i]`: the same values
+    /// bit for bit. An implementation may take it as the value where the
+    /// whole light is seen and its shadowed illuminance is that same closed
+    /// form (point and directional lights), instead of evaluating it again.
+    fn illuminance_region_bounded(
+        &self,
+        light: usize,
+        face: u32,
+        n: DVec3,
+        points: &[DVec3],
+        unshadowed: &[f64],
+        out: &mut Vec<f64>,
+    ) {
+        let _ = unshadowed;
+        self.illuminance_region(light, face, n, points, out);
     }
     /// Surfaces across which some light's illuminance has a kink; Gouraud
     /// refinement tests where they cross a triangle.
@@ -212,13 +229,18 @@ pub fn irradiance_known(
     skip: Option<&SkipBudget>,
     counter: &EvalCounter,
 ) -> Irradiance {
-    if let Some(budget) = skip {
+    let at = Points {
+        points: std::slice::from_ref(&p),
+        n,
+        known,
+    };
+    if let Some(budget) = skip.filter(|_| !at.all_known(lights.len())) {
         counter.add(lights.len() as u64);
-        let mut compute = |l: usize, pts: &[DVec3], out: &mut Vec<f64>| {
-            out.extend(pts.iter().map(|&q| lights.illuminance(l, q, n, face)));
+        let mut compute = |l: usize, pts: &[DVec3], u: &[f64], out: &mut Vec<f64>| match face {
+            Some(f) => lights.illuminance_region_bounded(l, f, n, pts, u, out),
+            None => out.extend(pts.iter().map(|&q| lights.illuminance(l, q, n, None))),
         };
-        return irradiance_skipping(lights, &[p], n, known, budget, &counter.skips, &mut compute)
-            [0];
+        return irradiance_skipping(lights, &at, budget, &counter.skips, &mut compute)[0];
     }
     let mut out = [0.0; 4];
     for l in 0..lights.len() {
@@ -251,20 +273,13 @@ pub fn irradiance_region(
     skip: Option<&SkipBudget>,
     counter: &EvalCounter,
 ) -> Vec<Irradiance> {
-    if let Some(budget) = skip {
+    let at = Points { points, n, known };
+    if let Some(budget) = skip.filter(|_| !at.all_known(lights.len())) {
         counter.add(lights.len() as u64 * points.len() as u64);
-        let mut compute = |l: usize, pts: &[DVec3], out: &mut Vec<f64>| {
-            lights.illuminance_region(l, face, n, pts, out);
+        let mut compute = |l: usize, pts: &[DVec3], u: &[f64], out: &mut Vec<f64>| {
+            lights.illuminance_region_bounded(l, face, n, pts, u, out);
         };
-        return irradiance_skipping(
-            lights,
-            points,
-            n,
-            known,
-            budget,
-            &counter.skips,
-            &mut compute,
-        );
+        return irradiance_skipping(lights, &at, budget, &counter.skips, &mut compute);
     }
     let mut out = vec![[0.0; 4]; points.len()];
     let mut values = Vec::with_capacity(points.len());

@@ -91,6 +91,21 @@ impl LightField for ShadowedLights<'_> {
             ),
         }
     }
+    fn illuminance_region_bounded(
+        &self,
+        light: usize,
+        face: u32,
+        n: DVec3,
+        points: &[DVec3],
+        unshadowed: &[f64],
+        out: &mut Vec<f64>,
+    ) {
+        match self.plans.get(light) {
+            // The plan's light is `base`'s, whose `unshadowed` is its kernel.
+            Some(plan) => plan.illuminance_region_bounded(face, n, points, unshadowed, out),
+            None => self.illuminance_region(light, face, n, points, out),
+        }
+    }
     fn kinks(&self) -> Vec<Kink> {
         self.base.kinks()
     }

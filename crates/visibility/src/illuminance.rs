@@ -9,7 +9,7 @@ use scanlux_photometry::{Light, PointSource};
 
 use crate::occluders::Occluders;
 use crate::plan::SourcePlan;
-use crate::source::{LitCone, source_geometry};
+use crate::source::{LitCone, VisiblePart, source_geometry};
 use crate::stats::PlanStats;
 
 /// Margin (radians) added to a lit cone's angle before a face is culled.
@@ -98,6 +98,32 @@ impl<'a> LightPlan<'a> {
                 .iter()
                 .zip(points)
                 .map(|(part, &p)| part.illuminance(self.light, p, n)),
+        );
+    }
+
+    /// [`LightPlan::illuminance_region`] given `unshadowed[i]`, the light's
+    /// own unoccluded illuminance at `points[i]` (`Light::illuminance`, the
+    /// very value a wholly seen point or directional source gives): the
+    /// same values bit for bit, without evaluating that kernel again where
+    /// the source is seen whole.
+    pub fn illuminance_region_bounded(
+        &self,
+        face: u32,
+        n: DVec3,
+        points: &[DVec3],
+        unshadowed: &[f64],
+        out: &mut Vec<f64>,
+    ) {
+        let parts = self.plan.visible_parts(face, n, points);
+        out.extend(
+            parts
+                .iter()
+                .zip(points)
+                .zip(unshadowed)
+                .map(|((part, &p), &u)| match part {
+                    VisiblePart::Whole(true) => u,
+                    _ => part.illuminance(self.light, p, n),
+                }),
         );
     }
 

@@ -366,6 +366,9 @@ fn stats_say_what_light_selection_left_out_and_no_light_skip_leaves_out_nothing(
     };
     let (skipped, bound) = run(&[]);
     assert!(skipped > 0, "the room has lights behind its faces");
-    assert!(bound <= scanlux_render::light_skip::EXACT_SKIP_RELATIVE, "{bound}");
+    assert!(
+        bound <= scanlux_render::light_skip::EXACT_SKIP_RELATIVE,
+        "{bound}"
+    );
     assert_eq!(run(&["--no-light-skip"]), (0, 0.0));
 }

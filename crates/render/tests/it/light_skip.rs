@@ -1,7 +1,8 @@
 //! Light selection in whole frames of the room (exact shadows, five lights
 //! of every kind): exact mode leaves out only what its budget allows, pixel
 //! by pixel against the same frame with every light evaluated, and Gouraud
-//! stays within its tolerance with the share it gives to skipped lights.
+//! leaves lights out only at the pixels it shades exactly, within the share
+//! of its tolerance it gives them.
 
 use scanlux_render::frame::Frame;
 use scanlux_render::light_skip::{EXACT_SKIP_RELATIVE, GOURAUD_SKIP_SHARE};
@@ -57,16 +58,37 @@ fn exact_mode_leaves_out_at_most_its_budget_at_every_pixel() {
 }
 
 #[test]
-fn gouraud_with_skipped_lights_stays_within_its_tolerance() {
+fn gouraud_leaves_out_lights_only_at_pixels_it_shades_exactly() {
     let (exact, _) = room(Shading::Exact, 0.01, false);
     for tolerance in [0.05, 0.01] {
+        let (all, all_stats) = room(Shading::Gouraud, tolerance, false);
         let (frame, stats) = room(Shading::Gouraud, tolerance, true);
         assert!(stats.skipped_evaluations > 0, "{stats:?}");
         assert!(
             stats.skipped_bound_max <= GOURAUD_SKIP_SHARE * tolerance,
             "{stats:?}"
         );
-        let err = relative_error(&exact, &frame, stats.error_floor_lux);
+        // The same subdivision: interpolated values leave nothing out.
+        assert_eq!(
+            stats.subdivision.as_ref().map(|s| s.vertices),
+            all_stats.subdivision.as_ref().map(|s| s.vertices)
+        );
+        let floor = stats.error_floor_lux;
+        let allowed = GOURAUD_SKIP_SHARE * tolerance + SUM_ROUNDING;
+        let mut differ = 0;
+        for (k, (&a, &b)) in all.illuminance.iter().zip(&frame.illuminance).enumerate() {
+            assert!(
+                (a - b).abs() <= allowed * a.max(floor),
+                "tolerance {tolerance}, pixel {k}: {b} against {a}"
+            );
+            differ += usize::from(a != b);
+        }
+        assert!(
+            differ as u64 <= stats.exact_fallback_pixels,
+            "{differ} pixels changed, {} shaded exactly",
+            stats.exact_fallback_pixels
+        );
+        let err = relative_error(&exact, &frame, floor);
         assert!(
             err.max_rel <= tolerance,
             "tolerance {tolerance}: max relative error {}",
