@@ -76,6 +76,9 @@ impl InterreflectionArgs {
             Some(OnOff::Off) => false,
             None => scene.interreflection,
         };
+        if on && let Some(why) = &scene.interreflection_refusal {
+            anyhow::bail!("{why}");
+        }
         Ok(on.then_some(self.indirect_tolerance.or(scene.indirect_tolerance)))
     }
 }

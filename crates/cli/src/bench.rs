@@ -84,6 +84,15 @@ pub(crate) fn run(args: BenchArgs) -> Result<ExitCode> {
     let (tolerances, indirect_tolerances) = check_args(&args)?;
     let mut scene = load_scene(&args.scene)?;
     override_size(&mut scene, args.width, args.height)?;
+    let interreflection = match args.interreflection {
+        Some(OnOff::On) => true,
+        Some(OnOff::Off) => false,
+        None => scene.interreflection,
+    };
+    // Refused before any table, not after minutes of them.
+    if interreflection && let Some(why) = &scene.interreflection_refusal {
+        anyhow::bail!("{why}");
+    }
     let t0 = std::time::Instant::now();
     let occluders = scanlux_render::occluders(&scene);
     let lights = bench::plan_lights(&scene, &occluders);
@@ -104,11 +113,6 @@ pub(crate) fn run(args: BenchArgs) -> Result<ExitCode> {
         let rows = bench::scaling_rows(&scene, &lights, t_plan, args.repeat, &args.sweeps)?;
         print_scaling(&scene, &rows, args.repeat)?;
     }
-    let interreflection = match args.interreflection {
-        Some(OnOff::On) => true,
-        Some(OnOff::Off) => false,
-        None => scene.interreflection,
-    };
     if interreflection {
         let rows = bench::indirect_ladder(
             &scene,

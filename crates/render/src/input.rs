@@ -7,7 +7,7 @@ use scanlux_photometry::Light;
 use std::sync::Arc;
 
 use scanlux_scene::texture::Texture;
-use scanlux_scene::{Loaded, Scene};
+use scanlux_scene::{Face, Loaded, Num, Scene};
 
 use crate::kink::Kink;
 use crate::settings::Exposure;
@@ -42,6 +42,12 @@ pub struct SceneInput {
     pub indirect_tolerance: Option<f64>,
     /// Load warnings, to print.
     pub warnings: Vec<String>,
+    /// Why interreflection cannot run on this scene, found at load: the
+    /// first material whose reflectance (or its texture's mean over a face)
+    /// has a channel outside [0, 1), which the radiosity solve refuses
+    /// (ρ = 1 never lets the bounces converge). `None` when every surface
+    /// qualifies; direct light does not care.
+    pub interreflection_refusal: Option<String>,
 }
 
 impl SceneInput {
@@ -53,8 +59,18 @@ impl SceneInput {
         let mut warnings: Vec<String> = loaded.warnings.iter().map(|w| w.to_string()).collect();
         let mut surfaces = Vec::with_capacity(scene.face_count());
         let textures: Vec<Arc<Texture>> = scene.textures.iter().cloned().map(Arc::new).collect();
+        // The first face whose ρ the solve would refuse, and how many more.
+        let mut refused: Option<(Face<'_>, [f64; 3])> = None;
+        let mut more_refused = 0usize;
         for face in scene.faces() {
             let vertices = face.vertex_vec();
+            let rho = scene.face_mean_rho(&face);
+            if !rho.iter().all(|r| (0.0..1.0).contains(r)) {
+                match refused {
+                    None => refused = Some((face, rho)),
+                    Some(_) => more_refused += 1,
+                }
+            }
             let texture = scene
                 .face_texture_id(&face)
                 .zip(scene.face_uvs(&face))
@@ -66,7 +82,7 @@ impl SceneInput {
                 Some(plane) => surfaces.push(Surface {
                     vertices,
                     plane,
-                    rho: scene.face_mean_rho(&face),
+                    rho,
                     texture,
                 }),
                 None => warnings.push(format!("face {}: no plane, not drawn", face.id)),
@@ -100,8 +116,45 @@ impl SceneInput {
             interreflection: r.interreflection,
             indirect_tolerance: r.indirect_tolerance,
             warnings,
+            interreflection_refusal: refused
+                .map(|(face, rho)| reflectance_refusal(scene, &face, rho, more_refused)),
         }
     }
+}
+
+/// The message refusing interreflection for face `face`, whose (mean)
+/// reflectance `rho` has a channel outside [0, 1), with `more` other faces
+/// like it.
+fn reflectance_refusal(scene: &Scene, face: &Face<'_>, rho: [f64; 3], more: usize) -> String {
+    let channel = ["red", "green", "blue"];
+    let (c, value) = rho
+        .iter()
+        .enumerate()
+        .find(|(_, r)| !(0.0..1.0).contains(*r))
+        .map_or((0, rho[0]), |(c, &r)| (c, r));
+    let textured = scene.face_texture(face).is_some();
+    let others = match more {
+        0 => String::new(),
+        1 => ", and 1 more face".to_owned(),
+        n => format!(", and {n} more faces"),
+    };
+    format!(
+        "{}: material \"{}\" (face {} of mesh {}{others}) has reflectance {} in its {} channel{}; \
+         interreflection needs every reflectance below 1 (a surface that reflects all the light \
+         it gets never lets the bounces converge): lower the material's diffuse colour (Kd, or \
+         the glTF base colour), or render with --interreflection off",
+        scene.geometry_path.display(),
+        face.material.name,
+        face.id,
+        face.mesh,
+        Num(value),
+        channel[c],
+        if textured {
+            " (its texture's mean over the face)"
+        } else {
+            ""
+        },
+    )
 }
 
 /// Photometric lights with their image tints.

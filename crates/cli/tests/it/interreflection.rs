@@ -189,3 +189,39 @@ fn too_many_surfaces_for_the_link_budget_are_refused_up_front() {
     );
     assert!(!out.exists(), "no image for a refused solve");
 }
+
+#[test]
+fn a_white_material_is_refused_by_name_only_when_interreflection_is_on() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = write_box(dir.path());
+    // Two materials: the walls stay grey, the floor is white (Kd 1).
+    let obj = std::fs::read_to_string(dir.path().join("box.obj"))
+        .unwrap()
+        .replace("f 1 2 6 5\n", "usemtl white\nf 1 2 6 5\nusemtl grey\n");
+    std::fs::write(dir.path().join("box.obj"), obj).unwrap();
+    std::fs::write(
+        dir.path().join("box.mtl"),
+        "newmtl grey\nKd 0.5 0.5 0.5\nnewmtl white\nKd 0.9 1 0.9\n",
+    )
+    .unwrap();
+    let out = dir.path().join("white.png");
+    let run = |on: &str| {
+        Command::new(env!("CARGO_BIN_EXE_scanlux"))
+            .arg("render")
+            .arg(&scene)
+            .args(["-o", out.to_str().unwrap(), "--interreflection", on])
+            .output()
+            .unwrap()
+    };
+    let o = run("on");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("box.obj: material \"white\""), "{err}");
+    assert!(err.contains("reflectance 1 in its green channel"), "{err}");
+    assert!(err.contains("--interreflection off"), "{err}");
+    assert!(!out.exists());
+    // Direct light does not mind.
+    let o = run("off");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(out.exists());
+}
