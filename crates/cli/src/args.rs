@@ -71,16 +71,24 @@ impl InterreflectionArgs {
         {
             anyhow::bail!("--indirect-tolerance must be in (0, 1), not {}", Num(t));
         }
-        let on = match self.interreflection {
-            Some(OnOff::On) => true,
-            Some(OnOff::Off) => false,
-            None => scene.interreflection,
-        };
-        if on && let Some(why) = &scene.interreflection_refusal {
-            anyhow::bail!("{why}");
-        }
+        let on = interreflection_on(self.interreflection, scene)?;
         Ok(on.then_some(self.indirect_tolerance.or(scene.indirect_tolerance)))
     }
+}
+
+/// Whether interreflection is on: `flag` when given, else the scene's
+/// `[render] interreflection`; an error when it is on for a scene whose
+/// reflectances the solve refuses ([`SceneInput::interreflection_refusal`]).
+pub(crate) fn interreflection_on(flag: Option<OnOff>, scene: &SceneInput) -> Result<bool> {
+    let on = match flag {
+        Some(OnOff::On) => true,
+        Some(OnOff::Off) => false,
+        None => scene.interreflection,
+    };
+    if on && let Some(why) = &scene.interreflection_refusal {
+        anyhow::bail!("{why}");
+    }
+    Ok(on)
 }
 
 /// `--memory-budget`: how much memory a command may plan to use.

@@ -12,7 +12,7 @@ use scanlux_render::settings::Shading;
 use scanlux_render::shading::LightField;
 use scanlux_scene::Num;
 
-use crate::args::{OnOff, load_scene, override_size, set_threads};
+use crate::args::{OnOff, interreflection_on, load_scene, override_size, set_threads};
 use crate::outputs::check_png_path;
 
 #[derive(Args)]
@@ -84,15 +84,8 @@ pub(crate) fn run(args: BenchArgs) -> Result<ExitCode> {
     let (tolerances, indirect_tolerances) = check_args(&args)?;
     let mut scene = load_scene(&args.scene)?;
     override_size(&mut scene, args.width, args.height)?;
-    let interreflection = match args.interreflection {
-        Some(OnOff::On) => true,
-        Some(OnOff::Off) => false,
-        None => scene.interreflection,
-    };
     // Refused before any table, not after minutes of them.
-    if interreflection && let Some(why) = &scene.interreflection_refusal {
-        anyhow::bail!("{why}");
-    }
+    let interreflection = interreflection_on(args.interreflection, &scene)?;
     let t0 = std::time::Instant::now();
     let occluders = scanlux_render::occluders(&scene);
     let lights = bench::plan_lights(&scene, &occluders);
