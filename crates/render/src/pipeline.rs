@@ -288,15 +288,7 @@ impl GouraudPolys<'_> {
             // Vertex values are interpolated only where every light is
             // known dark or unoccluded over the triangle, so no shadow query
             // runs and nothing is left out ([`crate::light_skip`]).
-            let e = irradiance_known(
-                job.lights,
-                p,
-                normals[f],
-                Some(f as u32),
-                known,
-                None,
-                counter,
-            );
+            let e = irradiance_known(job.lights, p, normals[f], Some(f as u32), known, counter);
             with_indirect(e, job.indirect, f as u32, p, normals[f])
         };
         let lights = job.lights;

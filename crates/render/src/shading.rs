@@ -211,37 +211,24 @@ pub fn irradiance(
     face: Option<u32>,
     counter: &EvalCounter,
 ) -> Irradiance {
-    irradiance_known(lights, p, n, face, &[], None, counter)
+    irradiance_known(lights, p, n, face, &[], counter)
 }
 
 /// [`irradiance`] at a point of a region of surface `face` over which
 /// `known[l]` holds for light `l` (from [`LightField::region_shadow`]; lights
 /// beyond `known` are not known): a light known dark adds nothing, one known
 /// unoccluded its kernel alone, and only the others run shadow queries. The
-/// same values as [`irradiance`] up to rounding. With a `skip` budget the
-/// lights it allows are left out ([`crate::light_skip`]).
+/// same values as [`irradiance`] up to rounding. Nothing is left out: its
+/// callers are probes, Gouraud vertices (every light known over their
+/// triangle) and the error floor's scale (see [`crate::light_skip`]).
 pub fn irradiance_known(
     lights: &dyn LightField,
     p: DVec3,
     n: DVec3,
     face: Option<u32>,
     known: &[RegionShadow],
-    skip: Option<&SkipBudget>,
     counter: &EvalCounter,
 ) -> Irradiance {
-    let at = Points {
-        points: std::slice::from_ref(&p),
-        n,
-        known,
-    };
-    if let Some(budget) = skip.filter(|_| !at.all_known(lights.len())) {
-        counter.add(lights.len() as u64);
-        let mut compute = |l: usize, pts: &[DVec3], u: &[f64], out: &mut Vec<f64>| match face {
-            Some(f) => lights.illuminance_region_bounded(l, f, n, pts, u, out),
-            None => out.extend(pts.iter().map(|&q| lights.illuminance(l, q, n, None))),
-        };
-        return irradiance_skipping(lights, &at, budget, &counter.skips, &mut compute)[0];
-    }
     let mut out = [0.0; 4];
     for l in 0..lights.len() {
         let e = match known.get(l) {
