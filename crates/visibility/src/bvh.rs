@@ -16,6 +16,8 @@
 //! and `count` index the reordered primitive list. Traversal is iterative
 //! with a fixed stack.
 
+use std::ops::ControlFlow;
+
 use scanlux_geom::{Bounds3, DVec3};
 
 use crate::volume::ConvexVolume;
@@ -206,8 +208,21 @@ impl Bvh {
     /// Calls `f(i)` for every primitive `i` whose box may meet `volume`, in
     /// depth-first order (deterministic).
     pub fn for_each_in_volume(&self, volume: &ConvexVolume, mut f: impl FnMut(u32)) {
+        let _ = self.try_for_each_in_volume(volume, |i| {
+            f(i);
+            ControlFlow::Continue(())
+        });
+    }
+
+    /// [`Bvh::for_each_in_volume`] until `f` breaks; the primitives after
+    /// that one are not visited.
+    pub fn try_for_each_in_volume(
+        &self,
+        volume: &ConvexVolume,
+        mut f: impl FnMut(u32) -> ControlFlow<()>,
+    ) -> ControlFlow<()> {
         if self.nodes.is_empty() {
-            return;
+            return ControlFlow::Continue(());
         }
         let mut stack = [0u32; STACK];
         let mut top = 1;
@@ -219,13 +234,14 @@ impl Bvh {
                 continue;
             }
             if node.count > 0 {
-                (node.first..node.first + node.count).for_each(&mut f);
+                (node.first..node.first + node.count).try_for_each(&mut f)?;
             } else {
                 stack[top] = node.first;
                 stack[top + 1] = (index + 1) as u32;
                 top += 2;
             }
         }
+        ControlFlow::Continue(())
     }
 
     /// Number of nodes.

@@ -2,6 +2,8 @@
 //! (the whole inherent impl of [`Occluders`]): visibility of points,
 //! directions, segments and polygons, and the illuminance through it.
 
+use std::ops::ControlFlow;
+
 use scanlux_geom::{Bounds3, DVec3};
 use scanlux_photometry::Light;
 
@@ -159,6 +161,35 @@ impl Occluders {
             }
         });
         out[start..].sort_unstable();
+    }
+
+    /// Calls `visit(i, prim)` for the primitives that may meet `volume`
+    /// (the convex hull of `points`, as [`Occluders::candidates_in_volume_into`]
+    /// finds them, `ignore`'s face left out) in the BVH's deterministic walk
+    /// order, until it breaks.
+    pub(crate) fn try_in_volume(
+        &self,
+        volume: &ConvexVolume,
+        points: &[DVec3],
+        ignore: Option<u32>,
+        mut visit: impl FnMut(u32, &Primitive<'_>) -> ControlFlow<()>,
+    ) {
+        // Without a BVH every primitive is a candidate, as there.
+        let walked = self.bvh.is_some();
+        let mut look = |i: u32| {
+            let prim = self.prims.get(i);
+            if Some(prim.face) != ignore
+                && (!walked || volume.may_overlap_polygon(prim.vertices, prim.normal, points))
+            {
+                visit(i, &prim)
+            } else {
+                ControlFlow::Continue(())
+            }
+        };
+        let _ = match &self.bvh {
+            Some(bvh) => bvh.try_for_each_in_volume(volume, look),
+            None => (0..self.prims.len() as u32).try_for_each(&mut look),
+        };
     }
 
     /// The faces (ascending, each once) that may cut through the convex hull

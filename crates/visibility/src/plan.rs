@@ -96,8 +96,11 @@ enum Decision {
     /// `found` candidates were looked at, `split`: the face's plane splits
     /// the source.
     Umbra { found: u32, split: bool },
-    /// Lit; its `count` candidates (possibly none) may shadow it; `split`:
-    /// the face's plane splits the source (only its front part is kept).
+    /// Lit; its `count` candidates (possibly none) may shadow it, or, when
+    /// `count` is more than `LIST_SCAN_MAX`, it is crowded: the plan stopped
+    /// looking there and keeps no list, since no query scans one that long.
+    /// `split`: the face's plane splits the source (only its front part is
+    /// kept).
     Lit { count: u32, split: bool },
 }
 

@@ -25,7 +25,10 @@ pub struct PlanStats {
     pub faces_without_occluders: u64,
     /// Faces from which one convex occluder hides the whole source.
     pub faces_in_umbra: u64,
-    /// Sum over lit faces of their candidate occluders (convex primitives).
+    /// Sum over lit faces of their candidate occluders (convex primitives);
+    /// a crowded face (more than a query scans, whose plan stops looking
+    /// and keeps no list) counts 49, and an umbra face the candidates looked
+    /// at before the one that hides everything.
     pub candidate_occluders: u64,
     /// Visibility queries asked of the plan.
     pub queries: u64,

@@ -2,11 +2,12 @@
 //! (unlit, umbra, or lit with its reach and candidate occluders) from the
 //! source's shared context.
 
+use std::ops::ControlFlow;
 use std::sync::Arc;
 
 use scanlux_geom::{DVec3, polygon};
 
-use super::{Dark, Decision, FacePlan, Reach, encode_candidates};
+use super::{Dark, Decision, FacePlan, LIST_SCAN_MAX, Reach, encode_candidates};
 use crate::linear;
 use crate::occluders::Occluders;
 use crate::source::{LitCone, SourceGeometry};
@@ -71,6 +72,10 @@ pub(super) fn planned_normals(occ: &Occluders, face_normals: &[DVec3]) -> Arc<[O
         .collect()
 }
 
+/// The candidate count a crowded face's plan records: one more than any
+/// list that is scanned, so every query takes the BVH.
+const CROWDED_COUNT: u32 = LIST_SCAN_MAX as u32 + 1;
+
 /// Plans face `face` (planned unit normal `normal`) of one source.
 pub(super) fn plan_face(
     occ: &Occluders,
@@ -90,24 +95,18 @@ pub(super) fn plan_face(
         Ok(seen) => seen,
         Err(decision) => return FacePlan::decided(decision),
     };
-    let found = face_candidates(occ, ctx, face, normal, tol, &seen.points);
-    // A count beyond u32 cannot happen (primitive indices are u32 and
-    // distinct); such a face would take the unplanned path, which gives the
-    // same answers.
-    let Ok(count) = u32::try_from(found.len()) else {
-        return FacePlan::decided(Decision::Unplanned);
-    };
     let split = seen.split;
-    if !matches!(ctx.source, SourceGeometry::Directional(_))
-        && found
-            .iter()
-            .any(|&i| hides_all(&occ.prims.get(i), verts, &seen.points, tol))
-    {
-        return FacePlan::decided(Decision::Umbra {
-            found: count,
-            split,
-        });
-    }
+    let finite = !matches!(ctx.source, SourceGeometry::Directional(_));
+    // A crowded face keeps no list: its queries never scan one that long.
+    let (found, count) = match face_candidates(occ, ctx, face, normal, tol, &seen.points, finite) {
+        Found::Umbra { found } => return FacePlan::decided(Decision::Umbra { found, split }),
+        // At most LIST_SCAN_MAX entries.
+        Found::All(list) => {
+            let count = list.len() as u32;
+            (list, count)
+        }
+        Found::Crowded => (Vec::new(), CROWDED_COUNT),
+    };
     let reach = match seen.translate {
         Some(d) => Some(Reach::Translate(d)),
         None if same_points(&seen.points, &ctx.points) => None,
@@ -216,10 +215,28 @@ fn source_seen(
     }
 }
 
-/// The primitives (ascending) that may shadow receivers of face `face`
-/// (unit normal `normal`, tolerance `tol`) from the source points `seen`:
-/// one BVH query over the convex hull of the face and those points, with
-/// [`may_shadow`].
+/// What the BVH walk over the hull of a face and the source found.
+enum Found {
+    /// Every candidate, ascending, at most `LIST_SCAN_MAX` of them, none
+    /// hiding the whole source from the whole face.
+    All(Vec<u32>),
+    /// More than `LIST_SCAN_MAX` candidates, none of the first
+    /// `LIST_SCAN_MAX + 1` hiding everything. The walk stops there: queries
+    /// on a face with a list that long ask the BVH for their own and never
+    /// scan it, so finding and storing the rest was work for nothing (in the
+    /// large office the plans were 29 % of an exact frame's instructions).
+    /// A hider further on goes unnoticed; the face's queries then find it
+    /// themselves (the same dark answers, later).
+    Crowded,
+    /// A candidate hides the whole source from the whole face (tested for
+    /// finite sources), after `found` candidates.
+    Umbra { found: u32 },
+}
+
+/// The candidate occluders of face `face`: the primitives that may shadow
+/// some receiver on it (`may_shadow`) among those the BVH finds near the
+/// hull of the face and `seen` (the source points its rays reach), each
+/// tested as it is found for hiding everything when `finite`.
 fn face_candidates(
     occ: &Occluders,
     ctx: &SourceContext<'_>,
@@ -227,11 +244,11 @@ fn face_candidates(
     normal: DVec3,
     tol: f64,
     seen: &[DVec3],
-) -> Vec<u32> {
+    finite: bool,
+) -> Found {
     let verts = &occ.faces[face as usize];
     let mut hull = verts.clone();
     hull.extend_from_slice(seen);
-    let mut found = Vec::new();
     // A convex face (either winding about its planned normal) and the
     // source are two convex polygons: their hull's planes are found from
     // edges and vertices (`from_polygons`); any other face takes the search
@@ -242,10 +259,29 @@ fn face_candidates(
         } else {
             ConvexVolume::from_points(&hull, tol)
         };
-    occ.candidates_in_volume_into(&volume, &hull, Some(face), &mut found, |prim| {
-        may_shadow(prim, ctx, normal, verts[0], tol, &hull)
+    let mut list = Vec::new();
+    let mut outcome = None;
+    occ.try_in_volume(&volume, &hull, Some(face), |i, prim| {
+        if !may_shadow(prim, ctx, normal, verts[0], tol, &hull) {
+            return ControlFlow::Continue(());
+        }
+        list.push(i);
+        if finite && hides_all(prim, verts, seen, tol) {
+            outcome = Some(Found::Umbra {
+                found: list.len() as u32,
+            });
+            return ControlFlow::Break(());
+        }
+        if list.len() > LIST_SCAN_MAX {
+            outcome = Some(Found::Crowded);
+            return ControlFlow::Break(());
+        }
+        ControlFlow::Continue(())
     });
-    found
+    outcome.unwrap_or_else(|| {
+        list.sort_unstable();
+        Found::All(list)
+    })
 }
 
 /// Whether a primitive the BVH found near `hull` (receivers on the face

@@ -607,3 +607,33 @@ fn region_lists_and_region_tests_give_the_per_receiver_answers_bit_for_bit() {
         "receivers settled by region tests (unoccluded, umbra): {settled:?}"
     );
 }
+
+#[test]
+fn a_crowded_face_keeps_no_list_and_answers_as_the_unplanned_path() {
+    // The shell of a room under heavy clutter: the floor's candidates run
+    // far past what a query scans (48), so its plan stops looking at 49
+    // (its recorded count) and keeps none; every answer on it is still the
+    // unplanned path's, bit for bit.
+    let mut rng = Rng::new(4242);
+    let faces = room(&mut rng, DVec3::new(10.0, 3.0, 8.0), 20.0, 60);
+    let occ = Occluders::new(faces.clone());
+    let normals: Vec<DVec3> = faces.iter().map(|f| normal_of(f)).collect();
+    let mut crowded = 0;
+    for (k, (source, cone)) in sources().into_iter().enumerate() {
+        let plan = SourcePlan::new(&occ, source.clone(), &normals, cone);
+        for face in 0..6u32 {
+            if plan.candidate_count(face) != Some(49) {
+                continue;
+            }
+            crowded += 1;
+            let n = normals[face as usize];
+            for q in 0..200 {
+                let p = point_on(&mut rng, &faces[face as usize]);
+                let planned = plan.visible_part(face, p, n);
+                let unplanned = occ.visible_part(p, n, &source, Some(face));
+                assert_eq!(planned, unplanned, "source {k} face {face} query {q}");
+            }
+        }
+    }
+    assert!(crowded >= 3, "{crowded} crowded (face, source) pairs");
+}
