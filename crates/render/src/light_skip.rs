@@ -156,8 +156,9 @@ impl SkipCounter {
 pub(crate) type ComputeLight<'a> = dyn FnMut(usize, &[DVec3], &[f64], &mut Vec<f64>) + 'a;
 
 /// The buffers of one [`irradiance_skipping`] call, kept per thread so that
-/// a Gouraud vertex (one point) does not pay for a dozen allocations; every
-/// buffer is overwritten before it is read.
+/// a group of a few pixels does not pay for a dozen allocations (the first
+/// version's did: fig7_6's Gouraud frame cost 40 % more instructions);
+/// every buffer is overwritten before it is read.
 #[derive(Default)]
 struct Scratch {
     /// u of light `l` at point `p`, light-major (`l·np + p`).
