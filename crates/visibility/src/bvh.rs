@@ -206,16 +206,8 @@ impl Bvh {
     }
 
     /// Calls `f(i)` for every primitive `i` whose box may meet `volume`, in
-    /// depth-first order (deterministic).
-    pub fn for_each_in_volume(&self, volume: &ConvexVolume, mut f: impl FnMut(u32)) {
-        let _ = self.try_for_each_in_volume(volume, |i| {
-            f(i);
-            ControlFlow::Continue(())
-        });
-    }
-
-    /// [`Bvh::for_each_in_volume`] until `f` breaks; the primitives after
-    /// that one are not visited.
+    /// depth-first order (deterministic), until `f` breaks; the primitives
+    /// after that one are not visited.
     pub fn try_for_each_in_volume(
         &self,
         volume: &ConvexVolume,
@@ -432,7 +424,10 @@ mod tests {
             0.0,
         );
         let mut count = 0;
-        bvh.for_each_in_volume(&volume, |_| count += 1);
+        let _ = bvh.try_for_each_in_volume(&volume, |_| {
+            count += 1;
+            ControlFlow::Continue(())
+        });
         assert_eq!(count, boxes.len());
     }
 

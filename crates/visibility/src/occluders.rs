@@ -144,21 +144,11 @@ impl Occluders {
         mut keep: impl FnMut(&Primitive<'_>) -> bool,
     ) {
         let start = out.len();
-        let Some(bvh) = &self.bvh else {
-            out.extend((0..self.prims.len() as u32).filter(|&i| {
-                let prim = self.prims.get(i);
-                Some(prim.face) != ignore && keep(&prim)
-            }));
-            return;
-        };
-        bvh.for_each_in_volume(volume, |i| {
-            let prim = self.prims.get(i);
-            if Some(prim.face) != ignore
-                && volume.may_overlap_polygon(prim.vertices, prim.normal, points)
-                && keep(&prim)
-            {
+        self.try_in_volume(volume, points, ignore, |i, prim| {
+            if keep(prim) {
                 out.push(i);
             }
+            ControlFlow::Continue(())
         });
         out[start..].sort_unstable();
     }
