@@ -4,6 +4,8 @@
 //! pixel tile settled together where one region test allows
 //! (`visible_parts`).
 
+use std::ops::ControlFlow;
+
 use scanlux_geom::{Bounds3, DVec3};
 
 use super::build::{SourceContext, hides_all, may_shadow, straddles};
@@ -43,6 +45,16 @@ const REGION_SHADOW_MIN_POINTS: usize = 4;
 /// list) while there are at least this many, so that each half has at least
 /// `REGION_SHADOW_MIN_POINTS`.
 const REGION_SPLIT_MIN_POINTS: usize = 2 * REGION_SHADOW_MIN_POINTS;
+
+/// What a region test's scan or walk found near the hull of a region and
+/// the source.
+enum Near {
+    /// A primitive that hides the whole source from the whole region.
+    Hider,
+    /// The primitives (ascending) that may meet the hull, none of which
+    /// (when hiders were looked for) hides the whole source.
+    List(Vec<u32>),
+}
 
 /// Receivers of one face sharing region tests ([`SourcePlan::visible_parts`]):
 /// their face, their unit normal `n`, the face's planned normal and the
@@ -116,8 +128,15 @@ impl SourcePlan<'_> {
         };
         let mut hull = region.to_vec();
         hull.extend_from_slice(far);
-        let meets = match within {
-            Some(list) => self.narrowed(list.iter().copied(), region, far, &hull, tol),
+        // `hides_all` is for sources of finite extent (not directional). A
+        // primitive that may meet the hull is tested for hiding the whole
+        // source from the whole region as it is found, and the first one
+        // that does settles the region dark: the rest of the scan or walk
+        // (which a dark answer does not need) is not done. Every primitive
+        // that may meet the hull is tested until then, as `any` over the
+        // full list would test them, so the answer is the same.
+        let near = match within {
+            Some(list) => self.narrowed(list.iter().copied(), region, far, finite, &hull, tol),
             None if candidates.len() > LIST_SCAN_MAX => {
                 // A long list (a big face under clutter) is not tested member
                 // by member for every small region of the face: the BVH
@@ -135,40 +154,40 @@ impl SourcePlan<'_> {
                 // 7.4 s of Gouraud subdivision on the medium office at
                 // 320 × 240, one thread, same image.
                 let volume = ConvexVolume::from_polygons(region, far, tol);
-                let Some(meets) = self.hull_candidates(face, &plan, &hull, &volume) else {
+                let hider = finite.then_some((region, far));
+                let Some(near) = self.hull_candidates(face, &plan, &hull, &volume, hider) else {
                     return partial;
                 };
-                meets
+                near
             }
-            None => self.narrowed(candidates.iter(), region, far, &hull, tol),
+            None => self.narrowed(candidates.iter(), region, far, finite, &hull, tol),
         };
-        if meets.is_empty() {
-            return settled(RegionShadow::Unoccluded);
-        }
-        // `hides_all` is for sources of finite extent (not directional).
-        let hides = |&i: &u32| hides_all(&occ.prims.get(i), region, far, tol);
-        if finite && meets.iter().any(hides) {
-            settled(RegionShadow::Dark)
-        } else {
-            RegionTest {
+        match near {
+            Near::Hider => settled(RegionShadow::Dark),
+            Near::List(meets) if meets.is_empty() => settled(RegionShadow::Unoccluded),
+            Near::List(meets) => RegionTest {
                 shadow: RegionShadow::Partial,
                 near: Some(meets),
-            }
+            },
         }
     }
 
     /// The primitives of `list` (ascending) that may meet `hull` (the
     /// region's points, then `far`, the source points its rays reach): the
     /// cheap plane-side test first (see `straddles`), then bounding boxes,
-    /// then the convex volume of region and source.
+    /// then the convex volume of region and source. With `hide` (a source of
+    /// finite extent), the first such primitive that hides every point of
+    /// `far` from every point of `region` (`hides_all`) ends the scan as
+    /// [`Near::Hider`].
     fn narrowed(
         &self,
         list: impl Iterator<Item = u32>,
         region: &[DVec3],
         far: &[DVec3],
+        hide: bool,
         hull: &[DVec3],
         tol: f64,
-    ) -> Vec<u32> {
+    ) -> Near {
         let occ = self.occluders;
         let touch = occ.tolerance(&[]);
         let b = Bounds3::from_points(hull.iter().copied());
@@ -176,21 +195,26 @@ impl SourcePlan<'_> {
             min: b.min - DVec3::splat(tol),
             max: b.max + DVec3::splat(tol),
         };
-        let mut out: Vec<u32> = list
-            .filter(|&i| {
-                let prim = occ.prims.get(i);
-                straddles(&prim, hull, touch)
-                    && bounds.overlaps(&Bounds3::from_points(prim.vertices.iter().copied()))
-            })
-            .collect();
-        if !out.is_empty() {
-            let volume = ConvexVolume::from_polygons(region, far, tol);
-            out.retain(|&i| {
-                let prim = occ.prims.get(i);
-                volume.may_overlap_polygon(prim.vertices, prim.normal, hull)
-            });
+        let mut volume: Option<ConvexVolume> = None;
+        let mut out = Vec::new();
+        for i in list {
+            let prim = occ.prims.get(i);
+            if !(straddles(&prim, hull, touch)
+                && bounds.overlaps(&Bounds3::from_points(prim.vertices.iter().copied())))
+            {
+                continue;
+            }
+            let volume =
+                volume.get_or_insert_with(|| ConvexVolume::from_polygons(region, far, tol));
+            if !volume.may_overlap_polygon(prim.vertices, prim.normal, hull) {
+                continue;
+            }
+            if hide && hides_all(&prim, region, far, tol) {
+                return Near::Hider;
+            }
+            out.push(i);
         }
-        out
+        Near::List(out)
     }
 
     /// The candidate occluders shared by receivers at `points` (metres, on
@@ -242,31 +266,50 @@ impl SourcePlan<'_> {
         }
         hull.extend_from_slice(far);
         let volume = ConvexVolume::from_points(&hull, plan.tol);
-        let out = self.hull_candidates(face, &plan, &hull, &volume)?;
-        (out.len() <= REGION_LIST_MAX).then_some(out)
+        match self.hull_candidates(face, &plan, &hull, &volume, None)? {
+            Near::List(out) => (out.len() <= REGION_LIST_MAX).then_some(out),
+            Near::Hider => None,
+        }
     }
 
     /// The primitives (ascending) that may shadow receivers of face `face`
     /// (planned as `plan`) inside the convex hull `hull` of receiver points
     /// and the source's points their rays reach: one BVH query with the
     /// plan's own tests ([`may_shadow`]), `volume` being the hull's convex
-    /// volume at the plan's tolerance. None for a face without vertices
-    /// (never planned).
+    /// volume at the plan's tolerance. With `hider` (the receivers' region
+    /// and the source points, for a source of finite extent), the walk ends
+    /// at the first such primitive that hides every source point from every
+    /// region point (`hides_all`), as [`Near::Hider`]. None for a face
+    /// without vertices (never planned).
     fn hull_candidates(
         &self,
         face: u32,
         plan: &FaceView<'_>,
         hull: &[DVec3],
         volume: &ConvexVolume,
-    ) -> Option<Vec<u32>> {
+        hider: Option<(&[DVec3], &[DVec3])>,
+    ) -> Option<Near> {
         let occ = self.occluders;
         let f0 = *occ.faces.get(face as usize)?.first()?;
         let mut out = Vec::new();
+        let mut hidden = false;
         let ctx = SourceContext::new(occ, &self.source, self.lit_cone);
-        occ.candidates_in_volume_into(volume, hull, Some(face), &mut out, |prim| {
-            may_shadow(prim, &ctx, plan.normal, f0, plan.tol, hull)
+        occ.try_in_volume(volume, hull, Some(face), |i, prim| {
+            if !may_shadow(prim, &ctx, plan.normal, f0, plan.tol, hull) {
+                return ControlFlow::Continue(());
+            }
+            if hider.is_some_and(|(region, far)| hides_all(prim, region, far, plan.tol)) {
+                hidden = true;
+                return ControlFlow::Break(());
+            }
+            out.push(i);
+            ControlFlow::Continue(())
         });
-        Some(out)
+        if hidden {
+            return Some(Near::Hider);
+        }
+        out.sort_unstable();
+        Some(Near::List(out))
     }
 
     /// [`SourcePlan::visible_part`] at each of `points` (on face `face`,
