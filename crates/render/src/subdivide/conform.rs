@@ -2,7 +2,7 @@
 //! leaf edge by recursive midpoints, and leaves that carry them re-fanned
 //! about their centroid.
 
-use std::collections::HashSet;
+use rustc_hash::FxHashSet;
 
 use scanlux_geom::DVec3;
 use scanlux_visibility::RegionShadow;
@@ -16,7 +16,7 @@ pub(super) const EDGE_WALK_SLACK: u32 = 4;
 
 /// Points strictly between `a` and `b` that are vertices of the mesh (found
 /// by recursive midpoints), in order from `a` to `b`.
-fn edge_vertices(a: DVec3, b: DVec3, all: &HashSet<Key>, budget: u32, out: &mut Vec<DVec3>) {
+fn edge_vertices(a: DVec3, b: DVec3, all: &FxHashSet<Key>, budget: u32, out: &mut Vec<DVec3>) {
     if budget == 0 {
         return;
     }
@@ -35,7 +35,7 @@ pub(super) fn conform<const N: usize, F>(
     face: usize,
     mut w: FaceWork<N>,
     eval: &F,
-    all: &HashSet<Key>,
+    all: &FxHashSet<Key>,
     budget: u32,
 ) -> (Vec<Tri<N>>, FaceWork<N>, usize)
 where

@@ -48,9 +48,8 @@ mod refine;
 #[cfg(test)]
 mod tests;
 
-use std::collections::{HashMap, HashSet};
-
 use rayon::prelude::*;
+use rustc_hash::{FxHashMap, FxHashSet};
 use scanlux_geom::DVec3;
 use scanlux_visibility::{RegionShadow, RegionTest};
 
@@ -139,7 +138,7 @@ type Leaf = ([DVec3; 3], bool, Box<[RegionShadow]>);
 
 struct FaceWork<const N: usize> {
     leaves: Vec<Leaf>,
-    cache: HashMap<Key, [f64; N]>,
+    cache: FxHashMap<Key, [f64; N]>,
     evaluations: usize,
     shadow_tests: usize,
     shadowed_leaves: usize,
@@ -199,7 +198,7 @@ where
         .map(|(face, poly)| refine::refine_face(face, poly, params, kinks, eval, shadows, &unknown))
         .collect();
 
-    let all: HashSet<Key> = works
+    let all: FxHashSet<Key> = works
         .iter()
         .flat_map(|w| w.leaves.iter().flat_map(|(t, _, _)| t).map(|p| key(*p)))
         .collect();
@@ -216,7 +215,7 @@ where
         ..SubdivStats::default()
     };
     let mut out = Vec::new();
-    let mut positions = HashSet::new();
+    let mut positions = FxHashSet::default();
     for (tris, w, conformed) in per_face {
         stats.evaluations += w.evaluations;
         stats.shadow_tests += w.shadow_tests;

@@ -2,8 +2,7 @@
 //! sample tests (edge midpoints, centroid, kink crossings) pass, the shadow
 //! classification per light settles, or the triangle is small on screen.
 
-use std::collections::HashMap;
-
+use rustc_hash::FxHashMap;
 use scanlux_geom::DVec3;
 use scanlux_visibility::{RegionShadow, RegionTest};
 
@@ -279,7 +278,7 @@ where
         shadows,
         work: FaceWork {
             leaves: Vec::new(),
-            cache: HashMap::new(),
+            cache: FxHashMap::default(),
             evaluations: 0,
             shadow_tests: 0,
             shadowed_leaves: 0,

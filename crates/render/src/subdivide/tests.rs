@@ -1,6 +1,8 @@
 //! Tests of the subdivision: refinement against tolerances, kinks, shadow
 //! boundaries, crack-free shared edges and thread-count independence.
 
+use std::collections::HashMap;
+
 use super::*;
 use scanlux_geom::Plane;
 
