@@ -23,14 +23,15 @@ pub struct Frame {
 
 /// The `q`-quantile (`q` in [0, 1]) of `values` by the nearest-rank rule
 /// on the sorted list (index round((n − 1)·q)), or `None` for no values.
-/// Sorting with `total_cmp` makes it deterministic for any input.
+/// Ordering by `total_cmp` makes it deterministic for any input; the k-th
+/// element is selected in linear time rather than sorted for (values equal
+/// under `total_cmp` are equal bit for bit, so it is the sorted list's).
 pub fn percentile(mut values: Vec<f64>, q: f64) -> Option<f64> {
     if values.is_empty() {
         return None;
     }
-    values.sort_by(f64::total_cmp);
     let k = ((values.len() - 1) as f64 * q.clamp(0.0, 1.0)).round() as usize;
-    Some(values[k])
+    Some(*values.select_nth_unstable_by(k, f64::total_cmp).1)
 }
 
 impl Frame {
