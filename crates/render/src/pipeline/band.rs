@@ -68,7 +68,15 @@ impl BandShader<'_> {
                 let mut groups: Groups = Vec::new();
                 for t0 in (x0..x1).step_by(SHADE_TILE) {
                     let t1 = (t0 + SHADE_TILE).min(x1);
-                    groups.iter_mut().for_each(|g| g.1.clear());
+                    // Only the previous tile's groups are kept (their
+                    // buffers reused, cleared): a group is looked up by a
+                    // linear scan, and Gouraud's exact triangles of a few
+                    // pixels each would otherwise pile up a strip's worth.
+                    groups.retain_mut(|g| {
+                        let used = !g.1.is_empty();
+                        g.1.clear();
+                        used
+                    });
                     for r in r0..r1 {
                         let j = win.y0 as usize + r;
                         for i in t0..t1 {
