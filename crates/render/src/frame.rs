@@ -23,9 +23,10 @@ pub struct Frame {
 
 /// The `q`-quantile (`q` in [0, 1]) of `values` by the nearest-rank rule
 /// on the sorted list (index round((n − 1)·q)), or `None` for no values.
-/// Ordering by `total_cmp` makes it deterministic for any input; the k-th
-/// element is selected in linear time rather than sorted for (values equal
-/// under `total_cmp` are equal bit for bit, so it is the sorted list's).
+/// Ordering by `total_cmp` makes it deterministic for any input. The k-th
+/// value is found by selection (linear time) instead of sorting the list;
+/// values equal under `total_cmp` are equal bit for bit, so it is the
+/// sorted list's k-th.
 pub fn percentile(mut values: Vec<f64>, q: f64) -> Option<f64> {
     if values.is_empty() {
         return None;

@@ -75,8 +75,8 @@ const SRGB8_BUCKETS: usize = 4096;
 /// smallest linear value x in [0, 1] with `srgb8(x) ≥ k` (its *step*), and
 /// for each bucket [j, j + 1)/4096 of [0, 1) the code at its start. The code
 /// of any x is the number of steps at most x: from its bucket's first code,
-/// a step or two are compared (instead of a `powf` per channel and pixel, a
-/// fifteenth of the Fig 7.6 Gouraud frame's instructions). The steps are
+/// a step or two are compared (instead of a `powf` per channel and pixel, 7 %
+/// of the Fig 7.6 Gouraud frame's instructions). The steps are
 /// found by bisection on the bit patterns of non-negative f64, which are
 /// ordered as the values are, so each is exact for the `srgb8` this build
 /// computes; the table agrees with `srgb8` wherever it does not decrease,
