@@ -22,9 +22,15 @@ use crate::volume::ConvexVolume;
 /// Every receiver runs the exact computation over the whole list, so a
 /// region whose hull is much larger than one receiver's light triangle or
 /// pyramid (a pixel tile on a floor seen at a grazing angle spans metres)
-/// costs more per receiver than the query it saves; 128 primitives is
-/// about the cost of one BVH volume query at the offices' depth.
-const REGION_LIST_MAX: usize = 128;
+/// costs more per receiver than the query it saves. Most list entries
+/// leave the exact computation at its first plane test, while a receiver's
+/// own BVH query cost about 77k instructions in the offices (clutter under
+/// far area sources), so the break-even is hundreds of entries, not the 128
+/// first chosen. Medium and large office, exact, 160 × 120, one thread
+/// (callgrind, instructions, images identical): 128 → 9.169e9 / 30.85e9,
+/// 384 → 8.876e9 / 28.14e9, 512 → 8.924e9 / 27.80e9, 1024 → 8.954e9 /
+/// 27.80e9; medium at 320 × 240, 128 → 25.17e9, 512 → 24.42e9.
+const REGION_LIST_MAX: usize = 512;
 
 /// Region lists are shared only over faces whose plane has every source
 /// point more than this many times the face's tolerance in front of it: a
@@ -229,7 +235,7 @@ impl SourcePlan<'_> {
     /// sources, whose segment queries stop at the first hit), for faces
     /// whose plane cuts the source or passes within two of the face's
     /// tolerances of it (`REGION_FRONT_TOLERANCES`), and when the region's
-    /// list would be longer than 128 entries (`REGION_LIST_MAX`).
+    /// list would be longer than 512 entries (`REGION_LIST_MAX`).
     pub fn region_candidates(&self, face: u32, points: &[DVec3]) -> Option<Vec<u32>> {
         if points.len() < 2
             || !matches!(

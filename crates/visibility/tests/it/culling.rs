@@ -549,13 +549,13 @@ fn region_lists_and_region_tests_give_the_per_receiver_answers_bit_for_bit() {
     // Large untiled faces under heavy clutter, so their plans list far more
     // candidates than a query scans, and clusters of receivers (as a pixel
     // tile sees them) that share one region list.
-    // The denser room makes tiles whose narrowed lists are too long to
-    // scan, which are split in halves.
+    // The densest room makes tiles whose narrowed lists are too long to
+    // scan (more than 512 entries), which are split in halves.
     let mut rng = Rng::new(77);
     let mut used = 0;
     let mut settled = [0u64; 2];
     let mut splits = 0;
-    for clutter in [60, 240] {
+    for clutter in [60, 240, 960] {
         let faces = room(&mut rng, DVec3::new(10.0, 3.0, 8.0), 20.0, clutter);
         let occ = Occluders::new(faces.clone());
         let normals: Vec<DVec3> = faces.iter().map(|f| normal_of(f)).collect();
