@@ -32,8 +32,8 @@ struct RowWindow<'a, S> {
     rows: Range<u32>,
 }
 
-impl<S: SpanSink<4>> SpanSink<4> for RowWindow<'_, S> {
-    fn span(&mut self, span: &Span<4>) {
+impl<const N: usize, S: SpanSink<N>> SpanSink<N> for RowWindow<'_, S> {
+    fn span(&mut self, span: &Span<N>) {
         if self.rows.contains(&span.y) {
             let mut moved = *span;
             moved.y -= self.rows.start;
@@ -53,24 +53,59 @@ pub fn raster_pass(
     polys: &[RasterPoly],
     rows: Range<u32>,
 ) -> (Hits, RasterStats) {
+    let (sink, stats) = nearest(view, (near, far), polys, rows, |p, i| p.attrs[i]);
+    let hits = sink
+        .samples()
+        .iter()
+        .map(|s| s.map(|s| (s.face_id, s.attributes)))
+        .collect();
+    (hits, stats)
+}
+
+/// As [`raster_pass`], the face id alone: no attributes are interpolated
+/// or stored (a third of the buffer's bytes), and visibility is the same,
+/// since depth comes from the clip coordinates only.
+pub fn face_ids_pass(
+    view: &Camera,
+    near: f64,
+    far: f64,
+    polys: &[RasterPoly],
+    rows: Range<u32>,
+) -> Vec<Option<u32>> {
+    let (sink, _) = nearest(view, (near, far), polys, rows, |_, _| []);
+    sink.samples()
+        .iter()
+        .map(|s| s.map(|s| s.face_id))
+        .collect()
+}
+
+/// The nearest polygon's sample at each pixel of rows `rows` (the buffer's
+/// row 0 is `rows.start`), vertex `i` of polygon `p` carrying `attrs(p, i)`.
+fn nearest<const N: usize>(
+    view: &Camera,
+    (near, far): (f64, f64),
+    polys: &[RasterPoly],
+    rows: Range<u32>,
+    attrs: impl Fn(&RasterPoly, usize) -> [f64; N],
+) -> (FaceDepthBuffer<N>, RasterStats) {
     let m = view.clip_from_world(near, far);
-    let verts: Vec<Vec<Vertex<4>>> = polys
+    let verts: Vec<Vec<Vertex<N>>> = polys
         .iter()
         .map(|p| {
             p.world
                 .iter()
-                .zip(&p.attrs)
-                .map(|(w, a)| Vertex::new(m * w.extend(1.0), *a))
+                .enumerate()
+                .map(|(i, w)| Vertex::new(m * w.extend(1.0), attrs(p, i)))
                 .collect()
         })
         .collect();
-    let polygons: Vec<Polygon<'_, 4>> = verts
+    let polygons: Vec<Polygon<'_, N>> = verts
         .iter()
         .zip(polys)
         .map(|(v, p)| Polygon::new(v, p.id))
         .collect();
     let mut raster = Rasterizer::new(view.width(), view.height());
-    let mut sink = FaceDepthBuffer::<4>::new(view.width(), rows.end - rows.start);
+    let mut sink = FaceDepthBuffer::<N>::new(view.width(), rows.end - rows.start);
     let stats = raster.rasterize(
         &polygons,
         &mut RowWindow {
@@ -78,10 +113,5 @@ pub fn raster_pass(
             rows,
         },
     );
-    let hits = sink
-        .samples()
-        .iter()
-        .map(|s| s.map(|s| (s.face_id, s.attributes)))
-        .collect();
-    (hits, stats)
+    (sink, stats)
 }

@@ -6,7 +6,7 @@
 use scanlux_scene::Camera;
 
 use super::{Job, emitter_polys, face_polys};
-use crate::raster_pass::raster_pass;
+use crate::raster_pass::face_ids_pass;
 
 /// For every surface of `job`, whether it is the nearest polygon at some
 /// sample of `view` (the supersampled camera) with clip range
@@ -28,8 +28,8 @@ pub(super) fn faces_on_screen(job: &Job, view: &Camera, (near, far): (f64, f64))
     let mut y = 0;
     while y < view.height() {
         let end = view.height().min(y.saturating_add(band));
-        let (hits, _) = raster_pass(view, near, far, &polys, y..end);
-        for (id, _) in hits.iter().flatten() {
+        let ids = face_ids_pass(view, near, far, &polys, y..end);
+        for id in ids.iter().flatten() {
             if let Some(s) = shown.get_mut(*id as usize) {
                 *s = true;
             }
