@@ -53,7 +53,7 @@ pub fn raster_pass(
     polys: &[RasterPoly],
     rows: Range<u32>,
 ) -> (Hits, RasterStats) {
-    let (sink, stats) = nearest(view, (near, far), polys, rows, |p, i| p.attrs[i]);
+    let (sink, stats) = nearest(view, (near, far), polys, rows, |a| *a);
     let hits = sink
         .samples()
         .iter()
@@ -72,7 +72,7 @@ pub fn face_ids_pass(
     polys: &[RasterPoly],
     rows: Range<u32>,
 ) -> Vec<Option<u32>> {
-    let (sink, _) = nearest(view, (near, far), polys, rows, |_, _| []);
+    let (sink, _) = nearest(view, (near, far), polys, rows, |_| []);
     sink.samples()
         .iter()
         .map(|s| s.map(|s| s.face_id))
@@ -80,13 +80,13 @@ pub fn face_ids_pass(
 }
 
 /// The nearest polygon's sample at each pixel of rows `rows` (the buffer's
-/// row 0 is `rows.start`), vertex `i` of polygon `p` carrying `attrs(p, i)`.
+/// row 0 is `rows.start`), each vertex carrying `attrs` of its value.
 fn nearest<const N: usize>(
     view: &Camera,
     (near, far): (f64, f64),
     polys: &[RasterPoly],
     rows: Range<u32>,
-    attrs: impl Fn(&RasterPoly, usize) -> [f64; N],
+    attrs: impl Fn(&Irradiance) -> [f64; N],
 ) -> (FaceDepthBuffer<N>, RasterStats) {
     let m = view.clip_from_world(near, far);
     let verts: Vec<Vec<Vertex<N>>> = polys
@@ -94,8 +94,8 @@ fn nearest<const N: usize>(
         .map(|p| {
             p.world
                 .iter()
-                .enumerate()
-                .map(|(i, w)| Vertex::new(m * w.extend(1.0), attrs(p, i)))
+                .zip(&p.attrs)
+                .map(|(w, a)| Vertex::new(m * w.extend(1.0), attrs(a)))
                 .collect()
         })
         .collect();
