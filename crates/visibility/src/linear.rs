@@ -48,12 +48,7 @@ pub(crate) fn visible_intervals(
     front: (f64, f64),
     tol: f64,
 ) -> LinearVisibility {
-    let va = a - p;
-    let vb = b - p;
-    let normal = va.cross(vb);
-    let nn = normal.length_squared();
-    let h = normal.length() / (b - a).length().max(f64::MIN_POSITIVE);
-    if h <= tol || nn == 0.0 {
+    let Some(tri) = LightTriangle::new(p, a, b, tol) else {
         // P on the source's line: the light triangle is degenerate and the
         // kernel gives E = 0 there; report the front interval as seen when
         // the ray to its middle is free.
@@ -65,30 +60,17 @@ pub(crate) fn visible_intervals(
             intervals: if blocked { Vec::new() } else { vec![front] },
             umbra: blocked,
         };
-    }
-    let unit = normal / nn.sqrt();
-    // Chord points within this depth (α + β) of P belong to surfaces through
-    // the receiver, whose rays are along the chord (zero measure in t).
-    let s_min = tol / h;
-    let coords = |x: DVec3| {
-        let x = x - p;
-        (x.cross(vb).dot(normal) / nn, va.cross(x).dot(normal) / nn)
     };
+    let sides = Sides::new(&tri);
     let mut hidden: Vec<(f64, f64)> = Vec::new();
     for &i in candidates {
         let prim = &prims.get(i);
         // A plane through the receiver only holds rays, never crosses them
-        // (the receiver-on-a-surface rule); a plane holding the whole source
-        // only holds the rays' ends.
-        if prim.distance(p).abs() <= tol
-            || (prim.distance(a).abs() <= tol && prim.distance(b).abs() <= tol)
-        {
+        // (the receiver-on-a-surface rule).
+        if prim.distance(p).abs() <= tol || sides.beyond(prim.vertices, p) {
             continue;
         }
-        let Some((x1, x2)) = chord(prim, p, unit, tol) else {
-            continue;
-        };
-        let Some((t0, t1)) = clip_chord(coords(x1), coords(x2), s_min) else {
+        let Some((t0, t1)) = tri.hides(prim) else {
             continue;
         };
         let (lo, hi) = (t0.max(front.0), t1.min(front.1));
@@ -108,20 +90,152 @@ pub(crate) fn visible_intervals(
     }
 }
 
+/// The light triangle P–A–B of one receiver, in the (α, β) coordinates of
+/// the module docs.
+struct LightTriangle {
+    p: DVec3,
+    a: DVec3,
+    b: DVec3,
+    va: DVec3,
+    vb: DVec3,
+    /// N = a × b and |N|².
+    normal: DVec3,
+    nn: f64,
+    unit: DVec3,
+    /// Chord points within this depth (α + β) of P belong to surfaces
+    /// through the receiver, whose rays are along the chord (zero measure
+    /// in t).
+    s_min: f64,
+    tol: f64,
+}
+
+impl LightTriangle {
+    /// None when P is within `tol` of the source's line (the triangle is
+    /// degenerate).
+    fn new(p: DVec3, a: DVec3, b: DVec3, tol: f64) -> Option<Self> {
+        let (va, vb) = (a - p, b - p);
+        let normal = va.cross(vb);
+        let nn = normal.length_squared();
+        let h = normal.length() / (b - a).length().max(f64::MIN_POSITIVE);
+        (!(h <= tol || nn == 0.0)).then(|| Self {
+            p,
+            a,
+            b,
+            va,
+            vb,
+            normal,
+            nn,
+            unit: normal / nn.sqrt(),
+            s_min: tol / h,
+            tol,
+        })
+    }
+
+    /// (α, β) of a point of the triangle's plane.
+    fn coords(&self, x: DVec3) -> (f64, f64) {
+        let x = x - self.p;
+        (
+            x.cross(self.vb).dot(self.normal) / self.nn,
+            self.va.cross(x).dot(self.normal) / self.nn,
+        )
+    }
+
+    /// The source parameters `prim` hides from P (before the receiver's
+    /// front interval is applied), for a primitive whose plane does not
+    /// pass through P.
+    fn hides(&self, prim: &Primitive<'_>) -> Option<(f64, f64)> {
+        let tol = self.tol;
+        // A plane holding the whole source only holds the rays' ends.
+        if prim.distance(self.a).abs() <= tol && prim.distance(self.b).abs() <= tol {
+            return None;
+        }
+        let (x1, x2) = chord(prim, self.p, self.unit, tol)?;
+        clip_chord(self.coords(x1), self.coords(x2), self.s_min)
+    }
+}
+
+/// The three sides of the light triangle as planes perpendicular to it: a
+/// primitive with every vertex more than `tol` beyond one of them cannot
+/// cross the triangle, so its chord would be clipped away whole. Tested
+/// before the chord is made because most candidates of a shared list are of
+/// this kind (they meet the light triangle's plane beside or behind the
+/// triangle), and the test is two dot products per vertex against the
+/// chord's three per vertex and edge plus the clip.
+///
+/// For X − P = x, `x·to_alpha = α·|N|²` and `x·to_beta = β·|N|²` (the triple
+/// products `coords` computes, rearranged), so side PB is α = 0, side PA is
+/// β = 0 and side AB is α + β = 1. The margins are `tol` metres times each
+/// plane normal's length: far above the rounding of either computation
+/// (≈ 1e-16 of the coordinates against `tol`'s 1e-9), so a primitive left
+/// out here is one the clip rejects, and the result is the same to the bit.
+struct Sides {
+    to_alpha: DVec3,
+    to_beta: DVec3,
+    margin_alpha: f64,
+    margin_beta: f64,
+    /// `|N|² + tol·|to_alpha + to_beta|`: beyond side AB above this.
+    limit_sum: f64,
+}
+
+impl Sides {
+    fn new(tri: &LightTriangle) -> Self {
+        let to_alpha = tri.vb.cross(tri.normal);
+        let to_beta = tri.normal.cross(tri.va);
+        Self {
+            to_alpha,
+            to_beta,
+            margin_alpha: tri.tol * to_alpha.length(),
+            margin_beta: tri.tol * to_beta.length(),
+            limit_sum: tri.nn + tri.tol * (to_alpha + to_beta).length(),
+        }
+    }
+
+    /// True when every vertex lies more than the margin beyond one side.
+    fn beyond(&self, vertices: &[DVec3], p: DVec3) -> bool {
+        let (mut max_alpha, mut max_beta, mut min_sum) =
+            (f64::NEG_INFINITY, f64::NEG_INFINITY, f64::INFINITY);
+        for &v in vertices {
+            let x = v - p;
+            let (alpha, beta) = (x.dot(self.to_alpha), x.dot(self.to_beta));
+            max_alpha = max_alpha.max(alpha);
+            max_beta = max_beta.max(beta);
+            min_sum = min_sum.min(alpha + beta);
+        }
+        max_alpha < -self.margin_alpha || max_beta < -self.margin_beta || min_sum > self.limit_sum
+    }
+}
+
+/// Vertex distances [`chord`] keeps for its second pass: triangles and
+/// quads are nearly every primitive of a triangulated export, and the odd
+/// cylinder cap recomputes its own.
+const CHORD_STORED: usize = 8;
+
 /// The chord where the convex primitive crosses the plane through `p` with
 /// unit normal `unit`, or None when it does not cross (or lies in it).
 fn chord(prim: &Primitive<'_>, p: DVec3, unit: DVec3, tol: f64) -> Option<(DVec3, DVec3)> {
-    // Called per primitive per shaded point: no allocation. The distances
-    // are recomputed in the second pass (the same expression, so the same
-    // values) instead of being stored.
+    // Called per primitive per shaded point: no allocation. The distances of
+    // up to `CHORD_STORED` vertices are kept on the stack for the second
+    // pass; a larger polygon's are recomputed there (the same expression, so
+    // the same values).
     let v = prim.vertices;
+    let k = v.len();
     let dist = |x: DVec3| unit.dot(x - p);
-    let (min, max) = v
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &x| {
-            let d = dist(x);
-            (lo.min(d), hi.max(d))
-        });
+    let mut stored = [0.0; CHORD_STORED];
+    let (mut min, mut max) = (f64::INFINITY, f64::NEG_INFINITY);
+    for (i, &x) in v.iter().enumerate() {
+        let d = dist(x);
+        if let Some(slot) = stored.get_mut(i) {
+            *slot = d;
+        }
+        (min, max) = (min.min(d), max.max(d));
+    }
+    let dist_of = |i: usize| {
+        if k <= CHORD_STORED {
+            stored[i]
+        } else {
+            dist(v[i])
+        }
+    };
     if max <= tol && min >= -tol {
         return None; // coplanar with the light triangle: seen edge-on
     }
@@ -140,14 +254,13 @@ fn chord(prim: &Primitive<'_>, p: DVec3, unit: DVec3, tol: f64) -> Option<(DVec3
     let above = |x: f64| if min < 0.0 { x >= 0.0 } else { x > 0.0 };
     let along = unit.cross(prim.normal);
     let key = |x: DVec3| along.dot(x - p);
-    let k = v.len();
     // The first two crossings, how many there are, and the outermost along
     // the planes' line (the first least and the last greatest key).
     let (mut first, mut second, mut count) = (DVec3::ZERO, DVec3::ZERO, 0usize);
     let (mut lo, mut hi) = (DVec3::ZERO, DVec3::ZERO);
     for i in 0..k {
         let j = (i + 1) % k;
-        let (di, dj) = (dist(v[i]), dist(v[j]));
+        let (di, dj) = (dist_of(i), dist_of(j));
         if above(di) != above(dj) {
             let lambda = di / (di - dj);
             let end = v[i] + (v[j] - v[i]) * lambda;
@@ -243,6 +356,85 @@ pub(crate) fn complement(mut hidden: Vec<(f64, f64)>, front: (f64, f64)) -> Vec<
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
+    use scanlux_geom::polygon;
+
+    fn v3() -> impl Strategy<Value = DVec3> {
+        (-2.0..2.0f64, -2.0..2.0f64, -2.0..2.0f64).prop_map(|(x, y, z)| DVec3::new(x, y, z))
+    }
+
+    /// The coincidence tolerance of a query in the ±2 m box (scale 2 m).
+    const TOL: f64 = crate::tolerance::COINCIDENCE_REL * 2.0;
+
+    /// What the loop in `visible_intervals` asks of one primitive, without
+    /// and with the side test: the same answer whenever the side test
+    /// leaves the primitive out (it must then hide nothing).
+    fn check_left_out_hides_nothing(p: DVec3, a: DVec3, b: DVec3, vertices: &[DVec3]) -> bool {
+        let (Some(tri), Some(normal)) = (
+            LightTriangle::new(p, a, b, TOL),
+            polygon::unit_normal(vertices),
+        ) else {
+            return false;
+        };
+        let prim = Primitive {
+            vertices,
+            normal,
+            face: 0,
+        };
+        if prim.distance(p).abs() <= TOL || !Sides::new(&tri).beyond(vertices, p) {
+            return false;
+        }
+        assert_eq!(tri.hides(&prim), None, "left out but hides {vertices:?}");
+        true
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(4000))]
+
+        /// Random triangles anywhere near a random light triangle.
+        #[test]
+        fn side_test_leaves_out_only_primitives_that_hide_nothing(
+            p in v3(), a in v3(), b in v3(), t in [v3(), v3(), v3()],
+        ) {
+            check_left_out_hides_nothing(p, a, b, &t);
+        }
+
+        /// Triangles whose vertices are within 4 tolerances of one side,
+        /// on either side of it (where the margin decides), reaching across
+        /// the triangle's plane and along the side past its ends: those
+        /// wholly more than a tolerance beyond are always left out, and
+        /// whatever is left out hides nothing.
+        #[test]
+        fn side_test_is_exact_at_its_margin(
+            p in v3(), a in v3(), b in v3(),
+            side in 0usize..3,
+            along in [-0.5..1.5f64, -0.5..1.5f64, -0.5..1.5f64],
+            across in [-1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64],
+            beyond in [-4.0..4.0f64, -4.0..4.0f64, -4.0..4.0f64],
+        ) {
+            let Some(tri) = LightTriangle::new(p, a, b, TOL) else {
+                return Ok(());
+            };
+            let sides = Sides::new(&tri);
+            // Each side: a point on it, its direction, its outward unit normal.
+            let (from, dir, out) = match side {
+                0 => (p, tri.va, -sides.to_beta.normalize()),
+                1 => (p, tri.vb, -sides.to_alpha.normalize()),
+                _ => (a, b - a, (sides.to_alpha + sides.to_beta).normalize()),
+            };
+            let t: Vec<DVec3> = (0..3)
+                .map(|k| from + dir * along[k] + tri.unit * across[k] + out * (beyond[k] * TOL))
+                .collect();
+            // Built beyond the side, so always left out (unless degenerate
+            // or in a plane through P, which the loop leaves out first).
+            let degenerate = polygon::unit_normal(&t)
+                .is_none_or(|normal| (normal.dot(p - t[0])).abs() <= TOL);
+            if !degenerate && beyond.iter().all(|&x| x >= 1.01) {
+                prop_assert!(sides.beyond(&t, p));
+            }
+            check_left_out_hides_nothing(p, a, b, &t);
+        }
+    }
 
     #[test]
     fn complement_merges_overlaps_and_keeps_gaps() {
