@@ -28,8 +28,13 @@ pub(crate) fn contains(prim: &Primitive<'_>, x: DVec3, tol: f64) -> bool {
     (0..k).all(|i| {
         let (a, b) = (v[i], v[(i + 1) % k]);
         let e = b - a;
-        // Distance of x from the edge line, positive inside (CCW about normal).
-        let len = e.length();
-        len == 0.0 || prim.normal.dot(e.cross(x - a)) >= -tol * len
+        // Distance of x from the edge line (times the edge's length),
+        // positive inside (CCW about normal). The length (a square root) is
+        // needed only when x is outside the line.
+        let side = prim.normal.dot(e.cross(x - a));
+        side >= 0.0 || {
+            let len = e.length();
+            len == 0.0 || side >= -tol * len
+        }
     })
 }
