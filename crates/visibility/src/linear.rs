@@ -227,7 +227,13 @@ fn chord(prim: &Primitive<'_>, p: DVec3, unit: DVec3, tol: f64) -> Option<(DVec3
         if let Some(slot) = stored.get_mut(i) {
             *slot = d;
         }
-        (min, max) = (min.min(d), max.max(d));
+        // Plain comparisons (a NaN is skipped, as `min`/`max` skip it).
+        if d < min {
+            min = d;
+        }
+        if d > max {
+            max = d;
+        }
     }
     let dist_of = |i: usize| {
         if k <= CHORD_STORED {
