@@ -60,16 +60,31 @@ pub(crate) fn visible_pieces(
 ) -> AreaVisibility {
     let source_unit = polygon::newell_normal(front).normalize();
     let min_area = SLIVER_AREA_REL * polygon::area(front);
-    let pyramid = Pyramid::new(p, front, tol);
     let mut pieces = vec![front.to_vec()];
-    let mut cast = Shadow::default();
-    let mut negated = Vec::new();
+    let mut spaces: Vec<HalfSpace> = Vec::new();
+    // Scratch buffers of the shadow clip, reused over the candidates.
+    let (mut shadow, mut clipped) = (Vec::new(), Vec::new());
+    let (mut distances, mut negated) = (Vec::new(), Vec::new());
     for &i in candidates {
         let prim = &prims.get(i);
-        if pyramid.misses(prim.vertices) || !cast.of(prim, p, front, source_unit, tol, min_area) {
+        if !shadow_half_spaces(prim, p, front, source_unit, tol, &mut spaces) {
             continue;
         }
-        let (spaces, shadow) = (&cast.spaces, &cast.shadow);
+        // The shadow on the whole source; skip occluders that cast none.
+        shadow.clear();
+        shadow.extend_from_slice(front);
+        for &(m, q) in &spaces {
+            distances.clear();
+            distances.extend(shadow.iter().map(|&v| m.dot(v - q)));
+            polygon::clip_by_distances_into(&shadow, &distances, &mut clipped);
+            std::mem::swap(&mut shadow, &mut clipped);
+            if shadow.len() < 3 {
+                break;
+            }
+        }
+        if shadow.len() < 3 || polygon::area(&shadow) <= min_area {
+            continue;
+        }
         if spaces
             .iter()
             .all(|&(m, q)| front.iter().all(|&v| m.dot(v - q) >= 0.0))
@@ -79,7 +94,7 @@ pub(crate) fn visible_pieces(
                 umbra: true,
             };
         }
-        let sb = padded_bounds(shadow, tol);
+        let sb = padded_bounds(&shadow, tol);
         let mut next = Vec::with_capacity(pieces.len() + spaces.len());
         for piece in pieces {
             if !sb.overlaps(&Bounds3::from_points(piece.iter().copied())) {
@@ -88,10 +103,10 @@ pub(crate) fn visible_pieces(
             }
             polygon::subtract_convex(
                 piece,
-                spaces,
+                &spaces,
                 min_area,
                 &mut next,
-                (&mut cast.distances, &mut negated),
+                (&mut distances, &mut negated),
             );
         }
         pieces = next;
@@ -102,94 +117,6 @@ pub(crate) fn visible_pieces(
     AreaVisibility {
         pieces,
         umbra: false,
-    }
-}
-
-/// The shadow one primitive casts on the source's front part, in buffers
-/// reused over the candidates.
-#[derive(Default)]
-struct Shadow {
-    /// The half-spaces whose intersection (in the source's plane) is it.
-    spaces: Vec<HalfSpace>,
-    /// Its polygon on the front part.
-    shadow: Vec<DVec3>,
-    clipped: Vec<DVec3>,
-    distances: Vec<f64>,
-}
-
-impl Shadow {
-    /// Fills the buffers with the shadow of `prim` seen from `p` on `front`
-    /// (unit normal `ns`); false when it casts none or only a sliver of at
-    /// most `min_area` m².
-    fn of(
-        &mut self,
-        prim: &Primitive<'_>,
-        p: DVec3,
-        front: &[DVec3],
-        ns: DVec3,
-        tol: f64,
-        min_area: f64,
-    ) -> bool {
-        if !shadow_half_spaces(prim, p, front, ns, tol, &mut self.spaces) {
-            return false;
-        }
-        self.shadow.clear();
-        self.shadow.extend_from_slice(front);
-        for &(m, q) in &self.spaces {
-            self.distances.clear();
-            self.distances
-                .extend(self.shadow.iter().map(|&v| m.dot(v - q)));
-            polygon::clip_by_distances_into(&self.shadow, &self.distances, &mut self.clipped);
-            std::mem::swap(&mut self.shadow, &mut self.clipped);
-            if self.shadow.len() < 3 {
-                return false;
-            }
-        }
-        polygon::area(&self.shadow) > min_area
-    }
-}
-
-/// The side planes of the pyramid from P over the source's front part, as
-/// inward half-spaces `m·(y − P) ≥ 0` with a margin of `tol` metres: a
-/// primitive with every vertex beyond one of them by more than the margin
-/// casts no shadow on the front part (every segment from P to the source
-/// stays inside the pyramid, and the part of the cone from P over the
-/// primitive that lies beyond the primitive stays at least `tol` outside).
-/// Tested before [`shadow_half_spaces`] because most candidates of a shared
-/// list are of this kind and the test costs one dot product per vertex and
-/// side, against a cross product and a pass over the source per edge there.
-/// The margin is far above the rounding of either computation (≈ 1e-16 of
-/// the coordinates against `tol`'s 1e-9), so a primitive left out here is
-/// one whose shadow comes out empty, and the result is the same to the bit.
-struct Pyramid {
-    apex: DVec3,
-    /// (inward normal, margin `tol·|normal|`) per side of the front part.
-    sides: Vec<(DVec3, f64)>,
-}
-
-impl Pyramid {
-    fn new(apex: DVec3, front: &[DVec3], tol: f64) -> Self {
-        let inside = polygon::centroid(front) - apex;
-        let k = front.len();
-        let sides = (0..k)
-            .filter_map(|j| {
-                let m = (front[j] - apex).cross(front[(j + 1) % k] - apex);
-                let s = m.dot(inside);
-                // A side seen edge-on from P orients nothing: not used.
-                (s != 0.0).then(|| {
-                    let m = if s > 0.0 { m } else { -m };
-                    (m, tol * m.length())
-                })
-            })
-            .collect();
-        Self { apex, sides }
-    }
-
-    /// True when every vertex lies more than the margin outside one side.
-    fn misses(&self, vertices: &[DVec3]) -> bool {
-        self.sides
-            .iter()
-            .any(|&(m, margin)| vertices.iter().all(|&v| m.dot(v - self.apex) < -margin))
     }
 }
 
@@ -252,104 +179,5 @@ fn padded_bounds(poly: &[DVec3], pad: f64) -> Bounds3 {
     Bounds3 {
         min: b.min - DVec3::splat(pad),
         max: b.max + DVec3::splat(pad),
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use proptest::prelude::*;
-
-    fn v3() -> impl Strategy<Value = DVec3> {
-        (-2.0..2.0f64, -2.0..2.0f64, -2.0..2.0f64).prop_map(|(x, y, z)| DVec3::new(x, y, z))
-    }
-
-    /// The coincidence tolerance of a query in the ±2 m box (scale 2 m).
-    const TOL: f64 = crate::tolerance::COINCIDENCE_REL * 2.0;
-
-    /// A horizontal rectangular source at height 2 m facing down, seen from
-    /// `p` below it by a receiver facing up: its front part.
-    fn front_seen_from(p: DVec3, (w, d): (f64, f64)) -> Option<Vec<DVec3>> {
-        let source = [
-            DVec3::new(-w, -d, 2.0),
-            DVec3::new(-w, d, 2.0),
-            DVec3::new(w, d, 2.0),
-            DVec3::new(w, -d, 2.0),
-        ];
-        front_part(p, DVec3::Z, &source)
-    }
-
-    /// What the loop in `visible_pieces` asks of one primitive, with the
-    /// pyramid test first: a primitive it leaves out must cast no shadow.
-    fn check_left_out_casts_nothing(p: DVec3, front: &[DVec3], vertices: &[DVec3]) {
-        let Some(normal) = polygon::unit_normal(vertices) else {
-            return;
-        };
-        let prim = Primitive {
-            vertices,
-            normal,
-            face: 0,
-        };
-        if Pyramid::new(p, front, TOL).misses(vertices) {
-            let ns = polygon::newell_normal(front).normalize();
-            let min_area = SLIVER_AREA_REL * polygon::area(front);
-            let mut shadow = Shadow::default();
-            assert!(
-                !shadow.of(&prim, p, front, ns, TOL, min_area),
-                "left out but casts {:?}",
-                shadow.shadow
-            );
-        }
-    }
-
-    proptest! {
-        #![proptest_config(ProptestConfig::with_cases(4000))]
-
-        /// Random triangles between a receiver and a source.
-        #[test]
-        fn pyramid_test_leaves_out_only_primitives_that_cast_no_shadow(
-            p in v3(), size in (0.05..1.5f64, 0.05..1.5f64), t in [v3(), v3(), v3()],
-        ) {
-            if let Some(front) = front_seen_from(p, size) {
-                check_left_out_casts_nothing(p, &front, &t);
-            }
-        }
-
-        /// Triangles whose vertices are within 4 tolerances of one side of
-        /// the pyramid, on either side of it (where the margin decides),
-        /// between P and past the source and beyond the side's ends: those
-        /// wholly more than a tolerance outside are always left out, and
-        /// whatever is left out casts no shadow.
-        #[test]
-        fn pyramid_test_is_exact_at_its_margin(
-            p in v3(), size in (0.05..1.5f64, 0.05..1.5f64),
-            side in 0usize..4,
-            depth in [0.05..1.5f64, 0.05..1.5f64, 0.05..1.5f64],
-            along in [-0.5..1.5f64, -0.5..1.5f64, -0.5..1.5f64],
-            beyond in [-4.0..4.0f64, -4.0..4.0f64, -4.0..4.0f64],
-        ) {
-            let Some(front) = front_seen_from(p, size) else {
-                return Ok(());
-            };
-            let pyramid = Pyramid::new(p, &front, TOL);
-            let j = side % front.len();
-            let (f0, f1) = (front[j], front[(j + 1) % front.len()]);
-            let Some(&(m, _)) = pyramid.sides.iter().find(|&&(m, _)| {
-                m.dot(f0 - p).abs() <= 1e-12 && m.dot(f1 - p).abs() <= 1e-12
-            }) else {
-                return Ok(());
-            };
-            let out = -m.normalize();
-            let t: Vec<DVec3> = (0..3)
-                .map(|k| {
-                    let on_side = f0 + (f1 - f0) * along[k];
-                    p + (on_side - p) * depth[k] + out * (beyond[k] * TOL)
-                })
-                .collect();
-            if beyond.iter().all(|&x| x >= 1.01) {
-                prop_assert!(pyramid.misses(&t));
-            }
-            check_left_out_casts_nothing(p, &front, &t);
-        }
     }
 }
