@@ -67,7 +67,8 @@ pub(crate) fn visible_pieces(
     let (mut distances, mut negated) = (Vec::new(), Vec::new());
     for &i in candidates {
         let prim = &prims.get(i);
-        if !shadow_half_spaces(prim, p, front, source_unit, tol, &mut spaces) {
+        let centroid = prims.centroid(i);
+        if !shadow_half_spaces(prim, centroid, p, front, source_unit, tol, &mut spaces) {
             continue;
         }
         // The shadow on the whole source; skip occluders that cast none.
@@ -125,9 +126,11 @@ pub(crate) fn visible_pieces(
 /// its plane, the primitive not between P and the source plane (unit normal
 /// `ns`), or one half-space with the whole of `front` strictly outside (the
 /// clip would come out empty; checked as each is made, so most primitives
-/// beside the pyramid from P stop after one or two).
+/// beside the pyramid from P stop after one or two). `centroid` is the
+/// primitive's vertex average, a point inside it that orients the cone.
 fn shadow_half_spaces(
     prim: &Primitive<'_>,
+    centroid: DVec3,
     p: DVec3,
     front: &[DVec3],
     ns: DVec3,
@@ -145,7 +148,7 @@ fn shadow_half_spaces(
     }
     let v = &prim.vertices;
     let k = v.len();
-    let inside = polygon::centroid(v) - p;
+    let inside = centroid - p;
     for i in 0..k {
         let m = (v[i] - p).cross(v[(i + 1) % k] - p);
         let s = m.dot(inside);

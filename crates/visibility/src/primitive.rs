@@ -48,6 +48,10 @@ struct Record {
 pub(crate) struct Primitives {
     records: Vec<Record>,
     vertices: Vec<DVec3>,
+    /// Vertex averages ([`polygon::centroid`]), apart from the records:
+    /// only an area shadow's cone orientation reads them, so the records
+    /// every candidate test reads stay small.
+    centroids: Vec<DVec3>,
 }
 
 impl Primitives {
@@ -60,6 +64,12 @@ impl Primitives {
             normal: r.normal,
             face: r.face,
         }
+    }
+
+    /// The vertex average of primitive `i` (metres): a point inside it.
+    #[inline]
+    pub fn centroid(&self, i: u32) -> DVec3 {
+        self.centroids[i as usize]
     }
 
     /// Number of primitives.
@@ -84,6 +94,7 @@ impl Primitives {
             face,
         });
         self.vertices.extend_from_slice(vertices);
+        self.centroids.push(polygon::centroid(vertices));
     }
 
     /// Bounding box of primitive `i`.
