@@ -73,18 +73,48 @@ pub fn clip_by_distances(vertices: &[DVec3], distances: &[f64]) -> Vec<DVec3> {
 /// A half-space `m·(y − q) ≥ 0` (`m` need not be a unit vector).
 pub type HalfSpace = (DVec3, DVec3);
 
-/// Appends convex `piece` minus the convex region `∩ spaces` to `out` as
-/// convex pieces (at most one per half-space), dropping pieces of
-/// `min_area` m² or less. `scratch` holds the signed distances and their
-/// negations between calls (no allocation per half-space for them).
+/// Where [`subtract_convex`] puts the pieces it makes.
+pub trait PieceSink {
+    /// Takes one convex piece (vertices in order, metres).
+    fn add(&mut self, piece: &[DVec3]);
+}
+
+/// One vector per piece.
+impl PieceSink for Vec<Vec<DVec3>> {
+    fn add(&mut self, piece: &[DVec3]) {
+        self.push(piece.to_vec());
+    }
+}
+
+/// Buffers [`subtract_convex`] reuses between calls: the signed distances,
+/// their negations, the remainder and a clip's output, so that subtracting
+/// allocates nothing once they have grown (only the sink may).
+#[derive(Clone, Debug, Default)]
+pub struct SubtractScratch {
+    distances: Vec<f64>,
+    negated: Vec<f64>,
+    rest: Vec<DVec3>,
+    clipped: Vec<DVec3>,
+}
+
+/// Adds convex `piece` minus the convex region `∩ spaces` to `out` as convex
+/// pieces (at most one per half-space), dropping pieces of `min_area` m² or
+/// less; a piece the region does not cut is added whole.
 pub fn subtract_convex(
-    piece: Vec<DVec3>,
+    piece: &[DVec3],
     spaces: &[HalfSpace],
     min_area: f64,
-    out: &mut Vec<Vec<DVec3>>,
-    (d, neg): (&mut Vec<f64>, &mut Vec<f64>),
+    out: &mut impl PieceSink,
+    scratch: &mut SubtractScratch,
 ) {
-    let mut rest = piece;
+    let SubtractScratch {
+        distances: d,
+        negated: neg,
+        rest,
+        clipped,
+    } = scratch;
+    rest.clear();
+    rest.extend_from_slice(piece);
     for &(m, q) in spaces {
         d.clear();
         d.extend(rest.iter().map(|&v| m.dot(v - q)));
@@ -92,16 +122,17 @@ pub fn subtract_convex(
             continue; // wholly inside this half-space
         }
         if d.iter().all(|&x| x <= 0.0) {
-            out.push(rest); // wholly outside: untouched by the region
+            out.add(rest); // wholly outside: untouched by the region
             return;
         }
         neg.clear();
         neg.extend(d.iter().map(|&x| -x));
-        let outside = clip_by_distances(&rest, neg);
-        if outside.len() >= 3 && area(&outside) > min_area {
-            out.push(outside);
+        clip_by_distances_into(rest, neg, clipped);
+        if clipped.len() >= 3 && area(clipped) > min_area {
+            out.add(clipped);
         }
-        rest = clip_by_distances(&rest, d);
+        clip_by_distances_into(rest, d, clipped);
+        std::mem::swap(rest, clipped);
         if rest.len() < 3 {
             return;
         }
@@ -137,6 +168,71 @@ pub fn clip_by_distances_into(vertices: &[DVec3], distances: &[f64], out: &mut V
 mod tests {
     use super::*;
     use proptest::prelude::*;
+
+    fn square_from(lo: f64, hi: f64) -> Vec<DVec3> {
+        vec![
+            DVec3::new(lo, lo, 0.0),
+            DVec3::new(hi, lo, 0.0),
+            DVec3::new(hi, hi, 0.0),
+            DVec3::new(lo, hi, 0.0),
+        ]
+    }
+
+    /// The half-spaces (inward normals) whose intersection is the square.
+    fn square_spaces(lo: f64, hi: f64) -> Vec<HalfSpace> {
+        vec![
+            (DVec3::X, DVec3::splat(lo)),
+            (DVec3::Y, DVec3::splat(lo)),
+            (-DVec3::X, DVec3::splat(hi)),
+            (-DVec3::Y, DVec3::splat(hi)),
+        ]
+    }
+
+    #[test]
+    fn subtracting_a_hole_leaves_the_ring_and_an_uncut_piece_whole() {
+        let mut out: Vec<Vec<DVec3>> = Vec::new();
+        let mut scratch = SubtractScratch::default();
+        // Unit square minus the middle quarter: pieces tiling the ring.
+        subtract_convex(
+            &square_from(0.0, 1.0),
+            &square_spaces(0.25, 0.75),
+            0.0,
+            &mut out,
+            &mut scratch,
+        );
+        assert_eq!(out.len(), 4);
+        let total: f64 = out.iter().map(|p| area(p)).sum();
+        assert!((total - 0.75).abs() < 1e-15, "{total}");
+        for p in &out {
+            // Every piece lies outside the hole (no point strictly inside).
+            let c = centroid(p);
+            assert!(
+                !(c.x > 0.25 && c.x < 0.75 && c.y > 0.25 && c.y < 0.75),
+                "{p:?}"
+            );
+        }
+        // A region that misses the piece leaves it as it was, the scratch
+        // reused.
+        out.clear();
+        subtract_convex(
+            &square_from(0.0, 1.0),
+            &square_spaces(2.0, 3.0),
+            0.0,
+            &mut out,
+            &mut scratch,
+        );
+        assert_eq!(out, vec![square_from(0.0, 1.0)]);
+        // A region covering it leaves nothing.
+        out.clear();
+        subtract_convex(
+            &square_from(0.25, 0.5),
+            &square_spaces(0.0, 1.0),
+            0.0,
+            &mut out,
+            &mut scratch,
+        );
+        assert!(out.is_empty());
+    }
 
     fn square() -> Vec<DVec3> {
         vec![

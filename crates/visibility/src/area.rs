@@ -21,6 +21,9 @@
 //! f64 input to an integer grid; exact half-space clipping in the source's
 //! own 3-D plane needs neither a 2-D projection nor a grid.
 
+use std::cell::RefCell;
+
+use scanlux_geom::polygon::{PieceSink, SubtractScratch};
 use scanlux_geom::{Bounds3, DVec3, polygon};
 
 use crate::primitive::{Primitive, Primitives};
@@ -50,6 +53,22 @@ pub(crate) fn front_part(p: DVec3, n: DVec3, source: &[DVec3]) -> Option<Vec<DVe
 /// Half-space `m·(y − q) ≥ 0`.
 type HalfSpace = (DVec3, DVec3);
 
+/// Buffers of one thread's area queries: they grow to the largest query and
+/// stay, so a query allocates only its answer.
+#[derive(Default)]
+struct Buffers {
+    pieces: Pieces,
+    spaces: Vec<HalfSpace>,
+    shadow: Vec<DVec3>,
+    clipped: Vec<DVec3>,
+    distances: Vec<f64>,
+    subtract: SubtractScratch,
+}
+
+thread_local! {
+    static BUFFERS: RefCell<Buffers> = RefCell::default();
+}
+
 /// The source minus the shadows of the candidate primitives.
 pub(crate) fn visible_pieces(
     prims: &Primitives,
@@ -58,32 +77,53 @@ pub(crate) fn visible_pieces(
     front: &[DVec3],
     tol: f64,
 ) -> AreaVisibility {
+    BUFFERS.with(|buffers| match buffers.try_borrow_mut() {
+        Ok(mut b) => visible_pieces_in(&mut b, prims, candidates, p, front, tol),
+        // Not reached (a query does not start another), but a fresh set
+        // gives the same answer.
+        Err(_) => visible_pieces_in(&mut Buffers::default(), prims, candidates, p, front, tol),
+    })
+}
+
+fn visible_pieces_in(
+    b: &mut Buffers,
+    prims: &Primitives,
+    candidates: &[u32],
+    p: DVec3,
+    front: &[DVec3],
+    tol: f64,
+) -> AreaVisibility {
     let source_unit = polygon::newell_normal(front).normalize();
     let min_area = SLIVER_AREA_REL * polygon::area(front);
-    let mut pieces = vec![front.to_vec()];
-    let mut spaces: Vec<HalfSpace> = Vec::new();
-    // Scratch buffers of the shadow clip, reused over the candidates.
-    let (mut shadow, mut clipped) = (Vec::new(), Vec::new());
-    let (mut distances, mut negated) = (Vec::new(), Vec::new());
+    let Buffers {
+        pieces,
+        spaces,
+        shadow,
+        clipped,
+        distances,
+        subtract,
+    } = b;
+    pieces.clear();
+    pieces.add(front);
     for &i in candidates {
         let prim = &prims.get(i);
         let centroid = prims.centroid(i);
-        if !shadow_half_spaces(prim, centroid, p, front, source_unit, tol, &mut spaces) {
+        if !shadow_half_spaces(prim, centroid, p, front, source_unit, tol, spaces) {
             continue;
         }
         // The shadow on the whole source; skip occluders that cast none.
         shadow.clear();
         shadow.extend_from_slice(front);
-        for &(m, q) in &spaces {
+        for &(m, q) in spaces.iter() {
             distances.clear();
             distances.extend(shadow.iter().map(|&v| m.dot(v - q)));
-            polygon::clip_by_distances_into(&shadow, &distances, &mut clipped);
-            std::mem::swap(&mut shadow, &mut clipped);
+            polygon::clip_by_distances_into(shadow, distances, clipped);
+            std::mem::swap(shadow, clipped);
             if shadow.len() < 3 {
                 break;
             }
         }
-        if shadow.len() < 3 || polygon::area(&shadow) <= min_area {
+        if shadow.len() < 3 || polygon::area(shadow) <= min_area {
             continue;
         }
         if spaces
@@ -95,29 +135,101 @@ pub(crate) fn visible_pieces(
                 umbra: true,
             };
         }
-        let sb = padded_bounds(&shadow, tol);
-        let mut next = Vec::with_capacity(pieces.len() + spaces.len());
-        for piece in pieces {
-            if !sb.overlaps(&Bounds3::from_points(piece.iter().copied())) {
-                next.push(piece);
-                continue;
-            }
-            polygon::subtract_convex(
-                piece,
-                &spaces,
-                min_area,
-                &mut next,
-                (&mut distances, &mut negated),
-            );
-        }
-        pieces = next;
+        let sb = padded_bounds(shadow, tol);
+        pieces.subtract(&sb, |piece, out| {
+            polygon::subtract_convex(piece, spaces, min_area, out, subtract);
+        });
         if pieces.is_empty() {
             break;
         }
     }
     AreaVisibility {
-        pieces,
+        pieces: pieces.to_vecs(),
         umbra: false,
+    }
+}
+
+/// Disjoint convex pieces stored flat, so that the subtraction's many
+/// short-lived pieces cost no allocation each and a piece a shadow misses
+/// is not copied: each piece is a range of `vertices` with its bounding
+/// box, and the pieces a subtraction makes are appended (the vertices of
+/// pieces it removed stay behind until the query ends).
+#[derive(Default)]
+struct Pieces {
+    vertices: Vec<DVec3>,
+    /// (start, end, bounds) of each piece, in order.
+    ranges: Vec<(usize, usize, Bounds3)>,
+    /// The ranges being made by [`Pieces::subtract`].
+    next: Vec<(usize, usize, Bounds3)>,
+    /// The piece being cut, copied out of `vertices` (which the cut
+    /// appends to).
+    cutting: Vec<DVec3>,
+}
+
+/// [`Pieces`] taking the pieces a subtraction makes.
+struct Appender<'a> {
+    vertices: &'a mut Vec<DVec3>,
+    ranges: &'a mut Vec<(usize, usize, Bounds3)>,
+}
+
+impl PieceSink for Appender<'_> {
+    fn add(&mut self, piece: &[DVec3]) {
+        let start = self.vertices.len();
+        self.vertices.extend_from_slice(piece);
+        let bounds = Bounds3::from_points(piece.iter().copied());
+        self.ranges.push((start, self.vertices.len(), bounds));
+    }
+}
+
+impl Pieces {
+    fn add(&mut self, piece: &[DVec3]) {
+        Appender {
+            vertices: &mut self.vertices,
+            ranges: &mut self.ranges,
+        }
+        .add(piece);
+    }
+
+    fn clear(&mut self) {
+        self.vertices.clear();
+        self.ranges.clear();
+    }
+
+    fn is_empty(&self) -> bool {
+        self.ranges.is_empty()
+    }
+
+    /// Replaces every piece whose box meets `shadow` (a padded box) by what
+    /// `cut(piece, out)` adds to `out`, keeping the order of the pieces.
+    fn subtract(&mut self, shadow: &Bounds3, mut cut: impl FnMut(&[DVec3], &mut Appender<'_>)) {
+        self.next.clear();
+        for &(start, end, bounds) in &self.ranges {
+            if !shadow.overlaps(&bounds) {
+                self.next.push((start, end, bounds));
+                continue;
+            }
+            self.cutting.clear();
+            self.cutting.extend_from_slice(&self.vertices[start..end]);
+            cut(
+                &self.cutting,
+                &mut Appender {
+                    vertices: &mut self.vertices,
+                    ranges: &mut self.next,
+                },
+            );
+        }
+        std::mem::swap(&mut self.ranges, &mut self.next);
+    }
+
+    /// The pieces, one vector each, in order.
+    fn to_vecs(&self) -> Vec<Vec<DVec3>> {
+        let mut out = Vec::with_capacity(self.ranges.len());
+        out.extend(
+            self.ranges
+                .iter()
+                .map(|&(start, end, _)| self.vertices[start..end].to_vec()),
+        );
+        out
     }
 }
 

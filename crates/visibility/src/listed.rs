@@ -199,7 +199,7 @@ impl Occluders {
         let min_area = SLIVER_AREA_REL * scanlux_geom::polygon::area(&front);
         let mut pieces: Vec<Vec<DVec3>> = Vec::new();
         let mut earlier: Vec<Vec<(DVec3, DVec3)>> = Vec::new();
-        let (mut distances, mut negated) = (Vec::new(), Vec::new());
+        let mut scratch = scanlux_geom::polygon::SubtractScratch::default();
         for &i in list {
             let Some(spaces) = shadow_spaces(&self.prims.get(i), p, tol) else {
                 continue;
@@ -230,11 +230,11 @@ impl Occluders {
                 let mut next = Vec::with_capacity(new.len());
                 for piece in new {
                     scanlux_geom::polygon::subtract_convex(
-                        piece,
+                        &piece,
                         h,
                         min_area,
                         &mut next,
-                        (&mut distances, &mut negated),
+                        &mut scratch,
                     );
                 }
                 new = next;

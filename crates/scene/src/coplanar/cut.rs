@@ -82,7 +82,7 @@ fn cut_face(
     // Pieces thinner than COPLANAR_DISTANCE_M across the face go.
     let min_area = COPLANAR_DISTANCE_M * b.extent().max_element();
     let mut pieces = vec![own];
-    let (mut d, mut neg) = (Vec::new(), Vec::new());
+    let mut scratch = scanlux_geom::polygon::SubtractScratch::default();
     for &(_, around) in cuts {
         let cutter = &faces[around as usize].1;
         if gone(cutter) {
@@ -102,11 +102,11 @@ fn cut_face(
                 continue;
             }
             scanlux_geom::polygon::subtract_convex(
-                piece,
+                &piece,
                 &spaces,
                 min_area,
                 &mut next,
-                (&mut d, &mut neg),
+                &mut scratch,
             );
         }
         pieces = next;
