@@ -190,48 +190,32 @@ mod tests {
 
     #[test]
     fn subtracting_a_hole_leaves_the_ring_and_an_uncut_piece_whole() {
-        let mut out: Vec<Vec<DVec3>> = Vec::new();
+        /// Four pieces' areas summed, each to a few ulps of 1 m².
+        const AREA_ROUNDING: f64 = 1e-15;
         let mut scratch = SubtractScratch::default();
+        let mut cut = |piece: Vec<DVec3>, region: Vec<HalfSpace>| {
+            let mut out: Vec<Vec<DVec3>> = Vec::new();
+            subtract_convex(&piece, &region, 0.0, &mut out, &mut scratch);
+            out
+        };
         // Unit square minus the middle quarter: pieces tiling the ring.
-        subtract_convex(
-            &square_from(0.0, 1.0),
-            &square_spaces(0.25, 0.75),
-            0.0,
-            &mut out,
-            &mut scratch,
-        );
-        assert_eq!(out.len(), 4);
-        let total: f64 = out.iter().map(|p| area(p)).sum();
-        assert!((total - 0.75).abs() < 1e-15, "{total}");
-        for p in &out {
-            // Every piece lies outside the hole (no point strictly inside).
+        let ring = cut(square_from(0.0, 1.0), square_spaces(0.25, 0.75));
+        assert_eq!(ring.len(), 4);
+        let total: f64 = ring.iter().map(|p| area(p)).sum();
+        assert!((total - 0.75).abs() < AREA_ROUNDING, "{total}");
+        for p in &ring {
+            // Every piece's vertex average lies outside the hole.
             let c = centroid(p);
             assert!(
                 !(c.x > 0.25 && c.x < 0.75 && c.y > 0.25 && c.y < 0.75),
                 "{p:?}"
             );
         }
-        // A region that misses the piece leaves it as it was, the scratch
-        // reused.
-        out.clear();
-        subtract_convex(
-            &square_from(0.0, 1.0),
-            &square_spaces(2.0, 3.0),
-            0.0,
-            &mut out,
-            &mut scratch,
-        );
-        assert_eq!(out, vec![square_from(0.0, 1.0)]);
-        // A region covering it leaves nothing.
-        out.clear();
-        subtract_convex(
-            &square_from(0.25, 0.5),
-            &square_spaces(0.0, 1.0),
-            0.0,
-            &mut out,
-            &mut scratch,
-        );
-        assert!(out.is_empty());
+        // A region that misses the piece leaves it as it was (the scratch
+        // reused); a region covering it leaves nothing.
+        let missed = cut(square_from(0.0, 1.0), square_spaces(2.0, 3.0));
+        assert_eq!(missed, vec![square_from(0.0, 1.0)]);
+        assert!(cut(square_from(0.25, 0.5), square_spaces(0.0, 1.0)).is_empty());
     }
 
     fn square() -> Vec<DVec3> {
