@@ -164,7 +164,17 @@ struct Pieces {
     /// The piece being cut, copied out of `vertices` (which the cut
     /// appends to).
     cutting: Vec<DVec3>,
+    /// Where [`Pieces::compact`] gathers the live vertices.
+    spare: Vec<DVec3>,
 }
+
+/// The vertices of removed pieces are dropped ([`Pieces::compact`]) once
+/// they outnumber the live ones by this factor…
+const DEAD_VERTICES_FACTOR: usize = 2;
+/// …and there are at least this many of them: a query keeps at most
+/// 3 × its live vertices plus 4096 (96 KiB), however many shadows cut its
+/// pieces, while the common query (a few dozen pieces) never compacts.
+const DEAD_VERTICES_MIN: usize = 4096;
 
 /// [`Pieces`] taking the pieces a subtraction makes.
 struct Appender<'a> {
@@ -219,6 +229,24 @@ impl Pieces {
             );
         }
         std::mem::swap(&mut self.ranges, &mut self.next);
+        let live: usize = self.ranges.iter().map(|&(start, end, _)| end - start).sum();
+        let dead = self.vertices.len() - live;
+        if dead > DEAD_VERTICES_FACTOR * live && dead >= DEAD_VERTICES_MIN {
+            self.compact();
+        }
+    }
+
+    /// Moves the live pieces' vertices to a fresh buffer, in order (the
+    /// same vertices, so the same answer).
+    fn compact(&mut self) {
+        self.spare.clear();
+        for range in &mut self.ranges {
+            let start = self.spare.len();
+            self.spare
+                .extend_from_slice(&self.vertices[range.0..range.1]);
+            (range.0, range.1) = (start, self.spare.len());
+        }
+        std::mem::swap(&mut self.vertices, &mut self.spare);
     }
 
     /// The pieces, one vector each, in order.
@@ -294,5 +322,73 @@ fn padded_bounds(poly: &[DVec3], pad: f64) -> Bounds3 {
     Bounds3 {
         min: b.min - DVec3::splat(pad),
         max: b.max + DVec3::splat(pad),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The half-spaces (inward normals) of the box [x0, x1] × [y0, y1], and
+    /// its bounds.
+    fn strip(x0: f64, x1: f64, y0: f64, y1: f64) -> (Vec<HalfSpace>, Bounds3) {
+        let (lo, hi) = (DVec3::new(x0, y0, 0.0), DVec3::new(x1, y1, 0.0));
+        let spaces = vec![
+            (DVec3::X, lo),
+            (DVec3::Y, lo),
+            (-DVec3::X, hi),
+            (-DVec3::Y, hi),
+        ];
+        (spaces, Bounds3::from_points([lo, hi]))
+    }
+
+    #[test]
+    fn flat_pieces_match_one_vector_per_piece_and_stay_compact() {
+        let square = [
+            DVec3::new(0.0, 0.0, 0.0),
+            DVec3::new(1.0, 0.0, 0.0),
+            DVec3::new(1.0, 1.0, 0.0),
+            DVec3::new(0.0, 1.0, 0.0),
+        ];
+        let mut pieces = Pieces::default();
+        pieces.add(&square);
+        let mut reference: Vec<Vec<DVec3>> = vec![square.to_vec()];
+        let mut scratch = SubtractScratch::default();
+        let mut compacted = false;
+        // 30 vertical and 30 horizontal strips cut a 31 × 31 grid; then the
+        // vertical ones again, twice: every piece beside a strip is cut
+        // (and added whole) once more, so most stored vertices die.
+        let at = |i: usize| (i % 30) as f64 / 30.0 + 0.01;
+        let cuts = (0..60).chain(0..30).chain(0..30).map(|k| {
+            if k < 30 {
+                strip(at(k), at(k) + 0.005, -1.0, 2.0)
+            } else {
+                strip(-1.0, 2.0, at(k), at(k) + 0.005)
+            }
+        });
+        for (k, (spaces, b)) in cuts.enumerate() {
+            let before = pieces.vertices.len();
+            pieces.subtract(&b, |piece, out| {
+                polygon::subtract_convex(piece, &spaces, 0.0, out, &mut scratch);
+            });
+            compacted |= pieces.vertices.len() < before;
+            let mut next = Vec::new();
+            for piece in reference {
+                if !b.overlaps(&Bounds3::from_points(piece.iter().copied())) {
+                    next.push(piece);
+                    continue;
+                }
+                polygon::subtract_convex(&piece, &spaces, 0.0, &mut next, &mut scratch);
+            }
+            reference = next;
+            assert_eq!(pieces.to_vecs(), reference, "after cut {k}");
+            let live: usize = reference.iter().map(Vec::len).sum();
+            assert!(
+                pieces.vertices.len() <= 3 * live + DEAD_VERTICES_MIN,
+                "after cut {k}"
+            );
+        }
+        assert_eq!(reference.len(), 31 * 31);
+        assert!(compacted, "the test never made the store compact");
     }
 }
