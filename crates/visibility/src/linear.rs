@@ -372,26 +372,24 @@ mod tests {
     /// The coincidence tolerance of a query in the ±2 m box (scale 2 m).
     const TOL: f64 = crate::tolerance::COINCIDENCE_REL * 2.0;
 
-    /// What the loop in `visible_intervals` asks of one primitive, without
-    /// and with the side test: the same answer whenever the side test
-    /// leaves the primitive out (it must then hide nothing).
-    fn check_left_out_hides_nothing(p: DVec3, a: DVec3, b: DVec3, vertices: &[DVec3]) -> bool {
+    /// What the loop in `visible_intervals` asks of one primitive: when the
+    /// side test leaves it out, the chord and clip it skips must find that
+    /// it hides nothing.
+    fn check_left_out_hides_nothing(p: DVec3, a: DVec3, b: DVec3, vertices: &[DVec3]) {
         let (Some(tri), Some(normal)) = (
             LightTriangle::new(p, a, b, TOL),
             polygon::unit_normal(vertices),
         ) else {
-            return false;
+            return;
         };
         let prim = Primitive {
             vertices,
             normal,
             face: 0,
         };
-        if prim.distance(p).abs() <= TOL || !Sides::new(&tri).beyond(vertices, p) {
-            return false;
+        if prim.distance(p).abs() > TOL && Sides::new(&tri).beyond(vertices, p) {
+            assert_eq!(tri.hides(&prim), None, "left out but hides {vertices:?}");
         }
-        assert_eq!(tri.hides(&prim), None, "left out but hides {vertices:?}");
-        true
     }
 
     proptest! {
