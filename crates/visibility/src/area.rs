@@ -17,6 +17,16 @@
 //! orientation, and all have sign +1, so Lambert's signed formula summed
 //! over them is the illuminance from the visible part.
 //!
+//! Every candidate's shadow on the whole source is found first, and the
+//! shadows are subtracted largest first (ties in candidate order). The
+//! visible region does not depend on the order, but its cutting does: a
+//! small shadow taken first cuts the source along its edges, and every piece
+//! of that grid is cut again by the shadows around it, where a large one
+//! taken first leaves little for the small ones to reach. (Coplanar pieces
+//! of a split face, or the triangles of a mesh, each cast a shadow; measured
+//! on the small office with every face split 64×, 640×480 exact, one thread:
+//! 58.5 s in candidate order, 18.8 s largest first.)
+//!
 //! Why not a polygon-boolean crate: `i_overlay` (the best-kept one) snaps
 //! f64 input to an integer grid; exact half-space clipping in the source's
 //! own 3-D plane needs neither a 2-D projection nor a grid.
@@ -63,6 +73,13 @@ struct Buffers {
     clipped: Vec<DVec3>,
     distances: Vec<f64>,
     subtract: SubtractScratch,
+    /// Every casting primitive's half-spaces, one after another.
+    casting: Vec<HalfSpace>,
+    /// Per casting primitive: its range of `casting` and its shadow's
+    /// padded box.
+    shadows: Vec<(usize, usize, Bounds3)>,
+    /// (shadow area, index into `shadows`), put in subtraction order.
+    order: Vec<(f64, usize)>,
 }
 
 thread_local! {
@@ -102,9 +119,13 @@ fn visible_pieces_in(
         clipped,
         distances,
         subtract,
+        casting,
+        shadows,
+        order,
     } = b;
-    pieces.clear();
-    pieces.add(front);
+    casting.clear();
+    shadows.clear();
+    order.clear();
     for &i in candidates {
         let prim = &prims.get(i);
         let centroid = prims.centroid(i);
@@ -123,7 +144,11 @@ fn visible_pieces_in(
                 break;
             }
         }
-        if shadow.len() < 3 || polygon::area(shadow) <= min_area {
+        if shadow.len() < 3 {
+            continue;
+        }
+        let area = polygon::area(shadow);
+        if area <= min_area {
             continue;
         }
         if spaces
@@ -135,7 +160,20 @@ fn visible_pieces_in(
                 umbra: true,
             };
         }
-        let sb = padded_bounds(shadow, tol);
+        let start = casting.len();
+        casting.extend_from_slice(spaces);
+        order.push((area, shadows.len()));
+        shadows.push((start, casting.len(), padded_bounds(shadow, tol)));
+    }
+    // Largest shadows first: they remove most of the source while it is
+    // still one piece, so smaller ones find fewer pieces to cut. Ties keep
+    // the candidates' order (a total order: the same pieces on any thread).
+    order.sort_unstable_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+    pieces.clear();
+    pieces.add(front);
+    for &(_, k) in order.iter() {
+        let (start, end, sb) = shadows[k];
+        let spaces = &casting[start..end];
         pieces.subtract(&sb, |piece, out| {
             polygon::subtract_convex(piece, spaces, min_area, out, subtract);
         });
@@ -340,6 +378,36 @@ mod tests {
             (-DVec3::Y, hi),
         ];
         (spaces, Bounds3::from_points([lo, hi]))
+    }
+
+    /// The rectangle [x0, x1] × [y0, y1] at height z.
+    fn rect(x0: f64, x1: f64, y0: f64, y1: f64, z: f64) -> [DVec3; 4] {
+        [
+            DVec3::new(x0, y0, z),
+            DVec3::new(x1, y0, z),
+            DVec3::new(x1, y1, z),
+            DVec3::new(x0, y1, z),
+        ]
+    }
+
+    #[test]
+    fn a_small_shadow_inside_a_large_one_does_not_cut_what_stays_visible() {
+        // Seen from the origin, occluders at z = 1 cast twice their size on
+        // the unit-square source at z = 2 (wound to face the origin). The
+        // large plate hides all but the band y > 0.9; the small square's
+        // shadow lies inside the plate's. Subtracted first, the small one
+        // would cut the source into four, and the plate would leave three
+        // pieces of the band; the largest first leaves the band whole.
+        let mut source = rect(0.0, 1.0, 0.0, 1.0, 2.0);
+        source.reverse();
+        let mut prims = Primitives::default();
+        prims.push(&rect(0.2, 0.3, 0.2, 0.3, 1.0), 0);
+        prims.push(&rect(-0.1, 0.6, -0.1, 0.45, 1.0), 1);
+        let seen = visible_pieces(&prims, &[0, 1], DVec3::ZERO, &source, 1e-9);
+        assert!(!seen.umbra);
+        assert_eq!(seen.pieces.len(), 1, "{:?}", seen.pieces);
+        let area = polygon::area(&seen.pieces[0]);
+        assert!((area - 0.1).abs() < 1e-12, "band area {area}");
     }
 
     #[test]
