@@ -95,11 +95,19 @@ pub struct SubtractScratch {
     negated: Vec<f64>,
     rest: Vec<DVec3>,
     clipped: Vec<DVec3>,
+    /// The pieces made so far, one after another, and where each ends:
+    /// handed to the sink only once the region is known to cut the piece.
+    made: Vec<DVec3>,
+    ends: Vec<usize>,
 }
 
 /// Adds convex `piece` minus the convex region `∩ spaces` to `out` as convex
 /// pieces (at most one per half-space), dropping pieces of `min_area` m² or
-/// less; a piece the region does not cut is added whole.
+/// less. A piece the region does not cut is added whole: one that lies
+/// outside one of the half-spaces, and also one the region meets in no more
+/// than `min_area` (a shadow beside the piece, or touching it along an edge
+/// or at a corner, without any one of its half-spaces separating them),
+/// instead of the pieces its half-spaces would have cut it into.
 pub fn subtract_convex(
     piece: &[DVec3],
     spaces: &[HalfSpace],
@@ -112,9 +120,13 @@ pub fn subtract_convex(
         negated: neg,
         rest,
         clipped,
+        made,
+        ends,
     } = scratch;
     rest.clear();
     rest.extend_from_slice(piece);
+    made.clear();
+    ends.clear();
     for &(m, q) in spaces {
         d.clear();
         d.extend(rest.iter().map(|&v| m.dot(v - q)));
@@ -122,20 +134,31 @@ pub fn subtract_convex(
             continue; // wholly inside this half-space
         }
         if d.iter().all(|&x| x <= 0.0) {
-            out.add(rest); // wholly outside: untouched by the region
+            out.add(piece); // the remainder is outside: the region misses the piece
             return;
         }
         neg.clear();
         neg.extend(d.iter().map(|&x| -x));
         clip_by_distances_into(rest, neg, clipped);
         if clipped.len() >= 3 && area(clipped) > min_area {
-            out.add(clipped);
+            made.extend_from_slice(clipped);
+            ends.push(made.len());
         }
         clip_by_distances_into(rest, d, clipped);
         std::mem::swap(rest, clipped);
         if rest.len() < 3 {
+            out.add(piece);
             return;
         }
+    }
+    if area(rest) <= min_area {
+        out.add(piece);
+        return;
+    }
+    let mut start = 0;
+    for &end in ends.iter() {
+        out.add(&made[start..end]);
+        start = end;
     }
 }
 
@@ -216,6 +239,40 @@ mod tests {
         let missed = cut(square_from(0.0, 1.0), square_spaces(2.0, 3.0));
         assert_eq!(missed, vec![square_from(0.0, 1.0)]);
         assert!(cut(square_from(0.25, 0.5), square_spaces(0.0, 1.0)).is_empty());
+    }
+
+    #[test]
+    fn a_region_beside_the_piece_leaves_it_whole_though_no_side_separates_them() {
+        // A triangle pointing at the unit square's corner (1, 1) from
+        // beyond it: each of the two sides through its tip has square
+        // corners on both sides, so no one half-space separates them, yet
+        // they do not meet. Cutting along those sides would leave two
+        // pieces; the square must come back whole.
+        let tri = [
+            DVec3::new(1.1, 1.1, 0.0),
+            DVec3::new(3.0, 1.4, 0.0),
+            DVec3::new(1.4, 3.0, 0.0),
+        ];
+        let spaces: Vec<HalfSpace> = (0..3)
+            .map(|i| {
+                let (a, b) = (tri[i], tri[(i + 1) % 3]);
+                (DVec3::Z.cross(b - a), a)
+            })
+            .collect();
+        let q = square_from(0.0, 1.0);
+        let straddled = spaces
+            .iter()
+            .filter(|&&(m, o)| {
+                q.iter().any(|&v| m.dot(v - o) > 0.0) && q.iter().any(|&v| m.dot(v - o) < 0.0)
+            })
+            .count();
+        assert_eq!(
+            straddled, 2,
+            "the set-up must straddle both sides at the tip"
+        );
+        let mut out: Vec<Vec<DVec3>> = Vec::new();
+        subtract_convex(&q, &spaces, 0.0, &mut out, &mut SubtractScratch::default());
+        assert_eq!(out, vec![q]);
     }
 
     fn square() -> Vec<DVec3> {
