@@ -17,7 +17,9 @@
 //!   ([`Occluders::area_visible_pieces`]).
 //!
 //! Conventions: metres, f64; polygon index = face id; polygons may be concave
-//! (split into convex pieces at build time). Coincidences (receiver on a
+//! (split into convex pieces at build time), and coplanar pieces that share
+//! an edge are merged while their union stays convex (the same point set,
+//! fewer shadows to subtract: a triangulated quad casts one). Coincidences (receiver on a
 //! surface, source touching an occluder, coplanar faces) are decided with
 //! [`tolerance::COINCIDENCE_REL`] times the coordinate scale, never a fixed
 //! offset: a face through the receiver or containing the ray does not block
@@ -52,6 +54,7 @@ mod bvh;
 mod illuminance;
 mod linear;
 pub mod listed;
+mod merge;
 mod occluders;
 mod plan;
 mod primitive;

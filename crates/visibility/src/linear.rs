@@ -385,7 +385,7 @@ mod tests {
         let prim = Primitive {
             vertices,
             normal,
-            face: 0,
+            faces: &[0],
         };
         if prim.distance(p).abs() > TOL && Sides::new(&tri).beyond(vertices, p) {
             assert_eq!(tri.hides(&prim), None, "left out but hides {vertices:?}");

@@ -39,7 +39,7 @@ impl Occluders {
         let tol = self.tolerance(points);
         let straddles = |i: u32| {
             let prim = self.prims.get(i);
-            if ignore.contains(&prim.face) {
+            if prim.faces.iter().any(|f| ignore.contains(f)) {
                 return false;
             }
             let (lo, hi) = points.iter().fold((0.0f64, 0.0f64), |(lo, hi), &q| {

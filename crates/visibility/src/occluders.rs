@@ -12,7 +12,7 @@ use crate::primitive::{Primitive, Primitives, convex_pieces};
 use crate::source::{SourceGeometry, VisiblePart, source_geometry};
 use crate::tolerance::{COINCIDENCE_REL, scale_of};
 use crate::volume::ConvexVolume;
-use crate::{area, linear, segment};
+use crate::{area, linear, merge, segment};
 
 /// How queries find the polygons to test.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -30,8 +30,13 @@ pub enum Acceleration {
 /// (they are split into triangles); degenerate faces block nothing.
 #[derive(Clone, Debug)]
 pub struct Occluders {
+    /// The occluding pieces: every face's convex pieces, coplanar
+    /// neighbours merged ([`crate::merge`]).
     pub(crate) prims: Primitives,
-    /// For each face, the indices of its primitives.
+    /// Every face's own convex pieces, unmerged, for "is this point on the
+    /// face".
+    face_pieces: Primitives,
+    /// For each face, the indices of its pieces in `face_pieces`.
     pub(crate) face_prims: Vec<Vec<u32>>,
     /// The faces as given (for plans).
     pub(crate) faces: Vec<Vec<DVec3>>,
@@ -54,12 +59,13 @@ impl Occluders {
             Bounds3::from_points(polygons.iter().flatten().copied().filter(|v| v.is_finite()));
         let scale = bounds.magnitude().max(bounds.extent().max_element());
         let tol = COINCIDENCE_REL * scale;
-        let mut built = Primitives::default();
+        let mut face_pieces = Primitives::default();
         for (face, poly) in polygons.iter().enumerate() {
             for piece in convex_pieces(poly) {
-                built.push(&piece, face as u32);
+                face_pieces.push(&piece, face as u32);
             }
         }
+        let built = merge::coplanar_neighbours(&face_pieces, scale);
         let (prims, bvh) = match acceleration {
             Acceleration::Bvh => {
                 let boxes: Vec<Bounds3> =
@@ -70,11 +76,12 @@ impl Occluders {
             Acceleration::BruteForce => (built, None),
         };
         let mut face_prims = vec![Vec::new(); polygons.len()];
-        for i in 0..prims.len() as u32 {
-            face_prims[prims.get(i).face as usize].push(i);
+        for i in 0..face_pieces.len() as u32 {
+            face_prims[face_pieces.get(i).faces[0] as usize].push(i);
         }
         Self {
             prims,
+            face_pieces,
             face_prims,
             faces: polygons,
             bvh,
@@ -168,7 +175,7 @@ impl Occluders {
         let walked = self.bvh.is_some();
         let mut look = |i: u32| {
             let prim = self.prims.get(i);
-            if Some(prim.face) != ignore
+            if ignore.is_none_or(|f| !prim.of_face(f))
                 && (!walked || volume.may_overlap_polygon(prim.vertices, prim.normal, points))
             {
                 visit(i, &prim)
@@ -205,8 +212,11 @@ impl Occluders {
                     let d = prim.distance(q);
                     (lo.min(d), hi.max(d))
                 });
-                (lo < -tol && hi > tol && !ignore.contains(&prim.face)).then_some(prim.face)
+                (lo < -tol && hi > tol && !prim.faces.iter().any(|f| ignore.contains(f)))
+                    .then_some(prim.faces)
             })
+            .flatten()
+            .copied()
             .collect();
         faces.sort_unstable();
         faces.dedup();
@@ -265,7 +275,7 @@ impl Occluders {
     pub(crate) fn face_contains(&self, face: u32, p: DVec3, tol: f64) -> bool {
         self.face_prims.get(face as usize).is_some_and(|list| {
             list.iter().any(|&i| {
-                let prim = self.prims.get(i);
+                let prim = self.face_pieces.get(i);
                 prim.distance(p).abs() <= tol && segment::contains(&prim, p, tol)
             })
         })
@@ -276,7 +286,7 @@ impl Occluders {
         let tol = self.tolerance(&[p, s]);
         let test = |i: u32| {
             let prim = self.prims.get(i);
-            Some(prim.face) != ignore && segment::blocks(&prim, p, s, tol)
+            ignore.is_none_or(|f| !prim.of_face(f)) && segment::blocks(&prim, p, s, tol)
         };
         match &self.bvh {
             Some(bvh) => bvh.any_on_segment(p, s - p, test),

@@ -21,8 +21,9 @@ pub(crate) struct Primitive<'a> {
     pub vertices: &'a [DVec3],
     /// Unit normal (Newell).
     pub normal: DVec3,
-    /// Index of the face this piece came from.
-    pub face: u32,
+    /// The faces this piece covers parts of, ascending: one, or several
+    /// coplanar ones whose pieces were merged ([`crate::merge`]).
+    pub faces: &'a [u32],
 }
 
 impl Primitive<'_> {
@@ -30,6 +31,12 @@ impl Primitive<'_> {
     #[inline]
     pub fn distance(&self, p: DVec3) -> f64 {
         self.normal.dot(p - self.vertices[0])
+    }
+
+    /// Whether the piece covers part of face `face`.
+    #[inline]
+    pub fn of_face(&self, face: u32) -> bool {
+        self.faces.contains(&face)
     }
 }
 
@@ -39,7 +46,9 @@ struct Record {
     normal: DVec3,
     start: u32,
     len: u32,
-    face: u32,
+    /// Range of [`Primitives::faces`].
+    faces_start: u32,
+    faces_len: u32,
 }
 
 /// All primitives, stored flat: one vertex array, records in BVH leaf order
@@ -52,6 +61,8 @@ pub(crate) struct Primitives {
     /// only an area shadow's cone orientation reads them, so the records
     /// every candidate test reads stay small.
     centroids: Vec<DVec3>,
+    /// Every record's face ids, one run after another.
+    faces: Vec<u32>,
 }
 
 impl Primitives {
@@ -62,7 +73,7 @@ impl Primitives {
         Primitive {
             vertices: &self.vertices[r.start as usize..(r.start + r.len) as usize],
             normal: r.normal,
-            face: r.face,
+            faces: &self.faces[r.faces_start as usize..(r.faces_start + r.faces_len) as usize],
         }
     }
 
@@ -84,6 +95,12 @@ impl Primitives {
 
     /// Adds a convex planar piece of face `face` (ignored when degenerate).
     pub fn push(&mut self, vertices: &[DVec3], face: u32) {
+        self.push_covering(vertices, &[face]);
+    }
+
+    /// Adds a convex planar piece covering parts of `faces` (ascending;
+    /// ignored when degenerate).
+    pub fn push_covering(&mut self, vertices: &[DVec3], faces: &[u32]) {
         let Some(normal) = polygon::unit_normal(vertices) else {
             return;
         };
@@ -91,10 +108,12 @@ impl Primitives {
             normal,
             start: self.vertices.len() as u32,
             len: vertices.len() as u32,
-            face,
+            faces_start: self.faces.len() as u32,
+            faces_len: faces.len() as u32,
         });
         self.vertices.extend_from_slice(vertices);
         self.centroids.push(polygon::centroid(vertices));
+        self.faces.extend_from_slice(faces);
     }
 
     /// Bounding box of primitive `i`.
@@ -107,7 +126,7 @@ impl Primitives {
         let mut out = Self::default();
         for &i in order {
             let p = self.get(i);
-            out.push(p.vertices, p.face);
+            out.push_covering(p.vertices, p.faces);
         }
         out
     }
