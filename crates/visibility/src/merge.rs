@@ -157,6 +157,9 @@ fn union_of(p: &Piece, k: usize, q: &Piece, plane_tol: f64) -> Option<Vec<DVec3>
     let (np, nq) = (p.vertices.len(), q.vertices.len());
     let a = p.vertices[k];
     let m = q.vertices.iter().position(|&v| v == a)?;
+    if q.vertices[(m + nq - 1) % nq] != p.vertices[(k + 1) % np] {
+        return None; // a repeated vertex: not the shared edge b → a
+    }
     // p from b round to a, then q's vertices after a up to (not) b.
     let mut ring: Vec<DVec3> = (1..=np).map(|s| p.vertices[(k + s) % np]).collect();
     ring.extend((1..nq - 1).map(|s| q.vertices[(m + s) % nq]));
