@@ -398,16 +398,20 @@ mod tests {
         // shadow lies inside the plate's. Subtracted first, the small one
         // would cut the source into four, and the plate would leave three
         // pieces of the band; the largest first leaves the band whole.
+        /// The coincidence tolerance of a scene of unit size (metres).
+        const TOL: f64 = 1e-9;
+        /// A band of 0.1 m² cut from exact binary fractions, to rounding.
+        const AREA_ROUNDING: f64 = 1e-12;
         let mut source = rect(0.0, 1.0, 0.0, 1.0, 2.0);
         source.reverse();
         let mut prims = Primitives::default();
         prims.push(&rect(0.2, 0.3, 0.2, 0.3, 1.0), 0);
         prims.push(&rect(-0.1, 0.6, -0.1, 0.45, 1.0), 1);
-        let seen = visible_pieces(&prims, &[0, 1], DVec3::ZERO, &source, 1e-9);
+        let seen = visible_pieces(&prims, &[0, 1], DVec3::ZERO, &source, TOL);
         assert!(!seen.umbra);
         assert_eq!(seen.pieces.len(), 1, "{:?}", seen.pieces);
         let area = polygon::area(&seen.pieces[0]);
-        assert!((area - 0.1).abs() < 1e-12, "band area {area}");
+        assert!((area - 0.1).abs() < AREA_ROUNDING, "band area {area}");
     }
 
     #[test]

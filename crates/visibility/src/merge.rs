@@ -194,6 +194,9 @@ mod tests {
         prims.push(&[v(0.0, 0.0), v(1.0, 1.0), v(1.0, 0.0)], f + 1);
     }
 
+    /// Sums of a few dozen unit-size areas agree to this (rounding).
+    const AREA_ROUNDING: f64 = 1e-12;
+
     /// Checks what a merge must keep: every face in exactly one piece, the
     /// total area, convex pieces; returns the pieces' vertex counts.
     fn check(prims: &Primitives, merged: &Primitives) -> Vec<usize> {
@@ -202,7 +205,7 @@ mod tests {
                 .map(|i| polygon::area(p.get(i).vertices))
                 .sum()
         };
-        assert!((area(prims) - area(merged)).abs() < 1e-12);
+        assert!((area(prims) - area(merged)).abs() < AREA_ROUNDING);
         let mut faces: Vec<u32> = (0..merged.len() as u32)
             .flat_map(|i| merged.get(i).faces.to_vec())
             .collect();
@@ -252,6 +255,8 @@ mod tests {
 
     #[test]
     fn pieces_at_an_angle_or_facing_away_are_not_merged() {
+        // Bent by 1e-6 m over 1 m: a million times the merge's plane
+        // tolerance at this scale.
         let (a, b) = (DVec3::ZERO, DVec3::Z);
         let mut bent = Primitives::default();
         bent.push(&[a, b, DVec3::new(1.0, 0.0, 0.5)], 0);
