@@ -34,6 +34,12 @@ pub const MERGE_PLANE_REL: f64 = 1e-3 * COINCIDENCE_REL;
 /// its shadow, so a long outline costs every query that meets it.
 pub const MERGE_MAX_VERTICES: usize = 16;
 
+/// Scenes with more convex pieces than this are not merged: the merge's
+/// tables take about 200 bytes per piece while it runs (about 200 MB here),
+/// and a file at the loader's face limit (2²² faces) would add the better
+/// part of a gigabyte at load.
+pub const MERGE_MAX_PIECES: usize = 1 << 20;
+
 /// A vertex whose turn (|e1 × e2| against |e1|·|e2|) is below this is on a
 /// straight edge of the union and is dropped; a turn below minus this is
 /// concave and stops the merge. 1e-12 is far above the rounding of
@@ -66,8 +72,12 @@ struct Piece {
 /// The pieces of `prims` with coplanar neighbours merged (see the module
 /// docs); `scale` is the scene's coordinate scale (metres). Deterministic:
 /// pieces are visited in order and each absorbs its neighbours, first edge
-/// first, until none fits.
+/// first, until none fits. More than [`MERGE_MAX_PIECES`] pieces are
+/// returned as they are.
 pub(crate) fn coplanar_neighbours(prims: &Primitives, scale: f64) -> Primitives {
+    if prims.len() > MERGE_MAX_PIECES {
+        return prims.clone();
+    }
     let plane_tol = MERGE_PLANE_REL * scale;
     let mut pieces: Vec<Piece> = (0..prims.len() as u32)
         .map(|i| {
@@ -155,6 +165,11 @@ fn union_of(p: &Piece, k: usize, q: &Piece, plane_tol: f64) -> Option<Vec<DVec3>
         return None;
     }
     let (np, nq) = (p.vertices.len(), q.vertices.len());
+    // The ring has np + nq − 2 vertices; beyond the two where the pieces
+    // join, straight ones are rare, so a longer ring is not built.
+    if np + nq > MERGE_MAX_VERTICES + 4 {
+        return None;
+    }
     let a = p.vertices[k];
     let m = q.vertices.iter().position(|&v| v == a)?;
     if q.vertices[(m + nq - 1) % nq] != p.vertices[(k + 1) % np] {
