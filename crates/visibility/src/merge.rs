@@ -34,10 +34,11 @@ pub const MERGE_PLANE_REL: f64 = 1e-3 * COINCIDENCE_REL;
 /// its shadow, so a long outline costs every query that meets it.
 pub const MERGE_MAX_VERTICES: usize = 16;
 
-/// Scenes with more convex pieces than this are not merged: the merge's
-/// tables take about 200 bytes per piece while it runs (about 200 MB here),
-/// and a file at the loader's face limit (2²² faces) would add the better
-/// part of a gigabyte at load.
+/// Scenes with more convex pieces than this are not merged: while it runs
+/// the merge holds about 400 bytes per triangle (its ring, normal and face
+/// list, ~190 bytes, and three edge-map entries of 48-byte keys, ~200), so
+/// about 400 MB here, and a file at the loader's face limit (2²² faces)
+/// would add 1.6 GB at load.
 pub const MERGE_MAX_PIECES: usize = 1 << 20;
 
 /// A vertex whose turn (|e1 × e2| against |e1|·|e2|) is below this is on a
