@@ -31,6 +31,7 @@
 //! f64 input to an integer grid; exact half-space clipping in the source's
 //! own 3-D plane needs neither a 2-D projection nor a grid.
 
+use std::borrow::Cow;
 use std::cell::RefCell;
 
 use scanlux_geom::polygon::{PieceSink, SubtractScratch};
@@ -42,21 +43,42 @@ use crate::tolerance::SLIVER_AREA_REL;
 /// The visible pieces and how they were found.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct AreaVisibility {
-    /// Disjoint convex pieces, counter-clockwise like the source.
+    /// Disjoint convex pieces, counter-clockwise like the source; empty
+    /// when `unshadowed` (see [`AreaVisibility::into_pieces`]).
     pub pieces: Vec<Vec<DVec3>>,
     /// True when one occluder alone hid the whole source (umbra).
     pub umbra: bool,
+    /// True when no candidate cast a shadow on the front part: it is seen
+    /// whole, as the one piece `front` (not copied into `pieces`).
+    pub unshadowed: bool,
+}
+
+impl AreaVisibility {
+    /// The visible pieces, given the `front` part the query was asked for.
+    pub(crate) fn into_pieces(self, front: &[DVec3]) -> Vec<Vec<DVec3>> {
+        if self.unshadowed {
+            vec![front.to_vec()]
+        } else {
+            self.pieces
+        }
+    }
 }
 
 /// The part of the source in front of the receiver plane, or None when `p`
 /// is not strictly on the lit side of the source or nothing is in front.
-pub(crate) fn front_part(p: DVec3, n: DVec3, source: &[DVec3]) -> Option<Vec<DVec3>> {
+/// Borrowed when the plane clips nothing away: then it is the source, the
+/// vertices `polygon::clip_to_front` would copy.
+pub(crate) fn front_part(p: DVec3, n: DVec3, source: &[DVec3]) -> Option<Cow<'_, [DVec3]>> {
     let ns = polygon::unit_normal(source)?;
     // The kernel's own convention: no light in or behind the source plane.
     if ns.dot(p - source[0]) <= 0.0 {
         return None;
     }
-    let front = polygon::clip_to_front(source, p, n);
+    let front = if source.iter().all(|&v| n.dot(v - p) >= 0.0) {
+        Cow::Borrowed(source)
+    } else {
+        Cow::Owned(polygon::clip_to_front(source, p, n))
+    };
     (front.len() >= 3 && polygon::area(&front) > 0.0).then_some(front)
 }
 
@@ -158,12 +180,20 @@ fn visible_pieces_in(
             return AreaVisibility {
                 pieces: Vec::new(),
                 umbra: true,
+                unshadowed: false,
             };
         }
         let start = casting.len();
         casting.extend_from_slice(spaces);
         order.push((area, shadows.len()));
         shadows.push((start, casting.len(), padded_bounds(shadow, tol)));
+    }
+    if order.is_empty() {
+        return AreaVisibility {
+            pieces: Vec::new(),
+            umbra: false,
+            unshadowed: true,
+        };
     }
     // Largest shadows first: they remove most of the source while it is
     // still one piece, so smaller ones find fewer pieces to cut. Ties keep
@@ -184,6 +214,7 @@ fn visible_pieces_in(
     AreaVisibility {
         pieces: pieces.to_vecs(),
         umbra: false,
+        unshadowed: false,
     }
 }
 

@@ -9,7 +9,7 @@ use scanlux_photometry::{Light, PointSource};
 
 use crate::occluders::Occluders;
 use crate::plan::SourcePlan;
-use crate::source::{LitCone, VisiblePart, source_geometry};
+use crate::source::{LitCone, source_geometry};
 use crate::stats::PlanStats;
 
 /// Margin (radians) added to a lit cone's angle before a face is culled.
@@ -114,16 +114,12 @@ impl<'a> LightPlan<'a> {
         unshadowed: &[f64],
         out: &mut Vec<f64>,
     ) {
-        let parts = self.plan.visible_parts(face, n, points);
+        let seen = self.plan.seen_parts(face, n, points);
         out.extend(
-            parts
-                .iter()
+            seen.into_iter()
                 .zip(points)
                 .zip(unshadowed)
-                .map(|((part, &p), &u)| match part {
-                    VisiblePart::Whole(true) => u,
-                    _ => part.illuminance(self.light, p, n),
-                }),
+                .map(|((seen, &p), &u)| self.plan.seen_illuminance(seen, self.light, p, n, u)),
         );
     }
 

@@ -188,7 +188,7 @@ impl Occluders {
         source: &[DVec3],
         list: &[u32],
     ) -> HiddenPieces {
-        let Some(front) = area::front_part(p, n, source) else {
+        let Some(front) = area::front_part(p, n, source).map(std::borrow::Cow::into_owned) else {
             return HiddenPieces::default();
         };
         let tol = COINCIDENCE_REL
@@ -270,14 +270,14 @@ impl Occluders {
             return Vec::new();
         };
         if list.is_empty() {
-            return vec![front];
+            return vec![front.into_owned()];
         }
         let tol = COINCIDENCE_REL
             * scale_of(
                 std::iter::once(p).chain(source.iter().copied()),
                 self.scale(),
             );
-        area::visible_pieces(&self.prims, list, p, &front, tol).pieces
+        area::visible_pieces(&self.prims, list, p, &front, tol).into_pieces(&front)
     }
 }
 

@@ -9,7 +9,7 @@ use scanlux_photometry::Light;
 
 use crate::bvh::Bvh;
 use crate::primitive::{Primitive, Primitives, convex_pieces};
-use crate::source::{SourceGeometry, VisiblePart, source_geometry};
+use crate::source::{Seen, SourceGeometry, VisiblePart, source_geometry};
 use crate::tolerance::{COINCIDENCE_REL, scale_of};
 use crate::volume::ConvexVolume;
 use crate::{area, linear, merge, segment};
@@ -340,7 +340,9 @@ impl Occluders {
         source: &SourceGeometry,
         ignore: Option<u32>,
     ) -> VisiblePart {
-        self.visible_part_from(p, n, source, ignore, None).0
+        self.seen_from(p, n, source, ignore, None)
+            .0
+            .into_part(p, n, source)
     }
 
     /// Illuminance (lux) at `p` (unit normal `n`) from `light`, with exact
@@ -356,34 +358,37 @@ impl Occluders {
             .illuminance(light, p, n)
     }
 
-    /// As [`Occluders::visible_part`], testing only the primitives in
-    /// `list` when given (they must include every primitive that can hide
-    /// the source from `p`, and exclude face `ignore`); also says whether one
-    /// occluder alone hid everything (umbra).
-    pub(crate) fn visible_part_from(
+    /// As [`Occluders::visible_part`] (before the answer is spelled out,
+    /// see [`Seen`]), testing only the primitives in `list` when given (they
+    /// must include every primitive that can hide the source from `p`, and
+    /// exclude face `ignore`); also says whether one occluder alone hid
+    /// everything (umbra). A linear or area source that no candidate
+    /// shadows is [`Seen::Unoccluded`]: its front part, which is what
+    /// `plan::unoccluded` builds from the same `p`, `n` and source.
+    pub(crate) fn seen_from(
         &self,
         p: DVec3,
         n: DVec3,
         source: &SourceGeometry,
         ignore: Option<u32>,
         list: Option<&[u32]>,
-    ) -> (VisiblePart, bool) {
+    ) -> (Seen, bool) {
         match source {
             SourceGeometry::Point(s) => {
                 let seen = n.dot(*s - p) > 0.0 && !self.blocked_by(p, *s, ignore, list);
-                (VisiblePart::Whole(seen), false)
+                (Seen::Part(VisiblePart::Whole(seen)), false)
             }
             SourceGeometry::Directional(toward) => {
                 let seen = n.dot(*toward) > 0.0
                     && self
                         .far_point(p, *toward)
                         .is_none_or(|far| !self.blocked_by(p, far, ignore, list));
-                (VisiblePart::Whole(seen), false)
+                (Seen::Part(VisiblePart::Whole(seen)), false)
             }
             SourceGeometry::Linear { a, b } => {
                 let (a, b) = (*a, *b);
                 let Some(front) = linear::front_interval(p, n, a, b) else {
-                    return (VisiblePart::Intervals(Vec::new()), false);
+                    return (Seen::Dark, false);
                 };
                 let tol = self.tolerance(&[p, a, b]);
                 let owned;
@@ -396,14 +401,19 @@ impl Occluders {
                     }
                 };
                 let v = linear::visible_intervals(&self.prims, candidates, p, a, b, front, tol);
-                (VisiblePart::Intervals(v.intervals), v.umbra)
+                if v.intervals == [front] {
+                    return (Seen::Unoccluded, false);
+                }
+                (Seen::Part(VisiblePart::Intervals(v.intervals)), v.umbra)
             }
             SourceGeometry::Area(vertices) => {
-                let mut points = vec![p];
-                points.extend_from_slice(vertices);
-                let tol = self.tolerance(&points);
+                let tol = COINCIDENCE_REL
+                    * scale_of(
+                        std::iter::once(p).chain(vertices.iter().copied()),
+                        self.scale,
+                    );
                 let Some(front) = area::front_part(p, n, vertices) else {
-                    return (VisiblePart::Pieces(Vec::new()), false);
+                    return (Seen::Dark, false);
                 };
                 let owned;
                 let candidates = match list {
@@ -416,7 +426,10 @@ impl Occluders {
                     }
                 };
                 let v = area::visible_pieces(&self.prims, candidates, p, &front, tol);
-                (VisiblePart::Pieces(v.pieces), v.umbra)
+                if v.unshadowed {
+                    return (Seen::Unoccluded, false);
+                }
+                (Seen::Part(VisiblePart::Pieces(v.pieces)), v.umbra)
             }
         }
     }

@@ -27,14 +27,16 @@
 //! face's decision and candidate list; `region` answers for regions and
 //! tiles of receivers of one face.
 
+use std::borrow::Cow;
 use std::sync::{Arc, OnceLock};
 
-use scanlux_geom::DVec3;
+use scanlux_geom::{DVec3, polygon};
+use scanlux_photometry::Light;
 
 use crate::area;
 use crate::linear;
 use crate::occluders::Occluders;
-use crate::source::{LitCone, SourceGeometry, VisiblePart};
+use crate::source::{LitCone, Seen, SourceGeometry, VisiblePart};
 use crate::stats::{PlanStats, QueryCounters};
 use crate::tolerance::{COINCIDENCE_REL, scale_of};
 
@@ -284,6 +286,10 @@ pub struct SourcePlan<'a> {
     normals: Arc<[Option<DVec3>]>,
     /// Bounds where I(θ) > 0 (point sources).
     lit_cone: Option<LitCone>,
+    /// An area source's unit normal when `area::front_part` can return the
+    /// source whole (at least three vertices, positive area), for
+    /// `sees_whole_source`.
+    area_normal: Option<DVec3>,
     /// The blocks of [`BLOCK_FACES`] faces, each allocated on the first
     /// query of one of its faces.
     blocks: Vec<OnceLock<Block>>,
@@ -331,6 +337,12 @@ impl<'a> SourcePlan<'a> {
         let blocks = (0..occluders.face_count().div_ceil(BLOCK_FACES))
             .map(|_| OnceLock::new())
             .collect();
+        let area_normal = match &source {
+            SourceGeometry::Area(v) if v.len() >= 3 && polygon::area(v) > 0.0 => {
+                polygon::unit_normal(v)
+            }
+            _ => None,
+        };
         Self {
             occluders,
             source,
@@ -338,6 +350,7 @@ impl<'a> SourcePlan<'a> {
             source_scale,
             normals,
             lit_cone,
+            area_normal,
             blocks,
             counters: QueryCounters::default(),
         }
@@ -430,33 +443,52 @@ impl<'a> SourcePlan<'a> {
         n: DVec3,
         region: Option<&[u32]>,
     ) -> VisiblePart {
+        self.seen_in(face, p, n, region, false)
+            .into_part(p, n, &self.source)
+    }
+
+    /// [`SourcePlan::visible_part_in`] before the answer is spelled out as
+    /// a [`VisiblePart`]. `checked`: the caller has found `n` within
+    /// `NORMAL_MATCH` of the planned normal and `p` on the face within the
+    /// plan's tolerance (`shares_region_tests`), so those tests, which
+    /// would pass, are not repeated per receiver and light.
+    pub(crate) fn seen_in(
+        &self,
+        face: u32,
+        p: DVec3,
+        n: DVec3,
+        region: Option<&[u32]>,
+        checked: bool,
+    ) -> Seen {
         QueryCounters::bump(&self.counters.queries);
         let occ = self.occluders;
         let fallback = || {
             QueryCounters::bump(&self.counters.fallback);
-            occ.visible_part(p, n, &self.source, Some(face))
+            occ.seen_from(p, n, &self.source, Some(face), None).0
         };
         let Some(plan) = self.face(face) else {
             return fallback();
         };
-        if (plan.normal - n).length() > NORMAL_MATCH || !occ.face_contains(face, p, plan.tol) {
+        if !checked
+            && ((plan.normal - n).length() > NORMAL_MATCH || !occ.face_contains(face, p, plan.tol))
+        {
             return fallback();
         }
         match plan.decision {
             Decision::Unplanned => fallback(),
             Decision::Unlit(_) => {
                 QueryCounters::bump(&self.counters.unlit);
-                dark(&self.source)
+                Seen::Dark
             }
             Decision::Umbra { .. } => {
                 QueryCounters::bump(&self.counters.umbra_face);
-                dark(&self.source)
+                Seen::Dark
             }
             Decision::Lit { .. } => {
                 let candidates = plan.candidates;
                 if candidates.is_empty() {
                     QueryCounters::bump(&self.counters.unoccluded);
-                    return unoccluded(p, n, &self.source);
+                    return Seen::Unoccluded;
                 }
                 // Short lists are decoded onto the stack and scanned.
                 let mut buf = [0u32; LIST_SCAN_MAX];
@@ -472,14 +504,56 @@ impl<'a> SourcePlan<'a> {
                     }
                     None => None,
                 };
-                let (part, umbra) = occ.visible_part_from(p, n, &self.source, Some(face), list);
+                let (seen, umbra) = occ.seen_from(p, n, &self.source, Some(face), list);
                 if umbra {
                     QueryCounters::bump(&self.counters.umbra);
                 } else {
                     QueryCounters::bump(&self.counters.exact);
                 }
-                part
+                seen
             }
+        }
+    }
+
+    /// Illuminance (lux) from `light` (this plan's source) at `p` with unit
+    /// normal `n` through what the plan found seen, given `u`, the light's
+    /// own unoccluded kernel there (`Light::illuminance(p, n)`): bit for bit
+    /// `seen.into_part(p, n, source).illuminance(light, p, n)`, but an
+    /// unoccluded receiver that has the whole source in front of its plane
+    /// (its front part is the source itself, as `unoccluded` would build it)
+    /// takes `u`, which is that very kernel, instead of building the part
+    /// and evaluating the kernel again.
+    pub(crate) fn seen_illuminance(
+        &self,
+        seen: Seen,
+        light: &Light,
+        p: DVec3,
+        n: DVec3,
+        u: f64,
+    ) -> f64 {
+        match seen {
+            Seen::Part(VisiblePart::Whole(true)) => u,
+            Seen::Part(part) => part.illuminance(light, p, n),
+            // `u > 0`: the kernel's own height test passed too, so the
+            // light's kernel and the part's are the same computation.
+            Seen::Unoccluded if u > 0.0 && self.receiver_sees_whole_source(p, n) => u,
+            other => other.into_part(p, n, &self.source).illuminance(light, p, n),
+        }
+    }
+
+    /// Whether `unoccluded(p, n, source)` is the whole source, computed by
+    /// the same comparisons it makes: a point or directional source in
+    /// front of the receiver plane, both ends of a linear one, or every
+    /// vertex of an area source (none clipped away) with `p` in front of
+    /// the source's plane.
+    fn receiver_sees_whole_source(&self, p: DVec3, n: DVec3) -> bool {
+        match &self.source {
+            SourceGeometry::Point(s) => n.dot(*s - p) > 0.0,
+            SourceGeometry::Directional(d) => n.dot(*d) > 0.0,
+            SourceGeometry::Linear { a, b } => n.dot(*a - p) > 0.0 && n.dot(*b - p) > 0.0,
+            SourceGeometry::Area(v) => self
+                .area_normal
+                .is_some_and(|ns| ns.dot(p - v[0]) > 0.0 && v.iter().all(|&x| n.dot(x - p) >= 0.0)),
         }
     }
 
@@ -512,7 +586,7 @@ impl<'a> SourcePlan<'a> {
 }
 
 /// "Nothing seen", in the source's shape.
-fn dark(source: &SourceGeometry) -> VisiblePart {
+pub(crate) fn dark(source: &SourceGeometry) -> VisiblePart {
     match source {
         SourceGeometry::Point(_) | SourceGeometry::Directional(_) => VisiblePart::Whole(false),
         SourceGeometry::Linear { .. } => VisiblePart::Intervals(Vec::new()),
@@ -521,15 +595,18 @@ fn dark(source: &SourceGeometry) -> VisiblePart {
 }
 
 /// What `p` sees with no occluder at all (the receiver plane still clips).
-fn unoccluded(p: DVec3, n: DVec3, source: &SourceGeometry) -> VisiblePart {
+pub(crate) fn unoccluded(p: DVec3, n: DVec3, source: &SourceGeometry) -> VisiblePart {
     match source {
         SourceGeometry::Point(s) => VisiblePart::Whole(n.dot(*s - p) > 0.0),
         SourceGeometry::Directional(d) => VisiblePart::Whole(n.dot(*d) > 0.0),
         SourceGeometry::Linear { a, b } => {
             VisiblePart::Intervals(linear::front_interval(p, n, *a, *b).into_iter().collect())
         }
-        SourceGeometry::Area(v) => {
-            VisiblePart::Pieces(area::front_part(p, n, v).into_iter().collect())
-        }
+        SourceGeometry::Area(v) => VisiblePart::Pieces(
+            area::front_part(p, n, v)
+                .map(Cow::into_owned)
+                .into_iter()
+                .collect(),
+        ),
     }
 }

@@ -88,6 +88,34 @@ impl VisiblePart {
     }
 }
 
+/// A query's answer for one receiver before it is spelled out as a
+/// [`VisiblePart`]: the answers that are the source's dark or unoccluded
+/// shape carry no geometry, so a caller that wants only the illuminance and
+/// holds the unoccluded kernel already (`SourcePlan::seen_illuminance`)
+/// builds none.
+#[derive(Debug)]
+pub(crate) enum Seen {
+    /// Nothing of the source (`plan::dark`).
+    Dark,
+    /// Nothing occludes: what the receiver plane leaves of the source
+    /// (`plan::unoccluded`), found by a plan or by an exact computation in
+    /// which no candidate cast a shadow.
+    Unoccluded,
+    /// What the exact computation found.
+    Part(VisiblePart),
+}
+
+impl Seen {
+    /// The answer as a [`VisiblePart`] of `source` at `p` (normal `n`).
+    pub(crate) fn into_part(self, p: DVec3, n: DVec3, source: &SourceGeometry) -> VisiblePart {
+        match self {
+            Seen::Dark => crate::plan::dark(source),
+            Seen::Unoccluded => crate::plan::unoccluded(p, n, source),
+            Seen::Part(part) => part,
+        }
+    }
+}
+
 /// Where a point source's distribution is non-zero: the cone of directions
 /// within `half_angle` (radians) of `axis` (unit) about the source.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -11,9 +11,8 @@ use scanlux_geom::{Bounds3, DVec3};
 use super::build::{SourceContext, hides_all, may_shadow, straddles};
 use super::{
     Decision, FaceView, LIST_SCAN_MAX, NORMAL_MATCH, Reach, RegionShadow, RegionTest, SourcePlan,
-    dark, unoccluded,
 };
-use crate::source::{SourceGeometry, VisiblePart};
+use crate::source::{Seen, SourceGeometry, VisiblePart};
 use crate::stats::QueryCounters;
 use crate::volume::ConvexVolume;
 
@@ -338,11 +337,21 @@ impl SourcePlan<'_> {
     /// anyway, so the answers are the same bit for bit. Points that take no
     /// region test share [`SourcePlan::region_candidates`] where it applies.
     pub fn visible_parts(&self, face: u32, n: DVec3, points: &[DVec3]) -> Vec<VisiblePart> {
+        self.seen_parts(face, n, points)
+            .into_iter()
+            .zip(points)
+            .map(|(seen, &p)| seen.into_part(p, n, &self.source))
+            .collect()
+    }
+
+    /// [`SourcePlan::visible_parts`] before the answers are spelled out as
+    /// [`VisiblePart`]s.
+    pub(crate) fn seen_parts(&self, face: u32, n: DVec3, points: &[DVec3]) -> Vec<Seen> {
         let Some(normal) = self.shares_region_tests(face, n, points) else {
             let region = self.region_candidates(face, points);
             return points
                 .iter()
-                .map(|&p| self.visible_part_in(face, p, n, region.as_deref()))
+                .map(|&p| self.seen_in(face, p, n, region.as_deref(), false))
                 .collect();
         };
         let at = Receivers {
@@ -351,7 +360,7 @@ impl SourcePlan<'_> {
             normal,
             points,
         };
-        let mut out = vec![dark(&self.source); points.len()];
+        let mut out: Vec<Seen> = points.iter().map(|_| Seen::Dark).collect();
         let mut idx: Vec<usize> = (0..points.len()).collect();
         self.settle(&at, &mut idx, None, &mut out);
         out
@@ -365,13 +374,14 @@ impl SourcePlan<'_> {
     /// far source through clutter) would send every receiver to the BVH, so
     /// while there are at least `REGION_SPLIT_MIN_POINTS` receivers they are
     /// split in two halves across their longest extent instead, each tested
-    /// against the list.
+    /// against the list. The receivers passed `shares_region_tests`, so
+    /// their own queries skip its checks.
     fn settle(
         &self,
         at: &Receivers<'_>,
         idx: &mut [usize],
         within: Option<&[u32]>,
-        out: &mut [VisiblePart],
+        out: &mut [Seen],
     ) {
         let sub: Vec<DVec3> = idx.iter().map(|&i| at.points[i]).collect();
         // Every point lies in the hull of its vertices, and so every ray
@@ -382,7 +392,7 @@ impl SourcePlan<'_> {
         let test = self.region_test(at.face, &hull, within);
         if test.shadow != RegionShadow::Partial {
             for &i in idx.iter() {
-                out[i] = self.settled(test.shadow, at.points[i], at.n);
+                out[i] = self.settled(test.shadow);
             }
             return;
         }
@@ -408,23 +418,23 @@ impl SourcePlan<'_> {
             near => {
                 let list = near.filter(|l| l.len() <= REGION_LIST_MAX);
                 for &i in idx.iter() {
-                    out[i] = self.visible_part_in(at.face, at.points[i], at.n, list.as_deref());
+                    out[i] = self.seen_in(at.face, at.points[i], at.n, list.as_deref(), true);
                 }
             }
         }
     }
 
-    /// A receiver at `p` (normal `n`) dark or unoccluded, as a region test
-    /// found (`shadow` is not `Partial`), counted as settled by it.
-    fn settled(&self, shadow: RegionShadow, p: DVec3, n: DVec3) -> VisiblePart {
+    /// A receiver dark or unoccluded, as a region test found (`shadow` is
+    /// not `Partial`), counted as settled by it.
+    fn settled(&self, shadow: RegionShadow) -> Seen {
         let c = &self.counters;
         QueryCounters::bump(&c.queries);
         if shadow == RegionShadow::Dark {
             QueryCounters::bump(&c.umbra_region);
-            dark(&self.source)
+            Seen::Dark
         } else {
             QueryCounters::bump(&c.unoccluded_region);
-            unoccluded(p, n, &self.source)
+            Seen::Unoccluded
         }
     }
 

@@ -253,6 +253,58 @@ fn light_plans_give_the_unplanned_illuminance_in_a_room() {
     assert!(culled > 0);
 }
 
+#[test]
+fn region_illuminance_given_the_kernels_is_the_per_point_illuminance_bit_for_bit() {
+    // Clusters of receivers (as a pixel tile sees them) on the faces of a
+    // cluttered room: region tests settle some clusters unoccluded or dark,
+    // the rest are computed point by point; with the lights' own kernels
+    // given (`illuminance_region_bounded`), an unoccluded receiver that sees
+    // its source whole takes the given kernel instead of building the part.
+    let mut rng = Rng::new(91);
+    let faces = room(&mut rng, DVec3::new(10.0, 3.0, 8.0), 1.0, 40);
+    let occ = Occluders::new(faces.clone());
+    let normals: Vec<DVec3> = faces.iter().map(|f| normal_of(f)).collect();
+    let (mut unoccluded, mut exact) = (0, 0);
+    for light in lights() {
+        let plan = LightPlan::new(&occ, &light, &normals);
+        for q in 0..300 {
+            let face = if q % 3 == 0 {
+                (q / 3 % 6) as u32
+            } else {
+                (rng.next_u64() as usize % faces.len()) as u32
+            };
+            let poly = &faces[face as usize];
+            let centre = point_on(&mut rng, poly);
+            let spread = rng.range(0.001, 0.3);
+            let points: Vec<DVec3> = (0..16)
+                .map(|_| centre + (point_on(&mut rng, poly) - centre) * spread)
+                .collect();
+            let n = normals[face as usize];
+            let kernels: Vec<f64> = points.iter().map(|&p| light.illuminance(p, n)).collect();
+            let mut got = Vec::new();
+            plan.illuminance_region_bounded(face, n, &points, &kernels, &mut got);
+            for (i, &p) in points.iter().enumerate() {
+                let own = plan.illuminance(face, p, n);
+                assert_eq!(
+                    got[i].to_bits(),
+                    own.to_bits(),
+                    "{light:?} cluster {q} point {i} face {face}: {} vs {own}",
+                    got[i]
+                );
+            }
+        }
+        let s = plan.stats();
+        unoccluded += s.queries_unoccluded_region + s.queries_unoccluded;
+        exact += s.queries_exact;
+    }
+    // Both routes were taken: receivers settled or planned unoccluded, and
+    // exact computations (some of which find no shadow and answer whole).
+    assert!(
+        unoccluded > 1000 && exact > 1000,
+        "unoccluded {unoccluded}, exact {exact}"
+    );
+}
+
 /// Sutherland–Hodgman in 2-D: the part of `poly` left of the directed line
 /// a→b (written here, independently of the crate's 3-D clipping).
 fn clip_left(poly: &[(f64, f64)], a: (f64, f64), b: (f64, f64)) -> Vec<(f64, f64)> {
