@@ -4,6 +4,7 @@
 //! pixel tile settled together where one region test allows
 //! (`visible_parts`).
 
+use std::cell::RefCell;
 use std::ops::ControlFlow;
 
 use scanlux_geom::{Bounds3, DVec3};
@@ -69,6 +70,44 @@ struct Receivers<'p> {
     n: DVec3,
     normal: DVec3,
     points: &'p [DVec3],
+}
+
+/// The last receivers hulled on this thread, their planned normal and their
+/// hull ([`receivers_hull`]).
+#[derive(Default)]
+struct LastHull {
+    normal: [u64; 3],
+    points: Vec<[u64; 3]>,
+    hull: Vec<DVec3>,
+}
+
+thread_local! {
+    static LAST_HULL: RefCell<LastHull> = RefCell::default();
+}
+
+/// `convex_hull_in_plane(points, normal)`, remembered for the last points
+/// asked on this thread. A frame asks for the same receivers (one face's
+/// pixels in a tile) once per light, and the hull, which does not depend on
+/// the light, cost a twentieth of an exact frame (medium office, 24 lights).
+/// The hull is a function of the points' and normal's bits, so a repeat
+/// (matched bit for bit) gives the same hull as computing it again.
+fn receivers_hull(points: &[DVec3], normal: DVec3) -> Vec<DVec3> {
+    let bits = |v: &DVec3| v.to_array().map(f64::to_bits);
+    LAST_HULL.with(|cell| {
+        let Ok(mut last) = cell.try_borrow_mut() else {
+            return scanlux_geom::convex_hull_in_plane(points, normal);
+        };
+        let same = last.normal == bits(&normal)
+            && last.points.len() == points.len()
+            && last.points.iter().zip(points).all(|(a, p)| *a == bits(p));
+        if !same {
+            last.normal = bits(&normal);
+            last.points.clear();
+            last.points.extend(points.iter().map(bits));
+            last.hull = scanlux_geom::convex_hull_in_plane(points, normal);
+        }
+        last.hull.clone()
+    })
 }
 
 impl SourcePlan<'_> {
@@ -387,7 +426,7 @@ impl SourcePlan<'_> {
         // Every point lies in the hull of its vertices, and so every ray
         // from a point to the source lies in the hull that `region_test`
         // tests.
-        let hull = scanlux_geom::convex_hull_in_plane(&sub, at.normal);
+        let hull = receivers_hull(&sub, at.normal);
         QueryCounters::bump(&self.counters.region_tests);
         let test = self.region_test(at.face, &hull, within);
         if test.shadow != RegionShadow::Partial {
