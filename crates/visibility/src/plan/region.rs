@@ -13,6 +13,7 @@ use super::build::{SourceContext, hides_all, may_shadow, straddles};
 use super::{
     Decision, FaceView, LIST_SCAN_MAX, NORMAL_MATCH, Reach, RegionShadow, RegionTest, SourcePlan,
 };
+use crate::occluders::Occluders;
 use crate::source::{Seen, SourceGeometry, VisiblePart};
 use crate::stats::QueryCounters;
 use crate::volume::ConvexVolume;
@@ -72,42 +73,82 @@ struct Receivers<'p> {
     points: &'p [DVec3],
 }
 
-/// The last receivers hulled on this thread, their planned normal and their
-/// hull ([`receivers_hull`]).
+/// What this thread last found about one set of receivers (matched bit for
+/// bit): their hull in the plane of a normal, and the smallest tolerance
+/// with which every one of them was found on a face. A frame asks about the
+/// same receivers (one face's pixels in a tile) once per light, and neither
+/// answer depends on the light: the hull cost a twentieth of an exact frame
+/// and the point-on-face tests a thirtieth (medium office, 24 lights).
 #[derive(Default)]
-struct LastHull {
-    normal: [u64; 3],
+struct LastReceivers {
     points: Vec<[u64; 3]>,
-    hull: Vec<DVec3>,
+    /// The planned normal's bits and the hull in its plane.
+    hull: Option<([u64; 3], Vec<DVec3>)>,
+    /// A face and the smallest tolerance (metres) with which every point was
+    /// found on it. `Occluders::face_contains` only admits more with a
+    /// larger tolerance, so the points are on it with any larger one too.
+    on_face: Option<(u32, f64)>,
 }
 
 thread_local! {
-    static LAST_HULL: RefCell<LastHull> = RefCell::default();
+    static LAST_RECEIVERS: RefCell<LastReceivers> = RefCell::default();
+}
+
+fn bits(v: &DVec3) -> [u64; 3] {
+    v.to_array().map(f64::to_bits)
+}
+
+/// Runs `f` on this thread's memo, emptied first unless it is about
+/// `points`; None when the memo is in use (not reached: nothing here asks
+/// again while it runs).
+fn with_receivers<T>(points: &[DVec3], f: impl FnOnce(&mut LastReceivers) -> T) -> Option<T> {
+    LAST_RECEIVERS.with(|cell| {
+        let mut last = cell.try_borrow_mut().ok()?;
+        let same = last.points.len() == points.len()
+            && last.points.iter().zip(points).all(|(a, p)| *a == bits(p));
+        if !same {
+            last.points.clear();
+            last.points.extend(points.iter().map(bits));
+            last.hull = None;
+            last.on_face = None;
+        }
+        Some(f(&mut last))
+    })
 }
 
 /// `convex_hull_in_plane(points, normal)`, remembered for the last points
-/// asked on this thread. A frame asks for the same receivers (one face's
-/// pixels in a tile) once per light, and the hull, which does not depend on
-/// the light, cost a twentieth of an exact frame (medium office, 24 lights).
-/// The hull is a function of the points' and normal's bits, so a repeat
-/// (matched bit for bit) gives the same hull as computing it again.
+/// asked on this thread (see [`LastReceivers`]). The hull is a function of
+/// the points' and the normal's bits, so a repeat gives the hull that
+/// computing it again would.
 fn receivers_hull(points: &[DVec3], normal: DVec3) -> Vec<DVec3> {
-    let bits = |v: &DVec3| v.to_array().map(f64::to_bits);
-    LAST_HULL.with(|cell| {
-        let Ok(mut last) = cell.try_borrow_mut() else {
-            return scanlux_geom::convex_hull_in_plane(points, normal);
-        };
-        let same = last.normal == bits(&normal)
-            && last.points.len() == points.len()
-            && last.points.iter().zip(points).all(|(a, p)| *a == bits(p));
-        if !same {
-            last.normal = bits(&normal);
-            last.points.clear();
-            last.points.extend(points.iter().map(bits));
-            last.hull = scanlux_geom::convex_hull_in_plane(points, normal);
+    let compute = || scanlux_geom::convex_hull_in_plane(points, normal);
+    with_receivers(points, |last| match &last.hull {
+        Some((n, hull)) if *n == bits(&normal) => hull.clone(),
+        _ => {
+            let hull = compute();
+            last.hull = Some((bits(&normal), hull.clone()));
+            hull
         }
-        last.hull.clone()
     })
+    .unwrap_or_else(compute)
+}
+
+/// Whether every one of `points` is on face `face` within `tol` metres
+/// (`Occluders::face_contains`), remembered for the last points asked on
+/// this thread (see [`LastReceivers`]).
+fn receivers_on_face(occ: &Occluders, face: u32, points: &[DVec3], tol: f64) -> bool {
+    let compute = || points.iter().all(|&p| occ.face_contains(face, p, tol));
+    with_receivers(points, |last| match last.on_face {
+        Some((f, t)) if f == face && t <= tol => true,
+        _ => {
+            let on = compute();
+            if on {
+                last.on_face = Some((face, tol));
+            }
+            on
+        }
+    })
+    .unwrap_or_else(compute)
 }
 
 impl SourcePlan<'_> {
@@ -138,6 +179,19 @@ impl SourcePlan<'_> {
     /// that may meet it is on the list, and the narrowing scans the list
     /// instead of the face's candidates (or the BVH).
     pub fn region_test(&self, face: u32, region: &[DVec3], within: Option<&[u32]>) -> RegionTest {
+        self.region_test_of(face, region, within, false)
+    }
+
+    /// [`SourcePlan::region_test`]; `checked`: the region's vertices are
+    /// receivers that passed `shares_region_tests` for this face, so they
+    /// are on it within the plan's tolerance and that test is not repeated.
+    fn region_test_of(
+        &self,
+        face: u32,
+        region: &[DVec3],
+        within: Option<&[u32]>,
+        checked: bool,
+    ) -> RegionTest {
         let partial = RegionTest {
             shadow: RegionShadow::Partial,
             near: None,
@@ -148,7 +202,8 @@ impl SourcePlan<'_> {
         };
         let tol = plan.tol;
         let occ = self.occluders;
-        if region.len() < 3 || !region.iter().all(|&p| occ.face_contains(face, p, tol)) {
+        if region.len() < 3 || !(checked || region.iter().all(|&p| occ.face_contains(face, p, tol)))
+        {
             return partial;
         }
         let candidates = match plan.decision {
@@ -428,7 +483,8 @@ impl SourcePlan<'_> {
         // tests.
         let hull = receivers_hull(&sub, at.normal);
         QueryCounters::bump(&self.counters.region_tests);
-        let test = self.region_test(at.face, &hull, within);
+        // The hull's vertices are receivers, checked on the face.
+        let test = self.region_test_of(at.face, &hull, within, true);
         if test.shadow != RegionShadow::Partial {
             for &i in idx.iter() {
                 out[i] = self.settled(test.shadow);
@@ -493,9 +549,7 @@ impl SourcePlan<'_> {
             && !plan.candidates.is_empty()
             && (plan.normal - n).length() <= NORMAL_MATCH
             && self.sees_whole_source(face, &plan)
-            && points
-                .iter()
-                .all(|&p| self.occluders.face_contains(face, p, plan.tol));
+            && receivers_on_face(self.occluders, face, points, plan.tol);
         ok.then_some(plan.normal)
     }
 
@@ -525,5 +579,65 @@ impl SourcePlan<'_> {
         self.source_points
             .iter()
             .all(|&x| plan.normal.dot(x - f0) > margin)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A unit square in the plane y = 0 and the same square at y = 1.
+    fn two_squares() -> Occluders {
+        let square = |y: f64| {
+            vec![
+                DVec3::new(0.0, y, 0.0),
+                DVec3::new(0.0, y, 1.0),
+                DVec3::new(1.0, y, 1.0),
+                DVec3::new(1.0, y, 0.0),
+            ]
+        };
+        Occluders::new(vec![square(0.0), square(1.0)])
+    }
+
+    #[test]
+    fn the_on_face_memo_answers_only_for_its_face_and_larger_tolerances() {
+        let occ = two_squares();
+        // One point 1e-3 m outside the first square's edge x = 1.
+        let points = [DVec3::new(0.5, 0.0, 0.5), DVec3::new(1.001, 0.0, 0.5)];
+        assert!(receivers_on_face(&occ, 0, &points, 1e-2));
+        assert!(receivers_on_face(&occ, 0, &points, 2e-2));
+        // A smaller tolerance is asked again, and refused…
+        assert!(!receivers_on_face(&occ, 0, &points, 1e-4));
+        // …and so is another face.
+        assert!(!receivers_on_face(&occ, 1, &points, 1e-2));
+        assert!(receivers_on_face(&occ, 0, &points, 1e-2));
+        // Other points are asked afresh.
+        let off = [DVec3::new(0.5, 0.0, 0.5), DVec3::new(1.1, 0.0, 0.5)];
+        assert!(!receivers_on_face(&occ, 0, &off, 1e-2));
+    }
+
+    #[test]
+    fn the_hull_memo_answers_only_for_its_points_and_normal() {
+        let points = [
+            DVec3::new(0.0, 0.0, 0.0),
+            DVec3::new(1.0, 0.0, 0.0),
+            DVec3::new(0.0, 0.0, 1.0),
+            DVec3::new(0.2, 0.0, 0.2),
+        ];
+        let up = receivers_hull(&points, DVec3::Y);
+        assert_eq!(up, scanlux_geom::convex_hull_in_plane(&points, DVec3::Y));
+        assert_eq!(up.len(), 3);
+        // The other side winds the other way.
+        let down = receivers_hull(&points, DVec3::NEG_Y);
+        assert_eq!(
+            down,
+            scanlux_geom::convex_hull_in_plane(&points, DVec3::NEG_Y)
+        );
+        assert_ne!(up, down);
+        let moved = [points[0], points[1], points[2], DVec3::new(2.0, 0.0, 2.0)];
+        assert_eq!(
+            receivers_hull(&moved, DVec3::Y),
+            scanlux_geom::convex_hull_in_plane(&moved, DVec3::Y)
+        );
     }
 }
