@@ -168,6 +168,7 @@ enum Reach {
 }
 
 /// One face's plan as a query sees it.
+#[derive(Clone, Copy)]
 struct FaceView<'p> {
     normal: DVec3,
     tol: f64,
@@ -443,22 +444,23 @@ impl<'a> SourcePlan<'a> {
         n: DVec3,
         region: Option<&[u32]>,
     ) -> VisiblePart {
-        self.seen_in(face, p, n, region, false)
+        self.seen_in(face, p, n, region, None)
             .into_part(p, n, &self.source)
     }
 
     /// [`SourcePlan::visible_part_in`] before the answer is spelled out as
-    /// a [`VisiblePart`]. `checked`: the caller has found `n` within
-    /// `NORMAL_MATCH` of the planned normal and `p` on the face within the
-    /// plan's tolerance (`shares_region_tests`), so those tests, which
-    /// would pass, are not repeated per receiver and light.
-    pub(crate) fn seen_in(
+    /// a [`VisiblePart`]. `checked`: the face's plan, when the caller has it
+    /// and has found `n` within `NORMAL_MATCH` of the planned normal and `p`
+    /// on the face within the plan's tolerance (`shares_region_tests`), so
+    /// the look-up and those tests, which would pass, are not repeated per
+    /// receiver and light.
+    fn seen_in(
         &self,
         face: u32,
         p: DVec3,
         n: DVec3,
         region: Option<&[u32]>,
-        checked: bool,
+        checked: Option<&FaceView<'_>>,
     ) -> Seen {
         QueryCounters::bump(&self.counters.queries);
         let occ = self.occluders;
@@ -466,14 +468,20 @@ impl<'a> SourcePlan<'a> {
             QueryCounters::bump(&self.counters.fallback);
             occ.seen_from(p, n, &self.source, Some(face), None).0
         };
-        let Some(plan) = self.face(face) else {
-            return fallback();
+        let plan = match checked {
+            Some(plan) => *plan,
+            None => {
+                let Some(plan) = self.face(face) else {
+                    return fallback();
+                };
+                if (plan.normal - n).length() > NORMAL_MATCH
+                    || !occ.face_contains(face, p, plan.tol)
+                {
+                    return fallback();
+                }
+                plan
+            }
         };
-        if !checked
-            && ((plan.normal - n).length() > NORMAL_MATCH || !occ.face_contains(face, p, plan.tol))
-        {
-            return fallback();
-        }
         match plan.decision {
             Decision::Unplanned => fallback(),
             Decision::Unlit(_) => {

@@ -69,7 +69,8 @@ enum Near {
 struct Receivers<'p> {
     face: u32,
     n: DVec3,
-    normal: DVec3,
+    /// The face's plan, whose normal is the planned one.
+    plan: FaceView<'p>,
     points: &'p [DVec3],
 }
 
@@ -179,31 +180,40 @@ impl SourcePlan<'_> {
     /// that may meet it is on the list, and the narrowing scans the list
     /// instead of the face's candidates (or the BVH).
     pub fn region_test(&self, face: u32, region: &[DVec3], within: Option<&[u32]>) -> RegionTest {
-        self.region_test_of(face, region, within, false)
+        self.region_test_of(face, region, within, None)
     }
 
-    /// [`SourcePlan::region_test`]; `checked`: the region's vertices are
-    /// receivers that passed `shares_region_tests` for this face, so they
-    /// are on it within the plan's tolerance and that test is not repeated.
+    /// [`SourcePlan::region_test`]; `checked`: the face's plan, when the
+    /// region's vertices are receivers that passed `shares_region_tests`
+    /// for this face, so they are on it within the plan's tolerance and
+    /// neither the look-up nor that test is repeated.
     fn region_test_of(
         &self,
         face: u32,
         region: &[DVec3],
         within: Option<&[u32]>,
-        checked: bool,
+        checked: Option<&FaceView<'_>>,
     ) -> RegionTest {
         let partial = RegionTest {
             shadow: RegionShadow::Partial,
             near: None,
         };
         let settled = |shadow| RegionTest { shadow, near: None };
-        let Some(plan) = self.face(face) else {
-            return partial;
+        let occ = self.occluders;
+        let plan = match checked {
+            Some(plan) => *plan,
+            None => {
+                let Some(plan) = self.face(face) else {
+                    return partial;
+                };
+                if !region.iter().all(|&p| occ.face_contains(face, p, plan.tol)) {
+                    return partial;
+                }
+                plan
+            }
         };
         let tol = plan.tol;
-        let occ = self.occluders;
-        if region.len() < 3 || !(checked || region.iter().all(|&p| occ.face_contains(face, p, tol)))
-        {
+        if region.len() < 3 {
             return partial;
         }
         let candidates = match plan.decision {
@@ -441,17 +451,17 @@ impl SourcePlan<'_> {
     /// [`SourcePlan::visible_parts`] before the answers are spelled out as
     /// [`VisiblePart`]s.
     pub(crate) fn seen_parts(&self, face: u32, n: DVec3, points: &[DVec3]) -> Vec<Seen> {
-        let Some(normal) = self.shares_region_tests(face, n, points) else {
+        let Some(plan) = self.shares_region_tests(face, n, points) else {
             let region = self.region_candidates(face, points);
             return points
                 .iter()
-                .map(|&p| self.seen_in(face, p, n, region.as_deref(), false))
+                .map(|&p| self.seen_in(face, p, n, region.as_deref(), None))
                 .collect();
         };
         let at = Receivers {
             face,
             n,
-            normal,
+            plan,
             points,
         };
         let mut out: Vec<Seen> = points.iter().map(|_| Seen::Dark).collect();
@@ -481,10 +491,10 @@ impl SourcePlan<'_> {
         // Every point lies in the hull of its vertices, and so every ray
         // from a point to the source lies in the hull that `region_test`
         // tests.
-        let hull = receivers_hull(&sub, at.normal);
+        let hull = receivers_hull(&sub, at.plan.normal);
         QueryCounters::bump(&self.counters.region_tests);
         // The hull's vertices are receivers, checked on the face.
-        let test = self.region_test_of(at.face, &hull, within, true);
+        let test = self.region_test_of(at.face, &hull, within, Some(&at.plan));
         if test.shadow != RegionShadow::Partial {
             for &i in idx.iter() {
                 out[i] = self.settled(test.shadow);
@@ -513,7 +523,8 @@ impl SourcePlan<'_> {
             near => {
                 let list = near.filter(|l| l.len() <= REGION_LIST_MAX);
                 for &i in idx.iter() {
-                    out[i] = self.seen_in(at.face, at.points[i], at.n, list.as_deref(), true);
+                    out[i] =
+                        self.seen_in(at.face, at.points[i], at.n, list.as_deref(), Some(&at.plan));
                 }
             }
         }
@@ -533,14 +544,14 @@ impl SourcePlan<'_> {
         }
     }
 
-    /// The face's planned normal when receivers at `points` (on face `face`,
-    /// unit normal `n`) can share region tests: a region test's answer,
-    /// when not `Partial`, then holds for each as its own query would give
-    /// it. None when they cannot: too few points, another normal than the
+    /// The face's plan (with its planned normal) when receivers at `points`
+    /// (on face `face`, unit normal `n`) can share region tests: a region
+    /// test's answer, when not `Partial`, then holds for each as its own
+    /// query would give it. None when they cannot: too few points, another normal than the
     /// planned one, a point off the face, a face that is not lit with
     /// candidates (its queries are cheap already) or does not see the whole
     /// source (`sees_whole_source`).
-    fn shares_region_tests(&self, face: u32, n: DVec3, points: &[DVec3]) -> Option<DVec3> {
+    fn shares_region_tests(&self, face: u32, n: DVec3, points: &[DVec3]) -> Option<FaceView<'_>> {
         if points.len() < REGION_SHADOW_MIN_POINTS {
             return None;
         }
@@ -550,7 +561,7 @@ impl SourcePlan<'_> {
             && (plan.normal - n).length() <= NORMAL_MATCH
             && self.sees_whole_source(face, &plan)
             && receivers_on_face(self.occluders, face, points, plan.tol);
-        ok.then_some(plan.normal)
+        ok.then_some(plan)
     }
 
     /// Whether every receiver on `face` (planned as `plan`) has the whole
