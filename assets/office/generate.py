@@ -22,7 +22,7 @@ Usage: python3 generate.py [--desks CxR] [--segments N] [--lights CxR]
                            [--kinds K,K,...] [--shelves N] [--name NAME]
                            [--out DIR] [--preset small|medium|large|all]
   --desks CxR     C desks along x in R rows (rows pair up back to back).
-  --segments N    sides of every cylinder (legs, columns, casters), 3-64.
+  --segments N    sides of every cylinder (legs, columns, casters), 3-256.
   --lights CxR    ceiling grid of C x R luminaires.
   --kinds LIST    cycle of luminaire kinds over the grid, row by row:
                   area, tube, nishita, table (default all four in this order).
@@ -467,8 +467,11 @@ def main():
     args = {"desks": a.desks or (3, 2), "segments": a.segments or 12,
             "lights": a.lights or (3, 2), "kinds": a.kinds or KINDS,
             "shelves": 0 if a.shelves is None else a.shelves}
-    if not 3 <= args["segments"] <= 64:
-        raise SystemExit("--segments must be in 3..64")
+    # 256 sides leave the thinnest cylinder (a 15 mm monitor stand) sides
+    # of 0.37 mm, several times the 0.1 mm rounding, so no two corners of a
+    # ring round to one vertex.
+    if not 3 <= args["segments"] <= 256:
+        raise SystemExit("--segments must be in 3..256")
     if args["shelves"] < 0:
         raise SystemExit("--shelves must be at least 0")
     generate(a.name or "office", args, a.out)

@@ -11,8 +11,8 @@
 //! runs a shadow query, so leaving them out would save nothing). The others
 //! are taken in decreasing order of u (per group of points: of the group's
 //! largest u, ties in light order), each computed exactly with its shadows
-//! (a point or directional source seen whole takes u itself, the same
-//! bits), and a point stops as soon as the lights left would add at most
+//! (a source seen whole and unoccluded, with none of it behind the
+//! receiver's plane, takes u itself, the same bits), and a point stops as soon as the lights left would add at most
 //!
 //! ```text
 //! Σ_rest colour_l,c · u_l  ≤  relative · max(S_c, floor)   in every channel c

@@ -103,9 +103,10 @@ impl<'a> LightPlan<'a> {
 
     /// [`LightPlan::illuminance_region`] given `unshadowed[i]`, the light's
     /// own unoccluded illuminance at `points[i]` (`Light::illuminance`, the
-    /// very value a wholly seen point or directional source gives): the
-    /// same values bit for bit, without evaluating that kernel again where
-    /// the source is seen whole.
+    /// very value a wholly seen source of any kind gives): the same values
+    /// bit for bit, without building the visible part or evaluating that
+    /// kernel again where nothing occludes the source and the receiver's
+    /// plane clips none of it (`SourcePlan::seen_illuminance`).
     pub fn illuminance_region_bounded(
         &self,
         face: u32,
