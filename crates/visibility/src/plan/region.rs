@@ -16,6 +16,7 @@ use super::{
 use crate::occluders::Occluders;
 use crate::source::{Seen, SourceGeometry, VisiblePart};
 use crate::stats::QueryCounters;
+use crate::tolerance::COINCIDENCE_REL;
 use crate::volume::ConvexVolume;
 
 /// Region lists ([`SourcePlan::region_candidates`]) longer than this are
@@ -83,8 +84,9 @@ struct Receivers<'p> {
 #[derive(Default)]
 struct LastReceivers {
     points: Vec<[u64; 3]>,
-    /// The planned normal's bits and the hull in its plane.
-    hull: Option<([u64; 3], Vec<DVec3>)>,
+    /// The planned normal's bits, the straightening reach's bits and the
+    /// hull in the normal's plane.
+    hull: Option<([u64; 3], u64, Vec<DVec3>)>,
     /// A face and the smallest tolerance (metres) with which every point was
     /// found on it. `Occluders::face_contains` only admits more with a
     /// larger tolerance, so the points are on it with any larger one too.
@@ -117,17 +119,81 @@ fn with_receivers<T>(points: &[DVec3], f: impl FnOnce(&mut LastReceivers) -> T) 
     })
 }
 
-/// `convex_hull_in_plane(points, normal)`, remembered for the last points
+/// A vertex of a tile's hull that lies within this distance (relative to the
+/// scene's coordinate scale) of the chord between its kept neighbours is
+/// dropped from it ([`straightened`]).
+///
+/// Reason: a tile's receivers are pixel rays met with a plane, so its hull
+/// is the pixel square's corners, but rounding leaves the points along each
+/// side about 1e-16 off the line and the hull keeps a third of them (a full
+/// 8 × 8 tile of the medium office: 7–15 vertices, mostly 10, for 4), and
+/// every region test's cost grows with the square of the hull's size. A
+/// dropped vertex lies outside the smaller hull by at most this, a
+/// thousandth of `COINCIDENCE_REL`, the tolerance by which every region
+/// test's volume is padded and within which a receiver counts as on a
+/// surface, so the tests' answers hold for it as before.
+const HULL_STRAIGHT_REL: f64 = 1e-3 * COINCIDENCE_REL;
+
+/// `hull` (a convex polygon) without the vertices that lie within `reach`
+/// metres of the chord (the segment) between the vertices kept on either
+/// side; every vertex dropped between two kept ones is within `reach` of
+/// their chord, so of the polygon left.
+fn straightened(hull: Vec<DVec3>, reach: f64) -> Vec<DVec3> {
+    if hull.len() <= 3 {
+        return hull;
+    }
+    // Distance of `x` from the segment from `a` to `c` (not its line: the
+    // far end of a thin sliver lies near the line of its neighbours, beyond
+    // the segment).
+    let off = |x: DVec3, a: DVec3, c: DVec3| {
+        let ac = c - a;
+        let len2 = ac.length_squared();
+        let t = if len2 > 0.0 {
+            ((x - a).dot(ac) / len2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        (x - (a + ac * t)).length()
+    };
+    let n = hull.len();
+    // Start at the sharpest corner (farthest from its neighbours' chord),
+    // which is kept: the walk then closes on a vertex that stays.
+    let start = (0..n)
+        .map(|i| (off(hull[i], hull[(i + n - 1) % n], hull[(i + 1) % n]), i))
+        .fold((f64::NEG_INFINITY, 0), |a, b| if b.0 > a.0 { b } else { a })
+        .1;
+    let hull: Vec<DVec3> = (0..n).map(|i| hull[(start + i) % n]).collect();
+    let mut kept: Vec<DVec3> = Vec::with_capacity(n);
+    // The vertices dropped since the last kept one.
+    let mut skipped: Vec<DVec3> = Vec::new();
+    kept.push(hull[0]);
+    for i in 1..n {
+        let (a, b, c) = (kept[kept.len() - 1], hull[i], hull[(i + 1) % n]);
+        let straight = std::iter::once(b)
+            .chain(skipped.iter().copied())
+            .all(|x| off(x, a, c) <= reach);
+        if straight && kept.len() + (n - i - 1) >= 3 {
+            skipped.push(b);
+        } else {
+            kept.push(b);
+            skipped.clear();
+        }
+    }
+    kept
+}
+
+/// `convex_hull_in_plane(points, normal)` with its straight vertices
+/// dropped (`straightened`, `reach` metres), remembered for the last points
 /// asked on this thread (see [`LastReceivers`]). The hull is a function of
-/// the points' and the normal's bits, so a repeat gives the hull that
-/// computing it again would.
-fn receivers_hull(points: &[DVec3], normal: DVec3) -> Vec<DVec3> {
-    let compute = || scanlux_geom::convex_hull_in_plane(points, normal);
+/// the points' and the normal's bits (and `reach`, one per scene), so a
+/// repeat gives the hull that computing it again would.
+fn receivers_hull(points: &[DVec3], normal: DVec3, reach: f64) -> Vec<DVec3> {
+    let compute = || straightened(scanlux_geom::convex_hull_in_plane(points, normal), reach);
     with_receivers(points, |last| match &last.hull {
-        Some((n, hull)) if *n == bits(&normal) => hull.clone(),
+        Some((n, r, hull)) if *n == bits(&normal) && *r == reach.to_bits() => hull.clone(),
         _ => {
             let hull = compute();
-            last.hull = Some((bits(&normal), hull.clone()));
+            last.hull = Some((bits(&normal), reach.to_bits(), hull.clone()));
             hull
         }
     })
@@ -491,7 +557,8 @@ impl SourcePlan<'_> {
         // Every point lies in the hull of its vertices, and so every ray
         // from a point to the source lies in the hull that `region_test`
         // tests.
-        let hull = receivers_hull(&sub, at.plan.normal);
+        let reach = HULL_STRAIGHT_REL * self.occluders.scale();
+        let hull = receivers_hull(&sub, at.plan.normal, reach);
         QueryCounters::bump(&self.counters.region_tests);
         // The hull's vertices are receivers, checked on the face.
         let test = self.region_test_of(at.face, &hull, within, Some(&at.plan));
@@ -635,11 +702,11 @@ mod tests {
             DVec3::new(0.0, 0.0, 1.0),
             DVec3::new(0.2, 0.0, 0.2),
         ];
-        let up = receivers_hull(&points, DVec3::Y);
+        let up = receivers_hull(&points, DVec3::Y, 0.0);
         assert_eq!(up, scanlux_geom::convex_hull_in_plane(&points, DVec3::Y));
         assert_eq!(up.len(), 3);
         // The other side winds the other way.
-        let down = receivers_hull(&points, DVec3::NEG_Y);
+        let down = receivers_hull(&points, DVec3::NEG_Y, 0.0);
         assert_eq!(
             down,
             scanlux_geom::convex_hull_in_plane(&points, DVec3::NEG_Y)
@@ -647,8 +714,119 @@ mod tests {
         assert_ne!(up, down);
         let moved = [points[0], points[1], points[2], DVec3::new(2.0, 0.0, 2.0)];
         assert_eq!(
-            receivers_hull(&moved, DVec3::Y),
+            receivers_hull(&moved, DVec3::Y, 0.0),
             scanlux_geom::convex_hull_in_plane(&moved, DVec3::Y)
         );
+        // Another reach is asked afresh: the bulge below is 1e-6 m.
+        let bulge = [
+            DVec3::new(0.0, 0.0, 0.0),
+            DVec3::new(0.5, 0.0, -1e-6),
+            DVec3::new(1.0, 0.0, 0.0),
+            DVec3::new(0.5, 0.0, 1.0),
+        ];
+        assert_eq!(receivers_hull(&bulge, DVec3::Y, 1e-9).len(), 4);
+        assert_eq!(receivers_hull(&bulge, DVec3::Y, 1e-5).len(), 3);
+    }
+
+    /// Distance from `x` outside the convex polygon `poly` (0 inside), in
+    /// its plane y = 0, `poly` counter-clockwise seen from +y.
+    fn outside_by(x: DVec3, poly: &[DVec3]) -> f64 {
+        let k = poly.len();
+        (0..k)
+            .map(|i| {
+                let (a, b) = (poly[i], poly[(i + 1) % k]);
+                let out = (b - a).cross(DVec3::Y).normalize();
+                out.dot(x - a)
+            })
+            .fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn straightening_drops_only_vertices_within_reach_of_their_chord() {
+        // A pixel tile's hull: a square whose sides hold points 1e-15 off
+        // the line, as rounding leaves them.
+        let corners = [
+            DVec3::new(0.0, 0.0, 0.0),
+            DVec3::new(1.0, 0.0, 0.0),
+            DVec3::new(1.0, 0.0, -1.0),
+            DVec3::new(0.0, 0.0, -1.0),
+        ];
+        let mut ring = Vec::new();
+        for i in 0..4 {
+            let (a, b) = (corners[i], corners[(i + 1) % 4]);
+            let out = (b - a).cross(DVec3::Y).normalize();
+            for k in 0..7 {
+                let t = f64::from(k) / 7.0;
+                let wobble = if k % 2 == 1 { 1e-15 } else { 0.0 };
+                ring.push(a + (b - a) * t + out * wobble);
+            }
+        }
+        let hull = scanlux_geom::convex_hull_in_plane(&ring, DVec3::Y);
+        assert!(hull.len() > 4, "{}", hull.len());
+        let reach = 1e-12;
+        let straight = straightened(hull.clone(), reach);
+        assert_eq!(straight.len(), 4, "{straight:?}");
+        for &p in &ring {
+            assert!(outside_by(p, &straight) <= reach, "{p:?}");
+        }
+        // A round polygon keeps every vertex.
+        let octagon: Vec<DVec3> = (0..8)
+            .map(|k| {
+                let a = std::f64::consts::FRAC_PI_4 * f64::from(k);
+                DVec3::new(a.cos(), 0.0, -a.sin())
+            })
+            .collect();
+        let round = scanlux_geom::convex_hull_in_plane(&octagon, DVec3::Y);
+        let kept = straightened(round.clone(), reach);
+        assert_eq!(kept.len(), 8);
+        assert!(round.iter().all(|v| kept.contains(v)));
+        // Vertices each close to the chord of its neighbours but bending
+        // together (an arc of radius 1 km sampled every millimetre) are not
+        // all dropped: every dropped one stays within reach of the chord
+        // that replaces it.
+        let arc: Vec<DVec3> = (0..200)
+            .map(|k| {
+                let a = 1e-6 * f64::from(k);
+                DVec3::new(1e3 * a.sin(), 0.0, 1e3 * a.cos() - 1e3)
+            })
+            .chain([DVec3::new(0.1, 0.0, -1.0)])
+            .collect();
+        // A sliver (a column of pixels on a narrow face): its far ends lie
+        // near the line of their neighbours but not near their chord.
+        // (One tile's receivers on a partition's 3 cm edge face in the
+        // small office, 320 × 240.)
+        let sliver: Vec<DVec3> = [
+            (5.543153696872139, 1.6016331668818442),
+            (5.556190127950688, 1.7740887658140925),
+            (5.554036171163611, 1.7455946246222966),
+            (5.551874753729449, 1.7170017884461266),
+            (5.5475293813325735, 1.6595179729162797),
+        ]
+        .map(|(x, y)| DVec3::new(x, y, 0.019999999999999574))
+        .to_vec();
+        let reach = 7.6e-12;
+        let thin = straightened(scanlux_geom::convex_hull_in_plane(&sliver, DVec3::Z), reach);
+        for &p in &sliver {
+            let gap = (0..thin.len())
+                .map(|i| {
+                    let (a, c) = (thin[i], thin[(i + 1) % thin.len()]);
+                    let t = ((p - a).dot(c - a) / (c - a).length_squared()).clamp(0.0, 1.0);
+                    (p - (a + (c - a) * t)).length()
+                })
+                .fold(f64::INFINITY, f64::min);
+            assert!(gap <= reach, "{p:?} is {gap} m from {thin:?}");
+        }
+        let arc_hull = scanlux_geom::convex_hull_in_plane(&arc, DVec3::Y);
+        let reach = 1e-8;
+        let fewer = straightened(arc_hull.clone(), reach);
+        assert!(
+            fewer.len() < arc_hull.len() && fewer.len() > 3,
+            "{} of {}",
+            fewer.len(),
+            arc_hull.len()
+        );
+        for &p in &arc {
+            assert!(outside_by(p, &fewer) <= reach * (1.0 + 1e-6), "{p:?}");
+        }
     }
 }
