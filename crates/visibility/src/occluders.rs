@@ -3,6 +3,7 @@
 //! directions, segments and polygons, and the illuminance through it.
 
 use std::ops::ControlFlow;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use scanlux_geom::{Bounds3, DVec3};
 use scanlux_photometry::Light;
@@ -44,7 +45,14 @@ pub struct Occluders {
     bounds: Bounds3,
     /// Coordinate scale of the scene in metres (largest |coordinate| or extent).
     scale: f64,
+    /// Distinct for every set built in this process (a clone keeps it, as
+    /// it keeps the geometry): what per-thread memos of answers about this
+    /// set's faces are keyed by.
+    id: u64,
 }
+
+/// The next [`Occluders`] id.
+static NEXT_ID: AtomicU64 = AtomicU64::new(0);
 
 impl Occluders {
     /// Builds the occluder set and its BVH from `polygons` (index = face id),
@@ -87,7 +95,13 @@ impl Occluders {
             bvh,
             bounds,
             scale,
+            id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
         }
+    }
+
+    /// This set's id, distinct from every other set's in this process.
+    pub(crate) fn id(&self) -> u64 {
+        self.id
     }
 
     /// Number of faces (polygons given to [`Occluders::new`]).

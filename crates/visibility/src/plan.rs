@@ -289,7 +289,7 @@ pub struct SourcePlan<'a> {
     lit_cone: Option<LitCone>,
     /// An area source's unit normal when `area::front_part` can return the
     /// source whole (at least three vertices, positive area), for
-    /// `sees_whole_source`.
+    /// `receiver_sees_whole_source`.
     area_normal: Option<DVec3>,
     /// The blocks of [`BLOCK_FACES`] faces, each allocated on the first
     /// query of one of its faces.

@@ -87,10 +87,11 @@ struct LastReceivers {
     /// The planned normal's bits, the straightening reach's bits and the
     /// hull in the normal's plane.
     hull: Option<([u64; 3], u64, Vec<DVec3>)>,
-    /// A face and the smallest tolerance (metres) with which every point was
-    /// found on it. `Occluders::face_contains` only admits more with a
-    /// larger tolerance, so the points are on it with any larger one too.
-    on_face: Option<(u32, f64)>,
+    /// An occluder set's id, one of its faces and the smallest tolerance
+    /// (metres) with which every point was found on that face.
+    /// `Occluders::face_contains` only admits more with a larger tolerance,
+    /// so the points are on it with any larger one too.
+    on_face: Option<(u64, u32, f64)>,
 }
 
 thread_local! {
@@ -206,11 +207,11 @@ fn receivers_hull(points: &[DVec3], normal: DVec3, reach: f64) -> Vec<DVec3> {
 fn receivers_on_face(occ: &Occluders, face: u32, points: &[DVec3], tol: f64) -> bool {
     let compute = || points.iter().all(|&p| occ.face_contains(face, p, tol));
     with_receivers(points, |last| match last.on_face {
-        Some((f, t)) if f == face && t <= tol => true,
+        Some((set, f, t)) if set == occ.id() && f == face && t <= tol => true,
         _ => {
             let on = compute();
             if on {
-                last.on_face = Some((face, tol));
+                last.on_face = Some((occ.id(), face, tol));
             }
             on
         }
@@ -692,6 +693,15 @@ mod tests {
         // Other points are asked afresh.
         let off = [DVec3::new(0.5, 0.0, 0.5), DVec3::new(1.1, 0.0, 0.5)];
         assert!(!receivers_on_face(&occ, 0, &off, 1e-2));
+        // And so is another set whose face 0 is elsewhere.
+        assert!(receivers_on_face(&occ, 0, &points, 1e-2));
+        let moved = Occluders::new(vec![vec![
+            DVec3::new(5.0, 0.0, 0.0),
+            DVec3::new(5.0, 0.0, 1.0),
+            DVec3::new(6.0, 0.0, 1.0),
+            DVec3::new(6.0, 0.0, 0.0),
+        ]]);
+        assert!(!receivers_on_face(&moved, 0, &points, 1e-2));
     }
 
     #[test]
