@@ -27,14 +27,11 @@
 //! face's decision and candidate list; `region` answers for regions and
 //! tiles of receivers of one face.
 
-use std::borrow::Cow;
 use std::sync::{Arc, OnceLock};
 
 use scanlux_geom::{DVec3, polygon};
 use scanlux_photometry::Light;
 
-use crate::area;
-use crate::linear;
 use crate::occluders::Occluders;
 use crate::source::{LitCone, Seen, SourceGeometry, VisiblePart};
 use crate::stats::{PlanStats, QueryCounters};
@@ -590,31 +587,5 @@ impl<'a> SourcePlan<'a> {
                 .flat_map(|b| b.iter().filter_map(OnceLock::get))
                 .fold(PlanStats::default(), |acc, f| acc.merged(f.counts()))
         }
-    }
-}
-
-/// "Nothing seen", in the source's shape.
-pub(crate) fn dark(source: &SourceGeometry) -> VisiblePart {
-    match source {
-        SourceGeometry::Point(_) | SourceGeometry::Directional(_) => VisiblePart::Whole(false),
-        SourceGeometry::Linear { .. } => VisiblePart::Intervals(Vec::new()),
-        SourceGeometry::Area(_) => VisiblePart::Pieces(Vec::new()),
-    }
-}
-
-/// What `p` sees with no occluder at all (the receiver plane still clips).
-pub(crate) fn unoccluded(p: DVec3, n: DVec3, source: &SourceGeometry) -> VisiblePart {
-    match source {
-        SourceGeometry::Point(s) => VisiblePart::Whole(n.dot(*s - p) > 0.0),
-        SourceGeometry::Directional(d) => VisiblePart::Whole(n.dot(*d) > 0.0),
-        SourceGeometry::Linear { a, b } => {
-            VisiblePart::Intervals(linear::front_interval(p, n, *a, *b).into_iter().collect())
-        }
-        SourceGeometry::Area(v) => VisiblePart::Pieces(
-            area::front_part(p, n, v)
-                .map(Cow::into_owned)
-                .into_iter()
-                .collect(),
-        ),
     }
 }

@@ -10,8 +10,12 @@
 //!   lit side, so each term is positive).
 //! - Directional: `E⊥·cos α` when the ray toward the light is free.
 
+use std::borrow::Cow;
+
 use scanlux_geom::DVec3;
 use scanlux_photometry::{Light, polygon_illuminance_signed};
+
+use crate::{area, linear};
 
 /// The shape of a light source as far as shadows are concerned (metres).
 #[derive(Clone, Debug, PartialEq)]
@@ -95,10 +99,10 @@ impl VisiblePart {
 /// builds none.
 #[derive(Debug)]
 pub(crate) enum Seen {
-    /// Nothing of the source (`plan::dark`).
+    /// Nothing of the source (`dark`).
     Dark,
     /// Nothing occludes: what the receiver plane leaves of the source
-    /// (`plan::unoccluded`), found by a plan or by an exact computation in
+    /// (`unoccluded`), found by a plan or by an exact computation in
     /// which no candidate cast a shadow.
     Unoccluded,
     /// What the exact computation found.
@@ -109,10 +113,36 @@ impl Seen {
     /// The answer as a [`VisiblePart`] of `source` at `p` (normal `n`).
     pub(crate) fn into_part(self, p: DVec3, n: DVec3, source: &SourceGeometry) -> VisiblePart {
         match self {
-            Seen::Dark => crate::plan::dark(source),
-            Seen::Unoccluded => crate::plan::unoccluded(p, n, source),
+            Seen::Dark => dark(source),
+            Seen::Unoccluded => unoccluded(p, n, source),
             Seen::Part(part) => part,
         }
+    }
+}
+
+/// "Nothing seen", in the source's shape.
+fn dark(source: &SourceGeometry) -> VisiblePart {
+    match source {
+        SourceGeometry::Point(_) | SourceGeometry::Directional(_) => VisiblePart::Whole(false),
+        SourceGeometry::Linear { .. } => VisiblePart::Intervals(Vec::new()),
+        SourceGeometry::Area(_) => VisiblePart::Pieces(Vec::new()),
+    }
+}
+
+/// What `p` sees with no occluder at all (the receiver plane still clips).
+fn unoccluded(p: DVec3, n: DVec3, source: &SourceGeometry) -> VisiblePart {
+    match source {
+        SourceGeometry::Point(s) => VisiblePart::Whole(n.dot(*s - p) > 0.0),
+        SourceGeometry::Directional(d) => VisiblePart::Whole(n.dot(*d) > 0.0),
+        SourceGeometry::Linear { a, b } => {
+            VisiblePart::Intervals(linear::front_interval(p, n, *a, *b).into_iter().collect())
+        }
+        SourceGeometry::Area(v) => VisiblePart::Pieces(
+            area::front_part(p, n, v)
+                .map(Cow::into_owned)
+                .into_iter()
+                .collect(),
+        ),
     }
 }
 
