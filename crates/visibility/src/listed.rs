@@ -105,11 +105,7 @@ impl Occluders {
         if list.is_empty() || source.len() < 3 {
             return;
         }
-        let tol = COINCIDENCE_REL
-            * scale_of(
-                std::iter::once(p).chain(source.iter().copied()),
-                self.scale(),
-            );
+        let tol = self.tolerance_at(p, source);
         let k = source.len();
         let centre = source.iter().copied().sum::<DVec3>() / k as f64;
         let source_normal = scanlux_geom::polygon::newell_normal(source);
@@ -191,11 +187,7 @@ impl Occluders {
         let Some(front) = area::front_part(p, n, source).map(std::borrow::Cow::into_owned) else {
             return HiddenPieces::default();
         };
-        let tol = COINCIDENCE_REL
-            * scale_of(
-                std::iter::once(p).chain(source.iter().copied()),
-                self.scale(),
-            );
+        let tol = self.tolerance_at(p, source);
         let min_area = SLIVER_AREA_REL * scanlux_geom::polygon::area(&front);
         let mut pieces: Vec<Vec<DVec3>> = Vec::new();
         let mut earlier: Vec<Vec<(DVec3, DVec3)>> = Vec::new();
@@ -272,11 +264,7 @@ impl Occluders {
         if list.is_empty() {
             return vec![front.into_owned()];
         }
-        let tol = COINCIDENCE_REL
-            * scale_of(
-                std::iter::once(p).chain(source.iter().copied()),
-                self.scale(),
-            );
+        let tol = self.tolerance_at(p, source);
         area::visible_pieces(&self.prims, list, p, &front, tol).into_pieces(&front)
     }
 }

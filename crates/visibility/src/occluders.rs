@@ -124,6 +124,12 @@ impl Occluders {
         COINCIDENCE_REL * scale_of(points.iter().copied(), self.scale)
     }
 
+    /// [`Occluders::tolerance`] of the receiver `p` and a source's points
+    /// `source`, without gathering them into one list.
+    pub(crate) fn tolerance_at(&self, p: DVec3, source: &[DVec3]) -> f64 {
+        COINCIDENCE_REL * scale_of(std::iter::once(p).chain(source.iter().copied()), self.scale)
+    }
+
     /// The coordinate scale of the scene (metres): its largest absolute
     /// coordinate or extent.
     pub(crate) fn scale(&self) -> f64 {
@@ -378,7 +384,7 @@ impl Occluders {
     /// exclude face `ignore`); also says whether one occluder alone hid
     /// everything (umbra). A linear or area source that no candidate
     /// shadows is [`Seen::Unoccluded`]: its front part, which is what
-    /// `plan::unoccluded` builds from the same `p`, `n` and source.
+    /// `source::unoccluded` builds from the same `p`, `n` and source.
     pub(crate) fn seen_from(
         &self,
         p: DVec3,
@@ -421,11 +427,7 @@ impl Occluders {
                 (Seen::Part(VisiblePart::Intervals(v.intervals)), v.umbra)
             }
             SourceGeometry::Area(vertices) => {
-                let tol = COINCIDENCE_REL
-                    * scale_of(
-                        std::iter::once(p).chain(vertices.iter().copied()),
-                        self.scale,
-                    );
+                let tol = self.tolerance_at(p, vertices);
                 let Some(front) = area::front_part(p, n, vertices) else {
                     return (Seen::Dark, false);
                 };
