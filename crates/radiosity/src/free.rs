@@ -32,8 +32,8 @@
 //! ΔL_s·G_u(x, s) ≤ [`LINK_FLOOR_REL`]·tolerance·floor (a hundred of those
 //! add at most the tolerance times the dark floor). Visibility is exact
 //! (visible convex pieces). So at a free point the gather adds at most
-//! about the tolerance (relative to E_i, at least the dark floor) to the
-//! solve's own error, the same budget as [`Solution::indirect`].
+//! about half the tolerance (relative to E_i, at least the dark floor) to
+//! the solve's own error.
 
 use std::f64::consts::PI;
 
@@ -47,8 +47,7 @@ use crate::{kernel, lux};
 /// Share of the tolerance the luminance-spread error of a free-point
 /// gather may take, relative to the gathered indirect illuminance.
 ///
-/// Reason: as [`crate::settings::GATHER_SHARE`] for points on surfaces,
-/// half of the budget stays with the solve's own error.
+/// Reason: half of the budget stays with the solve's own error.
 pub const POINT_SHARE: f64 = 0.5;
 
 /// The indirect illuminance of a [`Solution`] at any point

@@ -82,8 +82,8 @@
 //! leaf's path. For a partly occluded link, the shadow cone from x of each
 //! occluder on the link's list (built once per point) settles most links
 //! exactly with a few dot products: s outside every cone is seen whole,
-//! s inside one is hidden; only the rest clip (or take the budgeted cheap
-//! form, unoccluded kernel × the link's visible fraction). Points on no
+//! s inside one is hidden; only the rest clip (exact visible pieces among
+//! the occluders whose cones cut s). Points on no
 //! surface (probes in mid-air) are gathered by [`PointGather`]: every lit
 //! side's tree walked down to elements whose luminance is uniform enough
 //! for the tolerance, each with its exact visible kernel ([`free`]).

@@ -9,9 +9,7 @@
 //! visibility cache, interned by the solve; found within the parent
 //! link's list when refining). With none the link is *clear* (no segment
 //! between them is blocked and the unoccluded kernel is exact everywhere,
-//! in the solve and in the gather), else *partial*, with the visible
-//! fraction of the unoccluded kernel at the samples (used, within a bound,
-//! by the gather's cheap form).
+//! in the solve and in the gather), else *partial*.
 
 use scanlux_geom::DVec3;
 use scanlux_visibility::Occluders;
@@ -45,8 +43,6 @@ pub(crate) struct Link {
     /// elements: an index into the hierarchy's table of interned lists
     /// ([`CLEAR`] when none can, so no segment between them is blocked).
     pub occluders: u32,
-    /// Visible share of the unoccluded kernel at the samples (1 when clear).
-    pub fraction: f64,
     /// The factor (≤ 1, dimensionless) that turns the emitter's
     /// non-uniformity ΔL_s into its error estimate ḡ·ΔL_s·factor:
     /// min(1, 2ϱ/d), with ϱ the radius of s about its centroid and d the
@@ -116,7 +112,7 @@ pub(crate) fn evaluate(
         list: &list,
         clear,
     };
-    let (mean, g_max, gu_sum) = kernel.fan_rule(&from.samples);
+    let (mean, g_max) = kernel.fan_rule(&from.samples);
     // Nothing at any sample: dropped. (A pair that straddles each other's
     // planes could still exchange light between the samples; the samples
     // of the smaller element decide, a documented limit.)
@@ -128,13 +124,8 @@ pub(crate) fn evaluate(
         scanlux_geom::centroid(&s.poly),
     );
     let near = rc.distance(sc) <= radius(&r.poly, rc) + radius(&s.poly, sc);
-    let (mean, gu_sum, error) = kernel.estimate_error(&from.poly, near, mean, gu_sum);
+    let (mean, error) = kernel.estimate_error(&from.poly, near, mean);
     let g = scale * mean;
-    let fraction = if clear || gu_sum == 0.0 {
-        1.0
-    } else {
-        g / gu_sum
-    };
     let g_max = if on_emitter { g } else { g_max };
     Some((
         Link {
@@ -144,7 +135,6 @@ pub(crate) fn evaluate(
             quadrature: scale * error,
             kernel_variation: kernel_variation(r, rs, s, sc, s_behind),
             occluders: CLEAR, // set by the caller
-            fraction,
             straddle,
         },
         list,
@@ -222,36 +212,32 @@ struct PairKernel<'a> {
 }
 
 impl PairKernel<'_> {
-    /// The unoccluded and the visible kernel at `x` (lux per cd/m²).
+    /// The visible kernel at `x` (lux per cd/m²).
     #[inline]
-    fn at(&self, x: DVec3) -> (f64, f64) {
+    fn at(&self, x: DVec3) -> f64 {
         let gu = kernel::unoccluded(x, self.from_normal, self.to, self.to_normal);
-        let gv = if self.clear || gu == 0.0 {
+        if self.clear || gu == 0.0 {
             gu
         } else {
             kernel::visible_among(self.occluders, x, self.from_normal, self.to, self.list, gu)
-        };
-        (gu, gv)
+        }
     }
 
     /// The fan rule on the element's `samples` (point, weight): the mean of
-    /// the visible kernel, its max and the mean of the unoccluded kernel
-    /// (lux per cd/m²).
-    fn fan_rule(&self, samples: &[(DVec3, f64)]) -> (f64, f64, f64) {
-        let (mut mean, mut g_max, mut gu_sum) = (0.0, 0.0f64, 0.0);
+    /// the visible kernel and its max (lux per cd/m²).
+    fn fan_rule(&self, samples: &[(DVec3, f64)]) -> (f64, f64) {
+        let (mut mean, mut g_max) = (0.0, 0.0f64);
         for &(x, w) in samples {
-            let (gu, gv) = self.at(x);
+            let gv = self.at(x);
             mean += w * gv;
-            gu_sum += w * gu;
             g_max = g_max.max(gv);
         }
-        (mean, g_max, gu_sum)
+        (mean, g_max)
     }
 
     /// The quadrature error estimate of the kernel's mean over `poly` (the
-    /// sampled element), with the visible and unoccluded means `mean` and
-    /// `gu_sum` of the fan rule; returns the means to use and the estimate
-    /// (lux per cd/m²).
+    /// sampled element), with the visible mean `mean` of the fan rule;
+    /// returns the mean to use and the estimate (lux per cd/m²).
     ///
     /// The estimate compares the fan rule with a cruder rule (the vertex
     /// average) when the elements are apart, where the integrand is smooth;
@@ -261,27 +247,20 @@ impl PairKernel<'_> {
     /// triangle) replaces it, and its difference from the rule of half the
     /// order is the estimate (conservative: the perpendicular unit squares
     /// give 2e-5 true error against an estimate of about 1e-3).
-    fn estimate_error(
-        &self,
-        poly: &[DVec3],
-        near: bool,
-        mean: f64,
-        gu_sum: f64,
-    ) -> (f64, f64, f64) {
+    fn estimate_error(&self, poly: &[DVec3], near: bool, mean: f64) -> (f64, f64) {
         if !near {
-            let (_, gc) = self.at(scanlux_geom::centroid(poly));
-            return (mean, gu_sum, (mean - gc).abs());
+            let gc = self.at(scanlux_geom::centroid(poly));
+            return (mean, (mean - gc).abs());
         }
-        let (mut rich, mut rich_u, mut coarse) = (0.0, 0.0, 0.0);
-        for (x, w) in gauss_samples(poly, NEAR_ORDER) {
-            let (gu, gv) = self.at(x);
-            rich += w * gv;
-            rich_u += w * gu;
-        }
-        for (x, w) in gauss_samples(poly, NEAR_ORDER / 2) {
-            coarse += w * self.at(x).1;
-        }
-        (rich, rich_u, (rich - coarse).abs())
+        let rich: f64 = gauss_samples(poly, NEAR_ORDER)
+            .into_iter()
+            .map(|(x, w)| w * self.at(x))
+            .sum();
+        let coarse: f64 = gauss_samples(poly, NEAR_ORDER / 2)
+            .into_iter()
+            .map(|(x, w)| w * self.at(x))
+            .sum();
+        (rich, (rich - coarse).abs())
     }
 }
 

@@ -41,14 +41,6 @@ pub const LINK_FLOOR_REL: f64 = 0.01;
 /// error is made negligible next to the discretisation error.
 pub const ITERATION_SHARE: f64 = 0.05;
 
-/// Share of the tolerance (times the local total) a gather point may spend
-/// on the cheap form of partly occluded links (unoccluded kernel times the
-/// link's visible fraction, error ≤ max(f, 1 − f) times the unoccluded
-/// value).
-///
-/// Reason: half of the error budget stays with the solve's own bound.
-pub const GATHER_SHARE: f64 = 0.5;
-
 /// Elements are never split below this fraction of the scene's bounding
 /// diameter (as the square root of their area).
 ///

@@ -5,7 +5,6 @@ use scanlux_visibility::Occluders;
 use scanlux_visibility::listed::{ConeSide, ShadowCone};
 
 use crate::link::Link;
-use crate::settings::GATHER_SHARE;
 use crate::solve::{Hierarchy, Side, leaf_path};
 use crate::surface::Surface;
 use crate::{kernel, lux};
@@ -176,21 +175,17 @@ impl<'o> Solution<'o> {
     /// partly occluded one tests s against the shadow cone from `p` of each
     /// occluder on its list (seen whole or hidden whole by one: exact with
     /// no clipping), and where that does not decide, the exact visible
-    /// pieces, or — while the sum of
-    /// their bounds stays within [`GATHER_SHARE`] of the allowance — the
-    /// unoccluded kernel times the link's visible fraction f (error at most
-    /// max(f, 1 − f) times the unoccluded value). Zero for an unknown face.
+    /// pieces among the occluders whose cones cut s. Zero for an unknown
+    /// face.
     pub fn indirect(&self, face: u32, p: DVec3, n: DVec3) -> [f64; 3] {
         let Some((side, x)) = self.gather_point(face, p, n) else {
             return [0.0; 3];
         };
         let mut path = Vec::with_capacity(16);
-        let leaf = leaf_path(&self.h.elems, side.root, x, |e| path.push(e));
+        leaf_path(&self.h.elems, side.root, x, |e| path.push(e));
         let mut gather = Gather {
             x,
             normal: side.info.normal,
-            budget: GATHER_SHARE * self.h.allowance(leaf, self.tolerance),
-            spent: 0.0,
             cones: PointCones::default(),
             partial: Vec::new(),
         };
@@ -201,7 +196,7 @@ impl<'o> Solution<'o> {
                 if ls == [0.0; 3] {
                     continue;
                 }
-                let Some(g) = self.link_kernel(&mut gather, l, ls) else {
+                let Some(g) = self.link_kernel(&mut gather, l) else {
                     continue;
                 };
                 for c in 0..3 {
@@ -241,13 +236,18 @@ impl<'o> Solution<'o> {
         Some((side, p + (centre - p) * GATHER_NUDGE_REL))
     }
 
-    /// The kernel G(x, s) of link `l` (emitter luminance `ls`, cd/m² RGB) at
-    /// the gather point (lux per cd/m²), or None when s is hidden from it
-    /// or the kernel is 0: exact when clear or when every listed occluder's
-    /// shadow cone decides, else the unoccluded kernel times the link's
-    /// visible fraction while the gather's budget allows its bound (which
-    /// is then spent), else the exact visible pieces.
-    fn link_kernel(&self, gather: &mut Gather, l: &Link, ls: [f64; 3]) -> Option<f64> {
+    /// The kernel G(x, s) of link `l` at the gather point (lux per cd/m²),
+    /// or None when s is hidden from it or the kernel is 0: the unoccluded
+    /// kernel when clear or when every listed occluder's shadow cone leaves
+    /// s whole, else the exact visible pieces among the occluders whose
+    /// cones cut s.
+    ///
+    /// (An earlier cheap form, the unoccluded kernel times the link's mean
+    /// visible fraction within a summed bound, was removed: the points it
+    /// served are the undecided ones, whose visibility is not the link's
+    /// mean, so its errors did not cancel; it biased whole rooms by up to
+    /// the bound, 5 % of the total at tolerance 0.2 on the shipped room.)
+    fn link_kernel(&self, gather: &mut Gather, l: &Link) -> Option<f64> {
         let s = &self.h.elems[l.emitter as usize];
         // Each listed occluder's shadow cone from x (built once per point)
         // decides most links with a few dot products: all of s outside
@@ -271,20 +271,14 @@ impl<'o> Solution<'o> {
         if gather.partial.is_empty() {
             return Some(gu);
         }
-        let cheap_bound = lux(ls) * gu * l.fraction.max(1.0 - l.fraction);
-        Some(if gather.spent + cheap_bound <= gather.budget {
-            gather.spent += cheap_bound;
-            gu * l.fraction
-        } else {
-            kernel::visible_among(
-                self.occluders,
-                gather.x,
-                gather.normal,
-                &s.poly,
-                &gather.partial,
-                gu,
-            )
-        })
+        Some(kernel::visible_among(
+            self.occluders,
+            gather.x,
+            gather.normal,
+            &s.poly,
+            &gather.partial,
+            gu,
+        ))
     }
 }
 
@@ -294,11 +288,6 @@ struct Gather {
     x: DVec3,
     /// Unit normal of the receiving side.
     normal: DVec3,
-    /// The bound (lux) the cheap form may spend: [`GATHER_SHARE`] of the
-    /// leaf's allowance.
-    budget: f64,
-    /// The bounds (lux) spent so far.
-    spent: f64,
     /// The occluders' shadow cones from `x`.
     cones: PointCones,
     /// The current link's occluders that its shadow cones do not decide.

@@ -15,6 +15,19 @@ use scanlux_visibility::Occluders;
 /// scanlux's own stated accuracy at default settings: the indirect within
 /// 1 % of the local total illuminance.
 const STATED: f64 = 0.01;
+
+/// The coarse tolerance of [`a_coarse_solve_stays_unbiased`].
+const COARSE_TOLERANCE: f64 = 0.2;
+
+/// What that test allows beyond 3σ, relative to the local total: an eighth
+/// of its tolerance.
+///
+/// Reason: the tolerance bounds each link's error against its own value,
+/// and the errors of a point's many links have both signs, so the measured
+/// error at 0.2 is about 1 % (crate README); an error common to all the
+/// links adds up instead: the gather's removed cheap form was 5–7 % low
+/// here at 0.2, well outside this allowance.
+const COARSE_STATED: f64 = COARSE_TOLERANCE / 8.0;
 const LIGHT: DVec3 = DVec3::new(1.8, 2.6, 2.5);
 const INTENSITY: f64 = 150.0;
 
@@ -101,6 +114,23 @@ fn path(polys: &[Poly], face: usize, x: DVec3, n: DVec3, rng: &mut Rng) -> f64 {
 
 #[test]
 fn scanlux_agrees_with_an_independent_path_tracer() {
+    let tol = std::env::var("TOL").map_or(scanlux_radiosity::settings::DEFAULT_TOLERANCE, |s| {
+        s.parse().unwrap()
+    });
+    agree_with_the_path_tracer(tol, STATED);
+}
+
+/// A coarse solve's errors are of both signs: no systematic bias of the
+/// gather or the solve shows at every probe.
+#[test]
+fn a_coarse_solve_stays_unbiased() {
+    agree_with_the_path_tracer(COARSE_TOLERANCE, COARSE_STATED);
+}
+
+/// Solves the table room at `tol` and checks every probe not marked as a
+/// known limit against the path tracer: within 3σ plus `stated` times the
+/// local total illuminance.
+fn agree_with_the_path_tracer(tol: f64, stated: f64) {
     let mut polys = box_walls(DVec3::new(4.0, 3.0, 5.0), 1);
     // Table top at y = 1, front side up (Z × X = +Y).
     polys.push(vec![
@@ -118,9 +148,6 @@ fn scanlux_agrees_with_an_independent_path_tracer() {
     };
     let mut surfaces = surfaces(&polys, [0.6; 3]);
     surfaces[6].rho = [0.4; 3];
-    let tol = std::env::var("TOL").map_or(scanlux_radiosity::settings::DEFAULT_TOLERANCE, |s| {
-        s.parse().unwrap()
-    });
     let sol = solve(
         &surfaces,
         &occ,
@@ -191,7 +218,7 @@ fn scanlux_agrees_with_an_independent_path_tracer() {
             Some(f) => sol.indirect(f as u32, p, n),
             None => gather.indirect(p, n, None),
         });
-        let allowed = 3.0 * sigma + STATED * (ed + mean);
+        let allowed = 3.0 * sigma + stated * (ed + mean);
         let kind = if face.is_some() { "" } else { "free " };
         println!(
             "| {kind}{p:?} n {n:?}{} | {ed:.3} | {ours:.4} | {mean:.4} | {:.4} | {:.4} | {allowed:.4} |",
