@@ -59,7 +59,7 @@ pub(crate) struct BenchArgs {
     #[arg(long, value_enum, value_name = "on|off")]
     pub(crate) interreflection: Option<OnOff>,
     /// Interreflection tolerances to measure, comma-separated, each in (0, 1).
-    #[arg(long, default_value = "0.4,0.2,0.1", value_name = "T1,T2,...")]
+    #[arg(long, default_value = "0.1,0.05,0.02", value_name = "T1,T2,...")]
     pub(crate) indirect_tolerances: String,
 }
 

@@ -4,18 +4,13 @@ use crate::RadiosityError;
 
 /// Default [`Settings::tolerance`].
 ///
-/// Reason: measured (crate README, "Third round"): at 0.1 the shipped
-/// room's exact frame is within 0.37 % rms (3.1 % at the worst pixel) of a
-/// solve at 0.025, the closed box (ρ = 0.5) balances energy to 0.04 %, the
-/// uniformly lit box is uniform to 3e-4 and the Monte-Carlo probes of the
-/// shadowed room agree within their 3σ plus 1 % of the local total except
-/// the two documented limits. The tolerance bounds each link's error
-/// against its own value and those errors have both signs, so the achieved
-/// error is far below it. (The default was 0.005 while the gather's cheap
-/// form biased coarse solves; at 0.01 and 0.02 the partly refined
-/// hierarchy leaves interior errors of 2 % in the uniformly lit box, so
-/// tighter is not always closer there.)
-pub const DEFAULT_TOLERANCE: f64 = 0.1;
+/// Reason: measured (crate README): at 0.005 the closed boxes balance
+/// energy to 0.01 %, the uniformly lit box is uniform to 1e-4, and the
+/// Monte-Carlo probes of the shadowed room agree within their 3σ plus 1 %
+/// of the local total except the two documented limits; at 0.01 and 0.02
+/// the partly refined hierarchy left interior errors of 2 % in the
+/// uniformly lit box.
+pub const DEFAULT_TOLERANCE: f64 = 0.005;
 
 /// Illuminance below this fraction of the area-mean total illuminance (over
 /// the sides that receive light) counts as dark: tolerances relative to the
