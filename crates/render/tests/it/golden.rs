@@ -1,6 +1,6 @@
 //! Golden images of the Fig 7.6 scene and the room (160×120, both shading modes),
-//! compared with `scanlux diff`'s metrics, so any change to what users see
-//! is deliberate.
+//! and of the room with interreflection (Gouraud, no ambient), compared with
+//! `scanlux diff`'s metrics, so any change to what users see is deliberate.
 //!
 //! Regenerate deliberately with `BLESS=1 cargo test -p scanlux --test golden`.
 //! On failure the new image and FLIP heat map are written next to the test
@@ -9,8 +9,11 @@
 use std::path::PathBuf;
 
 use scanlux_render::diff::{LoadedImage, diff_images, load_image};
+use scanlux_render::interreflection;
 use scanlux_render::pipeline::render;
 use scanlux_render::settings::Shading;
+use scanlux_render::shading::Indirect;
+use scanlux_render::shadows::ShadowedLights;
 use scanlux_render::tonemap::{to_srgb8, white_level};
 
 const FIG7_6: &str = concat!(
@@ -31,16 +34,47 @@ const GOLDEN_MAX_RMSE: f64 = 1.0 / 255.0;
 /// exposure or a moved lamp scores above 0.05 here).
 const GOLDEN_MAX_FLIP: f64 = 0.005;
 
-fn render_png(scene_path: &str, shading: Shading) -> Vec<u8> {
+/// The interreflection tolerance of the room's golden with it.
+///
+/// Reason: coarse enough for a test (a few seconds' solve), and measured on
+/// this room's exact frame within 0.87 % rms of a solve at 0.025
+/// (`crates/radiosity/README.md`, third round), so the golden shows what a
+/// converged solve shows.
+const ROOM_INDIRECT_TOLERANCE: f64 = 0.4;
+
+/// The frame as sRGB bytes; with `indirect_tolerance`, interreflection
+/// solved to it replaces the scene's ambient term.
+fn render_png(scene_path: &str, shading: Shading, indirect_tolerance: Option<f64>) -> Vec<u8> {
     let scene = crate::common::scene_at(scene_path, (W, H));
-    let job = crate::common::scene_job(&scene, shading, scene.tolerance, scene.ambient);
-    let (frame, _) = render(&job, &scanlux_render::progress::Quiet);
+    let quiet = &scanlux_render::progress::Quiet;
+    let Some(tolerance) = indirect_tolerance else {
+        let job = crate::common::scene_job(&scene, shading, scene.tolerance, scene.ambient);
+        let (frame, _) = render(&job, quiet);
+        return to_srgb8(&frame.luminance, white_level(&frame, scene.exposure));
+    };
+    let occluders = scanlux_render::occluders(&scene);
+    let unplanned = ShadowedLights::unplanned(&scene.lights, &occluders);
+    let solution = interreflection::solve(
+        &scene.surfaces,
+        &occluders,
+        &unplanned,
+        Some(tolerance),
+        quiet,
+    )
+    .unwrap();
+    let mut job = crate::common::scene_job(&scene, shading, scene.tolerance, 0.0);
+    job.indirect = Some(&solution as &dyn Indirect);
+    let (frame, _) = render(&job, quiet);
     to_srgb8(&frame.luminance, white_level(&frame, scene.exposure))
 }
 
 fn check(scene: &str, name: &str, shading: Shading) {
+    check_with(scene, name, shading, None);
+}
+
+fn check_with(scene: &str, name: &str, shading: Shading, indirect_tolerance: Option<f64>) {
     let golden = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("tests/golden/{name}.png"));
-    let rgb = render_png(scene, shading);
+    let rgb = render_png(scene, shading, indirect_tolerance);
     if std::env::var_os("BLESS").is_some() {
         scanlux_render::output::write_png(&golden, W, H, &rgb).unwrap();
         return;
@@ -91,4 +125,14 @@ fn room_gouraud_matches_its_golden() {
 #[test]
 fn room_exact_matches_its_golden() {
     check(ROOM, "room_exact_160x120", Shading::Exact);
+}
+
+#[test]
+fn room_with_interreflection_matches_its_golden() {
+    check_with(
+        ROOM,
+        "room_interreflection_gouraud_160x120",
+        Shading::Gouraud,
+        Some(ROOM_INDIRECT_TOLERANCE),
+    );
 }
