@@ -311,11 +311,11 @@ pub(crate) fn print_scaling(scene: &SceneInput, rows: &[ScalingRow], repeat: u32
 fn print_indirect(rows: &[bench::IndirectRow], repeat: u32) -> Result<()> {
     outln!();
     outln!(
-        "interreflection: median of {repeat} solves and exact renders per tolerance; reference = solved at the tightest / {}; errors of the total (direct + indirect) illuminance against the reference render, pixels whose 3x3 neighbourhood shows one face",
+        "interreflection: median of {repeat} solves and exact renders per tolerance; reference = solved at the tightest / {}; errors of the total (direct + indirect) illuminance against the reference render, pixels whose 3x3 neighbourhood shows one face; links_per_patch and us_per_nlogn (solve microseconds per patch x log2 patches) show how the solve grows with the patch count N (constant columns down the table: N log N)",
         bench::INDIRECT_REFERENCE_FACTOR
     );
     outln!(
-        "{:<11} {:>9} {:>9} {:>8} {:>9} {:>8} {:>10} {:>10} {:>10}",
+        "{:<11} {:>9} {:>9} {:>8} {:>9} {:>8} {:>10} {:>10} {:>10} {:>15} {:>12}",
         "tolerance",
         "solve_s",
         "render_s",
@@ -324,15 +324,29 @@ fn print_indirect(rows: &[bench::IndirectRow], repeat: u32) -> Result<()> {
         "rounds",
         "est_err",
         "max_rel",
-        "rms_rel"
+        "rms_rel",
+        "links_per_patch",
+        "us_per_nlogn"
     );
     for r in rows {
         let (max, rms) = match &r.error {
             Some(e) => (format!("{:.2e}", e.max_rel), format!("{:.2e}", e.rms_rel)),
             None => ("reference".to_owned(), "reference".to_owned()),
         };
+        // One patch or none: log2 N is 0, nothing to normalise by.
+        let n = r.stats.patches as f64;
+        let per_nlogn = if n > 1.0 {
+            format!("{:.3}", r.solve_s * 1e6 / (n * n.log2()))
+        } else {
+            "-".to_owned()
+        };
+        let links_per_patch = if n > 0.0 {
+            format!("{:.2}", r.stats.links as f64 / n)
+        } else {
+            "-".to_owned()
+        };
         outln!(
-            "{:<11} {:>9.3} {:>9.3} {:>8} {:>9} {:>8} {:>10.2e} {:>10} {:>10}",
+            "{:<11} {:>9.3} {:>9.3} {:>8} {:>9} {:>8} {:>10.2e} {:>10} {:>10} {:>15} {:>12}",
             r.tolerance,
             r.solve_s,
             r.render_s,
@@ -341,7 +355,9 @@ fn print_indirect(rows: &[bench::IndirectRow], repeat: u32) -> Result<()> {
             r.stats.rounds,
             r.stats.estimated_error,
             max,
-            rms
+            rms,
+            links_per_patch,
+            per_nlogn
         );
     }
     Ok(())

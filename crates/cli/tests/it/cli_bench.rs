@@ -352,6 +352,7 @@ fn bench_interreflection_prints_time_against_error() {
             .collect()
     };
     // tolerance solve_s render_s patches links rounds est_err max_rel rms_rel
+    // links_per_patch us_per_nlogn
     let reference = row("0.025");
     assert_eq!(reference[7], "reference", "{reference:?}");
     let links = |r: &[String]| r[4].parse::<usize>().unwrap();
@@ -359,9 +360,19 @@ fn bench_interreflection_prints_time_against_error() {
     assert!(links(&loose) > 0 && links(&loose) <= links(&tight), "{out}");
     assert!(links(&tight) <= links(&reference), "{out}");
     for (r, tol) in [(&loose, 0.2), (&tight, 0.1)] {
-        assert_eq!(r.len(), 9, "{r:?}");
+        assert_eq!(r.len(), 11, "{r:?}");
         let rms: f64 = r[8].parse().unwrap();
         assert!(rms.is_finite() && rms <= tol, "{r:?}");
+        // The growth columns are the row's own counts and time.
+        let (patches, links): (f64, f64) = (r[3].parse().unwrap(), r[4].parse().unwrap());
+        let solve_s: f64 = r[1].parse().unwrap();
+        let per_patch: f64 = r[9].parse().unwrap();
+        assert!((per_patch - links / patches).abs() <= 0.005 + 1e-9, "{r:?}");
+        let per_nlogn: f64 = r[10].parse().unwrap();
+        let want = solve_s * 1e6 / (patches * patches.log2());
+        // solve_s is printed to 1 ms: compare within that rounding.
+        let slack = 0.0005 * 1e6 / (patches * patches.log2()) + 0.0005;
+        assert!((per_nlogn - want).abs() <= slack, "{r:?}: {want}");
     }
     let off = bench(&base);
     assert!(!off.contains("interreflection:"), "{off}");
