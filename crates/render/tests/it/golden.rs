@@ -9,11 +9,9 @@
 use std::path::PathBuf;
 
 use scanlux_render::diff::{LoadedImage, diff_images, load_image};
-use scanlux_render::interreflection;
 use scanlux_render::pipeline::render;
 use scanlux_render::settings::Shading;
 use scanlux_render::shading::Indirect;
-use scanlux_render::shadows::ShadowedLights;
 use scanlux_render::tonemap::{to_srgb8, white_level};
 
 const FIG7_6: &str = concat!(
@@ -53,15 +51,7 @@ fn render_png(scene_path: &str, shading: Shading, indirect_tolerance: Option<f64
         return to_srgb8(&frame.luminance, white_level(&frame, scene.exposure));
     };
     let occluders = scanlux_render::occluders(&scene);
-    let unplanned = ShadowedLights::unplanned(&scene.lights, &occluders);
-    let solution = interreflection::solve(
-        &scene.surfaces,
-        &occluders,
-        &unplanned,
-        Some(tolerance),
-        quiet,
-    )
-    .unwrap();
+    let solution = crate::common::solve_indirect(&scene, &occluders, tolerance);
     let mut job = crate::common::scene_job(&scene, shading, scene.tolerance, 0.0);
     job.indirect = Some(&solution as &dyn Indirect);
     let (frame, _) = render(&job, quiet);

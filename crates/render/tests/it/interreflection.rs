@@ -5,7 +5,6 @@
 //! the same bytes for one and two threads.
 
 use scanlux_render::frame::Frame;
-use scanlux_render::interreflection;
 use scanlux_render::pipeline::{Job, RenderStats, render};
 use scanlux_render::report::relative_error;
 use scanlux_render::settings::{Settings, Shading};
@@ -41,15 +40,7 @@ fn frames(tolerances: &[f64], threads: usize) -> Vec<(Frame, RenderStats)> {
         .build()
         .unwrap()
         .install(|| {
-            let unplanned = ShadowedLights::unplanned(&scene.lights, &occluders);
-            let solution = interreflection::solve(
-                &scene.surfaces,
-                &occluders,
-                &unplanned,
-                Some(INDIRECT_TOLERANCE),
-                quiet,
-            )
-            .unwrap();
+            let solution = crate::common::solve_indirect(&scene, &occluders, INDIRECT_TOLERANCE);
             let normals: Vec<_> = scene
                 .surfaces
                 .iter()

@@ -3,8 +3,11 @@
 use std::path::Path;
 
 use scanlux_render::input::SceneInput;
+use scanlux_render::interreflection::{self, Solution};
 use scanlux_render::pipeline::Job;
 use scanlux_render::settings::{Settings, Shading};
+use scanlux_render::shadows::ShadowedLights;
+use scanlux_visibility::Occluders;
 
 pub mod room;
 
@@ -32,4 +35,23 @@ pub fn scene_job(scene: &SceneInput, shading: Shading, tolerance: f64, ambient: 
             light_skip: true,
         },
     }
+}
+
+/// `scene`'s interreflection solved to `tolerance` over `occluders` (the
+/// scene's faces), its direct light unplanned (both sides of every
+/// surface), without progress output.
+pub fn solve_indirect<'o>(
+    scene: &SceneInput,
+    occluders: &'o Occluders,
+    tolerance: f64,
+) -> Solution<'o> {
+    let unplanned = ShadowedLights::unplanned(&scene.lights, occluders);
+    interreflection::solve(
+        &scene.surfaces,
+        occluders,
+        &unplanned,
+        Some(tolerance),
+        &scanlux_render::progress::Quiet,
+    )
+    .unwrap()
 }
