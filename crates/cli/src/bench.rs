@@ -61,6 +61,12 @@ pub(crate) struct BenchArgs {
     /// Interreflection tolerances to measure, comma-separated, each in (0, 1).
     #[arg(long, default_value = "0.1,0.05,0.02", value_name = "T1,T2,...")]
     pub(crate) indirect_tolerances: String,
+    /// The interreflection table's renders (not its reference, which
+    /// gathers at every pixel) interpolate the indirect light within this
+    /// relative error, in [0, 1) (default: the scene's
+    /// `indirect_interpolation`, else 0.005).
+    #[arg(long, value_name = "T")]
+    pub(crate) indirect_interpolation: Option<f64>,
 }
 
 /// One `--sweeps` name ([`Sweep::name`]).
@@ -107,14 +113,19 @@ pub(crate) fn run(args: BenchArgs) -> Result<ExitCode> {
         print_scaling(&scene, &rows, args.repeat)?;
     }
     if interreflection {
+        let interpolation = args
+            .indirect_interpolation
+            .or(scene.indirect_interpolation)
+            .unwrap_or(scanlux_render::settings::DEFAULT_INDIRECT_INTERPOLATION);
         let rows = bench::indirect_ladder(
             &scene,
             &occluders,
             &lights,
             &indirect_tolerances,
+            interpolation,
             args.repeat,
         )?;
-        print_indirect(&rows, args.repeat)?;
+        print_indirect(&rows, args.repeat, interpolation)?;
     }
     match peak_resident_bytes() {
         Some(b) => eprintln!(
@@ -136,6 +147,11 @@ fn check_args(args: &BenchArgs) -> Result<(Vec<f64>, Vec<f64>)> {
             "--indirect-tolerances: {} is not below 1; write tolerances in (0, 1)",
             Num(*t)
         );
+    }
+    if let Some(t) = args.indirect_interpolation
+        && !scanlux_scene::RenderSettings::indirect_interpolation_is_valid(t)
+    {
+        anyhow::bail!("--indirect-interpolation must be in [0, 1), not {}", Num(t));
     }
     if args.repeat == 0 {
         anyhow::bail!("--repeat must be at least 1");
@@ -308,11 +324,12 @@ pub(crate) fn print_scaling(scene: &SceneInput, rows: &[ScalingRow], repeat: u32
 }
 
 /// Prints the interreflection table of [`bench::indirect_ladder`].
-fn print_indirect(rows: &[bench::IndirectRow], repeat: u32) -> Result<()> {
+fn print_indirect(rows: &[bench::IndirectRow], repeat: u32, interpolation: f64) -> Result<()> {
     outln!();
     outln!(
-        "interreflection: median of {repeat} solves and exact renders per tolerance; reference = solved at the tightest / {}; errors of the total (direct + indirect) illuminance against the reference render, pixels whose 3x3 neighbourhood shows one face; links_per_patch and us_per_nlogn (solve microseconds per patch x log2 patches) show how the solve grows with the patch count N (constant columns down the table: N log N)",
-        bench::INDIRECT_REFERENCE_FACTOR
+        "interreflection: median of {repeat} solves and exact renders per tolerance; reference = solved at the tightest / {}, indirect gathered at every pixel; the other renders interpolate it within {} (--indirect-interpolation); errors of the total (direct + indirect) illuminance against the reference render, pixels whose 3x3 neighbourhood shows one face; links_per_patch and us_per_nlogn (solve microseconds per patch x log2 patches) show how the solve grows with the patch count N (constant columns down the table: N log N)",
+        bench::INDIRECT_REFERENCE_FACTOR,
+        Num(interpolation)
     );
     outln!(
         "{:<11} {:>9} {:>9} {:>8} {:>9} {:>8} {:>10} {:>10} {:>10} {:>15} {:>12}",

@@ -78,6 +78,12 @@ pub(crate) struct RenderArgs {
     pub(crate) no_light_skip: bool,
     #[command(flatten)]
     pub(crate) interreflection: InterreflectionArgs,
+    /// With interreflection: exact pixels interpolate the indirect light
+    /// between gathered ones where it agrees with test gathers within this
+    /// relative error of the local total, in [0, 1); 0 gathers at every
+    /// pixel (default: the scene's `indirect_interpolation`, else 0.005).
+    #[arg(long, value_name = "T")]
+    pub(crate) indirect_interpolation: Option<f64>,
     /// Print what the render did (faces, vertices, evaluations, times) to stderr.
     #[arg(long)]
     pub(crate) stats: bool,
@@ -262,6 +268,15 @@ fn validate(args: &RenderArgs, reporter: &Reporter) -> Result<(Validated, Option
         None => None,
     };
     let indirect_tolerance = args.interreflection.resolve(&scene)?;
+    if let Some(t) = args.indirect_interpolation
+        && !RenderSettings::indirect_interpolation_is_valid(t)
+    {
+        anyhow::bail!("--indirect-interpolation must be in [0, 1), not {}", Num(t));
+    }
+    let indirect_interpolation = args
+        .indirect_interpolation
+        .or(scene.indirect_interpolation)
+        .unwrap_or(scanlux_render::settings::DEFAULT_INDIRECT_INTERPOLATION);
     let v = Validated {
         settings: Settings {
             shading,
@@ -269,6 +284,7 @@ fn validate(args: &RenderArgs, reporter: &Reporter) -> Result<(Validated, Option
             ambient,
             samples: args.samples,
             light_skip: !args.no_light_skip,
+            indirect_interpolation,
         },
         scene,
         exposure,
@@ -428,6 +444,11 @@ fn write(
                 interreflection: v
                     .indirect_tolerance
                     .map(|t| t.unwrap_or(interreflection::Settings::default().tolerance)),
+                indirect_interpolation: if v.indirect_tolerance.is_some() {
+                    s.indirect_interpolation
+                } else {
+                    0.0
+                },
                 camera: TileCamera {
                     eye: c.eye().to_array(),
                     forward: c.forward().to_array(),

@@ -197,6 +197,7 @@ mod tests {
             no_shadows: false,
             light_skip: true,
             interreflection: None,
+            indirect_interpolation: 0.0,
             camera: TileCamera {
                 eye: [0.0; 3],
                 forward: [0.0, 0.0, -1.0],

@@ -39,6 +39,7 @@ pub(crate) fn bench_settings(shading: Shading, tolerance: f64) -> Settings {
         ambient: 0.0,
         samples: 1,
         light_skip: true,
+        indirect_interpolation: 0.0,
     }
 }
 
@@ -516,12 +517,16 @@ pub struct IndirectRow {
 /// [`INDIRECT_REFERENCE_FACTOR`], the first row), `repeat` times each,
 /// and renders each exactly with `lights` (planned for the camera); the
 /// solve's direct light is unplanned over `occluders` (both sides of every
-/// surface). Errors are of the total (direct + indirect) illuminance.
+/// surface). Errors are of the total (direct + indirect) illuminance. The
+/// measured rows interpolate the indirect within `interpolation`
+/// ([`crate::settings::Settings::indirect_interpolation`]); the reference
+/// gathers it at every pixel.
 pub fn indirect_ladder(
     scene: &SceneInput,
     occluders: &scanlux_visibility::Occluders,
     lights: &ShadowedLights,
     tolerances: &[f64],
+    interpolation: f64,
     repeat: u32,
 ) -> Result<Vec<IndirectRow>, RenderError> {
     let direct = ShadowedLights::unplanned(&scene.lights, occluders);
@@ -555,6 +560,9 @@ pub fn indirect_ladder(
             scene.tolerance,
         );
         job.indirect = Some(&solution);
+        if reference.is_some() {
+            job.settings.indirect_interpolation = interpolation;
+        }
         let (render_s, frame, st) = timed_render(&job, repeat.max(1));
         let error = reference
             .as_ref()

@@ -40,6 +40,9 @@ pub struct SceneInput {
     /// The interreflection tolerance the scene asks for, or `None` for the
     /// solver's default.
     pub indirect_tolerance: Option<f64>,
+    /// The indirect light's interpolation tolerance the scene asks for, or
+    /// `None` for [`crate::settings::DEFAULT_INDIRECT_INTERPOLATION`].
+    pub indirect_interpolation: Option<f64>,
     /// Load warnings, to print.
     pub warnings: Vec<String>,
     /// Why interreflection cannot run on this scene, found at load: the
@@ -115,6 +118,7 @@ impl SceneInput {
             ambient: r.ambient_lux,
             interreflection: r.interreflection,
             indirect_tolerance: r.indirect_tolerance,
+            indirect_interpolation: r.indirect_interpolation,
             warnings,
             interreflection_refusal: refused
                 .map(|(face, rho)| reflectance_refusal(scene, &face, rho, more_refused)),

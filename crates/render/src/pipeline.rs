@@ -28,7 +28,9 @@ use serde::Serialize;
 
 mod band;
 mod error_floor;
+mod indirect_fill;
 mod on_screen;
+mod planes;
 
 use band::BandShader;
 use error_floor::illuminance_scale;
@@ -101,6 +103,13 @@ pub struct RenderStats {
     pub raster_dropped: u64,
     /// Gouraud pixels on unresolved triangles, shaded exactly.
     pub exact_fallback_pixels: u64,
+    /// Gathers of the indirect light for exact pixels (with
+    /// interreflection), at pixels or at interpolation nodes hidden behind
+    /// other surfaces.
+    pub indirect_gathers: u64,
+    /// Exact pixels whose indirect light was interpolated between gathered
+    /// ones ([`crate::settings::Settings::indirect_interpolation`]).
+    pub indirect_interpolated_pixels: u64,
     /// Pixels that show a surface or source.
     pub covered_pixels: usize,
     /// Time subdividing (Gouraud), seconds.
@@ -217,6 +226,12 @@ pub fn render_window(
 
     // 2–3. Rasterise and shade, band by band.
     let exact_pixels = std::sync::atomic::AtomicU64::new(0);
+    let fills = indirect_fill::FillCounter::default();
+    // Only the indirect's interpolation needs the faces by plane.
+    let planes = match job.indirect {
+        Some(_) => planes::Planes::new(job.surfaces, job.camera.eye()),
+        None => planes::Planes::new(&[], job.camera.eye()),
+    };
     let skip = job.settings.light_skip.then(|| match job.settings.shading {
         Shading::Exact => SkipBudget::EXACT,
         Shading::Gouraud => SkipBudget::gouraud(job.settings.tolerance, stats.error_floor_lux),
@@ -228,6 +243,8 @@ pub fn render_window(
         exact_tris: &exact_tris,
         counter: &counter,
         exact_pixels: &exact_pixels,
+        fills: &fills,
+        planes: &planes,
     };
     let frame = raster_and_shade(&shader, &polys, clip, window, &mut stats, progress);
     stats.covered_pixels = frame.face.iter().filter(|f| f.is_some()).count();
@@ -235,6 +252,9 @@ pub fn render_window(
     stats.skipped_evaluations = counter.skips.skipped();
     stats.skipped_bound_max = counter.skips.worst_share();
     stats.exact_fallback_pixels = exact_pixels.into_inner();
+    let fills = fills.get();
+    stats.indirect_gathers = fills.gathers;
+    stats.indirect_interpolated_pixels = fills.interpolated;
     (frame, stats)
 }
 

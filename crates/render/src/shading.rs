@@ -119,11 +119,17 @@ pub(crate) fn with_indirect(
     n: DVec3,
 ) -> Irradiance {
     if let Some(ind) = indirect {
-        let rgb = ind.indirect(face, p, n);
-        for c in 0..3 {
-            e[c] += rgb[c];
-            e[3] += LUMINANCE_WEIGHTS[c] * rgb[c];
-        }
+        e = plus_indirect(e, ind.indirect(face, p, n));
+    }
+    e
+}
+
+/// `e` plus the indirect `rgb` (RGB lux): channel by channel, and the
+/// photometric channel its luminance-weighted sum ([`LUMINANCE_WEIGHTS`]).
+pub(crate) fn plus_indirect(mut e: Irradiance, rgb: [f64; 3]) -> Irradiance {
+    for c in 0..3 {
+        e[c] += rgb[c];
+        e[3] += LUMINANCE_WEIGHTS[c] * rgb[c];
     }
     e
 }

@@ -117,6 +117,11 @@ pub struct TileSettings {
     /// The interreflection tolerance, or `None` for direct light only.
     #[serde(default)]
     pub interreflection: Option<f64>,
+    /// The indirect light's interpolation tolerance
+    /// ([`crate::settings::Settings::indirect_interpolation`]); tiles
+    /// written before the setting existed gathered it at every pixel (0).
+    #[serde(default)]
+    pub indirect_interpolation: f64,
     /// The camera.
     pub camera: TileCamera,
 }

@@ -68,6 +68,7 @@ pub(crate) struct RenderSection {
     pub(crate) ambient: Option<Spanned<f64>>,
     pub(crate) interreflection: Option<Spanned<bool>>,
     pub(crate) indirect_tolerance: Option<Spanned<f64>>,
+    pub(crate) indirect_interpolation: Option<Spanned<f64>>,
 }
 
 /// `exposure = "auto"` or a luminance.

@@ -51,6 +51,11 @@ pub struct RenderSettings {
     /// Error bound of the interreflection solve relative to the local total
     /// illuminance, in (0, 1); `None` for the solver's default.
     pub indirect_tolerance: Option<f64>,
+    /// With interreflection: the relative error (of the local total)
+    /// within which exact pixels interpolate the indirect light between
+    /// gathered ones, in [0, 1); 0 gathers at every pixel; `None` for the
+    /// renderer's default.
+    pub indirect_interpolation: Option<f64>,
 }
 
 impl RenderSettings {
@@ -59,6 +64,12 @@ impl RenderSettings {
     /// interpolation, and the renderer's sample tests divide by 1 − t.
     pub fn tolerance_is_valid(tolerance: f64) -> bool {
         tolerance > 0.0 && tolerance < 1.0
+    }
+
+    /// The indirect interpolation rule (scene file and command line): a
+    /// relative error in [0, 1), 0 meaning none.
+    pub fn indirect_interpolation_is_valid(tolerance: f64) -> bool {
+        (0.0..1.0).contains(&tolerance)
     }
 }
 
@@ -71,6 +82,7 @@ impl Default for RenderSettings {
             ambient_lux: 0.0,
             interreflection: false,
             indirect_tolerance: None,
+            indirect_interpolation: None,
         }
     }
 }
@@ -102,6 +114,9 @@ pub(crate) fn render_settings(
     }
     if let Some(t) = &sec.indirect_tolerance {
         r.indirect_tolerance = Some(indirect_tolerance(src, t)?);
+    }
+    if let Some(t) = &sec.indirect_interpolation {
+        r.indirect_interpolation = Some(indirect_interpolation(src, t)?);
     }
     Ok(r)
 }
@@ -182,6 +197,21 @@ fn ambient(src: &Source<'_>, a: &Spanned<f64>) -> Result<f64, SceneError> {
             Num(*a.get_ref())
         ),
         "write an illuminance in lux, e.g. ambient = 5.0",
+    )
+}
+
+/// `indirect_interpolation`: a relative error in [0, 1) (0: gather at
+/// every pixel).
+fn indirect_interpolation(src: &Source<'_>, t: &Spanned<f64>) -> Result<f64, SceneError> {
+    checked(
+        src,
+        t,
+        RenderSettings::indirect_interpolation_is_valid,
+        format!(
+            "indirect_interpolation = {} must lie in [0, 1)",
+            Num(*t.get_ref())
+        ),
+        "write a relative error such as indirect_interpolation = 0.005, or 0 to gather the indirect light at every pixel",
     )
 }
 

@@ -61,7 +61,13 @@ pub(super) fn report(
         stats.time_subdivide_s, stats.time_raster_s, stats.time_shade_s
     );
     match &planned.solution {
-        Some(s) => print_solve_stats(s.stats(), planned.t_solve.as_secs_f64()),
+        Some(s) => {
+            print_solve_stats(s.stats(), planned.t_solve.as_secs_f64());
+            eprintln!(
+                "indirect    exact pixels: {} gathers, {} pixels interpolated",
+                stats.indirect_gathers, stats.indirect_interpolated_pixels
+            );
+        }
         None => eprintln!("indirect    off (direct light only)"),
     }
     match white {

@@ -265,7 +265,7 @@ fn option_errors_print_extreme_numbers_with_an_exponent() {
     let out = tmp_path(d.path(), "o.png");
     let fc = tmp_path(d.path(), "fc.png");
     let grid = GRID;
-    let cases: [(Vec<&str>, &str); 7] = [
+    let cases: [(Vec<&str>, &str); 9] = [
         (
             vec!["render", FIG, "-o", &out, "--tolerance", "1e300"],
             "not 1e300",
@@ -302,6 +302,14 @@ fn option_errors_print_extreme_numbers_with_an_exponent() {
         (
             vec!["bench", FIG, "--indirect-tolerances", "1e300"],
             "1e300 is not below 1",
+        ),
+        (
+            vec!["render", FIG, "-o", &out, "--indirect-interpolation=-1e-3"],
+            "--indirect-interpolation must be in [0, 1), not -0.001",
+        ),
+        (
+            vec!["bench", FIG, "--indirect-interpolation", "1"],
+            "--indirect-interpolation must be in [0, 1), not 1",
         ),
         (vec!["diff", PNG, PNG, "--threshold=-1e300"], "not -1e300"),
         (

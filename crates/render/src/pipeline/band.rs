@@ -5,13 +5,15 @@
 use rayon::prelude::*;
 use scanlux_geom::DVec3;
 
+use super::indirect_fill::{FillCounter, PlaneAccess, Point, fill};
+use super::planes::Planes;
 use super::{EXACT_FLAG, Job};
 use crate::frame::Frame;
 use crate::progress::Progress;
 use crate::settings::Shading;
 use crate::shading::{
-    EvalCounter, RegionShadow, SkipBudget, irradiance_region, normal_toward, ray_surface,
-    surface_pixel, with_indirect,
+    EvalCounter, RegionShadow, SkipBudget, irradiance_region, normal_toward, plus_indirect,
+    ray_surface, surface_pixel,
 };
 use crate::window::PixelBounds;
 use scanlux_scene::Camera;
@@ -23,6 +25,17 @@ use scanlux_scene::Camera;
 /// pixel's light triangle or pyramid) while one query serves up to 64
 /// pixels.
 const SHADE_TILE: usize = 8;
+
+/// With interreflection, strips are this many sample rows and the
+/// indirect light of exact pixels is found in blocks of this many columns
+/// by this many rows (per plane, [`indirect_fill`](super::indirect_fill)):
+/// a block the indirect is smooth over costs 13 gathers for up to 1024
+/// pixels.
+const INDIRECT_BLOCK: usize = 32;
+
+/// Exact points of a strip awaiting their indirect light: (plane group,
+/// index in the strip's output, point).
+type Deferred = Vec<(u32, usize, Point)>;
 
 /// One shaded pixel: luminance (cd/m², RGB), illuminance (lux), what it shows.
 type ShadedPixel = ([f64; 3], f64, Option<u32>);
@@ -38,11 +51,15 @@ pub(super) struct BandShader<'a> {
     pub(super) exact_tris: &'a [(u32, Box<[RegionShadow]>)],
     pub(super) counter: &'a EvalCounter,
     pub(super) exact_pixels: &'a std::sync::atomic::AtomicU64,
+    /// Gathers and interpolated pixels of the indirect light.
+    pub(super) fills: &'a FillCounter,
+    /// The faces by plane, for the indirect's interpolation.
+    pub(super) planes: &'a Planes,
 }
 
 /// The exact points of one pixel tile, grouped by raster id: (raster id,
-/// [(index in the strip's output, point on the face)]).
-type Groups = Vec<(u32, Vec<(usize, DVec3)>)>;
+/// [(index in the strip's output, sample pixel, point on the face)]).
+type Groups = Vec<(u32, Vec<(usize, (u32, u32), DVec3)>)>;
 
 impl BandShader<'_> {
     /// Shades the sample window `win` (rows of the supersampled image) from
@@ -57,37 +74,49 @@ impl BandShader<'_> {
         let width = win.width() as usize;
         let (x0, x1) = (win.x0 as usize, win.x1 as usize);
         let rows = (win.y1 - win.y0) as usize;
-        // Strips of SHADE_TILE rows in parallel, collected in order; each
-        // strip is shaded tile by tile.
-        let strips: Vec<Vec<ShadedPixel>> = (0..rows.div_ceil(SHADE_TILE))
+        // Strips of rows in parallel, collected in order; each strip is
+        // shaded tile by tile, then its indirect light (if any) block by
+        // block.
+        let strip_rows = if self.job.indirect.is_some() {
+            INDIRECT_BLOCK
+        } else {
+            SHADE_TILE
+        };
+        let strips: Vec<Vec<ShadedPixel>> = (0..rows.div_ceil(strip_rows))
             .into_par_iter()
             .map(|strip| {
-                let r0 = strip * SHADE_TILE;
-                let r1 = (r0 + SHADE_TILE).min(rows);
+                let r0 = strip * strip_rows;
+                let r1 = (r0 + strip_rows).min(rows);
                 let mut out = vec![([0.0; 3], 0.0, None); (r1 - r0) * width];
-                let mut groups: Groups = Vec::new();
-                for t0 in (x0..x1).step_by(SHADE_TILE) {
-                    let t1 = (t0 + SHADE_TILE).min(x1);
-                    // Only the previous tile's groups are kept (their
-                    // buffers reused, cleared): a group is looked up by a
-                    // linear scan, and Gouraud's exact triangles of a few
-                    // pixels each would otherwise pile up a strip's worth.
-                    groups.retain_mut(|g| {
-                        let used = !g.1.is_empty();
-                        g.1.clear();
-                        used
-                    });
-                    for r in r0..r1 {
-                        let j = win.y0 as usize + r;
-                        for i in t0..t1 {
-                            let k = (r - r0) * width + (i - x0);
-                            if let Some(hit) = hits[r * self.view.width() as usize + i] {
-                                self.place(hit, (i as u32, j as u32), k, &mut out, &mut groups);
+                let mut deferred: Deferred = Vec::new();
+                for s0 in (r0..r1).step_by(SHADE_TILE) {
+                    let s1 = (s0 + SHADE_TILE).min(r1);
+                    let mut groups: Groups = Vec::new();
+                    for t0 in (x0..x1).step_by(SHADE_TILE) {
+                        let t1 = (t0 + SHADE_TILE).min(x1);
+                        // Only the previous tile's groups are kept (their
+                        // buffers reused, cleared): a group is looked up by
+                        // a linear scan, and Gouraud's exact triangles of a
+                        // few pixels each would otherwise pile up a strip's
+                        // worth.
+                        groups.retain_mut(|g| {
+                            let used = !g.1.is_empty();
+                            g.1.clear();
+                            used
+                        });
+                        for r in s0..s1 {
+                            let j = win.y0 as usize + r;
+                            for i in t0..t1 {
+                                let k = (r - r0) * width + (i - x0);
+                                if let Some(hit) = hits[r * self.view.width() as usize + i] {
+                                    self.place(hit, (i as u32, j as u32), k, &mut out, &mut groups);
+                                }
                             }
                         }
+                        self.shade_groups(&groups, &mut out, &mut deferred);
                     }
-                    self.shade_groups(&groups, &mut out);
                 }
+                self.shade_indirect(deferred, x0, &mut out);
                 progress.inc((r1 - r0) as u64);
                 out
             })
@@ -147,8 +176,8 @@ impl BandShader<'_> {
         }
         match ray_surface(eye, self.view.pixel_ray(i, j), s) {
             Some(p) => match groups.iter_mut().find(|g| g.0 == raw) {
-                Some(g) => g.1.push((k, p)),
-                None => groups.push((raw, vec![(k, p)])),
+                Some(g) => g.1.push((k, (i, j), p)),
+                None => groups.push((raw, vec![(k, (i, j), p)])),
             },
             // Edge-on face: the rasteriser drew a sliver.
             None => {
@@ -161,8 +190,10 @@ impl BandShader<'_> {
     /// Shades each group's points exactly into `out`: the points of one
     /// tile on one face (or one exact Gouraud triangle) share one region
     /// query per light, and lights known dark or unoccluded over a flagged
-    /// triangle skip their shadow queries.
-    fn shade_groups(&self, groups: &Groups, out: &mut [ShadedPixel]) {
+    /// triangle skip their shadow queries. With interreflection the points
+    /// and their direct light go to `deferred` instead, for
+    /// [`Self::shade_indirect`].
+    fn shade_groups(&self, groups: &Groups, out: &mut [ShadedPixel], deferred: &mut Deferred) {
         let job = self.job;
         let eye = job.camera.eye();
         for (raw, pixels) in groups {
@@ -178,7 +209,7 @@ impl BandShader<'_> {
             };
             let s = &job.surfaces[id as usize];
             let n = normal_toward(s, eye);
-            let points: Vec<DVec3> = pixels.iter().map(|&(_, p)| p).collect();
+            let points: Vec<DVec3> = pixels.iter().map(|&(_, _, p)| p).collect();
             let values = irradiance_region(
                 job.lights,
                 &points,
@@ -188,11 +219,94 @@ impl BandShader<'_> {
                 self.skip.as_ref(),
                 self.counter,
             );
-            for (&(k, p), e) in pixels.iter().zip(values) {
-                let e = with_indirect(e, job.indirect, id, p, n);
-                let (l, lux) = surface_pixel(s.rho_at(p), &e, job.settings.ambient);
-                out[k] = (l, lux, Some(id));
+            for (&(k, pixel, p), direct) in pixels.iter().zip(values) {
+                if job.indirect.is_some() {
+                    let point = Point {
+                        face: id,
+                        pixel,
+                        p,
+                        direct,
+                    };
+                    deferred.push((self.planes.of(id), k, point));
+                } else {
+                    let (l, lux) = surface_pixel(s.rho_at(p), &direct, job.settings.ambient);
+                    out[k] = (l, lux, Some(id));
+                }
             }
         }
     }
+
+    /// Adds the indirect light to a strip's `deferred` exact points and
+    /// shades them into `out`: per plane and block of [`INDIRECT_BLOCK`]
+    /// columns (from the window's column `x0`), gathered or interpolated
+    /// ([`indirect_fill`](super::indirect_fill)).
+    fn shade_indirect(&self, mut deferred: Deferred, x0: usize, out: &mut [ShadedPixel]) {
+        let job = self.job;
+        let Some(indirect) = job.indirect else {
+            return;
+        };
+        let eye = job.camera.eye();
+        let tolerance = job.settings.indirect_interpolation;
+        let block = |pixel: (u32, u32)| (pixel.0 as usize - x0) / INDIRECT_BLOCK;
+        // Stable: each group keeps the order its points were shaded in.
+        deferred.sort_by_key(|(plane, _, pt)| (block(pt.pixel), *plane));
+        for group in deferred.chunk_by(|a, b| (block(a.2.pixel), a.0) == (block(b.2.pixel), b.0)) {
+            let plane = PlaneView {
+                surfaces: job.surfaces,
+                faces: self.planes.faces(group[0].0),
+                eye,
+                view: self.view,
+                indirect,
+            };
+            let points: Vec<Point> = group.iter().map(|d| d.2).collect();
+            let (values, count) = fill(&points, tolerance, &plane);
+            self.fills.add(count);
+            for (&(_, k, pt), rgb) in group.iter().zip(values) {
+                let s = &job.surfaces[pt.face as usize];
+                let e = plus_indirect(pt.direct, rgb);
+                let (l, lux) = surface_pixel(s.rho_at(pt.p), &e, job.settings.ambient);
+                out[k] = (l, lux, Some(pt.face));
+            }
+        }
+    }
+}
+
+/// One plane's faces as [`fill`] reaches them: through the camera's pixel
+/// rays, and the solution's gather on the side the camera sees.
+struct PlaneView<'a> {
+    surfaces: &'a [crate::shading::Surface],
+    faces: &'a [u32],
+    eye: DVec3,
+    view: &'a Camera,
+    indirect: &'a dyn crate::shading::Indirect,
+}
+
+impl PlaneAccess for PlaneView<'_> {
+    fn locate(&self, (i, j): (u32, u32)) -> Option<(u32, DVec3)> {
+        let first = &self.surfaces[*self.faces.first()? as usize];
+        // One plane: the ray meets every face's plane at the same point.
+        let p = ray_surface(self.eye, self.view.pixel_ray(i, j), first)?;
+        self.faces
+            .iter()
+            .find(|&&f| inside(&self.surfaces[f as usize], p))
+            .map(|&f| (f, p))
+    }
+
+    fn gather(&self, face: u32, p: DVec3) -> [f64; 3] {
+        let s = &self.surfaces[face as usize];
+        self.indirect.indirect(face, p, normal_toward(s, self.eye))
+    }
+}
+
+/// Is `p` (on `s`'s plane) inside `s`'s polygon or on its edge? Convex,
+/// counter-clockwise about the plane's normal: left of (or on) every edge.
+fn inside(s: &crate::shading::Surface, p: DVec3) -> bool {
+    let poly = &s.vertices;
+    let k = poly.len();
+    (0..k).all(|e| {
+        (poly[(e + 1) % k] - poly[e])
+            .cross(p - poly[e])
+            .dot(s.plane.normal)
+            >= 0.0
+    })
 }

@@ -330,6 +330,7 @@ fn render_room(surfaces: &[Surface], shading: Shading) -> (Frame, RenderStats) {
             ambient: 0.0,
             samples: 1,
             light_skip: true,
+            indirect_interpolation: 0.0,
         },
     };
     render(&job, &crate::progress::Quiet)

@@ -15,6 +15,7 @@ fn settings() -> TileSettings {
         height: 7,
         no_shadows: false,
         light_skip: true,
+        indirect_interpolation: 0.0,
         interreflection: None,
         camera: TileCamera {
             eye: [0.1, 0.2, 0.3],

@@ -7,7 +7,7 @@ use scanlux_render::bench::{
     INDIRECT_REFERENCE_FACTOR, SCALING_LEVELS, SCALING_SIZES, Sweep, indirect_ladder, ladder,
     light_counts, plan_lights, scaling_rows,
 };
-use scanlux_render::settings::Shading;
+use scanlux_render::settings::{DEFAULT_INDIRECT_INTERPOLATION, Shading};
 
 const FIG: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
@@ -52,7 +52,15 @@ fn indirect_ladder_has_its_tighter_reference_first_and_errors_against_it() {
     scene.camera = scene.camera.with_size(32, 24).unwrap();
     let occluders = scanlux_render::occluders(&scene);
     let lights = plan_lights(&scene, &occluders);
-    let rows = indirect_ladder(&scene, &occluders, &lights, &[0.2, 0.1], 1).unwrap();
+    let rows = indirect_ladder(
+        &scene,
+        &occluders,
+        &lights,
+        &[0.2, 0.1],
+        DEFAULT_INDIRECT_INTERPOLATION,
+        1,
+    )
+    .unwrap();
     assert_eq!(rows.len(), 3);
     assert_eq!(rows[0].tolerance, 0.1 / INDIRECT_REFERENCE_FACTOR);
     assert!(rows[0].error.is_none());

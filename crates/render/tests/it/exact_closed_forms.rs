@@ -93,6 +93,7 @@ pub(crate) fn floor_job<'a>(
             ambient: 0.0,
             samples: 1,
             light_skip: true,
+            indirect_interpolation: 0.0,
         },
     }
 }
@@ -273,6 +274,7 @@ fn supersampled_frames_render_in_bands_with_the_same_bits() {
             ambient: 0.0,
             samples: S,
             light_skip: true,
+            indirect_interpolation: 0.0,
         },
     };
     let quiet = &scanlux_render::progress::Quiet;

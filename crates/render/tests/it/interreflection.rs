@@ -7,7 +7,7 @@
 use scanlux_render::frame::Frame;
 use scanlux_render::pipeline::{Job, RenderStats, render};
 use scanlux_render::report::relative_error;
-use scanlux_render::settings::{Settings, Shading};
+use scanlux_render::settings::{DEFAULT_INDIRECT_INTERPOLATION, Settings, Shading};
 use scanlux_render::shading::{Indirect, normal_toward};
 use scanlux_render::shadows::ShadowedLights;
 
@@ -27,7 +27,9 @@ const TOML: &str = "[scene]\ngeometry = \"box.obj\"\n\
 /// solve's own accuracy does not enter it).
 const INDIRECT_TOLERANCE: f64 = 0.02;
 
-fn frames(tolerances: &[f64], threads: usize) -> Vec<(Frame, RenderStats)> {
+/// Exact mode's frame, then Gouraud's at each of `tolerances`, all with
+/// the indirect interpolated within `interpolation`.
+fn frames(tolerances: &[f64], threads: usize, interpolation: f64) -> Vec<(Frame, RenderStats)> {
     let d = tempfile::tempdir().unwrap();
     std::fs::write(d.path().join("box.obj"), OBJ).unwrap();
     std::fs::write(d.path().join("box.mtl"), "newmtl grey\nKd 0.5 0.5 0.5\n").unwrap();
@@ -60,6 +62,7 @@ fn frames(tolerances: &[f64], threads: usize) -> Vec<(Frame, RenderStats)> {
                         ambient: 0.0,
                         samples: 1,
                         light_skip: true,
+                        indirect_interpolation: interpolation,
                     },
                 };
                 render(&job, quiet)
@@ -80,7 +83,7 @@ fn gouraud_with_interreflection_is_within_tolerance_of_exact() {
     // subdivision followed the indirect's steps at the radiosity elements'
     // edges to the depth limit and Gouraud took 36 times the exact frame.
     let tolerances = [0.05, 0.01];
-    let f = frames(&tolerances, 2);
+    let f = frames(&tolerances, 2, 0.0);
     let exact = &f[0].0;
     // Light bounces: under the table (no direct light) pixels are lit.
     assert!(exact.illuminance.iter().all(|e| e.is_finite() && *e > 0.0));
@@ -105,9 +108,53 @@ fn gouraud_with_interreflection_is_within_tolerance_of_exact() {
 
 #[test]
 fn interreflection_frames_are_the_same_for_one_and_two_threads() {
-    let a = frames(&[0.05], 1);
-    let b = frames(&[0.05], 2);
+    // With the indirect interpolated (exact and Gouraud's exact pixels).
+    let a = frames(&[0.05], 1, DEFAULT_INDIRECT_INTERPOLATION);
+    let b = frames(&[0.05], 2, DEFAULT_INDIRECT_INTERPOLATION);
     for ((fa, _), (fb, _)) in a.iter().zip(&b) {
         assert!(fa == fb, "frames differ between 1 and 2 threads");
     }
+}
+
+/// How far past its tolerance an interpolated pixel may be. The test
+/// gathers hold the interpolation's error to the tolerance at the quarter
+/// centres of each accepted block, not between them (the fill's module
+/// docs); measured on this box at the default 0.005: worst pixel 8.2e-3
+/// (1.65 × the tolerance), rms 8.8e-4.
+const INTERPOLATION_MAX_FACTOR: f64 = 2.0;
+
+#[test]
+fn interpolated_indirect_stays_within_its_tolerance_of_the_gathered() {
+    let t = DEFAULT_INDIRECT_INTERPOLATION;
+    let gathered = frames(&[], 2, 0.0);
+    let interpolated = frames(&[], 2, t);
+    let (g, gs) = &gathered[0];
+    let (i, is) = &interpolated[0];
+    assert_eq!(gs.indirect_interpolated_pixels, 0);
+    assert_eq!(gs.indirect_gathers as usize, gs.covered_pixels);
+    // Most of the box is smooth: most pixels interpolate.
+    assert!(
+        2 * is.indirect_gathers < is.covered_pixels as u64,
+        "{} gathers for {} pixels",
+        is.indirect_gathers,
+        is.covered_pixels
+    );
+    // Every pixel, edges and contacts included (the box's floor meets its
+    // walls in view).
+    let rel: Vec<f64> = g
+        .illuminance
+        .iter()
+        .zip(&i.illuminance)
+        .filter(|(g, _)| **g > 0.0)
+        .map(|(g, i)| (i - g).abs() / g)
+        .collect();
+    let rms = (rel.iter().map(|r| r * r).sum::<f64>() / rel.len() as f64).sqrt();
+    let worst = rel.iter().copied().fold(0.0, f64::max);
+    eprintln!(
+        "interpolation {t}: {} gathers, {} interpolated of {} pixels; rms {rms:.3e}, worst {worst:.3e}",
+        is.indirect_gathers, is.indirect_interpolated_pixels, is.covered_pixels
+    );
+    assert!(rel.len() == gs.covered_pixels);
+    assert!(rms <= t, "rms {rms}");
+    assert!(worst <= INTERPOLATION_MAX_FACTOR * t, "worst {worst}");
 }

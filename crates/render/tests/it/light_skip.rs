@@ -26,6 +26,7 @@ fn room(shading: Shading, tolerance: f64, light_skip: bool) -> (Frame, RenderSta
         ambient: 0.0,
         samples: 1,
         light_skip,
+        indirect_interpolation: 0.0,
     };
     render_room_with(settings, W, H)
 }

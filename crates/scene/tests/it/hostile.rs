@@ -133,6 +133,20 @@ fn tolerance_one_is_refused_at_load() {
 }
 
 #[test]
+fn indirect_interpolation_one_is_refused_at_load() {
+    let (e, t) = fail("interpolation_one.toml");
+    assert!(matches!(e, SceneError::Invalid { line: 4, .. }), "{t}");
+    has(
+        &t,
+        &[
+            "interpolation_one.toml:4:",
+            "indirect_interpolation = 1 must lie in [0, 1)",
+            "or 0 to gather",
+        ],
+    );
+}
+
+#[test]
 fn pixel_count_is_capped() {
     let (e, t) = fail("too_many_pixels.toml");
     assert!(matches!(e, SceneError::Invalid { line: 4, .. }), "{t}");

@@ -208,10 +208,11 @@ fn camera_and_render_settings_round_trip() {
             ambient_lux: 0.0,
             interreflection: false,
             indirect_tolerance: None,
+            indirect_interpolation: None,
         }
     );
     let d = fixtures_dir();
-    let text = "[scene]\ngeometry = \"box_room.obj\"\n[render]\nshading = \"exact\"\ntolerance = 0.05\nexposure = 120.5\nambient = 3.0\ninterreflection = true\nindirect_tolerance = 0.02\n[[light]]\nkind = \"point\"\nposition = [1, 2, 3]\nintensity = 10\n";
+    let text = "[scene]\ngeometry = \"box_room.obj\"\n[render]\nshading = \"exact\"\ntolerance = 0.05\nexposure = 120.5\nambient = 3.0\ninterreflection = true\nindirect_tolerance = 0.02\nindirect_interpolation = 0.01\n[[light]]\nkind = \"point\"\nposition = [1, 2, 3]\nintensity = 10\n";
     let s = Scene::from_toml_str(text, &d.join("x.toml")).unwrap().value;
     assert_eq!(
         s.render,
@@ -222,6 +223,7 @@ fn camera_and_render_settings_round_trip() {
             ambient_lux: 3.0,
             interreflection: true,
             indirect_tolerance: Some(0.02),
+            indirect_interpolation: Some(0.01),
         }
     );
 }

@@ -33,6 +33,7 @@ pub fn scene_job(scene: &SceneInput, shading: Shading, tolerance: f64, ambient: 
             ambient,
             samples: 1,
             light_skip: true,
+            indirect_interpolation: 0.0,
         },
     }
 }

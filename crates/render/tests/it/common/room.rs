@@ -129,6 +129,7 @@ pub fn render_room(
         ambient: 0.0,
         samples: 1,
         light_skip: true,
+        indirect_interpolation: 0.0,
     };
     render_room_with(settings, width, height)
 }
