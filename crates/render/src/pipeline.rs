@@ -12,6 +12,11 @@
 //!   shaded exactly per pixel instead. Only the faces that some sample
 //!   shows are subdivided: a raster pass of the unsubdivided faces (the
 //!   exact mode's) over the whole image finds them first.
+//! - With interreflection, in both modes: the indirect light is added to
+//!   each pixel's direct light (exact, or Gouraud's interpolated), gathered
+//!   from the solution or interpolated between gathers per plane and
+//!   screen block (`indirect_fill`, `planes`). Gouraud's subdivision
+//!   follows the direct light only.
 //!
 //! Pixels are shaded in parallel rows collected in order, and every sum runs
 //! in a fixed order, so the frame is the same bytes for any thread count.
@@ -43,7 +48,7 @@ use crate::raster_pass::{RasterPoly, raster_pass};
 use crate::settings::{Settings, Shading};
 use crate::shading::{
     Emitter, EvalCounter, Indirect, Irradiance, LightField, RegionShadow, Surface,
-    irradiance_known, normal_toward, with_indirect,
+    irradiance_known, normal_toward,
 };
 use crate::subdivide::{Footprint, Shadows, SubdivParams, SubdivStats, subdivide};
 use crate::window::PixelBounds;
@@ -103,12 +108,11 @@ pub struct RenderStats {
     pub raster_dropped: u64,
     /// Gouraud pixels on unresolved triangles, shaded exactly.
     pub exact_fallback_pixels: u64,
-    /// Gathers of the indirect light for exact pixels (with
-    /// interreflection), at pixels or at interpolation nodes hidden behind
-    /// other surfaces.
+    /// Gathers of the indirect light (with interreflection), at pixels or
+    /// at interpolation nodes hidden behind other surfaces.
     pub indirect_gathers: u64,
-    /// Exact pixels whose indirect light was interpolated between gathered
-    /// ones ([`crate::settings::Settings::indirect_interpolation`]).
+    /// Pixels whose indirect light was interpolated between gathered ones
+    /// ([`crate::settings::Settings::indirect_interpolation`]).
     pub indirect_interpolated_pixels: u64,
     /// Pixels that show a surface or source.
     pub covered_pixels: usize,
@@ -128,9 +132,10 @@ pub struct Job<'a> {
     pub emitters: &'a [Emitter],
     /// The lights.
     pub lights: &'a dyn LightField,
-    /// Interreflected light, added to the direct light at every point
-    /// shaded (Gouraud vertices, exact pixels), or `None` for direct light
-    /// only.
+    /// Interreflected light, added to the direct light at every pixel
+    /// (gathered or interpolated, `indirect_fill`; Gouraud vertices and
+    /// its subdivision see the direct light alone), or `None` for direct
+    /// light only.
     pub indirect: Option<&'a dyn Indirect>,
     /// The camera.
     pub camera: Camera,
@@ -307,9 +312,9 @@ impl GouraudPolys<'_> {
         let eval = |f: usize, p: DVec3, known: &[RegionShadow]| -> Irradiance {
             // Vertex values are interpolated only where every light is
             // known dark or unoccluded over the triangle, so no shadow query
-            // runs and nothing is left out ([`crate::light_skip`]).
-            let e = irradiance_known(job.lights, p, normals[f], Some(f as u32), known, counter);
-            with_indirect(e, job.indirect, f as u32, p, normals[f])
+            // runs and nothing is left out ([`crate::light_skip`]). Direct
+            // light only: the indirect is added per pixel (`band`).
+            irradiance_known(job.lights, p, normals[f], Some(f as u32), known, counter)
         };
         let lights = job.lights;
         let classify = |f: usize, l: u32, t: &[DVec3; 3], within: Option<&[u32]>| {

@@ -108,22 +108,6 @@ pub trait Indirect: Sync {
 /// is their weighted sum.
 pub use scanlux_photometry::LUMINANCE_WEIGHTS;
 
-/// `e` plus the indirect light at `p` (surface `face`, normal `n`), if any:
-/// the RGB channels add channel by channel, the photometric channel adds
-/// the indirect's luminance-weighted sum ([`LUMINANCE_WEIGHTS`]).
-pub(crate) fn with_indirect(
-    mut e: Irradiance,
-    indirect: Option<&dyn Indirect>,
-    face: u32,
-    p: DVec3,
-    n: DVec3,
-) -> Irradiance {
-    if let Some(ind) = indirect {
-        e = plus_indirect(e, ind.indirect(face, p, n));
-    }
-    e
-}
-
 /// `e` plus the indirect `rgb` (RGB lux): channel by channel, and the
 /// photometric channel its luminance-weighted sum ([`LUMINANCE_WEIGHTS`]).
 pub(crate) fn plus_indirect(mut e: Irradiance, rgb: [f64; 3]) -> Irradiance {

@@ -64,7 +64,7 @@ pub(super) fn report(
         Some(s) => {
             print_solve_stats(s.stats(), planned.t_solve.as_secs_f64());
             eprintln!(
-                "indirect    exact pixels: {} gathers, {} pixels interpolated",
+                "indirect    {} gathers, {} pixels interpolated between them (--indirect-interpolation)",
                 stats.indirect_gathers, stats.indirect_interpolated_pixels
             );
         }

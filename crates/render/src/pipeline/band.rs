@@ -109,7 +109,14 @@ impl BandShader<'_> {
                             for i in t0..t1 {
                                 let k = (r - r0) * width + (i - x0);
                                 if let Some(hit) = hits[r * self.view.width() as usize + i] {
-                                    self.place(hit, (i as u32, j as u32), k, &mut out, &mut groups);
+                                    self.place(
+                                        hit,
+                                        (i as u32, j as u32),
+                                        k,
+                                        &mut out,
+                                        &mut groups,
+                                        &mut deferred,
+                                    );
                                 }
                             }
                         }
@@ -133,8 +140,10 @@ impl BandShader<'_> {
     /// The raster hit `(raw, attrs)` at sample pixel `(i, j)`, strip
     /// output index `k`: an emitter's luminance, or a Gouraud pixel under
     /// its interpolated E (× the texture's ρ there), goes into `out[k]` as
-    /// it is; a pixel to shade exactly joins its raster id's group with its
-    /// point on the face (an edge-on face's sliver takes E = 0).
+    /// it is (with interreflection a Gouraud pixel goes to `deferred` for
+    /// its indirect light); a pixel to shade exactly joins its raster id's
+    /// group with its point on the face (an edge-on face's sliver takes E =
+    /// 0).
     fn place(
         &self,
         (raw, attrs): (u32, crate::shading::Irradiance),
@@ -142,6 +151,7 @@ impl BandShader<'_> {
         k: usize,
         out: &mut [ShadedPixel],
         groups: &mut Groups,
+        deferred: &mut Deferred,
     ) {
         let job = self.job;
         let ambient = job.settings.ambient;
@@ -158,6 +168,21 @@ impl BandShader<'_> {
         }
         let s = &job.surfaces[id as usize];
         if job.settings.shading == Shading::Gouraud && !flagged {
+            // With interreflection the interpolated E is the direct light
+            // alone; the indirect is added per plane and block like exact
+            // pixels' ([`Self::shade_indirect`]).
+            if job.indirect.is_some()
+                && let Some(p) = ray_surface(eye, self.view.pixel_ray(i, j), s)
+            {
+                let point = Point {
+                    face: id,
+                    pixel: (i, j),
+                    p,
+                    direct: attrs,
+                };
+                deferred.push((self.planes.of(id), k, point));
+                return;
+            }
             // A texture's ρ(uv) at the pixel's point on the face, under the
             // interpolated E.
             let rho = match &s.texture {

@@ -57,10 +57,11 @@ pub const PARTIAL_STOP_PIXELS: f64 = 128.0;
 /// Reason: interpolating needs its three vertices, three edge midpoints and
 /// the centroid evaluated plus one shadow classification per light, more
 /// than exact shading of a few pixels costs; and refinement that follows a
-/// field's jumps (the indirect light at the radiosity elements' edges)
-/// would otherwise split to the depth limit. Measured (release, this
-/// machine): Fig 7.6 with interreflection at 160×120, 20,059 → 5,333
-/// vertices and 23.7 → 6.5 s (exact mode 5.2 s). Larger thresholds were
+/// field's jumps would otherwise split to the depth limit. Measured
+/// (release, this machine) when the subdivision still saw the indirect
+/// light, which steps at the radiosity elements' edges (until 2026-12-22):
+/// Fig 7.6 with interreflection at 160×120, 20,059 → 5,333 vertices and
+/// 23.7 → 6.5 s (exact mode 5.2 s). Larger thresholds were
 /// faster still (with [`PARTIAL_STOP_PIXELS`] at 128, `scanlux bench` at
 /// 640×480, tolerance 0.01, Gouraud against exact 8 → 32 px: Fig 7.6 0.92 →
 /// 1.17×, room 0.87 → 1.14×, small office 0.85 → 0.94×, medium office 0.88

@@ -1,8 +1,9 @@
 //! Gouraud with interreflection against exact mode with interreflection:
-//! the indirect light is gathered at the Gouraud vertices (and refined on,
-//! as the direct is) and at every exact pixel; the measured relative error
-//! of the total illuminance stays within the tolerance, and the frame is
-//! the same bytes for one and two threads.
+//! Gouraud interpolates the direct light from its vertices and both add
+//! the indirect per pixel (gathered, or interpolated between gathers); the
+//! measured relative error of the total illuminance stays within the
+//! tolerance, the interpolated indirect within its own of the gathered, and
+//! the frame is the same bytes for one and two threads.
 
 use scanlux_render::frame::Frame;
 use scanlux_render::pipeline::{Job, RenderStats, render};
