@@ -186,7 +186,7 @@ impl<'o> Solution<'o> {
         let mut gather = Gather {
             x,
             normal: side.info.normal,
-            cones: PointCones::default(),
+            cones: PointCones::new(self.occluders),
             partial: Vec::new(),
         };
         let mut e = [0.0; 3];
@@ -295,13 +295,25 @@ struct Gather {
 }
 
 /// The shadow cones of occluder primitives from one gather point, built
-/// when first asked for (ids sorted for lookup).
-#[derive(Default)]
+/// when first asked for: `slot[prim]` is 1 + the cone's index in `cones`,
+/// 0 when not built yet. (A sorted list searched per classification cost
+/// a tenth of the gather in lookups and insertions; the index is one `u32`
+/// per primitive per gather, a few kilobytes for the scenes the solve
+/// takes.)
 struct PointCones {
-    cones: Vec<(u32, Option<ShadowCone>)>,
+    slot: Vec<u32>,
+    cones: Vec<Option<ShadowCone>>,
 }
 
 impl PointCones {
+    /// No cone built yet, for `occ`'s primitives.
+    fn new(occ: &Occluders) -> Self {
+        Self {
+            slot: vec![0; occ.primitive_count()],
+            cones: Vec::new(),
+        }
+    }
+
     /// Classifies `source` against the shadow cones from `x` of the
     /// primitives `list`: true when one hides it whole, else the
     /// primitives whose cones cut it are appended to `partial`.
@@ -325,15 +337,15 @@ impl PointCones {
 
     /// Where `source` lies against primitive `prim`'s shadow cone from `x`.
     fn classify(&mut self, occ: &Occluders, prim: u32, x: DVec3, source: &[DVec3]) -> ConeSide {
-        let at = match self.cones.binary_search_by_key(&prim, |c| c.0) {
-            Ok(at) => at,
-            Err(at) => {
-                self.cones.insert(at, (prim, occ.shadow_cone(prim, x)));
-                at
+        let at = match self.slot[prim as usize] {
+            0 => {
+                self.cones.push(occ.shadow_cone(prim, x));
+                self.slot[prim as usize] = self.cones.len() as u32;
+                self.cones.len() - 1
             }
+            k => k as usize - 1,
         };
         self.cones[at]
-            .1
             .as_ref()
             .map_or(ConeSide::Outside, |c| c.classify(source))
     }

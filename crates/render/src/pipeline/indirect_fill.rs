@@ -228,7 +228,7 @@ impl<'a, F: PlaneAccess> Block<'a, F> {
         if let Some(fit) = self.fit(&xs, &ys) {
             let quarters = [(ia + mi) / 2, (mi + ib) / 2];
             let rows = [(ja + mj) / 2, (mj + jb) / 2];
-            let least = self.least_direct([ia, ja, ib, jb]);
+            let mut least = None;
             let agrees = rows.iter().all(|&j| {
                 quarters.iter().all(|&i| {
                     let Some(at) = self.value((i, j)) else {
@@ -239,7 +239,7 @@ impl<'a, F: PlaneAccess> Block<'a, F> {
                             let d = self.points[k].direct;
                             [d[0], d[1], d[2]]
                         }
-                        None => least,
+                        None => *least.get_or_insert_with(|| self.least_direct([ia, ja, ib, jb])),
                     };
                     let guess = fit.at(i, j);
                     (0..3).all(|c| (at[c] - guess[c]).abs() <= tolerance * (direct[c] + at[c]))
