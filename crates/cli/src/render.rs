@@ -50,7 +50,9 @@ pub(crate) struct RenderArgs {
     /// `auto`, or the luminance in cd/m² that maps to white (default: the scene's).
     #[arg(long)]
     pub(crate) exposure: Option<String>,
-    /// Ambient illuminance in lux added everywhere (default: the scene's).
+    /// Ambient illuminance in lux added everywhere (default: the scene's
+    /// `ambient` for direct light only; 0 with interreflection, which the
+    /// ambient term stands in for).
     #[arg(long)]
     pub(crate) ambient: Option<f64>,
     /// Image width in pixels (default: the scene camera's).
@@ -246,7 +248,14 @@ fn validate(args: &RenderArgs, reporter: &Reporter) -> Result<(Validated, Option
         None => scene.exposure,
     };
     let tolerance = render_tolerance(args, &scene)?;
-    let ambient = args.ambient.unwrap_or(scene.ambient);
+    let indirect_tolerance = args.interreflection.resolve(&scene)?;
+    // The scene's ambient stands in for the bounced light: it is added to
+    // direct-only runs, not on top of interreflection; `--ambient` is added
+    // in either case.
+    let ambient = args.ambient.unwrap_or(match indirect_tolerance {
+        Some(_) => 0.0,
+        None => scene.ambient,
+    });
     if !(ambient >= 0.0 && ambient.is_finite()) {
         anyhow::bail!(
             "--ambient must be a finite number >= 0, not {}",
@@ -267,7 +276,6 @@ fn validate(args: &RenderArgs, reporter: &Reporter) -> Result<(Validated, Option
         Some(_) => Some(scanlux_render::tile::scene_sha256(&files, &scene)?),
         None => None,
     };
-    let indirect_tolerance = args.interreflection.resolve(&scene)?;
     if let Some(t) = args.indirect_interpolation
         && !RenderSettings::indirect_interpolation_is_valid(t)
     {

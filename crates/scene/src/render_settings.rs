@@ -42,7 +42,8 @@ pub struct RenderSettings {
     /// `auto` (default) or a luminance in cd/m².
     pub exposure: Exposure,
     /// Constant ambient illuminance added everywhere, lux (≥ 0; default 0):
-    /// an explicit extra for direct-only runs.
+    /// an explicit extra for direct-only runs (`scanlux render` leaves it
+    /// out when interreflection is on; `--ambient` adds it in any case).
     pub ambient_lux: f64,
     /// Diffuse interreflection between the surfaces (design §11), when the
     /// file says `interreflection = true`. Off by default for now: the

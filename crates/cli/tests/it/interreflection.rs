@@ -87,6 +87,57 @@ fn bounced_light_is_solved_reported_and_only_adds() {
     assert!(gain > 0.1 * mean, "gain {gain} over mean {mean}");
 }
 
+/// The PFM of `scene` rendered with `extra` options.
+fn pfm_with(scene: &Path, out: &Path, extra: &[&str]) -> Vec<f32> {
+    let o = Command::new(env!("CARGO_BIN_EXE_scanlux"))
+        .arg("render")
+        .arg(scene)
+        .args(["-o", out.with_extension("png").to_str().unwrap()])
+        .args(["--hdr", out.to_str().unwrap()])
+        .args(extra)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    read_pfm(out)
+}
+
+#[test]
+fn the_scenes_ambient_is_added_to_direct_light_only_and_the_option_always() {
+    let d = tempfile::tempdir().unwrap();
+    let scene = write_box(d.path());
+    // The same box with an ambient term in its scene file.
+    let text = std::fs::read_to_string(&scene)
+        .unwrap()
+        .replace("exposure = 30.0\n", "exposure = 30.0\nambient = 7.0\n");
+    assert!(text.contains("ambient = 7.0"));
+    let with_ambient = d.path().join("ambient.toml");
+    std::fs::write(&with_ambient, text).unwrap();
+    let render = |scene: &Path, name: &str, extra: &[&str]| {
+        pfm_with(scene, &d.path().join(format!("{name}.pfm")), extra)
+    };
+    // Direct light: the scene's 7 lx is added (what --ambient 7 adds).
+    let direct = render(&with_ambient, "direct", &["--interreflection", "off"]);
+    let direct_7 = render(
+        &scene,
+        "direct7",
+        &["--interreflection", "off", "--ambient", "7"],
+    );
+    assert_eq!(direct, direct_7);
+    let bare = render(&scene, "bare", &["--interreflection", "off"]);
+    assert!(direct.iter().zip(&bare).all(|(a, b)| a > b));
+    // With interreflection the bounced light replaces it...
+    let bounced = render(&with_ambient, "on", &["--interreflection", "on"]);
+    let bounced_plain = render(&scene, "on_plain", &["--interreflection", "on"]);
+    assert_eq!(bounced, bounced_plain);
+    // ... and --ambient is still added when asked for.
+    let bounced_7 = render(
+        &with_ambient,
+        "on7",
+        &["--interreflection", "on", "--ambient", "7"],
+    );
+    assert!(bounced_7.iter().zip(&bounced).all(|(a, b)| a > b));
+}
+
 fn illuminance(scene: &Path, probes: &Path, extra: &[&str]) -> (String, String) {
     let o = Command::new(env!("CARGO_BIN_EXE_scanlux"))
         .arg("illuminance")
