@@ -12,8 +12,8 @@ use crate::frame::Frame;
 use crate::progress::Progress;
 use crate::settings::Shading;
 use crate::shading::{
-    EvalCounter, RegionShadow, SkipBudget, irradiance_region, normal_toward, plus_indirect,
-    ray_surface, surface_pixel,
+    EvalCounter, RegionShadow, SkipBudget, irradiance, irradiance_region, normal_toward,
+    plus_indirect, ray_surface, surface_pixel,
 };
 use crate::window::PixelBounds;
 use scanlux_scene::Camera;
@@ -76,17 +76,27 @@ impl BandShader<'_> {
         let rows = (win.y1 - win.y0) as usize;
         // Strips of rows in parallel, collected in order; each strip is
         // shaded tile by tile, then its indirect light (if any) block by
-        // block.
-        let strip_rows = if self.job.indirect.is_some() {
-            INDIRECT_BLOCK
-        } else {
-            SHADE_TILE
+        // block. With interreflection the strips follow the image's grid
+        // of INDIRECT_BLOCK rows (a window's first and last may be
+        // partial), so a tile's blocks are the whole frame's.
+        let starts: Vec<usize> = match self.job.indirect {
+            Some(_) => {
+                let y0 = win.y0 as usize;
+                std::iter::once(0)
+                    .chain(
+                        (y0 / INDIRECT_BLOCK + 1..)
+                            .map(|b| b * INDIRECT_BLOCK - y0)
+                            .take_while(|&r| r < rows),
+                    )
+                    .collect()
+            }
+            None => (0..rows).step_by(SHADE_TILE).collect(),
         };
-        let strips: Vec<Vec<ShadedPixel>> = (0..rows.div_ceil(strip_rows))
+        let strips: Vec<Vec<ShadedPixel>> = (0..starts.len())
             .into_par_iter()
             .map(|strip| {
-                let r0 = strip * strip_rows;
-                let r1 = (r0 + strip_rows).min(rows);
+                let r0 = starts[strip];
+                let r1 = starts.get(strip + 1).copied().unwrap_or(rows);
                 let mut out = vec![([0.0; 3], 0.0, None); (r1 - r0) * width];
                 let mut deferred: Deferred = Vec::new();
                 for s0 in (r0..r1).step_by(SHADE_TILE) {
@@ -123,7 +133,7 @@ impl BandShader<'_> {
                         self.shade_groups(&groups, &mut out, &mut deferred);
                     }
                 }
-                self.shade_indirect(deferred, x0, &mut out);
+                self.shade_indirect(deferred, &mut out);
                 progress.inc((r1 - r0) as u64);
                 out
             })
@@ -261,18 +271,19 @@ impl BandShader<'_> {
         }
     }
 
-    /// Adds the indirect light to a strip's `deferred` exact points and
-    /// shades them into `out`: per plane and block of [`INDIRECT_BLOCK`]
-    /// columns (from the window's column `x0`), gathered or interpolated
-    /// ([`indirect_fill`](super::indirect_fill)).
-    fn shade_indirect(&self, mut deferred: Deferred, x0: usize, out: &mut [ShadedPixel]) {
+    /// Adds the indirect light to a strip's `deferred` points and shades
+    /// them into `out`: per plane and block of the image's grid of
+    /// [`INDIRECT_BLOCK`] samples (the strip is one row of blocks),
+    /// gathered or interpolated ([`indirect_fill`](super::indirect_fill)).
+    fn shade_indirect(&self, mut deferred: Deferred, out: &mut [ShadedPixel]) {
         let job = self.job;
         let Some(indirect) = job.indirect else {
             return;
         };
         let eye = job.camera.eye();
         let tolerance = job.settings.indirect_interpolation;
-        let block = |pixel: (u32, u32)| (pixel.0 as usize - x0) / INDIRECT_BLOCK;
+        let b = INDIRECT_BLOCK as u32;
+        let block = |pixel: (u32, u32)| pixel.0 / b;
         // Stable: each group keeps the order its points were shaded in.
         deferred.sort_by_key(|(plane, _, pt)| (block(pt.pixel), *plane));
         for group in deferred.chunk_by(|a, b| (block(a.2.pixel), a.0) == (block(b.2.pixel), b.0)) {
@@ -282,9 +293,18 @@ impl BandShader<'_> {
                 eye,
                 view: self.view,
                 indirect,
+                lights: job.lights,
+                counter: self.counter,
             };
+            let (bi, bj) = (group[0].2.pixel.0 / b, group[0].2.pixel.1 / b);
+            let bounds = [
+                bi * b,
+                bj * b,
+                ((bi + 1) * b).min(self.view.width()) - 1,
+                ((bj + 1) * b).min(self.view.height()) - 1,
+            ];
             let points: Vec<Point> = group.iter().map(|d| d.2).collect();
-            let (values, count) = fill(&points, tolerance, &plane);
+            let (values, count) = fill(&points, bounds, tolerance, &plane);
             self.fills.add(count);
             for (&(_, k, pt), rgb) in group.iter().zip(values) {
                 let s = &job.surfaces[pt.face as usize];
@@ -297,13 +317,16 @@ impl BandShader<'_> {
 }
 
 /// One plane's faces as [`fill`] reaches them: through the camera's pixel
-/// rays, and the solution's gather on the side the camera sees.
+/// rays, the solution's gather and the lights' exact direct light (point
+/// queries, the same for any tile) on the side the camera sees.
 struct PlaneView<'a> {
     surfaces: &'a [crate::shading::Surface],
     faces: &'a [u32],
     eye: DVec3,
     view: &'a Camera,
     indirect: &'a dyn crate::shading::Indirect,
+    lights: &'a dyn crate::shading::LightField,
+    counter: &'a EvalCounter,
 }
 
 impl PlaneAccess for PlaneView<'_> {
@@ -320,6 +343,13 @@ impl PlaneAccess for PlaneView<'_> {
     fn gather(&self, face: u32, p: DVec3) -> [f64; 3] {
         let s = &self.surfaces[face as usize];
         self.indirect.indirect(face, p, normal_toward(s, self.eye))
+    }
+
+    fn direct(&self, face: u32, p: DVec3) -> [f64; 3] {
+        let s = &self.surfaces[face as usize];
+        let n = normal_toward(s, self.eye);
+        let e = irradiance(self.lights, p, n, Some(face), self.counter);
+        [e[0], e[1], e[2]]
     }
 }
 

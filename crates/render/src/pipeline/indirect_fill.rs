@@ -1,20 +1,20 @@
-//! The indirect light of a block of exact pixels on one plane, gathered
-//! where it must be and interpolated where it may.
+//! The indirect light of the pixels of one plane in one screen block,
+//! gathered where it must be and interpolated where it may.
 //!
 //! The gather (`scanlux-radiosity`'s `Solution::indirect`) costs about a
 //! millisecond per point in a furnished room, a hundred times the direct
 //! light's exact evaluation, while the indirect illuminance is smooth over
-//! a plane except near contacts. So over a screen block (first the
-//! bounding box of the exact pixels of one plane's faces in a strip's
-//! block of columns) the indirect is gathered at a 3 × 3 grid of nodes
-//! (corners, edge midpoints, centre) and at the centres of the block's
-//! four quarters. When the nodes' tensor-product quadratic (Lagrange)
-//! interpolation agrees with the four quarter centres within `tolerance` ×
-//! the local total (direct + indirect, per RGB channel), every pixel of the
-//! block takes the interpolation; otherwise each quarter is a block in turn
-//! (its corners, centre and an edge midpoint already gathered). Nodes need
-//! not be shown (another surface may hide them) but must lie on one of the
-//! plane's polygons; a block with a node off them splits. Blocks of 2 × 2
+//! a plane except near contacts. So over a screen block (first a square of
+//! the image's fixed grid, then its quarters) the indirect is gathered at a
+//! 3 × 3 grid of nodes (corners, edge midpoints, centre) and at the centres
+//! of the block's four quarters. When the nodes' tensor-product quadratic
+//! (Lagrange) interpolation agrees with the four quarter centres within
+//! `tolerance` × the local total there (direct + indirect, per RGB
+//! channel), every pixel of the block takes the interpolation; otherwise
+//! each quarter is a block in turn (its corners, centre and an edge
+//! midpoint already gathered). Nodes and tests are the points of the
+//! plane's polygons on the pixels' rays, shown or hidden by other surfaces;
+//! a block with a node or test off the polygons splits. Blocks of 2 × 2
 //! pixels or less are gathered whole, and gathered pixels keep their own
 //! values.
 //!
@@ -25,13 +25,17 @@
 //! solution's elements, which differ between faces; interpolation smooths
 //! those steps.)
 //!
+//! A pixel's value depends only on the block grid, the plane and the
+//! tolerance, never on which other pixels are asked for: nodes and tests
+//! are located from the pixel rays and their direct light evaluated there,
+//! and blocks without a pixel asked for are skipped. So a tile (or band)
+//! of a frame gets the bytes the whole frame has, and the values are the
+//! same for any thread count.
+//!
 //! The test is an estimate, not a bound: a feature of the indirect that
 //! passes between the nodes and the test points is smoothed over. The
 //! measured error is in the render crate's README. `tolerance` 0 gathers
 //! every pixel.
-//!
-//! Everything runs in a fixed order over one block, so the values are the
-//! same for any thread count.
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -39,7 +43,7 @@ use scanlux_geom::DVec3;
 
 use crate::shading::Irradiance;
 
-/// One exact pixel of the block on the plane.
+/// One pixel asked for, on the plane.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Point {
     /// The face it shows.
@@ -55,7 +59,7 @@ pub(super) struct Point {
 /// How a block's indirect values were found, for `--stats`.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub(super) struct FillCount {
-    /// Gathers (at pixels shown or at nodes hidden behind other surfaces).
+    /// Gathers (at pixels asked for, or at nodes and tests).
     pub(super) gathers: u64,
     /// Pixels interpolated.
     pub(super) interpolated: u64,
@@ -86,7 +90,7 @@ impl FillCounter {
 }
 
 /// How the fill reaches the plane: the face and point seen through a pixel
-/// (on one of the plane's polygons, shown or not) and the gather there.
+/// (on one of the plane's polygons, shown or not), and the light there.
 pub(super) trait PlaneAccess {
     /// The face of the plane whose polygon sample pixel `(i, j)`'s ray
     /// meets, and the point, if any.
@@ -94,89 +98,111 @@ pub(super) trait PlaneAccess {
     /// The indirect illuminance (RGB lux) at `p` on face `face`, on the
     /// side the camera sees.
     fn gather(&self, face: u32, p: DVec3) -> [f64; 3];
+    /// The direct irradiance (RGB lux) at `p` on face `face`, on that side.
+    fn direct(&self, face: u32, p: DVec3) -> [f64; 3];
 }
 
-/// The indirect (RGB lux) at each of `points` (in their order), gathered
-/// or interpolated within `tolerance` (module docs).
+/// The indirect (RGB lux) at each of `points` (in their order, all in the
+/// block `[i0, j0, i1, j1]` of sample pixels, inclusive), gathered or
+/// interpolated within `tolerance` (module docs).
 pub(super) fn fill(
     points: &[Point],
+    block: [u32; 4],
     tolerance: f64,
     plane: &impl PlaneAccess,
 ) -> (Vec<[f64; 3]>, FillCount) {
-    let Some(mut block) = Block::new(points, plane) else {
-        return (Vec::new(), FillCount::default());
-    };
-    if tolerance > 0.0 && points.len() > 4 {
-        let (i0, j0, i1, j1) = block.bounds;
-        block.refine([i0, j0, i1, j1], tolerance);
+    let mut b = Block::new(points, block, plane);
+    if tolerance > 0.0 {
+        b.refine(block, tolerance);
     }
     let mut count = FillCount::default();
     let mut values = Vec::with_capacity(points.len());
-    for (k, pt) in points.iter().enumerate() {
-        let v = match block.interp[k] {
-            Some(v) if block.node(pt.pixel).is_none() => {
+    for pt in points {
+        let c = b.cell(pt.pixel);
+        let v = match (b.gathered[c], b.interp[c]) {
+            (Some(Some(v)), _) => v,
+            (_, Some(v)) => {
                 count.interpolated += 1;
                 v
             }
-            // A shown pixel's point is on its face: always Some.
-            _ => block.value(pt.pixel).unwrap_or([0.0; 3]),
+            // Not a node and in no accepted block: gathered at its point
+            // (located as nodes are, or, when rounding puts the ray just
+            // off every polygon, at the point shown).
+            _ => match b.value(pt.pixel) {
+                Some(v) => v,
+                None => {
+                    b.gathers += 1;
+                    plane.gather(pt.face, pt.p)
+                }
+            },
         };
         values.push(v);
     }
-    count.gathers = block.gathers;
+    count.gathers = b.gathers;
     (values, count)
 }
 
-/// The plane's exact pixels of one block, indexed by pixel.
+/// Fewest test gathers a block needs to be interpolated. All four quarter
+/// centres are tests, except where one falls on a node (blocks under 4
+/// pixels a side): two keep a check on each side of the centre in one
+/// direction at least.
+const MIN_TESTS: usize = 2;
+
+/// The plane's pixels of one block of the grid, indexed by pixel.
 struct Block<'a, F> {
-    points: &'a [Point],
     plane: &'a F,
-    /// (i0, j0, i1, j1): the pixels' bounding box, inclusive.
-    bounds: (u32, u32, u32, u32),
-    /// Point index at each pixel of the box (row-major), if shown.
-    slot: Vec<Option<usize>>,
-    /// Gathered value at each pixel of the box: not yet, off the plane's
-    /// polygons, or
-    /// the value.
+    /// (i0, j0, i1, j1), inclusive.
+    bounds: [u32; 4],
+    /// Whether each pixel of the block (row-major) is asked for.
+    asked: Vec<bool>,
+    /// Face and point at each pixel: not yet, off the plane's polygons,
+    /// or found.
+    placed: Vec<Option<Option<(u32, DVec3)>>>,
+    /// Gathered value at each pixel: not yet, off the polygons, or the
+    /// value.
     gathered: Vec<Option<Option<[f64; 3]>>>,
-    /// Interpolated values of the shown points.
+    /// Interpolated values.
     interp: Vec<Option<[f64; 3]>>,
     /// Gathers done.
     gathers: u64,
 }
 
 impl<'a, F: PlaneAccess> Block<'a, F> {
-    fn new(points: &'a [Point], plane: &'a F) -> Option<Self> {
-        let i0 = points.iter().map(|p| p.pixel.0).min()?;
-        let j0 = points.iter().map(|p| p.pixel.1).min()?;
-        let i1 = points.iter().map(|p| p.pixel.0).max()?;
-        let j1 = points.iter().map(|p| p.pixel.1).max()?;
+    fn new(points: &[Point], bounds: [u32; 4], plane: &'a F) -> Self {
+        let [i0, j0, i1, j1] = bounds;
         let cells = (i1 - i0 + 1) as usize * (j1 - j0 + 1) as usize;
         let mut b = Self {
-            points,
             plane,
-            bounds: (i0, j0, i1, j1),
-            slot: vec![None; cells],
+            bounds,
+            asked: vec![false; cells],
+            placed: vec![None; cells],
             gathered: vec![None; cells],
-            interp: vec![None; points.len()],
+            interp: vec![None; cells],
             gathers: 0,
         };
-        for (k, pt) in points.iter().enumerate() {
+        for pt in points {
             let c = b.cell(pt.pixel);
-            b.slot[c] = Some(k);
+            b.asked[c] = true;
         }
-        Some(b)
+        b
     }
 
-    /// Index of pixel `(i, j)` of the box.
+    /// Index of pixel `(i, j)` of the block.
     fn cell(&self, (i, j): (u32, u32)) -> usize {
-        let (i0, j0, i1, _) = self.bounds;
+        let [i0, j0, i1, _] = self.bounds;
         (j - j0) as usize * (i1 - i0 + 1) as usize + (i - i0) as usize
     }
 
-    /// The gathered value at `pixel` if one was gathered there.
-    fn node(&self, pixel: (u32, u32)) -> Option<[f64; 3]> {
-        self.gathered[self.cell(pixel)].flatten()
+    /// The face and point of the plane's polygons on `pixel`'s ray (found
+    /// once), if any.
+    fn place(&mut self, pixel: (u32, u32)) -> Option<(u32, DVec3)> {
+        let c = self.cell(pixel);
+        if let Some(at) = self.placed[c] {
+            return at;
+        }
+        let at = self.plane.locate(pixel);
+        self.placed[c] = Some(at);
+        at
     }
 
     /// The indirect gathered at `pixel`'s point of the plane (gathered
@@ -186,11 +212,7 @@ impl<'a, F: PlaneAccess> Block<'a, F> {
         if let Some(v) = self.gathered[c] {
             return v;
         }
-        let at = match self.slot[c] {
-            Some(k) => Some((self.points[k].face, self.points[k].p)),
-            None => self.plane.locate(pixel),
-        };
-        let v = at.map(|(face, p)| {
+        let v = self.place(pixel).map(|(face, p)| {
             self.gathers += 1;
             self.plane.gather(face, p)
         });
@@ -198,58 +220,53 @@ impl<'a, F: PlaneAccess> Block<'a, F> {
         v
     }
 
-    /// The smallest direct irradiance of the shown points in `[ia, ja, ib,
-    /// jb]`, per channel (the test's scale where a test pixel is hidden).
-    fn least_direct(&self, [ia, ja, ib, jb]: [u32; 4]) -> [f64; 3] {
-        let mut least = [f64::INFINITY; 3];
-        for j in ja..=jb {
-            for i in ia..=ib {
-                if let Some(k) = self.slot[self.cell((i, j))] {
-                    for (c, l) in least.iter_mut().enumerate() {
-                        *l = l.min(self.points[k].direct[c]);
-                    }
-                }
-            }
-        }
-        least
+    /// Is any pixel of `[ia, ja, ib, jb]` asked for?
+    fn any_asked(&self, [ia, ja, ib, jb]: [u32; 4]) -> bool {
+        (ja..=jb).any(|j| (ia..=ib).any(|i| self.asked[self.cell((i, j))]))
     }
 
     /// Interpolates the block `[ia, ja, ib, jb]` (pixels, inclusive) if its
     /// quarter centres agree with its nodes' interpolation, else refines
-    /// each quarter (module docs).
+    /// each quarter (module docs). Blocks with no pixel asked for are left.
     fn refine(&mut self, [ia, ja, ib, jb]: [u32; 4], tolerance: f64) {
-        if ib - ia < 2 && jb - ja < 2 {
-            // Every pixel is a corner: gathered.
+        if (ib - ia < 2 && jb - ja < 2) || !self.any_asked([ia, ja, ib, jb]) {
+            // Every pixel a corner (gathered when asked for), or nothing
+            // asked for.
             return;
         }
         let (mi, mj) = ((ia + ib) / 2, (ja + jb) / 2);
         let xs = nodes(ia, mi, ib);
         let ys = nodes(ja, mj, jb);
         if let Some(fit) = self.fit(&xs, &ys) {
-            let quarters = [(ia + mi) / 2, (mi + ib) / 2];
-            let rows = [(ja + mj) / 2, (mj + jb) / 2];
-            let mut least = None;
-            let agrees = rows.iter().all(|&j| {
-                quarters.iter().all(|&i| {
-                    let Some(at) = self.value((i, j)) else {
-                        return false;
+            let mut tested = 0;
+            let mut agrees = true;
+            'tests: for j in [(ja + mj) / 2, (mj + jb) / 2] {
+                for i in [(ia + mi) / 2, (mi + ib) / 2] {
+                    if xs.contains(&i) && ys.contains(&j) {
+                        // At a node: nothing to check.
+                        continue;
+                    }
+                    let (Some((face, p)), Some(at)) = (self.place((i, j)), self.value((i, j)))
+                    else {
+                        agrees = false;
+                        break 'tests;
                     };
-                    let direct = match self.slot[self.cell((i, j))] {
-                        Some(k) => {
-                            let d = self.points[k].direct;
-                            [d[0], d[1], d[2]]
-                        }
-                        None => *least.get_or_insert_with(|| self.least_direct([ia, ja, ib, jb])),
-                    };
+                    tested += 1;
+                    let direct = self.plane.direct(face, p);
                     let guess = fit.at(i, j);
-                    (0..3).all(|c| (at[c] - guess[c]).abs() <= tolerance * (direct[c] + at[c]))
-                })
-            });
-            if agrees {
+                    if !(0..3).all(|c| (at[c] - guess[c]).abs() <= tolerance * (direct[c] + at[c]))
+                    {
+                        agrees = false;
+                        break 'tests;
+                    }
+                }
+            }
+            if agrees && tested >= MIN_TESTS {
                 for j in ja..=jb {
                     for i in ia..=ib {
-                        if let Some(k) = self.slot[self.cell((i, j))] {
-                            self.interp[k].get_or_insert(fit.at(i, j));
+                        let c = self.cell((i, j));
+                        if self.asked[c] && self.interp[c].is_none() {
+                            self.interp[c] = Some(fit.at(i, j));
                         }
                     }
                 }
@@ -274,8 +291,13 @@ impl<'a, F: PlaneAccess> Block<'a, F> {
     }
 
     /// The nodes' values on the grid `xs × ys`, if every node is on the
-    /// plane's polygons.
+    /// plane's polygons (all checked before any is gathered).
     fn fit(&mut self, xs: &[u32], ys: &[u32]) -> Option<Fit> {
+        for &j in ys {
+            for &i in xs {
+                self.place((i, j))?;
+            }
+        }
         let mut values = Vec::with_capacity(xs.len() * ys.len());
         for &j in ys {
             for &i in xs {

@@ -26,6 +26,10 @@ impl<F: Fn(f64, f64) -> f64, O: Fn(u32, u32) -> bool> PlaneAccess for Field<F, O
         let v = (self.field)(p.x, p.y);
         [v, 0.5 * v, 0.25 * v]
     }
+
+    fn direct(&self, _face: u32, _p: DVec3) -> [f64; 3] {
+        [0.0; 3]
+    }
 }
 
 /// The shown points of the `n × n` block at (i0, j0) for which `shown`
@@ -67,7 +71,7 @@ fn a_biquadratic_field_is_interpolated_exactly_from_thirteen_gathers() {
         gathers: Cell::new(0),
     };
     let pts = points(64, 32, 32, |_, _| true);
-    let (values, count) = fill(&pts, 0.005, &face);
+    let (values, count) = fill(&pts, [64, 32, 95, 63], 0.005, &face);
     // Nine nodes and four quarter centres.
     assert_eq!(count.gathers, 13);
     assert_eq!(face.gathers.get(), 13);
@@ -84,7 +88,7 @@ fn tolerance_zero_gathers_every_pixel() {
         gathers: Cell::new(0),
     };
     let pts = points(0, 0, 16, |i, j| (i + j) % 3 != 0);
-    let (values, count) = fill(&pts, 0.0, &face);
+    let (values, count) = fill(&pts, [0, 0, 15, 15], 0.0, &face);
     assert_eq!(count.gathers, pts.len() as u64);
     assert_eq!(count.interpolated, 0);
     assert_eq!(worst(&pts, &values, field), 0.0);
@@ -103,7 +107,7 @@ fn a_step_is_gathered_on_both_sides_wherever_it_lies() {
             gathers: Cell::new(0),
         };
         let pts = points(0, 0, 32, |_, _| true);
-        let (values, count) = fill(&pts, tolerance, &face);
+        let (values, count) = fill(&pts, [0, 0, 31, 31], tolerance, &face);
         let w = worst(&pts, &values, step);
         assert!(w <= tolerance, "step after column {at}: worst {w}");
         assert!(count.interpolated > 0, "step after column {at}");
@@ -125,23 +129,19 @@ fn hidden_nodes_on_the_plane_are_gathered_and_nodes_off_it_split_the_block() {
         on: |_, _| true,
         gathers: Cell::new(0),
     };
-    let (values, count) = fill(&pts, 0.005, &whole);
+    let (values, count) = fill(&pts, [0, 0, 31, 31], 0.005, &whole);
     assert_eq!(count.gathers, 13);
-    // The block is the shown pixels' box, columns and rows 4..=27: nodes
-    // at 4, 15, 27 and quarter centres at 9, 21; of these the four corners
-    // are hidden.
-    let (nodes, quarters) = ([4, 15, 27], [9, 21]);
-    assert_eq!(pts.iter().map(|p| p.pixel.0).min(), Some(4));
-    assert_eq!(pts.iter().map(|p| p.pixel.0).max(), Some(27));
+    // Nodes at columns and rows 0, 15, 31, tests at 7, 23: the shown ones
+    // keep their gathered values, every other shown pixel interpolates.
     let grid = |v: &[u32]| -> Vec<(u32, u32)> {
         v.iter()
             .flat_map(|&i| v.iter().map(move |&j| (i, j)))
             .collect()
     };
-    let mut probes = grid(&nodes);
-    probes.extend(grid(&quarters));
+    let mut probes = grid(&[0, 15, 31]);
+    probes.extend(grid(&[7, 23]));
     let gathered_shown = probes.iter().filter(|&&(i, j)| disk(i, j)).count();
-    assert_eq!(gathered_shown, 9);
+    assert!(gathered_shown > 0 && gathered_shown < probes.len());
     assert_eq!(count.interpolated as usize, pts.len() - gathered_shown);
     assert!(worst(&pts, &values, field) < 1e-12);
     // The polygon is the disk itself: no node may lie off it, so blocks
@@ -151,9 +151,38 @@ fn hidden_nodes_on_the_plane_are_gathered_and_nodes_off_it_split_the_block() {
         on: disk,
         gathers: Cell::new(0),
     };
-    let (values, count) = fill(&pts, 0.005, &disk_only);
+    let (values, count) = fill(&pts, [0, 0, 31, 31], 0.005, &disk_only);
     assert!(count.gathers > 13 && count.interpolated > 0, "{count:?}");
     assert!(worst(&pts, &values, field) < 1e-12);
+}
+
+#[test]
+fn a_pixels_value_does_not_depend_on_which_others_are_asked_for() {
+    // What makes a tile of a frame the frame's bytes: rows 7..=13 alone
+    // (a band) and every fourth pixel get what the whole block gets.
+    let field = |x: f64, y: f64| 2.0 + (0.3 * x).sin() + 0.1 * y + 0.02 * x * y;
+    let face = Field {
+        field,
+        on: |i, j| i + j < 50,
+        gathers: Cell::new(0),
+    };
+    let all = points(0, 0, 32, |i, j| i + j < 50);
+    let (whole, _) = fill(&all, [0, 0, 31, 31], 0.005, &face);
+    for keep in [
+        &(|_: u32, j: u32| (7..=13).contains(&j)) as &dyn Fn(u32, u32) -> bool,
+        &|i: u32, j: u32| (i + 3 * j).is_multiple_of(4),
+    ] {
+        let some: Vec<Point> = all
+            .iter()
+            .copied()
+            .filter(|p| keep(p.pixel.0, p.pixel.1))
+            .collect();
+        let (part, _) = fill(&some, [0, 0, 31, 31], 0.005, &face);
+        for (p, v) in some.iter().zip(&part) {
+            let k = all.iter().position(|q| q.pixel == p.pixel).unwrap();
+            assert_eq!(*v, whole[k], "pixel {:?}", p.pixel);
+        }
+    }
 }
 
 #[test]
@@ -165,9 +194,9 @@ fn the_values_do_not_depend_on_the_order_of_the_points() {
         gathers: Cell::new(0),
     };
     let pts = points(3, 5, 24, |i, j| (i * 7 + j * 3) % 11 != 0);
-    let (a, _) = fill(&pts, 0.005, &face);
+    let (a, _) = fill(&pts, [0, 0, 31, 31], 0.005, &face);
     let reversed: Vec<Point> = pts.iter().rev().copied().collect();
-    let (b, _) = fill(&reversed, 0.005, &face);
+    let (b, _) = fill(&reversed, [0, 0, 31, 31], 0.005, &face);
     let b: Vec<[f64; 3]> = b.into_iter().rev().collect();
     assert_eq!(a, b);
 }
