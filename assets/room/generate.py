@@ -65,6 +65,7 @@ CAMERA = {
     "height": 480,
 }
 AMBIENT_LUX = 20.0
+INDIRECT_TOLERANCE = 0.4
 
 
 def f32(x):
@@ -328,7 +329,7 @@ def vec(v):
     return "[" + ", ".join(fmt(c) for c in v) + "]"
 
 
-def write_scene(gltf):
+def write_scene(gltf, subdiv):
     x0, x1 = PANEL["x"]
     z0, z1 = PANEL["z"]
     # Counter-clockwise seen from below (the lit side).
@@ -355,7 +356,24 @@ def write_scene(gltf):
         'shading = "gouraud"',
         "tolerance = 0.01",
         'exposure = "auto"',
+        "# Added to direct-only runs (--interreflection off); the bounced light",
+        "# replaces it.",
         "ambient = " + fmt(AMBIENT_LUX),
+    ]
+    if subdiv == 1:
+        out += [
+            "# Diffuse interreflection; tolerance 0.4 is within 1 % rms of a solve at",
+            "# 0.025 (scanlux bench --interreflection on; README.md, Interreflection).",
+            "interreflection = true",
+            "indirect_tolerance = " + fmt(INDIRECT_TOLERANCE),
+        ]
+    else:
+        out += [
+            "# Split for the polygon-count scaling table: direct light only (the",
+            "# interreflection solve takes at most 1000 faces).",
+            "interreflection = false",
+        ]
+    out += [
         "",
         "[[light]]",
         'name = "tube"',
@@ -406,8 +424,8 @@ def main():
         "room.mtl": write_mtl().encode(),
         "room.gltf": gltf_text.encode(),
         "room.bin": binary,
-        "scene.toml": write_scene(False).encode(),
-        "scene_gltf.toml": write_scene(True).encode(),
+        "scene.toml": write_scene(False, args.subdiv).encode(),
+        "scene_gltf.toml": write_scene(True, args.subdiv).encode(),
     }
     for name, data in files.items():
         with open(os.path.join(args.out, name), "wb") as f:

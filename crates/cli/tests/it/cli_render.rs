@@ -357,6 +357,8 @@ fn stats_say_what_light_selection_left_out_and_no_light_skip_leaves_out_nothing(
             "60",
             "--shading",
             "exact",
+            "--interreflection",
+            "off",
             "--stats",
         ];
         args.extend_from_slice(extra);

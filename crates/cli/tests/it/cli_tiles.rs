@@ -119,12 +119,23 @@ fn check_identical(scene: &str, opts: &[&str], counts: &[u32]) {
 #[test]
 fn tiles_assemble_to_the_whole_render_byte_for_byte_in_both_modes() {
     let counts = [1, 2, 3, 7];
-    // The room: tube, area and point sources, shadows, auto exposure.
+    // The room: tube, area and point sources, shadows, auto exposure;
+    // direct light here (every tile solves the interreflection: once below).
     // Tolerance 0.05 keeps the dev-profile subdivision quick.
-    let room_gouraud = [&SIZE[..], &["--shading", "gouraud", "--tolerance", "0.05"]].concat();
+    let direct = ["--interreflection", "off"];
+    let room_gouraud = [
+        &SIZE[..],
+        &direct,
+        &["--shading", "gouraud", "--tolerance", "0.05"],
+    ]
+    .concat();
     check_identical(ROOM, &room_gouraud, &counts);
-    let room_exact = [&SIZE[..], &["--shading", "exact"]].concat();
+    let room_exact = [&SIZE[..], &direct, &["--shading", "exact"]].concat();
     check_identical(ROOM, &room_exact, &counts);
+    // With the room's interreflection, its indirect light interpolated on
+    // the image's grid of blocks: three bands whose edges cut blocks.
+    let room_bounced = [&SIZE[..], &["--shading", "exact"]].concat();
+    check_identical(ROOM, &room_bounced, &[3]);
     let fig_gouraud = [&SIZE[..], &["--shading", "gouraud"]].concat();
     check_identical(FIG, &fig_gouraud, &counts);
 }
@@ -227,7 +238,9 @@ fn missing_doubled_and_foreign_tiles_are_clear_errors() {
     // Another scene: the room's tile 5/7 at the same size and settings.
     let other = d.join("room");
     std::fs::create_dir(&other).unwrap();
-    let room_tiles = render_tiles(ROOM, &opts, 7, &other);
+    // (Direct light, as Fig 7.6: the settings match, only the scene differs.)
+    let room_opts = [&opts[..], &["--interreflection", "off"]].concat();
+    let room_tiles = render_tiles(ROOM, &room_opts, 7, &other);
     let mut foreign = tiles.clone();
     foreign[5] = room_tiles[5].clone();
     fails(

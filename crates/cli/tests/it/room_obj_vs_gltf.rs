@@ -32,7 +32,13 @@ fn room_renders_the_same_from_obj_and_gltf() {
     let outs: Vec<PathBuf> = ["assets/room/scene.toml", "assets/room/scene_gltf.toml"]
         .iter()
         .enumerate()
-        .map(|(k, scene)| render_exact(&repo().join(scene), &dir.path().join(format!("{k}.png"))))
+        .map(|(k, scene)| {
+            render_exact(
+                &repo().join(scene),
+                &dir.path().join(format!("{k}.png")),
+                &[],
+            )
+        })
         .collect();
     let o = scanlux(&[
         "diff",
@@ -94,7 +100,10 @@ fn snapped_obj(bits: u32) -> String {
 }
 
 /// Renders the room's scene file with `geometry` (a path) at 160x120,
-/// exact, into `dir`; returns the image.
+/// exact, direct light only, into `dir`; returns the image. (Direct only:
+/// these compare loaders; with interreflection a file whose faces come in
+/// another order, gltfpack's, differs by a mean FLIP of 0.004, the solve's
+/// sums and the indirect's interpolation taking them in that order.)
 fn render_room_with(dir: &Path, name: &str, geometry: &Path) -> PathBuf {
     let toml = std::fs::read_to_string(repo().join("assets/room/scene.toml"))
         .unwrap()
@@ -104,23 +113,34 @@ fn render_room_with(dir: &Path, name: &str, geometry: &Path) -> PathBuf {
         );
     let scene = dir.join(format!("{name}.toml"));
     std::fs::write(&scene, toml).unwrap();
-    render_exact(&scene, &dir.join(format!("{name}.png")))
+    render_exact(
+        &scene,
+        &dir.join(format!("{name}.png")),
+        &["--interreflection", "off"],
+    )
 }
 
-/// Renders `scene` at 160x120, exact mode, to `out`; returns `out`.
-fn render_exact(scene: &Path, out: &Path) -> PathBuf {
-    let o = scanlux(&[
-        "render",
-        scene.to_str().unwrap(),
-        "-o",
-        out.to_str().unwrap(),
-        "--width",
-        "160",
-        "--height",
-        "120",
-        "--shading",
-        "exact",
-    ]);
+/// Renders `scene` at 160x120, exact mode, with `extra` options, to `out`;
+/// returns `out`.
+fn render_exact(scene: &Path, out: &Path, extra: &[&str]) -> PathBuf {
+    let o = scanlux(
+        &[
+            &[
+                "render",
+                scene.to_str().unwrap(),
+                "-o",
+                out.to_str().unwrap(),
+                "--width",
+                "160",
+                "--height",
+                "120",
+                "--shading",
+                "exact",
+            ][..],
+            extra,
+        ]
+        .concat(),
+    );
     assert!(
         o.status.success(),
         "{}: {}",
