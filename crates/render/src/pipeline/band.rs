@@ -26,15 +26,15 @@ use scanlux_scene::Camera;
 /// pixels.
 const SHADE_TILE: usize = 8;
 
-/// With interreflection, strips are this many sample rows and the
-/// indirect light of exact pixels is found in blocks of this many columns
-/// by this many rows (per plane, [`indirect_fill`](super::indirect_fill)):
-/// a block the indirect is smooth over costs 13 gathers for up to 1024
-/// pixels.
+/// With interreflection, the indirect light of every pixel is found per
+/// plane in the blocks of the image's grid of this many samples a side
+/// ([`indirect_fill`](super::indirect_fill)), and strips are one row of
+/// blocks: a block the indirect is smooth over costs 13 gathers for up to
+/// 1024 pixels.
 const INDIRECT_BLOCK: usize = 32;
 
-/// Exact points of a strip awaiting their indirect light: (plane group,
-/// index in the strip's output, point).
+/// Points of a strip awaiting their indirect light: (plane group, index in
+/// the strip's output, point).
 type Deferred = Vec<(u32, usize, Point)>;
 
 /// One shaded pixel: luminance (cd/m², RGB), illuminance (lux), what it shows.
