@@ -52,7 +52,9 @@ pub(super) struct Point {
     pub(super) pixel: (u32, u32),
     /// Its point on that face (m).
     pub(super) p: DVec3,
-    /// Its direct irradiance (RGB lux, lux).
+    /// Its direct irradiance (RGB lux, lux), for the caller's shading (the
+    /// fill's tests evaluate their own at their points, so that nothing
+    /// depends on which pixels are asked for).
     pub(super) direct: Irradiance,
 }
 
