@@ -8,12 +8,15 @@
 #
 # Usage (from the repository root, after `cargo build --release -p scanlux`):
 #   crates/render/benches/tile_overhead.sh [REPEATS] [SCENE]
+# TILE_ARGS adds options to every render, e.g.
+#   TILE_ARGS='--interreflection off' for the room's direct light alone.
 # Prints: mode N wall_sum_s cpu_sum_s wall_ratio cpu_ratio (ratio = N tiles
 # over one whole render; cpu = user + sys of all processes).
 set -euo pipefail
 REPEAT=${1:-3}
 SCENE=${2:-assets/room/scene.toml}
 BIN=${SCANLUX:-target/release/scanlux}
+read -r -a ARGS <<< "${TILE_ARGS:-}"
 OUT=$(mktemp -d)
 trap 'rm -rf "$OUT"' EXIT
 LOG=$OUT/log
@@ -29,13 +32,13 @@ timed() {
 for r in $(seq "$REPEAT"); do
     for mode in gouraud exact; do
         W=0 C=0
-        timed "$BIN" render "$SCENE" --shading "$mode" -o "$OUT/whole.png"
+        timed "$BIN" render "$SCENE" --shading "$mode" "${ARGS[@]}" -o "$OUT/whole.png"
         echo "$mode 0 $W $C" >> "$LOG"
         for n in 1 2 4 8; do
             W=0 C=0
             rm -f "$OUT"/*.tile
             for i in $(seq 0 $((n - 1))); do
-                timed "$BIN" render "$SCENE" --shading "$mode" --tile "$i/$n" -o "$OUT/t$i.tile"
+                timed "$BIN" render "$SCENE" --shading "$mode" "${ARGS[@]}" --tile "$i/$n" -o "$OUT/t$i.tile"
             done
             echo "$mode $n $W $C" >> "$LOG"
             "$BIN" assemble "$OUT"/t*.tile -o "$OUT/asm.png"
