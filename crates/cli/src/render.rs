@@ -80,7 +80,7 @@ pub(crate) struct RenderArgs {
     pub(crate) no_light_skip: bool,
     #[command(flatten)]
     pub(crate) interreflection: InterreflectionArgs,
-    /// With interreflection: exact pixels interpolate the indirect light
+    /// With interreflection: pixels interpolate the indirect light
     /// between gathered ones where it agrees with test gathers within this
     /// relative error of the local total, in [0, 1); 0 gathers at every
     /// pixel (default: the scene's `indirect_interpolation`, else 0.005).

@@ -28,7 +28,7 @@ pub struct Settings {
     /// every point.
     pub light_skip: bool,
     /// With interreflection: the relative error (of the local total, per
-    /// RGB channel) within which exact pixels interpolate the indirect
+    /// RGB channel) within which pixels interpolate the indirect
     /// light between gathered ones; 0 gathers it at every pixel
     /// (`crate::pipeline`'s `indirect_fill`).
     pub indirect_interpolation: f64,

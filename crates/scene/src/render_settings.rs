@@ -53,7 +53,7 @@ pub struct RenderSettings {
     /// illuminance, in (0, 1); `None` for the solver's default.
     pub indirect_tolerance: Option<f64>,
     /// With interreflection: the relative error (of the local total)
-    /// within which exact pixels interpolate the indirect light between
+    /// within which pixels interpolate the indirect light between
     /// gathered ones, in [0, 1); 0 gathers at every pixel; `None` for the
     /// renderer's default.
     pub indirect_interpolation: Option<f64>,
