@@ -127,16 +127,13 @@ pub(super) fn fill(
                 count.interpolated += 1;
                 v
             }
-            // Not a node and in no accepted block: gathered at its point
-            // (located as nodes are, or, when rounding puts the ray just
-            // off every polygon, at the point shown).
-            _ => match b.value(pt.pixel) {
-                Some(v) => v,
-                None => {
-                    b.gathers += 1;
-                    plane.gather(pt.face, pt.p)
-                }
-            },
+            // Not a node and in no accepted block: gathered at the point it
+            // shows, on its own face (as every pixel was before the fill;
+            // tolerance 0 gives those bytes).
+            _ => {
+                b.gathers += 1;
+                plane.gather(pt.face, pt.p)
+            }
         };
         values.push(v);
     }
