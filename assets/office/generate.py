@@ -407,6 +407,9 @@ def write_scene(name, w, d, tris, args):
         "tolerance = 0.01",
         'exposure = "auto"',
         "ambient = " + fmt(AMBIENT_LUX),
+        "# Direct light only: thousands of faces are beyond the interreflection",
+        "# solve (no clusters yet: its root links grow with the square of the faces).",
+        "interreflection = false",
     ]
     out += lights(w, d, args["lights"][0], args["lights"][1], args["kinds"])
     return "\n".join(out) + "\n"

@@ -52,7 +52,8 @@ pub(crate) enum OnOff {
 #[derive(Args, Clone, Copy)]
 pub(crate) struct InterreflectionArgs {
     /// Diffuse interreflection between the surfaces (default: the scene's
-    /// `[render] interreflection`, off unless it says true).
+    /// `[render] interreflection`; on when it does not say, unless the
+    /// solve cannot take the scene, which a warning then says).
     #[arg(long, value_enum, value_name = "on|off")]
     pub(crate) interreflection: Option<OnOff>,
     /// Error bound of the interreflection solve relative to the local total
@@ -76,19 +77,33 @@ impl InterreflectionArgs {
     }
 }
 
-/// Whether interreflection is on: `flag` when given, else the scene's
-/// `[render] interreflection`; an error when it is on for a scene whose
-/// reflectances the solve refuses ([`SceneInput::interreflection_refusal`]).
+/// Whether interreflection is on: `flag` when given, else what the scene's
+/// `[render] interreflection` says, else on by default where the solve takes
+/// the scene (off with a warning naming why where it would refuse it). An
+/// error when it is asked for on a scene whose reflectances the solve
+/// refuses ([`SceneInput::interreflection_refusal`]).
 pub(crate) fn interreflection_on(flag: Option<OnOff>, scene: &SceneInput) -> Result<bool> {
-    let on = match flag {
-        Some(OnOff::On) => true,
-        Some(OnOff::Off) => false,
+    let asked = match flag {
+        Some(OnOff::On) => Some(true),
+        Some(OnOff::Off) => Some(false),
         None => scene.interreflection,
     };
-    if on && let Some(why) = &scene.interreflection_refusal {
-        anyhow::bail!("{why}");
+    match asked {
+        Some(false) => Ok(false),
+        Some(true) => match &scene.interreflection_refusal {
+            Some(why) => anyhow::bail!("{why}"),
+            None => Ok(true),
+        },
+        None => match scene.interreflection_by_default() {
+            Ok(()) => Ok(true),
+            Err(why) => {
+                eprintln!(
+                    "warning: interreflection (on by default) left off for this scene: {why} (write `[render] interreflection = false` in the scene file to say so)"
+                );
+                Ok(false)
+            }
+        },
     }
-    Ok(on)
 }
 
 /// `--memory-budget`: how much memory a command may plan to use.

@@ -55,7 +55,8 @@ pub(crate) struct BenchArgs {
     pub(crate) sweeps: Vec<Sweep>,
     /// Also print the interreflection table: solve and exact render at each
     /// of --indirect-tolerances against a reference solved 4x tighter
-    /// (default: the scene's `[render] interreflection`).
+    /// (default: the scene's `[render] interreflection`; on where it does
+    /// not say and the solve takes the scene).
     #[arg(long, value_enum, value_name = "on|off")]
     pub(crate) interreflection: Option<OnOff>,
     /// Interreflection tolerances to measure, comma-separated, each in (0, 1).

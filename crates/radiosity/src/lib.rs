@@ -138,7 +138,7 @@ pub use free::PointGather;
 pub use kernel::form_factor;
 pub use settings::Settings;
 pub use solution::{Patch, Solution, SolveStats};
-pub use solve::solve;
+pub use solve::{check_size, solve};
 pub use surface::{DirectField, Reflectance, Surface};
 
 /// Weights of linear sRGB R, G, B in luminance (lux from RGB lux).

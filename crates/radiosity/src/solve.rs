@@ -77,7 +77,7 @@ pub fn solve<'o>(
     progress: &dyn Fn(u64, u64),
 ) -> Result<Solution<'o>, RadiosityError> {
     settings.check()?;
-    check_root_links(surfaces.len(), settings.max_links)?;
+    check_size(surfaces.len(), settings)?;
     let t0 = Instant::now();
     let mut h = Hierarchy::new(surfaces, occluders.face_count())?;
     let ids: Vec<u32> = (0..h.elems.len() as u32).collect();
@@ -226,6 +226,15 @@ impl Hierarchy {
 /// to every other side, and a side lit by no source at first is lit by the
 /// indirect light after a round, so S(S − 1) for S sides is what the rounds
 /// can reach. Checked before anything is allocated.
+///
+/// [`solve`] checks it first; callers that choose whether to solve at all
+/// (interreflection on by default where the solve takes the scene) ask it
+/// without building anything.
+pub fn check_size(surfaces: usize, settings: &Settings) -> Result<(), RadiosityError> {
+    check_root_links(surfaces, settings.max_links)
+}
+
+/// [`check_size`] against a link budget.
 fn check_root_links(surfaces: usize, max_links: usize) -> Result<(), RadiosityError> {
     let sides = (surfaces as u64).saturating_mul(2);
     let root_links = sides.saturating_mul(sides.saturating_sub(1));

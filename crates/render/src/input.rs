@@ -34,9 +34,10 @@ pub struct SceneInput {
     pub exposure: Exposure,
     /// The scene's ambient illuminance, lux.
     pub ambient: f64,
-    /// Whether the scene asks for interreflection (`[render]
-    /// interreflection`).
-    pub interreflection: bool,
+    /// What the scene says of interreflection (`[render]
+    /// interreflection`): `None` when it does not say, which means on
+    /// where the solve takes the scene ([`SceneInput::interreflection_by_default`]).
+    pub interreflection: Option<bool>,
     /// The interreflection tolerance the scene asks for, or `None` for the
     /// solver's default.
     pub indirect_tolerance: Option<f64>,
@@ -123,6 +124,22 @@ impl SceneInput {
             interreflection_refusal: refused
                 .map(|(face, rho)| reflectance_refusal(scene, &face, rho, more_refused)),
         }
+    }
+}
+
+impl SceneInput {
+    /// Whether a scene that does not say may have interreflection (on by
+    /// default): `Err` with the reason when the solve would refuse it, its
+    /// reflectances ([`SceneInput::interreflection_refusal`]) or its
+    /// surface count (no clusters yet: the root links grow with its
+    /// square, [`scanlux_radiosity::check_size`]). Decided before anything
+    /// is solved.
+    pub fn interreflection_by_default(&self) -> Result<(), String> {
+        if let Some(why) = &self.interreflection_refusal {
+            return Err(why.clone());
+        }
+        scanlux_radiosity::check_size(self.surfaces.len(), &scanlux_radiosity::Settings::default())
+            .map_err(|e| e.to_string())
     }
 }
 

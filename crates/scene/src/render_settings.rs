@@ -45,10 +45,14 @@ pub struct RenderSettings {
     /// an explicit extra for direct-only runs (`scanlux render` leaves it
     /// out when interreflection is on; `--ambient` adds it in any case).
     pub ambient_lux: f64,
-    /// Diffuse interreflection between the surfaces (design §11), when the
-    /// file says `interreflection = true`. Off by default for now: the
-    /// solve does not yet meet its speed target on the shipped room.
-    pub interreflection: bool,
+    /// Diffuse interreflection between the surfaces (design §11):
+    /// `Some(true)` / `Some(false)` when the file says
+    /// `interreflection = true` / `false`, `None` when it does not say.
+    /// Unsaid means on wherever the solve takes the scene (the renderer
+    /// turns it off with a warning for a scene the solve refuses: too many
+    /// surfaces, or a reflectance outside [0, 1)); said `true`, such a
+    /// scene is an error.
+    pub interreflection: Option<bool>,
     /// Error bound of the interreflection solve relative to the local total
     /// illuminance, in (0, 1); `None` for the solver's default.
     pub indirect_tolerance: Option<f64>,
@@ -81,7 +85,7 @@ impl Default for RenderSettings {
             tolerance: DEFAULT_TOLERANCE,
             exposure: Exposure::Auto,
             ambient_lux: 0.0,
-            interreflection: false,
+            interreflection: None,
             indirect_tolerance: None,
             indirect_interpolation: None,
         }
@@ -111,7 +115,7 @@ pub(crate) fn render_settings(
         r.ambient_lux = ambient(src, a)?;
     }
     if let Some(i) = &sec.interreflection {
-        r.interreflection = *i.get_ref();
+        r.interreflection = Some(*i.get_ref());
     }
     if let Some(t) = &sec.indirect_tolerance {
         r.indirect_tolerance = Some(indirect_tolerance(src, t)?);

@@ -171,21 +171,22 @@ fn probes_report_total_lux_with_an_indirect_column_and_direct_only_is_todays_num
         &probes,
         &["--per-light", "--interreflection", "off"],
     );
-    // The box's scene file leaves interreflection off: all three are the
-    // direct light, byte for byte.
-    assert_eq!(plain, direct_only);
-    assert_eq!(plain, off);
-    assert_eq!(plain.lines().next(), Some("x,y,z,nx,ny,nz,lux,light0"));
+    // `--interreflection off` and `--direct-only` are the direct light,
+    // byte for byte.
+    assert_eq!(off, direct_only);
+    assert_eq!(off.lines().next(), Some("x,y,z,nx,ny,nz,lux,light0"));
     let (on, err) = illuminance(
         &scene,
         &probes,
         &["--per-light", "--interreflection", "on", "--stats"],
     );
+    // The box's scene file does not say: interreflection is on by default.
+    assert_eq!(plain, on);
     assert!(err.contains("indirect    solved in"), "{err}");
     assert!(err.contains("progress stage=interreflection"), "{err}");
     let mut lines = on.lines();
     assert_eq!(lines.next(), Some("x,y,z,nx,ny,nz,lux,light0,indirect"));
-    for (row, before) in lines.zip(plain.lines().skip(1)) {
+    for (row, before) in lines.zip(off.lines().skip(1)) {
         let f: Vec<f64> = row.split(',').map(|t| t.parse().unwrap()).collect();
         let b: Vec<f64> = before.split(',').map(|t| t.parse().unwrap()).collect();
         // The direct column is unchanged, the total is direct + indirect,
@@ -239,6 +240,39 @@ fn too_many_surfaces_for_the_link_budget_are_refused_up_front() {
         "{err}"
     );
     assert!(!out.exists(), "no image for a refused solve");
+
+    // Interreflection is on by default, but a scene that does not say and
+    // that the solve cannot take renders its direct light, with a warning
+    // that says why and what to write; the shipped offices say `false`
+    // and render without one.
+    let run = |scene: &Path| {
+        let o = Command::new(env!("CARGO_BIN_EXE_scanlux"))
+            .arg("render")
+            .arg(scene)
+            .args(["--width", "32", "--height", "24", "-o"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stderr).into_owned()
+    };
+    let err = run(Path::new(scene));
+    assert!(!err.contains("warning"), "{err}");
+    let office = Path::new(scene).parent().unwrap().join("small.obj");
+    let silent = std::fs::read_to_string(scene)
+        .unwrap()
+        .replace("interreflection = false\n", "")
+        .replace("\"small.obj\"", &format!("{:?}", office.to_str().unwrap()));
+    assert!(!silent.contains("interreflection ="), "{silent}");
+    let silent_scene = d.path().join("silent.toml");
+    std::fs::write(&silent_scene, silent).unwrap();
+    let err = run(&silent_scene);
+    assert!(
+        err.contains("warning: interreflection (on by default) left off for this scene")
+            && err.contains("2892 surfaces")
+            && err.contains("interreflection = false"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -274,5 +308,22 @@ fn a_white_material_is_refused_by_name_only_when_interreflection_is_on() {
     // Direct light does not mind.
     let o = run("off");
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(out.exists());
+    // The box's scene file does not say: on by default, but not for this
+    // material, so direct light with a warning naming it.
+    std::fs::remove_file(&out).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_scanlux"))
+        .arg("render")
+        .arg(&scene)
+        .args(["-o", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(
+        err.contains("interreflection (on by default) left off")
+            && err.contains("material \"white\""),
+        "{err}"
+    );
     assert!(out.exists());
 }

@@ -206,7 +206,8 @@ fn camera_and_render_settings_round_trip() {
             tolerance: 0.01,
             exposure: Exposure::Auto,
             ambient_lux: 0.0,
-            interreflection: false,
+            // Not said: the renderer turns it on where the solve takes the scene.
+            interreflection: None,
             indirect_tolerance: None,
             indirect_interpolation: None,
         }
@@ -221,11 +222,14 @@ fn camera_and_render_settings_round_trip() {
             tolerance: 0.05,
             exposure: Exposure::Luminance(120.5),
             ambient_lux: 3.0,
-            interreflection: true,
+            interreflection: Some(true),
             indirect_tolerance: Some(0.02),
             indirect_interpolation: Some(0.01),
         }
     );
+    let off = text.replace("interreflection = true", "interreflection = false");
+    let s = Scene::from_toml_str(&off, &d.join("x.toml")).unwrap().value;
+    assert_eq!(s.render.interreflection, Some(false));
 }
 
 #[test]
