@@ -13,8 +13,18 @@
 //! channel), every pixel of the block takes the interpolation; otherwise
 //! each quarter is a block in turn (its corners, centre and an edge
 //! midpoint already gathered). Nodes and tests are the points of the
-//! plane's polygons on the pixels' rays, shown or hidden by other surfaces;
-//! a block with a node or test off the polygons splits. Blocks of 2 × 2
+//! plane's polygons on the pixels' rays, shown or hidden by other surfaces.
+//! Where the polygons end inside a block (a floor meeting a wall, a table
+//! top's edge), nodes beyond the edge are off them and are not gathered:
+//! the fit is the tensor-product Lagrange interpolation through the
+//! largest sub-grid of nodes on them (at least 2 × 2; bilinear or
+//! quadratic × linear, extrapolating toward the edge), and the tests are
+//! the quarter centres and the nodes left out, each one off the polygons
+//! replaced by the first pixel on them toward the block's centre, where
+//! the extrapolation is least sure; at least [`MIN_TESTS`] of them. (Before
+//! this, every block with a node off the polygons split, and bands of
+//! gathered pixels lined every polygon edge in view: at 640 × 480 on the
+//! shipped room, 48 888 gathers against 34 455 now.) Blocks of 2 × 2
 //! pixels or less are gathered whole, and gathered pixels keep their own
 //! values.
 //!
@@ -236,41 +246,18 @@ impl<'a, F: PlaneAccess> Block<'a, F> {
         let (mi, mj) = ((ia + ib) / 2, (ja + jb) / 2);
         let xs = nodes(ia, mi, ib);
         let ys = nodes(ja, mj, jb);
-        if let Some(fit) = self.fit(&xs, &ys) {
-            let mut tested = 0;
-            let mut agrees = true;
-            'tests: for j in [(ja + mj) / 2, (mj + jb) / 2] {
-                for i in [(ia + mi) / 2, (mi + ib) / 2] {
-                    if xs.contains(&i) && ys.contains(&j) {
-                        // At a node: nothing to check.
-                        continue;
-                    }
-                    let (Some((face, p)), Some(at)) = (self.place((i, j)), self.value((i, j)))
-                    else {
-                        agrees = false;
-                        break 'tests;
-                    };
-                    tested += 1;
-                    let direct = self.plane.direct(face, p);
-                    let guess = fit.at(i, j);
-                    if !(0..3).all(|c| (at[c] - guess[c]).abs() <= tolerance * (direct[c] + at[c]))
-                    {
-                        agrees = false;
-                        break 'tests;
+        if let Some(fit) = self.fit(&xs, &ys)
+            && self.agrees(&fit, [ia, ja, ib, jb], tolerance)
+        {
+            for j in ja..=jb {
+                for i in ia..=ib {
+                    let c = self.cell((i, j));
+                    if self.asked[c] && self.interp[c].is_none() {
+                        self.interp[c] = Some(fit.at(i, j));
                     }
                 }
             }
-            if agrees && tested >= MIN_TESTS {
-                for j in ja..=jb {
-                    for i in ia..=ib {
-                        let c = self.cell((i, j));
-                        if self.asked[c] && self.interp[c].is_none() {
-                            self.interp[c] = Some(fit.at(i, j));
-                        }
-                    }
-                }
-                return;
-            }
+            return;
         }
         let halves_i: &[[u32; 2]] = if ib - ia >= 2 {
             &[[ia, mi], [mi, ib]]
@@ -289,26 +276,127 @@ impl<'a, F: PlaneAccess> Block<'a, F> {
         }
     }
 
-    /// The nodes' values on the grid `xs × ys`, if every node is on the
-    /// plane's polygons (all checked before any is gathered).
-    fn fit(&mut self, xs: &[u32], ys: &[u32]) -> Option<Fit> {
-        for &j in ys {
-            for &i in xs {
-                self.place((i, j))?;
+    /// Does `fit` agree within `tolerance` with the gathers at its block's
+    /// test points, at least [`MIN_TESTS`] of them? The tests: the four
+    /// quarter centres and the grid nodes the fit leaves out, each
+    /// replaced, when off the plane's polygons, by the first pixel on them
+    /// on the way from it to the block's centre (where an extrapolated
+    /// fit is least sure).
+    fn agrees(&mut self, fit: &Fit, [ia, ja, ib, jb]: [u32; 4], tolerance: f64) -> bool {
+        let (mi, mj) = ((ia + ib) / 2, (ja + jb) / 2);
+        let is_node = |fit: &Fit, (i, j): (u32, u32)| fit.xs.contains(&i) && fit.ys.contains(&j);
+        let mut tests = Vec::with_capacity(12);
+        for j in [(ja + mj) / 2, (mj + jb) / 2] {
+            for i in [(ia + mi) / 2, (mi + ib) / 2] {
+                tests.push((i, j));
             }
         }
-        let mut values = Vec::with_capacity(xs.len() * ys.len());
+        for j in nodes(ja, mj, jb) {
+            for i in nodes(ia, mi, ib) {
+                tests.push((i, j));
+            }
+        }
+        // Points off the polygons are replaced by the first on them toward
+        // the centre; the fit's own nodes check nothing.
+        let mut checks = Vec::with_capacity(tests.len());
+        for t in tests {
+            let at = match self.place(t) {
+                Some(_) => Some(t),
+                None => self.first_on_toward(t, (mi, mj)),
+            };
+            if let Some(q) = at
+                && !is_node(fit, q)
+            {
+                checks.push(q);
+            }
+        }
+        let mut tests = checks;
+        tests.sort_unstable();
+        tests.dedup();
+        if tests.len() < MIN_TESTS {
+            return false;
+        }
+        tests.into_iter().all(|(i, j)| {
+            let (Some((face, p)), Some(at)) = (self.place((i, j)), self.value((i, j))) else {
+                return false;
+            };
+            let direct = self.plane.direct(face, p);
+            let guess = fit.at(i, j);
+            (0..3).all(|c| (at[c] - guess[c]).abs() <= tolerance * (direct[c] + at[c]))
+        })
+    }
+
+    /// The first pixel on the plane's polygons on the integer line from
+    /// `from` (excluded) to `to` (included), if any.
+    fn first_on_toward(&mut self, from: (u32, u32), to: (u32, u32)) -> Option<(u32, u32)> {
+        let (di, dj) = (
+            i64::from(to.0) - i64::from(from.0),
+            i64::from(to.1) - i64::from(from.1),
+        );
+        let n = di.abs().max(dj.abs());
+        (1..=n)
+            .map(|s| {
+                (
+                    (i64::from(from.0) + di * s / n) as u32,
+                    (i64::from(from.1) + dj * s / n) as u32,
+                )
+            })
+            .find(|&q| self.place(q).is_some())
+    }
+
+    /// The interpolation through the nodes of `xs × ys` on the plane's
+    /// polygons: all of them when every node is on them (tensor-product
+    /// quadratic), else the largest sub-grid of at least 2 × 2 nodes that
+    /// is (it extrapolates toward the polygons' edge; [`Block::agrees`]
+    /// checks it there). Nodes are located before any is gathered.
+    fn fit(&mut self, xs: &[u32], ys: &[u32]) -> Option<Fit> {
+        let mut on = Vec::with_capacity(xs.len() * ys.len());
         for &j in ys {
             for &i in xs {
+                on.push(self.place((i, j)).is_some());
+            }
+        }
+        let (sx, sy) = largest_sub_grid(xs.len(), ys.len(), &on)?;
+        let xs: Vec<u32> = sx.iter().map(|&a| xs[a]).collect();
+        let ys: Vec<u32> = sy.iter().map(|&b| ys[b]).collect();
+        let mut values = Vec::with_capacity(xs.len() * ys.len());
+        for &j in &ys {
+            for &i in &xs {
                 values.push(self.value((i, j))?);
             }
         }
-        Some(Fit {
-            xs: xs.to_vec(),
-            ys: ys.to_vec(),
-            values,
-        })
+        Some(Fit { xs, ys, values })
     }
+}
+
+/// The index subsets (of `0..nx`, `0..ny`, each of 2 or more) whose grid
+/// is all `on` (row-major over `ny × nx`) with the most nodes; among
+/// equals, the first in the order tried (whole, then leaving out the last,
+/// the first, the middle index). None when no 2 × 2 sub-grid is on.
+fn largest_sub_grid(nx: usize, ny: usize, on: &[bool]) -> Option<(Vec<usize>, Vec<usize>)> {
+    let subsets = |n: usize| -> Vec<Vec<usize>> {
+        let all: Vec<usize> = (0..n).collect();
+        let mut v = vec![all.clone()];
+        if n == 3 {
+            v.extend([vec![0, 1], vec![1, 2], vec![0, 2]]);
+        }
+        v
+    };
+    let mut best: Option<(Vec<usize>, Vec<usize>)> = None;
+    for sy in subsets(ny) {
+        for sx in &subsets(nx) {
+            let all_on = sy.iter().all(|&b| sx.iter().all(|&a| on[b * nx + a]));
+            let size = sx.len() * sy.len();
+            if all_on
+                && best
+                    .as_ref()
+                    .is_none_or(|(bx, by)| size > bx.len() * by.len())
+            {
+                best = Some((sx.clone(), sy.clone()));
+            }
+        }
+    }
+    best
 }
 
 /// The distinct values of `a ≤ m ≤ b`, in order.

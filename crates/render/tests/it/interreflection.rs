@@ -121,7 +121,9 @@ fn interreflection_frames_are_the_same_for_one_and_two_threads() {
 /// gathers hold the interpolation's error to the tolerance at the quarter
 /// centres of each accepted block, not between them (the fill's module
 /// docs); measured on this box at the default 0.005: worst pixel 8.2e-3
-/// (1.65 × the tolerance), rms 8.8e-4.
+/// (1.65 × the tolerance), rms 8.8e-4; with blocks at polygon edges
+/// extrapolated from their nodes on the polygons (2026-12-22), 7.0e-3 and
+/// 9.9e-4 (2 925 gathers for 12 288 pixels).
 const INTERPOLATION_MAX_FACTOR: f64 = 2.0;
 
 #[test]

@@ -115,7 +115,7 @@ fn a_step_is_gathered_on_both_sides_wherever_it_lies() {
 }
 
 #[test]
-fn hidden_nodes_on_the_plane_are_gathered_and_nodes_off_it_split_the_block() {
+fn hidden_nodes_on_the_plane_are_gathered_and_nodes_off_it_are_not() {
     let field = |x: f64, y: f64| 5.0 + 0.1 * x - 0.05 * y;
     // Shown: a disk (another surface hides the rest of the block).
     let disk = |i: u32, j: u32| {
@@ -144,8 +144,8 @@ fn hidden_nodes_on_the_plane_are_gathered_and_nodes_off_it_split_the_block() {
     assert!(gathered_shown > 0 && gathered_shown < probes.len());
     assert_eq!(count.interpolated as usize, pts.len() - gathered_shown);
     assert!(worst(&pts, &values, field) < 1e-12);
-    // The polygon is the disk itself: no node may lie off it, so blocks
-    // split until their nodes are inside; every value still exact.
+    // The polygon is the disk itself: nodes off it are not gathered (blocks
+    // fit the sub-grid on it, or split); every value still exact.
     let disk_only = Field {
         field,
         on: disk,
@@ -199,4 +199,41 @@ fn the_values_do_not_depend_on_the_order_of_the_points() {
     let (b, _) = fill(&reversed, [0, 0, 31, 31], 0.005, &face);
     let b: Vec<[f64; 3]> = b.into_iter().rev().collect();
     assert_eq!(a, b);
+}
+
+#[test]
+fn a_block_cut_by_the_polygons_edge_extrapolates_from_its_nodes_on_them() {
+    // The plane's polygon ends on a diagonal through the block (a floor
+    // meeting a wall): its nodes beyond the edge are off, so the fit takes
+    // the largest sub-grid on it and is checked toward the edge.
+    let tolerance = 0.005;
+    let on = |i: u32, j: u32| i + j < 40;
+    let pts = points(0, 0, 32, on);
+    let smooth = |x: f64, y: f64| 10.0 + 0.05 * x - 0.03 * y + 2e-3 * x * y;
+    let face = Field {
+        field: smooth,
+        on,
+        gathers: Cell::new(0),
+    };
+    let (values, count) = fill(&pts, [0, 0, 31, 31], tolerance, &face);
+    let w = worst(&pts, &values, smooth);
+    eprintln!("smooth: {count:?} of {} pixels, worst {w:.2e}", pts.len());
+    // Bilinear: exact from any 2 x 2 sub-grid, so no band along the edge
+    // is gathered.
+    assert!(w < 1e-12, "worst {w}");
+    assert!(4 * count.gathers < pts.len() as u64, "{count:?}");
+    // Light that rises steeply toward the edge (a contact): the tests
+    // nearest the edge catch the extrapolation, the blocks there split.
+    let d = |x: f64, y: f64| (39.5 - x - y) / std::f64::consts::SQRT_2;
+    let contact = move |x: f64, y: f64| 10.0 + 6.0 * (-d(x, y) / 2.0).exp();
+    let face = Field {
+        field: contact,
+        on,
+        gathers: Cell::new(0),
+    };
+    let (values, count) = fill(&pts, [0, 0, 31, 31], tolerance, &face);
+    let w = worst(&pts, &values, contact);
+    eprintln!("contact: {count:?} of {} pixels, worst {w:.2e}", pts.len());
+    assert!(w <= tolerance, "worst {w}");
+    assert!(count.interpolated > 0, "{count:?}");
 }
