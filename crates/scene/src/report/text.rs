@@ -233,7 +233,8 @@ fn write_camera(f: &mut fmt::Formatter<'_>, c: &CameraReport) -> fmt::Result {
     )
 }
 
-/// The `render` line: shading, tolerance, exposure and ambient (lx).
+/// The `render` line: shading, tolerance, exposure and ambient (lx), and
+/// what the file says of interreflection (with its tolerance when given).
 fn write_render(f: &mut fmt::Formatter<'_>, r: &RenderSettings) -> fmt::Result {
     writeln!(
         f,
@@ -245,7 +246,18 @@ fn write_render(f: &mut fmt::Formatter<'_>, r: &RenderSettings) -> fmt::Result {
             Exposure::Luminance(l) => format!("Luminance({})", Num(l)),
         },
         Num(r.ambient_lux)
-    )
+    )?;
+    let tolerance = r.indirect_tolerance.map_or(String::new(), |t| {
+        format!(", indirect_tolerance {}", Num(t))
+    });
+    match r.interreflection {
+        Some(true) => writeln!(f, "          interreflection on{tolerance}"),
+        Some(false) => writeln!(f, "          interreflection off"),
+        None => writeln!(
+            f,
+            "          interreflection not said: on where the solve takes the scene (a render warns where it does not){tolerance}"
+        ),
+    }
 }
 
 /// The `warnings` line (`none`, or their count) and one line per warning.

@@ -80,3 +80,34 @@ fn report_shows_every_warning() {
             .any(|w| w["kind"] == "missing_material_library")
     );
 }
+
+#[test]
+fn report_says_what_the_file_says_of_interreflection() {
+    let d = fixtures_dir();
+    let base = "[scene]\ngeometry = \"box_room.obj\"\n[[light]]\nkind = \"point\"\nposition = [1, 2, 3]\nintensity = 10\n";
+    for (render, line, json) in [
+        (
+            "",
+            "          interreflection not said: on where the solve takes the scene",
+            serde_json::Value::Null,
+        ),
+        (
+            "[render]\ninterreflection = true\nindirect_tolerance = 0.4\n",
+            "          interreflection on, indirect_tolerance 0.4\n",
+            serde_json::Value::Bool(true),
+        ),
+        (
+            "[render]\ninterreflection = false\n",
+            "          interreflection off\n",
+            serde_json::Value::Bool(false),
+        ),
+    ] {
+        let text = format!("{base}{render}");
+        let loaded = Scene::from_toml_str(&text, &d.join("x.toml")).unwrap();
+        let r = SceneReport::from_loaded(&loaded);
+        let shown = r.to_string();
+        assert!(shown.contains(line), "{render:?}: lacks {line:?}:\n{shown}");
+        let j = serde_json::to_value(&r).unwrap();
+        assert_eq!(j["render"]["interreflection"], json, "{render:?}");
+    }
+}
