@@ -253,7 +253,9 @@ impl<'a, F: PlaneAccess> Block<'a, F> {
                 for i in ia..=ib {
                     let c = self.cell((i, j));
                     if self.asked[c] && self.interp[c].is_none() {
-                        self.interp[c] = Some(fit.at(i, j));
+                        // Light is never negative; an extrapolation
+                        // toward an edge could overshoot below zero.
+                        self.interp[c] = Some(fit.at(i, j).map(|v| v.max(0.0)));
                     }
                 }
             }
