@@ -237,3 +237,52 @@ fn a_block_cut_by_the_polygons_edge_extrapolates_from_its_nodes_on_them() {
     assert!(w <= tolerance, "worst {w}");
     assert!(count.interpolated > 0, "{count:?}");
 }
+
+#[test]
+fn a_feature_along_the_rows_splits_the_block_across_it_only() {
+    // Light rising steeply toward the block's right edge and constant down
+    // it (a wall meeting another at column 31): the tests fail on the
+    // right only, in every row, so blocks are cut in i alone and keep the
+    // whole height until they are too narrow to cut: every gather left of
+    // the last four columns lies on a node row (0, 15, 31) or a test row
+    // (7, 23) of the first block. Quartering would gather in rows such as
+    // 3 and 11 there.
+    struct Logged {
+        at: std::cell::RefCell<Vec<(u32, u32)>>,
+    }
+    fn rise(x: f64) -> f64 {
+        1.0 + 0.5 * (-(31.0 - x) / 1.5).exp()
+    }
+    impl PlaneAccess for Logged {
+        fn locate(&self, (i, j): (u32, u32)) -> Option<(u32, DVec3)> {
+            Some((0, DVec3::new(f64::from(i), f64::from(j), 0.0)))
+        }
+        fn gather(&self, _face: u32, p: DVec3) -> [f64; 3] {
+            self.at.borrow_mut().push((p.x as u32, p.y as u32));
+            let v = rise(p.x);
+            [v, 0.5 * v, 0.25 * v]
+        }
+        fn direct(&self, _face: u32, _p: DVec3) -> [f64; 3] {
+            [0.0; 3]
+        }
+    }
+    let face = Logged {
+        at: std::cell::RefCell::new(Vec::new()),
+    };
+    let pts = points(0, 0, 32, |_, _| true);
+    let (values, count) = fill(&pts, [0, 0, 31, 31], 0.005, &face);
+    let rows: std::collections::BTreeSet<u32> = face
+        .at
+        .borrow()
+        .iter()
+        .filter(|&&(i, _)| i < 28)
+        .map(|&(_, j)| j)
+        .collect();
+    assert!(
+        rows.iter().all(|j| [0, 7, 15, 23, 31].contains(j)),
+        "gathers in rows {rows:?}"
+    );
+    assert!(count.interpolated > 0, "{count:?}");
+    let w = worst(&pts, &values, |x, _| rise(x));
+    assert!(w <= 0.005, "worst {w}");
+}
