@@ -17,7 +17,7 @@
 //! a straight edge, such as the corner of two walls, where the indirect
 //! curves like d·ln d across the edge), each half across the other axis
 //! only, so that blocks along the edge keep their length ([`ANISOTROPY`];
-//! 640 × 480 on the shipped room: 34 455 → 30 189 gathers, the error
+//! 640 × 480 on the shipped room: 34 455 → 30 207 gathers, the error
 //! against gathering every pixel unchanged). Nodes and tests are the points of the
 //! plane's polygons on the pixels' rays, shown or hidden by other surfaces.
 //! Where the polygons end inside a block (a floor meeting a wall, a table
@@ -56,6 +56,8 @@
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use scanlux_geom::DVec3;
+
+use scanlux_photometry::luminance as lux;
 
 use crate::shading::Irradiance;
 
@@ -290,26 +292,26 @@ impl<'a, F: PlaneAccess> Block<'a, F> {
     /// Every asked pixel of `[ia, ja, ib, jb]` not yet interpolated takes
     /// `fit`'s value.
     fn interpolate(&mut self, fit: &Fit, [ia, ja, ib, jb]: [u32; 4]) {
-        {
-            for j in ja..=jb {
-                for i in ia..=ib {
-                    let c = self.cell((i, j));
-                    if self.asked[c] && self.interp[c].is_none() {
-                        // Light is never negative; an extrapolation
-                        // toward an edge could overshoot below zero.
-                        self.interp[c] = Some(fit.at(i, j).map(|v| v.max(0.0)));
-                    }
+        for j in ja..=jb {
+            for i in ia..=ib {
+                let c = self.cell((i, j));
+                if self.asked[c] && self.interp[c].is_none() {
+                    // Light is never negative; an extrapolation toward an
+                    // edge could overshoot below zero.
+                    self.interp[c] = Some(fit.at(i, j).map(|v| v.max(0.0)));
                 }
             }
         }
     }
 
-    /// Does `fit` agree within `tolerance` with the gathers at its block's
-    /// test points, at least [`MIN_TESTS`] of them? The tests: the four
-    /// quarter centres and the grid nodes the fit leaves out, each
-    /// replaced, when off the plane's polygons, by the first pixel on them
-    /// on the way from it to the block's centre (where an extrapolated
-    /// fit is least sure).
+    /// Whether `fit` agrees within `tolerance` with the gathers at its
+    /// block's test points, at least [`MIN_TESTS`] of them, and if not,
+    /// which axes to cut the block across. The tests: the four quarter
+    /// centres and the grid nodes the fit leaves out, each replaced, when
+    /// off the plane's polygons, by the first pixel on them on the way
+    /// from it to the block's centre (where an extrapolated fit is least
+    /// sure). Every test is gathered (the quartered block's children reuse
+    /// them as nodes), so the misfit's pattern can choose the cut.
     fn check(&mut self, fit: &Fit, [ia, ja, ib, jb]: [u32; 4], tolerance: f64) -> Check {
         let (mi, mj) = ((ia + ib) / 2, (ja + jb) / 2);
         let is_node = |fit: &Fit, (i, j): (u32, u32)| fit.xs.contains(&i) && fit.ys.contains(&j);
@@ -346,8 +348,8 @@ impl<'a, F: PlaneAccess> Block<'a, F> {
         }
         let quarters =
             [(ia + mi) / 2, (mi + ib) / 2].map(|i| [(ja + mj) / 2, (mj + jb) / 2].map(|j| (i, j)));
-        // Signed misfit (of the local total, photometric channel) at the
-        // four quarter centres, where each is a test on the polygons.
+        // Signed misfit in lux (relative to the local total) at the four
+        // quarter centres, where each is a test on the polygons.
         let mut misfit = [[None::<f64>; 2]; 2];
         let mut agrees = true;
         for (i, j) in tests {
@@ -360,8 +362,8 @@ impl<'a, F: PlaneAccess> Block<'a, F> {
             for (a, column) in quarters.iter().enumerate() {
                 for (b, &q) in column.iter().enumerate() {
                     if q == (i, j) {
-                        let total = (direct[1] + at[1]).max(f64::MIN_POSITIVE);
-                        misfit[a][b] = Some((guess[1] - at[1]) / total);
+                        let total = (lux(direct) + lux(at)).max(f64::MIN_POSITIVE);
+                        misfit[a][b] = Some((lux(guess) - lux(at)) / total);
                     }
                 }
             }
@@ -406,8 +408,8 @@ impl<'a, F: PlaneAccess> Block<'a, F> {
     /// The interpolation through the nodes of `xs × ys` on the plane's
     /// polygons: all of them when every node is on them (tensor-product
     /// quadratic), else the largest sub-grid of at least 2 × 2 nodes that
-    /// is (it extrapolates toward the polygons' edge; [`Block::agrees`]
-    /// checks it there). Nodes are located before any is gathered.
+    /// is (it extrapolates toward the polygons' edge; [`Block::check`]
+    /// tests it there). Nodes are located before any is gathered.
     fn fit(&mut self, xs: &[u32], ys: &[u32]) -> Option<Fit> {
         let mut on = Vec::with_capacity(xs.len() * ys.len());
         for &j in ys {
