@@ -46,6 +46,43 @@ pub fn centroid(vertices: &[DVec3]) -> DVec3 {
     origin + sum / vertices.len() as f64
 }
 
+/// The point of the convex polygon `vertices` (counter-clockwise about
+/// `normal`, which need not be unit) nearest to `p`, a point of its plane
+/// (metres): `p` itself when inside or on an edge, else the nearest point of
+/// the nearest edge. For a shading point that rounding or a rasteriser's
+/// coverage rule put a hair outside the face it shows. `p` for fewer than
+/// three vertices.
+pub fn nearest_in_convex(vertices: &[DVec3], normal: DVec3, p: DVec3) -> DVec3 {
+    let k = vertices.len();
+    if k < 3 {
+        return p;
+    }
+    let inside = (0..k).all(|i| {
+        let (a, b) = (vertices[i], vertices[(i + 1) % k]);
+        (b - a).cross(p - a).dot(normal) >= 0.0
+    });
+    if inside {
+        return p;
+    }
+    let mut best = (f64::INFINITY, p);
+    for i in 0..k {
+        let (a, b) = (vertices[i], vertices[(i + 1) % k]);
+        let ab = b - a;
+        let len2 = ab.length_squared();
+        let t = if len2 > 0.0 {
+            ((p - a).dot(ab) / len2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let q = a + t * ab;
+        let d = q.distance_squared(p);
+        if d < best.0 {
+            best = (d, q);
+        }
+    }
+    best.1
+}
+
 /// Sutherland–Hodgman: the part of a convex polygon where
 /// `normal·(x − origin) ≥ 0` (the front half-space of the plane through
 /// `origin`; `normal` need not be unit).
@@ -189,6 +226,30 @@ pub fn clip_by_distances_into(vertices: &[DVec3], distances: &[f64], out: &mut V
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn nearest_in_convex_keeps_inner_points_and_moves_outer_ones_to_the_boundary() {
+        use super::nearest_in_convex;
+        let sq = [
+            DVec3::new(0.0, 0.0, 0.0),
+            DVec3::new(2.0, 0.0, 0.0),
+            DVec3::new(2.0, 2.0, 0.0),
+            DVec3::new(0.0, 2.0, 0.0),
+        ];
+        let n = DVec3::Z;
+        for p in [DVec3::new(1.0, 1.0, 0.0), DVec3::new(2.0, 0.5, 0.0)] {
+            assert_eq!(nearest_in_convex(&sq, n, p), p);
+        }
+        // Beside an edge: straight onto it; past a corner: the corner.
+        assert_eq!(
+            nearest_in_convex(&sq, n, DVec3::new(1.5, -1e-12, 0.0)),
+            DVec3::new(1.5, 0.0, 0.0)
+        );
+        assert_eq!(
+            nearest_in_convex(&sq, n, DVec3::new(3.0, 3.0, 0.0)),
+            DVec3::new(2.0, 2.0, 0.0)
+        );
+    }
+
     use super::*;
     use proptest::prelude::*;
 

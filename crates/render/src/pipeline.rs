@@ -232,11 +232,9 @@ pub fn render_window(
     // 2–3. Rasterise and shade, band by band.
     let exact_pixels = std::sync::atomic::AtomicU64::new(0);
     let fills = indirect_fill::FillCounter::default();
-    // Only the indirect's interpolation needs the faces by plane.
-    let planes = match job.indirect {
-        Some(_) => planes::Planes::new(job.surfaces, job.camera.eye()),
-        None => planes::Planes::new(&[], job.camera.eye()),
-    };
+    // The faces by plane: the indirect's interpolation works per plane,
+    // and a pixel's point is checked against its plane's faces.
+    let planes = planes::Planes::new(job.surfaces, job.camera.eye());
     let skip = job.settings.light_skip.then(|| match job.settings.shading {
         Shading::Exact => SkipBudget::EXACT,
         Shading::Gouraud => SkipBudget::gouraud(job.settings.tolerance, stats.error_floor_lux),

@@ -147,6 +147,32 @@ impl BandShader<'_> {
         frame
     }
 
+    /// The point of face `id` that sample pixel `(i, j)` shows: where its
+    /// ray meets the face's plane, moved onto the face's polygon when it
+    /// lies outside every polygon of that plane. (A pixel centre on the
+    /// edge where two faces meet can be given to one whose plane the ray
+    /// meets a hair past it, by rounding or the coverage rule: on a floor
+    /// beyond the wall it meets, a point the lights do not reach and the
+    /// gather sees nothing from; the shipped emissive room's two bottom
+    /// corners were black in exact mode. A point inside a coplanar
+    /// neighbour is left as it is: the plane's light is continuous there.)
+    fn face_point(&self, id: u32, (i, j): (u32, u32)) -> Option<DVec3> {
+        let surfaces = self.job.surfaces;
+        let s = &surfaces[id as usize];
+        let p = ray_surface(self.job.camera.eye(), self.view.pixel_ray(i, j), s)?;
+        let on_plane = inside(s, p)
+            || self
+                .planes
+                .faces(self.planes.of(id))
+                .iter()
+                .any(|&f| inside(&surfaces[f as usize], p));
+        Some(if on_plane {
+            p
+        } else {
+            scanlux_geom::nearest_in_convex(&s.vertices, s.plane.normal, p)
+        })
+    }
+
     /// The raster hit `(raw, attrs)` at sample pixel `(i, j)`, strip
     /// output index `k`: an emitter's luminance, or a Gouraud pixel under
     /// its interpolated E (× the texture's ρ there), goes into `out[k]` as
@@ -165,7 +191,6 @@ impl BandShader<'_> {
     ) {
         let job = self.job;
         let ambient = job.settings.ambient;
-        let eye = job.camera.eye();
         let flagged = raw & EXACT_FLAG != 0;
         let id = if flagged {
             self.exact_tris[(raw & !EXACT_FLAG) as usize].0
@@ -182,7 +207,7 @@ impl BandShader<'_> {
             // alone; the indirect is added per plane and block like exact
             // pixels' ([`Self::shade_indirect`]).
             if job.indirect.is_some()
-                && let Some(p) = ray_surface(eye, self.view.pixel_ray(i, j), s)
+                && let Some(p) = self.face_point(id, (i, j))
             {
                 let point = Point {
                     face: id,
@@ -196,9 +221,7 @@ impl BandShader<'_> {
             // A texture's ρ(uv) at the pixel's point on the face, under the
             // interpolated E.
             let rho = match &s.texture {
-                Some(_) => {
-                    ray_surface(eye, self.view.pixel_ray(i, j), s).map_or(s.rho, |p| s.rho_at(p))
-                }
+                Some(_) => self.face_point(id, (i, j)).map_or(s.rho, |p| s.rho_at(p)),
                 None => s.rho,
             };
             let (l, lux) = surface_pixel(rho, &attrs, ambient);
@@ -209,7 +232,7 @@ impl BandShader<'_> {
             self.exact_pixels
                 .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         }
-        match ray_surface(eye, self.view.pixel_ray(i, j), s) {
+        match self.face_point(id, (i, j)) {
             Some(p) => match groups.iter_mut().find(|g| g.0 == raw) {
                 Some(g) => g.1.push((k, (i, j), p)),
                 None => groups.push((raw, vec![(k, (i, j), p)])),

@@ -7,6 +7,9 @@ use scanlux_render::pipeline::render;
 use scanlux_render::progress::Quiet;
 use scanlux_render::settings::Shading;
 
+use scanlux_render::shading::normal_toward;
+use scanlux_render::shadows::ShadowedLights;
+
 use crate::common::{scene_at, scene_job};
 
 /// The floor (material 0) and, with `panel`, a 1 × 2 m panel 3 m above it
@@ -120,4 +123,36 @@ fn an_emissive_panel_renders_as_its_area_light_tables() {
         assert_eq!(a.illuminance, b.illuminance, "{shading:?}");
         assert_eq!(a.luminance, b.luminance, "{shading:?}");
     }
+}
+
+/// A pixel centre on the edge where the floor meets a wall: the ray's
+/// point on the floor's plane could lie a hair past the floor, beyond the
+/// wall, where the panel is hidden (the shipped emissive room's bottom
+/// corners at 320×240 were black in exact mode: pixels (16, 219) and
+/// (303, 219), direct light 0 between neighbours of 19 and 27 lx·ρ/π).
+/// Every pixel of the lower half sees the panel.
+#[test]
+fn pixels_on_an_edge_between_two_faces_are_lit_like_their_neighbours() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../assets/emissive/scene.toml"
+    );
+    let scene = scene_at(path, (320, 240));
+    // With shadows, as `scanlux render` has them: the wall hides the panel
+    // from a point past it.
+    let occluders = scanlux_render::occluders(&scene);
+    let normals: Vec<_> = scene
+        .surfaces
+        .iter()
+        .map(|s| normal_toward(s, scene.camera.eye()))
+        .collect();
+    let lights = ShadowedLights::planned(&scene.lights, &occluders, &normals);
+    let mut job = scene_job(&scene, Shading::Exact, scene.tolerance, 0.0);
+    job.lights = &lights;
+    let (frame, _) = render(&job, &Quiet);
+    let dark: Vec<(usize, usize)> = (120..240)
+        .flat_map(|j| (0..320).map(move |i| (i, j)))
+        .filter(|&(i, j)| frame.illuminance[j * 320 + i] <= 0.0)
+        .collect();
+    assert!(dark.is_empty(), "unlit pixels {dark:?}");
 }
