@@ -125,9 +125,7 @@ impl SceneInput {
                 .map(|(face, rho)| reflectance_refusal(scene, &face, rho, more_refused)),
         }
     }
-}
 
-impl SceneInput {
     /// Whether a scene that does not say may have interreflection (on by
     /// default): `Err` with the reason when the solve would refuse it, its
     /// reflectances ([`SceneInput::interreflection_refusal`]) or its
