@@ -40,7 +40,9 @@ pub use bounds::Bounds3;
 pub use glam::{DMat3, DMat4, DVec2, DVec3, DVec4};
 pub use hull::convex_hull_in_plane;
 pub use plane::Plane;
-pub use polygon::{area, centroid, clip_to_front, nearest_in_convex, newell_normal, unit_normal};
+pub use polygon::{
+    area, centroid, clip_to_front, in_convex, nearest_in_convex, newell_normal, unit_normal,
+};
 pub use triangulate::{
     AREA_TOLERANCE, CONVEXITY_TOLERANCE, PLANARITY_TOLERANCE, TURNING_TOLERANCE, diameter,
     ear_clip, is_convex, is_planar,

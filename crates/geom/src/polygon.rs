@@ -46,6 +46,17 @@ pub fn centroid(vertices: &[DVec3]) -> DVec3 {
     origin + sum / vertices.len() as f64
 }
 
+/// Is `p`, a point of the plane of the convex polygon `vertices`
+/// (counter-clockwise about `normal`, which need not be unit), inside it or
+/// on an edge: left of or on every edge, exactly (no tolerance).
+pub fn in_convex(vertices: &[DVec3], normal: DVec3, p: DVec3) -> bool {
+    let k = vertices.len();
+    (0..k).all(|i| {
+        let (a, b) = (vertices[i], vertices[(i + 1) % k]);
+        (b - a).cross(p - a).dot(normal) >= 0.0
+    })
+}
+
 /// The point of the convex polygon `vertices` (counter-clockwise about
 /// `normal`, which need not be unit) nearest to `p`, a point of its plane
 /// (metres): `p` itself when inside or on an edge, else the nearest point of
@@ -54,14 +65,7 @@ pub fn centroid(vertices: &[DVec3]) -> DVec3 {
 /// three vertices.
 pub fn nearest_in_convex(vertices: &[DVec3], normal: DVec3, p: DVec3) -> DVec3 {
     let k = vertices.len();
-    if k < 3 {
-        return p;
-    }
-    let inside = (0..k).all(|i| {
-        let (a, b) = (vertices[i], vertices[(i + 1) % k]);
-        (b - a).cross(p - a).dot(normal) >= 0.0
-    });
-    if inside {
+    if k < 3 || in_convex(vertices, normal, p) {
         return p;
     }
     let mut best = (f64::INFINITY, p);

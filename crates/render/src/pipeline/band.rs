@@ -376,15 +376,7 @@ impl PlaneAccess for PlaneView<'_> {
     }
 }
 
-/// Is `p` (on `s`'s plane) inside `s`'s polygon or on its edge? Convex,
-/// counter-clockwise about the plane's normal: left of (or on) every edge.
+/// Is `p` (on `s`'s plane) inside `s`'s polygon or on its edge?
 fn inside(s: &crate::shading::Surface, p: DVec3) -> bool {
-    let poly = &s.vertices;
-    let k = poly.len();
-    (0..k).all(|e| {
-        (poly[(e + 1) % k] - poly[e])
-            .cross(p - poly[e])
-            .dot(s.plane.normal)
-            >= 0.0
-    })
+    scanlux_geom::in_convex(&s.vertices, s.plane.normal, p)
 }

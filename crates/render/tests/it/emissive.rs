@@ -7,10 +7,7 @@ use scanlux_render::pipeline::render;
 use scanlux_render::progress::Quiet;
 use scanlux_render::settings::Shading;
 
-use scanlux_render::shading::normal_toward;
-use scanlux_render::shadows::ShadowedLights;
-
-use crate::common::{scene_at, scene_job};
+use crate::common::{camera_lights, scene_at, scene_job};
 
 /// The floor (material 0) and, with `panel`, a 1 × 2 m panel 3 m above it
 /// facing down (material 1, emissiveFactor [1, 0.5, 0] × strength 4), as a
@@ -141,12 +138,7 @@ fn pixels_on_an_edge_between_two_faces_are_lit_like_their_neighbours() {
     // With shadows, as `scanlux render` has them: the wall hides the panel
     // from a point past it.
     let occluders = scanlux_render::occluders(&scene);
-    let normals: Vec<_> = scene
-        .surfaces
-        .iter()
-        .map(|s| normal_toward(s, scene.camera.eye()))
-        .collect();
-    let lights = ShadowedLights::planned(&scene.lights, &occluders, &normals);
+    let lights = camera_lights(&scene, &occluders);
     let mut job = scene_job(&scene, Shading::Exact, scene.tolerance, 0.0);
     job.lights = &lights;
     let (frame, _) = render(&job, &Quiet);

@@ -9,8 +9,7 @@ use scanlux_render::frame::Frame;
 use scanlux_render::pipeline::{Job, RenderStats, render};
 use scanlux_render::report::relative_error;
 use scanlux_render::settings::{DEFAULT_INDIRECT_INTERPOLATION, Settings, Shading};
-use scanlux_render::shading::{Indirect, normal_toward};
-use scanlux_render::shadows::ShadowedLights;
+use scanlux_render::shading::Indirect;
 
 /// A closed 4 × 3 × 5 m grey box (ρ = 0.5) with a table top floating at
 /// 1 m, lit by a point source: the floor under the table gets indirect
@@ -44,12 +43,7 @@ fn frames(tolerances: &[f64], threads: usize, interpolation: f64) -> Vec<(Frame,
         .unwrap()
         .install(|| {
             let solution = crate::common::solve_indirect(&scene, &occluders, INDIRECT_TOLERANCE);
-            let normals: Vec<_> = scene
-                .surfaces
-                .iter()
-                .map(|s| normal_toward(s, scene.camera.eye()))
-                .collect();
-            let lights = ShadowedLights::planned(&scene.lights, &occluders, &normals);
+            let lights = crate::common::camera_lights(&scene, &occluders);
             let render_with = |shading, tolerance| {
                 let job = Job {
                     surfaces: &scene.surfaces,

@@ -18,6 +18,17 @@ pub fn scene_at(path: &str, (w, h): (u32, u32)) -> SceneInput {
     scene
 }
 
+/// `scene`'s lights with shadows over `occluders`, planned for the sides
+/// its camera sees (as `scanlux render` has them).
+pub fn camera_lights<'a>(scene: &'a SceneInput, occluders: &'a Occluders) -> ShadowedLights<'a> {
+    let normals: Vec<_> = scene
+        .surfaces
+        .iter()
+        .map(|s| scanlux_render::shading::normal_toward(s, scene.camera.eye()))
+        .collect();
+    ShadowedLights::planned(&scene.lights, occluders, &normals)
+}
+
 /// A job for `scene` as loaded (its lights unplanned, direct light only, one
 /// sample per pixel).
 pub fn scene_job(scene: &SceneInput, shading: Shading, tolerance: f64, ambient: f64) -> Job<'_> {
