@@ -430,10 +430,12 @@ impl<'a, F: PlaneAccess> Block<'a, F> {
     }
 }
 
-/// The index subsets (of `0..nx`, `0..ny`, each of 2 or more) whose grid
-/// is all `on` (row-major over `ny × nx`) with the most nodes; among
-/// equals, the first in the order tried (whole, then leaving out the last,
-/// the first, the middle index). None when no 2 × 2 sub-grid is on.
+/// The index subsets of `0..nx` and `0..ny` (each the whole axis or, of
+/// three nodes, two of them; a block one pixel wide has one node on that
+/// axis) whose grid is all `on` (row-major over `ny × nx`) with the most
+/// nodes; among equals, the first in the order tried (whole, then leaving
+/// out the last, the first, the middle index). None when no such grid is
+/// all on.
 fn largest_sub_grid(nx: usize, ny: usize, on: &[bool]) -> Option<(Vec<usize>, Vec<usize>)> {
     let subsets = |n: usize| -> Vec<Vec<usize>> {
         let all: Vec<usize> = (0..n).collect();
